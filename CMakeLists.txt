@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.25)
+project(rct_bench VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(RCT_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(RCT_BUILD_BENCHMARKS "Build the Google Benchmark suite (rct_bench)" ON)
+option(RCT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(SUNDIALS 6 REQUIRED)
+find_package(NLopt 2.7 REQUIRED)
+find_package(CLI11 2 REQUIRED)
+find_package(tomlplusplus 3 REQUIRED)
+find_package(Threads REQUIRED)
+if(NOT EXISTS /usr/include/nlopt.hpp AND NOT EXISTS ${NLOPT_INCLUDE_DIRS}/nlopt.hpp)
+  message(STATUS "nlopt.hpp not found next to nlopt.h; install libnlopt-cxx-dev")
+endif()
+
+add_library(rct_warnings INTERFACE)
+target_compile_options(rct_warnings INTERFACE -Wall -Wextra -Wpedantic)
+if(RCT_SANITIZE)
+  target_compile_options(rct_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+                                                -fno-sanitize-recover=undefined)
+  target_link_options(rct_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+# Record the commit in results (run.json) without making the build depend on git.
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE RCT_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT RCT_GIT_COMMIT)
+  set(RCT_GIT_COMMIT "unknown")
+endif()
+
+add_subdirectory(src)
+
+if(RCT_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(RCT_BUILD_BENCHMARKS)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  else()
+    message(STATUS "Google Benchmark not found: rct_bench is not built")
+  endif()
+endif()

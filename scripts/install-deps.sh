@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages rct-bench needs to build, test, and draw its figures.
+# Idempotent and quiet: it only calls apt-get when a package is missing.
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build pkg-config git
+  libeigen3-dev        # Eigen 3.4: fixed-size linear algebra for the model and the network
+  libsundials-dev      # SUNDIALS 6.4: CVODE integrates the plant
+  libnlopt-dev libnlopt-cxx-dev  # NLopt 2.7: eta tuning (nlopt.hpp ships in -cxx-dev)
+  libcli11-dev         # CLI11: the command line
+  libtomlplusplus-dev  # toml++: experiment files
+  libgtest-dev         # GoogleTest: the test suite
+  libbenchmark-dev     # Google Benchmark: rct_bench
+  python3 python3-matplotlib  # plots/*.py
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+((${#missing[@]} == 0)) && exit 0
+
+if ((EUID != 0)); then
+  echo "install-deps: missing packages: ${missing[*]}; run this script as root (or install them)" >&2
+  exit 1
+fi
+echo "install-deps: installing ${missing[*]}" >&2
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -qq
+apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null

@@ -1,0 +1,16 @@
+file(GLOB_RECURSE RCT_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/rct/*.cpp)
+add_library(rct STATIC ${RCT_LIB_SOURCES})
+target_include_directories(rct PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(rct
+  PUBLIC Eigen3::Eigen rct_warnings
+  PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
+          SUNDIALS::sunlinsoldense_shared SUNDIALS::sunnonlinsolfixedpoint_shared
+          NLopt::nlopt tomlplusplus::tomlplusplus Threads::Threads)
+target_compile_definitions(rct PRIVATE RCT_GIT_COMMIT="${RCT_GIT_COMMIT}"
+                                       RCT_VERSION="${PROJECT_VERSION}")
+
+file(GLOB RCT_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+add_executable(rct_cli ${RCT_CLI_SOURCES})
+set_target_properties(rct_cli PROPERTIES OUTPUT_NAME rct RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+target_link_libraries(rct_cli PRIVATE rct CLI11::CLI11 tomlplusplus::tomlplusplus)
+target_compile_definitions(rct_cli PRIVATE RCT_VERSION="${PROJECT_VERSION}")

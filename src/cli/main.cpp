@@ -1,0 +1,28 @@
+// rct: the rct-bench command line. Subcommands are defined one per file (cmd_*.cpp).
+#include <cstdio>
+#include <exception>
+#include <iostream>
+
+#include "cli/commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "rct-bench: reproduce and extend Jung & Hsia's neural-network reference compensation "
+      "technique (RCT) on the first three links of the PUMA 560."};
+  app.set_version_flag("--version", std::string("rct ") + RCT_VERSION);
+  app.require_subcommand(1);
+  // One line per error, naming the culprit, like every other error of rct.
+  app.failure_message([](const CLI::App*, const CLI::Error& e) {
+    return std::string("rct: error: ") + e.what() + " (run with --help for usage)\n";
+  });
+  rct::cli::add_model_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const std::exception& e) {
+    std::cerr << "rct: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

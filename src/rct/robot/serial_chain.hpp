@@ -1,0 +1,49 @@
+// A serial chain of revolute joints described by standard Denavit–Hartenberg parameters and
+// rigid-body inertial parameters, plus the drive (motor inertia, gear ratio, friction).
+//
+// The plant and the controller's nominal model are both instances of this struct; they differ
+// only in their numbers (see control/model_error.hpp).
+#pragma once
+
+#include <array>
+
+#include "rct/types.hpp"
+
+namespace rct {
+
+/// One link and the drive of the joint that moves it. Standard DH (Craig's "distal" convention
+/// used by Corke's Robotics Toolbox): frame i sits at the distal end of link i, and joint i
+/// turns about z_{i-1}. A_i = Rz(theta_i) Tz(d) Tx(a) Rx(alpha), theta_i = q_i + theta_offset.
+struct LinkParams {
+  double a_m = 0.0;
+  double alpha_rad = 0.0;
+  double d_m = 0.0;
+  double theta_offset_rad = 0.0;
+
+  double mass_kg = 0.0;
+  Vec3 com_m = Vec3::Zero();            ///< centre of mass in frame i
+  Mat3 inertia_kgm2 = Mat3::Zero();     ///< inertia tensor about the centre of mass, in frame i
+
+  double motor_inertia_kgm2 = 0.0;      ///< Jm, motor side
+  double gear_ratio = 1.0;              ///< G: motor speed = G * joint speed (sign kept)
+  double viscous_motor = 0.0;           ///< B, motor side [N m s/rad]
+  double coulomb_pos_motor = 0.0;       ///< Tc+, motor side [N m], acts for qdot > 0
+  double coulomb_neg_motor = 0.0;       ///< Tc-, motor side [N m] (negative), acts for qdot < 0
+};
+
+template <int N>
+struct SerialChain {
+  std::array<LinkParams, N> links{};
+  /// Gravitational acceleration in the base frame.
+  Vec3 gravity_mps2{0.0, 0.0, -9.81};
+  /// The end point whose Cartesian path is the task, in the last link's frame.
+  Vec3 end_point_m = Vec3::Zero();
+  /// Adds Jm G^2 to the diagonal of D (the rotor inertia reflected through the gears).
+  bool include_motor_inertia = true;
+  /// Adds viscous and Coulomb friction f(qdot) to the dynamics.
+  bool include_friction = true;
+  /// Width of the smooth sign used for Coulomb friction: sign(qdot) ~ tanh(qdot / eps) [rad/s].
+  double friction_smoothing_rad_s = 0.01;
+};
+
+}  // namespace rct

@@ -1,0 +1,74 @@
+#include "rct/task/circle_task.hpp"
+
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "rct/robot/kinematics.hpp"
+
+namespace rct {
+
+namespace {
+constexpr double kDeg = std::numbers::pi / 180.0;
+// Below this |det J| (m^3) the path counts as too close to a singularity: the smallest det on the
+// default circle is about 0.06 m^3.
+constexpr double kMinJacobianDet = 5e-3;
+}  // namespace
+
+CircleTask::CircleTask(const Chain3& chain, const CircleParams& params)
+    : chain_(chain), params_(params) {
+  if (!(params.diameter_m > 0.0))
+    throw std::invalid_argument("circle diameter must be positive");
+  if (!(params.period_s > 0.0)) throw std::invalid_argument("circle period must be positive");
+  if (!(params.tilt_axis.norm() > 0.0))
+    throw std::invalid_argument("circle tilt axis must be non-zero");
+  const Eigen::AngleAxisd tilt(params.tilt_deg * kDeg, params.tilt_axis.normalized());
+  u_ = tilt * Vec3::UnitX();
+  v_ = tilt * Vec3::UnitY();
+  omega_rad_s_ = 2.0 * std::numbers::pi / params.period_s;
+  phase0_rad_ = params.start_phase_deg * kDeg;
+
+  // Check the whole path once, here, so that a run never meets an unreachable point.
+  constexpr int kChecks = 720;
+  for (int k = 0; k < kChecks; ++k) {
+    const double t = params.period_s * k / kChecks;
+    const JointVec q = puma_inverse_kinematics(chain_, cartesian(t).x, params.branch);
+    ChainFrames<kJoints> f;
+    forward_kinematics(chain_, q, f);
+    const double det = position_jacobian(chain_, f).determinant();
+    if (std::abs(det) < kMinJacobianDet) {
+      std::ostringstream s;
+      s << "circle passes too close to a singularity at t = " << t << " s (|det J| = "
+        << std::abs(det) << " m^3)";
+      throw UnreachableTarget(s.str());
+    }
+  }
+}
+
+CartesianReference CircleTask::cartesian(double t_s) const {
+  const double r = 0.5 * params_.diameter_m;
+  const double ph = omega_rad_s_ * t_s + phase0_rad_;
+  const double c = std::cos(ph), s = std::sin(ph);
+  const double w = omega_rad_s_;
+  CartesianReference ref;
+  ref.x = params_.centre_m + r * (c * u_ + s * v_);
+  ref.xd = r * w * (-s * u_ + c * v_);
+  ref.xdd = -r * w * w * (c * u_ + s * v_);
+  return ref;
+}
+
+JointReference CircleTask::joint(double t_s) const {
+  const CartesianReference x = cartesian(t_s);
+  JointReference ref;
+  ref.q = puma_inverse_kinematics(chain_, x.x, params_.branch);
+  ChainFrames<kJoints> f;
+  forward_kinematics(chain_, ref.q, f);
+  const Eigen::PartialPivLU<JointMat> lu(position_jacobian(chain_, f));
+  ref.qd = lu.solve(x.xd);
+  ref.qdd = lu.solve(x.xdd - position_jacobian_dot(chain_, f, ref.qd) * ref.qd);
+  return ref;
+}
+
+}  // namespace rct

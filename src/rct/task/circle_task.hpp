@@ -1,0 +1,60 @@
+// The paper's task: the end point follows a circle in 3-D, traversed at constant speed.
+#pragma once
+
+#include "rct/robot/puma560.hpp"
+
+namespace rct {
+
+/// A circle of the end point, tilted out of the horizontal plane.
+///
+/// Default: centre (0.50, 0.15, 0.10) m in the PUMA base frame (the shoulder), diameter 0.30 m,
+/// tilted 45 deg about the base x axis, period 4 s, starting at phase 0. The centre keeps the wrist
+/// centre between about 0.37 and 0.67 m of planar reach (the arm reaches 0.864 m, and the shoulder
+/// offset d3 = 0.150 m), so the path stays clear of the elbow-stretched and the shoulder
+/// singularities, and no joint comes near +-pi on the right-shoulder, elbow-up branch.
+struct CircleParams {
+  Vec3 centre_m{0.50, 0.15, 0.10};
+  double diameter_m = 0.30;
+  Vec3 tilt_axis{1.0, 0.0, 0.0};  ///< the circle's plane is the x-y plane turned about this axis
+  double tilt_deg = 45.0;
+  double period_s = 4.0;
+  double start_phase_deg = 0.0;
+  IkBranch branch{};
+};
+
+/// Desired joint trajectory at one instant.
+struct JointReference {
+  JointVec q, qd, qdd;
+};
+
+/// Desired Cartesian trajectory at one instant.
+struct CartesianReference {
+  Vec3 x, xd, xdd;
+};
+
+/// The circle as a joint-space reference for a PUMA-geometry chain: q_d by analytic IK,
+/// qdot_d = J^{-1} xdot, qddot_d = J^{-1} (xddot - Jdot qdot_d).
+class CircleTask {
+ public:
+  /// Throws std::invalid_argument for a non-positive diameter or period or a zero tilt axis,
+  /// and UnreachableTarget when a point of the circle (sampled finely) is out of reach or near a
+  /// singularity (|det J| below a threshold).
+  CircleTask(const Chain3& chain, const CircleParams& params);
+
+  CartesianReference cartesian(double t_s) const;
+  JointReference joint(double t_s) const;
+  const CircleParams& params() const { return params_; }
+  /// Unit vectors spanning the circle's plane, and its normal.
+  const Vec3& u() const { return u_; }
+  const Vec3& v() const { return v_; }
+  Vec3 normal() const { return u_.cross(v_); }
+
+ private:
+  Chain3 chain_;
+  CircleParams params_;
+  Vec3 u_, v_;
+  double omega_rad_s_;
+  double phase0_rad_;
+};
+
+}  // namespace rct

@@ -1,0 +1,69 @@
+// The circle task: geometry, IK consistency, and derivatives by finite differences.
+#include "rct/task/circle_task.hpp"
+
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+#include "rct/robot/kinematics.hpp"
+
+namespace rct {
+namespace {
+
+TEST(CircleTask, HasTheStatedDiameterTiltAndPeriod) {
+  const CircleParams p;
+  const CircleTask task(puma560(), p);
+  const Vec3 n = task.normal();
+  // Tilted 45 deg out of the horizontal plane.
+  EXPECT_NEAR(std::acos(std::abs(n.dot(Vec3::UnitZ()))) * 180 / std::numbers::pi, 45.0, 1e-12);
+  double max_d = 0.0;
+  for (int k = 0; k < 400; ++k) {
+    const double t = 4.0 * k / 400;
+    const Vec3 x = task.cartesian(t).x;
+    EXPECT_NEAR((x - p.centre_m).norm(), 0.15, 1e-15);       // radius
+    EXPECT_NEAR((x - p.centre_m).dot(n), 0.0, 1e-15);        // in the plane
+    EXPECT_LT((task.cartesian(t + 4.0).x - x).norm(), 1e-12);  // period 4 s
+    for (int j = 0; j < 400; ++j) max_d = std::max(max_d, (task.cartesian(4.0 * j / 400).x - x).norm());
+  }
+  EXPECT_NEAR(max_d, 0.30, 1e-12);
+  // Not periodic at half the period.
+  EXPECT_GT((task.cartesian(2.0).x - task.cartesian(0.0).x).norm(), 0.29);
+}
+
+TEST(CircleTask, ForwardKinematicsOfTheIkIsThePath) {
+  const Chain3 chain = puma560();
+  const CircleTask task(chain, {});
+  for (int k = 0; k <= 8000; ++k) {
+    const double t = k * 1e-3;
+    const JointReference r = task.joint(t);
+    EXPECT_LT((end_point(chain, r.q) - task.cartesian(t).x).norm(), 1e-12) << "t = " << t;
+  }
+}
+
+TEST(CircleTask, JointVelocityAndAccelerationMatchFiniteDifferences) {
+  const CircleTask task(puma560(), {});
+  constexpr double h = 1e-5;
+  for (int k = 0; k < 200; ++k) {
+    const double t = 0.02 * k;
+    const JointReference r = task.joint(t);
+    const JointReference rp = task.joint(t + h), rm = task.joint(t - h);
+    EXPECT_LT((r.qd - (rp.q - rm.q) / (2 * h)).norm(), 1e-7) << "t = " << t;
+    EXPECT_LT((r.qdd - (rp.qd - rm.qd) / (2 * h)).norm(), 1e-6) << "t = " << t;
+    EXPECT_LT((r.qdd - (rp.q - 2 * r.q + rm.q) / (h * h)).norm(), 1e-3) << "t = " << t;
+  }
+}
+
+TEST(CircleTask, RejectsBadParametersAndUnreachablePaths) {
+  CircleParams p;
+  p.diameter_m = -0.1;
+  EXPECT_THROW(CircleTask(puma560(), p), std::invalid_argument);
+  p = {};
+  p.period_s = 0.0;
+  EXPECT_THROW(CircleTask(puma560(), p), std::invalid_argument);
+  p = {};
+  p.centre_m = Vec3(1.5, 0.0, 0.0);
+  EXPECT_THROW(CircleTask(puma560(), p), UnreachableTarget);
+}
+
+}  // namespace
+}  // namespace rct
