@@ -1,2 +1,2 @@
 add_executable(rct_bench bench_main.cpp)
-target_link_libraries(rct_bench PRIVATE rct benchmark::benchmark)
+target_link_libraries(rct_bench PRIVATE ${RCT_LIB} benchmark::benchmark)

@@ -1,5 +1,8 @@
 file(GLOB_RECURSE RCT_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/rct/*.cpp)
 add_library(rct STATIC ${RCT_LIB_SOURCES})
+# Schemes and training signals register themselves from static initialisers: consumers link the
+# whole archive (RCT_LIB) so that no registration is dropped by the linker.
+set(RCT_LIB "$<LINK_LIBRARY:WHOLE_ARCHIVE,rct>" CACHE INTERNAL "")
 target_include_directories(rct PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rct
   PUBLIC Eigen3::Eigen rct_warnings
@@ -12,5 +15,5 @@ target_compile_definitions(rct PRIVATE RCT_GIT_COMMIT="${RCT_GIT_COMMIT}"
 file(GLOB RCT_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(rct_cli ${RCT_CLI_SOURCES})
 set_target_properties(rct_cli PROPERTIES OUTPUT_NAME rct RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
-target_link_libraries(rct_cli PRIVATE rct CLI11::CLI11 tomlplusplus::tomlplusplus)
+target_link_libraries(rct_cli PRIVATE ${RCT_LIB} CLI11::CLI11 tomlplusplus::tomlplusplus)
 target_compile_definitions(rct_cli PRIVATE RCT_VERSION="${PROJECT_VERSION}")

@@ -40,6 +40,17 @@ TEST(CircleTask, ForwardKinematicsOfTheIkIsThePath) {
   }
 }
 
+TEST(CircleTask, JointPathIsContinuousThroughPlusMinusPi) {
+  // On the default branch q3 passes -pi; the IK must not jump by 2 pi there.
+  const CircleTask task(puma560(), {});
+  JointVec prev = task.joint(0.0).q;
+  for (int k = 1; k <= 8000; ++k) {
+    const JointVec q = task.joint(k * 1e-3).q;
+    EXPECT_LT((q - prev).cwiseAbs().maxCoeff(), 2e-3) << "t = " << k * 1e-3;
+    prev = q;
+  }
+}
+
 TEST(CircleTask, JointVelocityAndAccelerationMatchFiniteDifferences) {
   const CircleTask task(puma560(), {});
   constexpr double h = 1e-5;

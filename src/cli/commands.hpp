@@ -6,5 +6,8 @@
 namespace rct::cli {
 
 void add_model_command(CLI::App& app);
+void add_run_command(CLI::App& app);
+void add_list_command(CLI::App& app);
+void add_params_command(CLI::App& app);
 
 }  // namespace rct::cli

@@ -16,6 +16,9 @@ int main(int argc, char** argv) {
     return std::string("rct: error: ") + e.what() + " (run with --help for usage)\n";
   });
   rct::cli::add_model_command(app);
+  rct::cli::add_run_command(app);
+  rct::cli::add_list_command(app);
+  rct::cli::add_params_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -86,7 +86,8 @@ std::string describe(const Vec3& p) {
 // and in the base frame px = c1 X + s1 d3, py = s1 X - c1 d3, pz = Y.
 // Hence X = +-sqrt(px^2 + py^2 - d3^2) (the shoulder branch), theta1 = atan2(py, px) -
 // atan2(-d3, X), and (X, Y) is a planar two-link problem with lengths a2 and L = |(a3, d4)|.
-JointVec puma_inverse_kinematics(const Chain3& chain, const Vec3& p, IkBranch branch) {
+JointVec puma_inverse_kinematics(const Chain3& chain, const Vec3& p, IkBranch branch,
+                                 const JointVec* near) {
   const LinkParams& l1 = chain.links[0];
   const LinkParams& l2 = chain.links[1];
   const LinkParams& l3 = chain.links[2];
@@ -124,7 +125,10 @@ JointVec puma_inverse_kinematics(const Chain3& chain, const Vec3& p, IkBranch br
     const Eigen::Vector2d elbow(a2 * std::cos(q2), a2 * std::sin(q2));
     const bool up = up_normal.dot(elbow) >= 0.0;
     if (up == (branch.elbow == IkBranch::Elbow::kUp)) {
-      return JointVec(wrap(q1), wrap(q2), wrap(psi - beta));
+      JointVec q(q1, q2, psi - beta);
+      const JointVec centre = near ? *near : JointVec::Zero();
+      for (int i = 0; i < kJoints; ++i) q[i] = centre[i] + wrap(q[i] - centre[i]);
+      return q;
     }
   }
   throw UnreachableTarget("target " + describe(p) + " has no solution on the requested branch");

@@ -44,7 +44,10 @@ struct UnreachableTarget : std::domain_error {
 
 /// Analytic inverse kinematics of the wrist centre of a PUMA-like arm (alpha = +pi/2, 0, -pi/2;
 /// a1 = d1 = d2 = 0, joint offsets zero). Throws UnreachableTarget for points out of reach and
-/// std::invalid_argument for a chain of another geometry.
-JointVec puma_inverse_kinematics(const Chain3& chain, const Vec3& p, IkBranch branch);
+/// std::invalid_argument for a chain of another geometry. Angles are wrapped into (-pi, pi], or,
+/// when `near` is given, into (near - pi, near + pi] joint by joint, which keeps a path that
+/// passes through +-pi (the PUMA's elbow sits near q3 = pi) continuous.
+JointVec puma_inverse_kinematics(const Chain3& chain, const Vec3& p, IkBranch branch,
+                                 const JointVec* near = nullptr);
 
 }  // namespace rct

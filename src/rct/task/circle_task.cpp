@@ -13,7 +13,7 @@ namespace rct {
 namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 // Below this |det J| (m^3) the path counts as too close to a singularity: the smallest det on the
-// default circle is about 0.06 m^3.
+// default circle is about 0.048 m^3.
 constexpr double kMinJacobianDet = 5e-3;
 }  // namespace
 
@@ -30,11 +30,12 @@ CircleTask::CircleTask(const Chain3& chain, const CircleParams& params)
   omega_rad_s_ = 2.0 * std::numbers::pi / params.period_s;
   phase0_rad_ = params.start_phase_deg * kDeg;
 
+  q_start_ = puma_inverse_kinematics(chain_, cartesian(0.0).x, params.branch);
   // Check the whole path once, here, so that a run never meets an unreachable point.
   constexpr int kChecks = 720;
   for (int k = 0; k < kChecks; ++k) {
     const double t = params.period_s * k / kChecks;
-    const JointVec q = puma_inverse_kinematics(chain_, cartesian(t).x, params.branch);
+    const JointVec q = puma_inverse_kinematics(chain_, cartesian(t).x, params.branch, &q_start_);
     ChainFrames<kJoints> f;
     forward_kinematics(chain_, q, f);
     const double det = position_jacobian(chain_, f).determinant();
@@ -62,7 +63,7 @@ CartesianReference CircleTask::cartesian(double t_s) const {
 JointReference CircleTask::joint(double t_s) const {
   const CartesianReference x = cartesian(t_s);
   JointReference ref;
-  ref.q = puma_inverse_kinematics(chain_, x.x, params_.branch);
+  ref.q = puma_inverse_kinematics(chain_, x.x, params_.branch, &q_start_);
   ChainFrames<kJoints> f;
   forward_kinematics(chain_, ref.q, f);
   const Eigen::PartialPivLU<JointMat> lu(position_jacobian(chain_, f));

@@ -53,6 +53,7 @@ class CircleTask {
   Chain3 chain_;
   CircleParams params_;
   Vec3 u_, v_;
+  JointVec q_start_;  ///< IK at t = 0; later solutions are wrapped within pi of it
   double omega_rad_s_;
   double phase0_rad_;
 };

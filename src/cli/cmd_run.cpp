@@ -1,0 +1,50 @@
+// `rct run`: one closed-loop run; prints the measures, writes metrics.csv (and timeseries.csv).
+#include <filesystem>
+#include <iostream>
+
+#include "cli/commands.hpp"
+#include "cli/run_options.hpp"
+#include "rct/experiment/run_output.hpp"
+#include "rct/io/atomic_file.hpp"
+
+namespace rct::cli {
+
+namespace {
+
+struct RunCommand {
+  RunOptions run;
+  std::string out_dir;
+  bool timeseries = false;
+};
+
+void run(const RunCommand& o) {
+  const RunConfig cfg = resolve_config(o.run);
+  if (o.timeseries && o.out_dir.empty())
+    throw std::invalid_argument("--timeseries needs --out DIR");
+  std::unique_ptr<TimeseriesCsv> series;
+  if (o.timeseries) series = std::make_unique<TimeseriesCsv>(schemes().make(cfg.scheme)->output_count());
+  const RunResult r = run_closed_loop(cfg, series.get());
+  std::cout << summary_line(cfg, r) << "\n";
+  if (!o.out_dir.empty()) {
+    const std::filesystem::path dir(o.out_dir);
+    // A diverged run's time series would stop part-way: it is not written.
+    if (series && !r.diverged) write_file_atomically(dir / "timeseries.csv", series->text());
+    write_file_atomically(dir / "metrics.csv", metrics_csv(cfg, r));
+  }
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& app) {
+  auto o = std::make_shared<RunCommand>();
+  CLI::App* cmd = app.add_subcommand(
+      "run",
+      "Simulate one configuration (2 cycles of the circle) and print E_p, E_v, E_c over the "
+      "second cycle. A diverging run is a result: status=diverged, exit code 0.");
+  add_run_options(cmd, o->run);
+  cmd->add_option("--out", o->out_dir, "write DIR/metrics.csv (one row: measures + parameters)");
+  cmd->add_flag("--timeseries", o->timeseries, "also write DIR/timeseries.csv (every sample)");
+  cmd->callback([o] { run(*o); });
+}
+
+}  // namespace rct::cli

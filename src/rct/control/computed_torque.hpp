@@ -1,0 +1,50 @@
+// Computed-torque control on a nominal model (the paper's eqs. 2–3), with the compensation
+// terms through which every scheme acts.
+#pragma once
+
+#include "rct/robot/dynamics.hpp"
+#include "rct/robot/puma560.hpp"
+#include "rct/task/circle_task.hpp"
+
+namespace rct {
+
+/// Diagonal PD gains (the paper uses equal gains on every joint).
+struct Gains {
+  JointVec kp = JointVec::Constant(625.0);
+  JointVec kd = JointVec::Constant(50.0);
+};
+
+/// What a compensator adds: to the reference (phi_a, phi_d, phi_q: RCT, eq. 6) or to the torque
+/// (phi_tau: the feedforward scheme). Zero means the plain computed-torque law.
+struct Compensation {
+  JointVec phi_a = JointVec::Zero();
+  JointVec phi_d = JointVec::Zero();
+  JointVec phi_q = JointVec::Zero();
+  JointVec phi_tau = JointVec::Zero();
+};
+
+/// tau = Dhat(q) (qdd_d + phi_a + K_D (qd_d + phi_d - qd) + K_P (q_d + phi_q - q)) + hhat(q, qd)
+///       [+ fhat(qd) if the nominal model has friction] + phi_tau.
+class ComputedTorque {
+ public:
+  ComputedTorque(const Chain3& nominal, const Gains& gains) : model_(nominal), gains_(gains) {}
+
+  JointVec torque(const JointVec& q, const JointVec& qd, const JointReference& ref,
+                  const Compensation& c) const {
+    ChainFrames<kJoints> f;
+    forward_kinematics(model_, q, f);
+    const JointVec u = ref.qdd + c.phi_a + gains_.kd.cwiseProduct(ref.qd + c.phi_d - qd) +
+                       gains_.kp.cwiseProduct(ref.q + c.phi_q - q);
+    return mass_matrix(model_, f) * u + bias_torque(model_, f, qd) +
+           friction_torque(model_, qd) + c.phi_tau;
+  }
+
+  const Gains& gains() const { return gains_; }
+  const Chain3& model() const { return model_; }
+
+ private:
+  Chain3 model_;
+  Gains gains_;
+};
+
+}  // namespace rct

@@ -1,0 +1,32 @@
+// How the controller's nominal model differs from the plant.
+#pragma once
+
+#include <array>
+
+#include "rct/robot/puma560.hpp"
+
+namespace rct {
+
+/// The nominal-model error, as a transformation of the plant's parameters.
+///
+/// Default (the one every result uses unless it says otherwise): the nominal model
+/// underestimates every link's mass and inertia tensor by 20% (scale 0.8), models the rotor
+/// inertia, and leaves friction out. This is the error the paper's numbers suggest (see
+/// README, "Open choices"): with it the uncompensated high-gain run lands near the paper's E_p,
+/// and friction, unmodelled, carries most of the error, as in a computed-torque controller
+/// built from a rigid-body model.
+struct ModelError {
+  std::array<double, kJoints> mass_scale{0.8, 0.8, 0.8};     ///< nominal m_i = scale * m_i
+  std::array<double, kJoints> inertia_scale{0.8, 0.8, 0.8};  ///< nominal I_i = scale * I_i
+  bool friction_modelled = false;       ///< the nominal model includes the plant's friction
+  bool motor_inertia_modelled = true;   ///< the nominal model includes Jm G^2
+  double payload_kg = 0.0;  ///< a point mass at the end point that the nominal model ignores
+};
+
+/// The plant with an unmodelled payload added (a point mass at the end point, on link 3).
+Chain3 with_payload(const Chain3& chain, double payload_kg);
+
+/// The controller's nominal model: the plant (without its payload) transformed by `error`.
+Chain3 nominal_model(const Chain3& plant_without_payload, const ModelError& error);
+
+}  // namespace rct

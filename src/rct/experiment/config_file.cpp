@@ -1,0 +1,92 @@
+#include "rct/experiment/config_file.hpp"
+
+#include <fstream>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "rct/io/atomic_file.hpp"
+
+namespace rct {
+
+namespace {
+
+std::string where(const std::string& origin, const toml::source_region& r) {
+  return origin + ":" + std::to_string(r.begin.line);
+}
+
+std::string scalar_text(const toml::node& n, const std::string& key, const std::string& at) {
+  if (auto v = n.as_floating_point()) return format_double(v->get());
+  if (auto v = n.as_integer()) return std::to_string(v->get());
+  if (auto v = n.as_boolean()) return v->get() ? "true" : "false";
+  if (auto v = n.as_string()) return v->get();
+  throw ConfigError(at + ": " + key + ": expected a number, boolean or string");
+}
+
+void flatten(const toml::table& t, const std::string& prefix, const std::string& origin,
+             std::vector<Assignment>& out) {
+  for (const auto& [k, node] : t) {
+    const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    const std::string at = where(origin, node.source());
+    if (const toml::table* sub = node.as_table()) {
+      flatten(*sub, key, origin, out);
+    } else if (const toml::array* arr = node.as_array()) {
+      std::string joined;
+      for (const toml::node& e : *arr) {
+        if (!e.is_number()) throw ConfigError(at + ": " + key + ": array elements must be numbers");
+        if (!joined.empty()) joined += ',';
+        joined += scalar_text(e, key, at);
+      }
+      if (joined.empty()) throw ConfigError(at + ": " + key + ": empty array");
+      out.push_back({key, joined, at});
+    } else {
+      out.push_back({key, scalar_text(node, key, at), at});
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<Assignment> parse_toml_assignments(const std::string& text,
+                                               const std::string& origin_name) {
+  toml::table t;
+  try {
+    t = toml::parse(text, origin_name);
+  } catch (const toml::parse_error& e) {
+    throw ConfigError(origin_name + ":" + std::to_string(e.source().begin.line) + ": " +
+                      std::string(e.description()));
+  }
+  std::vector<Assignment> out;
+  flatten(t, "", origin_name, out);
+  return out;
+}
+
+std::vector<Assignment> read_toml_assignments(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw ConfigError("cannot read config file " + file.string());
+  std::stringstream s;
+  s << in.rdbuf();
+  return parse_toml_assignments(s.str(), file.string());
+}
+
+void apply_assignments(RunConfig& cfg, const std::vector<Assignment>& assignments) {
+  const auto apply = [&cfg](const Assignment& a) {
+    try {
+      set_parameter(cfg, a.key, a.value);
+    } catch (const ConfigError& e) {
+      throw ConfigError(a.origin + ": " + e.what());
+    }
+  };
+  for (const Assignment& a : assignments)
+    if (a.key == "gains.set") apply(a);
+  for (const Assignment& a : assignments)
+    if (a.key != "gains.set") apply(a);
+}
+
+Assignment parse_set_option(const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ConfigError("--set '" + text + "': expected key=value");
+  return {text.substr(0, eq), text.substr(eq + 1), "--set"};
+}
+
+}  // namespace rct

@@ -1,0 +1,32 @@
+// Experiment files (TOML): tables of parameter keys, e.g. [sim] sample_time_s = 1e-3.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "rct/experiment/parameters.hpp"
+
+namespace rct {
+
+/// A parameter assignment read from a file, with where it came from.
+struct Assignment {
+  std::string key, value, origin;  ///< origin: "file:line" or "--set"
+};
+
+/// Flattens the TOML table `text` (read from `origin_name`) into dotted-key assignments. Arrays
+/// of numbers become "a,b,c". Throws ConfigError with file, line and key on a syntax error or a
+/// value that is neither a number, a boolean, a string nor an array of numbers.
+std::vector<Assignment> parse_toml_assignments(const std::string& text,
+                                               const std::string& origin_name);
+std::vector<Assignment> read_toml_assignments(const std::filesystem::path& file);
+
+/// Applies assignments in order, gains.set first (so explicit gains.kp/kd win over the set).
+/// Unknown keys and bad values throw ConfigError prefixed with the assignment's origin.
+void apply_assignments(RunConfig& cfg, const std::vector<Assignment>& assignments);
+
+/// "key=value" from the command line.
+Assignment parse_set_option(const std::string& text);
+
+}  // namespace rct

@@ -1,0 +1,115 @@
+#include "rct/experiment/run_output.hpp"
+
+#include <sstream>
+
+#include "rct/experiment/parameters.hpp"
+#include "rct/io/atomic_file.hpp"
+
+namespace rct {
+
+namespace {
+const char* kMeasures[] = {"p", "v", "c"};
+
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (i) s += ',';
+    s += v[i];
+  }
+  return s;
+}
+
+// Values that would break a CSV cell are quoted.
+std::string csv_cell(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+}  // namespace
+
+std::vector<std::string> metrics_columns() {
+  std::vector<std::string> c = {"Ep", "Ev", "Ec"};
+  for (const char* m : kMeasures)
+    for (const char* v : {"sum_sq", "sum_norm", "rms", "max"})
+      c.push_back(std::string("E") + m + "_" + v);
+  for (const char* s : {"status", "diverged_at_s", "samples", "rhs_evaluations", "wall_s"})
+    c.emplace_back(s);
+  for (const ParameterSpec& p : parameter_specs()) c.push_back(p.key);
+  return c;
+}
+
+std::vector<std::string> metrics_values(const RunConfig& cfg, const RunResult& r) {
+  const NormAccumulator* acc[] = {&r.metrics.position, &r.metrics.velocity, &r.metrics.cartesian};
+  const double nan = std::nan("");
+  std::vector<std::string> v;
+  for (const NormAccumulator* a : acc)
+    v.push_back(format_double(r.diverged ? nan : a->reading(cfg.reading)));
+  for (const NormAccumulator* a : acc) {
+    for (double x : {a->sum_squared(), a->sum(), a->rms(), a->max()})
+      v.push_back(format_double(r.diverged ? nan : x));
+  }
+  v.push_back(r.diverged ? "diverged" : "ok");
+  v.push_back(r.diverged ? format_double(r.diverged_at_s) : "");
+  v.push_back(std::to_string(r.samples));
+  v.push_back(std::to_string(r.rhs_evaluations));
+  v.push_back(format_double(r.wall_s));
+  for (const ParameterSpec& p : parameter_specs()) v.push_back(csv_cell(get_parameter(cfg, p.key)));
+  return v;
+}
+
+std::string metrics_csv(const RunConfig& cfg, const RunResult& r) {
+  return join(metrics_columns()) + "\n" + join(metrics_values(cfg, r)) + "\n";
+}
+
+std::string summary_line(const RunConfig& cfg, const RunResult& r) {
+  std::ostringstream s;
+  s << "scheme=" << cfg.scheme;
+  if (cfg.scheme != "uncompensated") s << " signal=" << cfg.signal << " eta=" << cfg.eta;
+  s << " gains=" << cfg.gains_set << " (KD=" << get_parameter(cfg, "gains.kd")
+    << " KP=" << get_parameter(cfg, "gains.kp") << ")";
+  if (r.diverged) {
+    s << " status=diverged: " << r.message;
+  } else {
+    s.precision(6);
+    s << " Ep=" << r.metrics.position.reading(cfg.reading)
+      << " Ev=" << r.metrics.velocity.reading(cfg.reading)
+      << " Ec=" << r.metrics.cartesian.reading(cfg.reading) << " (" << to_string(cfg.reading)
+      << ") status=ok";
+  }
+  return s.str();
+}
+
+TimeseriesCsv::TimeseriesCsv(int network_outputs) : outputs_(network_outputs) {
+  std::vector<std::string> h = {"t"};
+  for (const char* g : {"qd_", "q_", "qdotd_", "qdot_", "tau_"})
+    for (int i = 1; i <= kJoints; ++i) h.push_back(g + std::to_string(i));
+  for (const char* g : {"xd", "yd", "zd", "x", "y", "z"}) h.emplace_back(g);
+  for (int i = 1; i <= outputs_; ++i) h.push_back("nn_" + std::to_string(i));
+  text_ = join(h) + "\n";
+}
+
+void TimeseriesCsv::on_sample(const SampleRecord& r) {
+  std::string row = format_double(r.t_s);
+  const auto add = [&row](const auto& v) {
+    for (Eigen::Index i = 0; i < v.size(); ++i) {
+      row += ',';
+      row += format_double(v[i]);
+    }
+  };
+  add(r.ref->q);
+  add(r.q);
+  add(r.ref->qd);
+  add(r.qd);
+  add(r.tau);
+  add(*r.x_desired);
+  add(r.x);
+  if (r.network_output) {
+    add(*r.network_output);
+  } else {
+    for (int i = 0; i < outputs_; ++i) row += ",nan";
+  }
+  text_ += row + "\n";
+}
+
+}  // namespace rct

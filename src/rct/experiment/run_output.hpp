@@ -1,0 +1,32 @@
+// What a run writes: one row of measures with its resolved parameters, and the time series.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "rct/sim/closed_loop.hpp"
+
+namespace rct {
+
+/// Column names of metrics.csv: Ep,Ev,Ec (the selected reading), every variant, status,
+/// diverged_at_s, samples, rhs_evaluations, wall_s, then every parameter key.
+std::vector<std::string> metrics_columns();
+std::vector<std::string> metrics_values(const RunConfig& cfg, const RunResult& r);
+std::string metrics_csv(const RunConfig& cfg, const RunResult& r);
+
+/// The measures in one line for a terminal.
+std::string summary_line(const RunConfig& cfg, const RunResult& r);
+
+/// Collects the per-sample time series in memory (written whole after the run).
+class TimeseriesCsv : public SampleObserver {
+ public:
+  explicit TimeseriesCsv(int network_outputs);
+  void on_sample(const SampleRecord& r) override;
+  const std::string& text() const { return text_; }
+
+ private:
+  int outputs_;
+  std::string text_;
+};
+
+}  // namespace rct

@@ -1,0 +1,17 @@
+// Result files are written whole or not at all.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+namespace rct {
+
+/// Writes `content` to `path` through a temporary file in the same directory and a rename, so a
+/// reader never sees a partial file. Creates missing parent directories. Throws
+/// std::runtime_error naming the path on failure.
+void write_file_atomically(const std::filesystem::path& path, const std::string& content);
+
+/// %.17g: doubles that read back bit-identical; "nan"/"inf" spelled that way.
+std::string format_double(double v);
+
+}  // namespace rct

@@ -1,0 +1,45 @@
+// Reference compensation (RCT, eqs. 6–12): the network's outputs are added to the reference
+// acceleration, velocity and position, q_r = q_d + phi_q, qd_r = qd_d + phi_d,
+// qdd_r = qdd_d + phi_a, so that v = Dhat^{-1}(dD qdd + dh + f) - Phi with
+// Phi = phi_a + K_D phi_d + K_P phi_q (the groups a scheme leaves out are zero).
+#pragma once
+
+#include "rct/schemes/scheme.hpp"
+
+namespace rct {
+
+class ReferenceCompensation : public Scheme {
+ public:
+  /// Which of the groups phi_a, phi_d, phi_q the network outputs, in that order.
+  struct Groups {
+    bool acceleration, velocity, position;
+  };
+  explicit ReferenceCompensation(Groups g) : groups_(g) {}
+
+  int output_count() const override {
+    return kJoints * (int(groups_.acceleration) + int(groups_.velocity) + int(groups_.position));
+  }
+
+  void apply(const Eigen::VectorXd& y, Compensation& c) const override {
+    int k = 0;
+    if (groups_.acceleration) c.phi_a = y.segment<kJoints>(kJoints * k++);
+    if (groups_.velocity) c.phi_d = y.segment<kJoints>(kJoints * k++);
+    if (groups_.position) c.phi_q = y.segment<kJoints>(kJoints * k++);
+  }
+
+  void output_error(const JointVec& s, const Gains& g, OutputError mode,
+                    Eigen::VectorXd& e) const override {
+    const bool raw = mode == OutputError::kRaw;
+    int k = 0;
+    if (groups_.acceleration) e.segment<kJoints>(kJoints * k++) = s;
+    if (groups_.velocity)
+      e.segment<kJoints>(kJoints * k++) = raw ? s : JointVec(g.kd.cwiseProduct(s));
+    if (groups_.position)
+      e.segment<kJoints>(kJoints * k++) = raw ? s : JointVec(g.kp.cwiseProduct(s));
+  }
+
+ private:
+  Groups groups_;
+};
+
+}  // namespace rct

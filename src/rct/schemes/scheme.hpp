@@ -1,0 +1,43 @@
+// A compensation scheme: how a network's outputs enter the computed-torque law and how the
+// training signal is injected back at those outputs. The simulation loop sees only this
+// interface; each scheme is one file that registers itself by name (RCT_REGISTER_SCHEME).
+#pragma once
+
+#include <Eigen/Dense>
+#include <memory>
+#include <string>
+
+#include "rct/control/computed_torque.hpp"
+#include "rct/registry.hpp"
+
+namespace rct {
+
+/// Error injected at the network's output groups (see README, "Open choices").
+///  - kGradient: eq. 17 literally, (dPhi/dy)' s, i.e. s, K_D s, K_P s into phi_a, phi_d, phi_q.
+///  - kRaw: s into every group unscaled (what the paper's eta values fit).
+enum class OutputError { kGradient, kRaw };
+const char* to_string(OutputError e);
+OutputError parse_output_error(const std::string& s);
+
+class Scheme {
+ public:
+  virtual ~Scheme() = default;
+  /// Network outputs; 0 means the scheme has no network.
+  virtual int output_count() const = 0;
+  /// Writes the compensation that the outputs y stand for (only the fields the scheme uses).
+  virtual void apply(const Eigen::VectorXd& y, Compensation& c) const = 0;
+  /// The error injected at the outputs for training signal s (size output_count()).
+  virtual void output_error(const JointVec& s, const Gains& g, OutputError mode,
+                            Eigen::VectorXd& e) const = 0;
+};
+
+using SchemeRegistry = Registry<Scheme>;
+
+/// The registry of schemes (A, B, C, feedforward, uncompensated, and any a program adds).
+SchemeRegistry& schemes();
+
+#define RCT_REGISTER_SCHEME(Type, name, description)                   \
+  [[maybe_unused]] static const bool rct_registered_scheme_##Type =     \
+      ::rct::schemes().add(name, description, [] { return std::make_unique<Type>(); })
+
+}  // namespace rct

@@ -1,0 +1,126 @@
+#include "rct/sim/closed_loop.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <sstream>
+
+#include "rct/signals/training_signal.hpp"
+
+namespace rct {
+
+namespace {
+
+std::string diverged_message(double t, const std::string& why) {
+  std::ostringstream s;
+  s << "diverged at t = " << t << " s: " << why;
+  return s.str();
+}
+
+}  // namespace
+
+RunResult run_closed_loop(const RunConfig& cfg, SampleObserver* observer) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  const std::unique_ptr<Scheme> scheme = schemes().make(cfg.scheme);
+  const std::unique_ptr<TrainingSignal> signal = training_signals().make(cfg.signal);
+
+  const double T = cfg.sample_time_s;
+  const double per_cycle = cfg.task.period_s / T;
+  const long n_cycle = std::lround(per_cycle);
+  if (n_cycle < 1 || std::abs(per_cycle - double(n_cycle)) > 1e-9 * per_cycle)
+    throw std::invalid_argument("the circle's period must be a whole number of samples");
+  const long n_total = n_cycle * cfg.cycles;
+  const long window_begin = n_cycle * (cfg.measure_cycle - 1);  // exclusive
+  const long window_end = n_cycle * cfg.measure_cycle;          // inclusive
+
+  Chain3 base = puma560();
+  base.friction_smoothing_rad_s = cfg.friction_smoothing_rad_s;
+  const Chain3 plant_model = with_payload(base, cfg.model_error.payload_kg);
+  const ComputedTorque controller(nominal_model(base, cfg.model_error), cfg.gains);
+  const CircleTask task(base, cfg.task);
+
+  std::optional<Mlp> net;
+  Eigen::VectorXd net_input, out_error;
+  if (scheme->output_count() > 0) {
+    MlpParams p = cfg.network;
+    p.inputs = 3 * kJoints;
+    p.outputs = scheme->output_count();
+    net.emplace(p);
+    net_input = Eigen::VectorXd::Zero(p.inputs);
+    out_error = Eigen::VectorXd::Zero(p.outputs);
+  }
+
+  const JointReference ref0 = task.joint(0.0);
+  CvodePlant plant(plant_model, cfg.integrator, ref0.q + cfg.q0_offset_rad,
+                   ref0.qd + cfg.qd0_offset_rad_s, 0.0);
+
+  RunResult result;
+  JointVec qd_prev = plant.qd();
+  for (long k = 0; k <= n_total; ++k) {
+    const double t = double(k) * T;  // computed, never accumulated
+    const JointReference ref = task.joint(t);
+    const Vec3 x_d = task.cartesian(t).x;
+    const JointVec q = plant.q(), qd = plant.qd();
+    TrackingError err{ref.q - q, ref.qd - qd, JointVec::Zero()};
+    if (k > 0) err.edd = ref.qdd - (qd - qd_prev) / T;
+
+    if (!(err.e.cwiseAbs().maxCoeff() <= cfg.max_error_rad) ||
+        !(qd.cwiseAbs().maxCoeff() <= cfg.max_speed_rad_s)) {
+      result.diverged = true;
+      result.diverged_at_s = t;
+      result.message = diverged_message(t, "state beyond the divergence bound");
+      break;
+    }
+    const Vec3 x = end_point(plant_model, q);
+    if (k > window_begin && k <= window_end) {
+      result.metrics.position.add(err.e.norm());
+      result.metrics.velocity.add(err.ed.norm());
+      result.metrics.cartesian.add((x_d - x).norm());
+    }
+
+    // Learn from the error that the last output produced, at that output's activations.
+    if (net && k > 0) {
+      scheme->output_error(signal->compute(err, cfg.gains), cfg.gains, cfg.output_error,
+                           out_error);
+      net->learn(out_error, cfg.eta, cfg.alpha);
+    }
+
+    SampleRecord rec{t, &ref, &x_d, q, qd, x, JointVec::Constant(std::nan("")), nullptr};
+    if (k == n_total) {
+      if (observer) observer->on_sample(rec);
+      break;
+    }
+
+    Compensation comp;
+    if (net) {
+      net_input << ref.q * cfg.input_scale[0], ref.qd * cfg.input_scale[1],
+          ref.qdd * cfg.input_scale[2];
+      scheme->apply(net->forward(net_input), comp);
+      rec.network_output = &net->output();
+    }
+    rec.tau = controller.torque(q, qd, ref, comp);
+    if (observer) observer->on_sample(rec);
+    if (!rec.tau.allFinite()) {
+      result.diverged = true;
+      result.diverged_at_s = t;
+      result.message = diverged_message(t, "the control torque is not finite");
+      break;
+    }
+    if (!plant.advance(rec.tau, double(k + 1) * T)) {
+      result.diverged = true;
+      result.diverged_at_s = t;
+      result.message = diverged_message(t, plant.error().empty() ? "non-finite state" : plant.error());
+      break;
+    }
+    qd_prev = qd;
+    result.samples = k + 1;
+  }
+  result.rhs_evaluations = plant.rhs_evaluations();
+  result.integrator_steps = plant.steps();
+  result.wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return result;
+}
+
+}  // namespace rct

@@ -1,0 +1,47 @@
+// The sampled-data closed loop: plant (CVODE), computed-torque controller, compensation scheme,
+// online learning, and the paper's measures.
+#pragma once
+
+#include <Eigen/Dense>
+#include <string>
+
+#include "rct/sim/run_config.hpp"
+
+namespace rct {
+
+/// Everything known at one controller sample t_k (tau is NaN at the final sample, where no
+/// torque is computed).
+struct SampleRecord {
+  double t_s;
+  const JointReference* ref;
+  const Vec3* x_desired;
+  JointVec q, qd;
+  Vec3 x;
+  JointVec tau;
+  const Eigen::VectorXd* network_output;  ///< null for a scheme without network
+};
+
+/// Receives every sample of a run (for time series); never called by default.
+class SampleObserver {
+ public:
+  virtual ~SampleObserver() = default;
+  virtual void on_sample(const SampleRecord& r) = 0;
+};
+
+struct RunResult {
+  bool diverged = false;
+  double diverged_at_s = 0.0;
+  std::string message;  ///< why it diverged
+  TrackingMetrics metrics;
+  long samples = 0;
+  long rhs_evaluations = 0;
+  long integrator_steps = 0;
+  double wall_s = 0.0;
+};
+
+/// Runs one configuration. Throws std::invalid_argument for a configuration the loop cannot run
+/// (unknown scheme or signal, a period that is not a whole number of samples, ...); a run that
+/// blows up is a result (RunResult::diverged), not an exception.
+RunResult run_closed_loop(const RunConfig& cfg, SampleObserver* observer = nullptr);
+
+}  // namespace rct

@@ -1,0 +1,56 @@
+// Every parameter of one closed-loop run, as a plain value. Parsed and validated at the edge
+// (experiment/parameters.hpp); the core only reads it.
+#pragma once
+
+#include <array>
+#include <numbers>
+#include <string>
+
+#include "rct/control/computed_torque.hpp"
+#include "rct/control/model_error.hpp"
+#include "rct/metrics/tracking_metrics.hpp"
+#include "rct/nn/mlp.hpp"
+#include "rct/schemes/scheme.hpp"
+#include "rct/sim/cvode_plant.hpp"
+#include "rct/task/circle_task.hpp"
+
+namespace rct {
+
+/// The paper's two gain sets (Section 6): high K_D = 50, K_P = 625; low K_D = 10, K_P = 25.
+/// Both are critically damped (K_D^2 = 4 K_P).
+Gains gain_set(const std::string& name);
+
+struct RunConfig {
+  std::string scheme = "uncompensated";
+  std::string signal = "v";
+  std::string gains_set = "high";  ///< "high", "low", or "custom" once kp/kd are set by hand
+  Gains gains = gain_set("high");
+
+  CircleParams task;
+  ModelError model_error;
+  double friction_smoothing_rad_s = 0.01;
+
+  /// Sampling time of the controller. 1 ms: the usual servo rate of a computed-torque PUMA
+  /// controller, and the rate at which the paper's A-beats-feedforward gap shows (README).
+  double sample_time_s = 1e-3;
+  int cycles = 2;         ///< cycles of the circle simulated
+  int measure_cycle = 2;  ///< the cycle the measures are taken over (t in ((c-1)P, cP])
+  JointVec q0_offset_rad = JointVec::Zero();     ///< q(0) = q_d(0) + offset
+  JointVec qd0_offset_rad_s = JointVec::Zero();  ///< qd(0) = qd_d(0) + offset
+  /// The run has diverged when any |q_d - q| exceeds this, or any |qd| exceeds max_speed.
+  double max_error_rad = 3.0;
+  double max_speed_rad_s = 50.0;
+  IntegratorParams integrator;
+
+  MlpParams network;  ///< inputs and outputs are set from the scheme
+  /// Network inputs are (q_d * s_q, qd_d * s_qd, qdd_d * s_qdd): on the default circle this puts
+  /// every input within about +-1.2 (|q_d| < 3.9 rad, |qd_d| < 0.7 rad/s, |qdd_d| < 1.5 rad/s^2).
+  std::array<double, 3> input_scale{1.0 / std::numbers::pi, 1.0, 0.5};
+  double eta = 1e-3;   ///< learning rate (eq. 17)
+  double alpha = 0.9;  ///< momentum (eq. 17), the paper's value
+  OutputError output_error = OutputError::kRaw;
+
+  MetricReading reading = MetricReading::kSquared;
+};
+
+}  // namespace rct
