@@ -34,7 +34,34 @@ bad model_missing_q "--q is required" "$rct" model
 bad model_bad_format "format" "$rct" model --q 0,0,0 --format xml
 bad unknown_command "" "$rct" frobnicate
 
-[ -f "$src/tests/cli_cases.sh" ] && . "$src/tests/cli_cases.sh"
+ok list "$rct" list
+for name in A B C feedforward uncompensated v vPD vP; do
+  grep -Eq "^(scheme|signal) +$name " "$tmp/out" || { echo "FAIL list lacks $name"; fail=$((fail + 1)); }
+done
+ok params "$rct" params
+
+# rct run: a result row, a time series, and divergence as a result.
+ok run_uncompensated "$rct" run --scheme uncompensated --gains high --cycles 1 --set sim.measure_cycle=1 --out "$tmp/r1" --timeseries
+grep -q '^Ep,Ev,Ec,' "$tmp/r1/metrics.csv" && [ "$(wc -l <"$tmp/r1/metrics.csv")" -eq 2 ] &&
+  [ "$(wc -l <"$tmp/r1/timeseries.csv")" -eq 4002 ] || { echo "FAIL run files"; fail=$((fail + 1)); }
+ok run_diverges "$rct" run --kp 1e7 --kd 1e4 --cycles 1 --set sim.measure_cycle=1 --out "$tmp/r2" --timeseries
+grep -q 'status=diverged: diverged at t = ' "$tmp/out" && grep -q ',diverged,' "$tmp/r2/metrics.csv" &&
+  [ ! -e "$tmp/r2/timeseries.csv" ] || { echo "FAIL divergence result"; fail=$((fail + 1)); }
+ls "$tmp/r2" | grep -q tmp && { echo "FAIL temporary file left"; fail=$((fail + 1)); }
+bad run_unknown_scheme "unknown scheme 'D'; valid: A, B, C, feedforward" "$rct" run --scheme D --out "$tmp/r3"
+[ ! -e "$tmp/r3" ] || { echo "FAIL unknown scheme wrote files"; fail=$((fail + 1)); }
+bad run_unknown_signal "unknown training signal 'vQ'" "$rct" run --scheme B --signal vQ
+bad run_negative_gain "gains.kp: must be positive" "$rct" run --kp -5
+bad run_bad_T "sim.sample_time_s: .*whole number of samples" "$rct" run --T 0.003
+bad run_bad_set "unknown parameter 'sim.bogus'" "$rct" run --set sim.bogus=1
+bad run_bad_set_value "learning.alpha: 'x' is not a finite number" "$rct" run --set learning.alpha=x
+printf '[sim]\nsample_time_s = "fast"\n' >"$tmp/bad1.toml"
+bad config_wrong_type "bad1.toml:2: sim.sample_time_s: 'fast' is not a finite number" "$rct" run --config "$tmp/bad1.toml"
+printf '[sim]\ncycles = 2\nbogus = 1\n' >"$tmp/bad2.toml"
+bad config_unknown_key "bad2.toml:3: unknown parameter 'sim.bogus'" "$rct" run --config "$tmp/bad2.toml"
+printf '[sim\n' >"$tmp/bad3.toml"
+bad config_syntax "bad3.toml:1: " "$rct" run --config "$tmp/bad3.toml"
+bad config_missing "cannot read config file" "$rct" run --config "$tmp/none.toml"
 
 echo "cli: $pass passed, $fail failed"
 ((fail == 0))

@@ -143,6 +143,7 @@ const std::vector<Access>& table() {
       RCT_NUM("task.start_phase_deg", task.start_phase_deg, "phase of the start point [deg]"),
       RCT_ENUM("task.shoulder", task.branch.shoulder, parse_shoulder, "IK branch: right or left"),
       RCT_ENUM("task.elbow", task.branch.elbow, parse_elbow, "IK branch: up or down"),
+      RCT_BOOL("model.friction", plant_friction, "the plant has viscous and Coulomb friction"),
       RCT_NUM("model.friction_smoothing_rad_s", friction_smoothing_rad_s,
               "eps of the smooth Coulomb sign tanh(qd/eps) [rad/s]"),
       RCT_ARR("model_error.mass_scale", model_error.mass_scale, "nominal/plant link mass"),

@@ -36,6 +36,7 @@ RunResult run_closed_loop(const RunConfig& cfg, SampleObserver* observer) {
 
   Chain3 base = puma560();
   base.friction_smoothing_rad_s = cfg.friction_smoothing_rad_s;
+  base.include_friction = cfg.plant_friction;
   const Chain3 plant_model = with_payload(base, cfg.model_error.payload_kg);
   const ComputedTorque controller(nominal_model(base, cfg.model_error), cfg.gains);
   const CircleTask task(base, cfg.task);

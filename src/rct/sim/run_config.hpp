@@ -28,6 +28,7 @@ struct RunConfig {
 
   CircleParams task;
   ModelError model_error;
+  bool plant_friction = true;  ///< the plant has viscous + Coulomb friction
   double friction_smoothing_rad_s = 0.01;
 
   /// Sampling time of the controller. 1 ms: the usual servo rate of a computed-torque PUMA

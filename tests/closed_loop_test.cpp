@@ -1,0 +1,190 @@
+// The sampled closed loop against closed-form responses, a tighter integration, an independent
+// RK4 loop, and the paper's qualitative gain effect.
+#include "rct/sim/closed_loop.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "rct/robot/dynamics.hpp"
+
+namespace rct {
+namespace {
+
+RunConfig perfect_model(const std::string& gains) {
+  RunConfig c;
+  c.gains_set = gains;
+  c.gains = gain_set(gains);
+  c.model_error.mass_scale = {1, 1, 1};
+  c.model_error.inertia_scale = {1, 1, 1};
+  c.plant_friction = false;  // eq. 5 needs a smooth plant: Coulomb friction jumps within a sample
+  return c;
+}
+
+struct Recorder : SampleObserver {
+  std::vector<double> t;
+  std::vector<JointVec> e, q, qd;
+  void on_sample(const SampleRecord& r) override {
+    t.push_back(r.t_s);
+    e.push_back(r.ref->q - r.q);
+    q.push_back(r.q);
+    qd.push_back(r.qd);
+  }
+};
+
+// With D = Dhat and h = hhat the error obeys eps'' + K_D eps' + K_P eps = 0 (eq. 5); the paper's
+// gains are critically damped (w = sqrt(K_P), K_D = 2 w): eps(t) = (e0 + (e0' + w e0) t) e^{-wt}.
+// Sampling with a zero-order hold perturbs this by O(w T) relative.
+class AnalyticErrorResponse : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(AnalyticErrorResponse, JointErrorFollowsTheIdealSecondOrderEquation) {
+  RunConfig c = perfect_model(GetParam());
+  c.q0_offset_rad = JointVec(0.02, -0.015, 0.01);
+  c.cycles = 1;
+  const double w = std::sqrt(c.gains.kp[0]);
+  ASSERT_DOUBLE_EQ(c.gains.kd[0], 2 * w);
+  const auto max_deviation = [&](double T) {
+    RunConfig cc = c;
+    cc.sample_time_s = T;
+    Recorder rec;
+    const RunResult r = run_closed_loop(cc, &rec);
+    EXPECT_FALSE(r.diverged);
+    double dev = 0.0;
+    for (std::size_t k = 0; k < rec.t.size(); ++k) {
+      const JointVec e0 = -cc.q0_offset_rad;  // eps = q_d - q
+      const JointVec expected = e0 * (1 + w * rec.t[k]) * std::exp(-w * rec.t[k]);
+      dev = std::max(dev, (rec.e[k] - expected).cwiseAbs().maxCoeff());
+    }
+    return dev;
+  };
+  const double e0 = c.q0_offset_rad.cwiseAbs().maxCoeff();
+  const double dev_1ms = max_deviation(1e-3);
+  const double dev_quarter = max_deviation(0.25e-3);
+  // Within the sampling error: a few w T of the initial error, and first order in T.
+  EXPECT_LT(dev_1ms, 2.0 * w * 1e-3 * e0) << "w = " << w;
+  EXPECT_LT(dev_quarter, 0.4 * dev_1ms);
+  EXPECT_GT(dev_quarter, 0.1 * dev_1ms);  // the deviation really is the sampling, O(T)
+}
+
+INSTANTIATE_TEST_SUITE_P(PaperGains, AnalyticErrorResponse, ::testing::Values("high", "low"));
+
+TEST(ClosedLoop, PerfectModelWithoutInitialErrorTracksAtTheSamplingFloor) {
+  // What remains with a perfect model is the zero-order hold: the held torque lags the reference
+  // by about T/2, a steady error of order T |qddd_d| / (2 K_P) with |qddd_d| < 2.5 rad/s^3 on the
+  // circle. The bound allows ten times that estimate.
+  for (const char* g : {"high", "low"}) {
+    RunConfig c = perfect_model(g);
+    const RunResult r1 = run_closed_loop(c);
+    c.sample_time_s = 0.5e-3;
+    const RunResult r2 = run_closed_loop(c);
+    ASSERT_FALSE(r1.diverged);
+    const double bound = 10 * 1e-3 * 2.5 / (2 * c.gains.kp[0]);
+    EXPECT_LT(r1.metrics.position.max(), bound) << g;
+    // Halving T halves the error (RMS ratio ~ 2): it is the sampling, not the integrator.
+    const double ratio = r1.metrics.position.rms() / r2.metrics.position.rms();
+    EXPECT_GT(ratio, 1.6) << g;
+    EXPECT_LT(ratio, 2.5) << g;
+  }
+}
+
+TEST(ClosedLoop, IntegrationAgreesWithATighterRunAndBdf) {
+  RunConfig c;  // default model error: friction and model error make the loop non-trivial
+  Recorder base, tight, bdf;
+  run_closed_loop(c, &base);
+  RunConfig ct = c;
+  ct.integrator.rtol = 1e-10;
+  ct.integrator.atol_q_rad = 1e-12;
+  ct.integrator.atol_qd_rad_s = 1e-10;
+  run_closed_loop(ct, &tight);
+  RunConfig cb = c;
+  cb.integrator.method = IntegratorParams::Method::kBdf;
+  run_closed_loop(cb, &bdf);
+  ASSERT_EQ(base.q.size(), tight.q.size());
+  double dev = 0.0, dev_bdf = 0.0;
+  for (std::size_t k = 0; k < base.q.size(); ++k) {
+    dev = std::max(dev, (base.q[k] - tight.q[k]).cwiseAbs().maxCoeff());
+    dev_bdf = std::max(dev_bdf, (bdf.q[k] - tight.q[k]).cwiseAbs().maxCoeff());
+  }
+  // The errors measured are ~1e-2 rad uncompensated and ~1e-5 rad compensated; the integration
+  // error stays below 1e-6 rad (it peaks where Coulomb friction turns over at qd = 0).
+  EXPECT_LT(dev, 1e-6);
+  EXPECT_LT(dev_bdf, 1e-6);
+}
+
+// The same sampled loop written independently: computed torque on the nominal model held over
+// each sample, the plant integrated by classic RK4 with 20 sub-steps per sample.
+TEST(ClosedLoop, AgreesWithAnIndependentFixedStepRk4Loop) {
+  RunConfig c;
+  c.cycles = 1;
+  c.measure_cycle = 1;
+  Recorder rec;
+  run_closed_loop(c, &rec);
+
+  Chain3 plant = puma560();
+  plant.friction_smoothing_rad_s = c.friction_smoothing_rad_s;
+  Chain3 nominal = plant;
+  for (int i = 0; i < kJoints; ++i) {
+    nominal.links[i].mass_kg *= 0.8;
+    nominal.links[i].inertia_kgm2 *= 0.8;
+  }
+  nominal.include_friction = false;
+  const CircleTask task(plant, c.task);
+  const double T = c.sample_time_s;
+  const int sub = 20;
+  const double h = T / sub;
+  JointReference r0 = task.joint(0.0);
+  JointVec q = r0.q, qd = r0.qd;
+  double dev = 0.0;
+  for (int k = 0; k < 4000; ++k) {
+    dev = std::max(dev, (q - rec.q[k]).cwiseAbs().maxCoeff());
+    const JointReference r = task.joint(k * T);
+    const JointVec u = r.qdd + c.gains.kd.cwiseProduct(r.qd - qd) + c.gains.kp.cwiseProduct(r.q - q);
+    const JointVec tau = inverse_dynamics(nominal, q, qd, u);
+    const auto acc = [&](const JointVec& a, const JointVec& b) {
+      return forward_dynamics(plant, a, b, tau);
+    };
+    for (int s = 0; s < sub; ++s) {
+      const JointVec k1q = qd, k1v = acc(q, qd);
+      const JointVec k2q = qd + 0.5 * h * k1v, k2v = acc(q + 0.5 * h * k1q, k2q);
+      const JointVec k3q = qd + 0.5 * h * k2v, k3v = acc(q + 0.5 * h * k2q, k3q);
+      const JointVec k4q = qd + h * k3v, k4v = acc(q + h * k3q, k4q);
+      q += h / 6 * (k1q + 2 * k2q + 2 * k3q + k4q);
+      qd += h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
+    }
+  }
+  EXPECT_LT(dev, 1e-6);
+}
+
+TEST(ClosedLoop, UncompensatedErrorIsFarLargerAtLowGains) {
+  RunConfig high;
+  RunConfig low;
+  low.gains_set = "low";
+  low.gains = gain_set("low");
+  const RunResult rh = run_closed_loop(high), rl = run_closed_loop(low);
+  ASSERT_FALSE(rh.diverged);
+  ASSERT_FALSE(rl.diverged);
+  EXPECT_GT(rl.metrics.position.sum_squared(), 50 * rh.metrics.position.sum_squared());
+  EXPECT_GT(rh.metrics.position.sum_squared(), 0.1);  // the model error is really there
+  EXPECT_EQ(rh.metrics.position.count(), 4000);        // samples P+T .. 2P
+}
+
+TEST(ClosedLoop, AbsurdGainsDivergeAsAResultWithItsTime) {
+  RunConfig c;
+  c.gains.kp = JointVec::Constant(1e7);  // K_P T^2 >> 1: the sampled loop is unstable
+  c.gains.kd = JointVec::Constant(1e4);
+  const RunResult r = run_closed_loop(c);
+  EXPECT_TRUE(r.diverged);
+  EXPECT_GT(r.diverged_at_s, 0.0);
+  EXPECT_LT(r.diverged_at_s, 1.0);
+  EXPECT_NE(r.message.find("diverged at t = "), std::string::npos) << r.message;
+}
+
+TEST(ClosedLoop, RejectsAPeriodThatIsNotAWholeNumberOfSamples) {
+  RunConfig c;
+  c.sample_time_s = 3e-3;
+  EXPECT_THROW(run_closed_loop(c), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace rct
