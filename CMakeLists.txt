@@ -22,6 +22,11 @@ endif()
 
 add_library(rct_warnings INTERFACE)
 target_compile_options(rct_warnings INTERFACE -Wall -Wextra -Wpedantic)
+# GCC 12 reports -Wrestrict false positives inside libstdc++'s std::string operator+ at -O2
+# (GCC bug 105329, fixed in GCC 13); they are not in this project's code.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(rct_warnings INTERFACE -Wno-restrict)
+endif()
 if(RCT_SANITIZE)
   target_compile_options(rct_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
                                                 -fno-sanitize-recover=undefined)

@@ -9,5 +9,7 @@ void add_model_command(CLI::App& app);
 void add_run_command(CLI::App& app);
 void add_list_command(CLI::App& app);
 void add_params_command(CLI::App& app);
+void add_tune_command(CLI::App& app);
+void add_reproduce_command(CLI::App& app);
 
 }  // namespace rct::cli

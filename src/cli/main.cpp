@@ -19,6 +19,8 @@ int main(int argc, char** argv) {
   rct::cli::add_run_command(app);
   rct::cli::add_list_command(app);
   rct::cli::add_params_command(app);
+  rct::cli::add_tune_command(app);
+  rct::cli::add_reproduce_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

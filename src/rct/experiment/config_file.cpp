@@ -2,7 +2,6 @@
 
 #include <fstream>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "rct/io/atomic_file.hpp"
 
@@ -57,6 +56,13 @@ std::vector<Assignment> parse_toml_assignments(const std::string& text,
   }
   std::vector<Assignment> out;
   flatten(t, "", origin_name, out);
+  return out;
+}
+
+std::vector<Assignment> table_assignments(const toml::table& t, const std::string& prefix,
+                                          const std::string& origin_name) {
+  std::vector<Assignment> out;
+  flatten(t, prefix, origin_name, out);
   return out;
 }
 

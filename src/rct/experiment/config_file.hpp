@@ -6,6 +6,8 @@
 #include <utility>
 #include <vector>
 
+#include <toml++/toml.h>
+
 #include "rct/experiment/parameters.hpp"
 
 namespace rct {
@@ -21,6 +23,10 @@ struct Assignment {
 std::vector<Assignment> parse_toml_assignments(const std::string& text,
                                                const std::string& origin_name);
 std::vector<Assignment> read_toml_assignments(const std::filesystem::path& file);
+
+/// Flattens one parsed table (keys prefixed with `prefix.` when non-empty).
+std::vector<Assignment> table_assignments(const toml::table& t, const std::string& prefix,
+                                          const std::string& origin_name);
 
 /// Applies assignments in order, gains.set first (so explicit gains.kp/kd win over the set).
 /// Unknown keys and bad values throw ConfigError prefixed with the assignment's origin.

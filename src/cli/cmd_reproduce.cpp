@@ -1,0 +1,55 @@
+// `rct reproduce`: the paper's Tables 1–3, tuned, beside the paper's values, with its claims.
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <thread>
+
+#include "cli/commands.hpp"
+#include "rct/experiment/reproduce.hpp"
+
+namespace rct::cli {
+
+namespace {
+struct ReproduceCommand {
+  std::string experiment = "experiments/paper.toml";
+  std::string out = "results";
+  int jobs = int(std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<std::string> sets;
+  bool quiet = false;
+};
+
+void reproduce(const ReproduceCommand& o) {
+  if (o.jobs < 1) throw std::invalid_argument("--jobs must be at least 1");
+  std::vector<Assignment> overrides;
+  for (const std::string& s : o.sets) overrides.push_back(parse_set_option(s));
+  const ExperimentPlan plan = load_plan(o.experiment, overrides);
+  const auto start = std::chrono::steady_clock::now();
+  const auto outcomes = run_plan(plan, o.jobs, [&o](const Progress& p) {
+    if (o.quiet) return;
+    const double eta_s = p.done ? p.elapsed_s / p.done * (p.total - p.done) : 0.0;
+    std::fprintf(stderr, "\rreproduce: %d/%d configurations, %ld evaluations, %.1f s elapsed, ETA %.0f s ",
+                 p.done, p.total, p.evaluations, p.elapsed_s, eta_s);
+    if (p.done == p.total) std::fprintf(stderr, "\n");
+  });
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  write_reproduction(o.out, plan, outcomes, wall);
+  std::cout << "wrote " << o.out << "/{table1,table2,table3,paper_eta}.csv, tables.md, claims.md, run.json ("
+            << plan.configs.size() << " configurations, " << wall << " s)\n";
+}
+}  // namespace
+
+void add_reproduce_command(CLI::App& app) {
+  auto o = std::make_shared<ReproduceCommand>();
+  CLI::App* cmd = app.add_subcommand(
+      "reproduce",
+      "Run every configuration of the paper's Tables 1-3 (eta tuned where the experiment file says "
+      "so, and again at the paper's eta) and write the tables beside the paper's, and the claims");
+  cmd->add_option("--experiment", o->experiment, "experiment file")->capture_default_str();
+  cmd->add_option("--out", o->out, "output directory")->capture_default_str();
+  cmd->add_option("--jobs", o->jobs, "configurations run in parallel (default: all cores)");
+  cmd->add_option("--set", o->sets, "override a parameter of every configuration: key=value");
+  cmd->add_flag("--quiet", o->quiet, "no progress line");
+  cmd->callback([o] { reproduce(*o); });
+}
+
+}  // namespace rct::cli

@@ -1,0 +1,547 @@
+#include "rct/experiment/reproduce.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <nlopt.hpp>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include <cvode/cvode.h>
+#include <sundials/sundials_config.h>
+
+#include "rct/experiment/run_output.hpp"
+#include "rct/io/atomic_file.hpp"
+
+#ifndef RCT_GIT_COMMIT
+#define RCT_GIT_COMMIT "unknown"
+#endif
+
+namespace rct {
+
+namespace {
+
+std::string line_of(const std::string& file, const toml::node& n) {
+  return file + ":" + std::to_string(n.source().begin.line);
+}
+
+std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> v;
+  std::stringstream s(line);
+  std::string cell;
+  while (std::getline(s, cell, ',')) v.push_back(cell);
+  if (!line.empty() && line.back() == ',') v.emplace_back();
+  return v;
+}
+
+std::string paper_key(int table, const std::string& gains, const std::string& scheme,
+                      const std::string& signal) {
+  return std::to_string(table) + "/" + gains + "/" + scheme + "/" + signal;
+}
+
+std::map<std::string, PaperValues> read_paper_values(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw ConfigError("cannot read paper values " + file.string());
+  std::string line;
+  std::getline(in, line);
+  const std::vector<std::string> header = split_csv_line(line);
+  const std::vector<std::string> expected = {"table", "gains",  "KD",     "KP",
+                                             "scheme", "signal", "eta",    "alpha",
+                                             "Ep_rad", "Ev_rad_s", "Ec_m"};
+  if (header != expected)
+    throw ConfigError(file.string() + ":1: unexpected header (want " + "table,gains,KD,KP,scheme,signal,eta,alpha,Ep_rad,Ev_rad_s,Ec_m)");
+  std::map<std::string, PaperValues> m;
+  int n = 1;
+  while (std::getline(in, line)) {
+    ++n;
+    if (line.empty()) continue;
+    const std::vector<std::string> c = split_csv_line(line);
+    if (c.size() != expected.size())
+      throw ConfigError(file.string() + ":" + std::to_string(n) + ": expected 11 cells");
+    PaperValues p;
+    try {
+      if (!c[6].empty()) p.eta = std::stod(c[6]);
+      if (!c[7].empty()) p.alpha = std::stod(c[7]);
+      p.ep = std::stod(c[8]);
+      p.ev = std::stod(c[9]);
+      p.ec = std::stod(c[10]);
+    } catch (const std::exception&) {
+      throw ConfigError(file.string() + ":" + std::to_string(n) + ": malformed number");
+    }
+    m[paper_key(std::stoi(c[0]), c[1], c[4], c[5])] = p;
+  }
+  return m;
+}
+
+}  // namespace
+
+ExperimentPlan load_plan(const std::filesystem::path& file,
+                         const std::vector<Assignment>& overrides) {
+  const std::string name = file.string();
+  std::ifstream in(file);
+  if (!in) throw ConfigError("cannot read experiment file " + name);
+  std::stringstream text;
+  text << in.rdbuf();
+  toml::table doc;
+  try {
+    doc = toml::parse(text.str(), name);
+  } catch (const toml::parse_error& e) {
+    throw ConfigError(name + ":" + std::to_string(e.source().begin.line) + ": " +
+                      std::string(e.description()));
+  }
+  for (const auto& [k, node] : doc) {
+    static const std::set<std::string> known = {"paper_values", "base", "tuner", "config"};
+    if (!known.count(std::string(k.str())))
+      throw ConfigError(line_of(name, node) + ": unknown key '" + std::string(k.str()) + "'");
+  }
+
+  ExperimentPlan plan;
+  plan.source = name;
+  std::map<std::string, PaperValues> paper;
+  if (const auto* pv = doc.get("paper_values")) {
+    const auto s = pv->value<std::string>();
+    if (!s) throw ConfigError(line_of(name, *pv) + ": paper_values: expected a file name");
+    paper = read_paper_values(file.parent_path() / *s);
+  }
+
+  RunConfig base;
+  if (const auto* b = doc.get("base")) {
+    if (!b->is_table()) throw ConfigError(line_of(name, *b) + ": base: expected a table");
+    apply_assignments(base, table_assignments(*b->as_table(), "", name));
+  }
+
+  if (const auto* t = doc.get("tuner")) {
+    if (!t->is_table()) throw ConfigError(line_of(name, *t) + ": tuner: expected a table");
+    for (const auto& [k, node] : *t->as_table()) {
+      const std::string key(k.str());
+      const std::string at = line_of(name, node) + ": tuner." + key;
+      const auto num = node.value<double>();
+      if (key == "objective") {
+        const auto s = node.value<std::string>();
+        if (!s || (*s != "Ep" && *s != "Ev" && *s != "Ec"))
+          throw ConfigError(at + ": expected \"Ep\", \"Ev\" or \"Ec\"");
+        plan.tuner.objective = *s;
+      } else if (!num) {
+        throw ConfigError(at + ": expected a number");
+      } else if (key == "log10_lo") {
+        plan.tuner.log10_lo = *num;
+      } else if (key == "log10_hi") {
+        plan.tuner.log10_hi = *num;
+      } else if (key == "global_evals" || key == "local_evals") {
+        if (*num < 0 || *num != std::floor(*num)) throw ConfigError(at + ": expected a count >= 0");
+        (key == "global_evals" ? plan.tuner.global_evals : plan.tuner.local_evals) = int(*num);
+      } else {
+        throw ConfigError(line_of(name, node) + ": unknown key 'tuner." + key + "'");
+      }
+    }
+    if (!(plan.tuner.log10_lo < plan.tuner.log10_hi))
+      throw ConfigError(line_of(name, *t) + ": tuner: log10_lo must be below log10_hi");
+  }
+
+  const auto* configs = doc.get("config");
+  if (!configs || !configs->is_array_of_tables())
+    throw ConfigError(name + ": expected [[config]] entries");
+  for (const toml::node& node : *configs->as_array()) {
+    const toml::table& row = *node.as_table();
+    const std::string at = line_of(name, node);
+    TableConfig tc;
+    tc.config = base;
+    std::vector<Assignment> own;
+    for (const auto& [k, v] : row) {
+      const std::string key(k.str());
+      const std::string here = line_of(name, v) + ": config." + key;
+      if (key == "table") {
+        const auto i = v.value<int64_t>();
+        if (!i || *i < 1) throw ConfigError(here + ": expected a table number >= 1");
+        tc.table = int(*i);
+      } else if (key == "gains" || key == "scheme" || key == "signal") {
+        const auto s = v.value<std::string>();
+        if (!s) throw ConfigError(here + ": expected a string");
+        (key == "gains" ? tc.gains : key == "scheme" ? tc.scheme : tc.signal) = *s;
+      } else if (key == "eta") {
+        if (const auto s = v.value<std::string>(); s && *s == "tuned") {
+          tc.tuned = true;
+        } else if (const auto d = v.value<double>(); d && *d >= 0) {
+          tc.fixed_eta = *d;
+        } else {
+          throw ConfigError(here + ": expected \"tuned\" or a number >= 0");
+        }
+      } else if (key == "set") {
+        if (!v.is_table()) throw ConfigError(here + ": expected a table of parameter keys");
+        own = table_assignments(*v.as_table(), "", name);
+      } else {
+        throw ConfigError(here + ": unknown key");
+      }
+    }
+    if (tc.table == 0 || tc.gains.empty() || tc.scheme.empty())
+      throw ConfigError(at + ": config needs table, gains and scheme");
+    std::vector<Assignment> fixed = {{"gains.set", tc.gains, at + ": config.gains"},
+                                     {"scheme", tc.scheme, at + ": config.scheme"}};
+    if (!tc.signal.empty()) fixed.push_back({"signal", tc.signal, at + ": config.signal"});
+    if (!tc.tuned && tc.scheme != "uncompensated")
+      fixed.push_back({"learning.eta", format_double(tc.fixed_eta), at + ": config.eta"});
+    apply_assignments(tc.config, fixed);
+    apply_assignments(tc.config, own);
+    apply_assignments(tc.config, overrides);
+    try {
+      validate(tc.config);
+    } catch (const ConfigError& e) {
+      throw ConfigError(at + ": " + e.what());
+    }
+    if (tc.scheme == "uncompensated") tc.tuned = false;
+    if (const auto it = paper.find(paper_key(tc.table, tc.gains, tc.scheme, tc.signal));
+        it != paper.end())
+      tc.paper = it->second;
+    else if (const auto it2 = paper.find(paper_key(tc.table, tc.gains, tc.scheme, ""));
+             it2 != paper.end() && tc.scheme == "uncompensated")
+      tc.paper = it2->second;
+    plan.configs.push_back(tc);
+  }
+  return plan;
+}
+
+namespace {
+
+std::string identity(const TableConfig& c) {
+  std::string s = c.tuned ? "tuned" : "fixed";
+  for (const ParameterSpec& p : parameter_specs())
+    if (!(c.tuned && p.key == "learning.eta")) s += "|" + get_parameter(c.config, p.key);
+  return s;
+}
+
+ConfigOutcome run_one(const TableConfig& tc, const TunerParams& tuner, std::atomic<long>& evals) {
+  ConfigOutcome o;
+  RunConfig cfg = tc.config;
+  const bool network = schemes().make(cfg.scheme)->output_count() > 0;
+  if (tc.tuned) {
+    const TuneResult t = tune_config(cfg, tuner);
+    evals += t.evaluations;
+    o.tune_evaluations = t.evaluations;
+    o.tune_found = t.found;
+    // Every eta diverged: report the run at the lower bound (it diverges too) as the result.
+    cfg.eta = t.found ? t.best.eta : std::pow(10.0, tuner.log10_lo);
+  }
+  if (network) o.eta = cfg.eta;
+  o.run = run_closed_loop(cfg);
+  ++evals;
+  if (network && tc.paper && tc.paper->eta) {
+    RunConfig p = tc.config;
+    p.eta = *tc.paper->eta;
+    if (tc.paper->alpha) p.alpha = *tc.paper->alpha;
+    o.paper_eta_run = run_closed_loop(p);
+    ++evals;
+  }
+  return o;
+}
+
+}  // namespace
+
+std::vector<ConfigOutcome> run_plan(const ExperimentPlan& plan, int jobs,
+                                    const std::function<void(const Progress&)>& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<std::size_t> unique_index(plan.configs.size());
+  std::vector<std::size_t> unique;  // plan index of each distinct configuration
+  std::map<std::string, std::size_t> seen;
+  for (std::size_t i = 0; i < plan.configs.size(); ++i) {
+    const auto [it, inserted] = seen.emplace(identity(plan.configs[i]), unique.size());
+    if (inserted) unique.push_back(i);
+    unique_index[i] = it->second;
+  }
+  std::vector<ConfigOutcome> results(unique.size());
+  std::atomic<std::size_t> next{0};
+  std::atomic<long> evals{0};
+  std::atomic<int> done{0};
+  std::mutex report;
+  std::exception_ptr failure;
+  const auto worker = [&] {
+    for (std::size_t k; (k = next++) < unique.size();) {
+      try {
+        results[k] = run_one(plan.configs[unique[k]], plan.tuner, evals);
+      } catch (...) {
+        const std::lock_guard lock(report);
+        if (!failure) failure = std::current_exception();
+      }
+      const std::lock_guard lock(report);
+      ++done;
+      if (progress)
+        progress({done, int(unique.size()), evals.load(),
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int j = 0; j < std::max(1, jobs); ++j) threads.emplace_back(worker);
+  for (std::thread& t : threads) t.join();
+  if (failure) std::rethrow_exception(failure);
+  std::vector<ConfigOutcome> out;
+  for (std::size_t i = 0; i < plan.configs.size(); ++i) out.push_back(results[unique_index[i]]);
+  return out;
+}
+
+namespace {
+
+std::string fmt(double v) { return format_double(v); }
+
+std::string short_num(double v) {
+  if (std::isnan(v)) return "—";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
+
+double ratio(double ours, double paper) { return paper != 0 ? ours / paper : std::nan(""); }
+
+struct Measures {
+  double ep, ev, ec;
+  bool diverged;
+};
+
+Measures measures_of(const RunConfig& cfg, const RunResult& r) {
+  return {measure(cfg, r, "Ep"), measure(cfg, r, "Ev"), measure(cfg, r, "Ec"), r.diverged};
+}
+
+std::string table_csv(const ExperimentPlan& plan, const std::vector<ConfigOutcome>& out,
+                      int table, bool paper_eta) {
+  std::string s =
+      "table,gains,KD,KP,scheme,signal,eta,alpha,Ep,Ev,Ec,status,paper_eta,paper_Ep,paper_Ev,"
+      "paper_Ec,ratio_Ep,ratio_Ev,ratio_Ec\n";
+  for (std::size_t i = 0; i < plan.configs.size(); ++i) {
+    const TableConfig& c = plan.configs[i];
+    if (table && c.table != table) continue;
+    const RunResult* r = &out[i].run;
+    double eta = out[i].eta, alpha = c.config.alpha;
+    if (paper_eta) {
+      if (!out[i].paper_eta_run) continue;
+      r = &*out[i].paper_eta_run;
+      eta = *c.paper->eta;
+      if (c.paper->alpha) alpha = *c.paper->alpha;
+    }
+    const bool network = !std::isnan(out[i].eta);
+    const Measures m = measures_of(c.config, *r);
+    const PaperValues p = c.paper.value_or(PaperValues{std::nullopt, std::nullopt, std::nan(""),
+                                                       std::nan(""), std::nan("")});
+    s += std::to_string(c.table) + "," + c.gains + "," + get_parameter(c.config, "gains.kd") + "," +
+         get_parameter(c.config, "gains.kp") + "," + c.scheme + "," + (network ? c.signal : "") +
+         "," + (network ? fmt(eta) : "") + "," + (network ? fmt(alpha) : "") + "," + fmt(m.ep) +
+         "," + fmt(m.ev) + "," + fmt(m.ec) + "," + (m.diverged ? "diverged" : "ok") + "," +
+         (p.eta ? fmt(*p.eta) : "") + "," + fmt(p.ep) + "," + fmt(p.ev) + "," + fmt(p.ec) + "," +
+         fmt(ratio(m.ep, p.ep)) + "," + fmt(ratio(m.ev, p.ev)) + "," + fmt(ratio(m.ec, p.ec)) +
+         "\n";
+  }
+  return s;
+}
+
+std::string tables_md(const ExperimentPlan& plan, const std::vector<ConfigOutcome>& out) {
+  std::ostringstream s;
+  s << "# Tables 1–3: ours beside the paper's\n\n"
+    << "Generated by `rct reproduce` from `" << plan.source
+    << "`. Measures over the second cycle; E_p, E_v, E_c as sums of "
+    << to_string(plan.configs.front().config.reading)
+    << " norms (eq. 18). η tuned per configuration (ours) vs the paper's hand-optimised η. "
+       "The right-hand columns are ours at the paper's own η.\n";
+  const char* titles[] = {"", "Table 1: high gains (K_D = 50, K_P = 625)",
+                          "Table 2: low gains (K_D = 10, K_P = 25)",
+                          "Table 3: Scheme B with the training signals v, vPD, vP"};
+  for (int t = 1; t <= 3; ++t) {
+    s << "\n## " << titles[t] << "\n\n"
+      << "| gains | scheme | signal | η ours | η paper | E_p ours | E_p paper | E_v ours | E_v paper "
+         "| E_c ours | E_c paper | E_p at paper η |\n"
+      << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    for (std::size_t i = 0; i < plan.configs.size(); ++i) {
+      const TableConfig& c = plan.configs[i];
+      if (c.table != t) continue;
+      const Measures m = measures_of(c.config, out[i].run);
+      const bool network = !std::isnan(out[i].eta);
+      std::string at_paper = "—";
+      if (out[i].paper_eta_run) {
+        const Measures pm = measures_of(c.config, *out[i].paper_eta_run);
+        at_paper = pm.diverged ? "diverged" : short_num(pm.ep);
+      }
+      const auto paper = [&](double PaperValues::*f) {
+        return c.paper ? short_num((*c.paper).*f) : std::string("—");
+      };
+      s << "| " << c.gains << " | " << c.scheme << " | " << (network ? c.signal : "—") << " | "
+        << (network ? short_num(out[i].eta) : "—") << " | "
+        << (c.paper && c.paper->eta ? short_num(*c.paper->eta) : "—") << " | "
+        << (m.diverged ? "diverged" : short_num(m.ep)) << " | " << paper(&PaperValues::ep) << " | "
+        << short_num(m.ev) << " | " << paper(&PaperValues::ev) << " | " << short_num(m.ec) << " | "
+        << paper(&PaperValues::ec) << " | " << at_paper << " |\n";
+    }
+  }
+  return s.str();
+}
+
+// E_p lookup by (gains, scheme, signal) in the tuned results or the paper-eta runs.
+struct Lookup {
+  const ExperimentPlan& plan;
+  const std::vector<ConfigOutcome>& out;
+  bool paper_eta;
+  double ep(const std::string& gains, const std::string& scheme, const std::string& signal) const {
+    for (std::size_t i = 0; i < plan.configs.size(); ++i) {
+      const TableConfig& c = plan.configs[i];
+      if (c.gains != gains || c.scheme != scheme) continue;
+      if (scheme != "uncompensated" && c.signal != signal) continue;
+      if (paper_eta && scheme != "uncompensated") {
+        if (!out[i].paper_eta_run) continue;
+        return measure(c.config, *out[i].paper_eta_run, "Ep");
+      }
+      return measure(c.config, out[i].run, "Ep");
+    }
+    return std::nan("");
+  }
+};
+
+struct Claim {
+  std::string statement, test;
+  std::function<std::pair<bool, std::string>(const Lookup&)> judge;
+};
+
+std::string num(double v) { return short_num(v); }
+
+// NaN (missing or diverged) fails every comparison, as it should.
+std::vector<Claim> claims() {
+  return {
+      {"Every NN scheme tracks far better than the uncompensated controller, at both gains.",
+       "for g in {high, low}, S in {A, B, C, feedforward}: E_p(unc, g) / E_p(S, g) ≥ 10",
+       [](const Lookup& l) {
+         bool ok = true;
+         std::string f;
+         for (const char* g : {"high", "low"})
+           for (const char* s : {"A", "B", "C", "feedforward"}) {
+             const double r = l.ep(g, "uncompensated", "") / l.ep(g, s, "v");
+             ok = ok && r >= 10;
+             f += std::string(g) + " " + s + ": " + num(r) + "; ";
+           }
+         return std::pair{ok, f};
+       }},
+      {"Schemes A and B are excellent and comparable (B the best choice for its size).",
+       "for g in {high, low}: max(E_p(A), E_p(B)) / min(E_p(A), E_p(B)) ≤ 3",
+       [](const Lookup& l) {
+         bool ok = true;
+         std::string f;
+         for (const char* g : {"high", "low"}) {
+           const double a = l.ep(g, "A", "v"), b = l.ep(g, "B", "v");
+           const double r = std::max(a, b) / std::min(a, b);
+           ok = ok && r <= 3;
+           f += std::string(g) + ": A " + num(a) + ", B " + num(b) + ", ratio " + num(r) + "; ";
+         }
+         return std::pair{ok, f};
+       }},
+      {"Scheme C is about 10x worse than A/B at high gains, and fails badly at low gains.",
+       "E_p(C)/E_p(B) ≥ 5 at high gains and ≥ 100 at low gains",
+       [](const Lookup& l) {
+         const double rh = l.ep("high", "C", "v") / l.ep("high", "B", "v");
+         const double rl = l.ep("low", "C", "v") / l.ep("low", "B", "v");
+         return std::pair{rh >= 5 && rl >= 100, "C/B high " + num(rh) + ", low " + num(rl)};
+       }},
+      {"RCT (Scheme A) beats the torque-level feedforward scheme, more so at low gains.",
+       "E_p(ff)/E_p(A) ≥ 2 at both gains, and larger at low than at high gains",
+       [](const Lookup& l) {
+         const double rh = l.ep("high", "feedforward", "v") / l.ep("high", "A", "v");
+         const double rl = l.ep("low", "feedforward", "v") / l.ep("low", "A", "v");
+         return std::pair{rh >= 2 && rl >= 2 && rl > rh, "ff/A high " + num(rh) + ", low " + num(rl)};
+       }},
+      {"A and B keep their accuracy when the gains drop (robust to gain variation).",
+       "for S in {A, B}: E_p(S, low)/E_p(S, high) ≤ 0.2 · E_p(unc, low)/E_p(unc, high)",
+       [](const Lookup& l) {
+         const double ru = l.ep("low", "uncompensated", "") / l.ep("high", "uncompensated", "");
+         const double ra = l.ep("low", "A", "v") / l.ep("high", "A", "v");
+         const double rb = l.ep("low", "B", "v") / l.ep("high", "B", "v");
+         return std::pair{ra <= 0.2 * ru && rb <= 0.2 * ru,
+                          "low/high: A " + num(ra) + ", B " + num(rb) + ", uncompensated " + num(ru)};
+       }},
+      {"For Scheme B, training signal v beats vPD, which beats vP, at both gains.",
+       "for g in {high, low}: E_p(B, v) < E_p(B, vPD) < E_p(B, vP)",
+       [](const Lookup& l) {
+         bool ok = true;
+         std::string f;
+         for (const char* g : {"high", "low"}) {
+           const double v = l.ep(g, "B", "v"), pd = l.ep(g, "B", "vPD"), p = l.ep(g, "B", "vP");
+           ok = ok && v < pd && pd < p;
+           f += std::string(g) + ": v " + num(v) + ", vPD " + num(pd) + ", vP " + num(p) + "; ";
+         }
+         return std::pair{ok, f};
+       }},
+  };
+}
+
+std::string claims_md(const ExperimentPlan& plan, const std::vector<ConfigOutcome>& out) {
+  std::ostringstream s;
+  s << "# The paper's claims, judged\n\n"
+    << "Each claim is judged on the tuned-η tables (E_p, " << to_string(plan.configs.front().config.reading)
+    << " reading) by the stated test, and again on our runs at the paper's own η. A missing or "
+       "diverged value fails the test.\n\n";
+  const Lookup tuned{plan, out, false}, paper{plan, out, true};
+  int k = 0;
+  for (const Claim& c : claims()) {
+    const auto [ok, figures] = c.judge(tuned);
+    const auto [ok_p, figures_p] = c.judge(paper);
+    s << "## " << ++k << ". " << (ok ? "PASS" : "FAIL") << " — " << c.statement << "\n\n"
+      << "- Test: " << c.test << "\n- Tuned η: " << figures << "\n- At the paper's η: "
+      << (ok_p ? "PASS" : "FAIL") << " (" << (ok_p == ok ? "agrees" : "disagrees") << "): "
+      << figures_p << "\n\n";
+  }
+  return s.str();
+}
+
+std::string json_string(const std::string& v) {
+  std::string s = "\"";
+  for (char c : v) {
+    if (c == '"' || c == '\\') s += '\\';
+    s += c;
+  }
+  return s + "\"";
+}
+
+std::string run_json(const ExperimentPlan& plan, const std::vector<ConfigOutcome>& out,
+                     double wall_s) {
+  std::ostringstream s;
+  int major = 0, minor = 0, bugfix = 0;
+  nlopt::version(major, minor, bugfix);
+  s << "{\n  \"experiment\": " << json_string(plan.source) << ",\n  \"git_commit\": \""
+    << RCT_GIT_COMMIT << "\",\n  \"versions\": {\"sundials\": \"" << SUNDIALS_VERSION
+    << "\", \"nlopt\": \"" << major << "." << minor << "." << bugfix << "\", \"eigen\": \""
+    << EIGEN_WORLD_VERSION << "." << EIGEN_MAJOR_VERSION << "." << EIGEN_MINOR_VERSION
+    << "\"},\n  \"wall_s\": " << fmt(wall_s) << ",\n  \"tuner\": {\"log10_lo\": "
+    << fmt(plan.tuner.log10_lo) << ", \"log10_hi\": " << fmt(plan.tuner.log10_hi)
+    << ", \"global\": \"GN_DIRECT_L\", \"global_evals\": " << plan.tuner.global_evals
+    << ", \"local\": \"LN_BOBYQA\", \"local_evals\": " << plan.tuner.local_evals
+    << ", \"objective\": " << json_string(plan.tuner.objective) << "},\n  \"configurations\": [\n";
+  for (std::size_t i = 0; i < plan.configs.size(); ++i) {
+    const TableConfig& c = plan.configs[i];
+    RunConfig resolved = c.config;
+    if (!std::isnan(out[i].eta)) resolved.eta = out[i].eta;
+    s << "    {\"table\": " << c.table << ", \"eta_tuned\": " << (c.tuned ? "true" : "false")
+      << ", \"tune_evaluations\": " << out[i].tune_evaluations << ", \"parameters\": {";
+    bool first = true;
+    for (const ParameterSpec& p : parameter_specs()) {
+      s << (first ? "" : ", ") << json_string(p.key) << ": " << json_string(get_parameter(resolved, p.key));
+      first = false;
+    }
+    s << "}}" << (i + 1 < plan.configs.size() ? "," : "") << "\n";
+  }
+  s << "  ]\n}\n";
+  return s.str();
+}
+
+}  // namespace
+
+void write_reproduction(const std::filesystem::path& out, const ExperimentPlan& plan,
+                        const std::vector<ConfigOutcome>& outcomes, double wall_s) {
+  std::set<int> tables;
+  for (const TableConfig& c : plan.configs) tables.insert(c.table);
+  // Build everything first, then write: a failure leaves no half-written set.
+  std::vector<std::pair<std::string, std::string>> files;
+  for (int t : tables)
+    files.emplace_back("table" + std::to_string(t) + ".csv", table_csv(plan, outcomes, t, false));
+  files.emplace_back("paper_eta.csv", table_csv(plan, outcomes, 0, true));
+  files.emplace_back("tables.md", tables_md(plan, outcomes));
+  files.emplace_back("claims.md", claims_md(plan, outcomes));
+  files.emplace_back("run.json", run_json(plan, outcomes, wall_s));
+  for (const auto& [name, content] : files) write_file_atomically(out / name, content);
+}
+
+}  // namespace rct

@@ -1,0 +1,66 @@
+// `rct reproduce`: the paper's Tables 1–3 from an experiment file, with eta tuned per
+// configuration, beside the paper's values, and the paper's claims judged on them.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rct/experiment/config_file.hpp"
+#include "rct/experiment/tuning.hpp"
+
+namespace rct {
+
+/// The paper's reported numbers for one configuration.
+struct PaperValues {
+  std::optional<double> eta, alpha;
+  double ep = 0, ev = 0, ec = 0;
+};
+
+/// One row of a table.
+struct TableConfig {
+  int table = 0;
+  std::string gains, scheme, signal;
+  bool tuned = false;          ///< eta tuned, else fixed_eta
+  double fixed_eta = 0.0;
+  RunConfig config;            ///< fully resolved (base + overrides + the row's own keys)
+  std::optional<PaperValues> paper;
+};
+
+struct ExperimentPlan {
+  std::vector<TableConfig> configs;
+  TunerParams tuner;
+  std::string source;  ///< the experiment file
+};
+
+/// Reads and validates an experiment file (see experiments/paper.toml); `overrides` (--set)
+/// apply to every configuration after [base]. Throws ConfigError with file, line and key.
+ExperimentPlan load_plan(const std::filesystem::path& file, const std::vector<Assignment>& overrides);
+
+/// The outcome of one configuration.
+struct ConfigOutcome {
+  double eta = std::nan("");   ///< the eta used (tuned or fixed); NaN without network
+  RunResult run;               ///< at eta
+  int tune_evaluations = 0;
+  bool tune_found = true;
+  std::optional<RunResult> paper_eta_run;  ///< at the paper's own eta and alpha
+};
+
+struct Progress {
+  int done, total;
+  long evaluations;
+  double elapsed_s;
+};
+
+/// Runs every configuration, `jobs` at a time (configurations that are identical run once).
+/// Results are in plan order whatever `jobs` is.
+std::vector<ConfigOutcome> run_plan(const ExperimentPlan& plan, int jobs,
+                                    const std::function<void(const Progress&)>& progress);
+
+/// Writes table<N>.csv, paper_eta.csv, tables.md, claims.md and run.json into `out`.
+void write_reproduction(const std::filesystem::path& out, const ExperimentPlan& plan,
+                        const std::vector<ConfigOutcome>& outcomes, double wall_s);
+
+}  // namespace rct

@@ -1,0 +1,45 @@
+// Tunes the learning rate eta of one configuration with NLopt ("eta optimized" in the paper).
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace rct {
+
+/// The search: log10(eta) in [log10_lo, log10_hi], a global GN_DIRECT_L pass of global_evals
+/// evaluations, then an LN_BOBYQA polish of local_evals from the best point. Both algorithms are
+/// deterministic. The defaults were measured (README, "Tuning").
+struct TunerParams {
+  double log10_lo = -6.0;
+  double log10_hi = -1.0;
+  int global_evals = 18;
+  int local_evals = 10;
+  std::string objective = "Ep";  ///< Ep, Ev or Ec of the measured cycle
+};
+
+/// One evaluation of the objective at eta.
+struct TuneEvaluation {
+  double eta = 0.0;
+  double objective = 0.0;  ///< the measure (NaN when diverged)
+  bool diverged = false;
+  double diverged_at_s = 0.0;
+  double score = 0.0;      ///< what NLopt saw: log10(objective), or the divergence penalty
+};
+
+struct TuneResult {
+  TuneEvaluation best;
+  std::vector<TuneEvaluation> trace;  ///< every distinct evaluation, in order
+  int evaluations = 0;                ///< distinct simulations run (cache hits excluded)
+  bool found = false;                 ///< false when every evaluation diverged
+};
+
+/// Evaluates the configuration at one eta; returns the measure or diverged + time.
+using EtaObjective = std::function<TuneEvaluation(double eta)>;
+
+/// Runs the search. `run_length_s` scales the divergence penalty: NLopt never sees NaN or inf;
+/// a diverged run scores 20 + 10 (1 - t_div / run_length) + (x - lo), finite and growing
+/// into the diverging region, above any log10 measure of a finite run.
+TuneResult tune_eta(const EtaObjective& f, const TunerParams& p, double run_length_s);
+
+}  // namespace rct
