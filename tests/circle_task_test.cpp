@@ -20,10 +20,11 @@ TEST(CircleTask, HasTheStatedDiameterTiltAndPeriod) {
   for (int k = 0; k < 400; ++k) {
     const double t = 4.0 * k / 400;
     const Vec3 x = task.cartesian(t).x;
-    EXPECT_NEAR((x - p.centre_m).norm(), 0.15, 1e-15);       // radius
-    EXPECT_NEAR((x - p.centre_m).dot(n), 0.0, 1e-15);        // in the plane
+    EXPECT_NEAR((x - p.centre_m).norm(), 0.15, 1e-15);         // radius
+    EXPECT_NEAR((x - p.centre_m).dot(n), 0.0, 1e-15);          // in the plane
     EXPECT_LT((task.cartesian(t + 4.0).x - x).norm(), 1e-12);  // period 4 s
-    for (int j = 0; j < 400; ++j) max_d = std::max(max_d, (task.cartesian(4.0 * j / 400).x - x).norm());
+    for (int j = 0; j < 400; ++j)
+      max_d = std::max(max_d, (task.cartesian(4.0 * j / 400).x - x).norm());
   }
   EXPECT_NEAR(max_d, 0.30, 1e-12);
   // Not periodic at half the period.

@@ -139,7 +139,8 @@ TEST(ClosedLoop, AgreesWithAnIndependentFixedStepRk4Loop) {
   for (int k = 0; k < 4000; ++k) {
     dev = std::max(dev, (q - rec.q[k]).cwiseAbs().maxCoeff());
     const JointReference r = task.joint(k * T);
-    const JointVec u = r.qdd + c.gains.kd.cwiseProduct(r.qd - qd) + c.gains.kp.cwiseProduct(r.q - q);
+    const JointVec u =
+        r.qdd + c.gains.kd.cwiseProduct(r.qd - qd) + c.gains.kp.cwiseProduct(r.q - q);
     const JointVec tau = inverse_dynamics(nominal, q, qd, u);
     const auto acc = [&](const JointVec& a, const JointVec& b) {
       return forward_dynamics(plant, a, b, tau);
@@ -166,7 +167,7 @@ TEST(ClosedLoop, UncompensatedErrorIsFarLargerAtLowGains) {
   ASSERT_FALSE(rl.diverged);
   EXPECT_GT(rl.metrics.position.sum_squared(), 50 * rh.metrics.position.sum_squared());
   EXPECT_GT(rh.metrics.position.sum_squared(), 0.1);  // the model error is really there
-  EXPECT_EQ(rh.metrics.position.count(), 4000);        // samples P+T .. 2P
+  EXPECT_EQ(rh.metrics.position.count(), 4000);       // samples P+T .. 2P
 }
 
 TEST(ClosedLoop, AbsurdGainsDivergeAsAResultWithItsTime) {

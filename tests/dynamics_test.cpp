@@ -151,8 +151,8 @@ TEST(Dynamics, Puma560HandValuesAtZero) {
   ChainFrames<kJoints> f;
   forward_kinematics(chain, JointVec::Zero(), f);
   const JointVec g = gravity_torque(chain, f);
-  const double g2 = 9.81 * (l2.mass_kg * (l2.a_m + l2.com_m.x()) +
-                            l3.mass_kg * (l2.a_m + l3.a_m + l3.com_m.x()));
+  const double g2 =
+      9.81 * (l2.mass_kg * (l2.a_m + l2.com_m.x()) + l3.mass_kg * (l2.a_m + l3.a_m + l3.com_m.x()));
   EXPECT_NEAR(g[0], 0.0, 1e-12);
   EXPECT_NEAR(g[1], g2, 1e-12);
   EXPECT_NEAR(g[1], 31.9397904, 1e-7);

@@ -180,7 +180,8 @@ TEST(Learning, SameSeedIsBitIdenticalAndAnotherSeedDiffers) {
 struct HalfPositionScheme : Scheme {
   int output_count() const override { return kJoints; }
   void apply(const Eigen::VectorXd& y, Compensation& c) const override { c.phi_q = 0.5 * y; }
-  void output_error(const JointVec& s, const Gains&, OutputError, Eigen::VectorXd& e) const override {
+  void output_error(const JointVec& s, const Gains&, OutputError,
+                    Eigen::VectorXd& e) const override {
     e = 0.5 * s;
   }
 };

@@ -34,9 +34,8 @@ void run_model(const ModelOptions& o) {
 
   const char* names[] = {"D11", "D12", "D13", "D22", "D23", "D33", "Cqd1", "Cqd2", "Cqd3",
                          "G1",  "G2",  "G3",  "F1",  "F2",  "F3",  "x",    "y",    "z"};
-  const double values[] = {d(0, 0), d(0, 1), d(0, 2), d(1, 1), d(1, 2), d(2, 2),
-                           c[0],    c[1],    c[2],    g[0],    g[1],    g[2],
-                           fr[0],   fr[1],   fr[2],   x[0],    x[1],    x[2]};
+  const double values[] = {d(0, 0), d(0, 1), d(0, 2), d(1, 1), d(1, 2), d(2, 2), c[0], c[1], c[2],
+                           g[0],    g[1],    g[2],    fr[0],   fr[1],   fr[2],   x[0], x[1], x[2]};
   std::ostringstream out;
   out << std::setprecision(17);
   if (o.format == "csv") {

@@ -27,13 +27,16 @@ void reproduce(const ReproduceCommand& o) {
   const auto outcomes = run_plan(plan, o.jobs, [&o](const Progress& p) {
     if (o.quiet) return;
     const double eta_s = p.done ? p.elapsed_s / p.done * (p.total - p.done) : 0.0;
-    std::fprintf(stderr, "\rreproduce: %d/%d configurations, %ld evaluations, %.1f s elapsed, ETA %.0f s ",
+    std::fprintf(stderr,
+                 "\rreproduce: %d/%d configurations, %ld evaluations, %.1f s elapsed, ETA %.0f s ",
                  p.done, p.total, p.evaluations, p.elapsed_s, eta_s);
     if (p.done == p.total) std::fprintf(stderr, "\n");
   });
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   write_reproduction(o.out, plan, outcomes, wall);
-  std::cout << "wrote " << o.out << "/{table1,table2,table3,paper_eta}.csv, tables.md, claims.md, run.json ("
+  std::cout << "wrote " << o.out
+            << "/: table<N>.csv, paper_eta.csv, tables.md, claims.md, run.json ("
             << plan.configs.size() << " configurations, " << wall << " s)\n";
 }
 }  // namespace

@@ -22,7 +22,8 @@ void run(const RunCommand& o) {
   if (o.timeseries && o.out_dir.empty())
     throw std::invalid_argument("--timeseries needs --out DIR");
   std::unique_ptr<TimeseriesCsv> series;
-  if (o.timeseries) series = std::make_unique<TimeseriesCsv>(schemes().make(cfg.scheme)->output_count());
+  if (o.timeseries)
+    series = std::make_unique<TimeseriesCsv>(schemes().make(cfg.scheme)->output_count());
   const RunResult r = run_closed_loop(cfg, series.get());
   std::cout << summary_line(cfg, r) << "\n";
   if (!o.out_dir.empty()) {

@@ -33,7 +33,8 @@ void tune(const TuneCommand& o) {
   std::cout << "best eta=" << format_double(t.best.eta) << " " << o.tuner.objective << "="
             << t.best.objective << " evaluations=" << t.evaluations << "\n"
             << summary_line(best, r) << "\n";
-  if (!o.out_dir.empty()) write_file_atomically(std::filesystem::path(o.out_dir) / "metrics.csv", metrics_csv(best, r));
+  if (!o.out_dir.empty())
+    write_file_atomically(std::filesystem::path(o.out_dir) / "metrics.csv", metrics_csv(best, r));
 }
 }  // namespace
 
@@ -45,11 +46,14 @@ void add_tune_command(CLI::App& app) {
   cmd->add_option("--lo", o->tuner.log10_lo, "lower bound of log10(eta)")->capture_default_str();
   cmd->add_option("--hi", o->tuner.log10_hi, "upper bound of log10(eta)")->capture_default_str();
   cmd->add_option("--global-evals", o->tuner.global_evals, "GN_DIRECT_L evaluations")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_option("--local-evals", o->tuner.local_evals, "LN_BOBYQA evaluations")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_option("--objective", o->tuner.objective, "measure minimised")
-      ->check(CLI::IsMember({"Ep", "Ev", "Ec"}))->capture_default_str();
+      ->check(CLI::IsMember({"Ep", "Ev", "Ec"}))
+      ->capture_default_str();
   cmd->add_option("--trace", o->trace, "write every evaluation to FILE (CSV)");
   cmd->add_option("--out", o->out_dir, "write DIR/metrics.csv for the best eta");
   cmd->callback([o] { tune(*o); });

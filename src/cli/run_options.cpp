@@ -18,7 +18,8 @@ void add_run_options(CLI::App* cmd, RunOptions& o) {
   cmd->add_option("--alpha", o.alpha, "momentum alpha (default 0.9)");
   cmd->add_option("--hidden", o.hidden, "hidden neurons (default 20)");
   cmd->add_option("--seed", o.seed, "seed of the network's initial weights (default 1)");
-  cmd->add_option("--set", o.sets, "override any parameter: key=value (repeatable; see rct params)");
+  cmd->add_option("--set", o.sets,
+                  "override any parameter: key=value (repeatable; see rct params)");
 }
 
 RunConfig resolve_config(const RunOptions& o) {

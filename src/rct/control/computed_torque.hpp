@@ -35,8 +35,8 @@ class ComputedTorque {
     forward_kinematics(model_, q, f);
     const JointVec u = ref.qdd + c.phi_a + gains_.kd.cwiseProduct(ref.qd + c.phi_d - qd) +
                        gains_.kp.cwiseProduct(ref.q + c.phi_q - q);
-    return mass_matrix(model_, f) * u + bias_torque(model_, f, qd) +
-           friction_torque(model_, qd) + c.phi_tau;
+    return mass_matrix(model_, f) * u + bias_torque(model_, f, qd) + friction_torque(model_, qd) +
+           c.phi_tau;
   }
 
   const Gains& gains() const { return gains_; }

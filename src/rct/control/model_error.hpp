@@ -18,8 +18,8 @@ namespace rct {
 struct ModelError {
   std::array<double, kJoints> mass_scale{0.8, 0.8, 0.8};     ///< nominal m_i = scale * m_i
   std::array<double, kJoints> inertia_scale{0.8, 0.8, 0.8};  ///< nominal I_i = scale * I_i
-  bool friction_modelled = false;       ///< the nominal model includes the plant's friction
-  bool motor_inertia_modelled = true;   ///< the nominal model includes Jm G^2
+  bool friction_modelled = false;      ///< the nominal model includes the plant's friction
+  bool motor_inertia_modelled = true;  ///< the nominal model includes Jm G^2
   double payload_kg = 0.0;  ///< a point mass at the end point that the nominal model ignores
 };
 

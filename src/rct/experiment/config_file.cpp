@@ -24,7 +24,8 @@ std::string scalar_text(const toml::node& n, const std::string& key, const std::
 void flatten(const toml::table& t, const std::string& prefix, const std::string& origin,
              std::vector<Assignment>& out) {
   for (const auto& [k, node] : t) {
-    const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    const std::string key =
+        prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
     const std::string at = where(origin, node.source());
     if (const toml::table* sub = node.as_table()) {
       flatten(*sub, key, origin, out);

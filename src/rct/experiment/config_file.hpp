@@ -1,12 +1,12 @@
 // Experiment files (TOML): tables of parameter keys, e.g. [sim] sample_time_s = 1e-3.
 #pragma once
 
+#include <toml++/toml.h>
+
 #include <filesystem>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <toml++/toml.h>
 
 #include "rct/experiment/parameters.hpp"
 

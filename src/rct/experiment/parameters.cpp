@@ -78,35 +78,36 @@ std::string from_gain(const JointVec& g) {
   return (g.array() == g[0]).all() ? format_double(g[0]) : from_vec3(g);
 }
 
-#define RCT_NUM(key, field, doc)                                                             \
-  Access {                                                                                   \
-    {key, doc}, [](RunConfig& c, const std::string& v) { c.field = to_double(v); },          \
-        [](const RunConfig& c) { return format_double(c.field); }                            \
+#define RCT_NUM(key, field, doc)                                                    \
+  Access {                                                                          \
+    {key, doc}, [](RunConfig& c, const std::string& v) { c.field = to_double(v); }, \
+        [](const RunConfig& c) { return format_double(c.field); }                   \
   }
 #define RCT_INT(key, field, doc)                                                             \
   Access {                                                                                   \
-    {key, doc}, [](RunConfig& c, const std::string& v) { c.field = decltype(c.field)(to_long(v)); }, \
+    {key, doc},                                                                              \
+        [](RunConfig& c, const std::string& v) { c.field = decltype(c.field)(to_long(v)); }, \
         [](const RunConfig& c) { return std::to_string(c.field); }                           \
   }
-#define RCT_BOOL(key, field, doc)                                                            \
-  Access {                                                                                   \
-    {key, doc}, [](RunConfig& c, const std::string& v) { c.field = to_bool(v); },            \
-        [](const RunConfig& c) { return from_bool(c.field); }                                \
+#define RCT_BOOL(key, field, doc)                                                 \
+  Access {                                                                        \
+    {key, doc}, [](RunConfig& c, const std::string& v) { c.field = to_bool(v); }, \
+        [](const RunConfig& c) { return from_bool(c.field); }                     \
   }
-#define RCT_VEC(key, field, doc)                                                             \
-  Access {                                                                                   \
-    {key, doc}, [](RunConfig& c, const std::string& v) { c.field = to_vec3(v); },            \
-        [](const RunConfig& c) { return from_vec3(c.field); }                                \
+#define RCT_VEC(key, field, doc)                                                  \
+  Access {                                                                        \
+    {key, doc}, [](RunConfig& c, const std::string& v) { c.field = to_vec3(v); }, \
+        [](const RunConfig& c) { return from_vec3(c.field); }                     \
   }
-#define RCT_ARR(key, field, doc)                                                             \
-  Access {                                                                                   \
-    {key, doc}, [](RunConfig& c, const std::string& v) { c.field = to_array(v); },           \
-        [](const RunConfig& c) { return from_array(c.field); }                               \
+#define RCT_ARR(key, field, doc)                                                   \
+  Access {                                                                         \
+    {key, doc}, [](RunConfig& c, const std::string& v) { c.field = to_array(v); }, \
+        [](const RunConfig& c) { return from_array(c.field); }                     \
   }
-#define RCT_ENUM(key, field, parse, doc)                                                     \
-  Access {                                                                                   \
-    {key, doc}, [](RunConfig& c, const std::string& v) { c.field = parse(trim(v)); },        \
-        [](const RunConfig& c) { return std::string(to_string(c.field)); }                   \
+#define RCT_ENUM(key, field, parse, doc)                                              \
+  Access {                                                                            \
+    {key, doc}, [](RunConfig& c, const std::string& v) { c.field = parse(trim(v)); }, \
+        [](const RunConfig& c) { return std::string(to_string(c.field)); }            \
   }
 
 const std::vector<Access>& table() {
@@ -230,8 +231,8 @@ void validate(const RunConfig& c) {
   if (!schemes().contains(c.scheme))
     fail("scheme", "unknown scheme '" + c.scheme + "'; valid: " + schemes().names_joined());
   if (!training_signals().contains(c.signal))
-    fail("signal", "unknown training signal '" + c.signal +
-                       "'; valid: " + training_signals().names_joined());
+    fail("signal",
+         "unknown training signal '" + c.signal + "'; valid: " + training_signals().names_joined());
   if (!(c.gains.kp.array() > 0).all()) fail("gains.kp", "must be positive");
   if (!(c.gains.kd.array() > 0).all()) fail("gains.kd", "must be positive");
   if (!(c.sample_time_s > 0)) fail("sim.sample_time_s", "must be positive");

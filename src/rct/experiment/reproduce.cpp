@@ -1,5 +1,8 @@
 #include "rct/experiment/reproduce.hpp"
 
+#include <cvode/cvode.h>
+#include <sundials/sundials_config.h>
+
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -10,9 +13,6 @@
 #include <set>
 #include <sstream>
 #include <thread>
-
-#include <cvode/cvode.h>
-#include <sundials/sundials_config.h>
 
 #include "rct/experiment/run_output.hpp"
 #include "rct/io/atomic_file.hpp"
@@ -49,11 +49,12 @@ std::map<std::string, PaperValues> read_paper_values(const std::filesystem::path
   std::string line;
   std::getline(in, line);
   const std::vector<std::string> header = split_csv_line(line);
-  const std::vector<std::string> expected = {"table", "gains",  "KD",     "KP",
-                                             "scheme", "signal", "eta",    "alpha",
+  const std::vector<std::string> expected = {"table",  "gains",    "KD",  "KP",
+                                             "scheme", "signal",   "eta", "alpha",
                                              "Ep_rad", "Ev_rad_s", "Ec_m"};
   if (header != expected)
-    throw ConfigError(file.string() + ":1: unexpected header (want " + "table,gains,KD,KP,scheme,signal,eta,alpha,Ep_rad,Ev_rad_s,Ec_m)");
+    throw ConfigError(file.string() + ":1: unexpected header (want " +
+                      "table,gains,KD,KP,scheme,signal,eta,alpha,Ep_rad,Ev_rad_s,Ec_m)");
   std::map<std::string, PaperValues> m;
   int n = 1;
   while (std::getline(in, line)) {
@@ -162,6 +163,9 @@ ExperimentPlan load_plan(const std::filesystem::path& file,
         const auto s = v.value<std::string>();
         if (!s) throw ConfigError(here + ": expected a string");
         (key == "gains" ? tc.gains : key == "scheme" ? tc.scheme : tc.signal) = *s;
+        if (key == "scheme" && !schemes().contains(*s))
+          throw ConfigError(here + ": unknown scheme '" + *s +
+                            "'; valid: " + schemes().names_joined());
       } else if (key == "eta") {
         if (const auto s = v.value<std::string>(); s && *s == "tuned") {
           tc.tuned = true;
@@ -303,8 +307,8 @@ Measures measures_of(const RunConfig& cfg, const RunResult& r) {
   return {measure(cfg, r, "Ep"), measure(cfg, r, "Ev"), measure(cfg, r, "Ec"), r.diverged};
 }
 
-std::string table_csv(const ExperimentPlan& plan, const std::vector<ConfigOutcome>& out,
-                      int table, bool paper_eta) {
+std::string table_csv(const ExperimentPlan& plan, const std::vector<ConfigOutcome>& out, int table,
+                      bool paper_eta) {
   std::string s =
       "table,gains,KD,KP,scheme,signal,eta,alpha,Ep,Ev,Ec,status,paper_eta,paper_Ep,paper_Ev,"
       "paper_Ec,ratio_Ep,ratio_Ev,ratio_Ec\n";
@@ -321,8 +325,8 @@ std::string table_csv(const ExperimentPlan& plan, const std::vector<ConfigOutcom
     }
     const bool network = !std::isnan(out[i].eta);
     const Measures m = measures_of(c.config, *r);
-    const PaperValues p = c.paper.value_or(PaperValues{std::nullopt, std::nullopt, std::nan(""),
-                                                       std::nan(""), std::nan("")});
+    const PaperValues p = c.paper.value_or(
+        PaperValues{std::nullopt, std::nullopt, std::nan(""), std::nan(""), std::nan("")});
     s += std::to_string(c.table) + "," + c.gains + "," + get_parameter(c.config, "gains.kd") + "," +
          get_parameter(c.config, "gains.kp") + "," + c.scheme + "," + (network ? c.signal : "") +
          "," + (network ? fmt(eta) : "") + "," + (network ? fmt(alpha) : "") + "," + fmt(m.ep) +
@@ -347,7 +351,8 @@ std::string tables_md(const ExperimentPlan& plan, const std::vector<ConfigOutcom
                           "Table 3: Scheme B with the training signals v, vPD, vP"};
   for (int t = 1; t <= 3; ++t) {
     s << "\n## " << titles[t] << "\n\n"
-      << "| gains | scheme | signal | η ours | η paper | E_p ours | E_p paper | E_v ours | E_v paper "
+      << "| gains | scheme | signal | η ours | η paper | E_p ours | E_p paper | E_v ours | E_v "
+         "paper "
          "| E_c ours | E_c paper | E_p at paper η |\n"
       << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (std::size_t i = 0; i < plan.configs.size(); ++i) {
@@ -442,7 +447,8 @@ std::vector<Claim> claims() {
        [](const Lookup& l) {
          const double rh = l.ep("high", "feedforward", "v") / l.ep("high", "A", "v");
          const double rl = l.ep("low", "feedforward", "v") / l.ep("low", "A", "v");
-         return std::pair{rh >= 2 && rl >= 2 && rl > rh, "ff/A high " + num(rh) + ", low " + num(rl)};
+         return std::pair{rh >= 2 && rl >= 2 && rl > rh,
+                          "ff/A high " + num(rh) + ", low " + num(rl)};
        }},
       {"A and B keep their accuracy when the gains drop (robust to gain variation).",
        "for S in {A, B}: E_p(S, low)/E_p(S, high) ≤ 0.2 · E_p(unc, low)/E_p(unc, high)",
@@ -450,8 +456,9 @@ std::vector<Claim> claims() {
          const double ru = l.ep("low", "uncompensated", "") / l.ep("high", "uncompensated", "");
          const double ra = l.ep("low", "A", "v") / l.ep("high", "A", "v");
          const double rb = l.ep("low", "B", "v") / l.ep("high", "B", "v");
-         return std::pair{ra <= 0.2 * ru && rb <= 0.2 * ru,
-                          "low/high: A " + num(ra) + ", B " + num(rb) + ", uncompensated " + num(ru)};
+         return std::pair{
+             ra <= 0.2 * ru && rb <= 0.2 * ru,
+             "low/high: A " + num(ra) + ", B " + num(rb) + ", uncompensated " + num(ru)};
        }},
       {"For Scheme B, training signal v beats vPD, which beats vP, at both gains.",
        "for g in {high, low}: E_p(B, v) < E_p(B, vPD) < E_p(B, vP)",
@@ -471,7 +478,8 @@ std::vector<Claim> claims() {
 std::string claims_md(const ExperimentPlan& plan, const std::vector<ConfigOutcome>& out) {
   std::ostringstream s;
   s << "# The paper's claims, judged\n\n"
-    << "Each claim is judged on the tuned-η tables (E_p, " << to_string(plan.configs.front().config.reading)
+    << "Each claim is judged on the tuned-η tables (E_p, "
+    << to_string(plan.configs.front().config.reading)
     << " reading) by the stated test, and again on our runs at the paper's own η. A missing or "
        "diverged value fails the test.\n\n";
   const Lookup tuned{plan, out, false}, paper{plan, out, true};
@@ -480,9 +488,9 @@ std::string claims_md(const ExperimentPlan& plan, const std::vector<ConfigOutcom
     const auto [ok, figures] = c.judge(tuned);
     const auto [ok_p, figures_p] = c.judge(paper);
     s << "## " << ++k << ". " << (ok ? "PASS" : "FAIL") << " — " << c.statement << "\n\n"
-      << "- Test: " << c.test << "\n- Tuned η: " << figures << "\n- At the paper's η: "
-      << (ok_p ? "PASS" : "FAIL") << " (" << (ok_p == ok ? "agrees" : "disagrees") << "): "
-      << figures_p << "\n\n";
+      << "- Test: " << c.test << "\n- Tuned η: " << figures
+      << "\n- At the paper's η: " << (ok_p ? "PASS" : "FAIL") << " ("
+      << (ok_p == ok ? "agrees" : "disagrees") << "): " << figures_p << "\n\n";
   }
   return s.str();
 }
@@ -505,8 +513,9 @@ std::string run_json(const ExperimentPlan& plan, const std::vector<ConfigOutcome
     << RCT_GIT_COMMIT << "\",\n  \"versions\": {\"sundials\": \"" << SUNDIALS_VERSION
     << "\", \"nlopt\": \"" << major << "." << minor << "." << bugfix << "\", \"eigen\": \""
     << EIGEN_WORLD_VERSION << "." << EIGEN_MAJOR_VERSION << "." << EIGEN_MINOR_VERSION
-    << "\"},\n  \"wall_s\": " << fmt(wall_s) << ",\n  \"tuner\": {\"log10_lo\": "
-    << fmt(plan.tuner.log10_lo) << ", \"log10_hi\": " << fmt(plan.tuner.log10_hi)
+    << "\"},\n  \"wall_s\": " << fmt(wall_s)
+    << ",\n  \"tuner\": {\"log10_lo\": " << fmt(plan.tuner.log10_lo)
+    << ", \"log10_hi\": " << fmt(plan.tuner.log10_hi)
     << ", \"global\": \"GN_DIRECT_L\", \"global_evals\": " << plan.tuner.global_evals
     << ", \"local\": \"LN_BOBYQA\", \"local_evals\": " << plan.tuner.local_evals
     << ", \"objective\": " << json_string(plan.tuner.objective) << "},\n  \"configurations\": [\n";
@@ -518,7 +527,8 @@ std::string run_json(const ExperimentPlan& plan, const std::vector<ConfigOutcome
       << ", \"tune_evaluations\": " << out[i].tune_evaluations << ", \"parameters\": {";
     bool first = true;
     for (const ParameterSpec& p : parameter_specs()) {
-      s << (first ? "" : ", ") << json_string(p.key) << ": " << json_string(get_parameter(resolved, p.key));
+      s << (first ? "" : ", ") << json_string(p.key) << ": "
+        << json_string(get_parameter(resolved, p.key));
       first = false;
     }
     s << "}}" << (i + 1 < plan.configs.size() ? "," : "") << "\n";

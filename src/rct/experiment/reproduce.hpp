@@ -23,9 +23,9 @@ struct PaperValues {
 struct TableConfig {
   int table = 0;
   std::string gains, scheme, signal;
-  bool tuned = false;          ///< eta tuned, else fixed_eta
+  bool tuned = false;  ///< eta tuned, else fixed_eta
   double fixed_eta = 0.0;
-  RunConfig config;            ///< fully resolved (base + overrides + the row's own keys)
+  RunConfig config;  ///< fully resolved (base + overrides + the row's own keys)
   std::optional<PaperValues> paper;
 };
 
@@ -37,12 +37,13 @@ struct ExperimentPlan {
 
 /// Reads and validates an experiment file (see experiments/paper.toml); `overrides` (--set)
 /// apply to every configuration after [base]. Throws ConfigError with file, line and key.
-ExperimentPlan load_plan(const std::filesystem::path& file, const std::vector<Assignment>& overrides);
+ExperimentPlan load_plan(const std::filesystem::path& file,
+                         const std::vector<Assignment>& overrides);
 
 /// The outcome of one configuration.
 struct ConfigOutcome {
-  double eta = std::nan("");   ///< the eta used (tuned or fixed); NaN without network
-  RunResult run;               ///< at eta
+  double eta = std::nan("");  ///< the eta used (tuned or fixed); NaN without network
+  RunResult run;              ///< at eta
   int tune_evaluations = 0;
   bool tune_found = true;
   std::optional<RunResult> paper_eta_run;  ///< at the paper's own eta and alpha

@@ -1,10 +1,9 @@
 // A one-hidden-layer perceptron trained online by back-propagation with momentum (eq. 17).
 #pragma once
 
+#include <Eigen/Dense>
 #include <cstdint>
 #include <string>
-
-#include <Eigen/Dense>
 
 namespace rct {
 
@@ -59,8 +58,8 @@ class Mlp {
   MlpParams p_;
   Eigen::Index n1_;
   Eigen::VectorXd w_, dw_;
-  Eigen::VectorXd x_;   // [x; 1]
-  Eigen::VectorXd h_;   // [sigma(W1 x); 1]
+  Eigen::VectorXd x_;  // [x; 1]
+  Eigen::VectorXd h_;  // [sigma(W1 x); 1]
   Eigen::VectorXd y_;
   Eigen::VectorXd delta_;  // hidden back-propagated error
 };

@@ -79,8 +79,8 @@ VecN<N> rotor_inertia(const SerialChain<N>& chain) {
   VecN<N> j = VecN<N>::Zero();
   if (!chain.include_motor_inertia) return j;
   for (int i = 0; i < N; ++i)
-    j[i] = chain.links[i].motor_inertia_kgm2 * chain.links[i].gear_ratio *
-           chain.links[i].gear_ratio;
+    j[i] =
+        chain.links[i].motor_inertia_kgm2 * chain.links[i].gear_ratio * chain.links[i].gear_ratio;
   return j;
 }
 
@@ -89,7 +89,8 @@ template <int N>
 MatN<N> mass_matrix(const SerialChain<N>& chain, const ChainFrames<N>& f) {
   MatN<N> d;
   const VecN<N> zero = VecN<N>::Zero();
-  for (int j = 0; j < N; ++j) d.col(j) = rne_links<N>(chain, f, zero, VecN<N>::Unit(j), Vec3::Zero());
+  for (int j = 0; j < N; ++j)
+    d.col(j) = rne_links<N>(chain, f, zero, VecN<N>::Unit(j), Vec3::Zero());
   // Symmetrise: the columns agree to rounding; exact symmetry keeps LLT well defined.
   d = 0.5 * (d + d.transpose()).eval();
   d.diagonal() += rotor_inertia(chain);

@@ -21,14 +21,14 @@ struct LinkParams {
   double theta_offset_rad = 0.0;
 
   double mass_kg = 0.0;
-  Vec3 com_m = Vec3::Zero();            ///< centre of mass in frame i
-  Mat3 inertia_kgm2 = Mat3::Zero();     ///< inertia tensor about the centre of mass, in frame i
+  Vec3 com_m = Vec3::Zero();         ///< centre of mass in frame i
+  Mat3 inertia_kgm2 = Mat3::Zero();  ///< inertia tensor about the centre of mass, in frame i
 
-  double motor_inertia_kgm2 = 0.0;      ///< Jm, motor side
-  double gear_ratio = 1.0;              ///< G: motor speed = G * joint speed (sign kept)
-  double viscous_motor = 0.0;           ///< B, motor side [N m s/rad]
-  double coulomb_pos_motor = 0.0;       ///< Tc+, motor side [N m], acts for qdot > 0
-  double coulomb_neg_motor = 0.0;       ///< Tc-, motor side [N m] (negative), acts for qdot < 0
+  double motor_inertia_kgm2 = 0.0;  ///< Jm, motor side
+  double gear_ratio = 1.0;          ///< G: motor speed = G * joint speed (sign kept)
+  double viscous_motor = 0.0;       ///< B, motor side [N m s/rad]
+  double coulomb_pos_motor = 0.0;   ///< Tc+, motor side [N m], acts for qdot > 0
+  double coulomb_neg_motor = 0.0;   ///< Tc-, motor side [N m] (negative), acts for qdot < 0
 };
 
 template <int N>

@@ -10,10 +10,12 @@ struct Feedforward : Scheme {
   void apply(const Eigen::VectorXd& y, Compensation& c) const override {
     c.phi_tau = y.head<kJoints>();
   }
-  void output_error(const JointVec& s, const Gains&, OutputError, Eigen::VectorXd& e) const override {
+  void output_error(const JointVec& s, const Gains&, OutputError,
+                    Eigen::VectorXd& e) const override {
     e.head<kJoints>() = s;
   }
 };
 }  // namespace
-RCT_REGISTER_SCHEME(Feedforward, "feedforward", "network adds phi_tau to the computed torque (n outputs)");
+RCT_REGISTER_SCHEME(Feedforward, "feedforward",
+                    "network adds phi_tau to the computed torque (n outputs)");
 }  // namespace rct

@@ -36,8 +36,8 @@ using SchemeRegistry = Registry<Scheme>;
 /// The registry of schemes (A, B, C, feedforward, uncompensated, and any a program adds).
 SchemeRegistry& schemes();
 
-#define RCT_REGISTER_SCHEME(Type, name, description)                   \
-  [[maybe_unused]] static const bool rct_registered_scheme_##Type =     \
+#define RCT_REGISTER_SCHEME(Type, name, description)                \
+  [[maybe_unused]] static const bool rct_registered_scheme_##Type = \
       ::rct::schemes().add(name, description, [] { return std::make_unique<Type>(); })
 
 }  // namespace rct

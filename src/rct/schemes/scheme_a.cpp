@@ -7,5 +7,6 @@ struct SchemeA : ReferenceCompensation {
   SchemeA() : ReferenceCompensation({true, true, true}) {}
 };
 }  // namespace
-RCT_REGISTER_SCHEME(SchemeA, "A", "RCT: network adds phi_a, phi_d, phi_q to the reference (3n outputs)");
+RCT_REGISTER_SCHEME(SchemeA, "A",
+                    "RCT: network adds phi_a, phi_d, phi_q to the reference (3n outputs)");
 }  // namespace rct

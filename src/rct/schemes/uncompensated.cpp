@@ -9,5 +9,6 @@ struct Uncompensated : Scheme {
   void output_error(const JointVec&, const Gains&, OutputError, Eigen::VectorXd&) const override {}
 };
 }  // namespace
-RCT_REGISTER_SCHEME(Uncompensated, "uncompensated", "computed torque on the nominal model, no network");
+RCT_REGISTER_SCHEME(Uncompensated, "uncompensated",
+                    "computed torque on the nominal model, no network");
 }  // namespace rct

@@ -9,5 +9,6 @@ struct SignalV : TrainingSignal {
   }
 };
 }  // namespace
-RCT_REGISTER_SIGNAL(SignalV, "v", "eps_dd + K_D eps_d + K_P eps (finite-difference acceleration, eq. 7)");
+RCT_REGISTER_SIGNAL(SignalV, "v",
+                    "eps_dd + K_D eps_d + K_P eps (finite-difference acceleration, eq. 7)");
 }  // namespace rct

@@ -22,8 +22,8 @@ class TrainingSignal {
 using SignalRegistry = Registry<TrainingSignal>;
 SignalRegistry& training_signals();
 
-#define RCT_REGISTER_SIGNAL(Type, name, description)                 \
-  [[maybe_unused]] static const bool rct_registered_signal_##Type =   \
+#define RCT_REGISTER_SIGNAL(Type, name, description)                \
+  [[maybe_unused]] static const bool rct_registered_signal_##Type = \
       ::rct::training_signals().add(name, description, [] { return std::make_unique<Type>(); })
 
 }  // namespace rct

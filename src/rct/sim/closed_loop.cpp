@@ -82,8 +82,7 @@ RunResult run_closed_loop(const RunConfig& cfg, SampleObserver* observer) {
 
     // Learn from the error that the last output produced, at that output's activations.
     if (net && k > 0) {
-      scheme->output_error(signal->compute(err, cfg.gains), cfg.gains, cfg.output_error,
-                           out_error);
+      scheme->output_error(signal->compute(err, cfg.gains), cfg.gains, cfg.output_error, out_error);
       net->learn(out_error, cfg.eta, cfg.alpha);
     }
 
@@ -111,7 +110,8 @@ RunResult run_closed_loop(const RunConfig& cfg, SampleObserver* observer) {
     if (!plant.advance(rec.tau, double(k + 1) * T)) {
       result.diverged = true;
       result.diverged_at_s = t;
-      result.message = diverged_message(t, plant.error().empty() ? "non-finite state" : plant.error());
+      result.message =
+          diverged_message(t, plant.error().empty() ? "non-finite state" : plant.error());
       break;
     }
     qd_prev = qd;

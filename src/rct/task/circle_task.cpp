@@ -19,8 +19,7 @@ constexpr double kMinJacobianDet = 5e-3;
 
 CircleTask::CircleTask(const Chain3& chain, const CircleParams& params)
     : chain_(chain), params_(params) {
-  if (!(params.diameter_m > 0.0))
-    throw std::invalid_argument("circle diameter must be positive");
+  if (!(params.diameter_m > 0.0)) throw std::invalid_argument("circle diameter must be positive");
   if (!(params.period_s > 0.0)) throw std::invalid_argument("circle period must be positive");
   if (!(params.tilt_axis.norm() > 0.0))
     throw std::invalid_argument("circle tilt axis must be non-zero");
@@ -41,8 +40,8 @@ CircleTask::CircleTask(const Chain3& chain, const CircleParams& params)
     const double det = position_jacobian(chain_, f).determinant();
     if (std::abs(det) < kMinJacobianDet) {
       std::ostringstream s;
-      s << "circle passes too close to a singularity at t = " << t << " s (|det J| = "
-        << std::abs(det) << " m^3)";
+      s << "circle passes too close to a singularity at t = " << t
+        << " s (|det J| = " << std::abs(det) << " m^3)";
       throw UnreachableTarget(s.str());
     }
   }

@@ -68,7 +68,8 @@ TuneResult tune_eta(const EtaObjective& f, const TunerParams& p, double run_leng
   nlopt::srand(1);  // NLopt's random state is per thread; the chosen algorithms do not use it
   Search s{f, p, run_length_s, {}, {}};
   s.optimise(nlopt::GN_DIRECT_L, p.global_evals, 0.5 * (p.log10_lo + p.log10_hi));
-  const double start = s.result.found ? std::log10(s.result.best.eta) : 0.5 * (p.log10_lo + p.log10_hi);
+  const double start =
+      s.result.found ? std::log10(s.result.best.eta) : 0.5 * (p.log10_lo + p.log10_hi);
   // Keep BOBYQA's trust region inside the bounds.
   s.optimise(nlopt::LN_BOBYQA, p.local_evals,
              std::clamp(start, p.log10_lo + 1e-6, p.log10_hi - 1e-6));

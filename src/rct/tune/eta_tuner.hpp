@@ -24,7 +24,7 @@ struct TuneEvaluation {
   double objective = 0.0;  ///< the measure (NaN when diverged)
   bool diverged = false;
   double diverged_at_s = 0.0;
-  double score = 0.0;      ///< what NLopt saw: log10(objective), or the divergence penalty
+  double score = 0.0;  ///< what NLopt saw: log10(objective), or the divergence penalty
 };
 
 struct TuneResult {

@@ -1,0 +1,200 @@
+// The eta tuner on synthetic objectives, and experiment-file validation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "rct/experiment/reproduce.hpp"
+#include "rct/tune/eta_tuner.hpp"
+
+namespace rct {
+namespace {
+
+// A rippled valley in log10(eta) with its global minimum at 1e-3 and a diverging side above
+// 10^-2.3 (the shape measured on the real loop: the optimum sits just below the divergence edge).
+TuneEvaluation synthetic(double eta) {
+  const double x = std::log10(eta);
+  TuneEvaluation e;
+  e.eta = eta;
+  if (x > -2.3) {
+    e.diverged = true;
+    e.diverged_at_s = 8.0 * std::exp(-(x + 2.3) * 4);  // diverges sooner the larger eta
+    e.objective = std::nan("");
+    return e;
+  }
+  e.objective = std::pow(10.0, 0.5 * (x + 3) * (x + 3) + 0.15 * std::sin(9 * x)) * 1e-6;
+  return e;
+}
+
+TEST(EtaTuner, FindsTheKnownMinimumBesideADivergingSide) {
+  int calls = 0;
+  const TuneResult r = tune_eta(
+      [&calls](double eta) {
+        ++calls;
+        return synthetic(eta);
+      },
+      TunerParams{}, 8.0);
+  ASSERT_TRUE(r.found);
+  // The true minimum of the rippled function on a fine grid.
+  double best_x = 0, best = 1e300;
+  for (int i = 0; i <= 500000; ++i) {
+    const double x = -6 + 5.0 * i / 500000;
+    const TuneEvaluation e = synthetic(std::pow(10.0, x));
+    if (!e.diverged && e.objective < best) best = e.objective, best_x = x;
+  }
+  EXPECT_NEAR(std::log10(r.best.eta), best_x, 0.02);
+  EXPECT_LT(r.best.objective, best * 1.05);
+  EXPECT_EQ(r.evaluations, calls);  // cached: no point is simulated twice
+  EXPECT_LE(calls, TunerParams{}.global_evals + TunerParams{}.local_evals);
+  bool saw_divergence = false;
+  for (const TuneEvaluation& e : r.trace) {
+    EXPECT_TRUE(std::isfinite(e.score));  // NLopt never sees NaN or inf
+    saw_divergence = saw_divergence || e.diverged;
+  }
+  EXPECT_TRUE(saw_divergence);
+}
+
+TEST(EtaTuner, ReportsWhenEveryEtaDiverges) {
+  const TuneResult r = tune_eta(
+      [](double eta) {
+        TuneEvaluation e;
+        e.eta = eta;
+        e.diverged = true;
+        e.objective = std::nan("");
+        return e;
+      },
+      TunerParams{}, 8.0);
+  EXPECT_FALSE(r.found);
+}
+
+// Malformed experiment files, each with the message it must give (file, line, key).
+struct BadPlan {
+  const char* name;
+  const char* text;
+  const char* message;
+};
+
+class ExperimentValidation : public ::testing::TestWithParam<BadPlan> {};
+
+TEST_P(ExperimentValidation, RejectsWithFileLineAndKey) {
+  const auto dir = std::filesystem::temp_directory_path() / "rct_plan_test";
+  std::filesystem::create_directories(dir);
+  const auto file = dir / (std::string(GetParam().name) + ".toml");
+  std::ofstream(file) << GetParam().text;
+  try {
+    load_plan(file, {});
+    FAIL() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(GetParam().message), std::string::npos) << e.what();
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Table, ExperimentValidation,
+    ::testing::Values(
+        BadPlan{"unknown_top", "bogus = 1\n", ".toml:1: unknown key 'bogus'"},
+        BadPlan{"no_configs", "[base]\n", "expected [[config]] entries"},
+        BadPlan{"unknown_param",
+                "[base]\n\"sim.bogus\" = 1\n[[config]]\ntable=1\ngains=\"high\"\nscheme=\"A\"\n",
+                ".toml:2: unknown parameter 'sim.bogus'"},
+        BadPlan{
+            "wrong_type",
+            "[base]\n\"sim.cycles\" = \"two\"\n[[config]]\ntable=1\ngains=\"high\"\nscheme=\"A\"\n",
+            ".toml:2: sim.cycles: 'two' is not a whole number"},
+        BadPlan{"bad_scheme", "[[config]]\ntable = 1\ngains = \"high\"\nscheme = \"D\"\n",
+                ".toml:4: config.scheme: unknown scheme 'D'"},
+        BadPlan{"bad_gains", "[[config]]\ntable = 1\ngains = \"medium\"\nscheme = \"A\"\n",
+                "gain set 'medium' is not one of: high, low"},
+        BadPlan{"bad_eta", "[[config]]\ntable = 1\ngains = \"high\"\nscheme = \"A\"\neta = -1\n",
+                ".toml:5: config.eta: expected \"tuned\" or a number >= 0"},
+        BadPlan{"unknown_row_key",
+                "[[config]]\ntable = 1\ngains = \"high\"\nscheme = \"A\"\nspeed = 3\n",
+                ".toml:5: config.speed: unknown key"},
+        BadPlan{"bad_bounds",
+                "[tuner]\nlog10_lo = -1\nlog10_hi = "
+                "-3\n[[config]]\ntable=1\ngains=\"high\"\nscheme=\"A\"\n",
+                "log10_lo must be below log10_hi"},
+        BadPlan{"negative_gain",
+                "[base]\n\"gains.kp\" = -3\n[[config]]\ntable=1\ngains=\"high\"\nscheme=\"A\"\nset "
+                "= {\"gains.kp\" = -3}\n",
+                "gains.kp: must be positive"},
+        BadPlan{"syntax", "[[config]\n", ".toml:1: "}));
+
+TEST(ExperimentPlan, PaperFileDeclaresTheThreeTablesWithThePapersValues) {
+  const ExperimentPlan plan =
+      load_plan(std::filesystem::path(RCT_SOURCE_DIR) / "experiments" / "paper.toml", {});
+  ASSERT_EQ(plan.configs.size(), 16u);
+  int with_paper = 0;
+  for (const TableConfig& c : plan.configs) {
+    with_paper += c.paper.has_value();
+    EXPECT_EQ(c.config.alpha, 0.9);
+    EXPECT_EQ(c.tuned, c.scheme != "uncompensated");
+  }
+  EXPECT_EQ(with_paper, 16);
+  EXPECT_DOUBLE_EQ(plan.configs[0].paper->ep, 0.00043);   // Table 1, Scheme A
+  EXPECT_DOUBLE_EQ(plan.configs[9].paper->ep, 252.2535);  // Table 2, uncompensated
+}
+
+}  // namespace
+}  // namespace rct
+
+namespace rct {
+namespace {
+
+std::vector<std::vector<std::string>> read_csv(const std::filesystem::path& f) {
+  std::ifstream in(f);
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> cells;
+    std::stringstream s(line);
+    for (std::string c; std::getline(s, c, ',');) cells.push_back(c);
+    if (!line.empty() && line.back() == ',') cells.emplace_back();
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+// Golden output (the SUNDIALS examples' habit): a shortened reproduction against the CSV it
+// produced when it was checked in. Text cells must match exactly; numbers to 1e-6 relative, which
+// admits last-bit differences of another libm amplified by online learning, but not a change of
+// model, controller, learning rule, tuner or measures.
+TEST(Reproduce, ShortenedRunMatchesItsGoldenCsv) {
+  const std::filesystem::path data(RCT_TEST_DATA_DIR);
+  const ExperimentPlan plan = load_plan(data / "short_reproduce.toml", {});
+  const auto out = std::filesystem::temp_directory_path() / "rct_golden_test";
+  std::filesystem::remove_all(out);
+  write_reproduction(out, plan, run_plan(plan, 2, nullptr), 0.0);
+  const auto got = read_csv(out / "table1.csv");
+  const auto want = read_csv(data / "short_reproduce_golden.csv");
+  ASSERT_EQ(got.size(), want.size());
+  for (std::size_t r = 0; r < want.size(); ++r) {
+    ASSERT_EQ(got[r].size(), want[r].size()) << "row " << r;
+    for (std::size_t c = 0; c < want[r].size(); ++c) {
+      const std::string& w = want[r][c];
+      char* end = nullptr;
+      const double wv = std::strtod(w.c_str(), &end);
+      if (r > 0 && !w.empty() && end == w.c_str() + w.size() && std::isfinite(wv)) {
+        const double gv = std::stod(got[r][c]);
+        EXPECT_NEAR(gv, wv, 1e-6 * std::abs(wv)) << want[0][c] << ", row " << r;
+      } else {
+        EXPECT_EQ(got[r][c], w) << want[0][c] << ", row " << r;
+      }
+    }
+  }
+}
+
+TEST(Reproduce, JobCountDoesNotChangeResults) {
+  const ExperimentPlan plan =
+      load_plan(std::filesystem::path(RCT_TEST_DATA_DIR) / "short_reproduce.toml", {});
+  const auto a = run_plan(plan, 1, nullptr), b = run_plan(plan, 2, nullptr);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].run.metrics.position.sum_squared(), b[i].run.metrics.position.sum_squared());
+    EXPECT_TRUE(a[i].eta == b[i].eta || (std::isnan(a[i].eta) && std::isnan(b[i].eta)));
+  }
+}
+
+}  // namespace
+}  // namespace rct
