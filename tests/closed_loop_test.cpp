@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "rct/robot/dynamics.hpp"
+#include "test_util.hpp"
 
 namespace rct {
 namespace {
@@ -146,12 +147,7 @@ TEST(ClosedLoop, AgreesWithAnIndependentFixedStepRk4Loop) {
       return forward_dynamics(plant, a, b, tau);
     };
     for (int s = 0; s < sub; ++s) {
-      const JointVec k1q = qd, k1v = acc(q, qd);
-      const JointVec k2q = qd + 0.5 * h * k1v, k2v = acc(q + 0.5 * h * k1q, k2q);
-      const JointVec k3q = qd + 0.5 * h * k2v, k3v = acc(q + 0.5 * h * k2q, k3q);
-      const JointVec k4q = qd + h * k3v, k4v = acc(q + h * k3q, k4q);
-      q += h / 6 * (k1q + 2 * k2q + 2 * k3q + k4q);
-      qd += h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
+      test::rk4_step(acc, q, qd, h);
     }
   }
   EXPECT_LT(dev, 1e-6);

@@ -16,4 +16,15 @@ VecN<N> random_vec(std::mt19937_64& rng, double scale) {
   return v;
 }
 
+/// One classic RK4 step of q'' = acc(q, qd) with step h: an integrator independent of CVODE.
+template <class Acc>
+void rk4_step(const Acc& acc, JointVec& q, JointVec& qd, double h) {
+  const JointVec k1q = qd, k1v = acc(q, qd);
+  const JointVec k2q = qd + 0.5 * h * k1v, k2v = acc(JointVec(q + 0.5 * h * k1q), k2q);
+  const JointVec k3q = qd + 0.5 * h * k2v, k3v = acc(JointVec(q + 0.5 * h * k2q), k3q);
+  const JointVec k4q = qd + h * k3v, k4v = acc(JointVec(q + h * k3q), k4q);
+  q += h / 6 * (k1q + 2 * k2q + 2 * k3q + k4q);
+  qd += h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
+}
+
 }  // namespace rct::test

@@ -6,6 +6,7 @@
 #include <map>
 
 #include "rct/io/atomic_file.hpp"
+#include "rct/io/number_text.hpp"
 #include "rct/signals/training_signal.hpp"
 
 namespace rct {
@@ -17,21 +18,6 @@ struct Access {
   std::function<void(RunConfig&, const std::string&)> set;
   std::function<std::string(const RunConfig&)> get;
 };
-
-std::string trim(const std::string& s) {
-  const auto a = s.find_first_not_of(" \t");
-  if (a == std::string::npos) return "";
-  return s.substr(a, s.find_last_not_of(" \t") - a + 1);
-}
-
-double to_double(const std::string& text) {
-  const std::string s = trim(text);
-  double v = 0.0;
-  const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (s.empty() || ec != std::errc() || p != s.data() + s.size() || !std::isfinite(v))
-    throw std::invalid_argument("'" + text + "' is not a finite number");
-  return v;
-}
 
 long to_long(const std::string& text) {
   const std::string s = trim(text);
@@ -50,14 +36,7 @@ bool to_bool(const std::string& text) {
 }
 
 Vec3 to_vec3(const std::string& text) {
-  std::vector<double> v;
-  std::size_t start = 0;
-  while (true) {
-    const auto end = text.find(',', start);
-    v.push_back(to_double(text.substr(start, end == std::string::npos ? end : end - start)));
-    if (end == std::string::npos) break;
-    start = end + 1;
-  }
+  const std::vector<double> v = parse_number_list(text);
   if (v.size() == 1) return Vec3::Constant(v[0]);
   if (v.size() != 3) throw std::invalid_argument("'" + text + "' needs 1 or 3 numbers");
   return Vec3(v[0], v[1], v[2]);
@@ -78,10 +57,10 @@ std::string from_gain(const JointVec& g) {
   return (g.array() == g[0]).all() ? format_double(g[0]) : from_vec3(g);
 }
 
-#define RCT_NUM(key, field, doc)                                                    \
-  Access {                                                                          \
-    {key, doc}, [](RunConfig& c, const std::string& v) { c.field = to_double(v); }, \
-        [](const RunConfig& c) { return format_double(c.field); }                   \
+#define RCT_NUM(key, field, doc)                                                       \
+  Access {                                                                             \
+    {key, doc}, [](RunConfig& c, const std::string& v) { c.field = parse_finite(v); }, \
+        [](const RunConfig& c) { return format_double(c.field); }                      \
   }
 #define RCT_INT(key, field, doc)                                                             \
   Access {                                                                                   \

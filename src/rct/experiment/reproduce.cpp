@@ -1,6 +1,5 @@
 #include "rct/experiment/reproduce.hpp"
 
-#include <cvode/cvode.h>
 #include <sundials/sundials_config.h>
 
 #include <atomic>
@@ -183,10 +182,12 @@ ExperimentPlan load_plan(const std::filesystem::path& file,
     }
     if (tc.table == 0 || tc.gains.empty() || tc.scheme.empty())
       throw ConfigError(at + ": config needs table, gains and scheme");
+    tc.network = schemes().make(tc.scheme)->output_count() > 0;
+    tc.tuned = tc.tuned && tc.network;
     std::vector<Assignment> fixed = {{"gains.set", tc.gains, at + ": config.gains"},
                                      {"scheme", tc.scheme, at + ": config.scheme"}};
     if (!tc.signal.empty()) fixed.push_back({"signal", tc.signal, at + ": config.signal"});
-    if (!tc.tuned && tc.scheme != "uncompensated")
+    if (!tc.tuned && tc.network)
       fixed.push_back({"learning.eta", format_double(tc.fixed_eta), at + ": config.eta"});
     apply_assignments(tc.config, fixed);
     apply_assignments(tc.config, own);
@@ -196,13 +197,11 @@ ExperimentPlan load_plan(const std::filesystem::path& file,
     } catch (const ConfigError& e) {
       throw ConfigError(at + ": " + e.what());
     }
-    if (tc.scheme == "uncompensated") tc.tuned = false;
-    if (const auto it = paper.find(paper_key(tc.table, tc.gains, tc.scheme, tc.signal));
+    // Without a network the training signal does not apply: the paper's row has none.
+    if (const auto it =
+            paper.find(paper_key(tc.table, tc.gains, tc.scheme, tc.network ? tc.signal : ""));
         it != paper.end())
       tc.paper = it->second;
-    else if (const auto it2 = paper.find(paper_key(tc.table, tc.gains, tc.scheme, ""));
-             it2 != paper.end() && tc.scheme == "uncompensated")
-      tc.paper = it2->second;
     plan.configs.push_back(tc);
   }
   return plan;
@@ -220,7 +219,6 @@ std::string identity(const TableConfig& c) {
 ConfigOutcome run_one(const TableConfig& tc, const TunerParams& tuner, std::atomic<long>& evals) {
   ConfigOutcome o;
   RunConfig cfg = tc.config;
-  const bool network = schemes().make(cfg.scheme)->output_count() > 0;
   if (tc.tuned) {
     const TuneResult t = tune_config(cfg, tuner);
     evals += t.evaluations;
@@ -229,10 +227,10 @@ ConfigOutcome run_one(const TableConfig& tc, const TunerParams& tuner, std::atom
     // Every eta diverged: report the run at the lower bound (it diverges too) as the result.
     cfg.eta = t.found ? t.best.eta : std::pow(10.0, tuner.log10_lo);
   }
-  if (network) o.eta = cfg.eta;
+  if (tc.network) o.eta = cfg.eta;
   o.run = run_closed_loop(cfg);
   ++evals;
-  if (network && tc.paper && tc.paper->eta) {
+  if (tc.network && tc.paper && tc.paper->eta) {
     RunConfig p = tc.config;
     p.eta = *tc.paper->eta;
     if (tc.paper->alpha) p.alpha = *tc.paper->alpha;
@@ -323,7 +321,7 @@ std::string table_csv(const ExperimentPlan& plan, const std::vector<ConfigOutcom
       eta = *c.paper->eta;
       if (c.paper->alpha) alpha = *c.paper->alpha;
     }
-    const bool network = !std::isnan(out[i].eta);
+    const bool network = c.network;
     const Measures m = measures_of(c.config, *r);
     const PaperValues p = c.paper.value_or(
         PaperValues{std::nullopt, std::nullopt, std::nan(""), std::nan(""), std::nan("")});
@@ -359,7 +357,7 @@ std::string tables_md(const ExperimentPlan& plan, const std::vector<ConfigOutcom
       const TableConfig& c = plan.configs[i];
       if (c.table != t) continue;
       const Measures m = measures_of(c.config, out[i].run);
-      const bool network = !std::isnan(out[i].eta);
+      const bool network = c.network;
       std::string at_paper = "—";
       if (out[i].paper_eta_run) {
         const Measures pm = measures_of(c.config, *out[i].paper_eta_run);
@@ -388,8 +386,8 @@ struct Lookup {
     for (std::size_t i = 0; i < plan.configs.size(); ++i) {
       const TableConfig& c = plan.configs[i];
       if (c.gains != gains || c.scheme != scheme) continue;
-      if (scheme != "uncompensated" && c.signal != signal) continue;
-      if (paper_eta && scheme != "uncompensated") {
+      if (c.network && c.signal != signal) continue;
+      if (paper_eta && c.network) {
         if (!out[i].paper_eta_run) continue;
         return measure(c.config, *out[i].paper_eta_run, "Ep");
       }
@@ -522,7 +520,7 @@ std::string run_json(const ExperimentPlan& plan, const std::vector<ConfigOutcome
   for (std::size_t i = 0; i < plan.configs.size(); ++i) {
     const TableConfig& c = plan.configs[i];
     RunConfig resolved = c.config;
-    if (!std::isnan(out[i].eta)) resolved.eta = out[i].eta;
+    if (c.network) resolved.eta = out[i].eta;
     s << "    {\"table\": " << c.table << ", \"eta_tuned\": " << (c.tuned ? "true" : "false")
       << ", \"tune_evaluations\": " << out[i].tune_evaluations << ", \"parameters\": {";
     bool first = true;

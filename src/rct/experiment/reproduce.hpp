@@ -23,7 +23,8 @@ struct PaperValues {
 struct TableConfig {
   int table = 0;
   std::string gains, scheme, signal;
-  bool tuned = false;  ///< eta tuned, else fixed_eta
+  bool network = false;  ///< the scheme has a network (else signal and eta do not apply)
+  bool tuned = false;    ///< eta tuned, else fixed_eta
   double fixed_eta = 0.0;
   RunConfig config;  ///< fully resolved (base + overrides + the row's own keys)
   std::optional<PaperValues> paper;

@@ -60,8 +60,9 @@ RunResult run_closed_loop(const RunConfig& cfg, SampleObserver* observer) {
   JointVec qd_prev = plant.qd();
   for (long k = 0; k <= n_total; ++k) {
     const double t = double(k) * T;  // computed, never accumulated
-    const JointReference ref = task.joint(t);
-    const Vec3 x_d = task.cartesian(t).x;
+    const CartesianReference cart = task.cartesian(t);
+    const JointReference ref = task.joint(cart);
+    const Vec3& x_d = cart.x;
     const JointVec q = plant.q(), qd = plant.qd();
     TrackingError err{ref.q - q, ref.qd - qd, JointVec::Zero()};
     if (k > 0) err.edd = ref.qdd - (qd - qd_prev) / T;
@@ -86,7 +87,9 @@ RunResult run_closed_loop(const RunConfig& cfg, SampleObserver* observer) {
       net->learn(out_error, cfg.eta, cfg.alpha);
     }
 
-    SampleRecord rec{t, &ref, &x_d, q, qd, x, JointVec::Constant(std::nan("")), nullptr};
+    SampleRecord rec{
+        t,      &ref, &x_d, q, qd, x, JointVec::Constant(std::numeric_limits<double>::quiet_NaN()),
+        nullptr};
     if (k == n_total) {
       if (observer) observer->on_sample(rec);
       break;

@@ -59,8 +59,7 @@ CartesianReference CircleTask::cartesian(double t_s) const {
   return ref;
 }
 
-JointReference CircleTask::joint(double t_s) const {
-  const CartesianReference x = cartesian(t_s);
+JointReference CircleTask::joint(const CartesianReference& x) const {
   JointReference ref;
   ref.q = puma_inverse_kinematics(chain_, x.x, params_.branch, &q_start_);
   ChainFrames<kJoints> f;

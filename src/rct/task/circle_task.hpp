@@ -42,7 +42,9 @@ class CircleTask {
   CircleTask(const Chain3& chain, const CircleParams& params);
 
   CartesianReference cartesian(double t_s) const;
-  JointReference joint(double t_s) const;
+  JointReference joint(double t_s) const { return joint(cartesian(t_s)); }
+  /// The joint reference of a Cartesian point of this circle (IK on this task's branch).
+  JointReference joint(const CartesianReference& x) const;
   const CircleParams& params() const { return params_; }
   /// Unit vectors spanning the circle's plane, and its normal.
   const Vec3& u() const { return u_; }

@@ -1,0 +1,19 @@
+// Numbers read from text (command line, experiment files), strictly: no trailing garbage, no
+// NaN or infinity.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace rct {
+
+/// Surrounding blanks (spaces, tabs) removed.
+std::string trim(const std::string& s);
+
+/// A finite number; throws std::invalid_argument "'text' is not a finite number".
+double parse_finite(const std::string& text);
+
+/// "a,b,c" -> {a, b, c}; throws std::invalid_argument naming the first bad item.
+std::vector<double> parse_number_list(const std::string& text);
+
+}  // namespace rct
