@@ -16,4 +16,5 @@ file(GLOB RCT_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cp
 add_executable(rct_cli ${RCT_CLI_SOURCES})
 set_target_properties(rct_cli PROPERTIES OUTPUT_NAME rct RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_libraries(rct_cli PRIVATE ${RCT_LIB} CLI11::CLI11 tomlplusplus::tomlplusplus)
-target_compile_definitions(rct_cli PRIVATE RCT_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(rct_cli PRIVATE RCT_VERSION="${PROJECT_VERSION}"
+                                           RCT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

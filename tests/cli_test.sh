@@ -73,6 +73,19 @@ printf '[[config]]\ntable = 1\ngains = "high"\nscheme = "Z"\n' >"$tmp/badplan.to
 bad reproduce_bad_scheme "badplan.toml:4: config.scheme: unknown scheme 'Z'" "$rct" reproduce --experiment "$tmp/badplan.toml" --out "$tmp/rep"
 [ ! -e "$tmp/rep" ] || { echo "FAIL bad plan wrote files"; fail=$((fail + 1)); }
 bad reproduce_bad_jobs "--jobs must be at least 1" "$rct" reproduce --jobs 0 --out "$tmp/rep"
+ok reproduce_no_plots "$rct" reproduce --experiment "$src/tests/data/short_reproduce.toml" --out "$tmp/rp" --no-plots --quiet
+[ -e "$tmp/rp/table1.csv" ] && [ -e "$tmp/rp/timeseries/table1_uncompensated.csv" ] && [ ! -e "$tmp/rp/figures" ] ||
+  { echo "FAIL reproduce --no-plots files"; fail=$((fail + 1)); }
+ok reproduce_no_python "$rct" reproduce --experiment "$src/tests/data/short_reproduce.toml" --out "$tmp/rq" --quiet --python "$tmp/no-python"
+grep -q "warning: figures not drawn" "$tmp/err" && [ -e "$tmp/rq/table1.csv" ] ||
+  { echo "FAIL reproduce without python: $(cat "$tmp/err")"; fail=$((fail + 1)); }
+# The plot script itself, wherever Debian's matplotlib is installed (the project's install step).
+if /usr/bin/python3 -c 'import matplotlib' 2>/dev/null; then
+  ok plot_script /usr/bin/python3 "$src/plots/reproduce_figures.py" "$tmp/rq"
+  [ -s "$tmp/rq/figures/ep_ours_vs_paper.png" ] || { echo "FAIL plot script output"; fail=$((fail + 1)); }
+fi
+bad reproduce_bad_plots_dir "plot script .* not found" "$rct" reproduce --experiment "$src/tests/data/short_reproduce.toml" --out "$tmp/rr" --quiet --plots-dir "$tmp"
+[ ! -e "$tmp/rr" ] || { echo "FAIL missing plot script still ran"; fail=$((fail + 1)); }
 
 echo "cli: $pass passed, $fail failed"
 ((fail == 0))

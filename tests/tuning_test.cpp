@@ -56,6 +56,42 @@ TEST(EtaTuner, FindsTheKnownMinimumBesideADivergingSide) {
   EXPECT_TRUE(saw_divergence);
 }
 
+TEST(EtaTuner, OtherAlgorithmsAreSelectableByName) {
+  TunerParams p;
+  p.global_algorithm = "GN_DIRECT";
+  p.local_algorithm = "LN_COBYLA";
+  p.global_evals = 24;
+  const TuneResult r = tune_eta(synthetic, p, 8.0);
+  ASSERT_TRUE(r.found);
+  // The basin of the minimum (x = -3, ripple aside), not the diverging side.
+  EXPECT_NEAR(std::log10(r.best.eta), -3.0, 0.3);
+  EXPECT_LE(r.evaluations, 24 + 10);
+}
+
+TEST(EtaTuner, RejectsUnknownOrGradientAlgorithmsAndEmptyBudgets) {
+  const auto message = [](TunerParams p) {
+    try {
+      validate(p);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  TunerParams p;
+  p.global_algorithm = "GN_NOPE";
+  EXPECT_NE(message(p).find("global algorithm 'GN_NOPE'"), std::string::npos) << message(p);
+  p = {};
+  p.local_algorithm = "LD_MMA";  // needs gradients, which a simulation does not give
+  EXPECT_NE(message(p).find("local algorithm 'LD_MMA'"), std::string::npos) << message(p);
+  p = {};
+  p.global_algorithm = "LN_BOBYQA";  // a local algorithm in the global slot
+  EXPECT_NE(message(p).find("GN_"), std::string::npos) << message(p);
+  p = {};
+  p.global_evals = p.local_evals = 0;
+  EXPECT_NE(message(p).find("at least 1"), std::string::npos) << message(p);
+  EXPECT_EQ(message(TunerParams{}), "accepted");
+}
+
 TEST(EtaTuner, ReportsWhenEveryEtaDiverges) {
   const TuneResult r = tune_eta(
       [](double eta) {
@@ -120,7 +156,16 @@ INSTANTIATE_TEST_SUITE_P(
                 "[base]\n\"gains.kp\" = -3\n[[config]]\ntable=1\ngains=\"high\"\nscheme=\"A\"\nset "
                 "= {\"gains.kp\" = -3}\n",
                 "gains.kp: must be positive"},
-        BadPlan{"syntax", "[[config]\n", ".toml:1: "}));
+        BadPlan{
+            "bad_algorithm",
+            "[tuner]\nlocal_algorithm = \"LN_NOPE\"\n[[config]]\ntable=1\ngains=\"high\"\nscheme="
+            "\"A\"\n",
+            ".toml:1: tuner local algorithm 'LN_NOPE'"},
+        BadPlan{"bad_timeseries",
+                "[[config]]\ntable = 1\ngains = \"high\"\nscheme = \"A\"\ntimeseries = 1\n",
+                ".toml:5: config.timeseries: expected true or false"},
+        BadPlan{"syntax", "[[config]\n", ".toml:1: "}),
+    [](const ::testing::TestParamInfo<BadPlan>& i) { return std::string(i.param.name); });
 
 TEST(ExperimentPlan, PaperFileDeclaresTheThreeTablesWithThePapersValues) {
   const ExperimentPlan plan =
@@ -166,6 +211,13 @@ TEST(Reproduce, ShortenedRunMatchesItsGoldenCsv) {
   const auto out = std::filesystem::temp_directory_path() / "rct_golden_test";
   std::filesystem::remove_all(out);
   write_reproduction(out, plan, run_plan(plan, 2, nullptr), 0.0);
+  // The uncompensated row asks for its time series: one cycle (4000 samples and the final one)
+  // every kTimeseriesStride samples, and a header.
+  const auto series = read_csv(out / "timeseries" / "table1_uncompensated.csv");
+  ASSERT_EQ(series.size(), 1u + 4001 / kTimeseriesStride + 1);
+  EXPECT_EQ(series[0][0], "t");
+  EXPECT_EQ(std::stod(series[2][0]), kTimeseriesStride * 1e-3);
+  EXPECT_FALSE(std::filesystem::exists(out / "timeseries" / "table1_B_v.csv"));
   const auto got = read_csv(out / "table1.csv");
   const auto want = read_csv(data / "short_reproduce_golden.csv");
   ASSERT_EQ(got.size(), want.size());

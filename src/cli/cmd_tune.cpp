@@ -18,6 +18,7 @@ struct TuneCommand {
 
 void tune(const TuneCommand& o) {
   const RunConfig cfg = resolve_config(o.run);
+  validate(o.tuner);
   if (schemes().make(cfg.scheme)->output_count() == 0)
     throw std::invalid_argument("--scheme " + cfg.scheme + " has no network: nothing to tune");
   const TuneResult t = tune_config(cfg, o.tuner);
@@ -41,15 +42,23 @@ void tune(const TuneCommand& o) {
 void add_tune_command(CLI::App& app) {
   auto o = std::make_shared<TuneCommand>();
   CLI::App* cmd = app.add_subcommand(
-      "tune", "Tune the learning rate eta of one configuration (log10 eta: DIRECT-L, then BOBYQA)");
+      "tune",
+      "Tune the learning rate eta of one configuration (log10 eta: a global pass, then a local "
+      "polish; default DIRECT-L then BOBYQA)");
   add_run_options(cmd, o->run);
   cmd->add_option("--lo", o->tuner.log10_lo, "lower bound of log10(eta)")->capture_default_str();
   cmd->add_option("--hi", o->tuner.log10_hi, "upper bound of log10(eta)")->capture_default_str();
-  cmd->add_option("--global-evals", o->tuner.global_evals, "GN_DIRECT_L evaluations")
+  cmd->add_option("--global-evals", o->tuner.global_evals, "evaluations of the global pass")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  cmd->add_option("--local-evals", o->tuner.local_evals, "LN_BOBYQA evaluations")
+  cmd->add_option("--local-evals", o->tuner.local_evals, "evaluations of the local polish")
       ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--global-algorithm", o->tuner.global_algorithm,
+                  "NLopt global algorithm (GN_*, derivative-free)")
+      ->capture_default_str();
+  cmd->add_option("--local-algorithm", o->tuner.local_algorithm,
+                  "NLopt local algorithm (LN_*, derivative-free)")
       ->capture_default_str();
   cmd->add_option("--objective", o->tuner.objective, "measure minimised")
       ->check(CLI::IsMember({"Ep", "Ev", "Ec"}))

@@ -125,6 +125,10 @@ ExperimentPlan load_plan(const std::filesystem::path& file,
         if (!s || (*s != "Ep" && *s != "Ev" && *s != "Ec"))
           throw ConfigError(at + ": expected \"Ep\", \"Ev\" or \"Ec\"");
         plan.tuner.objective = *s;
+      } else if (key == "global_algorithm" || key == "local_algorithm") {
+        const auto s = node.value<std::string>();
+        if (!s) throw ConfigError(at + ": expected an NLopt algorithm name");
+        (key == "global_algorithm" ? plan.tuner.global_algorithm : plan.tuner.local_algorithm) = *s;
       } else if (!num) {
         throw ConfigError(at + ": expected a number");
       } else if (key == "log10_lo") {
@@ -138,8 +142,11 @@ ExperimentPlan load_plan(const std::filesystem::path& file,
         throw ConfigError(line_of(name, node) + ": unknown key 'tuner." + key + "'");
       }
     }
-    if (!(plan.tuner.log10_lo < plan.tuner.log10_hi))
-      throw ConfigError(line_of(name, *t) + ": tuner: log10_lo must be below log10_hi");
+    try {
+      validate(plan.tuner);
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(line_of(name, *t) + ": " + e.what());
+    }
   }
 
   const auto* configs = doc.get("config");
@@ -173,6 +180,9 @@ ExperimentPlan load_plan(const std::filesystem::path& file,
         } else {
           throw ConfigError(here + ": expected \"tuned\" or a number >= 0");
         }
+      } else if (key == "timeseries") {
+        if (!v.is_boolean()) throw ConfigError(here + ": expected true or false");
+        tc.timeseries = *v.value<bool>();
       } else if (key == "set") {
         if (!v.is_table()) throw ConfigError(here + ": expected a table of parameter keys");
         own = table_assignments(*v.as_table(), "", name);
@@ -207,6 +217,12 @@ ExperimentPlan load_plan(const std::filesystem::path& file,
   return plan;
 }
 
+std::string TableConfig::timeseries_name() const {
+  std::string s = "table" + std::to_string(table) + "_" + scheme;
+  if (network && !signal.empty()) s += "_" + signal;
+  return s;
+}
+
 namespace {
 
 std::string identity(const TableConfig& c) {
@@ -216,7 +232,8 @@ std::string identity(const TableConfig& c) {
   return s;
 }
 
-ConfigOutcome run_one(const TableConfig& tc, const TunerParams& tuner, std::atomic<long>& evals) {
+ConfigOutcome run_one(const TableConfig& tc, bool timeseries, const TunerParams& tuner,
+                      std::atomic<long>& evals) {
   ConfigOutcome o;
   RunConfig cfg = tc.config;
   if (tc.tuned) {
@@ -228,7 +245,13 @@ ConfigOutcome run_one(const TableConfig& tc, const TunerParams& tuner, std::atom
     cfg.eta = t.found ? t.best.eta : std::pow(10.0, tuner.log10_lo);
   }
   if (tc.network) o.eta = cfg.eta;
-  o.run = run_closed_loop(cfg);
+  if (timeseries) {
+    TimeseriesCsv series(schemes().make(cfg.scheme)->output_count(), kTimeseriesStride);
+    o.run = run_closed_loop(cfg, &series);
+    o.timeseries_csv = series.text();
+  } else {
+    o.run = run_closed_loop(cfg);
+  }
   ++evals;
   if (tc.network && tc.paper && tc.paper->eta) {
     RunConfig p = tc.config;
@@ -247,11 +270,16 @@ std::vector<ConfigOutcome> run_plan(const ExperimentPlan& plan, int jobs,
   const auto start = std::chrono::steady_clock::now();
   std::vector<std::size_t> unique_index(plan.configs.size());
   std::vector<std::size_t> unique;  // plan index of each distinct configuration
+  std::vector<char> want_series;    // any configuration of the group asks for its time series
   std::map<std::string, std::size_t> seen;
   for (std::size_t i = 0; i < plan.configs.size(); ++i) {
     const auto [it, inserted] = seen.emplace(identity(plan.configs[i]), unique.size());
-    if (inserted) unique.push_back(i);
+    if (inserted) {
+      unique.push_back(i);
+      want_series.push_back(0);
+    }
     unique_index[i] = it->second;
+    want_series[it->second] |= char(plan.configs[i].timeseries);
   }
   std::vector<ConfigOutcome> results(unique.size());
   std::atomic<std::size_t> next{0};
@@ -262,7 +290,7 @@ std::vector<ConfigOutcome> run_plan(const ExperimentPlan& plan, int jobs,
   const auto worker = [&] {
     for (std::size_t k; (k = next++) < unique.size();) {
       try {
-        results[k] = run_one(plan.configs[unique[k]], plan.tuner, evals);
+        results[k] = run_one(plan.configs[unique[k]], want_series[k] != 0, plan.tuner, evals);
       } catch (...) {
         const std::lock_guard lock(report);
         if (!failure) failure = std::current_exception();
@@ -514,8 +542,10 @@ std::string run_json(const ExperimentPlan& plan, const std::vector<ConfigOutcome
     << "\"},\n  \"wall_s\": " << fmt(wall_s)
     << ",\n  \"tuner\": {\"log10_lo\": " << fmt(plan.tuner.log10_lo)
     << ", \"log10_hi\": " << fmt(plan.tuner.log10_hi)
-    << ", \"global\": \"GN_DIRECT_L\", \"global_evals\": " << plan.tuner.global_evals
-    << ", \"local\": \"LN_BOBYQA\", \"local_evals\": " << plan.tuner.local_evals
+    << ", \"global\": " << json_string(plan.tuner.global_algorithm)
+    << ", \"global_evals\": " << plan.tuner.global_evals
+    << ", \"local\": " << json_string(plan.tuner.local_algorithm)
+    << ", \"local_evals\": " << plan.tuner.local_evals
     << ", \"objective\": " << json_string(plan.tuner.objective) << "},\n  \"configurations\": [\n";
   for (std::size_t i = 0; i < plan.configs.size(); ++i) {
     const TableConfig& c = plan.configs[i];
@@ -549,6 +579,12 @@ void write_reproduction(const std::filesystem::path& out, const ExperimentPlan& 
   files.emplace_back("tables.md", tables_md(plan, outcomes));
   files.emplace_back("claims.md", claims_md(plan, outcomes));
   files.emplace_back("run.json", run_json(plan, outcomes, wall_s));
+  for (std::size_t i = 0; i < plan.configs.size(); ++i) {
+    const TableConfig& c = plan.configs[i];
+    if (!c.timeseries) continue;
+    // A diverged run's series stops early; it is still what the run did, so it is written.
+    files.emplace_back("timeseries/" + c.timeseries_name() + ".csv", outcomes[i].timeseries_csv);
+  }
   for (const auto& [name, content] : files) write_file_atomically(out / name, content);
 }
 

@@ -26,8 +26,12 @@ struct TableConfig {
   bool network = false;  ///< the scheme has a network (else signal and eta do not apply)
   bool tuned = false;    ///< eta tuned, else fixed_eta
   double fixed_eta = 0.0;
-  RunConfig config;  ///< fully resolved (base + overrides + the row's own keys)
+  bool timeseries = false;  ///< write timeseries/<timeseries_name()>.csv for the figures
+  RunConfig config;         ///< fully resolved (base + overrides + the row's own keys)
   std::optional<PaperValues> paper;
+
+  /// "table1_A_v", "table2_uncompensated": the time-series file of this row, without ".csv".
+  std::string timeseries_name() const;
 };
 
 struct ExperimentPlan {
@@ -48,7 +52,12 @@ struct ConfigOutcome {
   int tune_evaluations = 0;
   bool tune_found = true;
   std::optional<RunResult> paper_eta_run;  ///< at the paper's own eta and alpha
+  std::string timeseries_csv;              ///< the run at eta, every kTimeseriesStride samples
 };
+
+/// Samples between two rows of a reproduction's time series (10 ms at T = 1 ms: enough for the
+/// figures, a tenth of the size).
+inline constexpr int kTimeseriesStride = 10;
 
 struct Progress {
   int done, total;
@@ -61,7 +70,8 @@ struct Progress {
 std::vector<ConfigOutcome> run_plan(const ExperimentPlan& plan, int jobs,
                                     const std::function<void(const Progress&)>& progress);
 
-/// Writes table<N>.csv, paper_eta.csv, tables.md, claims.md and run.json into `out`.
+/// Writes table<N>.csv, paper_eta.csv, tables.md, claims.md, run.json and timeseries/*.csv into
+/// `out` (plots/reproduce_figures.py draws the figures from them).
 void write_reproduction(const std::filesystem::path& out, const ExperimentPlan& plan,
                         const std::vector<ConfigOutcome>& outcomes, double wall_s);
 

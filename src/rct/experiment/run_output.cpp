@@ -1,6 +1,7 @@
 #include "rct/experiment/run_output.hpp"
 
 #include <sstream>
+#include <stdexcept>
 
 #include "rct/experiment/parameters.hpp"
 #include "rct/io/atomic_file.hpp"
@@ -81,7 +82,9 @@ std::string summary_line(const RunConfig& cfg, const RunResult& r) {
   return s.str();
 }
 
-TimeseriesCsv::TimeseriesCsv(int network_outputs) : outputs_(network_outputs) {
+TimeseriesCsv::TimeseriesCsv(int network_outputs, int stride)
+    : outputs_(network_outputs), stride_(stride) {
+  if (stride < 1) throw std::invalid_argument("time series stride must be at least 1");
   std::vector<std::string> h = {"t"};
   for (const char* g : {"qd_", "q_", "qdotd_", "qdot_", "tau_"})
     for (int i = 1; i <= kJoints; ++i) h.push_back(g + std::to_string(i));
@@ -91,6 +94,7 @@ TimeseriesCsv::TimeseriesCsv(int network_outputs) : outputs_(network_outputs) {
 }
 
 void TimeseriesCsv::on_sample(const SampleRecord& r) {
+  if (seen_++ % stride_ != 0) return;
   std::string row = format_double(r.t_s);
   const auto add = [&row](const auto& v) {
     for (Eigen::Index i = 0; i < v.size(); ++i) {

@@ -17,15 +17,18 @@ std::string metrics_csv(const RunConfig& cfg, const RunResult& r);
 /// The measures in one line for a terminal.
 std::string summary_line(const RunConfig& cfg, const RunResult& r);
 
-/// Collects the per-sample time series in memory (written whole after the run).
+/// Collects the time series in memory (written whole after the run): every `stride`-th sample,
+/// starting with the first.
 class TimeseriesCsv : public SampleObserver {
  public:
-  explicit TimeseriesCsv(int network_outputs);
+  explicit TimeseriesCsv(int network_outputs, int stride = 1);
   void on_sample(const SampleRecord& r) override;
   const std::string& text() const { return text_; }
 
  private:
   int outputs_;
+  int stride_;
+  long seen_ = 0;
   std::string text_;
 };
 

@@ -49,7 +49,9 @@ struct Search {
     opt.set_min_objective(&Search::callback, this);
     opt.set_maxeval(evals);
     opt.set_xtol_abs(1e-3);
-    if (alg == nlopt::LN_BOBYQA) opt.set_initial_step(0.25);
+    if (alg == nlopt::LN_BOBYQA || alg == nlopt::LN_COBYLA || alg == nlopt::LN_NELDERMEAD ||
+        alg == nlopt::LN_SBPLX)
+      opt.set_initial_step(0.25);
     std::vector<double> x{start};
     double fx = 0.0;
     try {
@@ -61,17 +63,41 @@ struct Search {
   }
 };
 
+nlopt::algorithm algorithm_named(const std::string& name, const char* prefix, const char* role) {
+  const int a = nlopt_algorithm_from_string(name.c_str());
+  if (a < 0 || name.rfind(prefix, 0) != 0)
+    throw std::invalid_argument(std::string("tuner ") + role + " algorithm '" + name +
+                                "': expected an NLopt " + prefix +
+                                "* name (derivative-free), e.g. " +
+                                (std::string(prefix) == "GN_" ? "GN_DIRECT_L" : "LN_BOBYQA"));
+  return static_cast<nlopt::algorithm>(a);
+}
+
 }  // namespace
 
+void validate(const TunerParams& p) {
+  if (!(std::isfinite(p.log10_lo) && std::isfinite(p.log10_hi) && p.log10_lo < p.log10_hi))
+    throw std::invalid_argument("tuner bounds: log10_lo must be below log10_hi");
+  if (p.global_evals < 0 || p.local_evals < 0)
+    throw std::invalid_argument("tuner budget: evaluation counts must be >= 0");
+  if (p.global_evals + p.local_evals == 0)
+    throw std::invalid_argument("tuner budget: global_evals + local_evals must be at least 1");
+  if (p.objective != "Ep" && p.objective != "Ev" && p.objective != "Ec")
+    throw std::invalid_argument("tuner objective '" + p.objective + "': expected Ep, Ev or Ec");
+  algorithm_named(p.global_algorithm, "GN_", "global");
+  algorithm_named(p.local_algorithm, "LN_", "local");
+}
+
 TuneResult tune_eta(const EtaObjective& f, const TunerParams& p, double run_length_s) {
-  if (!(p.log10_lo < p.log10_hi)) throw std::invalid_argument("tuner bounds: lo must be < hi");
-  nlopt::srand(1);  // NLopt's random state is per thread; the chosen algorithms do not use it
+  validate(p);
+  nlopt::srand(1);  // NLopt's random state is per thread: stochastic algorithms stay repeatable
   Search s{f, p, run_length_s, {}, {}};
-  s.optimise(nlopt::GN_DIRECT_L, p.global_evals, 0.5 * (p.log10_lo + p.log10_hi));
+  s.optimise(algorithm_named(p.global_algorithm, "GN_", "global"), p.global_evals,
+             0.5 * (p.log10_lo + p.log10_hi));
   const double start =
       s.result.found ? std::log10(s.result.best.eta) : 0.5 * (p.log10_lo + p.log10_hi);
   // Keep BOBYQA's trust region inside the bounds.
-  s.optimise(nlopt::LN_BOBYQA, p.local_evals,
+  s.optimise(algorithm_named(p.local_algorithm, "LN_", "local"), p.local_evals,
              std::clamp(start, p.log10_lo + 1e-6, p.log10_hi - 1e-6));
   return s.result;
 }

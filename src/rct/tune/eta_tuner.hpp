@@ -7,14 +7,17 @@
 
 namespace rct {
 
-/// The search: log10(eta) in [log10_lo, log10_hi], a global GN_DIRECT_L pass of global_evals
-/// evaluations, then an LN_BOBYQA polish of local_evals from the best point. Both algorithms are
-/// deterministic. The defaults were measured (README, "Tuning").
+/// The search: log10(eta) in [log10_lo, log10_hi], a global pass of global_evals evaluations,
+/// then a local polish of local_evals from the best point. Algorithms are NLopt names: a
+/// derivative-free global one (GN_*) and a derivative-free local one (LN_*). The defaults are
+/// deterministic and were chosen by a measured comparison (README, "Tuning").
 struct TunerParams {
   double log10_lo = -6.0;
   double log10_hi = -1.0;
   int global_evals = 18;
   int local_evals = 10;
+  std::string global_algorithm = "GN_DIRECT_L";
+  std::string local_algorithm = "LN_BOBYQA";
   std::string objective = "Ep";  ///< Ep, Ev or Ec of the measured cycle
 };
 
@@ -36,6 +39,9 @@ struct TuneResult {
 
 /// Evaluates the configuration at one eta; returns the measure or diverged + time.
 using EtaObjective = std::function<TuneEvaluation(double eta)>;
+
+/// Throws std::invalid_argument naming the culprit for bad bounds, budgets or algorithm names.
+void validate(const TunerParams& p);
 
 /// Runs the search. `run_length_s` scales the divergence penalty: NLopt never sees NaN or inf;
 /// a diverged run scores 20 + 10 (1 - t_div / run_length) + (x - lo), finite and growing

@@ -1,0 +1,58 @@
+#!/bin/sh
+# Measures tuner budgets and algorithms on the real job: runs `rct reproduce` once per variant of
+# experiments/paper.toml's [tuner] and summarises, per variant, the simulations spent and how far
+# each configuration's tuned E_p is from the best any variant found.
+#   experiments/compare-tuners.sh [RCT] [OUT_DIR]     (default build/release/rct, build/tuners)
+set -eu
+rct=${1:-build/release/rct}
+out=${2:-build/tuners}
+mkdir -p "$out"
+# name  global_algorithm  global_evals  local_algorithm  local_evals  log10_lo  log10_hi
+variants='default GN_DIRECT_L 18 LN_BOBYQA 10 -6 -1
+half GN_DIRECT_L 9 LN_BOBYQA 5 -6 -1
+double GN_DIRECT_L 36 LN_BOBYQA 20 -6 -1
+global-only GN_DIRECT_L 28 LN_BOBYQA 0 -6 -1
+direct GN_DIRECT 18 LN_BOBYQA 10 -6 -1
+crs2 GN_CRS2_LM 18 LN_BOBYQA 10 -6 -1
+cobyla GN_DIRECT_L 18 LN_COBYLA 10 -6 -1
+neldermead GN_DIRECT_L 18 LN_NELDERMEAD 10 -6 -1
+wide-bounds GN_DIRECT_L 18 LN_BOBYQA 10 -7 0'
+echo "$variants" | while read -r name ga ge la le lo hi; do
+  sed -e "s/^log10_lo = .*/log10_lo = $lo/" -e "s/^log10_hi = .*/log10_hi = $hi/" \
+      -e "s/^global_evals = .*/global_evals = $ge\nglobal_algorithm = \"$ga\"/" \
+      -e "s/^local_evals = .*/local_evals = $le\nlocal_algorithm = \"$la\"/" \
+      experiments/paper.toml >"experiments/.tuner-$name.toml"
+  "$rct" reproduce --experiment "experiments/.tuner-$name.toml" --out "$out/$name" --quiet \
+      --no-plots >/dev/null
+  rm -f "experiments/.tuner-$name.toml"
+  echo "done $name" >&2
+done
+python3 - "$out" $(echo "$variants" | cut -d' ' -f1) <<'PY'
+import csv, json, math, os, sys
+out, names = sys.argv[1], sys.argv[2:]
+ep, sims, wall = {}, {}, {}
+for n in names:
+    d = os.path.join(out, n)
+    run = json.load(open(os.path.join(d, "run.json")))
+    wall[n] = run["wall_s"]
+    # Table 3 repeats rows of Tables 1-2; those run once, so count each distinct one once.
+    distinct = {}
+    for c in run["configurations"]:
+        p = dict(c["parameters"])
+        p.pop("learning.eta", None)
+        distinct[json.dumps(p, sort_keys=True)] = c["tune_evaluations"]
+    sims[n] = sum(distinct.values())
+    for t in (1, 2, 3):
+        for r in csv.DictReader(open(os.path.join(d, "table%d.csv" % t))):
+            if r["eta"] in ("", "nan"):
+                continue
+            k = (t, r["gains"], r["scheme"], r["signal"])
+            ep.setdefault(k, {})[n] = float(r["Ep"]) if r["status"] == "ok" else math.inf
+best = {k: min(v.values()) for k, v in ep.items()}
+print("variant,tuning_simulations,wall_s,configs_within_10pct_of_best,worst_ratio_to_best,geomean_ratio_to_best")
+for n in names:
+    ratios = [ep[k][n] / best[k] for k in ep]
+    within = sum(r <= 1.1 for r in ratios)
+    geo = math.exp(sum(math.log(r) for r in ratios) / len(ratios))
+    print("%s,%d,%.1f,%d/%d,%.3g,%.3g" % (n, sims[n], wall[n], within, len(ratios), max(ratios), geo))
+PY

@@ -1,0 +1,193 @@
+#!/usr/bin/env python3
+"""Draws the paper's figures from an `rct reproduce` output directory.
+
+    python3 plots/reproduce_figures.py results
+
+reads results/timeseries/*.csv and results/table*.csv, writes results/figures/*.png:
+  fig3_endpoint_high.png, fig5_endpoint_low.png    end-point path: uncompensated, Scheme A, reference
+  fig4_joint_errors_high.png, fig6_joint_errors_low.png   joint errors: Scheme A vs feedforward
+  ep_ours_vs_paper.png                               E_p per configuration, ours vs the paper (log)
+
+Exit status 3 when matplotlib is missing (rct reports it as a warning), 1 on other errors.
+"""
+
+import csv
+import os
+import sys
+
+try:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+except ImportError:
+    print(
+        "matplotlib not found for " + sys.executable + " (Debian: apt-get install python3-matplotlib)",
+        file=sys.stderr,
+    )
+    sys.exit(3)
+
+# Fixed metadata so the same data gives the same bytes.
+PNG_META = {"Software": None}
+
+
+def read_columns(path):
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    if len(rows) < 2:
+        raise ValueError(path + ": no data rows")
+    header, data = rows[0], rows[1:]
+    return {name: [float(r[i]) for r in data] for i, name in enumerate(header)}
+
+
+def series(directory, name):
+    path = os.path.join(directory, "timeseries", name + ".csv")
+    if not os.path.exists(path):
+        return None
+    return read_columns(path)
+
+
+def endpoint_figure(directory, table, gains, number, out):
+    unc = series(directory, "table%d_uncompensated" % table)
+    a = series(directory, "table%d_A_v" % table)
+    if unc is None or a is None:
+        return None
+    fig = plt.figure(figsize=(13, 4.6))
+    panels = [
+        ("(a) uncompensated", unc, "x", "y", "z", "tab:red"),
+        ("(b) Scheme A", a, "x", "y", "z", "tab:blue"),
+        ("(c) reference", a, "xd", "yd", "zd", "black"),
+    ]
+    for k, (title, s, cx, cy, cz, colour) in enumerate(panels):
+        ax = fig.add_subplot(1, 3, k + 1, projection="3d")
+        if k < 2:
+            ax.plot(a["xd"], a["yd"], a["zd"], color="0.7", lw=0.8, ls="--", label="reference")
+        ax.plot(s[cx], s[cy], s[cz], color=colour, lw=1.0, label=title.split(") ")[1])
+        ax.set_title(title)
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("y [m]")
+        ax.set_zlabel("z [m]")
+        ax.legend(loc="upper left", fontsize=7)
+    fig.suptitle(
+        "Fig. %d: end point over two cycles (8 s), %s PD gains (wrist centre, base frame)"
+        % (number, gains)
+    )
+    fig.tight_layout(rect=(0, 0, 1, 0.95))
+    fig.savefig(out, dpi=110, metadata=PNG_META)
+    plt.close(fig)
+    return out
+
+
+def joint_error_figure(directory, table, gains, number, out):
+    a = series(directory, "table%d_A_v" % table)
+    ff = series(directory, "table%d_feedforward_v" % table)
+    if a is None or ff is None:
+        return None
+    fig, axes = plt.subplots(3, 2, figsize=(11, 7), sharex=True)
+    for j in range(3):
+        for col, scale in enumerate(("linear", "log")):
+            ax = axes[j][col]
+            for s, name, colour in ((a, "Scheme A", "tab:blue"), (ff, "feedforward", "tab:orange")):
+                e = [d - q for d, q in zip(s["qd_%d" % (j + 1)], s["q_%d" % (j + 1)])]
+                if scale == "log":
+                    e = [abs(v) if v != 0 else float("nan") for v in e]
+                ax.plot(s["t"], e, color=colour, lw=0.9, label=name)
+            ax.set_yscale(scale)
+            ax.set_ylabel("e%d [rad]" % (j + 1) if scale == "linear" else "|e%d| [rad]" % (j + 1))
+            ax.grid(True, alpha=0.3)
+            if j == 0:
+                ax.legend(fontsize=8)
+                ax.set_title("joint position error" + (" (log)" if scale == "log" else ""))
+    for ax in axes[2]:
+        ax.set_xlabel("t [s]")
+    fig.suptitle("Fig. %d: joint position errors, %s PD gains: Scheme A and feedforward" % (number, gains))
+    fig.tight_layout(rect=(0, 0, 1, 0.95))
+    fig.savefig(out, dpi=110, metadata=PNG_META)
+    plt.close(fig)
+    return out
+
+
+def read_rows(path):
+    if not os.path.exists(path):
+        return []
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def measured_ep(row):
+    return float(row["Ep"]) if row["status"] == "ok" else float("nan")
+
+
+def ep_chart(directory, out):
+    tables = [(t, read_rows(os.path.join(directory, "table%d.csv" % t))) for t in (1, 2, 3)]
+    tables = [(t, rows) for t, rows in tables if rows]
+    if not tables:
+        return None
+    key = lambda r: (r["table"], r["gains"], r["scheme"], r["signal"])
+    at_paper_eta = {key(r): r for r in read_rows(os.path.join(directory, "paper_eta.csv"))}
+    fig, axes = plt.subplots(1, len(tables), figsize=(5.5 * len(tables), 5), squeeze=False)
+    for ax, (t, rows) in zip(axes[0], tables):
+        several_gains = len({r["gains"] for r in rows}) > 1
+        labels, ours, ours_paper_eta, paper = [], [], [], []
+        for r in rows:
+            label = r["scheme"]
+            if t == 3 and r["signal"]:
+                label += "/" + r["signal"]
+            if several_gains:
+                label += " (" + r["gains"] + ")"
+            labels.append(label)
+            ours.append(measured_ep(r))
+            p = at_paper_eta.get(key(r))
+            # Diverged at the paper's eta: no bar, and the label says so.
+            if p is not None and p["status"] != "ok":
+                labels[-1] += " *"
+            ours_paper_eta.append(measured_ep(p) if p else float("nan"))
+            paper.append(float(r["paper_Ep"]) if r["paper_Ep"] else float("nan"))
+        x = list(range(len(rows)))
+        w = 0.27
+        ax.bar([i - w for i in x], ours, width=w, label="ours, eta tuned", color="tab:blue")
+        ax.bar(x, ours_paper_eta, width=w, label="ours, paper's eta", color="tab:cyan")
+        ax.bar([i + w for i in x], paper, width=w, label="paper", color="0.6")
+        ax.set_yscale("log")
+        ax.set_xticks(x)
+        ax.set_xticklabels(labels, rotation=40, ha="right", fontsize=8)
+        ax.set_ylabel("E_p [rad] (second cycle)")
+        ax.set_title("Table %d (%s gains)" % (t, " and ".join(sorted({r["gains"] for r in rows}))))
+        ax.grid(True, axis="y", alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.suptitle("E_p per configuration, ours beside the paper (* diverged at the paper's eta)")
+    fig.tight_layout(rect=(0, 0, 1, 0.95))
+    fig.savefig(out, dpi=110, metadata=PNG_META)
+    plt.close(fig)
+    return out
+
+
+def main(argv):
+    if len(argv) != 2 or argv[1] in ("-h", "--help"):
+        print("usage: reproduce_figures.py RESULTS_DIR", file=sys.stderr)
+        return 1 if len(argv) != 2 else 0
+    directory = argv[1]
+    figures = os.path.join(directory, "figures")
+    os.makedirs(figures, exist_ok=True)
+    made = [
+        endpoint_figure(directory, 1, "high", 3, os.path.join(figures, "fig3_endpoint_high.png")),
+        joint_error_figure(directory, 1, "high", 4, os.path.join(figures, "fig4_joint_errors_high.png")),
+        endpoint_figure(directory, 2, "low", 5, os.path.join(figures, "fig5_endpoint_low.png")),
+        joint_error_figure(directory, 2, "low", 6, os.path.join(figures, "fig6_joint_errors_low.png")),
+        ep_chart(directory, os.path.join(figures, "ep_ours_vs_paper.png")),
+    ]
+    made = [m for m in made if m]
+    if not made:
+        print("no time series or tables in " + directory, file=sys.stderr)
+        return 1
+    for m in made:
+        print("wrote " + m)
+    return 0
+
+
+if __name__ == "__main__":
+    try:
+        sys.exit(main(sys.argv))
+    except (OSError, ValueError, KeyError) as e:
+        print("reproduce_figures.py: " + str(e), file=sys.stderr)
+        sys.exit(1)
