@@ -11,3 +11,8 @@ gtest_discover_tests(rct_tests DISCOVERY_TIMEOUT 60)
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:rct_cli>
                           ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli PROPERTIES LABELS cli)
+
+# Allocation counting replaces the global operator new: a binary of its own.
+add_executable(rct_alloc_tests allocation/per_sample_allocation_test.cpp)
+target_link_libraries(rct_alloc_tests PRIVATE ${RCT_LIB} GTest::gtest_main)
+gtest_discover_tests(rct_alloc_tests DISCOVERY_TIMEOUT 60)

@@ -101,12 +101,26 @@ TEST(ClosedLoop, IntegrationAgreesWithATighterRunAndBdf) {
   RunConfig cb = c;
   cb.integrator.method = IntegratorParams::Method::kBdf;
   run_closed_loop(cb, &bdf);
+  // The restart options (README, "Performance") must not change the answer either.
+  Recorder kept, reused;
+  RunConfig ck = c;
+  ck.integrator.restart_each_sample = false;
+  run_closed_loop(ck, &kept);
+  RunConfig cr = c;
+  cr.integrator.reuse_step = true;
+  run_closed_loop(cr, &reused);
   ASSERT_EQ(base.q.size(), tight.q.size());
-  double dev = 0.0, dev_bdf = 0.0;
+  ASSERT_EQ(kept.q.size(), tight.q.size());
+  ASSERT_EQ(reused.q.size(), tight.q.size());
+  double dev = 0.0, dev_bdf = 0.0, dev_kept = 0.0, dev_reused = 0.0;
   for (std::size_t k = 0; k < base.q.size(); ++k) {
     dev = std::max(dev, (base.q[k] - tight.q[k]).cwiseAbs().maxCoeff());
     dev_bdf = std::max(dev_bdf, (bdf.q[k] - tight.q[k]).cwiseAbs().maxCoeff());
+    dev_kept = std::max(dev_kept, (kept.q[k] - tight.q[k]).cwiseAbs().maxCoeff());
+    dev_reused = std::max(dev_reused, (reused.q[k] - tight.q[k]).cwiseAbs().maxCoeff());
   }
+  EXPECT_LT(dev_kept, 1e-6);
+  EXPECT_LT(dev_reused, 1e-6);
   // The errors measured are ~1e-2 rad uncompensated and ~1e-5 rad compensated; the integration
   // error stays below 1e-6 rad (it peaks where Coulomb friction turns over at qd = 0).
   EXPECT_LT(dev, 1e-6);

@@ -2,7 +2,7 @@
 // terms through which every scheme acts.
 #pragma once
 
-#include "rct/robot/dynamics.hpp"
+#include "rct/robot/chain_dynamics.hpp"
 #include "rct/robot/puma560.hpp"
 #include "rct/task/circle_task.hpp"
 
@@ -31,19 +31,16 @@ class ComputedTorque {
 
   JointVec torque(const JointVec& q, const JointVec& qd, const JointReference& ref,
                   const Compensation& c) const {
-    ChainFrames<kJoints> f;
-    forward_kinematics(model_, q, f);
     const JointVec u = ref.qdd + c.phi_a + gains_.kd.cwiseProduct(ref.qd + c.phi_d - qd) +
                        gains_.kp.cwiseProduct(ref.q + c.phi_q - q);
-    return mass_matrix(model_, f) * u + bias_torque(model_, f, qd) + friction_torque(model_, qd) +
-           c.phi_tau;
+    return model_.inverse(q, qd, u) + c.phi_tau;
   }
 
   const Gains& gains() const { return gains_; }
-  const Chain3& model() const { return model_; }
+  const Chain3& model() const { return model_.chain(); }
 
  private:
-  Chain3 model_;
+  ChainDynamics<kJoints> model_;
   Gains gains_;
 };
 

@@ -6,6 +6,7 @@
 #include <optional>
 #include <sstream>
 
+#include "rct/robot/kinematics.hpp"
 #include "rct/signals/training_signal.hpp"
 
 namespace rct {

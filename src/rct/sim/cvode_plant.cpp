@@ -11,7 +11,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "rct/robot/dynamics.hpp"
+#include "rct/robot/chain_dynamics.hpp"
 
 namespace rct {
 
@@ -26,7 +26,8 @@ IntegratorParams::Method parse_integrator_method(const std::string& s) {
 }
 
 struct CvodePlant::Impl {
-  Chain3 plant;
+  explicit Impl(const Chain3& chain) : plant(chain) {}
+  ChainDynamics<kJoints> plant;
   JointVec tau = JointVec::Zero();  // held over the current sample
   SUNContext ctx = nullptr;
   N_Vector y = nullptr;
@@ -54,13 +55,8 @@ struct CvodePlant::Impl {
     Eigen::Map<Eigen::Matrix<double, 2 * kJoints, 1>> xdot(N_VGetArrayPointer(ydot));
     const JointVec q = x.head<kJoints>(), qd = x.tail<kJoints>();
     if (!q.allFinite() || !qd.allFinite()) return -1;
-    ChainFrames<kJoints> f;
-    forward_kinematics(self.plant, q, f);
-    const JointMat d = mass_matrix(self.plant, f);
-    const JointVec rhs_torque =
-        self.tau - bias_torque(self.plant, f, qd) - friction_torque(self.plant, qd);
     xdot.head<kJoints>() = qd;
-    xdot.tail<kJoints>() = d.llt().solve(rhs_torque);
+    xdot.tail<kJoints>() = self.plant.forward(q, qd, self.tau);
     return xdot.allFinite() ? 0 : 1;  // recoverable: CVODE retries with a smaller step
   }
 
@@ -82,9 +78,14 @@ T* check_ptr(T* p, const char* what) {
 
 CvodePlant::CvodePlant(const Chain3& plant, const IntegratorParams& p, const JointVec& q0,
                        const JointVec& qd0, double t0_s)
-    : impl_(std::make_unique<Impl>()), q_(q0), qd_(qd0), t_(t0_s) {
+    : impl_(std::make_unique<Impl>(plant)),
+      q_(q0),
+      qd_(qd0),
+      t_(t0_s),
+      t0_(t0_s),
+      params_restart_(p.restart_each_sample),
+      reuse_step_(p.reuse_step) {
   Impl& s = *impl_;
-  s.plant = plant;
   check(SUNContext_Create(nullptr, &s.ctx), "SUNContext_Create");
   s.y = check_ptr(N_VNew_Serial(2 * kJoints, s.ctx), "N_VNew_Serial");
   s.abstol = check_ptr(N_VNew_Serial(2 * kJoints, s.ctx), "N_VNew_Serial");
@@ -96,6 +97,8 @@ CvodePlant::CvodePlant(const Chain3& plant, const IntegratorParams& p, const Joi
     at[i] = p.atol_q_rad;
     at[kJoints + i] = p.atol_qd_rad_s;
   }
+  // Fused vector operations: fewer calls through the N_Vector table per step (N = 6 is tiny).
+  check(N_VEnableFusedOps_Serial(s.y, SUNTRUE), "N_VEnableFusedOps_Serial");
   const bool adams = p.method == IntegratorParams::Method::kAdams;
   s.mem = check_ptr(CVodeCreate(adams ? CV_ADAMS : CV_BDF, s.ctx), "CVodeCreate");
   check(CVodeInit(s.mem, Impl::rhs, t0_s, s.y), "CVodeInit");
@@ -119,8 +122,14 @@ bool CvodePlant::advance(const JointVec& tau, double t_next_s) {
   Impl& s = *impl_;
   s.tau = tau;
   double* y = N_VGetArrayPointer(s.y);
-  // The input jumps at t_: restart the multistep history there.
-  if (CVodeReInit(s.mem, t_, s.y) < 0 || CVodeSetStopTime(s.mem, t_next_s) < 0) {
+  // The input jumps at t_: restart the multistep history there (or, if asked, keep it).
+  const bool restart = params_restart_ && t_ > t0_;
+  if (restart) {  // ReInit zeroes CVODE's counters: bank them first
+    rhs_evals_base_ = rhs_evals_;
+    steps_base_ = steps_;
+    if (reuse_step_ && last_step_ > 0) CVodeSetInitStep(s.mem, last_step_);
+  }
+  if ((restart && CVodeReInit(s.mem, t_, s.y) < 0) || CVodeSetStopTime(s.mem, t_next_s) < 0) {
     error_ = "CVODE restart failed: " + s.last_message;
     return false;
   }
@@ -129,8 +138,9 @@ bool CvodePlant::advance(const JointVec& tau, double t_next_s) {
   long nfe = 0, nst = 0;
   CVodeGetNumRhsEvals(s.mem, &nfe);
   CVodeGetNumSteps(s.mem, &nst);
-  rhs_evals_ += nfe;
-  steps_ += nst;
+  rhs_evals_ = rhs_evals_base_ + nfe;
+  steps_ = steps_base_ + nst;
+  CVodeGetLastStep(s.mem, &last_step_);
   if (flag < 0) {
     error_ = "CVODE failed (flag " + std::to_string(flag) + "): " + s.last_message;
     return false;

@@ -19,6 +19,13 @@ struct IntegratorParams {
   double atol_q_rad = 1e-10;
   double atol_qd_rad_s = 1e-8;
   long max_steps_per_sample = 20000;
+  /// CVodeReInit at every sample (the input jumps there; restarting drops the multistep history
+  /// built on the old input). false keeps the history and lets CVODE's error test handle the
+  /// jump: fewer evaluations, measured in the README ("Performance").
+  bool restart_each_sample = true;
+  /// After a restart, start with the step CVODE last used instead of its own estimate of h0
+  /// (which costs right-hand-side evaluations).
+  bool reuse_step = false;
 };
 
 const char* to_string(IntegratorParams::Method m);
@@ -55,9 +62,12 @@ class CvodePlant {
  private:
   std::unique_ptr<Impl> impl_;
   JointVec q_, qd_;
-  double t_;
+  double t_, t0_;
+  bool params_restart_, reuse_step_;
+  double last_step_ = 0.0;
   std::string error_;
   long rhs_evals_ = 0, steps_ = 0;
+  long rhs_evals_base_ = 0, steps_base_ = 0;  // totals before the current CVODE counters
 };
 
 }  // namespace rct
