@@ -2,6 +2,8 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <stdexcept>
+#include <string>
 
 namespace rct::cli {
 
@@ -11,5 +13,13 @@ void add_list_command(CLI::App& app);
 void add_params_command(CLI::App& app);
 void add_tune_command(CLI::App& app);
 void add_reproduce_command(CLI::App& app);
+void add_sweep_command(CLI::App& app);
+void add_merge_command(CLI::App& app);
+
+/// Ends rct with a given status and a one-line message (e.g. 130 after an interrupted sweep).
+struct ExitStatus : std::runtime_error {
+  ExitStatus(int c, const std::string& message) : std::runtime_error(message), code(c) {}
+  int code;
+};
 
 }  // namespace rct::cli

@@ -21,10 +21,15 @@ int main(int argc, char** argv) {
   rct::cli::add_params_command(app);
   rct::cli::add_tune_command(app);
   rct::cli::add_reproduce_command(app);
+  rct::cli::add_sweep_command(app);
+  rct::cli::add_merge_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  } catch (const rct::cli::ExitStatus& e) {
+    std::cerr << "rct: " << e.what() << "\n";
+    return e.code;
   } catch (const std::exception& e) {
     std::cerr << "rct: error: " << e.what() << "\n";
     return 1;

@@ -1,5 +1,6 @@
 #include "rct/experiment/config_file.hpp"
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -87,6 +88,47 @@ void apply_assignments(RunConfig& cfg, const std::vector<Assignment>& assignment
     if (a.key == "gains.set") apply(a);
   for (const Assignment& a : assignments)
     if (a.key != "gains.set") apply(a);
+}
+
+std::string line_of(const std::string& origin_name, const toml::node& n) {
+  return where(origin_name, n.source());
+}
+
+TunerParams tuner_from_toml(const toml::node& t, const std::string& name) {
+  if (!t.is_table()) throw ConfigError(line_of(name, t) + ": tuner: expected a table");
+  TunerParams p;
+  for (const auto& [k, node] : *t.as_table()) {
+    const std::string key(k.str());
+    const std::string at = line_of(name, node) + ": tuner." + key;
+    const auto num = node.value<double>();
+    if (key == "objective") {
+      const auto s = node.value<std::string>();
+      if (!s || (*s != "Ep" && *s != "Ev" && *s != "Ec"))
+        throw ConfigError(at + ": expected \"Ep\", \"Ev\" or \"Ec\"");
+      p.objective = *s;
+    } else if (key == "global_algorithm" || key == "local_algorithm") {
+      const auto s = node.value<std::string>();
+      if (!s) throw ConfigError(at + ": expected an NLopt algorithm name");
+      (key == "global_algorithm" ? p.global_algorithm : p.local_algorithm) = *s;
+    } else if (!num) {
+      throw ConfigError(at + ": expected a number");
+    } else if (key == "log10_lo") {
+      p.log10_lo = *num;
+    } else if (key == "log10_hi") {
+      p.log10_hi = *num;
+    } else if (key == "global_evals" || key == "local_evals") {
+      if (*num < 0 || *num != std::floor(*num)) throw ConfigError(at + ": expected a count >= 0");
+      (key == "global_evals" ? p.global_evals : p.local_evals) = int(*num);
+    } else {
+      throw ConfigError(line_of(name, node) + ": unknown key 'tuner." + key + "'");
+    }
+  }
+  try {
+    validate(p);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(line_of(name, t) + ": " + e.what());
+  }
+  return p;
 }
 
 Assignment parse_set_option(const std::string& text) {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "rct/experiment/parameters.hpp"
+#include "rct/tune/eta_tuner.hpp"
 
 namespace rct {
 
@@ -31,6 +32,14 @@ std::vector<Assignment> table_assignments(const toml::table& t, const std::strin
 /// Applies assignments in order, gains.set first (so explicit gains.kp/kd win over the set).
 /// Unknown keys and bad values throw ConfigError prefixed with the assignment's origin.
 void apply_assignments(RunConfig& cfg, const std::vector<Assignment>& assignments);
+
+/// A [tuner] table (log10_lo, log10_hi, global_evals, local_evals, global_algorithm,
+/// local_algorithm, objective) over the defaults, validated. Throws ConfigError with file, line
+/// and key.
+TunerParams tuner_from_toml(const toml::node& table, const std::string& origin_name);
+
+/// "file:line" of a node.
+std::string line_of(const std::string& origin_name, const toml::node& n);
 
 /// "key=value" from the command line.
 Assignment parse_set_option(const std::string& text);

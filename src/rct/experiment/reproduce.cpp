@@ -24,10 +24,6 @@ namespace rct {
 
 namespace {
 
-std::string line_of(const std::string& file, const toml::node& n) {
-  return file + ":" + std::to_string(n.source().begin.line);
-}
-
 std::vector<std::string> split_csv_line(const std::string& line) {
   std::vector<std::string> v;
   std::stringstream s(line);
@@ -114,40 +110,7 @@ ExperimentPlan load_plan(const std::filesystem::path& file,
     apply_assignments(base, table_assignments(*b->as_table(), "", name));
   }
 
-  if (const auto* t = doc.get("tuner")) {
-    if (!t->is_table()) throw ConfigError(line_of(name, *t) + ": tuner: expected a table");
-    for (const auto& [k, node] : *t->as_table()) {
-      const std::string key(k.str());
-      const std::string at = line_of(name, node) + ": tuner." + key;
-      const auto num = node.value<double>();
-      if (key == "objective") {
-        const auto s = node.value<std::string>();
-        if (!s || (*s != "Ep" && *s != "Ev" && *s != "Ec"))
-          throw ConfigError(at + ": expected \"Ep\", \"Ev\" or \"Ec\"");
-        plan.tuner.objective = *s;
-      } else if (key == "global_algorithm" || key == "local_algorithm") {
-        const auto s = node.value<std::string>();
-        if (!s) throw ConfigError(at + ": expected an NLopt algorithm name");
-        (key == "global_algorithm" ? plan.tuner.global_algorithm : plan.tuner.local_algorithm) = *s;
-      } else if (!num) {
-        throw ConfigError(at + ": expected a number");
-      } else if (key == "log10_lo") {
-        plan.tuner.log10_lo = *num;
-      } else if (key == "log10_hi") {
-        plan.tuner.log10_hi = *num;
-      } else if (key == "global_evals" || key == "local_evals") {
-        if (*num < 0 || *num != std::floor(*num)) throw ConfigError(at + ": expected a count >= 0");
-        (key == "global_evals" ? plan.tuner.global_evals : plan.tuner.local_evals) = int(*num);
-      } else {
-        throw ConfigError(line_of(name, node) + ": unknown key 'tuner." + key + "'");
-      }
-    }
-    try {
-      validate(plan.tuner);
-    } catch (const std::invalid_argument& e) {
-      throw ConfigError(line_of(name, *t) + ": " + e.what());
-    }
-  }
+  if (const auto* t = doc.get("tuner")) plan.tuner = tuner_from_toml(*t, name);
 
   const auto* configs = doc.get("config");
   if (!configs || !configs->is_array_of_tables())

@@ -1,0 +1,153 @@
+// `rct sweep`: run (one shard of) a parameter sweep, resumably; or emit Slurm scripts for it.
+#include <unistd.h>
+
+#include <climits>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <thread>
+
+#include "cli/commands.hpp"
+#include "rct/io/atomic_file.hpp"
+#include "rct/sweep/slurm_script.hpp"
+#include "rct/sweep/sweep_runner.hpp"
+#include "rct/sweep/sweep_store.hpp"
+
+namespace rct::cli {
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_sigint(int) { g_stop = true; }
+
+struct SweepCommand {
+  std::string file, out, shard = "1/1", emit, partition, time_limit;
+  int jobs = int(std::max(1u, std::thread::hardware_concurrency()));
+  int shards = 0;
+  std::vector<std::string> sets;
+  bool quiet = false, dry_run = false, resume = true;
+};
+
+ShardSpec parse_shard(const std::string& s) {
+  const auto slash = s.find('/');
+  try {
+    if (slash != std::string::npos) {
+      std::size_t a = 0, b = 0;
+      const int k = std::stoi(s.substr(0, slash), &a), n = std::stoi(s.substr(slash + 1), &b);
+      if (a == slash && b == s.size() - slash - 1 && n >= 1 && k >= 1 && k <= n) return {k, n};
+    }
+  } catch (const std::exception&) {
+  }
+  throw std::invalid_argument("--shard '" + s + "': expected K/N with 1 <= K <= N, e.g. 2/8");
+}
+
+std::string absolute(const std::string& p) {
+  return std::filesystem::absolute(p).lexically_normal().string();
+}
+
+std::string self_path() {
+  char buf[PATH_MAX];
+  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) throw std::runtime_error("cannot find the rct executable (/proc/self/exe)");
+  return std::string(buf, std::size_t(n));
+}
+
+void emit_slurm(const SweepCommand& o, const SweepPlan& plan) {
+  SlurmOptions s;
+  s.rct = self_path();
+  s.sweep_file = absolute(o.file);
+  s.out_dir = absolute(o.out);
+  s.sets = o.sets;
+  s.shards =
+      o.shards > 0 ? o.shards : std::max<int>(1, int(std::min<std::size_t>(plan.runs.size(), 16)));
+  s.jobs_per_task = o.jobs;
+  s.partition = o.partition;
+  s.time_limit = o.time_limit;
+  const std::filesystem::path dir = std::filesystem::path(s.out_dir) / "slurm";
+  for (const auto& [name, text] : slurm_scripts(s)) write_file_atomically(dir / name, text);
+  std::cout << "wrote " << dir.string()
+            << "/{sweep.sbatch,merge.sbatch,submit.sh}: " << plan.runs.size() << " runs in "
+            << s.shards << " shards\nsubmit with: sh " << (dir / "submit.sh").string() << "\n";
+}
+
+void sweep(const SweepCommand& o) {
+  if (o.jobs < 1) throw std::invalid_argument("--jobs must be at least 1");
+  const ShardSpec shard = parse_shard(o.shard);
+  std::vector<Assignment> overrides;
+  for (const std::string& s : o.sets) overrides.push_back(parse_set_option(s));
+  const SweepPlan plan = load_sweep(o.file, overrides);  // validated before anything is written
+  if (!o.emit.empty()) {
+    if (o.emit != "slurm")
+      throw std::invalid_argument("--emit '" + o.emit + "': only slurm is supported");
+    return emit_slurm(o, plan);
+  }
+  if (o.dry_run) {
+    std::vector<long> per(std::size_t(shard.n), 0);
+    long tuned = 0;
+    for (const SweepRun& r : plan.runs) {
+      ++per[std::size_t(shard_of(r.id, shard.n) - 1)];
+      tuned += r.tuned;
+    }
+    std::cout << plan.runs.size() << " runs (" << tuned << " with eta tuned), sweep " << plan.hash
+              << "\n";
+    for (int k = 1; k <= shard.n; ++k)
+      std::cout << "shard " << k << "/" << shard.n << ": " << per[std::size_t(k - 1)] << " runs\n";
+    return;
+  }
+  if (!o.resume && std::filesystem::exists(std::filesystem::path(o.out) / "manifest.txt"))
+    throw std::invalid_argument("--no-resume: " + o.out +
+                                " already holds a sweep; choose another --out");
+  g_stop = false;
+  std::signal(SIGINT, on_sigint);
+  std::signal(SIGTERM, on_sigint);
+  const SweepSummary s =
+      run_sweep(plan, o.out, shard, o.jobs, &g_stop, [&o](const SweepProgress& p) {
+        if (o.quiet) return;
+        const double rate = p.elapsed_s > 0 ? double(p.ran) / p.elapsed_s : 0.0;
+        const double eta_s = rate > 0 ? double(p.total - p.done) / rate : 0.0;
+        std::fprintf(stderr, "\rsweep: %ld/%ld runs, %ld diverged, %.1f runs/s, ETA %.0f s ",
+                     p.done, p.total, p.diverged, rate, eta_s);
+        if (p.done == p.total) std::fprintf(stderr, "\n");
+      });
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  const std::string where = shard_path(o.out, shard.k, shard.n).string();
+  if (s.interrupted) {
+    if (!o.quiet) std::fprintf(stderr, "\n");
+    throw ExitStatus(130, "interrupted: " + std::to_string(s.skipped + s.ran) + " of " +
+                              std::to_string(s.total) + " runs of shard " + o.shard + " are in " +
+                              where + "; run the same command to resume");
+  }
+  std::cout << "shard " << o.shard << ": " << s.total << " runs (" << s.skipped << " already done, "
+            << s.ran << " run now, " << s.diverged << " diverged) in " << where << "\n";
+}
+
+}  // namespace
+
+void add_sweep_command(CLI::App& app) {
+  auto o = std::make_shared<SweepCommand>();
+  CLI::App* cmd =
+      app.add_subcommand("sweep",
+                         "Run a parameter sweep (experiments/sweep-*.toml), or one shard of it, "
+                         "into DIR; finished runs "
+                         "are kept, so rerunning resumes. `rct merge DIR` combines the shards");
+  cmd->add_option("file", o->file, "sweep file")->required();
+  cmd->add_option("--out", o->out, "sweep directory")->required();
+  cmd->add_option("--jobs", o->jobs, "runs in parallel (default: all cores)");
+  cmd->add_option("--shard", o->shard, "run shard K of N (runs assigned by id)")
+      ->capture_default_str();
+  cmd->add_option("--set", o->sets, "override a base parameter: key=value");
+  cmd->add_flag(
+      "--resume,!--no-resume", o->resume,
+      "skip runs already in DIR (default); --no-resume refuses an existing sweep directory");
+  cmd->add_flag("--dry-run", o->dry_run, "print the number of runs per shard and stop");
+  cmd->add_flag("--quiet", o->quiet, "no progress line");
+  cmd->add_option("--emit", o->emit, "write job scripts instead of running: slurm");
+  cmd->add_option("--shards", o->shards, "with --emit slurm: array tasks (default: min(runs, 16))");
+  cmd->add_option("--partition", o->partition, "with --emit slurm: partition");
+  cmd->add_option("--time", o->time_limit,
+                  "with --emit slurm: time limit per task (e.g. 01:00:00)");
+  cmd->callback([o] { sweep(*o); });
+}
+
+}  // namespace rct::cli

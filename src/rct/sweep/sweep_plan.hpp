@@ -1,0 +1,49 @@
+// Sweep files: base parameters plus axes whose Cartesian product is the run set (see
+// experiments/sweep-smoke.toml). Every run is identified by a hash of its resolved parameters.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "rct/experiment/config_file.hpp"
+#include "rct/sim/run_config.hpp"
+#include "rct/tune/eta_tuner.hpp"
+
+namespace rct {
+
+/// One run of a sweep.
+struct SweepRun {
+  std::string id;  ///< 16 hex digits: FNV-1a of the resolved parameters (and the tuner if tuned)
+  RunConfig config;
+  bool tuned = false;  ///< eta tuned (learning.eta = "tuned"); config.eta is then irrelevant
+};
+
+struct SweepPlan {
+  std::string source;
+  std::string hash;  ///< of the sorted run ids: equal for two files that describe the same runs
+  TunerParams tuner;
+  std::vector<SweepRun> runs;  ///< sorted by id, distinct
+};
+
+/// Reads, expands and validates a sweep file; `overrides` (--set) apply after [base] and before
+/// the axes. Nothing runs until this returns. Throws ConfigError with file, line and key.
+SweepPlan load_sweep(const std::filesystem::path& file, const std::vector<Assignment>& overrides);
+
+/// The same from text (for tests); `name` stands for the file in messages.
+SweepPlan parse_sweep(const std::string& text, const std::string& name,
+                      const std::vector<Assignment>& overrides);
+
+/// 64-bit FNV-1a.
+std::uint64_t fnv1a64(const std::string& text);
+
+/// The run's id. Runs of a scheme without network ignore the network and learning keys, so those
+/// are reset to their defaults first: such runs do not multiply along the network axes.
+std::string run_id(const RunConfig& cfg, bool tuned, const TunerParams& tuner);
+
+/// Shard (1..n) that runs `id`: the id's hash modulo n, so every id lands in exactly one shard
+/// whatever the grid's order.
+int shard_of(const std::string& id, int n);
+
+}  // namespace rct

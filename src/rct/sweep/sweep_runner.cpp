@@ -1,0 +1,88 @@
+#include "rct/sweep/sweep_runner.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+#include "rct/experiment/tuning.hpp"
+#include "rct/io/atomic_file.hpp"
+#include "rct/sweep/sweep_store.hpp"
+
+namespace rct {
+
+SweepSummary run_sweep(const SweepPlan& plan, const std::filesystem::path& dir, ShardSpec shard,
+                       int jobs, const std::atomic<bool>* stop,
+                       const std::function<void(const SweepProgress&)>& progress) {
+  if (shard.n < 1 || shard.k < 1 || shard.k > shard.n)
+    throw std::invalid_argument("shard " + std::to_string(shard.k) + "/" + std::to_string(shard.n) +
+                                ": expected K/N with 1 <= K <= N");
+  std::filesystem::create_directories(dir);
+  write_manifest(dir, plan);
+  const auto done_rows = read_shard_rows(dir);
+  std::vector<const SweepRun*> todo;
+  SweepSummary s;
+  for (const SweepRun& r : plan.runs) {
+    if (shard_of(r.id, shard.n) != shard.k) continue;
+    ++s.total;
+    if (const auto it = done_rows.find(r.id); it != done_rows.end()) {
+      ++s.skipped;
+      if (it->second.find(",diverged,") != std::string::npos) ++s.diverged;
+    } else {
+      todo.push_back(&r);
+    }
+  }
+  ShardWriter out(shard_path(dir, shard.k, shard.n));
+  const auto start = std::chrono::steady_clock::now();
+  std::mutex m;
+  std::exception_ptr failure;
+  std::size_t next = 0;
+  const auto report = [&] {  // under m
+    if (progress)
+      progress({s.skipped + s.ran, s.total, s.diverged, s.ran,
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
+  };
+  {
+    const std::lock_guard lock(m);
+    report();
+  }
+  const auto worker = [&] {
+    for (;;) {
+      const SweepRun* run;
+      {
+        const std::lock_guard lock(m);
+        if (next >= todo.size() || failure || (stop && stop->load())) return;
+        run = todo[next++];
+      }
+      try {
+        RunConfig cfg = run->config;
+        int evals = 0;
+        if (run->tuned) {
+          const TuneResult t = tune_config(cfg, plan.tuner);
+          evals = t.evaluations;
+          // Every eta diverged: the row is the (diverging) run at the lower bound, as in reproduce.
+          cfg.eta = t.found ? t.best.eta : std::pow(10.0, plan.tuner.log10_lo);
+          write_file_atomically(dir / "traces" / (run->id + ".csv"), trace_csv(t));
+        }
+        const RunResult r = run_closed_loop(cfg);
+        out.append(sweep_csv_row(*run, cfg, r, evals));
+        const std::lock_guard lock(m);
+        ++s.ran;
+        if (r.diverged) ++s.diverged;
+        report();
+      } catch (...) {
+        const std::lock_guard lock(m);
+        if (!failure) failure = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int j = 0; j < std::max(1, jobs); ++j) threads.emplace_back(worker);
+  for (std::thread& t : threads) t.join();
+  if (failure) std::rethrow_exception(failure);
+  s.interrupted = s.skipped + s.ran < s.total;
+  return s;
+}
+
+}  // namespace rct

@@ -1,0 +1,211 @@
+#include "rct/sweep/sweep_store.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "rct/experiment/run_output.hpp"
+#include "rct/io/atomic_file.hpp"
+
+namespace rct {
+
+namespace {
+
+const char* kManifestMagic = "rct-sweep-manifest 1";
+
+std::vector<std::size_t> kept_columns() {  // metrics columns without wall_s
+  std::vector<std::size_t> keep;
+  const std::vector<std::string> c = metrics_columns();
+  for (std::size_t i = 0; i < c.size(); ++i)
+    if (c[i] != "wall_s") keep.push_back(i);
+  return keep;
+}
+
+std::string read_whole(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + p.string());
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<std::filesystem::path> shard_files(const std::filesystem::path& dir) {
+  static const std::regex pattern(R"(shard-[0-9]+-of-[0-9]+\.csv)");
+  std::vector<std::filesystem::path> files;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+    if (e.is_regular_file() && std::regex_match(e.path().filename().string(), pattern))
+      files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+}  // namespace
+
+std::string sweep_csv_header() {
+  std::string h = "id,eta_tuned,tune_evaluations";
+  const std::vector<std::string> c = metrics_columns();
+  for (std::size_t i : kept_columns()) h += "," + c[i];
+  return h + "\n";
+}
+
+std::string sweep_csv_row(const SweepRun& run, const RunConfig& ran, const RunResult& r,
+                          int tune_evaluations) {
+  const std::vector<std::string> v = metrics_values(ran, r);
+  std::string row =
+      run.id + "," + (run.tuned ? "true" : "false") + "," + std::to_string(tune_evaluations);
+  for (std::size_t i : kept_columns()) row += "," + v[i];
+  return row + "\n";
+}
+
+std::filesystem::path shard_path(const std::filesystem::path& dir, int k, int n) {
+  return dir / ("shard-" + std::to_string(k) + "-of-" + std::to_string(n) + ".csv");
+}
+
+void write_manifest(const std::filesystem::path& dir, const SweepPlan& plan) {
+  std::string s = std::string(kManifestMagic) + "\nsource " + plan.source + "\nhash " + plan.hash +
+                  "\nruns " + std::to_string(plan.runs.size()) + "\n";
+  for (const SweepRun& r : plan.runs) s += "id " + r.id + "\n";
+  write_file_atomically(dir / "manifest.txt", s);
+}
+
+Manifest read_manifest(const std::filesystem::path& dir) {
+  const std::filesystem::path p = dir / "manifest.txt";
+  std::ifstream in(p);
+  if (!in)
+    throw std::runtime_error(p.string() +
+                             ": no sweep manifest (is this an `rct sweep` directory?)");
+  std::string line;
+  if (!std::getline(in, line) || line != kManifestMagic)
+    throw std::runtime_error(p.string() + ": not an rct sweep manifest");
+  Manifest m;
+  while (std::getline(in, line)) {
+    const auto sp = line.find(' ');
+    const std::string key = line.substr(0, sp),
+                      value = sp == std::string::npos ? "" : line.substr(sp + 1);
+    if (key == "source")
+      m.source = value;
+    else if (key == "hash")
+      m.hash = value;
+    else if (key == "id")
+      m.ids.push_back(value);
+  }
+  return m;
+}
+
+std::map<std::string, std::string> read_shard_rows(const std::filesystem::path& dir) {
+  std::map<std::string, std::string> rows;
+  std::map<std::string, std::string> from;
+  const std::string header = sweep_csv_header();
+  for (const auto& file : shard_files(dir)) {
+    const std::string text = read_whole(file);
+    if (text.compare(0, header.size(), header) != 0) {
+      if (text.size() < header.size() && header.compare(0, text.size(), text) == 0)
+        continue;  // torn header
+      throw std::runtime_error(file.string() + ": its header is not this version's (" +
+                               "written by another rct?)");
+    }
+    std::size_t pos = header.size();
+    while (pos < text.size()) {
+      const std::size_t end = text.find('\n', pos);
+      if (end == std::string::npos) break;  // a torn last line: the run is not done
+      const std::string line = text.substr(pos, end + 1 - pos);
+      const std::string id = line.substr(0, line.find(','));
+      if (const auto it = rows.find(id); it != rows.end() && it->second != line)
+        throw std::runtime_error(file.string() + ": run " + id + " differs from its row in " +
+                                 from[id]);
+      rows[id] = line;
+      from[id] = file.filename().string();
+      pos = end + 1;
+    }
+  }
+  return rows;
+}
+
+ShardWriter::ShardWriter(const std::filesystem::path& path) : path_(path) {
+  std::filesystem::create_directories(path.parent_path());
+  const std::string header = sweep_csv_header();
+  std::string text;
+  if (std::filesystem::exists(path)) text = read_whole(path);
+  // Keep the header and the complete lines; drop a torn tail (a process killed mid-write).
+  std::size_t keep = text.rfind('\n');
+  keep = keep == std::string::npos ? 0 : keep + 1;
+  if (keep < header.size()) keep = 0;
+  if (keep > 0 && text.compare(0, header.size(), header) != 0)
+    throw std::runtime_error(path.string() + ": its header is not this version's");
+  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0)
+    throw std::runtime_error("cannot open " + path.string() + ": " + std::strerror(errno));
+  if (::ftruncate(fd_, off_t(keep)) != 0 || ::lseek(fd_, 0, SEEK_END) < 0)
+    throw std::runtime_error("cannot repair " + path.string() + ": " + std::strerror(errno));
+  ::close(fd_);
+  fd_ = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+  if (fd_ < 0)
+    throw std::runtime_error("cannot open " + path.string() + ": " + std::strerror(errno));
+  if (keep == 0) append(header);
+}
+
+ShardWriter::~ShardWriter() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void ShardWriter::append(const std::string& row) {
+  const std::lock_guard lock(mutex_);
+  std::size_t done = 0;
+  while (done < row.size()) {
+    const ssize_t n = ::write(fd_, row.data() + done, row.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0)
+      throw std::runtime_error("cannot write " + path_.string() + ": " + std::strerror(errno));
+    done += std::size_t(n);
+  }
+}
+
+MergeResult merge_shards(const std::filesystem::path& dir) {
+  const Manifest m = read_manifest(dir);
+  const std::set<std::string> ids(m.ids.begin(), m.ids.end());
+  // Foreign rows are named by file, so that the offending shard can be found.
+  const std::string header = sweep_csv_header();
+  for (const auto& file : shard_files(dir)) {
+    const std::string text = read_whole(file);
+    std::size_t pos = text.find('\n');
+    long foreign = 0;
+    std::string example;
+    while (pos != std::string::npos && pos + 1 < text.size()) {
+      const std::size_t end = text.find('\n', pos + 1);
+      if (end == std::string::npos) break;
+      const std::string id = text.substr(pos + 1, text.find(',', pos + 1) - pos - 1);
+      if (!ids.count(id)) {
+        ++foreign;
+        if (example.empty()) example = id;
+      }
+      pos = end;
+    }
+    if (foreign > 0)
+      throw std::runtime_error(file.string() + ": " + std::to_string(foreign) +
+                               " rows of another sweep (e.g. run " + example + "), not of sweep " +
+                               m.hash + " (" + m.source + ")");
+  }
+  const std::map<std::string, std::string> rows = read_shard_rows(dir);
+  MergeResult r;
+  r.csv = header;
+  for (const std::string& id : m.ids) {
+    const auto it = rows.find(id);
+    if (it == rows.end()) {
+      r.missing.push_back(id);
+    } else {
+      r.csv += it->second;
+    }
+  }
+  return r;
+}
+
+}  // namespace rct

@@ -1,0 +1,245 @@
+// Sweep files: grid expansion, run ids, shard assignment, the shard store and merge, and the
+// messages for malformed sweep files.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "rct/experiment/parameters.hpp"
+#include "rct/sweep/sweep_plan.hpp"
+#include "rct/sweep/sweep_runner.hpp"
+#include "rct/sweep/sweep_store.hpp"
+
+namespace rct {
+namespace {
+
+SweepPlan parse(const std::string& text) { return parse_sweep(text, "t.toml", {}); }
+
+std::set<std::string> values_of(const SweepPlan& p, const std::string& key) {
+  std::set<std::string> v;
+  for (const SweepRun& r : p.runs) v.insert(get_parameter(r.config, key));
+  return v;
+}
+
+TEST(SweepPlan, ExpandsTheProductOfAxesAndZipGroups) {
+  const SweepPlan p = parse(
+      "[axes]\nscheme = [\"A\", \"B\"]\n\"network.seed\" = { from = 1, to = 3 }\n"
+      "[[zip]]\n\"gains.kp\" = [625, 25]\n\"gains.kd\" = [50, 10]\n");
+  EXPECT_EQ(p.runs.size(), 2u * 3u * 2u);
+  std::set<std::string> pairs;
+  for (const SweepRun& r : p.runs)
+    pairs.insert(get_parameter(r.config, "gains.kp") + "/" + get_parameter(r.config, "gains.kd"));
+  // zip: the pairs vary together, never crossed
+  EXPECT_EQ(pairs, (std::set<std::string>{"625/50", "25/10"}));
+  EXPECT_EQ(values_of(p, "network.seed"), (std::set<std::string>{"1", "2", "3"}));
+}
+
+TEST(SweepPlan, LogAndLinearRangesHitTheirEnds) {
+  const SweepPlan p = parse(
+      "[base]\nscheme = \"B\"\n[axes]\n\"learning.eta\" = { from = 1e-5, to = 1e-2, count = 4, "
+      "scale = \"log\" }\n\"learning.alpha\" = { from = 0.5, to = 0.9, count = 3 }\n");
+  ASSERT_EQ(p.runs.size(), 12u);
+  std::set<double> eta, alpha;
+  for (const SweepRun& r : p.runs) eta.insert(r.config.eta), alpha.insert(r.config.alpha);
+  const std::vector<double> e(eta.begin(), eta.end()), a(alpha.begin(), alpha.end());
+  ASSERT_EQ(e.size(), 4u);
+  EXPECT_DOUBLE_EQ(e[0], 1e-5);
+  EXPECT_NEAR(e[1], 1e-4, 1e-18);
+  EXPECT_NEAR(e[2], 1e-3, 1e-17);
+  EXPECT_EQ(e[3], 1e-2);  // the end is the given value, not pow's rounding of it
+  ASSERT_EQ(a.size(), 3u);
+  EXPECT_EQ(a[0], 0.5);
+  EXPECT_NEAR(a[1], 0.7, 1e-15);
+  EXPECT_EQ(a[2], 0.9);
+}
+
+TEST(SweepPlan, IdsDependOnParametersNotOnGridOrder) {
+  const SweepPlan a = parse("[axes]\nscheme = [\"A\", \"B\"]\n\"network.seed\" = [1, 2, 3]\n");
+  const SweepPlan b = parse("[axes]\n\"network.seed\" = [3, 1, 2]\nscheme = [\"B\", \"A\"]\n");
+  ASSERT_EQ(a.runs.size(), 6u);
+  ASSERT_EQ(a.runs.size(), b.runs.size());
+  for (std::size_t i = 0; i < a.runs.size(); ++i) EXPECT_EQ(a.runs[i].id, b.runs[i].id);
+  EXPECT_EQ(a.hash, b.hash);
+  // Extending the grid keeps the ids of the runs it had.
+  const SweepPlan c = parse("[axes]\nscheme = [\"A\", \"B\"]\n\"network.seed\" = [1, 2, 3, 4]\n");
+  std::set<std::string> ids_c;
+  for (const SweepRun& r : c.runs) ids_c.insert(r.id);
+  for (const SweepRun& r : a.runs) EXPECT_TRUE(ids_c.count(r.id)) << r.id;
+  EXPECT_NE(a.hash, c.hash);
+  // Any parameter changes the id.
+  RunConfig x;
+  RunConfig y = x;
+  y.integrator.rtol *= 2;
+  EXPECT_NE(run_id(x, false, {}), run_id(y, false, {}));
+}
+
+TEST(SweepPlan, RunsWithoutNetworkIgnoreTheNetworkAxes) {
+  const SweepPlan p = parse(
+      "[axes]\nscheme = [\"B\", \"uncompensated\"]\n\"learning.eta\" = [1e-4, 1e-3, \"tuned\"]\n");
+  EXPECT_EQ(p.runs.size(), 3u + 1u);
+  int tuned = 0;
+  for (const SweepRun& r : p.runs) tuned += r.tuned;
+  EXPECT_EQ(tuned, 1);
+}
+
+TEST(SweepPlan, TunerSettingsArePartOfATunedRunsId) {
+  const SweepPlan a = parse("[base]\nscheme = \"B\"\n\"learning.eta\" = \"tuned\"\n");
+  const SweepPlan b =
+      parse("[base]\nscheme = \"B\"\n\"learning.eta\" = \"tuned\"\n[tuner]\nglobal_evals = 5\n");
+  ASSERT_EQ(a.runs.size(), 1u);
+  EXPECT_TRUE(a.runs[0].tuned);
+  EXPECT_NE(a.runs[0].id, b.runs[0].id);
+}
+
+TEST(SweepPlan, ShardsCoverEveryIdExactlyOnce) {
+  const SweepPlan p =
+      parse("[axes]\nscheme = [\"A\", \"B\", \"C\"]\n\"network.seed\" = { from = 1, to = 20 }\n");
+  ASSERT_EQ(p.runs.size(), 60u);
+  for (int n = 1; n <= 7; ++n) {
+    std::vector<int> count(std::size_t(n), 0);
+    for (const SweepRun& r : p.runs) {
+      const int k = shard_of(r.id, n);
+      ASSERT_GE(k, 1);
+      ASSERT_LE(k, n);
+      ++count[std::size_t(k - 1)];
+      EXPECT_EQ(shard_of(r.id, n), k);  // deterministic
+    }
+    int total = 0;
+    for (int c : count) total += c;
+    EXPECT_EQ(total, 60) << "n=" << n;
+    if (n <= 3) {
+      for (int c : count) EXPECT_GT(c, 0) << "n=" << n;  // 60 ids spread over few shards
+    }
+  }
+}
+
+// --- the store -------------------------------------------------------------------------------
+
+std::filesystem::path fresh_dir(const std::string& name) {
+  const auto d = std::filesystem::temp_directory_path() / ("rct_sweep_test_" + name);
+  std::filesystem::remove_all(d);
+  return d;
+}
+
+const char* kTiny =
+    "[base]\n\"sim.cycles\" = 1\n\"sim.measure_cycle\" = 1\n\"task.period_s\" = 0.5\n"
+    "[axes]\nscheme = [\"B\", \"uncompensated\"]\n\"network.seed\" = [1, 2]\n";
+
+TEST(SweepStore, ShardsMergeToTheSingleProcessResult) {
+  const SweepPlan p = parse(kTiny);
+  ASSERT_EQ(p.runs.size(), 3u);
+  const auto one = fresh_dir("one"), three = fresh_dir("three");
+  run_sweep(p, one, {1, 1}, 2, nullptr, nullptr);
+  for (int k = 1; k <= 3; ++k) run_sweep(p, three, {k, 3}, 1, nullptr, nullptr);
+  const MergeResult a = merge_shards(one), b = merge_shards(three);
+  EXPECT_TRUE(a.missing.empty());
+  EXPECT_TRUE(b.missing.empty());
+  EXPECT_EQ(a.csv, b.csv);
+  EXPECT_EQ(std::count(a.csv.begin(), a.csv.end(), '\n'), 4);
+  // A rerun finds everything done and runs nothing.
+  const SweepSummary again = run_sweep(p, one, {1, 1}, 2, nullptr, nullptr);
+  EXPECT_EQ(again.ran, 0);
+  EXPECT_EQ(again.skipped, 3);
+}
+
+TEST(SweepStore, MergeReportsMissingIdsAndRefusesAForeignShard) {
+  const SweepPlan p = parse(kTiny);
+  const auto d = fresh_dir("partial");
+  run_sweep(p, d, {1, 2}, 1, nullptr, nullptr);  // half of the shards
+  const MergeResult r = merge_shards(d);
+  std::size_t in_shard_1 = 0;
+  for (const SweepRun& run : p.runs) in_shard_1 += shard_of(run.id, 2) == 1;
+  EXPECT_EQ(r.missing.size(), p.runs.size() - in_shard_1);
+
+  // A shard of another sweep copied into the directory.
+  const SweepPlan other = parse(
+      "[base]\n\"sim.cycles\" = 1\n\"sim.measure_cycle\" = 1\n\"task.period_s\" = 0.5\n"
+      "scheme = \"uncompensated\"\n\"gains.set\" = \"low\"\n");
+  const auto o = fresh_dir("other");
+  run_sweep(other, o, {1, 1}, 1, nullptr, nullptr);
+  std::filesystem::copy_file(shard_path(o, 1, 1), shard_path(d, 2, 2));
+  try {
+    merge_shards(d);
+    FAIL() << "a foreign shard was merged";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("shard-2-of-2.csv: 1 rows of another sweep"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(SweepStore, ATornLastLineIsDroppedAndRerun) {
+  const SweepPlan p = parse(kTiny);
+  const auto d = fresh_dir("torn");
+  run_sweep(p, d, {1, 1}, 1, nullptr, nullptr);
+  const std::string whole = merge_shards(d).csv;
+  // Cut the shard file in the middle of its last row, as a SIGKILL during write(2) could.
+  const auto shard = shard_path(d, 1, 1);
+  const auto size = std::filesystem::file_size(shard);
+  std::filesystem::resize_file(shard, size - 40);
+  EXPECT_EQ(merge_shards(d).missing.size(), 1u);
+  const SweepSummary s = run_sweep(p, d, {1, 1}, 1, nullptr, nullptr);
+  EXPECT_EQ(s.ran, 1);
+  EXPECT_EQ(merge_shards(d).csv, whole);
+}
+
+TEST(SweepStore, AStopRequestEndsTheShardEarly) {
+  const SweepPlan p = parse(kTiny);
+  const auto d = fresh_dir("stop");
+  const std::atomic<bool> stop{true};
+  const SweepSummary s = run_sweep(p, d, {1, 1}, 1, &stop, nullptr);
+  EXPECT_TRUE(s.interrupted);
+  EXPECT_EQ(s.ran, 0);
+}
+
+// --- malformed sweep files --------------------------------------------------------------------
+
+struct BadSweep {
+  const char* name;
+  const char* text;
+  const char* message;
+};
+
+class SweepValidation : public ::testing::TestWithParam<BadSweep> {};
+
+TEST_P(SweepValidation, RejectsWithFileLineAndKey) {
+  try {
+    parse(GetParam().text);
+    FAIL() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(GetParam().message), std::string::npos) << e.what();
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Table, SweepValidation,
+    ::testing::Values(
+        BadSweep{"unknown_top", "grid = 1\n", "t.toml:1: unknown key 'grid'"},
+        BadSweep{"unknown_axis_key", "[axes]\n\"sim.speed\" = [1, 2]\n",
+                 "t.toml:2: axes.sim.speed: unknown parameter key"},
+        BadSweep{"empty_axis", "[axes]\nscheme = []\n", "t.toml:2: axes.scheme: empty axis"},
+        BadSweep{"wrong_type", "[axes]\n\"gains.kp\" = [\"fast\"]\n", "gains.kp"},
+        BadSweep{"unknown_scheme", "[axes]\nscheme = [\"A\", \"Z\"]\n", "run scheme=Z"},
+        BadSweep{"negative_gain", "[axes]\n\"gains.kp\" = [625, -1]\n",
+                 "gains.kp: must be positive"},
+        BadSweep{"zip_lengths", "[[zip]]\n\"gains.kp\" = [625, 25]\n\"gains.kd\" = [50]\n",
+                 "t.toml:2: zip.gains.kp: 2 values, but zip.gains.kd has 1"},
+        BadSweep{"swept_twice", "[axes]\n\"gains.kp\" = [1]\n[[zip]]\n\"gains.kp\" = [2]\n",
+                 "t.toml:4: zip.gains.kp: the key is swept twice"},
+        BadSweep{"log_range_nonpositive",
+                 "[axes]\n\"learning.eta\" = { from = 0, to = 1, count = 3, scale = \"log\" }\n",
+                 "t.toml:2: axes.learning.eta: a log range needs from, to > 0"},
+        BadSweep{"range_unknown_key", "[axes]\n\"learning.eta\" = { from = 1, to = 2, by = 3 }\n",
+                 "unknown range key 'by'"},
+        BadSweep{"range_count_and_step",
+                 "[axes]\n\"network.seed\" = { from = 1, to = 5, count = 2, step = 1 }\n",
+                 "give count or step, not both"},
+        BadSweep{"bad_tuner", "[tuner]\nglobal_evals = -2\n", "t.toml:2: tuner.global_evals"},
+        BadSweep{"bad_sweep_table", "[sweep]\nname = 3\n", "t.toml:2: sweep.name"},
+        BadSweep{"bad_base_value", "[base]\n\"sim.cycles\" = \"many\"\n", "t.toml:2: sim.cycles"},
+        BadSweep{"syntax", "[axes\n", "t.toml:1: "}),
+    [](const ::testing::TestParamInfo<BadSweep>& i) { return std::string(i.param.name); });
+
+}  // namespace
+}  // namespace rct
