@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages rct-bench needs to build, test, and draw its figures.
 # Idempotent and quiet: it only calls apt-get when a package is missing.
+#   scripts/install-deps.sh               build, test, figures
+#   scripts/install-deps.sh --with-slurm  also a single-node Slurm (tests/slurm_test.sh uses it)
 set -euo pipefail
 
 packages=(
@@ -14,6 +16,11 @@ packages=(
   libbenchmark-dev     # Google Benchmark: rct_bench
   python3 python3-matplotlib  # plots/*.py
 )
+case "${1:-}" in
+  "") ;;
+  --with-slurm) packages+=(slurmctld slurmd slurm-client munge) ;;
+  *) echo "install-deps: unknown option '$1' (--with-slurm)" >&2; exit 2 ;;
+esac
 
 missing=()
 for p in "${packages[@]}"; do

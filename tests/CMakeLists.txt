@@ -16,3 +16,13 @@ set_tests_properties(cli PROPERTIES LABELS cli)
 add_executable(rct_alloc_tests allocation/per_sample_allocation_test.cpp)
 target_link_libraries(rct_alloc_tests PRIVATE ${RCT_LIB} GTest::gtest_main)
 gtest_discover_tests(rct_alloc_tests DISCOVERY_TIMEOUT 60)
+
+# Sweeps as real processes: SIGKILL/SIGINT and resume, shards, merge, Slurm scripts.
+add_test(NAME sweep_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_cli_test.sh
+                                $<TARGET_FILE:rct_cli> ${CMAKE_SOURCE_DIR})
+set_tests_properties(sweep_cli PROPERTIES LABELS cli)
+
+# A real single-node Slurm runs the emitted job array (installs slurm-wlm's daemons and munge).
+add_test(NAME slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:rct_cli>
+                            ${CMAKE_SOURCE_DIR})
+set_tests_properties(slurm PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 900)

@@ -1,0 +1,93 @@
+#!/usr/bin/env bash
+# On a real Slurm: starts munged, slurmctld and slurmd for this one machine (private config,
+# ports and state directory), submits the job array `rct sweep --emit slurm` writes for a small
+# sweep, waits for its merge job, and checks the merged CSV equals a local `rct sweep` of the same
+# file. Installs Debian's slurm packages through scripts/install-deps.sh --with-slurm. Stops every
+# daemon it started, by PID. Exit 77 (ctest: skipped) when not root, as installing needs root.
+set -u
+rct=$1
+src=$2
+sweep=$src/experiments/sweep-smoke.toml
+if ((EUID != 0)); then echo "slurm test: skipped (needs root to install and run Slurm)"; exit 77; fi
+"$src/scripts/install-deps.sh" --with-slurm || { echo "FAIL: cannot install slurm"; exit 1; }
+
+tmp=$(mktemp -d /tmp/rct-slurm.XXXXXX)
+chmod 755 "$tmp"
+pids=()
+cleanup() {
+  for pid in "${pids[@]}"; do kill "$pid" 2>/dev/null; done
+  for pid in "${pids[@]}"; do
+    for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+    kill -KILL "$pid" 2>/dev/null
+  done
+  rm -rf "$tmp"
+}
+trap cleanup EXIT
+fail() { echo "FAIL: $*"; for f in "$tmp"/log/*.log "$tmp"/out/slurm/*.log; do [ -e "$f" ] && { echo "== $f"; tail -20 "$f"; }; done; exit 1; }
+
+mkdir -p "$tmp/munge" "$tmp/state" "$tmp/spool" "$tmp/log"
+chmod 700 "$tmp/munge"
+head -c 1024 /dev/urandom >"$tmp/munge/munge.key"
+chmod 600 "$tmp/munge/munge.key"
+/usr/sbin/munged -F --force --key-file="$tmp/munge/munge.key" --socket="$tmp/munge/socket" \
+  --pid-file="$tmp/munge/munged.pid" --log-file="$tmp/log/munged.log" \
+  --seed-file="$tmp/munge/seed" >"$tmp/log/munged-out.log" 2>&1 &
+pids+=($!)
+
+host=$(hostname -s)
+port=$((20000 + ($$ % 4000) * 2))
+export SLURM_CONF=$tmp/slurm.conf
+cat >"$SLURM_CONF" <<CONF
+ClusterName=rcttest
+SlurmctldHost=$host
+SlurmUser=root
+SlurmdUser=root
+AuthType=auth/munge
+CredType=cred/munge
+AuthInfo=socket=$tmp/munge/socket
+SlurmctldPort=$port
+SlurmdPort=$((port + 1))
+StateSaveLocation=$tmp/state
+SlurmdSpoolDir=$tmp/spool
+SlurmctldPidFile=$tmp/slurmctld.pid
+SlurmdPidFile=$tmp/slurmd.pid
+SlurmctldLogFile=$tmp/log/slurmctld.log
+SlurmdLogFile=$tmp/log/slurmd.log
+ProctrackType=proctrack/linuxproc
+TaskPlugin=task/none
+SelectType=select/cons_tres
+SelectTypeParameters=CR_CPU
+SchedulerType=sched/builtin
+ReturnToService=2
+MpiDefault=none
+JobAcctGatherType=jobacct_gather/none
+AccountingStorageType=accounting_storage/none
+NodeName=$host CPUs=$(nproc) State=UNKNOWN
+PartitionName=rct Nodes=$host Default=YES MaxTime=INFINITE State=UP
+CONF
+for _ in $(seq 50); do [ -S "$tmp/munge/socket" ] && break; sleep 0.1; done
+/usr/sbin/slurmctld -D -i >"$tmp/log/slurmctld-out.log" 2>&1 &
+pids+=($!)
+sleep 1
+/usr/sbin/slurmd -D >"$tmp/log/slurmd-out.log" 2>&1 &
+pids+=($!)
+up=0
+for _ in $(seq 120); do
+  if sinfo -h -o %T 2>/dev/null | grep -q idle; then up=1; break; fi
+  sleep 0.5
+done
+((up)) || fail "the node did not come up"
+
+"$rct" sweep "$sweep" --out "$tmp/out" --emit slurm --shards 3 --jobs 1 >/dev/null || fail "emit"
+sh "$tmp/out/slurm/submit.sh" >/dev/null || fail "submit"
+for _ in $(seq 600); do
+  [ -e "$tmp/out/merged.csv" ] && break
+  sleep 0.5
+done
+[ -e "$tmp/out/merged.csv" ] || fail "no merged.csv after 300 s"
+for k in 1 2 3; do [ -e "$tmp/out/shard-$k-of-3.csv" ] || fail "shard $k of 3 did not run"; done
+
+"$rct" sweep "$sweep" --out "$tmp/local" --jobs 2 --quiet >/dev/null || fail "local sweep"
+"$rct" merge "$tmp/local" -o "$tmp/local.csv" >/dev/null || fail "local merge"
+cmp -s "$tmp/out/merged.csv" "$tmp/local.csv" || fail "the Slurm result differs from the local one"
+echo "slurm test: 3 array tasks and the merge job ran; merged CSV ($(($(wc -l <"$tmp/local.csv") - 1)) runs) equals the local sweep"

@@ -1,0 +1,89 @@
+#!/usr/bin/env bash
+# `rct sweep` and `rct merge` as real processes: SIGKILL at arbitrary moments and SIGINT, then
+# resume, must give the merged CSV of an uninterrupted run byte for byte; shards merge to the
+# same; bad input fails with one line and writes nothing; the Slurm scripts are well formed.
+set -u
+rct=$1
+src=$2
+sweep=$src/tests/data/sweep-kill.toml
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+pass=0 fail=0
+check() { # check NAME CONDITION-EXIT-STATUS
+  if [ "$2" -eq 0 ]; then pass=$((pass + 1)); else echo "FAIL $1"; fail=$((fail + 1)); fi
+}
+
+# The reference: one uninterrupted run.
+"$rct" sweep "$sweep" --out "$tmp/ref" --jobs 2 --quiet >/dev/null 2>&1
+"$rct" merge "$tmp/ref" -o "$tmp/ref.csv" >/dev/null
+check reference_rows $([ "$(wc -l <"$tmp/ref.csv")" -eq 33 ]; echo $?)
+
+# SIGKILL at several moments, resuming each time, until the sweep completes.
+kills=0
+for delay in 0.05 0.3 0.45 0.6 0.2 0.7 0.5; do
+  "$rct" sweep "$sweep" --out "$tmp/killed" --jobs 2 --quiet >/dev/null 2>&1 &
+  pid=$!
+  sleep "$delay"
+  if kill -KILL "$pid" 2>/dev/null; then kills=$((kills + 1)); fi
+  wait "$pid" 2>/dev/null
+done
+"$rct" sweep "$sweep" --out "$tmp/killed" --jobs 2 --quiet >/dev/null 2>&1
+check resume_after_sigkill_completes $?
+"$rct" merge "$tmp/killed" -o "$tmp/killed.csv" >/dev/null
+cmp -s "$tmp/ref.csv" "$tmp/killed.csv"
+check sigkill_resume_identical $?
+check some_kills_landed $([ "$kills" -ge 3 ]; echo $?)
+
+# SIGINT: stops after the runs in flight with status 130, then resumes.
+"$rct" sweep "$sweep" --out "$tmp/int" --jobs 1 >/dev/null 2>"$tmp/int.err" &
+pid=$!
+sleep 0.5
+kill -INT "$pid"
+wait "$pid"
+rc=$?
+check sigint_status_130 $([ "$rc" -eq 130 ]; echo $?)
+grep -q "interrupted: .* run the same command to resume" "$tmp/int.err"
+check sigint_message $?
+rows=$(($(wc -l <"$tmp/int/shard-1-of-1.csv") - 1))
+check sigint_kept_whole_rows $([ "$rows" -ge 1 ] && [ "$rows" -lt 32 ] && [ "$(tail -c 1 "$tmp/int/shard-1-of-1.csv" | od -An -c | tr -d ' ')" = '\n' ]; echo $?)
+"$rct" sweep "$sweep" --out "$tmp/int" --jobs 2 --quiet >/dev/null 2>&1
+"$rct" merge "$tmp/int" -o "$tmp/int.csv" >/dev/null
+cmp -s "$tmp/ref.csv" "$tmp/int.csv"
+check sigint_resume_identical $?
+
+# Shards, one process each, merge to the same bytes.
+for k in 1 2 3 4 5; do "$rct" sweep "$sweep" --out "$tmp/sh" --shard "$k/5" --jobs 1 --quiet >/dev/null 2>&1; done
+"$rct" merge "$tmp/sh" -o "$tmp/sh.csv" >/dev/null
+cmp -s "$tmp/ref.csv" "$tmp/sh.csv"
+check shards_merge_identical $?
+
+# Missing shards: merge refuses (one line, no file); --partial writes with a warning.
+"$rct" sweep "$sweep" --out "$tmp/half" --shard 1/2 --jobs 2 --quiet >/dev/null 2>&1
+"$rct" merge "$tmp/half" -o "$tmp/half.csv" >/dev/null 2>"$tmp/err"
+check merge_missing_fails $([ $? -ne 0 ] && [ ! -e "$tmp/half.csv" ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -q "runs have no row yet" "$tmp/err"; echo $?)
+"$rct" merge "$tmp/half" -o "$tmp/half.csv" --partial >/dev/null 2>"$tmp/err"
+check merge_partial $([ $? -eq 0 ] && grep -q "warning" "$tmp/err" && [ -s "$tmp/half.csv" ]; echo $?)
+
+# Bad input: one line on stderr, non-zero, nothing written.
+printf '[axes]\nscheme = ["A", "Q"]\n' >"$tmp/bad.toml"
+"$rct" sweep "$tmp/bad.toml" --out "$tmp/bad" >/dev/null 2>"$tmp/err"
+check bad_sweep $([ $? -ne 0 ] && [ ! -e "$tmp/bad" ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -q "scheme=Q" "$tmp/err"; echo $?)
+"$rct" sweep "$sweep" --out "$tmp/bad2" --shard 3/2 >/dev/null 2>"$tmp/err"
+check bad_shard $([ $? -ne 0 ] && [ ! -e "$tmp/bad2" ] && grep -q -- "--shard '3/2'" "$tmp/err"; echo $?)
+"$rct" sweep "$sweep" --out "$tmp/ref" --no-resume >/dev/null 2>"$tmp/err"
+check no_resume_refuses $([ $? -ne 0 ] && grep -q "already holds a sweep" "$tmp/err"; echo $?)
+"$rct" merge "$tmp/none" -o "$tmp/none.csv" >/dev/null 2>"$tmp/err"
+check merge_not_a_sweep $([ $? -ne 0 ] && grep -q "no sweep manifest" "$tmp/err"; echo $?)
+
+# Slurm scripts: an array over the shards and a merge job that depends on it.
+"$rct" sweep "$sweep" --out "$tmp/sl" --emit slurm --shards 4 --jobs 2 >/dev/null
+check slurm_emitted $([ -s "$tmp/sl/slurm/sweep.sbatch" ] && [ -s "$tmp/sl/slurm/merge.sbatch" ] && [ -s "$tmp/sl/slurm/submit.sh" ]; echo $?)
+grep -q '^#SBATCH --array=1-4$' "$tmp/sl/slurm/sweep.sbatch" &&
+  grep -q -- '--shard "${SLURM_ARRAY_TASK_ID}/${SLURM_ARRAY_TASK_COUNT}"' "$tmp/sl/slurm/sweep.sbatch" &&
+  grep -q -- '--dependency=afterok:' "$tmp/sl/slurm/submit.sh"
+check slurm_content $?
+sh -n "$tmp/sl/slurm/sweep.sbatch" && sh -n "$tmp/sl/slurm/merge.sbatch" && sh -n "$tmp/sl/slurm/submit.sh"
+check slurm_syntax $?
+
+echo "sweep cli: $pass passed, $fail failed"
+((fail == 0))
