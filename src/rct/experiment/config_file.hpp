@@ -18,6 +18,9 @@ struct Assignment {
   std::string key, value, origin;  ///< origin: "file:line" or "--set"
 };
 
+/// Parses TOML text; a syntax error becomes a ConfigError "origin:line: description".
+toml::table parse_toml(const std::string& text, const std::string& origin_name);
+
 /// Flattens the TOML table `text` (read from `origin_name`) into dotted-key assignments. Arrays
 /// of numbers become "a,b,c". Throws ConfigError with file, line and key on a syntax error or a
 /// value that is neither a number, a boolean, a string nor an array of numbers.

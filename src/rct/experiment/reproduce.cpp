@@ -82,13 +82,7 @@ ExperimentPlan load_plan(const std::filesystem::path& file,
   if (!in) throw ConfigError("cannot read experiment file " + name);
   std::stringstream text;
   text << in.rdbuf();
-  toml::table doc;
-  try {
-    doc = toml::parse(text.str(), name);
-  } catch (const toml::parse_error& e) {
-    throw ConfigError(name + ":" + std::to_string(e.source().begin.line) + ": " +
-                      std::string(e.description()));
-  }
+  const toml::table doc = parse_toml(text.str(), name);
   for (const auto& [k, node] : doc) {
     static const std::set<std::string> known = {"paper_values", "base", "tuner", "config"};
     if (!known.count(std::string(k.str())))

@@ -192,13 +192,7 @@ int shard_of(const std::string& id, int n) {
 
 SweepPlan parse_sweep(const std::string& text, const std::string& name,
                       const std::vector<Assignment>& overrides) {
-  toml::table doc;
-  try {
-    doc = toml::parse(text, name);
-  } catch (const toml::parse_error& e) {
-    throw ConfigError(name + ":" + std::to_string(e.source().begin.line) + ": " +
-                      std::string(e.description()));
-  }
+  const toml::table doc = parse_toml(text, name);
   static const std::set<std::string> top = {"sweep", "base", "tuner", "axes", "zip"};
   for (const auto& [k, node] : doc)
     if (!top.count(std::string(k.str())))
