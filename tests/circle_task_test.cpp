@@ -79,3 +79,40 @@ TEST(CircleTask, RejectsBadParametersAndUnreachablePaths) {
 
 }  // namespace
 }  // namespace rct
+
+namespace rct {
+namespace {
+
+// The second task: Gerono's figure eight in the same tilted plane.
+TEST(FigureEightTask, IsTheLemniscateInThePlaneWithConsistentDerivatives) {
+  CircleParams p;
+  p.shape = PathShape::kFigureEight;
+  const CircleTask task(puma560(), p);
+  const Vec3 n = task.normal();
+  const double r = 0.5 * p.diameter_m;
+  double max_u = 0.0, max_v = 0.0;
+  for (int k = 0; k < 800; ++k) {
+    const double t = 4.0 * k / 800;
+    const CartesianReference c = task.cartesian(t);
+    const Vec3 d = c.x - p.centre_m;
+    EXPECT_NEAR(d.dot(n), 0.0, 1e-15);
+    const double x = d.dot(task.u()) / r, y = d.dot(task.v()) / r;
+    EXPECT_NEAR(y * y, x * x * (1 - x * x), 1e-12);  // Gerono: y^2 = x^2 (1 - x^2) (r = 1)
+    max_u = std::max(max_u, std::abs(x));
+    max_v = std::max(max_v, std::abs(y));
+    EXPECT_LT((task.cartesian(t + 4.0).x - c.x).norm(), 1e-12);
+    constexpr double h = 1e-5;
+    const CartesianReference a = task.cartesian(t - h), b = task.cartesian(t + h);
+    EXPECT_LT((c.xd - (b.x - a.x) / (2 * h)).norm(), 1e-8);
+    EXPECT_LT((c.xdd - (b.xd - a.xd) / (2 * h)).norm(), 1e-7);
+  }
+  EXPECT_NEAR(max_u, 1.0, 1e-4);
+  EXPECT_NEAR(max_v, 0.5, 1e-4);
+  EXPECT_LT((task.cartesian(0.0).x - p.centre_m).norm(), 1e-15);  // starts at the crossing
+  EXPECT_LT((task.cartesian(2.0).x - p.centre_m).norm(), 1e-12);  // and crosses it at P/2
+  EXPECT_EQ(parse_path_shape("figure8"), PathShape::kFigureEight);
+  EXPECT_THROW(parse_path_shape("square"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace rct

@@ -1,5 +1,7 @@
 #include "rct/control/model_error.hpp"
 
+#include <random>
+
 namespace rct {
 
 Chain3 with_payload(const Chain3& chain, double payload_kg) {
@@ -21,9 +23,17 @@ Chain3 with_payload(const Chain3& chain, double payload_kg) {
 
 Chain3 nominal_model(const Chain3& plant, const ModelError& error) {
   Chain3 c = plant;
+  std::mt19937_64 rng(error.perturb_seed);
+  // Drawn by hand from the raw 64-bit stream (not std::uniform_real_distribution, whose output is
+  // implementation-defined), so that a seed gives the same model with any standard library.
+  const auto factor = [&rng, p = error.perturb] {
+    const double u = double(rng() >> 11) * 0x1.0p-53;  // [0, 1)
+    return 1.0 + p * (2.0 * u - 1.0);
+  };
   for (int i = 0; i < kJoints; ++i) {
-    c.links[i].mass_kg *= error.mass_scale[i];
-    c.links[i].inertia_kgm2 *= error.inertia_scale[i];
+    const double fm = factor(), fi = factor();
+    c.links[i].mass_kg *= error.mass_scale[i] * (error.perturb > 0 ? fm : 1.0);
+    c.links[i].inertia_kgm2 *= error.inertia_scale[i] * (error.perturb > 0 ? fi : 1.0);
   }
   c.include_friction = plant.include_friction && error.friction_modelled;
   c.include_motor_inertia = plant.include_motor_inertia && error.motor_inertia_modelled;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 
 #include "rct/robot/puma560.hpp"
 
@@ -21,6 +22,11 @@ struct ModelError {
   bool friction_modelled = false;      ///< the nominal model includes the plant's friction
   bool motor_inertia_modelled = true;  ///< the nominal model includes Jm G^2
   double payload_kg = 0.0;  ///< a point mass at the end point that the nominal model ignores
+  /// Random perturbation on top of the scales, as Corke's SerialLink.perturb(p): every link's
+  /// mass and inertia are multiplied by independent factors drawn uniformly from [1-p, 1+p]
+  /// (std::mt19937_64 seeded with perturb_seed; mass then inertia, link by link).
+  double perturb = 0.0;
+  std::uint64_t perturb_seed = 1;
 };
 
 /// The plant with an unmodelled payload added (a point mass at the end point, on link 3).

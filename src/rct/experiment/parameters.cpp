@@ -115,6 +115,8 @@ const std::vector<Access>& table() {
                c.gains_set = "custom";
              },
              [](const RunConfig& c) { return from_gain(c.gains.kd); }},
+      RCT_ENUM("task.shape", task.shape, parse_path_shape,
+               "path of the end point: circle (the paper's) or figure8"),
       RCT_VEC("task.centre_m", task.centre_m, "circle centre in the base frame [m]"),
       RCT_NUM("task.diameter_m", task.diameter_m, "circle diameter [m]"),
       RCT_VEC("task.tilt_axis", task.tilt_axis, "axis the circle's plane is tilted about"),
@@ -132,6 +134,9 @@ const std::vector<Access>& table() {
                "the nominal model includes friction"),
       RCT_BOOL("model_error.motor_inertia_modelled", model_error.motor_inertia_modelled,
                "the nominal model includes the rotor inertia Jm G^2"),
+      RCT_NUM("model_error.perturb", model_error.perturb,
+              "random factor in [1-p, 1+p] on each nominal link mass and inertia (Corke perturb)"),
+      RCT_INT("model_error.perturb_seed", model_error.perturb_seed, "seed of model_error.perturb"),
       RCT_NUM("model_error.payload_kg", model_error.payload_kg,
               "unmodelled point mass at the end point [kg]"),
       RCT_NUM("sim.sample_time_s", sample_time_s, "controller sampling time T [s]"),
@@ -235,6 +240,8 @@ void validate(const RunConfig& c) {
     if (!(c.model_error.inertia_scale[i] >= 0)) fail("model_error.inertia_scale", "must be >= 0");
   }
   if (!(c.model_error.payload_kg >= 0)) fail("model_error.payload_kg", "must be >= 0");
+  if (!(c.model_error.perturb >= 0 && c.model_error.perturb < 1))
+    fail("model_error.perturb", "must be in [0, 1)");
   if (!(c.integrator.rtol > 0 && c.integrator.rtol <= 1e-3))
     fail("integrator.rtol", "must be in (0, 1e-3]");
   if (!(c.integrator.atol_q_rad > 0)) fail("integrator.atol_q_rad", "must be positive");

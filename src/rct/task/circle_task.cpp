@@ -17,6 +17,14 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kMinJacobianDet = 5e-3;
 }  // namespace
 
+const char* to_string(PathShape s) { return s == PathShape::kCircle ? "circle" : "figure8"; }
+
+PathShape parse_path_shape(const std::string& s) {
+  if (s == "circle") return PathShape::kCircle;
+  if (s == "figure8") return PathShape::kFigureEight;
+  throw std::invalid_argument("path shape '" + s + "' is not one of: circle, figure8");
+}
+
 CircleTask::CircleTask(const Chain3& chain, const CircleParams& params)
     : chain_(chain), params_(params) {
   if (!(params.diameter_m > 0.0)) throw std::invalid_argument("circle diameter must be positive");
@@ -40,7 +48,7 @@ CircleTask::CircleTask(const Chain3& chain, const CircleParams& params)
     const double det = position_jacobian(chain_, f).determinant();
     if (std::abs(det) < kMinJacobianDet) {
       std::ostringstream s;
-      s << "circle passes too close to a singularity at t = " << t
+      s << to_string(params.shape) << " passes too close to a singularity at t = " << t
         << " s (|det J| = " << std::abs(det) << " m^3)";
       throw UnreachableTarget(s.str());
     }
@@ -53,6 +61,13 @@ CartesianReference CircleTask::cartesian(double t_s) const {
   const double c = std::cos(ph), s = std::sin(ph);
   const double w = omega_rad_s_;
   CartesianReference ref;
+  if (params_.shape == PathShape::kFigureEight) {
+    const double c2 = std::cos(2 * ph), s2 = std::sin(2 * ph);
+    ref.x = params_.centre_m + r * (s * u_ + 0.5 * s2 * v_);
+    ref.xd = r * w * (c * u_ + c2 * v_);
+    ref.xdd = -r * w * w * (s * u_ + 2.0 * s2 * v_);
+    return ref;
+  }
   ref.x = params_.centre_m + r * (c * u_ + s * v_);
   ref.xd = r * w * (-s * u_ + c * v_);
   ref.xdd = -r * w * w * (c * u_ + s * v_);

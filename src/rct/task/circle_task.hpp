@@ -1,11 +1,20 @@
 // The paper's task: the end point follows a circle in 3-D, traversed at constant speed.
 #pragma once
 
+#include <string>
+
 #include "rct/robot/puma560.hpp"
 
 namespace rct {
 
-/// A circle of the end point, tilted out of the horizontal plane.
+/// The end point's closed path in its (tilted) plane: the paper's circle, or a figure eight
+/// (Gerono's lemniscate, x = r sin(phi) u + (r/2) sin(2 phi) v: as wide as the circle, half as
+/// tall, crossing itself at the centre) as a second task that the compensators were not chosen on.
+enum class PathShape { kCircle, kFigureEight };
+const char* to_string(PathShape s);
+PathShape parse_path_shape(const std::string& s);
+
+/// A circle (or figure eight) of the end point, tilted out of the horizontal plane.
 ///
 /// Default: centre (0.50, 0.15, 0.10) m in the PUMA base frame (the shoulder), diameter 0.30 m,
 /// tilted 45 deg about the base x axis, period 4 s, starting at phase 0. The centre keeps the wrist
@@ -13,6 +22,7 @@ namespace rct {
 /// offset d3 = 0.150 m), so the path stays clear of the elbow-stretched and the shoulder
 /// singularities, and no joint comes near +-pi on the right-shoulder, elbow-up branch.
 struct CircleParams {
+  PathShape shape = PathShape::kCircle;
   Vec3 centre_m{0.50, 0.15, 0.10};
   double diameter_m = 0.30;
   Vec3 tilt_axis{1.0, 0.0, 0.0};  ///< the circle's plane is the x-y plane turned about this axis
