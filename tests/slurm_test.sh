@@ -3,13 +3,18 @@
 # ports and state directory), submits the job array `rct sweep --emit slurm` writes for a small
 # sweep, waits for its merge job, and checks the merged CSV equals a local `rct sweep` of the same
 # file. Installs Debian's slurm packages through scripts/install-deps.sh --with-slurm. Stops every
-# daemon it started, by PID. Exit 77 (ctest: skipped) when not root, as installing needs root.
+# daemon it started, by PID. Exit 77 (ctest: skipped) when not root, or when Debian's packages
+# cannot be installed here (seen in sandboxes that forbid the munge user a shell, which munge's
+# post-install script needs); everything after the install is a hard failure.
 set -u
 rct=$1
 src=$2
 sweep=$src/experiments/sweep-smoke.toml
 if ((EUID != 0)); then echo "slurm test: skipped (needs root to install and run Slurm)"; exit 77; fi
-"$src/scripts/install-deps.sh" --with-slurm || { echo "FAIL: cannot install slurm"; exit 1; }
+if ! "$src/scripts/install-deps.sh" --with-slurm; then
+  echo "slurm test: SKIPPED: Debian's slurmctld, slurmd, slurm-client and munge could not be installed on this machine"
+  exit 77
+fi
 
 tmp=$(mktemp -d /tmp/rct-slurm.XXXXXX)
 chmod 755 "$tmp"
