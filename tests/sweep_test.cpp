@@ -114,6 +114,28 @@ TEST(SweepPlan, ShardsCoverEveryIdExactlyOnce) {
   }
 }
 
+TEST(SweepPlan, TheQuickVariantReplacesAxesBaseAndTuner) {
+  const char* text =
+      "[base]\n\"sim.cycles\" = 2\n\"learning.eta\" = \"tuned\"\nscheme = \"B\"\n"
+      "[tuner]\nglobal_evals = 18\n"
+      "[axes]\n\"network.seed\" = { from = 1, to = 10 }\n\"gains.set\" = [\"high\", \"low\"]\n"
+      "[quick]\nbase = { \"sim.cycles\" = 1, \"sim.measure_cycle\" = 1 }\ntuner = { global_evals = "
+      "4 }\n"
+      "axes = { \"network.seed\" = [1, 2] }\n";
+  const SweepPlan full = parse_sweep(text, "t.toml", {}),
+                  quick = parse_sweep(text, "t.toml", {}, true);
+  EXPECT_EQ(full.runs.size(), 20u);
+  ASSERT_EQ(quick.runs.size(), 4u);
+  EXPECT_EQ(quick.runs[0].config.cycles, 1);
+  EXPECT_EQ(quick.tuner.global_evals, 4);
+  EXPECT_EQ(quick.tuner.local_evals, TunerParams{}.local_evals);
+  EXPECT_EQ(values_of(quick, "gains.set"), (std::set<std::string>{"high", "low"}));
+  EXPECT_THROW(parse_sweep("[axes]\nscheme = [\"A\"]\n", "t.toml", {}, true), ConfigError);
+  EXPECT_THROW(parse_sweep("[axes]\nscheme = [\"A\"]\n[quick]\naxes = { \"gains.kp\" = [1] }\n",
+                           "t.toml", {}, true),
+               ConfigError);
+}
+
 // --- the store -------------------------------------------------------------------------------
 
 std::filesystem::path fresh_dir(const std::string& name) {

@@ -25,7 +25,7 @@ struct SweepCommand {
   int jobs = int(std::max(1u, std::thread::hardware_concurrency()));
   int shards = 0;
   std::vector<std::string> sets;
-  bool quiet = false, dry_run = false, resume = true;
+  bool quiet = false, dry_run = false, resume = true, quick = false;
 };
 
 ShardSpec parse_shard(const std::string& s) {
@@ -58,6 +58,7 @@ void emit_slurm(const SweepCommand& o, const SweepPlan& plan) {
   s.sweep_file = absolute(o.file);
   s.out_dir = absolute(o.out);
   s.sets = o.sets;
+  s.quick = o.quick;
   s.shards =
       o.shards > 0 ? o.shards : std::max<int>(1, int(std::min<std::size_t>(plan.runs.size(), 16)));
   s.jobs_per_task = o.jobs;
@@ -75,7 +76,8 @@ void sweep(const SweepCommand& o) {
   const ShardSpec shard = parse_shard(o.shard);
   std::vector<Assignment> overrides;
   for (const std::string& s : o.sets) overrides.push_back(parse_set_option(s));
-  const SweepPlan plan = load_sweep(o.file, overrides);  // validated before anything is written
+  const SweepPlan plan =
+      load_sweep(o.file, overrides, o.quick);  // validated before anything is written
   if (!o.emit.empty()) {
     if (o.emit != "slurm")
       throw std::invalid_argument("--emit '" + o.emit + "': only slurm is supported");
@@ -140,6 +142,7 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_flag(
       "--resume,!--no-resume", o->resume,
       "skip runs already in DIR (default); --no-resume refuses an existing sweep directory");
+  cmd->add_flag("--quick", o->quick, "the file's [quick] variant (a short version of the study)");
   cmd->add_flag("--dry-run", o->dry_run, "print the number of runs per shard and stop");
   cmd->add_flag("--quiet", o->quiet, "no progress line");
   cmd->add_option("--emit", o->emit, "write job scripts instead of running: slurm");

@@ -97,9 +97,8 @@ std::string line_of(const std::string& origin_name, const toml::node& n) {
   return where(origin_name, n.source());
 }
 
-TunerParams tuner_from_toml(const toml::node& t, const std::string& name) {
+TunerParams tuner_from_toml(const toml::node& t, const std::string& name, TunerParams p) {
   if (!t.is_table()) throw ConfigError(line_of(name, t) + ": tuner: expected a table");
-  TunerParams p;
   for (const auto& [k, node] : *t.as_table()) {
     const std::string key(k.str());
     const std::string at = line_of(name, node) + ": tuner." + key;

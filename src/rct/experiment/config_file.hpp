@@ -37,9 +37,10 @@ std::vector<Assignment> table_assignments(const toml::table& t, const std::strin
 void apply_assignments(RunConfig& cfg, const std::vector<Assignment>& assignments);
 
 /// A [tuner] table (log10_lo, log10_hi, global_evals, local_evals, global_algorithm,
-/// local_algorithm, objective) over the defaults, validated. Throws ConfigError with file, line
+/// local_algorithm, objective) over `start`, validated. Throws ConfigError with file, line
 /// and key.
-TunerParams tuner_from_toml(const toml::node& table, const std::string& origin_name);
+TunerParams tuner_from_toml(const toml::node& table, const std::string& origin_name,
+                            TunerParams start = {});
 
 /// "file:line" of a node.
 std::string line_of(const std::string& origin_name, const toml::node& n);

@@ -19,6 +19,7 @@ std::vector<std::pair<std::string, std::string>> slurm_scripts(const SlurmOption
   if (!o.time_limit.empty()) common += "#SBATCH --time=" + o.time_limit + "\n";
   std::string sets;
   for (const std::string& s : o.sets) sets += " --set " + shell_quote(s);
+  if (o.quick) sets += " --quick";
 
   const std::string array =
       "#!/bin/sh\n"

@@ -13,6 +13,7 @@ struct SlurmOptions {
   std::string sweep_file;         ///< absolute
   std::string out_dir;            ///< absolute; scripts go to OUT/slurm/
   std::vector<std::string> sets;  ///< --set key=value, passed on to every task
+  bool quick = false;             ///< --quick, passed on
   int shards = 1;
   int jobs_per_task = 1;   ///< --jobs of each task, and its --cpus-per-task
   std::string partition;   ///< empty: the cluster's default

@@ -174,6 +174,8 @@ std::string run_id(const RunConfig& in, bool tuned, const TunerParams& tuner) {
     tuned = false;
   }
   if (tuned) cfg.eta = 0.0;
+  if (cfg.model_error.perturb == 0.0)
+    cfg.model_error.perturb_seed = RunConfig{}.model_error.perturb_seed;
   std::string text;
   for (const ParameterSpec& p : parameter_specs())
     text += p.key + "=" + get_parameter(cfg, p.key) + "\n";
@@ -191,13 +193,31 @@ int shard_of(const std::string& id, int n) {
 }
 
 SweepPlan parse_sweep(const std::string& text, const std::string& name,
-                      const std::vector<Assignment>& overrides) {
+                      const std::vector<Assignment>& overrides, bool quick) {
   const toml::table doc = parse_toml(text, name);
-  static const std::set<std::string> top = {"sweep", "base", "tuner", "axes", "zip"};
+  static const std::set<std::string> top = {"sweep", "base", "tuner", "axes", "zip", "quick"};
   for (const auto& [k, node] : doc)
     if (!top.count(std::string(k.str())))
       throw ConfigError(line_of(name, node) + ": unknown key '" + std::string(k.str()) +
-                        "' (sweep, base, tuner, axes, zip)");
+                        "' (sweep, base, tuner, axes, zip, quick)");
+  const toml::table* q = nullptr;
+  if (const auto* qn = doc.get("quick")) {
+    if (!qn->is_table()) throw ConfigError(line_of(name, *qn) + ": quick: expected a table");
+    q = qn->as_table();
+    for (const auto& [k, node] : *q) {
+      static const std::set<std::string> inner = {"base", "tuner", "axes", "zip"};
+      if (!inner.count(std::string(k.str())))
+        throw ConfigError(line_of(name, node) + ": unknown key 'quick." + std::string(k.str()) +
+                          "' (base, tuner, axes, zip)");
+    }
+  }
+  if (quick && !q) throw ConfigError(name + ": no [quick] table: this sweep has no quick variant");
+  if (!quick) q = nullptr;
+  // The node of a section, the quick variant's where it has one.
+  const auto section = [&](const char* key) -> const toml::node* {
+    if (q && q->get(key)) return q->get(key);
+    return doc.get(key);
+  };
   if (const auto* s = doc.get("sweep")) {
     if (!s->is_table()) throw ConfigError(line_of(name, *s) + ": sweep: expected a table");
     for (const auto& [k, node] : *s->as_table())
@@ -209,12 +229,18 @@ SweepPlan parse_sweep(const std::string& text, const std::string& name,
   SweepPlan plan;
   plan.source = name;
   if (const auto* t = doc.get("tuner")) plan.tuner = tuner_from_toml(*t, name);
+  if (q && q->get("tuner")) plan.tuner = tuner_from_toml(*q->get("tuner"), name, plan.tuner);
 
   RunConfig base;
   bool base_tuned = false;
   if (const auto* b = doc.get("base")) {
     if (!b->is_table()) throw ConfigError(line_of(name, *b) + ": base: expected a table");
     apply_run(base, base_tuned, table_assignments(*b->as_table(), "", name));
+  }
+  if (q && q->get("base")) {
+    if (!q->get("base")->is_table())
+      throw ConfigError(line_of(name, *q->get("base")) + ": quick.base: expected a table");
+    apply_run(base, base_tuned, table_assignments(*q->get("base")->as_table(), "", name));
   }
   apply_run(base, base_tuned, overrides);
 
@@ -226,7 +252,16 @@ SweepPlan parse_sweep(const std::string& text, const std::string& name,
   };
   if (const auto* a = doc.get("axes")) {
     if (!a->is_table()) throw ConfigError(line_of(name, *a) + ": axes: expected a table");
-    for (const auto& [k, node] : *a->as_table()) {
+    const toml::table* qa = q && q->get("axes") ? q->get("axes")->as_table() : nullptr;
+    if (q && q->get("axes") && !qa)
+      throw ConfigError(line_of(name, *q->get("axes")) + ": quick.axes: expected a table");
+    if (qa)
+      for (const auto& [k, node] : *qa)
+        if (!a->as_table()->get(k.str()))
+          throw ConfigError(line_of(name, node) + ": quick.axes." + std::string(k.str()) +
+                            ": not an axis of [axes]");
+    for (const auto& [k, n] : *a->as_table()) {
+      const toml::node& node = qa && qa->get(k.str()) ? *qa->get(k.str()) : n;
       const std::string key(k.str());
       const std::string at = line_of(name, node) + ": axes." + key;
       claim(key, at);
@@ -236,7 +271,7 @@ SweepPlan parse_sweep(const std::string& text, const std::string& name,
       dims.push_back(d);
     }
   }
-  if (const auto* z = doc.get("zip")) {
+  if (const auto* z = section("zip")) {
     if (!z->is_array_of_tables())
       throw ConfigError(line_of(name, *z) + ": zip: expected [[zip]] tables");
     for (const toml::node& g : *z->as_array()) {
@@ -306,12 +341,13 @@ SweepPlan parse_sweep(const std::string& text, const std::string& name,
   return plan;
 }
 
-SweepPlan load_sweep(const std::filesystem::path& file, const std::vector<Assignment>& overrides) {
+SweepPlan load_sweep(const std::filesystem::path& file, const std::vector<Assignment>& overrides,
+                     bool quick) {
   std::ifstream in(file);
   if (!in) throw ConfigError("cannot read sweep file " + file.string());
   std::stringstream s;
   s << in.rdbuf();
-  return parse_sweep(s.str(), file.string(), overrides);
+  return parse_sweep(s.str(), file.string(), overrides, quick);
 }
 
 }  // namespace rct

@@ -28,18 +28,23 @@ struct SweepPlan {
 };
 
 /// Reads, expands and validates a sweep file; `overrides` (--set) apply after [base] and before
-/// the axes. Nothing runs until this returns. Throws ConfigError with file, line and key.
-SweepPlan load_sweep(const std::filesystem::path& file, const std::vector<Assignment>& overrides);
+/// the axes. With `quick`, the file's [quick] table applies too: its base keys after [base], its
+/// tuner keys over [tuner], its axes in place of the axes of the same name, its [[quick.zip]]
+/// groups in place of every [[zip]] group (a short variant of the same study, for CI). Nothing
+/// runs until this returns. Throws ConfigError with file, line and key.
+SweepPlan load_sweep(const std::filesystem::path& file, const std::vector<Assignment>& overrides,
+                     bool quick = false);
 
 /// The same from text (for tests); `name` stands for the file in messages.
 SweepPlan parse_sweep(const std::string& text, const std::string& name,
-                      const std::vector<Assignment>& overrides);
+                      const std::vector<Assignment>& overrides, bool quick = false);
 
 /// 64-bit FNV-1a.
 std::uint64_t fnv1a64(const std::string& text);
 
-/// The run's id. Runs of a scheme without network ignore the network and learning keys, so those
-/// are reset to their defaults first: such runs do not multiply along the network axes.
+/// The run's id. Keys that cannot change the run are reset to their defaults first: the network
+/// and learning keys of a scheme without network, the perturbation seed without perturbation.
+/// (The run itself still carries the values given; its row shows them.)
 std::string run_id(const RunConfig& cfg, bool tuned, const TunerParams& tuner);
 
 /// Shard (1..n) that runs `id`: the id's hash modulo n, so every id lands in exactly one shard
