@@ -13,6 +13,7 @@
 #include <sstream>
 #include <thread>
 
+#include "rct/experiment/claims.hpp"
 #include "rct/experiment/run_output.hpp"
 #include "rct/io/atomic_file.hpp"
 
@@ -382,82 +383,6 @@ struct Lookup {
   }
 };
 
-struct Claim {
-  std::string statement, test;
-  std::function<std::pair<bool, std::string>(const Lookup&)> judge;
-};
-
-std::string num(double v) { return short_num(v); }
-
-// NaN (missing or diverged) fails every comparison, as it should.
-std::vector<Claim> claims() {
-  return {
-      {"Every NN scheme tracks far better than the uncompensated controller, at both gains.",
-       "for g in {high, low}, S in {A, B, C, feedforward}: E_p(unc, g) / E_p(S, g) ≥ 10",
-       [](const Lookup& l) {
-         bool ok = true;
-         std::string f;
-         for (const char* g : {"high", "low"})
-           for (const char* s : {"A", "B", "C", "feedforward"}) {
-             const double r = l.ep(g, "uncompensated", "") / l.ep(g, s, "v");
-             ok = ok && r >= 10;
-             f += std::string(g) + " " + s + ": " + num(r) + "; ";
-           }
-         return std::pair{ok, f};
-       }},
-      {"Schemes A and B are excellent and comparable (B the best choice for its size).",
-       "for g in {high, low}: max(E_p(A), E_p(B)) / min(E_p(A), E_p(B)) ≤ 3",
-       [](const Lookup& l) {
-         bool ok = true;
-         std::string f;
-         for (const char* g : {"high", "low"}) {
-           const double a = l.ep(g, "A", "v"), b = l.ep(g, "B", "v");
-           const double r = std::max(a, b) / std::min(a, b);
-           ok = ok && r <= 3;
-           f += std::string(g) + ": A " + num(a) + ", B " + num(b) + ", ratio " + num(r) + "; ";
-         }
-         return std::pair{ok, f};
-       }},
-      {"Scheme C is about 10x worse than A/B at high gains, and fails badly at low gains.",
-       "E_p(C)/E_p(B) ≥ 5 at high gains and ≥ 100 at low gains",
-       [](const Lookup& l) {
-         const double rh = l.ep("high", "C", "v") / l.ep("high", "B", "v");
-         const double rl = l.ep("low", "C", "v") / l.ep("low", "B", "v");
-         return std::pair{rh >= 5 && rl >= 100, "C/B high " + num(rh) + ", low " + num(rl)};
-       }},
-      {"RCT (Scheme A) beats the torque-level feedforward scheme, more so at low gains.",
-       "E_p(ff)/E_p(A) ≥ 2 at both gains, and larger at low than at high gains",
-       [](const Lookup& l) {
-         const double rh = l.ep("high", "feedforward", "v") / l.ep("high", "A", "v");
-         const double rl = l.ep("low", "feedforward", "v") / l.ep("low", "A", "v");
-         return std::pair{rh >= 2 && rl >= 2 && rl > rh,
-                          "ff/A high " + num(rh) + ", low " + num(rl)};
-       }},
-      {"A and B keep their accuracy when the gains drop (robust to gain variation).",
-       "for S in {A, B}: E_p(S, low)/E_p(S, high) ≤ 0.2 · E_p(unc, low)/E_p(unc, high)",
-       [](const Lookup& l) {
-         const double ru = l.ep("low", "uncompensated", "") / l.ep("high", "uncompensated", "");
-         const double ra = l.ep("low", "A", "v") / l.ep("high", "A", "v");
-         const double rb = l.ep("low", "B", "v") / l.ep("high", "B", "v");
-         return std::pair{
-             ra <= 0.2 * ru && rb <= 0.2 * ru,
-             "low/high: A " + num(ra) + ", B " + num(rb) + ", uncompensated " + num(ru)};
-       }},
-      {"For Scheme B, training signal v beats vPD, which beats vP, at both gains.",
-       "for g in {high, low}: E_p(B, v) < E_p(B, vPD) < E_p(B, vP)",
-       [](const Lookup& l) {
-         bool ok = true;
-         std::string f;
-         for (const char* g : {"high", "low"}) {
-           const double v = l.ep(g, "B", "v"), pd = l.ep(g, "B", "vPD"), p = l.ep(g, "B", "vP");
-           ok = ok && v < pd && pd < p;
-           f += std::string(g) + ": v " + num(v) + ", vPD " + num(pd) + ", vP " + num(p) + "; ";
-         }
-         return std::pair{ok, f};
-       }},
-  };
-}
-
 std::string claims_md(const ExperimentPlan& plan, const std::vector<ConfigOutcome>& out) {
   std::ostringstream s;
   s << "# The paper's claims, judged\n\n"
@@ -465,9 +390,15 @@ std::string claims_md(const ExperimentPlan& plan, const std::vector<ConfigOutcom
     << to_string(plan.configs.front().config.reading)
     << " reading) by the stated test, and again on our runs at the paper's own η. A missing or "
        "diverged value fails the test.\n\n";
-  const Lookup tuned{plan, out, false}, paper{plan, out, true};
+  const Lookup tuned_cells{plan, out, false}, paper_cells{plan, out, true};
+  const EpLookup tuned = [&](const std::string& g, const std::string& sc, const std::string& si) {
+    return tuned_cells.ep(g, sc, si);
+  };
+  const EpLookup paper = [&](const std::string& g, const std::string& sc, const std::string& si) {
+    return paper_cells.ep(g, sc, si);
+  };
   int k = 0;
-  for (const Claim& c : claims()) {
+  for (const Claim& c : paper_claims()) {
     const auto [ok, figures] = c.judge(tuned);
     const auto [ok_p, figures_p] = c.judge(paper);
     s << "## " << ++k << ". " << (ok ? "PASS" : "FAIL") << " — " << c.statement << "\n\n"

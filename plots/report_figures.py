@@ -1,0 +1,187 @@
+#!/usr/bin/env python3
+"""Draws the studies' figures from the summaries `rct report` writes.
+
+    python3 plots/report_figures.py results/studies
+
+reads every <study>-summary.csv there (factors..., n, diverged, Ep_median, Ep_q1, Ep_q3,
+rms_median) and writes <study>-*.png beside it:
+  - a K_P x K_D grid: one heat map of log10 median E_p per scheme;
+  - a numeric factor with several levels (eta, sampling time, perturbation): median E_p (or the
+    RMS error, where the sampling time varies) against it, a line per scheme, a panel per gain
+    set, log axes where the data span decades, the interquartile range shaded;
+  - otherwise (seeds, figure eight): median E_p per configuration with its interquartile range.
+Exit status 3 when matplotlib is missing (rct reports it as a warning), 1 on other errors.
+"""
+
+import csv
+import glob
+import math
+import os
+import sys
+
+try:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+except ImportError:
+    print("matplotlib not found for " + sys.executable + " (Debian: apt-get install python3-matplotlib)",
+          file=sys.stderr)
+    sys.exit(3)
+
+PNG_META = {"Software": None}
+CELL_KEYS = ("scheme", "signal", "gains.set", "gains.kp", "gains.kd")
+SCHEME_COLOURS = {"A": "tab:blue", "B": "tab:green", "C": "tab:purple", "feedforward": "tab:orange",
+                  "uncompensated": "tab:red"}
+
+
+def number(s):
+    try:
+        return float(s)
+    except ValueError:
+        return None
+
+
+def first(v):  # "25,25,25" -> 25
+    return number(v.split(",")[0]) if v else None
+
+
+def read_summary(path):
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    factors = [k for k in (rows[0].keys() if rows else []) if k not in
+               ("n", "diverged", "Ep_median", "Ep_q1", "Ep_q3", "rms_median")]
+    return factors, rows
+
+
+def spans_decades(values):
+    v = [x for x in values if x is not None and x > 0 and math.isfinite(x)]
+    return len(v) > 1 and max(v) / min(v) > 100
+
+
+def save(fig, out):
+    fig.tight_layout()
+    fig.savefig(out, dpi=100, metadata=PNG_META)
+    plt.close(fig)
+    return out
+
+
+def heat_maps(name, rows, directory):
+    schemes = sorted({r["scheme"] for r in rows}, key=lambda s: list(SCHEME_COLOURS).index(s)
+                     if s in SCHEME_COLOURS else 99)
+    kps = sorted({first(r["gains.kp"]) for r in rows})
+    kds = sorted({first(r["gains.kd"]) for r in rows})
+    fig, axes = plt.subplots(1, len(schemes), figsize=(3.6 * len(schemes), 3.6), squeeze=False)
+    for ax, s in zip(axes[0], schemes):
+        grid = [[float("nan")] * len(kps) for _ in kds]
+        for r in rows:
+            if r["scheme"] == s:
+                v = number(r["Ep_median"])
+                grid[kds.index(first(r["gains.kd"]))][kps.index(first(r["gains.kp"]))] = (
+                    math.log10(v) if v and v > 0 else float("nan"))
+        im = ax.imshow(grid, origin="lower", aspect="auto", cmap="viridis")
+        ax.set_xticks(range(len(kps)))
+        ax.set_xticklabels(["%.3g" % k for k in kps], rotation=60, fontsize=7)
+        ax.set_yticks(range(len(kds)))
+        ax.set_yticklabels(["%.3g" % k for k in kds], fontsize=7)
+        ax.set_xlabel("K_P")
+        ax.set_ylabel("K_D")
+        ax.set_title(s)
+        fig.colorbar(im, ax=ax, label="log10 E_p")
+    fig.suptitle(name + ": median E_p over the K_P x K_D grid (eta tuned per cell)")
+    return [save(fig, os.path.join(directory, name + "-heatmap.png"))]
+
+
+def lines(name, factors, rows, x_key, directory):
+    measure = "rms_median" if x_key == "sim.sample_time_s" else "Ep_median"
+    label = "RMS position error [rad]" if measure == "rms_median" else "E_p (median)"
+    panels = sorted({r.get("gains.set", "") for r in rows})
+    others = [f for f in factors if f not in (x_key, "scheme", "gains.set")]
+    fig, axes = plt.subplots(1, len(panels), figsize=(6 * len(panels), 4.5), squeeze=False)
+    styles = ["-", "--", ":", "-."]
+    for ax, panel in zip(axes[0], panels):
+        series = {}
+        for r in rows:
+            if r.get("gains.set", "") != panel:
+                continue
+            key = (r.get("scheme", ""),) + tuple(r[o] for o in others)
+            series.setdefault(key, []).append(r)
+        other_levels = sorted({k[1:] for k in series})
+        for key, rs in sorted(series.items()):
+            rs.sort(key=lambda r: number(r[x_key]) or 0)
+            xs = [number(r[x_key]) for r in rs]
+            ys = [number(r[measure]) for r in rs]
+            style = styles[other_levels.index(key[1:]) % len(styles)]
+            lab = key[0] + "".join(" " + o + "=" + v for o, v in zip(others, key[1:]))
+            ax.plot(xs, ys, style, marker="o", ms=3, color=SCHEME_COLOURS.get(key[0], "black"), label=lab)
+            if measure == "Ep_median":
+                lo = [number(r["Ep_q1"]) for r in rs]
+                hi = [number(r["Ep_q3"]) for r in rs]
+                ax.fill_between(xs, lo, hi, color=SCHEME_COLOURS.get(key[0], "black"), alpha=0.12)
+        all_x = [number(r[x_key]) for r in rows]
+        all_y = [number(r[measure]) for r in rows]
+        if spans_decades(all_x):
+            ax.set_xscale("log")
+        if spans_decades(all_y):
+            ax.set_yscale("log")
+        ax.set_xlabel(x_key)
+        ax.set_ylabel(label)
+        ax.set_title((panel + " gains") if panel else name)
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.suptitle(name + ": " + label + " against " + x_key + " (missing points diverged)")
+    return [save(fig, os.path.join(directory, name + "-" + x_key.replace(".", "_") + ".png"))]
+
+
+def bars(name, factors, rows, directory):
+    labels, med, lo, hi, colours = [], [], [], [], []
+    for r in rows:
+        labels.append(" ".join(r[f] for f in factors if r[f] != "—"))
+        m = number(r["Ep_median"])
+        med.append(m)
+        lo.append(m - number(r["Ep_q1"]) if m is not None and r["Ep_q1"] != "nan" else 0)
+        hi.append(number(r["Ep_q3"]) - m if m is not None and r["Ep_q3"] != "nan" else 0)
+        colours.append(SCHEME_COLOURS.get(r.get("scheme", ""), "grey"))
+    fig, ax = plt.subplots(figsize=(max(6, 0.45 * len(rows)), 4.8))
+    ax.bar(range(len(rows)), med, yerr=[lo, hi], color=colours, capsize=3)
+    ax.set_yscale("log")
+    ax.set_xticks(range(len(rows)))
+    ax.set_xticklabels(labels, rotation=60, ha="right", fontsize=7)
+    ax.set_ylabel("E_p: median, bars = interquartile range")
+    ax.grid(True, axis="y", alpha=0.3)
+    ax.set_title(name + ": E_p per configuration over the replicates")
+    return [save(fig, os.path.join(directory, name + "-ep.png"))]
+
+
+def draw(path, directory):
+    name = os.path.basename(path)[: -len("-summary.csv")]
+    factors, rows = read_summary(path)
+    if not rows:
+        return []
+    if "gains.kp" in factors and "gains.kd" in factors:
+        return heat_maps(name, rows, directory)
+    numeric = [f for f in factors if f not in CELL_KEYS and
+               all(number(r[f]) is not None for r in rows) and len({r[f] for r in rows}) >= 3]
+    if numeric:
+        return lines(name, factors, rows, max(numeric, key=lambda f: len({r[f] for r in rows})), directory)
+    return bars(name, factors, rows, directory)
+
+
+def main(argv):
+    if len(argv) != 2:
+        print("usage: report_figures.py REPORT_DIR", file=sys.stderr)
+        return 1
+    made = []
+    for path in sorted(glob.glob(os.path.join(argv[1], "*-summary.csv"))):
+        made += draw(path, argv[1])
+    for m in made:
+        print("wrote " + m)
+    return 0
+
+
+if __name__ == "__main__":
+    try:
+        sys.exit(main(sys.argv))
+    except (OSError, ValueError, KeyError, IndexError) as e:
+        print("report_figures.py: " + str(e), file=sys.stderr)
+        sys.exit(1)

@@ -1,0 +1,13 @@
+// Reading the CSV files rct writes (RFC 4180 quoting: cells with commas, quotes or newlines are
+// quoted, quotes doubled).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace rct {
+
+/// Rows of cells. Throws std::runtime_error naming `origin` and the line on an unterminated quote.
+std::vector<std::vector<std::string>> parse_csv(const std::string& text, const std::string& origin);
+
+}  // namespace rct

@@ -1,0 +1,315 @@
+#include "rct/report/study_report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "rct/experiment/claims.hpp"
+#include "rct/experiment/parameters.hpp"
+#include "rct/io/csv_text.hpp"
+#include "rct/schemes/scheme.hpp"
+
+namespace rct {
+
+namespace {
+
+const std::set<std::string> kReplicateKeys = {"network.seed", "model_error.perturb_seed"};
+// Keys that say which cell of a paper table a run is, rather than under which condition.
+const std::set<std::string> kCellKeys = {"scheme", "signal", "gains.set", "gains.kp", "gains.kd"};
+
+double quantile(std::vector<double> v, double p) {  // linear interpolation (type 7)
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const double h = p * double(v.size() - 1);
+  const std::size_t lo = std::size_t(std::floor(h));
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (h - double(lo)) * (v[hi] - v[lo]);
+}
+
+std::string num(double v) {
+  if (std::isnan(v)) return "—";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g", v);
+  return b;
+}
+
+bool has_network(const std::string& scheme) {
+  return schemes().contains(scheme) && schemes().make(scheme)->output_count() > 0;
+}
+
+struct Columns {
+  std::map<std::string, std::size_t> at;
+  std::size_t of(const std::string& k, const std::string& study) const {
+    const auto it = at.find(k);
+    if (it == at.end()) throw std::runtime_error(study + ": no column '" + k + "'");
+    return it->second;
+  }
+};
+
+// "high"/"low" when the run uses one of the paper's gain sets (by name or by value).
+std::string gains_class(const std::vector<std::string>& r, const Columns& c, const std::string& s) {
+  const std::string set = r[c.of("gains.set", s)];
+  if (set == "high" || set == "low") return set;
+  const std::string kp = r[c.of("gains.kp", s)], kd = r[c.of("gains.kd", s)];
+  if (kp == "625" && kd == "50") return "high";
+  if (kp == "25" && kd == "10") return "low";
+  return "";
+}
+
+// Numbers compare as numbers, the rest as text: 0.0005 < 0.001 < 0.01, "A" < "B".
+bool level_less(const std::vector<std::string>& a, const std::vector<std::string>& b) {
+  for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) {
+    if (a[i] == b[i]) continue;
+    char *ea = nullptr, *eb = nullptr;
+    const double x = std::strtod(a[i].c_str(), &ea), y = std::strtod(b[i].c_str(), &eb);
+    if (!a[i].empty() && !b[i].empty() && *ea == 0 && *eb == 0 && x != y) return x < y;
+    return a[i] < b[i];
+  }
+  return a.size() < b.size();
+}
+
+// A level for a table: numbers to 4 significant digits, vectors of equal numbers as one.
+std::string display(const std::string& v) {
+  char* end = nullptr;
+  const double x = std::strtod(v.c_str(), &end);
+  if (!v.empty() && *end == 0) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.4g", x);
+    return b;
+  }
+  return v;
+}
+
+}  // namespace
+
+StudyData study_from_csv(const std::string& name, const std::string& text,
+                         const std::string& origin) {
+  StudyData d;
+  d.name = name;
+  auto rows = parse_csv(text, origin);
+  if (rows.empty() || rows[0].empty() || rows[0][0] != "id")
+    throw std::runtime_error(origin + ": not a merged sweep CSV (its first column is not 'id')");
+  d.header = rows[0];
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    if (rows[i].size() != d.header.size())
+      throw std::runtime_error(origin + ":" + std::to_string(i + 1) + ": " +
+                               std::to_string(rows[i].size()) + " cells, the header has " +
+                               std::to_string(d.header.size()));
+    d.rows.push_back(std::move(rows[i]));
+  }
+  return d;
+}
+
+StudySummary summarise(const StudyData& d) {
+  StudySummary s;
+  s.name = d.name;
+  s.description = d.description;
+  s.runs = int(d.rows.size());
+  Columns c;
+  for (std::size_t i = 0; i < d.header.size(); ++i) c.at[d.header[i]] = i;
+  const std::size_t ep_col = c.of("Ep", d.name), rms_col = c.of("Ep_rms", d.name),
+                    status_col = c.of("status", d.name), tuned_col = c.of("eta_tuned", d.name),
+                    scheme_col = c.of("scheme", d.name), signal_col = c.of("signal", d.name);
+
+  // A run's value of a key as the report sees it: a tuned eta is "tuned"; the network keys of a
+  // scheme without network are "—" (they do not apply).
+  const auto level = [&](const std::vector<std::string>& r, const std::string& key) {
+    const std::string v = r[c.of(key, d.name)];
+    if (key == "learning.eta" && r[tuned_col] == "true") return std::string("tuned");
+    if ((key == "signal" || key.rfind("learning.", 0) == 0 || key.rfind("network.", 0) == 0) &&
+        !has_network(r[scheme_col]))
+      return std::string("—");
+    return v;
+  };
+  bool custom_gains = false;
+  for (const auto& r : d.rows)
+    custom_gains = custom_gains || r[c.of("gains.set", d.name)] == "custom";
+  for (const ParameterSpec& p : parameter_specs()) {
+    if (!c.at.count(p.key)) continue;
+    std::set<std::string> values;
+    for (const auto& r : d.rows)
+      if (const std::string v = level(r, p.key); v != "—") values.insert(v);
+    if (values.size() < 2) continue;
+    if (kReplicateKeys.count(p.key)) {
+      s.replicates.push_back(p.key);
+    } else if (!((p.key == "gains.kp" || p.key == "gains.kd") && !custom_gains) &&
+               !(p.key == "gains.set" && custom_gains)) {
+      s.factors.push_back(p.key);
+    }
+  }
+
+  // E_p by condition over the replicates.
+  struct Values {
+    std::vector<double> ep, rms;
+    int diverged = 0;
+  };
+  std::map<std::vector<std::string>, Values> by_levels;
+  for (const auto& r : d.rows) {
+    std::vector<std::string> lv;
+    for (const std::string& f : s.factors) lv.push_back(level(r, f));
+    Values& v = by_levels[lv];
+    if (r[status_col] == "ok") {
+      v.ep.push_back(std::stod(r[ep_col]));
+      v.rms.push_back(std::stod(r[rms_col]));
+    } else {
+      ++v.diverged;
+    }
+  }
+  for (const auto& [lv, v] : by_levels) {
+    StudyGroup g;
+    g.levels = lv;
+    g.n = int(v.ep.size()) + v.diverged;
+    g.diverged = v.diverged;
+    g.median = quantile(v.ep, 0.5);
+    g.q1 = quantile(v.ep, 0.25);
+    g.q3 = quantile(v.ep, 0.75);
+    g.rms_median = quantile(v.rms, 0.5);
+    s.groups.push_back(g);
+  }
+  std::sort(s.groups.begin(), s.groups.end(), [](const StudyGroup& a, const StudyGroup& b) {
+    return level_less(a.levels, b.levels);
+  });
+
+  // The claims, in every condition (levels of the non-cell factors) and replicate.
+  struct Key {
+    std::vector<std::string> condition, replicate;
+    auto operator<=>(const Key&) const = default;
+  };
+  std::map<Key, std::map<std::string, double>> cells;  // cell "gains|scheme|signal" -> E_p
+  std::map<std::vector<std::string>, std::set<std::vector<std::string>>> replicates_of;
+  for (const auto& r : d.rows) {
+    const std::string g = gains_class(r, c, d.name);
+    if (g.empty()) continue;
+    Key k;
+    for (const std::string& f : s.factors)
+      if (!kCellKeys.count(f)) k.condition.push_back(level(r, f));
+    const bool net = has_network(r[scheme_col]);
+    // A scheme without network has no network seed: its run serves every network replicate.
+    for (const std::string& rep : s.replicates)
+      k.replicate.push_back(!net && rep == "network.seed" ? "*" : level(r, rep));
+    if (net) replicates_of[k.condition].insert(k.replicate);
+    const double ep = r[status_col] == "ok" ? std::stod(r[ep_col]) : std::nan("");
+    cells[k][g + "|" + r[scheme_col] + "|" + (net ? r[signal_col] : "")] = ep;
+  }
+  s.claims.assign(paper_claims().size(), {});
+  for (const auto& [condition, reps] : replicates_of) {
+    for (const auto& rep : reps) {
+      const Key own{condition, rep};
+      Key shared = own;
+      for (std::size_t i = 0; i < s.replicates.size(); ++i)
+        if (s.replicates[i] == "network.seed") shared.replicate[i] = "*";
+      for (std::size_t i = 0; i < paper_claims().size(); ++i) {
+        bool missing = false;
+        const EpLookup ep = [&](const std::string& g, const std::string& scheme,
+                                const std::string& signal) {
+          const bool net = has_network(scheme);
+          const auto at = cells.find(net ? own : shared);
+          const std::string cell = g + "|" + scheme + "|" + (net ? signal : "");
+          if (at == cells.end() || !at->second.count(cell)) {
+            missing = true;
+            return std::nan("");
+          }
+          return at->second.at(cell);
+        };
+        const bool ok = paper_claims()[i].judge(ep).first;
+        if (missing) continue;
+        ++s.claims[i].evaluated;
+        s.claims[i].passed += ok;
+      }
+    }
+  }
+  return s;
+}
+
+std::string summary_csv(const StudySummary& s) {
+  std::ostringstream o;
+  for (const std::string& f : s.factors) o << f << ",";
+  o << "n,diverged,Ep_median,Ep_q1,Ep_q3,rms_median\n";
+  char b[64];
+  for (const StudyGroup& g : s.groups) {
+    for (const std::string& l : g.levels)
+      o << (l.find(',') != std::string::npos ? "\"" + l + "\"" : l) << ",";
+    o << g.n << "," << g.diverged;
+    for (double v : {g.median, g.q1, g.q3, g.rms_median}) {
+      std::snprintf(b, sizeof b, "%.17g", v);
+      o << "," << (std::isnan(v) ? "nan" : b);
+    }
+    o << "\n";
+  }
+  return o.str();
+}
+
+std::string report_markdown(const std::vector<StudySummary>& studies,
+                            const std::vector<std::vector<std::string>>& figures) {
+  std::ostringstream o;
+  o << "# Beyond the paper: studies\n\n"
+    << "Written by `rct report` from the merged sweeps of `experiments/study-*.toml`. E_p is the "
+       "paper's position measure of the second cycle (squared reading, rad^2 summed over "
+       "samples), as in `results/tables.md`; it grows with the number of samples, so where the "
+       "sampling time varies compare the RMS error instead. Each table gives, per condition, the "
+       "median and "
+       "the interquartile range over the replicates (network seeds, perturbation draws). Each "
+       "claim is judged by the test of `results/claims.md` in every condition and replicate "
+       "where the study has every cell the test needs; the tally is PASS / judged.\n\n";
+  o << "## The claims across all studies\n\n| claim |";
+  for (const StudySummary& s : studies) o << " " << s.name << " |";
+  o << "\n|---|";
+  for (std::size_t i = 0; i < studies.size(); ++i) o << "---|";
+  o << "\n";
+  for (std::size_t k = 0; k < paper_claims().size(); ++k) {
+    o << "| " << k + 1 << ". " << paper_claims()[k].statement << " |";
+    for (const StudySummary& s : studies) {
+      const ClaimTally& t = s.claims[k];
+      if (t.evaluated == 0) {
+        o << " — |";
+      } else {
+        o << " " << t.passed << "/" << t.evaluated << " |";
+      }
+    }
+    o << "\n";
+  }
+  o << "\n(— : the study has no condition with every cell the test needs.)\n\n";
+  for (std::size_t si = 0; si < studies.size(); ++si) {
+    const StudySummary& s = studies[si];
+    o << "## " << s.name << "\n\n";
+    if (!s.description.empty()) o << s.description << ".\n\n";
+    o << s.runs << " runs; factors: ";
+    for (std::size_t i = 0; i < s.factors.size(); ++i)
+      o << (i ? ", " : "") << "`" << s.factors[i] << "`";
+    o << "; replicates: ";
+    if (s.replicates.empty()) o << "none";
+    for (std::size_t i = 0; i < s.replicates.size(); ++i)
+      o << (i ? ", " : "") << "`" << s.replicates[i] << "`";
+    o << ". Data: [`" << s.name << ".csv`](" << s.name << ".csv), summary: [`" << s.name
+      << "-summary.csv`](" << s.name << "-summary.csv).\n\n";
+    for (const std::string& f : figures[si]) o << "![" << s.name << "](" << f << ")\n\n";
+    o << "| claim | PASS / judged |\n|---|---|\n";
+    for (std::size_t k = 0; k < paper_claims().size(); ++k) {
+      const ClaimTally& t = s.claims[k];
+      o << "| " << k + 1 << ". " << paper_claims()[k].test << " | "
+        << (t.evaluated ? std::to_string(t.passed) + "/" + std::to_string(t.evaluated) : "—")
+        << " |\n";
+    }
+    o << "\n|";
+    for (const std::string& f : s.factors) o << " " << f << " |";
+    o << " n | diverged | E_p median | E_p IQR | RMS error median [rad] |\n|";
+    for (std::size_t i = 0; i < s.factors.size() + 5; ++i) o << "---|";
+    o << "\n";
+    for (const StudyGroup& g : s.groups) {
+      o << "|";
+      for (const std::string& l : g.levels) o << " " << display(l) << " |";
+      o << " " << g.n << " | " << g.diverged << " | " << num(g.median) << " | "
+        << (g.n - g.diverged > 1 ? num(g.q1) + " – " + num(g.q3) : std::string("—")) << " | "
+        << num(g.rms_median) << " |\n";
+    }
+    o << "\n";
+  }
+  return o.str();
+}
+
+}  // namespace rct
