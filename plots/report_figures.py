@@ -128,7 +128,8 @@ def lines(name, factors, rows, x_key, directory):
         ax.set_ylabel(label)
         ax.set_title((panel + " gains") if panel else name)
         ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=7)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=7)
     fig.suptitle(name + ": " + label + " against " + x_key + " (missing points diverged)")
     return [save(fig, os.path.join(directory, name + "-" + x_key.replace(".", "_") + ".png"))]
 

@@ -26,3 +26,8 @@ set_tests_properties(sweep_cli PROPERTIES LABELS cli)
 add_test(NAME slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:rct_cli>
                             ${CMAKE_SOURCE_DIR})
 set_tests_properties(slurm PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 900)
+
+# The studies' quick variants through rct sweep and rct report.
+add_test(NAME studies_quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/studies_quick_test.sh
+                                    $<TARGET_FILE:rct_cli> ${CMAKE_SOURCE_DIR})
+set_tests_properties(studies_quick PROPERTIES LABELS studies)
