@@ -72,6 +72,12 @@ def heat_maps(name, rows, directory):
     kps = sorted({first(r["gains.kp"]) for r in rows})
     kds = sorted({first(r["gains.kd"]) for r in rows})
     fig, axes = plt.subplots(1, len(schemes), figsize=(3.6 * len(schemes), 3.6), squeeze=False)
+    # One colour scale for the network schemes, so that their panels compare; the uncompensated
+    # controller, decades above, gets its own.
+    def log_ep(r):
+        v = number(r["Ep_median"])
+        return math.log10(v) if v and v > 0 else None
+    net = [log_ep(r) for r in rows if r["scheme"] != "uncompensated" and log_ep(r) is not None]
     for ax, s in zip(axes[0], schemes):
         grid = [[float("nan")] * len(kps) for _ in kds]
         for r in rows:
@@ -79,7 +85,8 @@ def heat_maps(name, rows, directory):
                 v = number(r["Ep_median"])
                 grid[kds.index(first(r["gains.kd"]))][kps.index(first(r["gains.kp"]))] = (
                     math.log10(v) if v and v > 0 else float("nan"))
-        im = ax.imshow(grid, origin="lower", aspect="auto", cmap="viridis")
+        limits = {} if s == "uncompensated" or not net else {"vmin": min(net), "vmax": max(net)}
+        im = ax.imshow(grid, origin="lower", aspect="auto", cmap="viridis", **limits)
         ax.set_xticks(range(len(kps)))
         ax.set_xticklabels(["%.3g" % k for k in kps], rotation=60, fontsize=7)
         ax.set_yticks(range(len(kds)))
