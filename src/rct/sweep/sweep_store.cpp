@@ -7,7 +7,6 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
-#include <regex>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -37,12 +36,26 @@ std::string read_whole(const std::filesystem::path& p) {
   return s.str();
 }
 
+// "shard-K-of-N.csv" with K, N digits.
+bool is_shard_name(const std::string& n) {
+  const std::string head = "shard-", mid = "-of-", tail = ".csv";
+  if (n.size() <= head.size() + mid.size() + tail.size() || n.rfind(head, 0) != 0 ||
+      n.compare(n.size() - tail.size(), tail.size(), tail) != 0)
+    return false;
+  const std::string core = n.substr(head.size(), n.size() - head.size() - tail.size());
+  const auto m = core.find(mid);
+  if (m == std::string::npos || m == 0 || m + mid.size() >= core.size()) return false;
+  const auto digits = [](const std::string& s) {
+    return std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+  };
+  return digits(core.substr(0, m)) && digits(core.substr(m + mid.size()));
+}
+
 std::vector<std::filesystem::path> shard_files(const std::filesystem::path& dir) {
-  static const std::regex pattern(R"(shard-[0-9]+-of-[0-9]+\.csv)");
   std::vector<std::filesystem::path> files;
   std::error_code ec;
   for (const auto& e : std::filesystem::directory_iterator(dir, ec))
-    if (e.is_regular_file() && std::regex_match(e.path().filename().string(), pattern))
+    if (e.is_regular_file() && is_shard_name(e.path().filename().string()))
       files.push_back(e.path());
   std::sort(files.begin(), files.end());
   return files;
