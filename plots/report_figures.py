@@ -19,17 +19,10 @@ import math
 import os
 import sys
 
-try:
-    import matplotlib
+from plotlib import PNG_META, pyplot, run
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-except ImportError:
-    print("matplotlib not found for " + sys.executable + " (Debian: apt-get install python3-matplotlib)",
-          file=sys.stderr)
-    sys.exit(3)
+plt = pyplot()
 
-PNG_META = {"Software": None}
 CELL_KEYS = ("scheme", "signal", "gains.set", "gains.kp", "gains.kd")
 SCHEME_COLOURS = {"A": "tab:blue", "B": "tab:green", "C": "tab:purple", "feedforward": "tab:orange",
                   "uncompensated": "tab:red"}
@@ -188,8 +181,4 @@ def main(argv):
 
 
 if __name__ == "__main__":
-    try:
-        sys.exit(main(sys.argv))
-    except (OSError, ValueError, KeyError, IndexError) as e:
-        print("report_figures.py: " + str(e), file=sys.stderr)
-        sys.exit(1)
+    run(main, "report_figures.py")

@@ -15,20 +15,9 @@ import csv
 import os
 import sys
 
-try:
-    import matplotlib
+from plotlib import PNG_META, pyplot, run
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-except ImportError:
-    print(
-        "matplotlib not found for " + sys.executable + " (Debian: apt-get install python3-matplotlib)",
-        file=sys.stderr,
-    )
-    sys.exit(3)
-
-# Fixed metadata so the same data gives the same bytes.
-PNG_META = {"Software": None}
+plt = pyplot()
 
 
 def read_columns(path):
@@ -186,8 +175,4 @@ def main(argv):
 
 
 if __name__ == "__main__":
-    try:
-        sys.exit(main(sys.argv))
-    except (OSError, ValueError, KeyError) as e:
-        print("reproduce_figures.py: " + str(e), file=sys.stderr)
-        sys.exit(1)
+    run(main, "reproduce_figures.py")

@@ -19,9 +19,7 @@ namespace {
 struct ReportCommand {
   std::vector<std::string> dirs;
   std::string out = "results/studies";
-  bool no_plots = false;
-  std::string python = default_python();
-  std::string plots_dir = default_plots_dir();
+  PlotOptions plots{"report_figures.py"};
 };
 
 // The [sweep] description of the sweep file a directory was run from, if it can still be read.
@@ -39,10 +37,7 @@ std::string description_of(const std::string& sweep_file) {
 }
 
 void report(const ReportCommand& o) {
-  const std::string script = o.plots_dir + "/report_figures.py";
-  if (!o.no_plots && access(script.c_str(), R_OK) != 0)
-    throw std::invalid_argument("plot script " + script +
-                                " not found (--plots-dir, or --no-plots)");
+  o.plots.check();
   // Read and check everything before writing anything.
   std::vector<StudySummary> studies;
   std::vector<std::pair<std::string, std::string>> files;
@@ -61,14 +56,7 @@ void report(const ReportCommand& o) {
   }
   const std::filesystem::path out(o.out);
   for (const auto& [name, text] : files) write_file_atomically(out / name, text);
-  bool drawn = false;
-  if (!o.no_plots) {
-    std::cout.flush();
-    drawn = run_plot_script(o.python, script, o.out) == PlotOutcome::drawn;
-    if (!drawn)
-      std::cerr << "rct: warning: figures not drawn: no matplotlib for " << o.python
-                << " (Debian: apt-get install python3-matplotlib; or --python PATH)\n";
-  }
+  o.plots.draw(o.out);
   std::vector<std::vector<std::string>> figures;
   for (const StudySummary& s : studies) {
     std::vector<std::string> f;
@@ -92,9 +80,7 @@ void add_report_command(CLI::App& app) {
       "(median, IQR over seeds), the paper's claims tallied, figures from plots/report_figures.py");
   cmd->add_option("dirs", o->dirs, "sweep directories (rct sweep --out)")->required();
   cmd->add_option("--out", o->out, "report directory")->capture_default_str();
-  cmd->add_flag("--no-plots", o->no_plots, "do not draw the figures");
-  cmd->add_option("--python", o->python, "interpreter for the plot script")->capture_default_str();
-  cmd->add_option("--plots-dir", o->plots_dir, "where report_figures.py is")->capture_default_str();
+  o->plots.add_to(cmd);
   cmd->callback([o] { report(*o); });
 }
 

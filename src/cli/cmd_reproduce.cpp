@@ -19,9 +19,7 @@ struct ReproduceCommand {
   int jobs = int(std::max(1u, std::thread::hardware_concurrency()));
   std::vector<std::string> sets;
   bool quiet = false;
-  bool no_plots = false;
-  std::string python = default_python();
-  std::string plots_dir = default_plots_dir();
+  PlotOptions plots{"reproduce_figures.py"};
 };
 
 void reproduce(const ReproduceCommand& o) {
@@ -29,11 +27,7 @@ void reproduce(const ReproduceCommand& o) {
   std::vector<Assignment> overrides;
   for (const std::string& s : o.sets) overrides.push_back(parse_set_option(s));
   const ExperimentPlan plan = load_plan(o.experiment, overrides);
-  const std::string script = o.plots_dir + "/reproduce_figures.py";
-  // Found out before the runs, not after them.
-  if (!o.no_plots && access(script.c_str(), R_OK) != 0)
-    throw std::invalid_argument("plot script " + script +
-                                " not found (--plots-dir, or --no-plots)");
+  o.plots.check();  // found out before the runs, not after them
   const auto start = std::chrono::steady_clock::now();
   const auto outcomes = run_plan(plan, o.jobs, [&o](const Progress& p) {
     if (o.quiet) return;
@@ -49,11 +43,7 @@ void reproduce(const ReproduceCommand& o) {
   std::cout << "wrote " << o.out
             << "/: table<N>.csv, paper_eta.csv, tables.md, claims.md, run.json, timeseries/ ("
             << plan.configs.size() << " configurations, " << wall << " s)\n";
-  std::cout.flush();  // before the plot script writes to the same stream
-  if (o.no_plots) return;
-  if (run_plot_script(o.python, script, o.out) == PlotOutcome::no_matplotlib)
-    std::cerr << "rct: warning: figures not drawn: no matplotlib for " << o.python
-              << " (Debian: apt-get install python3-matplotlib; or --python PATH)\n";
+  o.plots.draw(o.out);
 }
 }  // namespace
 
@@ -68,10 +58,7 @@ void add_reproduce_command(CLI::App& app) {
   cmd->add_option("--jobs", o->jobs, "configurations run in parallel (default: all cores)");
   cmd->add_option("--set", o->sets, "override a parameter of every configuration: key=value");
   cmd->add_flag("--quiet", o->quiet, "no progress line");
-  cmd->add_flag("--no-plots", o->no_plots, "do not draw OUT/figures/*.png");
-  cmd->add_option("--python", o->python, "interpreter for the plot script")->capture_default_str();
-  cmd->add_option("--plots-dir", o->plots_dir, "where reproduce_figures.py is")
-      ->capture_default_str();
+  o->plots.add_to(cmd);
   cmd->callback([o] { reproduce(*o); });
 }
 

@@ -6,7 +6,9 @@
 
 #include <cerrno>
 #include <cstring>
+#include <iostream>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 extern char** environ;
@@ -45,6 +47,30 @@ PlotOutcome run_plot_script(const std::string& python, const std::string& script
   if (WIFEXITED(status) && WEXITSTATUS(status) == 3) return PlotOutcome::no_matplotlib;
   throw std::runtime_error(script + " failed (exit status " +
                            std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")");
+}
+
+PlotOptions::PlotOptions(std::string script_name)
+    : python(default_python()), plots_dir(default_plots_dir()), script(std::move(script_name)) {}
+
+void PlotOptions::add_to(CLI::App* cmd) {
+  cmd->add_flag("--no-plots", no_plots, "do not draw the figures (plots/" + script + ")");
+  cmd->add_option("--python", python, "interpreter for the plot script")->capture_default_str();
+  cmd->add_option("--plots-dir", plots_dir, "where " + script + " is")->capture_default_str();
+}
+
+void PlotOptions::check() const {
+  if (!no_plots && access(script_path().c_str(), R_OK) != 0)
+    throw std::invalid_argument("plot script " + script_path() +
+                                " not found (--plots-dir, or --no-plots)");
+}
+
+bool PlotOptions::draw(const std::string& dir) const {
+  if (no_plots) return false;
+  std::cout.flush();  // before the script writes to the same stream
+  if (run_plot_script(python, script_path(), dir) == PlotOutcome::drawn) return true;
+  std::cerr << "rct: warning: figures not drawn: no matplotlib for " << python
+            << " (Debian: apt-get install python3-matplotlib; or --python PATH)\n";
+  return false;
 }
 
 }  // namespace rct::cli
