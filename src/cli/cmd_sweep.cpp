@@ -78,6 +78,7 @@ void sweep(const SweepCommand& o) {
   for (const std::string& s : o.sets) overrides.push_back(parse_set_option(s));
   const SweepPlan plan =
       load_sweep(o.file, overrides, o.quick);  // validated before anything is written
+  if (o.out.empty() && !o.dry_run) throw std::invalid_argument("--out DIR is required");
   if (!o.emit.empty()) {
     if (o.emit != "slurm")
       throw std::invalid_argument("--emit '" + o.emit + "': only slurm is supported");
@@ -134,7 +135,7 @@ void add_sweep_command(CLI::App& app) {
                          "into DIR; finished runs "
                          "are kept, so rerunning resumes. `rct merge DIR` combines the shards");
   cmd->add_option("file", o->file, "sweep file")->required();
-  cmd->add_option("--out", o->out, "sweep directory")->required();
+  cmd->add_option("--out", o->out, "sweep directory (not needed with --dry-run)");
   cmd->add_option("--jobs", o->jobs, "runs in parallel (default: all cores)");
   cmd->add_option("--shard", o->shard, "run shard K of N (runs assigned by id)")
       ->capture_default_str();
