@@ -5,14 +5,18 @@
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
+#include <cmath>
 #include <filesystem>
+#include <memory>
 
 #include "rct/experiment/reproduce.hpp"
 #include "rct/experiment/tuning.hpp"
 #include "rct/robot/chain_dynamics.hpp"
 #include "rct/robot/dynamics.hpp"
 #include "rct/robot/puma560.hpp"
+#include "rct/signals/training_signal.hpp"
 #include "rct/sim/closed_loop.hpp"
+#include "rct/sim/cvode_plant.hpp"
 
 #ifndef RCT_SOURCE_DIR
 #define RCT_SOURCE_DIR "."
@@ -90,6 +94,57 @@ void BM_NetworkLearn(benchmark::State& state) {
 BENCHMARK(BM_NetworkLearn)->Args({20, 6})->Args({40, 9});
 
 // --- closed loop ----------------------------------------------------------------------------
+
+// One control sample of Scheme B (9-20-6) end to end, as the loop does it: reference, learning
+// step, network forward, computed torque, CVODE to the next sample. The plant runs on along the
+// circle, so every iteration is a real sample (restarted at the start after two cycles).
+void BM_ControlSample(benchmark::State& state) {
+  rct::RunConfig cfg;
+  cfg.scheme = "B";
+  const auto scheme = rct::schemes().make(cfg.scheme);
+  const auto signal = rct::training_signals().make(cfg.signal);
+  const rct::Chain3 plant_model = rct::puma560();
+  const rct::ComputedTorque controller(rct::nominal_model(plant_model, cfg.model_error), cfg.gains);
+  const rct::CircleTask task(plant_model, cfg.task);
+  rct::MlpParams p = cfg.network;
+  p.inputs = 9;
+  p.outputs = scheme->output_count();
+  rct::Mlp net(p);
+  Eigen::VectorXd input(9), out_error(p.outputs);
+  const double T = cfg.sample_time_s;
+  const long n = std::lround(2 * cfg.task.period_s / T);
+  auto plant = std::make_unique<rct::CvodePlant>(plant_model, cfg.integrator, task.joint(0.0).q,
+                                                 task.joint(0.0).qd, 0.0);
+  long k = 0;
+  rct::JointVec qd_prev = plant->qd();
+  for (auto _ : state) {
+    if (k == n) {  // start over (outside the figure it distorts by < 1 sample in 16000)
+      state.PauseTiming();
+      plant = std::make_unique<rct::CvodePlant>(plant_model, cfg.integrator, task.joint(0.0).q,
+                                                task.joint(0.0).qd, 0.0);
+      k = 0;
+      qd_prev = plant->qd();
+      state.ResumeTiming();
+    }
+    const double t = double(k) * T;
+    const rct::JointReference ref = task.joint(task.cartesian(t));
+    const rct::JointVec q = plant->q(), qd = plant->qd();
+    rct::TrackingError err{ref.q - q, ref.qd - qd, rct::JointVec::Zero()};
+    if (k > 0) {
+      err.edd = ref.qdd - (qd - qd_prev) / T;
+      scheme->output_error(signal->compute(err, cfg.gains), cfg.gains, cfg.output_error, out_error);
+      net.learn(out_error, cfg.eta, cfg.alpha);
+    }
+    input << ref.q * cfg.input_scale[0], ref.qd * cfg.input_scale[1], ref.qdd * cfg.input_scale[2];
+    rct::Compensation comp;
+    scheme->apply(net.forward(input), comp);
+    const rct::JointVec tau = controller.torque(q, qd, ref, comp);
+    benchmark::DoNotOptimize(plant->advance(tau, double(k + 1) * T));
+    qd_prev = qd;
+    ++k;
+  }
+}
+BENCHMARK(BM_ControlSample);
 
 // One full 8-s run (two cycles, T = 1 ms): ns per sample, real-time factor and RHS evaluations
 // per sample. Per-sample cost = this run's time / 8000; it includes the controller, the network
