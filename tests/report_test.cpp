@@ -25,9 +25,8 @@ TEST(CsvText, ReadsQuotedCellsWithCommasAndQuotes) {
 TEST(StudyReport, MedianAndInterquartileRangeOverSeeds) {
   StudyData d;
   d.name = "s";
-  d.header = {"id",     "eta_tuned", "Ep",        "Ep_rms",   "status",
-              "scheme", "signal",    "gains.set", "gains.kp", "gains.kd",
-              "network.seed"};
+  d.header = {"id",     "eta_tuned", "Ep",       "Ep_rms",   "status",      "scheme",
+              "signal", "gains.set", "gains.kp", "gains.kd", "network.seed"};
   const double ep[] = {3, 1, 10, 2};
   for (int seed = 1; seed <= 4; ++seed)
     d.rows.push_back({"id" + std::to_string(seed), "false", std::to_string(ep[seed - 1]), "0.1",
@@ -72,7 +71,8 @@ TEST(StudyReport, ClaimTalliesAgreeWithTheRowsReadDirectly) {
   const auto rows = parse_csv(m.csv, "tiny");
   std::map<std::string, std::size_t> col;
   for (std::size_t i = 0; i < rows[0].size(); ++i) col[rows[0][i]] = i;
-  const auto ep = [&](const std::string& scheme, const std::string& gains, const std::string& seed) {
+  const auto ep = [&](const std::string& scheme, const std::string& gains,
+                      const std::string& seed) {
     for (std::size_t r = 1; r < rows.size(); ++r)
       if (rows[r][col["scheme"]] == scheme && rows[r][col["gains.set"]] == gains &&
           (scheme == "uncompensated" || rows[r][col["network.seed"]] == seed))
