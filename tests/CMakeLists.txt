@@ -31,3 +31,7 @@ set_tests_properties(slurm PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 9
 add_test(NAME studies_quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/studies_quick_test.sh
                                     $<TARGET_FILE:rct_cli> ${CMAKE_SOURCE_DIR})
 set_tests_properties(studies_quick PROPERTIES LABELS studies)
+
+# clang-format, where it is installed.
+add_test(NAME format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format_test.sh ${CMAKE_SOURCE_DIR})
+set_tests_properties(format PROPERTIES SKIP_RETURN_CODE 77)
