@@ -29,6 +29,11 @@ for d in "${dirs[@]}"; do
   fi
 done
 grep -q "^| 1\. Every NN scheme" "$tmp/report/README.md" || { echo "FAIL no claims table"; fail=$((fail + 1)); }
+# Without an interpreter (or matplotlib): a warning, the report all the same, no figure links.
+"$rct" report "${dirs[@]}" --out "$tmp/report3" --python "$tmp/no-python" >/dev/null 2>"$tmp/err" ||
+  { echo "FAIL report without python"; fail=$((fail + 1)); }
+grep -q "warning: figures not drawn" "$tmp/err" || { echo "FAIL no warning: $(cat "$tmp/err")"; fail=$((fail + 1)); }
+if grep -q '\.png)' "$tmp/report3/README.md"; then echo "FAIL figure links without figures"; fail=$((fail + 1)); fi
 # An unfinished sweep is refused, and nothing is written.
 "$rct" sweep "$src/experiments/study-seeds.toml" --quick --out "$tmp/half" --shard 1/3 --quiet >/dev/null
 if "$rct" report "$tmp/half" --out "$tmp/report2" --no-plots >/dev/null 2>"$tmp/err" || [ -e "$tmp/report2" ]; then

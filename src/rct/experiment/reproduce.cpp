@@ -16,6 +16,7 @@
 #include "rct/experiment/claims.hpp"
 #include "rct/experiment/run_output.hpp"
 #include "rct/io/atomic_file.hpp"
+#include "rct/io/csv_text.hpp"
 
 #ifndef RCT_GIT_COMMIT
 #define RCT_GIT_COMMIT "unknown"
@@ -25,15 +26,6 @@ namespace rct {
 
 namespace {
 
-std::vector<std::string> split_csv_line(const std::string& line) {
-  std::vector<std::string> v;
-  std::stringstream s(line);
-  std::string cell;
-  while (std::getline(s, cell, ',')) v.push_back(cell);
-  if (!line.empty() && line.back() == ',') v.emplace_back();
-  return v;
-}
-
 std::string paper_key(int table, const std::string& gains, const std::string& scheme,
                       const std::string& signal) {
   return std::to_string(table) + "/" + gains + "/" + scheme + "/" + signal;
@@ -42,34 +34,39 @@ std::string paper_key(int table, const std::string& gains, const std::string& sc
 std::map<std::string, PaperValues> read_paper_values(const std::filesystem::path& file) {
   std::ifstream in(file);
   if (!in) throw ConfigError("cannot read paper values " + file.string());
-  std::string line;
-  std::getline(in, line);
-  const std::vector<std::string> header = split_csv_line(line);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::vector<std::vector<std::string>> rows;
+  try {
+    rows = parse_csv(text.str(), file.string());
+  } catch (const std::runtime_error& e) {
+    throw ConfigError(e.what());
+  }
   const std::vector<std::string> expected = {"table",  "gains",    "KD",  "KP",
                                              "scheme", "signal",   "eta", "alpha",
                                              "Ep_rad", "Ev_rad_s", "Ec_m"};
-  if (header != expected)
+  if (rows.empty() || rows[0] != expected)
     throw ConfigError(file.string() + ":1: unexpected header (want " +
                       "table,gains,KD,KP,scheme,signal,eta,alpha,Ep_rad,Ev_rad_s,Ec_m)");
   std::map<std::string, PaperValues> m;
-  int n = 1;
-  while (std::getline(in, line)) {
-    ++n;
-    if (line.empty()) continue;
-    const std::vector<std::string> c = split_csv_line(line);
-    if (c.size() != expected.size())
-      throw ConfigError(file.string() + ":" + std::to_string(n) + ": expected 11 cells");
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const std::vector<std::string>& c = rows[i];
+    const std::string at = file.string() + ":" + std::to_string(i + 1);
+    if (c.size() == 1 && c[0].empty()) continue;  // a blank line
+    if (c.size() != expected.size()) throw ConfigError(at + ": expected 11 cells");
     PaperValues p;
+    int table = 0;
     try {
+      table = std::stoi(c[0]);
       if (!c[6].empty()) p.eta = std::stod(c[6]);
       if (!c[7].empty()) p.alpha = std::stod(c[7]);
       p.ep = std::stod(c[8]);
       p.ev = std::stod(c[9]);
       p.ec = std::stod(c[10]);
     } catch (const std::exception&) {
-      throw ConfigError(file.string() + ":" + std::to_string(n) + ": malformed number");
+      throw ConfigError(at + ": malformed number");
     }
-    m[paper_key(std::stoi(c[0]), c[1], c[4], c[5])] = p;
+    m[paper_key(table, c[1], c[4], c[5])] = p;
   }
   return m;
 }
