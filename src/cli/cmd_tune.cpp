@@ -19,7 +19,7 @@ struct TuneCommand {
 void tune(const TuneCommand& o) {
   const RunConfig cfg = resolve_config(o.run);
   validate(o.tuner);
-  if (schemes().make(cfg.scheme)->output_count() == 0)
+  if (!scheme_has_network(cfg.scheme))
     throw std::invalid_argument("--scheme " + cfg.scheme + " has no network: nothing to tune");
   const TuneResult t = tune_config(cfg, o.tuner);
   if (!o.trace.empty()) write_file_atomically(o.trace, trace_csv(t));

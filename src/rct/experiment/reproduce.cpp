@@ -147,7 +147,7 @@ ExperimentPlan load_plan(const std::filesystem::path& file,
     }
     if (tc.table == 0 || tc.gains.empty() || tc.scheme.empty())
       throw ConfigError(at + ": config needs table, gains and scheme");
-    tc.network = schemes().make(tc.scheme)->output_count() > 0;
+    tc.network = scheme_has_network(tc.scheme);
     tc.tuned = tc.tuned && tc.network;
     std::vector<Assignment> fixed = {{"gains.set", tc.gains, at + ": config.gains"},
                                      {"scheme", tc.scheme, at + ": config.scheme"}};

@@ -38,10 +38,6 @@ std::string num(double v) {
   return b;
 }
 
-bool has_network(const std::string& scheme) {
-  return schemes().contains(scheme) && schemes().make(scheme)->output_count() > 0;
-}
-
 struct Columns {
   std::map<std::string, std::size_t> at;
   std::size_t of(const std::string& k, const std::string& study) const {
@@ -115,6 +111,17 @@ StudySummary summarise(const StudyData& d) {
   const std::size_t ep_col = c.of("Ep", d.name), rms_col = c.of("Ep_rms", d.name),
                     status_col = c.of("status", d.name), tuned_col = c.of("eta_tuned", d.name),
                     scheme_col = c.of("scheme", d.name), signal_col = c.of("signal", d.name);
+
+  // Whether a scheme has a network, asked of the registry once per name (a name it does not
+  // know, from a newer rct, counts as none).
+  std::map<std::string, bool> network_of;
+  const auto has_network = [&network_of](const std::string& scheme) {
+    auto it = network_of.find(scheme);
+    if (it == network_of.end())
+      it = network_of.emplace(scheme, schemes().contains(scheme) && scheme_has_network(scheme))
+               .first;
+    return it->second;
+  };
 
   // A run's value of a key as the report sees it: a tuned eta is "tuned"; the network keys of a
   // scheme without network are "—" (they do not apply).

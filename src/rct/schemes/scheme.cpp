@@ -15,4 +15,8 @@ SchemeRegistry& schemes() {
   return registry;
 }
 
+bool scheme_has_network(const std::string& name) {
+  return schemes().make(name)->output_count() > 0;
+}
+
 }  // namespace rct

@@ -36,6 +36,10 @@ using SchemeRegistry = Registry<Scheme>;
 /// The registry of schemes (A, B, C, feedforward, uncompensated, and any a program adds).
 SchemeRegistry& schemes();
 
+/// Whether the registered scheme `name` has a network (and so a training signal and eta).
+/// Throws like schemes().make for an unknown name.
+bool scheme_has_network(const std::string& name);
+
 #define RCT_REGISTER_SCHEME(Type, name, description)                \
   [[maybe_unused]] static const bool rct_registered_scheme_##Type = \
       ::rct::schemes().add(name, description, [] { return std::make_unique<Type>(); })

@@ -122,8 +122,6 @@ std::vector<std::string> axis_values(const toml::node& n, const std::string& nam
   return out;
 }
 
-bool has_network(const RunConfig& cfg) { return schemes().make(cfg.scheme)->output_count() > 0; }
-
 // Applies a run's assignments; "learning.eta" = "tuned" marks the run as tuned.
 void apply_run(RunConfig& cfg, bool& tuned, const std::vector<Assignment>& as) {
   std::vector<Assignment> rest;
@@ -163,7 +161,7 @@ std::uint64_t fnv1a64(const std::string& text) {
 
 std::string run_id(const RunConfig& in, bool tuned, const TunerParams& tuner) {
   RunConfig cfg = in;
-  if (!has_network(cfg)) {
+  if (!scheme_has_network(cfg.scheme)) {
     const RunConfig d;
     cfg.signal = d.signal;
     cfg.network = d.network;
@@ -324,7 +322,7 @@ SweepPlan parse_sweep(const std::string& text, const std::string& name,
       throw ConfigError(what.rfind(name, 0) == 0 ? what
                                                  : name + ": run " + describe(as) + ": " + what);
     }
-    if (!has_network(r.config)) r.tuned = false;
+    if (!scheme_has_network(r.config.scheme)) r.tuned = false;
     r.id = run_id(r.config, r.tuned, plan.tuner);
     runs.emplace(r.id, r);  // identical runs (e.g. uncompensated along the eta axis) run once
     for (std::size_t i = dims.size(); i-- > 0;) {  // the last axis varies fastest
