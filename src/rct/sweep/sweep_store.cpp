@@ -20,11 +20,14 @@ namespace {
 
 const char* kManifestMagic = "rct-sweep-manifest 1";
 
-std::vector<std::size_t> kept_columns() {  // metrics columns without wall_s
-  std::vector<std::size_t> keep;
-  const std::vector<std::string> c = metrics_columns();
-  for (std::size_t i = 0; i < c.size(); ++i)
-    if (c[i] != "wall_s") keep.push_back(i);
+const std::vector<std::size_t>& kept_columns() {  // metrics columns without wall_s
+  static const std::vector<std::size_t> keep = [] {
+    std::vector<std::size_t> k;
+    const std::vector<std::string> c = metrics_columns();
+    for (std::size_t i = 0; i < c.size(); ++i)
+      if (c[i] != "wall_s") k.push_back(i);
+    return k;
+  }();
   return keep;
 }
 
@@ -114,32 +117,48 @@ Manifest read_manifest(const std::filesystem::path& dir) {
   return m;
 }
 
-std::map<std::string, std::string> read_shard_rows(const std::filesystem::path& dir) {
-  std::map<std::string, std::string> rows;
-  std::map<std::string, std::string> from;
+namespace {
+
+struct ShardRow {
+  std::string id, line;  ///< line with its newline
+};
+
+// The complete rows of one shard file (a torn last line, or a torn header, is not a row).
+std::vector<ShardRow> complete_rows(const std::filesystem::path& file) {
   const std::string header = sweep_csv_header();
-  for (const auto& file : shard_files(dir)) {
-    const std::string text = read_whole(file);
-    if (text.compare(0, header.size(), header) != 0) {
-      if (text.size() < header.size() && header.compare(0, text.size(), text) == 0)
-        continue;  // torn header
-      throw std::runtime_error(file.string() + ": its header is not this version's (" +
-                               "written by another rct?)");
-    }
-    std::size_t pos = header.size();
-    while (pos < text.size()) {
-      const std::size_t end = text.find('\n', pos);
-      if (end == std::string::npos) break;  // a torn last line: the run is not done
-      const std::string line = text.substr(pos, end + 1 - pos);
-      const std::string id = line.substr(0, line.find(','));
-      if (const auto it = rows.find(id); it != rows.end() && it->second != line)
-        throw std::runtime_error(file.string() + ": run " + id + " differs from its row in " +
-                                 from[id]);
-      rows[id] = line;
-      from[id] = file.filename().string();
-      pos = end + 1;
-    }
+  const std::string text = read_whole(file);
+  if (text.compare(0, header.size(), header) != 0) {
+    if (text.size() < header.size() && header.compare(0, text.size(), text) == 0) return {};
+    throw std::runtime_error(file.string() + ": its header is not this version's (" +
+                             "written by another rct?)");
   }
+  std::vector<ShardRow> rows;
+  for (std::size_t pos = header.size(), end; (end = text.find('\n', pos)) != std::string::npos;
+       pos = end + 1) {
+    std::string line = text.substr(pos, end + 1 - pos);
+    std::string id = line.substr(0, line.find(','));
+    rows.push_back({std::move(id), std::move(line)});
+  }
+  return rows;
+}
+
+// Adds one file's rows by id; the same id must have the same row wherever it stands.
+void add_rows(std::map<std::string, std::string>& rows, std::map<std::string, std::string>& from,
+              const std::filesystem::path& file, const std::vector<ShardRow>& add) {
+  for (const ShardRow& r : add) {
+    if (const auto it = rows.find(r.id); it != rows.end() && it->second != r.line)
+      throw std::runtime_error(file.string() + ": run " + r.id + " differs from its row in " +
+                               from[r.id]);
+    rows[r.id] = r.line;
+    from[r.id] = file.filename().string();
+  }
+}
+
+}  // namespace
+
+std::map<std::string, std::string> read_shard_rows(const std::filesystem::path& dir) {
+  std::map<std::string, std::string> rows, from;
+  for (const auto& file : shard_files(dir)) add_rows(rows, from, file, complete_rows(file));
   return rows;
 }
 
@@ -185,31 +204,22 @@ void ShardWriter::append(const std::string& row) {
 MergeResult merge_shards(const std::filesystem::path& dir) {
   const Manifest m = read_manifest(dir);
   const std::set<std::string> ids(m.ids.begin(), m.ids.end());
-  // Foreign rows are named by file, so that the offending shard can be found.
-  const std::string header = sweep_csv_header();
+  std::map<std::string, std::string> rows, from;
   for (const auto& file : shard_files(dir)) {
-    const std::string text = read_whole(file);
-    std::size_t pos = text.find('\n');
+    const std::vector<ShardRow> add = complete_rows(file);
+    // Foreign rows are named by file, so that the offending shard can be found.
     long foreign = 0;
     std::string example;
-    while (pos != std::string::npos && pos + 1 < text.size()) {
-      const std::size_t end = text.find('\n', pos + 1);
-      if (end == std::string::npos) break;
-      const std::string id = text.substr(pos + 1, text.find(',', pos + 1) - pos - 1);
-      if (!ids.count(id)) {
-        ++foreign;
-        if (example.empty()) example = id;
-      }
-      pos = end;
-    }
+    for (const ShardRow& r : add)
+      if (!ids.count(r.id) && foreign++ == 0) example = r.id;
     if (foreign > 0)
       throw std::runtime_error(file.string() + ": " + std::to_string(foreign) +
                                " rows of another sweep (e.g. run " + example + "), not of sweep " +
                                m.hash + " (" + m.source + ")");
+    add_rows(rows, from, file, add);
   }
-  const std::map<std::string, std::string> rows = read_shard_rows(dir);
   MergeResult r;
-  r.csv = header;
+  r.csv = sweep_csv_header();
   for (const std::string& id : m.ids) {
     const auto it = rows.find(id);
     if (it == rows.end()) {
