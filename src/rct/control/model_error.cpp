@@ -30,10 +30,10 @@ Chain3 nominal_model(const Chain3& plant, const ModelError& error) {
     const double u = double(rng() >> 11) * 0x1.0p-53;  // [0, 1)
     return 1.0 + p * (2.0 * u - 1.0);
   };
-  for (int i = 0; i < kJoints; ++i) {
+  for (int i = 0; i < kJoints; ++i) {  // p = 0 gives factors of exactly 1
     const double fm = factor(), fi = factor();
-    c.links[i].mass_kg *= error.mass_scale[i] * (error.perturb > 0 ? fm : 1.0);
-    c.links[i].inertia_kgm2 *= error.inertia_scale[i] * (error.perturb > 0 ? fi : 1.0);
+    c.links[i].mass_kg *= error.mass_scale[i] * fm;
+    c.links[i].inertia_kgm2 *= error.inertia_scale[i] * fi;
   }
   c.include_friction = plant.include_friction && error.friction_modelled;
   c.include_motor_inertia = plant.include_motor_inertia && error.motor_inertia_modelled;

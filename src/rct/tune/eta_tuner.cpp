@@ -41,7 +41,8 @@ struct Search {
     return static_cast<Search*>(data)->score(x[0]);
   }
 
-  void optimise(nlopt::algorithm alg, int evals, double start) {
+  // initial_step > 0 (the local polish): the first move, in log10 eta; 0 leaves NLopt's.
+  void optimise(nlopt::algorithm alg, int evals, double start, double initial_step) {
     if (evals <= 0) return;
     nlopt::opt opt(alg, 1);
     opt.set_lower_bounds(p.log10_lo);
@@ -49,9 +50,7 @@ struct Search {
     opt.set_min_objective(&Search::callback, this);
     opt.set_maxeval(evals);
     opt.set_xtol_abs(1e-3);
-    if (alg == nlopt::LN_BOBYQA || alg == nlopt::LN_COBYLA || alg == nlopt::LN_NELDERMEAD ||
-        alg == nlopt::LN_SBPLX)
-      opt.set_initial_step(0.25);
+    if (initial_step > 0) opt.set_initial_step(initial_step);
     std::vector<double> x{start};
     double fx = 0.0;
     try {
@@ -93,12 +92,12 @@ TuneResult tune_eta(const EtaObjective& f, const TunerParams& p, double run_leng
   nlopt::srand(1);  // NLopt's random state is per thread: stochastic algorithms stay repeatable
   Search s{f, p, run_length_s, {}, {}};
   s.optimise(algorithm_named(p.global_algorithm, "GN_", "global"), p.global_evals,
-             0.5 * (p.log10_lo + p.log10_hi));
+             0.5 * (p.log10_lo + p.log10_hi), 0.0);
   const double start =
       s.result.found ? std::log10(s.result.best.eta) : 0.5 * (p.log10_lo + p.log10_hi);
-  // Keep BOBYQA's trust region inside the bounds.
+  // Keep the local algorithm's first step (a quarter decade) and trust region inside the bounds.
   s.optimise(algorithm_named(p.local_algorithm, "LN_", "local"), p.local_evals,
-             std::clamp(start, p.log10_lo + 1e-6, p.log10_hi - 1e-6));
+             std::clamp(start, p.log10_lo + 1e-6, p.log10_hi - 1e-6), 0.25);
   return s.result;
 }
 
