@@ -211,11 +211,6 @@ SweepPlan parse_sweep(const std::string& text, const std::string& name,
   }
   if (quick && !q) throw ConfigError(name + ": no [quick] table: this sweep has no quick variant");
   if (!quick) q = nullptr;
-  // The node of a section, the quick variant's where it has one.
-  const auto section = [&](const char* key) -> const toml::node* {
-    if (q && q->get(key)) return q->get(key);
-    return doc.get(key);
-  };
   if (const auto* s = doc.get("sweep")) {
     if (!s->is_table()) throw ConfigError(line_of(name, *s) + ": sweep: expected a table");
     for (const auto& [k, node] : *s->as_table())
@@ -269,7 +264,8 @@ SweepPlan parse_sweep(const std::string& text, const std::string& name,
       dims.push_back(d);
     }
   }
-  if (const auto* z = section("zip")) {
+  // [[quick.zip]] groups replace every [[zip]] group.
+  if (const auto* z = q && q->get("zip") ? q->get("zip") : doc.get("zip")) {
     if (!z->is_array_of_tables())
       throw ConfigError(line_of(name, *z) + ": zip: expected [[zip]] tables");
     for (const toml::node& g : *z->as_array()) {
