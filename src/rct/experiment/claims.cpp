@@ -4,15 +4,12 @@
 #include <cmath>
 #include <cstdio>
 
+#include "rct/io/number_text.hpp"
+
 namespace rct {
 
 namespace {
-std::string num(double v) {
-  if (std::isnan(v)) return "—";
-  char b[32];
-  std::snprintf(b, sizeof b, "%.4g", v);
-  return b;
-}
+std::string num(double v) { return short_number(v); }
 
 }  // namespace
 

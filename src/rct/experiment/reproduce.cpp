@@ -17,6 +17,7 @@
 #include "rct/experiment/run_output.hpp"
 #include "rct/io/atomic_file.hpp"
 #include "rct/io/csv_text.hpp"
+#include "rct/io/number_text.hpp"
 
 #ifndef RCT_GIT_COMMIT
 #define RCT_GIT_COMMIT "unknown"
@@ -270,13 +271,6 @@ namespace {
 
 std::string fmt(double v) { return format_double(v); }
 
-std::string short_num(double v) {
-  if (std::isnan(v)) return "—";
-  char b[32];
-  std::snprintf(b, sizeof b, "%.4g", v);
-  return b;
-}
-
 double ratio(double ours, double paper) { return paper != 0 ? ours / paper : std::nan(""); }
 
 struct Measures {
@@ -344,17 +338,17 @@ std::string tables_md(const ExperimentPlan& plan, const std::vector<ConfigOutcom
       std::string at_paper = "—";
       if (out[i].paper_eta_run) {
         const Measures pm = measures_of(c.config, *out[i].paper_eta_run);
-        at_paper = pm.diverged ? "diverged" : short_num(pm.ep);
+        at_paper = pm.diverged ? "diverged" : short_number(pm.ep);
       }
       const auto paper = [&](double PaperValues::*f) {
-        return c.paper ? short_num((*c.paper).*f) : std::string("—");
+        return c.paper ? short_number((*c.paper).*f) : std::string("—");
       };
       s << "| " << c.gains << " | " << c.scheme << " | " << (network ? c.signal : "—") << " | "
-        << (network ? short_num(out[i].eta) : "—") << " | "
-        << (c.paper && c.paper->eta ? short_num(*c.paper->eta) : "—") << " | "
-        << (m.diverged ? "diverged" : short_num(m.ep)) << " | " << paper(&PaperValues::ep) << " | "
-        << short_num(m.ev) << " | " << paper(&PaperValues::ev) << " | " << short_num(m.ec) << " | "
-        << paper(&PaperValues::ec) << " | " << at_paper << " |\n";
+        << (network ? short_number(out[i].eta) : "—") << " | "
+        << (c.paper && c.paper->eta ? short_number(*c.paper->eta) : "—") << " | "
+        << (m.diverged ? "diverged" : short_number(m.ep)) << " | " << paper(&PaperValues::ep)
+        << " | " << short_number(m.ev) << " | " << paper(&PaperValues::ev) << " | "
+        << short_number(m.ec) << " | " << paper(&PaperValues::ec) << " | " << at_paper << " |\n";
     }
   }
   return s.str();

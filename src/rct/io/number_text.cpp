@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 namespace rct {
@@ -31,6 +32,13 @@ std::vector<double> parse_number_list(const std::string& text) {
     start = end + 1;
   }
   return v;
+}
+
+std::string short_number(double v, int digits) {
+  if (std::isnan(v)) return "—";
+  char b[40];
+  std::snprintf(b, sizeof b, "%.*g", digits, v);
+  return b;
 }
 
 }  // namespace rct

@@ -13,6 +13,9 @@ std::string trim(const std::string& s);
 /// A finite number; throws std::invalid_argument "'text' is not a finite number".
 double parse_finite(const std::string& text);
 
+/// A number for a table, to `digits` significant digits (%g); NaN (missing) as "—".
+std::string short_number(double v, int digits = 4);
+
 /// "a,b,c" -> {a, b, c}; throws std::invalid_argument naming the first bad item.
 std::vector<double> parse_number_list(const std::string& text);
 

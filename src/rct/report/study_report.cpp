@@ -12,6 +12,7 @@
 #include "rct/experiment/claims.hpp"
 #include "rct/experiment/parameters.hpp"
 #include "rct/io/csv_text.hpp"
+#include "rct/io/number_text.hpp"
 #include "rct/schemes/scheme.hpp"
 
 namespace rct {
@@ -31,12 +32,7 @@ double quantile(std::vector<double> v, double p) {  // linear interpolation (typ
   return v[lo] + (h - double(lo)) * (v[hi] - v[lo]);
 }
 
-std::string num(double v) {
-  if (std::isnan(v)) return "—";
-  char b[32];
-  std::snprintf(b, sizeof b, "%.3g", v);
-  return b;
-}
+std::string num(double v) { return short_number(v, 3); }
 
 struct Columns {
   std::map<std::string, std::size_t> at;
@@ -73,12 +69,7 @@ bool level_less(const std::vector<std::string>& a, const std::vector<std::string
 std::string display(const std::string& v) {
   char* end = nullptr;
   const double x = std::strtod(v.c_str(), &end);
-  if (!v.empty() && *end == 0) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%.4g", x);
-    return b;
-  }
-  return v;
+  return !v.empty() && *end == 0 ? short_number(x) : v;
 }
 
 }  // namespace
