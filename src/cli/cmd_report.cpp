@@ -2,9 +2,7 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <fstream>
 #include <iostream>
-#include <sstream>
 
 #include "cli/commands.hpp"
 #include "cli/plots.hpp"
@@ -24,12 +22,10 @@ struct ReportCommand {
 
 // The [sweep] description of the sweep file a directory was run from, if it can still be read.
 std::string description_of(const std::string& sweep_file) {
-  std::ifstream in(sweep_file);
-  if (!in) return "";
-  std::stringstream text;
-  text << in.rdbuf();
+  const auto text = read_text_file(sweep_file);
+  if (!text) return "";
   try {
-    const toml::table t = parse_toml(text.str(), sweep_file);
+    const toml::table t = parse_toml(*text, sweep_file);
     if (const auto d = t["sweep"]["description"].value<std::string>()) return *d;
   } catch (const ConfigError&) {
   }

@@ -1,8 +1,6 @@
 #include "rct/experiment/config_file.hpp"
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include "rct/io/atomic_file.hpp"
 
@@ -72,11 +70,9 @@ std::vector<Assignment> table_assignments(const toml::table& t, const std::strin
 }
 
 std::vector<Assignment> read_toml_assignments(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw ConfigError("cannot read config file " + file.string());
-  std::stringstream s;
-  s << in.rdbuf();
-  return parse_toml_assignments(s.str(), file.string());
+  const auto text = read_text_file(file);
+  if (!text) throw ConfigError("cannot read config file " + file.string());
+  return parse_toml_assignments(*text, file.string());
 }
 
 void apply_assignments(RunConfig& cfg, const std::vector<Assignment>& assignments) {

@@ -5,7 +5,6 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <mutex>
 #include <nlopt.hpp>
@@ -33,13 +32,11 @@ std::string paper_key(int table, const std::string& gains, const std::string& sc
 }
 
 std::map<std::string, PaperValues> read_paper_values(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw ConfigError("cannot read paper values " + file.string());
-  std::stringstream text;
-  text << in.rdbuf();
+  const auto text = read_text_file(file);
+  if (!text) throw ConfigError("cannot read paper values " + file.string());
   std::vector<std::vector<std::string>> rows;
   try {
-    rows = parse_csv(text.str(), file.string());
+    rows = parse_csv(*text, file.string());
   } catch (const std::runtime_error& e) {
     throw ConfigError(e.what());
   }
@@ -77,11 +74,9 @@ std::map<std::string, PaperValues> read_paper_values(const std::filesystem::path
 ExperimentPlan load_plan(const std::filesystem::path& file,
                          const std::vector<Assignment>& overrides) {
   const std::string name = file.string();
-  std::ifstream in(file);
-  if (!in) throw ConfigError("cannot read experiment file " + name);
-  std::stringstream text;
-  text << in.rdbuf();
-  const toml::table doc = parse_toml(text.str(), name);
+  const auto text = read_text_file(file);
+  if (!text) throw ConfigError("cannot read experiment file " + name);
+  const toml::table doc = parse_toml(*text, name);
   for (const auto& [k, node] : doc) {
     static const std::set<std::string> known = {"paper_values", "base", "tuner", "config"};
     if (!known.count(std::string(k.str())))

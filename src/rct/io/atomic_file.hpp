@@ -2,6 +2,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 
 namespace rct {
@@ -10,6 +11,9 @@ namespace rct {
 /// reader never sees a partial file. Creates missing parent directories. Throws
 /// std::runtime_error naming the path on failure.
 void write_file_atomically(const std::filesystem::path& path, const std::string& content);
+
+/// The whole file, or nothing when it cannot be read (callers say which file it was meant to be).
+std::optional<std::string> read_text_file(const std::filesystem::path& path);
 
 /// %.17g: doubles that read back bit-identical; "nan"/"inf" spelled that way.
 std::string format_double(double v);

@@ -3,11 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <map>
 #include <optional>
 #include <set>
-#include <sstream>
 
 #include "rct/io/atomic_file.hpp"
 #include "rct/io/number_text.hpp"
@@ -337,11 +335,9 @@ SweepPlan parse_sweep(const std::string& text, const std::string& name,
 
 SweepPlan load_sweep(const std::filesystem::path& file, const std::vector<Assignment>& overrides,
                      bool quick) {
-  std::ifstream in(file);
-  if (!in) throw ConfigError("cannot read sweep file " + file.string());
-  std::stringstream s;
-  s << in.rdbuf();
-  return parse_sweep(s.str(), file.string(), overrides, quick);
+  const auto text = read_text_file(file);
+  if (!text) throw ConfigError("cannot read sweep file " + file.string());
+  return parse_sweep(*text, file.string(), overrides, quick);
 }
 
 }  // namespace rct

@@ -8,7 +8,6 @@
 #include <cstring>
 #include <fstream>
 #include <set>
-#include <sstream>
 #include <stdexcept>
 
 #include "rct/experiment/run_output.hpp"
@@ -32,11 +31,9 @@ const std::vector<std::size_t>& kept_columns() {  // metrics columns without wal
 }
 
 std::string read_whole(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot read " + p.string());
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+  auto text = read_text_file(p);
+  if (!text) throw std::runtime_error("cannot read " + p.string());
+  return std::move(*text);
 }
 
 // "shard-K-of-N.csv" with K, N digits.
