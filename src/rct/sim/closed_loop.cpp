@@ -75,8 +75,11 @@ RunResult run_closed_loop(const RunConfig& cfg, SampleObserver* observer) {
       result.message = diverged_message(t, "state beyond the divergence bound");
       break;
     }
-    const Vec3 x = end_point(plant_model, q);
-    if (k > window_begin && k <= window_end) {
+    // The end point (forward kinematics) only where it is measured or observed.
+    const bool measured = k > window_begin && k <= window_end;
+    const Vec3 x = measured || observer ? end_point(plant_model, q)
+                                        : Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+    if (measured) {
       result.metrics.position.add(err.e.norm());
       result.metrics.velocity.add(err.ed.norm());
       result.metrics.cartesian.add((x_d - x).norm());
