@@ -128,6 +128,10 @@ const std::vector<Access>& table() {
       RCT_BOOL("model.friction", plant_friction, "the plant has viscous and Coulomb friction"),
       RCT_NUM("model.friction_smoothing_rad_s", friction_smoothing_rad_s,
               "eps of the smooth Coulomb sign tanh(qd/eps) [rad/s]"),
+      RCT_ARR("model.coulomb_scale", coulomb_scale,
+              "factor on the plant's Coulomb friction Tc+-, all joints or per joint"),
+      RCT_ARR("model.viscous_scale", viscous_scale,
+              "factor on the plant's viscous friction B, all joints or per joint"),
       RCT_ARR("model_error.mass_scale", model_error.mass_scale, "nominal/plant link mass"),
       RCT_ARR("model_error.inertia_scale", model_error.inertia_scale, "nominal/plant link inertia"),
       RCT_BOOL("model_error.friction_modelled", model_error.friction_modelled,
@@ -147,7 +151,7 @@ const std::vector<Access>& table() {
       RCT_NUM("sim.max_error_rad", max_error_rad, "divergence bound on |q_d - q| [rad]"),
       RCT_NUM("sim.max_speed_rad_s", max_speed_rad_s, "divergence bound on |qd| [rad/s]"),
       RCT_ENUM("integrator.method", integrator.method, parse_integrator_method,
-               "CVODE method: adams or bdf"),
+               "adams or bdf (CVODE), rk4 or euler (fixed step, integrator.substeps per sample)"),
       RCT_NUM("integrator.rtol", integrator.rtol, "CVODE relative tolerance"),
       RCT_NUM("integrator.atol_q_rad", integrator.atol_q_rad, "CVODE absolute tolerance on q"),
       RCT_NUM("integrator.atol_qd_rad_s", integrator.atol_qd_rad_s,
@@ -158,6 +162,8 @@ const std::vector<Access>& table() {
                "CVodeReInit at every sample (where the held torque jumps)"),
       RCT_BOOL("integrator.reuse_step", integrator.reuse_step,
                "after a restart, first try the step CVODE last used"),
+      RCT_INT("integrator.substeps", integrator.substeps,
+              "rk4/euler: fixed steps per sample (the torque held over the sample)"),
       RCT_INT("network.hidden", network.hidden, "hidden neurons"),
       RCT_ENUM("network.activation", network.activation, parse_activation,
                "hidden activation: tanh or logistic"),
@@ -167,6 +173,7 @@ const std::vector<Access>& table() {
       RCT_NUM("network.init_output", network.init_output,
               "output weights ~ U(+-init_output/sqrt(fan_in))"),
       RCT_ARR("network.input_scale", input_scale, "input scales for q_d, qd_d, qdd_d"),
+      RCT_NUM("network.input_gain", input_gain, "factor on all three network.input_scale"),
       RCT_NUM("learning.eta", eta, "learning rate eta"),
       RCT_NUM("learning.alpha", alpha, "momentum alpha"),
       RCT_ENUM("learning.output_error", output_error, parse_output_error,
@@ -236,6 +243,10 @@ void validate(const RunConfig& c) {
   if (!(c.max_speed_rad_s > 0)) fail("sim.max_speed_rad_s", "must be positive");
   if (!(c.friction_smoothing_rad_s > 0)) fail("model.friction_smoothing_rad_s", "must be positive");
   for (int i = 0; i < kJoints; ++i) {
+    if (!(c.coulomb_scale[i] >= 0)) fail("model.coulomb_scale", "must be >= 0");
+    if (!(c.viscous_scale[i] >= 0)) fail("model.viscous_scale", "must be >= 0");
+  }
+  for (int i = 0; i < kJoints; ++i) {
     if (!(c.model_error.mass_scale[i] >= 0)) fail("model_error.mass_scale", "must be >= 0");
     if (!(c.model_error.inertia_scale[i] >= 0)) fail("model_error.inertia_scale", "must be >= 0");
   }
@@ -248,6 +259,8 @@ void validate(const RunConfig& c) {
   if (!(c.integrator.atol_qd_rad_s > 0)) fail("integrator.atol_qd_rad_s", "must be positive");
   if (c.integrator.max_steps_per_sample < 1)
     fail("integrator.max_steps_per_sample", "must be at least 1");
+  if (c.integrator.substeps < 1) fail("integrator.substeps", "must be at least 1");
+  if (!(c.input_gain > 0)) fail("network.input_gain", "must be positive");
   if (c.network.hidden < 1) fail("network.hidden", "must be at least 1");
   if (!(c.eta >= 0)) fail("learning.eta", "must be >= 0");
   if (!(c.alpha >= 0 && c.alpha < 1)) fail("learning.alpha", "must be in [0, 1)");

@@ -38,6 +38,12 @@ RunResult run_closed_loop(const RunConfig& cfg, SampleObserver* observer) {
   Chain3 base = puma560();
   base.friction_smoothing_rad_s = cfg.friction_smoothing_rad_s;
   base.include_friction = cfg.plant_friction;
+  for (int i = 0; i < kJoints; ++i) {  // scales of exactly 1 leave the values' bits unchanged
+    LinkParams& l = base.links[i];
+    l.viscous_motor *= cfg.viscous_scale[i];
+    l.coulomb_pos_motor *= cfg.coulomb_scale[i];
+    l.coulomb_neg_motor *= cfg.coulomb_scale[i];
+  }
   const Chain3 plant_model = with_payload(base, cfg.model_error.payload_kg);
   const ComputedTorque controller(nominal_model(base, cfg.model_error), cfg.gains);
   const CircleTask task(base, cfg.task);
@@ -54,8 +60,12 @@ RunResult run_closed_loop(const RunConfig& cfg, SampleObserver* observer) {
   }
 
   const JointReference ref0 = task.joint(0.0);
-  CvodePlant plant(plant_model, cfg.integrator, ref0.q + cfg.q0_offset_rad,
-                   ref0.qd + cfg.qd0_offset_rad_s, 0.0);
+  const std::unique_ptr<PlantIntegrator> plant_ptr = make_plant_integrator(
+      plant_model, cfg.integrator, ref0.q + cfg.q0_offset_rad, ref0.qd + cfg.qd0_offset_rad_s, 0.0);
+  PlantIntegrator& plant = *plant_ptr;
+  const std::array<double, 3> in_scale{cfg.input_scale[0] * cfg.input_gain,
+                                       cfg.input_scale[1] * cfg.input_gain,
+                                       cfg.input_scale[2] * cfg.input_gain};
 
   RunResult result;
   JointVec qd_prev = plant.qd();
@@ -101,8 +111,7 @@ RunResult run_closed_loop(const RunConfig& cfg, SampleObserver* observer) {
 
     Compensation comp;
     if (net) {
-      net_input << ref.q * cfg.input_scale[0], ref.qd * cfg.input_scale[1],
-          ref.qdd * cfg.input_scale[2];
+      net_input << ref.q * in_scale[0], ref.qd * in_scale[1], ref.qdd * in_scale[2];
       scheme->apply(net->forward(net_input), comp);
       rec.network_output = &net->output();
     }

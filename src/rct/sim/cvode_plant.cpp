@@ -15,16 +15,6 @@
 
 namespace rct {
 
-const char* to_string(IntegratorParams::Method m) {
-  return m == IntegratorParams::Method::kAdams ? "adams" : "bdf";
-}
-
-IntegratorParams::Method parse_integrator_method(const std::string& s) {
-  if (s == "adams") return IntegratorParams::Method::kAdams;
-  if (s == "bdf") return IntegratorParams::Method::kBdf;
-  throw std::invalid_argument("integrator method '" + s + "' is not one of: adams, bdf");
-}
-
 struct CvodePlant::Impl {
   explicit Impl(const Chain3& chain) : plant(chain) {}
   ChainDynamics<kJoints> plant;
@@ -78,13 +68,13 @@ T* check_ptr(T* p, const char* what) {
 
 CvodePlant::CvodePlant(const Chain3& plant, const IntegratorParams& p, const JointVec& q0,
                        const JointVec& qd0, double t0_s)
-    : impl_(std::make_unique<Impl>(plant)),
-      q_(q0),
-      qd_(qd0),
-      t_(t0_s),
+    : PlantIntegrator(q0, qd0, t0_s),
+      impl_(std::make_unique<Impl>(plant)),
       t0_(t0_s),
       params_restart_(p.restart_each_sample),
       reuse_step_(p.reuse_step) {
+  if (!is_cvode_method(p.method))
+    throw std::invalid_argument("CvodePlant: integrator method is not one of CVODE's");
   Impl& s = *impl_;
   check(SUNContext_Create(nullptr, &s.ctx), "SUNContext_Create");
   s.y = check_ptr(N_VNew_Serial(2 * kJoints, s.ctx), "N_VNew_Serial");

@@ -11,7 +11,7 @@
 #include "rct/metrics/tracking_metrics.hpp"
 #include "rct/nn/mlp.hpp"
 #include "rct/schemes/scheme.hpp"
-#include "rct/sim/cvode_plant.hpp"
+#include "rct/sim/plant_integrator.hpp"
 #include "rct/task/circle_task.hpp"
 
 namespace rct {
@@ -30,6 +30,12 @@ struct RunConfig {
   ModelError model_error;
   bool plant_friction = true;  ///< the plant has viscous + Coulomb friction
   double friction_smoothing_rad_s = 0.01;
+  /// Scales on the plant's Coulomb (Tc+ and Tc-) and viscous (B) friction, joint by joint: the
+  /// paper gives no friction values, and how much of it is Coulomb and how much viscous sets E_v
+  /// (README, "How close to the paper"). 1 = mdl_puma560's values. The nominal model, when it
+  /// models friction, models the scaled friction.
+  std::array<double, 3> coulomb_scale{1.0, 1.0, 1.0};
+  std::array<double, 3> viscous_scale{1.0, 1.0, 1.0};
 
   /// Sampling time of the controller. 1 ms: the usual servo rate of a computed-torque PUMA
   /// controller, and the rate at which the paper's A-beats-feedforward gap shows (README).
@@ -47,8 +53,9 @@ struct RunConfig {
   /// Network inputs are (q_d * s_q, qd_d * s_qd, qdd_d * s_qdd): on the default circle this puts
   /// every input within about +-1.2 (|q_d| < 3.9 rad, |qd_d| < 0.7 rad/s, |qdd_d| < 1.5 rad/s^2).
   std::array<double, 3> input_scale{1.0 / std::numbers::pi, 1.0, 0.5};
-  double eta = 1e-3;   ///< learning rate (eq. 17)
-  double alpha = 0.9;  ///< momentum (eq. 17), the paper's value
+  double input_gain = 1.0;  ///< one factor on all three input scales (a single knob for fits)
+  double eta = 1e-3;        ///< learning rate (eq. 17)
+  double alpha = 0.9;       ///< momentum (eq. 17), the paper's value
   OutputError output_error = OutputError::kRaw;
 
   MetricReading reading = MetricReading::kSquared;

@@ -167,6 +167,7 @@ std::string run_id(const RunConfig& in, bool tuned, const TunerParams& tuner) {
     cfg.alpha = d.alpha;
     cfg.output_error = d.output_error;
     cfg.input_scale = d.input_scale;
+    cfg.input_gain = d.input_gain;
     tuned = false;
   }
   if (tuned) cfg.eta = 0.0;

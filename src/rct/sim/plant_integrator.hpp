@@ -1,0 +1,78 @@
+// The plant's state and its advance from one controller sample to the next with the torque held
+// (zero-order hold). One contract for every integration method: CVODE (cvode_plant.hpp), the
+// default and the reference, and the fixed-step Runge–Kutta and Euler schemes of the paper's era
+// (fixed_step_plant.hpp).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "rct/robot/puma560.hpp"
+
+namespace rct {
+
+/// Integration settings. Defaults: CVODE Adams–Moulton with fixed-point iteration (the closed loop
+/// is not stiff at the paper's gains, so no Jacobian is needed), rtol 1e-8 and absolute
+/// tolerances of 1e-10 rad and 1e-8 rad/s: three orders below the smallest errors the paper
+/// reports per sample, so integration error never shows in E_p (tests/closed_loop_test checks
+/// this against a run 100x tighter and against fixed-step RK4).
+///
+/// rk4 and euler take `substeps` equal steps of T / substeps per sample. The paper gives no
+/// integrator; a simulation of its era most likely used such a fixed-step scheme, and the
+/// compensated errors depend on it (README, "How close to the paper"), so it is a parameter.
+struct IntegratorParams {
+  enum class Method { kAdams, kBdf, kRk4, kEuler } method = Method::kAdams;
+  double rtol = 1e-8;
+  double atol_q_rad = 1e-10;
+  double atol_qd_rad_s = 1e-8;
+  long max_steps_per_sample = 20000;
+  /// CVodeReInit at every sample (the input jumps there; restarting drops the multistep history
+  /// built on the old input). false keeps the history and lets CVODE's error test handle the
+  /// jump: fewer evaluations, measured in the README ("Performance").
+  bool restart_each_sample = true;
+  /// After a restart, start with the step CVODE last used instead of its own estimate of h0
+  /// (which costs right-hand-side evaluations).
+  bool reuse_step = false;
+  int substeps = 1;  ///< fixed-step methods: steps per sample
+};
+
+const char* to_string(IntegratorParams::Method m);
+/// "adams", "bdf" (CVODE), "rk4", "euler" (fixed step); throws std::invalid_argument otherwise.
+IntegratorParams::Method parse_integrator_method(const std::string& s);
+/// Whether the method is one of CVODE's (tolerances apply) or a fixed-step one (substeps apply).
+bool is_cvode_method(IntegratorParams::Method m);
+
+/// Plant state x = (q, qd), advanced sample by sample with the torque held.
+class PlantIntegrator {
+ public:
+  virtual ~PlantIntegrator() = default;
+
+  /// Integrates from the current time to t_next_s with tau held. The torque jump at the current
+  /// time is never inside a step. Returns false (and sets error()) when the integration fails or
+  /// meets a non-finite value.
+  virtual bool advance(const JointVec& tau, double t_next_s) = 0;
+
+  const JointVec& q() const { return q_; }
+  const JointVec& qd() const { return qd_; }
+  double time() const { return t_; }
+  const std::string& error() const { return error_; }
+  /// Right-hand-side evaluations and internal steps so far.
+  long rhs_evaluations() const { return rhs_evals_; }
+  long steps() const { return steps_; }
+
+ protected:
+  PlantIntegrator(const JointVec& q0, const JointVec& qd0, double t0_s)
+      : q_(q0), qd_(qd0), t_(t0_s) {}
+  JointVec q_, qd_;
+  double t_;
+  std::string error_;
+  long rhs_evals_ = 0, steps_ = 0;
+};
+
+/// The integrator `params.method` names, starting from (q0, qd0) at t0_s.
+std::unique_ptr<PlantIntegrator> make_plant_integrator(const Chain3& plant,
+                                                       const IntegratorParams& params,
+                                                       const JointVec& q0, const JointVec& qd0,
+                                                       double t0_s);
+
+}  // namespace rct

@@ -1,0 +1,120 @@
+// The fixed-step integrators (rk4, euler): their order of convergence against a tight CVODE run,
+// their place in the closed loop, and the plant's friction scales.
+#include "rct/sim/fixed_step_plant.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "rct/experiment/parameters.hpp"
+#include "rct/sim/closed_loop.hpp"
+#include "rct/sim/cvode_plant.hpp"
+
+namespace rct {
+namespace {
+
+// The plant alone (no friction, so the state is smooth) from a moving state with a constant
+// torque over one 20 ms interval: the error of a method against a tight CVODE reference.
+double plant_error(IntegratorParams::Method m, int substeps) {
+  Chain3 plant = puma560();
+  plant.include_friction = false;
+  const JointVec q0(0.3, -0.4, 2.9), qd0(0.5, -0.3, 0.8), tau(5.0, -20.0, 3.0);
+  const double t1 = 0.02;
+  IntegratorParams tight;
+  tight.rtol = 1e-12;
+  tight.atol_q_rad = 1e-14;
+  tight.atol_qd_rad_s = 1e-14;
+  CvodePlant ref(plant, tight, q0, qd0, 0.0);
+  EXPECT_TRUE(ref.advance(tau, t1));
+  IntegratorParams p;
+  p.method = m;
+  p.substeps = substeps;
+  FixedStepPlant fixed(plant, p, q0, qd0, 0.0);
+  EXPECT_TRUE(fixed.advance(tau, t1));
+  EXPECT_EQ(fixed.rhs_evaluations(), (m == IntegratorParams::Method::kRk4 ? 4 : 1) * substeps);
+  EXPECT_DOUBLE_EQ(fixed.time(), t1);
+  return std::max((fixed.q() - ref.q()).cwiseAbs().maxCoeff(),
+                  (fixed.qd() - ref.qd()).cwiseAbs().maxCoeff());
+}
+
+TEST(FixedStepPlant, Rk4ConvergesAtFourthOrder) {
+  const double e1 = plant_error(IntegratorParams::Method::kRk4, 1);
+  const double e2 = plant_error(IntegratorParams::Method::kRk4, 2);
+  const double e4 = plant_error(IntegratorParams::Method::kRk4, 4);
+  // Halving h divides the global error by 2^4 = 16 (within the asymptotic regime).
+  EXPECT_NEAR(std::log2(e1 / e2), 4.0, 0.5);
+  EXPECT_NEAR(std::log2(e2 / e4), 4.0, 0.5);
+}
+
+TEST(FixedStepPlant, EulerConvergesAtFirstOrder) {
+  const double e4 = plant_error(IntegratorParams::Method::kEuler, 4);
+  const double e8 = plant_error(IntegratorParams::Method::kEuler, 8);
+  const double e16 = plant_error(IntegratorParams::Method::kEuler, 16);
+  EXPECT_NEAR(std::log2(e4 / e8), 1.0, 0.15);
+  EXPECT_NEAR(std::log2(e8 / e16), 1.0, 0.15);
+}
+
+TEST(FixedStepPlant, RejectsBadSettings) {
+  IntegratorParams p;
+  p.method = IntegratorParams::Method::kRk4;
+  p.substeps = 0;
+  EXPECT_THROW(FixedStepPlant(puma560(), p, JointVec::Zero(), JointVec::Zero(), 0.0),
+               std::invalid_argument);
+  p.substeps = 1;
+  p.method = IntegratorParams::Method::kAdams;
+  EXPECT_THROW(FixedStepPlant(puma560(), p, JointVec::Zero(), JointVec::Zero(), 0.0),
+               std::invalid_argument);
+  RunConfig c;
+  EXPECT_THROW(set_parameter(c, "integrator.method", "rk5"), ConfigError);
+  set_parameter(c, "integrator.substeps", "0");
+  EXPECT_THROW(validate(c), ConfigError);
+}
+
+// In the closed loop, the uncompensated run (no learning to amplify last-bit differences) with RK4
+// at 4 sub-steps of 0.25 ms agrees with CVODE to six digits; Euler with one step per sample does
+// not, and its error shrinks as its sub-steps grow.
+TEST(FixedStepPlant, ClosedLoopAgreesWithCvodeAtFineSteps) {
+  RunConfig c;
+  const RunResult cvode = run_closed_loop(c);
+  const auto ep = [&](const char* method, int sub) {
+    RunConfig f = c;
+    set_parameter(f, "integrator.method", method);
+    f.integrator.substeps = sub;
+    const RunResult r = run_closed_loop(f);
+    EXPECT_FALSE(r.diverged);
+    EXPECT_EQ(r.rhs_evaluations, (std::string(method) == "rk4" ? 4 : 1) * sub * r.samples);
+    return r.metrics.position.sum_squared();
+  };
+  const double ref = cvode.metrics.position.sum_squared();
+  EXPECT_NEAR(ep("rk4", 4) / ref, 1.0, 1e-6);
+  const double euler1 = std::abs(ep("euler", 1) / ref - 1.0);
+  const double euler8 = std::abs(ep("euler", 8) / ref - 1.0);
+  EXPECT_GT(euler1, 1e-5);
+  EXPECT_LT(euler8, euler1);
+}
+
+// Scales of zero on both kinds of friction are the frictionless plant; a larger Coulomb scale
+// makes the uncompensated error larger (friction is unmodelled by default).
+TEST(FrictionScales, ZeroScalesAreTheFrictionlessPlantAndLargerScalesHurt) {
+  RunConfig zero;
+  set_parameter(zero, "model.coulomb_scale", "0");
+  set_parameter(zero, "model.viscous_scale", "0");
+  RunConfig none;
+  none.plant_friction = false;
+  const RunResult a = run_closed_loop(zero), b = run_closed_loop(none);
+  EXPECT_NEAR(a.metrics.position.sum_squared() / b.metrics.position.sum_squared(), 1.0, 1e-9);
+  EXPECT_NEAR(a.metrics.velocity.sum_squared() / b.metrics.velocity.sum_squared(), 1.0, 1e-9);
+
+  RunConfig base, more;
+  set_parameter(more, "model.coulomb_scale", "2");
+  const RunResult r1 = run_closed_loop(base), r2 = run_closed_loop(more);
+  EXPECT_GT(r2.metrics.velocity.sum_squared(), 1.5 * r1.metrics.velocity.sum_squared());
+  RunConfig per_joint;
+  set_parameter(per_joint, "model.viscous_scale", "1,2,0.5");
+  EXPECT_EQ(get_parameter(per_joint, "model.viscous_scale"), "1,2,0.5");
+  set_parameter(per_joint, "model.viscous_scale", "-1");
+  EXPECT_THROW(validate(per_joint), ConfigError);
+}
+
+}  // namespace
+}  // namespace rct
