@@ -16,6 +16,7 @@ void add_reproduce_command(CLI::App& app);
 void add_sweep_command(CLI::App& app);
 void add_merge_command(CLI::App& app);
 void add_report_command(CLI::App& app);
+void add_calibrate_command(CLI::App& app);
 
 /// Ends rct with a given status and a one-line message (e.g. 130 after an interrupted sweep).
 struct ExitStatus : std::runtime_error {

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   rct::cli::add_sweep_command(app);
   rct::cli::add_merge_command(app);
   rct::cli::add_report_command(app);
+  rct::cli::add_calibrate_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -24,8 +24,6 @@
 
 namespace rct {
 
-namespace {
-
 std::string paper_key(int table, const std::string& gains, const std::string& scheme,
                       const std::string& signal) {
   return std::to_string(table) + "/" + gains + "/" + scheme + "/" + signal;
@@ -69,8 +67,6 @@ std::map<std::string, PaperValues> read_paper_values(const std::filesystem::path
   return m;
 }
 
-}  // namespace
-
 ExperimentPlan load_plan(const std::filesystem::path& file,
                          const std::vector<Assignment>& overrides) {
   const std::string name = file.string();
@@ -89,13 +85,15 @@ ExperimentPlan load_plan(const std::filesystem::path& file,
   if (const auto* pv = doc.get("paper_values")) {
     const auto s = pv->value<std::string>();
     if (!s) throw ConfigError(line_of(name, *pv) + ": paper_values: expected a file name");
-    paper = read_paper_values(file.parent_path() / *s);
+    plan.paper_values = file.parent_path() / *s;
+    paper = read_paper_values(plan.paper_values);
   }
 
   RunConfig base;
   if (const auto* b = doc.get("base")) {
     if (!b->is_table()) throw ConfigError(line_of(name, *b) + ": base: expected a table");
-    apply_assignments(base, table_assignments(*b->as_table(), "", name));
+    plan.base = table_assignments(*b->as_table(), "", name);
+    apply_assignments(base, plan.base);
   }
 
   if (const auto* t = doc.get("tuner")) plan.tuner = tuner_from_toml(*t, name);
@@ -137,6 +135,15 @@ ExperimentPlan load_plan(const std::filesystem::path& file,
       } else if (key == "set") {
         if (!v.is_table()) throw ConfigError(here + ": expected a table of parameter keys");
         own = table_assignments(*v.as_table(), "", name);
+      } else if (key == "fitted") {
+        const toml::array* a = v.as_array();
+        if (!a) throw ConfigError(here + ": expected a list of measures (\"Ep\", \"Ev\", \"Ec\")");
+        for (const toml::node& m : *a) {
+          const auto s = m.value<std::string>();
+          if (!s || (*s != "Ep" && *s != "Ev" && *s != "Ec"))
+            throw ConfigError(here + ": expected \"Ep\", \"Ev\" or \"Ec\"");
+          tc.fitted.push_back(*s);
+        }
       } else {
         throw ConfigError(here + ": unknown key");
       }
@@ -153,6 +160,7 @@ ExperimentPlan load_plan(const std::filesystem::path& file,
     apply_assignments(tc.config, fixed);
     apply_assignments(tc.config, own);
     apply_assignments(tc.config, overrides);
+    tc.own = own;
     try {
       validate(tc.config);
     } catch (const ConfigError& e) {
@@ -166,6 +174,79 @@ ExperimentPlan load_plan(const std::filesystem::path& file,
     plan.configs.push_back(tc);
   }
   return plan;
+}
+
+namespace {
+
+// A parameter's text form as a TOML value: booleans and numbers bare, "a,b,c" as an array,
+// anything else a quoted string.
+std::string toml_value(const std::string& text) {
+  if (text == "true" || text == "false") return text;
+  try {
+    const std::vector<double> v = parse_number_list(text);
+    // Integers stay integers (TOML tells them apart); other numbers in their shortest exact form.
+    if (v.size() == 1)
+      return text.find_first_of(".eE") == std::string::npos ? text : shortest_double(v[0]);
+    std::string s = "[";
+    for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + shortest_double(v[i]);
+    return s + "]";
+  } catch (const std::invalid_argument&) {
+  }
+  std::string s = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') s += '\\';
+    s += c;
+  }
+  return s + "\"";
+}
+
+std::string quoted_key(const std::string& key) { return "\"" + key + "\""; }
+
+}  // namespace
+
+std::string experiment_toml(const ExperimentPlan& plan, const std::vector<Assignment>& extra,
+                            const std::filesystem::path& dir, const std::string& header) {
+  std::ostringstream s;
+  s << header;
+  if (!plan.paper_values.empty())
+    s << "paper_values = "
+      << toml_value(std::filesystem::relative(std::filesystem::absolute(plan.paper_values),
+                                              std::filesystem::absolute(dir))
+                        .generic_string())
+      << "\n";
+  s << "\n[base]\n";
+  for (const Assignment& a : plan.base)
+    s << quoted_key(a.key) << " = " << toml_value(a.value) << "\n";
+  if (!extra.empty()) s << "# fitted by rct calibrate\n";
+  for (const Assignment& a : extra) s << quoted_key(a.key) << " = " << toml_value(a.value) << "\n";
+  const TunerParams& t = plan.tuner;
+  s << "\n[tuner]\nlog10_lo = " << toml_value(format_double(t.log10_lo))
+    << "\nlog10_hi = " << toml_value(format_double(t.log10_hi))
+    << "\nglobal_evals = " << t.global_evals << "\nlocal_evals = " << t.local_evals
+    << "\nglobal_algorithm = " << toml_value(t.global_algorithm)
+    << "\nlocal_algorithm = " << toml_value(t.local_algorithm)
+    << "\nobjective = " << toml_value(t.objective) << "\n";
+  for (const TableConfig& c : plan.configs) {
+    s << "\n[[config]]\ntable = " << c.table << "\ngains = " << toml_value(c.gains)
+      << "\nscheme = " << toml_value(c.scheme) << "\n";
+    if (!c.signal.empty()) s << "signal = " << toml_value(c.signal) << "\n";
+    if (c.network)
+      s << "eta = " << (c.tuned ? "\"tuned\"" : toml_value(format_double(c.fixed_eta))) << "\n";
+    if (c.timeseries) s << "timeseries = true\n";
+    if (!c.fitted.empty()) {
+      s << "fitted = [";
+      for (std::size_t i = 0; i < c.fitted.size(); ++i)
+        s << (i ? ", " : "") << toml_value(c.fitted[i]);
+      s << "]\n";
+    }
+    if (!c.own.empty()) {
+      s << "set = {";
+      for (std::size_t i = 0; i < c.own.size(); ++i)
+        s << (i ? ", " : " ") << quoted_key(c.own[i].key) << " = " << toml_value(c.own[i].value);
+      s << " }\n";
+    }
+  }
+  return s.str();
 }
 
 std::string TableConfig::timeseries_name() const {
@@ -316,6 +397,12 @@ std::string tables_md(const ExperimentPlan& plan, const std::vector<ConfigOutcom
     << to_string(plan.configs.front().config.reading)
     << " norms (eq. 18). η tuned per configuration (ours) vs the paper's hand-optimised η. "
        "The right-hand columns are ours at the paper's own η.\n";
+  bool calibrated = false;
+  for (const TableConfig& c : plan.configs) calibrated = calibrated || !c.fitted.empty();
+  if (calibrated)
+    s << "\nThis experiment was calibrated (`rct calibrate`): the column *cell* says which "
+         "measures "
+         "of each row were fitted to the paper's values; every other value is a prediction.\n";
   const char* titles[] = {"", "Table 1: high gains (K_D = 50, K_P = 625)",
                           "Table 2: low gains (K_D = 10, K_P = 25)",
                           "Table 3: Scheme B with the training signals v, vPD, vP"};
@@ -323,8 +410,9 @@ std::string tables_md(const ExperimentPlan& plan, const std::vector<ConfigOutcom
     s << "\n## " << titles[t] << "\n\n"
       << "| gains | scheme | signal | η ours | η paper | E_p ours | E_p paper | E_v ours | E_v "
          "paper "
-         "| E_c ours | E_c paper | E_p at paper η |\n"
-      << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+         "| E_c ours | E_c paper | E_p at paper η |"
+      << (calibrated ? " cell |" : "") << "\n"
+      << "|---|---|---|---|---|---|---|---|---|---|---|---|" << (calibrated ? "---|" : "") << "\n";
     for (std::size_t i = 0; i < plan.configs.size(); ++i) {
       const TableConfig& c = plan.configs[i];
       if (c.table != t) continue;
@@ -343,7 +431,13 @@ std::string tables_md(const ExperimentPlan& plan, const std::vector<ConfigOutcom
         << (c.paper && c.paper->eta ? short_number(*c.paper->eta) : "—") << " | "
         << (m.diverged ? "diverged" : short_number(m.ep)) << " | " << paper(&PaperValues::ep)
         << " | " << short_number(m.ev) << " | " << paper(&PaperValues::ev) << " | "
-        << short_number(m.ec) << " | " << paper(&PaperValues::ec) << " | " << at_paper << " |\n";
+        << short_number(m.ec) << " | " << paper(&PaperValues::ec) << " | " << at_paper << " |";
+      if (calibrated) {
+        std::string fitted;
+        for (const std::string& f : c.fitted) fitted += (fitted.empty() ? "" : ", ") + f;
+        s << (fitted.empty() ? " predicted" : " fitted: " + fitted) << " |";
+      }
+      s << "\n";
     }
   }
   return s.str();

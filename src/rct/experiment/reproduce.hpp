@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,6 +30,8 @@ struct TableConfig {
   bool timeseries = false;  ///< write timeseries/<timeseries_name()>.csv for the figures
   RunConfig config;         ///< fully resolved (base + overrides + the row's own keys)
   std::optional<PaperValues> paper;
+  std::vector<Assignment> own;      ///< the row's own `set` keys, as written
+  std::vector<std::string> fitted;  ///< measures of this row a calibration fitted (Ep, Ev, Ec)
 
   /// "table1_A_v", "table2_uncompensated": the time-series file of this row, without ".csv".
   std::string timeseries_name() const;
@@ -37,8 +40,25 @@ struct TableConfig {
 struct ExperimentPlan {
   std::vector<TableConfig> configs;
   TunerParams tuner;
-  std::string source;  ///< the experiment file
+  std::string source;                  ///< the experiment file
+  std::filesystem::path paper_values;  ///< the paper's values it names (empty: none)
+  std::vector<Assignment> base;        ///< its [base] keys, as written
 };
+
+/// "table/gains/scheme/signal" (signal empty for a scheme without network).
+std::string paper_key(int table, const std::string& gains, const std::string& scheme,
+                      const std::string& signal);
+
+/// Reads a values file in the layout of experiments/paper_tables.csv
+/// (table,gains,KD,KP,scheme,signal,eta,alpha,Ep_rad,Ev_rad_s,Ec_m), keyed by paper_key. Throws
+/// ConfigError naming file and line.
+std::map<std::string, PaperValues> read_paper_values(const std::filesystem::path& file);
+
+/// The plan as an experiment file that load_plan reads back to the same configurations, with
+/// `extra` keys appended to [base] (a calibration's fitted values; no row may set them itself) and
+/// paper_values written relative to the file's directory `dir`. `header` is a comment block.
+std::string experiment_toml(const ExperimentPlan& plan, const std::vector<Assignment>& extra,
+                            const std::filesystem::path& dir, const std::string& header);
 
 /// Reads and validates an experiment file (see experiments/paper.toml); `overrides` (--set)
 /// apply to every configuration after [base]. Throws ConfigError with file, line and key.

@@ -5,6 +5,7 @@
 
 #include "rct/experiment/parameters.hpp"
 #include "rct/io/atomic_file.hpp"
+#include "rct/io/csv_text.hpp"
 
 namespace rct {
 
@@ -20,13 +21,6 @@ std::string join(const std::vector<std::string>& v) {
   return s;
 }
 
-// Values that would break a CSV cell are quoted.
-std::string csv_cell(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
 }  // namespace
 
 std::vector<std::string> metrics_columns() {

@@ -53,4 +53,11 @@ std::vector<std::vector<std::string>> parse_csv(const std::string& text,
   return rows;
 }
 
+std::string csv_cell(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
 }  // namespace rct

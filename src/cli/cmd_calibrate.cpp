@@ -1,0 +1,77 @@
+// `rct calibrate`: fit the paper's open choices to its tables (or to synthetic targets).
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <thread>
+
+#include "cli/commands.hpp"
+#include "cli/plots.hpp"
+#include "rct/calibrate/calibration_output.hpp"
+
+namespace rct::cli {
+
+namespace {
+struct CalibrateCommand {
+  std::string file;
+  std::string out;
+  std::string experiment_out;
+  int jobs = int(std::max(1u, std::thread::hardware_concurrency()));
+  bool quick = false;
+  bool quiet = false;
+  PlotOptions plots{"calibration_figures.py"};
+};
+
+void calibrate_command(const CalibrateCommand& o) {
+  if (o.jobs < 1) throw std::invalid_argument("--jobs must be at least 1");
+  const CalibrationSpec spec = load_calibration(o.file, o.quick);
+  o.plots.check();  // found out before the runs, not after them
+  const auto start = std::chrono::steady_clock::now();
+  double last_shown = -1.0;
+  const CalibrationResult result = calibrate(spec, o.jobs, [&](const CalibrationProgress& p) {
+    if (o.quiet || p.elapsed_s - last_shown < 0.5) return;  // a few lines a second at most
+    last_shown = p.elapsed_s;
+    const double left = p.evaluations ? p.elapsed_s / double(p.evaluations) *
+                                            double(std::max(0L, p.budget - p.evaluations))
+                                      : 0.0;
+    std::fprintf(stderr,
+                 "\rcalibrate: %ld/%ld evaluations (at most), best objective %.4g, %.1f s "
+                 "elapsed, ETA %.0f s   ",
+                 p.evaluations, p.budget, p.best_objective, p.elapsed_s, left);
+  });
+  if (!o.quiet) std::fprintf(stderr, "\n");
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::optional<std::filesystem::path> experiment_out;
+  if (!o.experiment_out.empty()) experiment_out = o.experiment_out;
+  write_calibration(o.out, spec, result, wall, experiment_out);
+  std::cout << "objective " << result.before.objective << " before, " << result.best.objective
+            << " after (" << result.evaluations.size() + 1 << " points, " << result.simulations
+            << " simulations, " << wall << " s)\n";
+  for (std::size_t i = 0; i < spec.free.size(); ++i)
+    std::cout << "  " << spec.free[i].key << " = " << result.best.values[i] << "\n";
+  std::cout << "wrote " << o.out << "/: fit.csv, profile.csv, cells.csv, residuals.md, best.toml"
+            << (experiment_out ? ", and " + o.experiment_out : "") << "\n";
+  o.plots.draw(o.out);
+}
+}  // namespace
+
+void add_calibrate_command(CLI::App& app) {
+  auto o = std::make_shared<CalibrateCommand>();
+  CLI::App* cmd = app.add_subcommand(
+      "calibrate",
+      "Fit free parameters of an experiment (bounds, scales and choices in a calibration file) to "
+      "target cells (the paper's values or synthetic ones): RMS of log10(ours / target)");
+  cmd->add_option("file", o->file, "calibration file (TOML; see experiments/calibrate-*.toml)")
+      ->required();
+  cmd->add_option("--out", o->out, "output directory")->required();
+  cmd->add_option("--jobs", o->jobs, "parallel simulations (default: all cores)");
+  cmd->add_flag("--quick", o->quick, "the file's [quick] variant: smaller budget, fewer choices");
+  cmd->add_option("--experiment-out", o->experiment_out,
+                  "also write the calibrated experiment (best.toml) to this file");
+  cmd->add_flag("--quiet", o->quiet, "no progress line");
+  o->plots.add_to(cmd);
+  cmd->callback([o] { calibrate_command(*o); });
+}
+
+}  // namespace rct::cli

@@ -1,0 +1,335 @@
+#include "rct/calibrate/calibration_file.hpp"
+
+#include <cmath>
+#include <set>
+
+#include "rct/io/atomic_file.hpp"
+#include "rct/io/number_text.hpp"
+#include "rct/tune/eta_tuner.hpp"
+
+namespace rct {
+
+namespace {
+
+// Keys every row sets itself (from its table, gains, scheme, signal and eta): a fitted value in
+// [base] would be overwritten, so they cannot be free.
+const std::set<std::string> kRowKeys = {"scheme",   "signal",   "gains.set",
+                                        "gains.kp", "gains.kd", "learning.eta"};
+
+std::string scalar_text(const toml::node& n) {
+  if (auto v = n.as_floating_point()) return shortest_double(v->get());
+  if (auto v = n.as_integer()) return std::to_string(v->get());
+  if (auto v = n.as_boolean()) return v->get() ? "true" : "false";
+  if (auto v = n.as_string()) return v->get();
+  return {};
+}
+
+int count_of(const toml::node& n, const std::string& at) {
+  const auto v = n.value<double>();
+  if (!v || *v < 0 || *v != std::floor(*v) || *v > 1e6)
+    throw ConfigError(at + ": expected a count >= 0");
+  return int(*v);
+}
+
+double number_of(const toml::node& n, const std::string& at) {
+  const auto v = n.value<double>();
+  if (!v || !std::isfinite(*v)) throw ConfigError(at + ": expected a number");
+  return *v;
+}
+
+void read_search(const toml::table& t, const std::string& name, const std::string& prefix,
+                 CalibrationSearch& s, std::vector<std::string>* keep_free) {
+  for (const auto& [k, node] : t) {
+    const std::string key(k.str());
+    const std::string at = line_of(name, node) + ": " + prefix + "." + key;
+    if (key == "global_algorithm" || key == "local_algorithm") {
+      const auto v = node.value<std::string>();
+      if (!v) throw ConfigError(at + ": expected an NLopt algorithm name");
+      (key == "global_algorithm" ? s.global_algorithm : s.local_algorithm) = *v;
+    } else if (key == "global_evals") {
+      s.global_evals = count_of(node, at);
+    } else if (key == "local_evals") {
+      s.local_evals = count_of(node, at);
+    } else if (key == "profile_points") {
+      s.profile_points = count_of(node, at);
+      if (s.profile_points < 2) throw ConfigError(at + ": expected at least 2");
+    } else if (key == "diverged_log_ratio") {
+      s.diverged_log_ratio = number_of(node, at);
+      if (s.diverged_log_ratio <= 0) throw ConfigError(at + ": must be positive");
+    } else if (key == "identified_rise") {
+      s.identified_rise = number_of(node, at);
+      if (s.identified_rise <= 0) throw ConfigError(at + ": must be positive");
+    } else if (key == "free" && keep_free) {
+      const toml::array* a = node.as_array();
+      if (!a || a->empty()) throw ConfigError(at + ": expected a non-empty list of free keys");
+      for (const toml::node& e : *a) {
+        const auto v = e.value<std::string>();
+        if (!v) throw ConfigError(at + ": expected key names");
+        keep_free->push_back(*v);
+      }
+    } else {
+      throw ConfigError(line_of(name, node) + ": unknown key '" + prefix + "." + key + "'");
+    }
+  }
+  // The tuner's validation of algorithm names and budgets, in the calibration's words.
+  TunerParams probe;
+  probe.global_algorithm = s.global_algorithm;
+  probe.local_algorithm = s.local_algorithm;
+  probe.global_evals = s.global_evals;
+  probe.local_evals = s.local_evals;
+  try {
+    validate(probe);
+  } catch (const std::invalid_argument& e) {
+    std::string why = e.what();
+    if (why.rfind("tuner ", 0) == 0) why = why.substr(6);
+    throw ConfigError(line_of(name, t) + ": " + prefix + ": " + why);
+  }
+}
+
+// Applies `value` of `key` to every configuration the calibration runs and validates it there.
+void check_value(const CalibrationSpec& spec, const std::vector<TargetCell>& cells,
+                 const std::string& key, const std::string& value, const std::string& at) {
+  for (const TargetCell& c : cells) {
+    RunConfig cfg = spec.plan.configs[c.config].config;
+    try {
+      set_parameter(cfg, key, value);
+      validate(cfg);
+    } catch (const ConfigError& e) {
+      throw ConfigError(at + ": value " + value + ": " + e.what());
+    }
+  }
+}
+
+}  // namespace
+
+CalibrationSpec load_calibration(const std::filesystem::path& file, bool quick) {
+  const std::string name = file.string();
+  const auto text = read_text_file(file);
+  if (!text) throw ConfigError("cannot read calibration file " + name);
+  const toml::table doc = parse_toml(*text, name);
+  CalibrationSpec spec;
+  spec.source = name;
+  static const std::set<std::string> known = {"experiment", "targets", "eta",  "target",
+                                              "free",       "search",  "quick"};
+  for (const auto& [k, node] : doc)
+    if (!known.count(std::string(k.str())))
+      throw ConfigError(line_of(name, node) + ": unknown key '" + std::string(k.str()) + "'");
+
+  const auto string_at = [&](const char* key) -> std::optional<std::string> {
+    const toml::node* n = doc.get(key);
+    if (!n) return std::nullopt;
+    const auto s = n->value<std::string>();
+    if (!s || s->empty())
+      throw ConfigError(line_of(name, *n) + ": " + key + ": expected a file name");
+    return s;
+  };
+  const auto experiment = string_at("experiment");
+  if (!experiment)
+    throw ConfigError(name + ": experiment: missing (the experiment file to calibrate)");
+  spec.plan = load_plan(file.parent_path() / *experiment, {});
+
+  std::map<std::string, PaperValues> values;
+  if (const auto targets = string_at("targets")) {
+    spec.targets_source = (file.parent_path() / *targets).string();
+  } else if (!spec.plan.paper_values.empty()) {
+    spec.targets_source = spec.plan.paper_values.string();
+  } else {
+    throw ConfigError(name + ": targets: missing, and the experiment names no paper_values");
+  }
+  values = read_paper_values(spec.targets_source);
+
+  if (const toml::node* e = doc.get("eta")) {
+    const auto s = e->value<std::string>();
+    if (!s || (*s != "paper" && *s != "tuned"))
+      throw ConfigError(line_of(name, *e) + ": eta: expected \"paper\" or \"tuned\"");
+    spec.eta_tuned = *s == "tuned";
+  }
+
+  // Targets.
+  const toml::node* targets = doc.get("target");
+  if (!targets || !targets->is_array_of_tables() || targets->as_array()->empty())
+    throw ConfigError(name + ": expected [[target]] entries (the cells to fit)");
+  std::set<std::size_t> used;
+  for (const toml::node& node : *targets->as_array()) {
+    const toml::table& row = *node.as_table();
+    const std::string at = line_of(name, node);
+    int table = 0;
+    std::string gains, scheme, signal = "v";
+    TargetCell cell;
+    for (const auto& [k, v] : row) {
+      const std::string key(k.str());
+      const std::string here = line_of(name, v) + ": target." + key;
+      if (key == "table") {
+        const auto i = v.value<int64_t>();
+        if (!i || *i < 1) throw ConfigError(here + ": expected a table number >= 1");
+        table = int(*i);
+      } else if (key == "gains" || key == "scheme" || key == "signal") {
+        const auto s = v.value<std::string>();
+        if (!s) throw ConfigError(here + ": expected a string");
+        (key == "gains" ? gains : key == "scheme" ? scheme : signal) = *s;
+      } else if (key == "measures") {
+        const toml::array* a = v.as_array();
+        if (!a || a->empty()) throw ConfigError(here + ": expected a non-empty list");
+        for (const toml::node& m : *a) {
+          const auto s = m.value<std::string>();
+          if (!s || (*s != "Ep" && *s != "Ev" && *s != "Ec"))
+            throw ConfigError(here + ": expected \"Ep\", \"Ev\" or \"Ec\"");
+          cell.measures.push_back(*s);
+        }
+      } else if (key == "weight") {
+        cell.weight = number_of(v, here);
+        if (cell.weight <= 0) throw ConfigError(here + ": must be positive");
+      } else {
+        throw ConfigError(here + ": unknown key");
+      }
+    }
+    if (table == 0 || gains.empty() || scheme.empty())
+      throw ConfigError(at + ": target needs table, gains and scheme");
+    if (cell.measures.empty()) cell.measures = {"Ep", "Ev", "Ec"};
+    const bool network = scheme_has_network(scheme);
+    const std::string row_name = paper_key(table, gains, scheme, network ? signal : "");
+    bool found = false;
+    for (std::size_t i = 0; i < spec.plan.configs.size() && !found; ++i) {
+      const TableConfig& c = spec.plan.configs[i];
+      if (c.table == table && c.gains == gains && c.scheme == scheme &&
+          (!network || c.signal == signal)) {
+        cell.config = i;
+        found = true;
+      }
+    }
+    if (!found)
+      throw ConfigError(at + ": target " + row_name + ": no such row in " + spec.plan.source);
+    if (!used.insert(cell.config).second)
+      throw ConfigError(at + ": target " + row_name + ": listed twice");
+    const auto it = values.find(row_name);
+    if (it == values.end())
+      throw ConfigError(at + ": target " + row_name + ": no values in " + spec.targets_source);
+    cell.target = it->second;
+    for (const std::string& m : cell.measures) {
+      const double v = m == "Ep" ? cell.target.ep : m == "Ev" ? cell.target.ev : cell.target.ec;
+      if (!(v > 0) || !std::isfinite(v))
+        throw ConfigError(at + ": target " + row_name + ": its " + m + " in " +
+                          spec.targets_source + " is not a positive number");
+    }
+    if (network && !spec.eta_tuned && !cell.target.eta)
+      throw ConfigError(at + ": target " + row_name + ": eta = \"paper\" but " +
+                        spec.targets_source + " gives no eta for it");
+    spec.targets.push_back(cell);
+  }
+  // Held out: every other row with values (and, at the paper's eta, an eta for a network row).
+  for (std::size_t i = 0; i < spec.plan.configs.size(); ++i) {
+    const TableConfig& c = spec.plan.configs[i];
+    if (used.count(i)) continue;
+    const auto it = values.find(paper_key(c.table, c.gains, c.scheme, c.network ? c.signal : ""));
+    if (it == values.end() || (c.network && !spec.eta_tuned && !it->second.eta)) continue;
+    spec.held_out.push_back(TargetCell{i, {"Ep", "Ev", "Ec"}, 1.0, it->second});
+  }
+
+  // Search settings, then the quick variant's.
+  std::vector<std::string> keep_free;
+  if (const toml::node* s = doc.get("search")) {
+    if (!s->is_table()) throw ConfigError(line_of(name, *s) + ": search: expected a table");
+    read_search(*s->as_table(), name, "search", spec.search, nullptr);
+  }
+  if (const toml::node* q = doc.get("quick")) {
+    if (!q->is_table()) throw ConfigError(line_of(name, *q) + ": quick: expected a table");
+    CalibrationSearch quick_search = spec.search;
+    read_search(*q->as_table(), name, "quick", quick_search, &keep_free);
+    if (quick) spec.search = quick_search;
+  }
+
+  // Free parameters.
+  const toml::node* free = doc.get("free");
+  if (!free || !free->is_table() || free->as_table()->empty())
+    throw ConfigError(name + ": expected a [free] table (the parameters to fit)");
+  std::vector<TargetCell> all = spec.targets;
+  all.insert(all.end(), spec.held_out.begin(), spec.held_out.end());
+  for (const auto& [k, node] : *free->as_table()) {
+    const std::string key(k.str());
+    const std::string at = line_of(name, node) + ": free." + key;
+    try {
+      get_parameter(RunConfig{}, key);
+    } catch (const ConfigError&) {
+      throw ConfigError(at + ": unknown parameter (see `rct params`)");
+    }
+    if (kRowKeys.count(key))
+      throw ConfigError(at + ": set by every row of the experiment itself; it cannot be free");
+    for (const TableConfig& c : spec.plan.configs)
+      for (const Assignment& a : c.own)
+        if (a.key == key)
+          throw ConfigError(at + ": row " + a.origin + " sets it itself; it cannot be free");
+    const toml::table* t = node.as_table();
+    if (!t) throw ConfigError(at + ": expected { lo = , hi = , scale = } or { values = [...] }");
+    FreeParameter p;
+    p.key = key;
+    std::string scale = "linear";
+    bool has_lo = false, has_hi = false;
+    for (const auto& [fk, fv] : *t) {
+      const std::string f(fk.str());
+      const std::string here = at + "." + f;
+      if (f == "lo" || f == "hi") {
+        (f == "lo" ? p.lo : p.hi) = number_of(fv, here);
+        (f == "lo" ? has_lo : has_hi) = true;
+      } else if (f == "scale") {
+        const auto s = fv.value<std::string>();
+        if (!s || (*s != "log" && *s != "linear"))
+          throw ConfigError(here + ": expected \"log\" or \"linear\"");
+        scale = *s;
+      } else if (f == "values") {
+        const toml::array* a = fv.as_array();
+        if (!a || a->empty()) throw ConfigError(here + ": expected a non-empty list of choices");
+        p.discrete = true;
+        std::set<std::string> seen;
+        for (const toml::node& e : *a) {
+          const std::string v = scalar_text(e);
+          if (v.empty()) throw ConfigError(here + ": expected numbers, booleans or strings");
+          if (!seen.insert(v).second) throw ConfigError(here + ": value " + v + " listed twice");
+          p.values.push_back(v);
+        }
+      } else {
+        throw ConfigError(here + ": unknown key (lo, hi, scale or values)");
+      }
+    }
+    if (p.discrete) {
+      if (has_lo || has_hi) throw ConfigError(at + ": give either values or lo/hi, not both");
+      for (const std::string& v : p.values) check_value(spec, all, key, v, at);
+    } else {
+      if (!has_lo || !has_hi) throw ConfigError(at + ": expected lo and hi (or values)");
+      if (!(p.lo < p.hi)) throw ConfigError(at + ": lo must be below hi");
+      p.log_scale = scale == "log";
+      if (p.log_scale && !(p.lo > 0)) throw ConfigError(at + ": a log scale needs lo > 0");
+      // The key must take fractional values, and the whole range must be valid.
+      try {
+        RunConfig probe;
+        set_parameter(probe, key, "0.5");
+      } catch (const ConfigError&) {
+        throw ConfigError(at + ": takes whole numbers or names: give it as values = [...]");
+      }
+      for (const double v : {p.lo, p.hi, p.from_axis(0.5 * (p.to_axis(p.lo) + p.to_axis(p.hi)))})
+        check_value(spec, all, key, shortest_double(v), at);
+    }
+    spec.free.push_back(p);
+  }
+  if (!keep_free.empty() && quick) {
+    std::vector<FreeParameter> kept;
+    for (const std::string& k : keep_free) {
+      bool found = false;
+      for (const FreeParameter& p : spec.free)
+        if (p.key == k) {
+          kept.push_back(p);
+          found = true;
+        }
+      if (!found) throw ConfigError(name + ": quick.free: '" + k + "' is not a [free] key");
+    }
+    spec.free = kept;
+  } else if (!keep_free.empty()) {
+    for (const std::string& k : keep_free) {
+      bool found = false;
+      for (const FreeParameter& p : spec.free) found = found || p.key == k;
+      if (!found) throw ConfigError(name + ": quick.free: '" + k + "' is not a [free] key");
+    }
+  }
+  return spec;
+}
+
+}  // namespace rct

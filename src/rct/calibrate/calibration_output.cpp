@@ -1,0 +1,259 @@
+#include "rct/calibrate/calibration_output.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "rct/io/atomic_file.hpp"
+#include "rct/io/csv_text.hpp"
+#include "rct/io/number_text.hpp"
+
+namespace rct {
+
+namespace {
+
+std::string fmt(double v) { return format_double(v); }
+
+std::string row_name(const CalibrationSpec& spec, const TargetCell& t) {
+  const TableConfig& c = spec.plan.configs[t.config];
+  std::string k = paper_key(c.table, c.gains, c.scheme, c.network ? c.signal : "");
+  if (!k.empty() && k.back() == '/') k.pop_back();
+  return k;
+}
+
+double pick(const CellMeasures& m, const std::string& measure) {
+  return measure == "Ep" ? m.ep : measure == "Ev" ? m.ev : m.ec;
+}
+double pick(const PaperValues& p, const std::string& measure) {
+  return measure == "Ep" ? p.ep : measure == "Ev" ? p.ev : p.ec;
+}
+double log_ratio(const CellMeasures& m, const PaperValues& p, const std::string& measure) {
+  const double ours = pick(m, measure);
+  return m.diverged || !(ours > 0) ? std::nan("") : std::log10(ours / pick(p, measure));
+}
+
+std::string column_name(std::string cell) {
+  for (char& c : cell)
+    if (c == '/' || c == ':') c = '_';
+  for (std::size_t i; (i = cell.find("__")) != std::string::npos;) cell.erase(i, 1);
+  return "log10_ratio_" + cell;
+}
+
+std::string fit_csv(const CalibrationSpec& spec, const CalibrationResult& r) {
+  std::ostringstream s;
+  s << "evaluation,combination,phase";
+  for (const FreeParameter& f : spec.free) s << "," << f.key;
+  s << ",objective,diverged_rows";
+  for (const std::string& c : r.cell_names) s << "," << column_name(c);
+  s << "\n";
+  std::vector<const CalibrationPoint*> all = {&r.before};
+  for (const CalibrationPoint& p : r.evaluations) all.push_back(&p);
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const CalibrationPoint& p = *all[i];
+    s << i << "," << p.combination << "," << p.phase;
+    for (const std::string& v : p.values) s << "," << csv_cell(v);
+    s << "," << fmt(p.objective) << "," << p.diverged;
+    for (const double lr : p.log_ratios) s << "," << fmt(lr);
+    s << "\n";
+  }
+  return s.str();
+}
+
+std::string profile_csv(const CalibrationSpec& spec, const CalibrationResult& r) {
+  std::ostringstream s;
+  s << "parameter,value,axis,objective,optimum,identified\n";
+  for (const Profile& p : r.profiles) {
+    const std::string& best = r.best.values[p.parameter];
+    for (std::size_t k = 0; k < p.values.size(); ++k)
+      s << spec.free[p.parameter].key << "," << csv_cell(p.values[k]) << "," << fmt(p.axis[k])
+        << "," << fmt(p.objective[k]) << "," << (p.values[k] == best ? 1 : 0) << ","
+        << (p.identified ? 1 : 0) << "\n";
+  }
+  return s.str();
+}
+
+struct CellRow {
+  std::size_t config;
+  std::string role, row, measure;
+  double target, before, after, lr_before, lr_after;
+};
+
+std::vector<CellRow> cell_rows(const CalibrationSpec& spec, const CalibrationResult& r) {
+  std::vector<CellRow> rows;
+  const auto add = [&](const char* role, const std::vector<TargetCell>& cells,
+                       const std::vector<CellMeasures>& before,
+                       const std::vector<CellMeasures>& after, bool only_fitted) {
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      const TargetCell& t = cells[i];
+      for (const char* m : {"Ep", "Ev", "Ec"}) {
+        const bool fitted = std::find(t.measures.begin(), t.measures.end(), m) != t.measures.end();
+        if (only_fitted != fitted) continue;
+        rows.push_back({t.config, role, row_name(spec, t), m, pick(t.target, m),
+                        before[i].diverged ? std::nan("") : pick(before[i], m),
+                        after[i].diverged ? std::nan("") : pick(after[i], m),
+                        log_ratio(before[i], t.target, m), log_ratio(after[i], t.target, m)});
+      }
+    }
+  };
+  add("fitted", spec.targets, r.targets_before, r.targets_after, true);
+  add("held-out", spec.targets, r.targets_before, r.targets_after, false);
+  add("held-out", spec.held_out, r.held_before, r.held_after, false);
+  return rows;
+}
+
+std::string cells_csv(const CalibrationSpec& spec, const std::vector<CellRow>& rows) {
+  std::ostringstream s;
+  s << "role,table,gains,scheme,signal,measure,target,before,after,log10_ratio_before,"
+       "log10_ratio_after\n";
+  for (const CellRow& c : rows) {
+    const TableConfig& t = spec.plan.configs[c.config];
+    s << c.role << "," << t.table << "," << t.gains << "," << t.scheme << ","
+      << (t.network ? t.signal : "") << "," << c.measure << "," << fmt(c.target) << ","
+      << fmt(c.before) << "," << fmt(c.after) << "," << fmt(c.lr_before) << "," << fmt(c.lr_after)
+      << "\n";
+  }
+  return s.str();
+}
+
+// Median of |log10 ratio| (NaN: diverged, counted as +inf so it sorts last).
+double median_abs(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  for (double& x : v) x = std::isnan(x) ? INFINITY : std::abs(x);
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+std::string ratio_text(double lr) { return std::isnan(lr) ? "diverged" : short_number(lr, 3); }
+std::string value_text(double v) { return std::isnan(v) ? "diverged" : short_number(v); }
+
+// The profile's values within `rise` of the optimum: a range for a continuous parameter, the
+// list for a discrete one.
+std::string band(const FreeParameter& f, const Profile& p, const CalibrationResult& r,
+                 double rise) {
+  if (!f.discrete) return p.band_lo == p.band_hi ? p.band_lo : p.band_lo + " … " + p.band_hi;
+  std::string s;
+  for (std::size_t k = 0; k < p.values.size(); ++k)
+    if (p.objective[k] <= r.best.objective + rise) s += (s.empty() ? "" : ", ") + p.values[k];
+  return s;
+}
+
+std::string residuals_md(const CalibrationSpec& spec, const CalibrationResult& r,
+                         const std::vector<CellRow>& rows, double wall_s) {
+  std::ostringstream s;
+  s << "# Calibration: `" << spec.source << "`\n\n"
+    << "Experiment `" << spec.plan.source << "`, targets from `" << spec.targets_source
+    << "`; network rows run "
+    << (spec.eta_tuned ? "with η tuned as in `rct reproduce`" : "at the target values' own η and α")
+    << ". Objective: the weighted RMS over " << r.cell_names.size()
+    << " target measures of log10(ours / target); a diverged row scores "
+    << short_number(spec.search.diverged_log_ratio) << "–"
+    << short_number(spec.search.diverged_log_ratio + 1) << " per measure.\n\n"
+    << "- Objective: **" << short_number(r.before.objective, 3) << " before → "
+    << short_number(r.best.objective, 3) << " after**\n"
+    << "- Search: " << r.combinations << " combinations of the discrete choices ("
+    << r.distinct_combinations << " distinct), " << spec.search.global_algorithm << " "
+    << spec.search.global_evals << " + " << spec.search.local_algorithm << " "
+    << spec.search.local_evals << " evaluations over the continuous ones per combination; "
+    << r.evaluations.size() + 1 << " points, " << r.simulations << " simulations, "
+    << short_number(wall_s, 3) << " s\n";
+  std::vector<double> fb, fa, hb, ha;
+  for (const CellRow& c : rows) {
+    (c.role == "fitted" ? fb : hb).push_back(c.lr_before);
+    (c.role == "fitted" ? fa : ha).push_back(c.lr_after);
+  }
+  s << "- Median |log10(ours / target)|: fitted cells " << short_number(median_abs(fb), 3) << " → "
+    << short_number(median_abs(fa), 3) << " (" << fb.size() << " cells)";
+  if (!hb.empty())
+    s << "; held-out cells " << short_number(median_abs(hb), 3) << " → "
+      << short_number(median_abs(ha), 3) << " (" << hb.size() << " cells)";
+  s << "\n\n## Fitted values\n\n"
+    << "The profile holds every other parameter at the optimum; a parameter is *pinned down* when "
+       "the objective rises by at least "
+    << short_number(spec.search.identified_rise) << " along it within its bounds.\n\n"
+    << "| parameter | before | fitted | bounds | on a bound | profile rise | pinned down | within "
+    << short_number(spec.search.identified_rise) << " of the optimum |\n"
+    << "|---|---|---|---|---|---|---|---|\n";
+  for (const Profile& p : r.profiles) {
+    const FreeParameter& f = spec.free[p.parameter];
+    std::string bounds;
+    if (f.discrete) {
+      for (const std::string& v : f.values) bounds += (bounds.empty() ? "{" : ", ") + v;
+      bounds += "}";
+    } else {
+      bounds = "[" + short_number(f.lo) + ", " + short_number(f.hi) + "] " +
+               (f.log_scale ? "log" : "linear");
+    }
+    s << "| `" << f.key << "` | " << r.before.values[p.parameter] << " | "
+      << r.best.values[p.parameter] << " | " << bounds << " | "
+      << (p.bound.empty() ? "no" : "**" + p.bound + " bound**") << " | " << short_number(p.rise, 3)
+      << " | " << (p.identified ? "yes" : "**no**") << " | "
+      << band(f, p, r, spec.search.identified_rise) << " |\n";
+  }
+  const auto table = [&](const char* title, const char* role) {
+    s << "\n## " << title << "\n\n"
+      << "| row | measure | target | ours before | ours after | log10 ratio before | after |\n"
+      << "|---|---|---|---|---|---|---|\n";
+    for (const CellRow& c : rows)
+      if (c.role == role)
+        s << "| " << c.row << " | " << c.measure << " | " << short_number(c.target) << " | "
+          << value_text(c.before) << " | " << value_text(c.after) << " | "
+          << ratio_text(c.lr_before) << " | " << ratio_text(c.lr_after) << " |\n";
+  };
+  table("Target cells (fitted)", "fitted");
+  if (!hb.empty()) table("Held-out cells (predicted, not fitted)", "held-out");
+  return s.str();
+}
+
+std::vector<Assignment> with_fitted_marks(ExperimentPlan& plan, const CalibrationSpec& spec,
+                                          const CalibrationResult& r) {
+  for (const TargetCell& t : spec.targets) {
+    std::vector<std::string>& f = plan.configs[t.config].fitted;
+    for (const std::string& m : t.measures)
+      if (std::find(f.begin(), f.end(), m) == f.end()) f.push_back(m);
+    std::sort(f.begin(), f.end(), [](const std::string& a, const std::string& b) {
+      const auto rank = [](const std::string& x) { return x == "Ep" ? 0 : x == "Ev" ? 1 : 2; };
+      return rank(a) < rank(b);
+    });
+  }
+  // A key the experiment's [base] already sets is replaced, not repeated.
+  const std::vector<Assignment> fitted = fitted_assignments(spec, r);
+  std::vector<Assignment> base;
+  for (const Assignment& a : plan.base)
+    if (std::none_of(fitted.begin(), fitted.end(),
+                     [&](const Assignment& f) { return f.key == a.key; }))
+      base.push_back(a);
+  plan.base = base;
+  return fitted;
+}
+
+}  // namespace
+
+void write_calibration(const std::filesystem::path& out, const CalibrationSpec& spec,
+                       const CalibrationResult& result, double wall_s,
+                       const std::optional<std::filesystem::path>& experiment_out) {
+  const std::vector<CellRow> rows = cell_rows(spec, result);
+  ExperimentPlan plan = spec.plan;
+  const std::vector<Assignment> fitted = with_fitted_marks(plan, spec, result);
+  const std::string header =
+      "# Written by `rct calibrate " + spec.source + "`: the experiment " + spec.plan.source +
+      " with the fitted values of its free parameters\n# (objective " +
+      short_number(result.before.objective, 3) + " before, " +
+      short_number(result.best.objective, 3) +
+      " after; see residuals.md). Rows marked `fitted` were targets of a calibration.\n";
+  std::vector<std::pair<std::filesystem::path, std::string>> files = {
+      {out / "fit.csv", fit_csv(spec, result)},
+      {out / "profile.csv", profile_csv(spec, result)},
+      {out / "cells.csv", cells_csv(spec, rows)},
+      {out / "residuals.md", residuals_md(spec, result, rows, wall_s)},
+      {out / "best.toml", experiment_toml(plan, fitted, out, header)}};
+  if (experiment_out)
+    files.emplace_back(
+        *experiment_out,
+        experiment_toml(plan, fitted,
+                        experiment_out->has_parent_path() ? experiment_out->parent_path() : ".",
+                        header));
+  for (const auto& [path, content] : files) write_file_atomically(path, content);
+}
+
+}  // namespace rct
