@@ -35,3 +35,8 @@ set_tests_properties(studies_quick PROPERTIES LABELS studies)
 # clang-format, where it is installed.
 add_test(NAME format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format_test.sh ${CMAKE_SOURCE_DIR})
 set_tests_properties(format PROPERTIES SKIP_RETURN_CODE 77)
+
+# Both shipped calibration stages' --quick variants through rct calibrate.
+add_test(NAME calibrate_quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/calibrate_quick_test.sh
+                                      $<TARGET_FILE:rct_cli> ${CMAKE_SOURCE_DIR})
+set_tests_properties(calibrate_quick PROPERTIES LABELS cli)

@@ -4,6 +4,7 @@
 // bad calibration files with file, line and key before anything runs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -172,6 +173,11 @@ profile_points = 3
   write_calibration(f.dir / "two", spec, r2, 0.0, f.dir / "sub" / "calibrated.toml");
   for (const char* name : {"fit.csv", "profile.csv", "cells.csv", "residuals.md", "best.toml"})
     EXPECT_EQ(read(f.dir / "one" / name), read(f.dir / "two" / name)) << name;
+  // cells.csv: 3 + 2 fitted measures, the second target's E_c, and the held-out row's three.
+  const std::string cells = read(f.dir / "one" / "cells.csv");
+  EXPECT_EQ(std::count(cells.begin(), cells.end(), '\n'), 1 + 5 + 1 + 3);
+  EXPECT_NE(cells.find("held-out,1,high,B,v,Ep,"), std::string::npos) << cells;
+  EXPECT_NE(cells.find("held-out,2,low,uncompensated,,Ec,"), std::string::npos) << cells;
 
   // best.toml is an experiment: the calibrated configurations, the target rows marked fitted.
   for (const fs::path& p : {f.dir / "one" / "best.toml", f.dir / "sub" / "calibrated.toml"}) {

@@ -7,6 +7,8 @@
 #include <sstream>
 
 #include "rct/experiment/reproduce.hpp"
+#include "rct/io/atomic_file.hpp"
+#include "rct/io/number_text.hpp"
 #include "rct/tune/eta_tuner.hpp"
 
 namespace rct {
@@ -246,6 +248,38 @@ TEST(Reproduce, JobCountDoesNotChangeResults) {
     EXPECT_EQ(a[i].run.metrics.position.sum_squared(), b[i].run.metrics.position.sum_squared());
     EXPECT_TRUE(a[i].eta == b[i].eta || (std::isnan(a[i].eta) && std::isnan(b[i].eta)));
   }
+}
+
+// A calibrated plan's tables say per row which measures were fitted, and the closeness section
+// gives the median |log10(ours / paper)| of each row group (one row each here: its own ratio).
+TEST(Reproduce, TablesMarkFittedRowsAndSayHowCloseTheyAre) {
+  ExperimentPlan plan =
+      load_plan(std::filesystem::path(RCT_TEST_DATA_DIR) / "short_reproduce.toml", {});
+  plan.configs[1].fitted = {"Ep", "Ec"};
+  const auto outcomes = run_plan(plan, 2, nullptr);
+  const auto out = std::filesystem::temp_directory_path() / "rct_fitted_marks_test";
+  std::filesystem::remove_all(out);
+  write_reproduction(out, plan, outcomes, 0.0);
+  const std::string md = read_text_file(out / "tables.md").value_or("");
+  EXPECT_NE(md.find("| fitted: Ep, Ec |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| predicted |"), std::string::npos);
+  const double unc_ep = measure(plan.configs[1].config, outcomes[1].run, "Ep");
+  const double unc_ec = measure(plan.configs[1].config, outcomes[1].run, "Ec");
+  const std::string want = "| uncompensated | fitted | 1 | " +
+                           short_number(std::abs(std::log10(unc_ep / 0.9412)), 2) + " | " +
+                           short_number(std::abs(std::log10(unc_ep / 0.9412)), 2) + " | " +
+                           short_number(std::abs(std::log10(unc_ec / 0.2495)), 2) + " | " +
+                           short_number(std::abs(std::log10(unc_ec / 0.2495)), 2) + " |";
+  EXPECT_NE(md.find(want), std::string::npos) << want << "\n" << md;
+  EXPECT_NE(md.find("| A, B (Tables 1–2) | predicted | 1 |"), std::string::npos);
+
+  // Without marks: one line per group, no cell column.
+  plan.configs[1].fitted.clear();
+  write_reproduction(out, plan, outcomes, 0.0);
+  const std::string plain = read_text_file(out / "tables.md").value_or("");
+  EXPECT_EQ(plain.find("predicted"), std::string::npos);
+  EXPECT_NE(plain.find("| uncompensated | all | 1 |"), std::string::npos);
+  std::filesystem::remove_all(out);
 }
 
 }  // namespace

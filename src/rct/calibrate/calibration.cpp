@@ -64,6 +64,19 @@ std::string canonical_identity(RunConfig cfg) {
   return s;
 }
 
+// A parameter's text with its numbers in their shortest exact form (the same values, readable).
+std::string shortest_text(const std::string& text) {
+  try {
+    const std::vector<double> v = parse_number_list(text);
+    if (text.find_first_of(".eE") == std::string::npos) return text;  // whole numbers as they are
+    std::string s;
+    for (const double x : v) s += (s.empty() ? "" : ",") + shortest_double(x);
+    return s;
+  } catch (const std::invalid_argument&) {
+    return text;
+  }
+}
+
 struct Evaluator {
   const CalibrationSpec& spec;
   std::atomic<long>& simulations;
@@ -272,7 +285,8 @@ CalibrationResult calibrate(const CalibrationSpec& spec, int jobs,
     (spec.free[i].discrete ? discrete : continuous).push_back(i);
   std::vector<std::string> current(spec.free.size());
   for (std::size_t i = 0; i < spec.free.size(); ++i)
-    current[i] = get_parameter(spec.plan.configs[spec.targets[0].config].config, spec.free[i].key);
+    current[i] = shortest_text(
+        get_parameter(spec.plan.configs[spec.targets[0].config].config, spec.free[i].key));
   std::vector<std::vector<std::string>> combos;
   std::size_t total = 1;
   for (const std::size_t d : discrete) total *= spec.free[d].values.size();

@@ -126,11 +126,11 @@ CalibrationSpec load_calibration(const std::filesystem::path& file, bool quick) 
   const auto experiment = string_at("experiment");
   if (!experiment)
     throw ConfigError(name + ": experiment: missing (the experiment file to calibrate)");
-  spec.plan = load_plan(file.parent_path() / *experiment, {});
+  spec.plan = load_plan((file.parent_path() / *experiment).lexically_normal(), {});
 
   std::map<std::string, PaperValues> values;
   if (const auto targets = string_at("targets")) {
-    spec.targets_source = (file.parent_path() / *targets).string();
+    spec.targets_source = (file.parent_path() / *targets).lexically_normal().string();
   } else if (!spec.plan.paper_values.empty()) {
     spec.targets_source = spec.plan.paper_values.string();
   } else {

@@ -82,12 +82,12 @@ std::vector<CellRow> cell_rows(const CalibrationSpec& spec, const CalibrationRes
   std::vector<CellRow> rows;
   const auto add = [&](const char* role, const std::vector<TargetCell>& cells,
                        const std::vector<CellMeasures>& before,
-                       const std::vector<CellMeasures>& after, bool only_fitted) {
+                       const std::vector<CellMeasures>& after, bool fitted_part, bool every) {
     for (std::size_t i = 0; i < cells.size(); ++i) {
       const TargetCell& t = cells[i];
       for (const char* m : {"Ep", "Ev", "Ec"}) {
         const bool fitted = std::find(t.measures.begin(), t.measures.end(), m) != t.measures.end();
-        if (only_fitted != fitted) continue;
+        if (!every && fitted_part != fitted) continue;
         rows.push_back({t.config, role, row_name(spec, t), m, pick(t.target, m),
                         before[i].diverged ? std::nan("") : pick(before[i], m),
                         after[i].diverged ? std::nan("") : pick(after[i], m),
@@ -95,9 +95,10 @@ std::vector<CellRow> cell_rows(const CalibrationSpec& spec, const CalibrationRes
       }
     }
   };
-  add("fitted", spec.targets, r.targets_before, r.targets_after, true);
-  add("held-out", spec.targets, r.targets_before, r.targets_after, false);
-  add("held-out", spec.held_out, r.held_before, r.held_after, false);
+  // The target rows' fitted measures, their other measures, then every measure of the other rows.
+  add("fitted", spec.targets, r.targets_before, r.targets_after, true, false);
+  add("held-out", spec.targets, r.targets_before, r.targets_after, false, false);
+  add("held-out", spec.held_out, r.held_before, r.held_after, false, true);
   return rows;
 }
 

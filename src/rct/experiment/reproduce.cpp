@@ -2,6 +2,7 @@
 
 #include <sundials/sundials_config.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -85,7 +86,7 @@ ExperimentPlan load_plan(const std::filesystem::path& file,
   if (const auto* pv = doc.get("paper_values")) {
     const auto s = pv->value<std::string>();
     if (!s) throw ConfigError(line_of(name, *pv) + ": paper_values: expected a file name");
-    plan.paper_values = file.parent_path() / *s;
+    plan.paper_values = (file.parent_path() / *s).lexically_normal();
     paper = read_paper_values(plan.paper_values);
   }
 
@@ -389,6 +390,66 @@ std::string table_csv(const ExperimentPlan& plan, const std::vector<ConfigOutcom
   return s;
 }
 
+// Median |log10(ours / paper)| per row group: a diverged or missing cell counts as infinitely far.
+std::string closeness_md(const ExperimentPlan& plan, const std::vector<ConfigOutcome>& out,
+                         bool calibrated) {
+  struct Group {
+    const char* name;
+    std::function<bool(const TableConfig&)> has;
+  };
+  const std::vector<Group> groups = {
+      {"uncompensated", [](const TableConfig& c) { return c.scheme == "uncompensated"; }},
+      {"A, B (Tables 1–2)",
+       [](const TableConfig& c) { return c.table <= 2 && (c.scheme == "A" || c.scheme == "B"); }},
+      {"C", [](const TableConfig& c) { return c.table <= 2 && c.scheme == "C"; }},
+      {"feedforward",
+       [](const TableConfig& c) { return c.table <= 2 && c.scheme == "feedforward"; }},
+      {"Table 3 signals (B)", [](const TableConfig& c) { return c.table == 3; }}};
+  const auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  };
+  const auto text = [](double v) {
+    return std::isinf(v) ? std::string("diverged") : short_number(v, 2);
+  };
+  std::ostringstream s;
+  s << "\n## How close to the paper\n\n"
+    << "Median over the rows of each group of |log10(ours / paper)| (0 = the paper's value; 1 = "
+       "ten times off; a diverged run counts as infinitely far).";
+  if (calibrated)
+    s << " Fitted and predicted cells apart (a cell is fitted when the calibration fitted that "
+         "measure of that row; network rows were fitted at the calibration's η setting).";
+  s << "\n\n| row group | cells | rows | E_p tuned η | E_p paper η | E_c tuned η | E_c paper η |\n"
+    << "|---|---|---|---|---|---|---|\n";
+  for (const Group& g : groups) {
+    for (const bool fitted_part : {true, false}) {
+      if (!calibrated && fitted_part) continue;
+      std::vector<double> ep_t, ep_p, ec_t, ec_p;
+      for (std::size_t i = 0; i < plan.configs.size(); ++i) {
+        const TableConfig& c = plan.configs[i];
+        if (!g.has(c) || !c.paper) continue;
+        const bool fitted = !c.fitted.empty();
+        if (calibrated && fitted != fitted_part) continue;
+        const auto far = [](const Measures& m, double ours, double paper) {
+          return m.diverged || !(ours > 0) ? INFINITY : std::abs(std::log10(ours / paper));
+        };
+        const Measures t = measures_of(c.config, out[i].run);
+        const Measures p = out[i].paper_eta_run ? measures_of(c.config, *out[i].paper_eta_run) : t;
+        ep_t.push_back(far(t, t.ep, c.paper->ep));
+        ec_t.push_back(far(t, t.ec, c.paper->ec));
+        ep_p.push_back(far(p, p.ep, c.paper->ep));
+        ec_p.push_back(far(p, p.ec, c.paper->ec));
+      }
+      if (ep_t.empty()) continue;
+      s << "| " << g.name << " | " << (calibrated ? (fitted_part ? "fitted" : "predicted") : "all")
+        << " | " << ep_t.size() << " | " << text(median(ep_t)) << " | " << text(median(ep_p))
+        << " | " << text(median(ec_t)) << " | " << text(median(ec_p)) << " |\n";
+    }
+  }
+  return s.str();
+}
+
 std::string tables_md(const ExperimentPlan& plan, const std::vector<ConfigOutcome>& out) {
   std::ostringstream s;
   s << "# Tables 1–3: ours beside the paper's\n\n"
@@ -402,7 +463,9 @@ std::string tables_md(const ExperimentPlan& plan, const std::vector<ConfigOutcom
   if (calibrated)
     s << "\nThis experiment was calibrated (`rct calibrate`): the column *cell* says which "
          "measures "
-         "of each row were fitted to the paper's values; every other value is a prediction.\n";
+         "of each row were fitted to the paper's values (a network row's at the η the calibration "
+         "used, the paper's by default: the column E_p at paper η); every other value is a "
+         "prediction.\n";
   const char* titles[] = {"", "Table 1: high gains (K_D = 50, K_P = 625)",
                           "Table 2: low gains (K_D = 10, K_P = 25)",
                           "Table 3: Scheme B with the training signals v, vPD, vP"};
@@ -440,6 +503,7 @@ std::string tables_md(const ExperimentPlan& plan, const std::vector<ConfigOutcom
       s << "\n";
     }
   }
+  s << closeness_md(plan, out, calibrated);
   return s.str();
 }
 
