@@ -315,7 +315,8 @@ CalibrationResult calibrate(const CalibrationSpec& spec, int jobs,
   long profile_budget = 0;
   for (const FreeParameter& f : spec.free)
     profile_budget += long(f.discrete ? f.values.size() : std::size_t(spec.search.profile_points));
-  const long budget = 1 + long(combos.size()) * per_combo + profile_budget;
+  const long budget =
+      1 + long(combos.size()) * per_combo + profile_budget * spec.search.profile_rounds;
   std::atomic<long> evaluations{0};
   std::mutex report;
   double best_so_far = std::numeric_limits<double>::infinity();
@@ -373,15 +374,32 @@ CalibrationResult calibrate(const CalibrationSpec& spec, int jobs,
       }
     }
   }
+  // A profile point better than the search's optimum moves the optimum there and the profiles are
+  // drawn again through it (a coordinate polish), up to profile_rounds times.
   std::vector<CalibrationPoint> profile_points(profile_jobs.size());
-  parallel_for(profile_jobs.size(), std::max(1, jobs), [&](std::size_t k) {
-    std::vector<std::string> v = result.best.values;
-    v[profile_jobs[k].parameter] = profile_jobs[k].value;
-    profile_points[k] = v == result.best.values ? result.best : eval.evaluate(v, 1);
-    profile_points[k].combination = result.best.combination;
-    profile_points[k].phase = "profile";
-    on_point(profile_points[k]);
-  });
+  std::vector<CalibrationPoint> earlier_rounds;
+  for (result.profile_rounds = 1;; ++result.profile_rounds) {
+    parallel_for(profile_jobs.size(), std::max(1, jobs), [&](std::size_t k) {
+      std::vector<std::string> v = result.best.values;
+      v[profile_jobs[k].parameter] = profile_jobs[k].value;
+      profile_points[k] = v == result.best.values ? result.best : eval.evaluate(v, 1);
+      profile_points[k].combination = result.best.combination;
+      profile_points[k].phase = "profile";
+      on_point(profile_points[k]);
+    });
+    std::size_t k_min = 0;
+    for (std::size_t k = 1; k < profile_points.size(); ++k)
+      if (profile_points[k].objective < profile_points[k_min].objective) k_min = k;
+    result.profile_improvement =
+        profile_points.empty()
+            ? 0.0
+            : std::max(0.0, result.best.objective - profile_points[k_min].objective);
+    if (result.profile_improvement == 0.0 || result.profile_rounds >= spec.search.profile_rounds)
+      break;
+    earlier_rounds.insert(earlier_rounds.end(), profile_points.begin(), profile_points.end());
+    result.best = profile_points[k_min];
+  }
+  for (const CalibrationPoint& p : earlier_rounds) result.evaluations.push_back(p);
   for (std::size_t i = 0; i < spec.free.size(); ++i) {
     const FreeParameter& f = spec.free[i];
     Profile pr;

@@ -46,6 +46,10 @@ struct CalibrationResult {
   std::vector<CalibrationPoint> evaluations;  ///< every distinct search point, in a fixed order
   std::size_t combinations = 0, distinct_combinations = 0;
   std::vector<Profile> profiles;
+  int profile_rounds = 0;  ///< profiles drawn (more than 1: a profile point improved the optimum)
+  /// How far the last profile's best point is below the optimum (0: the optimum is the profiles'
+  /// minimum; > 0 only when profile_rounds ran out).
+  double profile_improvement = 0.0;
   /// Per target row, then per held-out row: measures before and after.
   std::vector<CellMeasures> targets_before, targets_after, held_before, held_after;
   long simulations = 0;

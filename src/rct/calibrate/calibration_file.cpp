@@ -53,6 +53,9 @@ void read_search(const toml::table& t, const std::string& name, const std::strin
     } else if (key == "profile_points") {
       s.profile_points = count_of(node, at);
       if (s.profile_points < 2) throw ConfigError(at + ": expected at least 2");
+    } else if (key == "profile_rounds") {
+      s.profile_rounds = count_of(node, at);
+      if (s.profile_rounds < 1) throw ConfigError(at + ": expected at least 1");
     } else if (key == "diverged_log_ratio") {
       s.diverged_log_ratio = number_of(node, at);
       if (s.diverged_log_ratio <= 0) throw ConfigError(at + ": must be positive");

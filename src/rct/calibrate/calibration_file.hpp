@@ -41,6 +41,7 @@ struct CalibrationSearch {
   std::string local_algorithm = "LN_BOBYQA";
   int local_evals = 20;
   int profile_points = 9;  ///< per continuous parameter, evenly on its axis
+  int profile_rounds = 3;  ///< profiles redrawn through a better point they found, at most
   /// log10 ratio a diverged or non-positive cell scores (plus up to 1 the earlier it diverged):
   /// finite, so NLopt never sees NaN or inf, and beyond any plausible miss.
   double diverged_log_ratio = 4.0;

@@ -168,6 +168,13 @@ std::string residuals_md(const CalibrationSpec& spec, const CalibrationResult& r
   if (!hb.empty())
     s << "; held-out cells " << short_number(median_abs(hb), 3) << " → "
       << short_number(median_abs(ha), 3) << " (" << hb.size() << " cells)";
+  s << "\n- Profiles: drawn " << r.profile_rounds << " time" << (r.profile_rounds == 1 ? "" : "s");
+  if (r.profile_rounds > 1)
+    s << " (a profile point improved on the search's optimum; the optimum moved there and the "
+         "profiles were drawn again)";
+  if (r.profile_improvement > 0)
+    s << "; **not converged**: the last profile still has a point "
+      << short_number(r.profile_improvement, 3) << " below the optimum reported here";
   s << "\n\n## Fitted values\n\n"
     << "The profile holds every other parameter at the optimum; a parameter is *pinned down* when "
        "the objective rises by at least "
