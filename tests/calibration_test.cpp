@@ -37,6 +37,10 @@ gains = "high"
 scheme = "B"
 signal = "v"
 eta = 2e-4
+[[config]]
+table = 3
+gains = "high"
+scheme = "uncompensated"
 )";
 
 struct Files {
@@ -107,7 +111,8 @@ profile_points = 5
   const CalibrationSpec spec = load_calibration(file, false);
   ASSERT_EQ(spec.free.size(), 2u);
   ASSERT_EQ(spec.targets.size(), 2u);
-  ASSERT_EQ(spec.held_out.size(), 1u);  // row B: not a target, has values
+  ASSERT_EQ(spec.held_out.size(), 1u);    // row B: not a target, has values
+  ASSERT_EQ(spec.duplicates.size(), 1u);  // Table 3's row is Table 1's
   const CalibrationResult r = calibrate(spec, 2, nullptr);
   std::map<std::string, std::string> fitted;
   for (std::size_t i = 0; i < spec.free.size(); ++i) fitted[spec.free[i].key] = r.best.values[i];
@@ -194,6 +199,8 @@ profile_points = 3
     EXPECT_EQ(best.configs[0].fitted, (std::vector<std::string>{"Ep", "Ev", "Ec"}));
     EXPECT_EQ(best.configs[1].fitted, (std::vector<std::string>{"Ep", "Ev"}));
     EXPECT_TRUE(best.configs[2].fitted.empty());
+    // Row 4 repeats row 1 exactly: counted as that target, marked like it, not held out.
+    EXPECT_EQ(best.configs[3].fitted, (std::vector<std::string>{"Ep", "Ev", "Ec"}));
     EXPECT_TRUE(best.configs[2].paper.has_value());  // paper_values found from its new place
   }
 }
@@ -249,9 +256,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"row_key", "[free]\n\"gains.kp\" = { lo = 5, hi = 40 }\n", "cannot be free"},
         BadCase{
             "missing_row",
-            "experiment = \"experiment.toml\"\n[[target]]\ntable = 3\ngains = \"high\"\n"
+            "experiment = \"experiment.toml\"\n[[target]]\ntable = 4\ngains = \"high\"\n"
             "scheme = \"uncompensated\"\n[free]\n\"model.coulomb_scale\" = { lo = 1, hi = 2 }\n",
-            ":2: target 3/high/uncompensated/: no such row"},
+            ":2: target 4/high/uncompensated/: no such row"},
         BadCase{"unknown_top",
                 "experiment = \"experiment.toml\"\nbogus = 1\n[free]\n"
                 "\"model.coulomb_scale\" = { lo = 1, hi = 2 }\n",

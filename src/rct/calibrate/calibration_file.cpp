@@ -220,9 +220,22 @@ CalibrationSpec load_calibration(const std::filesystem::path& file, bool quick) 
     spec.targets.push_back(cell);
   }
   // Held out: every other row with values (and, at the paper's eta, an eta for a network row).
+  const auto identity = [](const TableConfig& c) {
+    std::string s = c.gains + "|" + c.scheme + "|" + (c.network ? c.signal : "") + "|" +
+                    (c.tuned ? "tuned" : "fixed");
+    for (const ParameterSpec& p : parameter_specs()) s += "|" + get_parameter(c.config, p.key);
+    return s;
+  };
   for (std::size_t i = 0; i < spec.plan.configs.size(); ++i) {
     const TableConfig& c = spec.plan.configs[i];
     if (used.count(i)) continue;
+    bool duplicate = false;
+    for (std::size_t t = 0; t < spec.targets.size() && !duplicate; ++t)
+      if (identity(spec.plan.configs[spec.targets[t].config]) == identity(c)) {
+        spec.duplicates.emplace_back(i, t);
+        duplicate = true;
+      }
+    if (duplicate) continue;
     const auto it = values.find(paper_key(c.table, c.gains, c.scheme, c.network ? c.signal : ""));
     if (it == values.end() || (c.network && !spec.eta_tuned && !it->second.eta)) continue;
     spec.held_out.push_back(TargetCell{i, {"Ep", "Ev", "Ec"}, 1.0, it->second});

@@ -60,6 +60,9 @@ struct CalibrationSpec {
   CalibrationSearch search;
   /// Every other row of the experiment that has values in the targets file: not fitted, judged.
   std::vector<TargetCell> held_out;
+  /// Rows that repeat a target row exactly (Table 3's B/v is Table 1's): (row, index into
+  /// targets). Neither held out nor run again; marked fitted like their target.
+  std::vector<std::pair<std::size_t, std::size_t>> duplicates;
 };
 
 /// Reads and validates a calibration file; `quick` applies its [quick] table (a smaller budget

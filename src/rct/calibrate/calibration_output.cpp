@@ -98,7 +98,17 @@ std::vector<CellRow> cell_rows(const CalibrationSpec& spec, const CalibrationRes
   // The target rows' fitted measures, their other measures, then every measure of the other rows.
   add("fitted", spec.targets, r.targets_before, r.targets_after, true, false);
   add("held-out", spec.targets, r.targets_before, r.targets_after, false, false);
-  add("held-out", spec.held_out, r.held_before, r.held_after, false, true);
+  // Held-out rows that an earlier calibration fitted (the experiment marks them) are no test.
+  std::vector<TargetCell> held, earlier;
+  std::vector<CellMeasures> held_b, held_a, earlier_b, earlier_a;
+  for (std::size_t i = 0; i < spec.held_out.size(); ++i) {
+    const bool fitted_before = !spec.plan.configs[spec.held_out[i].config].fitted.empty();
+    (fitted_before ? earlier : held).push_back(spec.held_out[i]);
+    (fitted_before ? earlier_b : held_b).push_back(r.held_before[i]);
+    (fitted_before ? earlier_a : held_a).push_back(r.held_after[i]);
+  }
+  add("held-out", held, held_b, held_a, false, true);
+  add("earlier", earlier, earlier_b, earlier_a, false, true);
   return rows;
 }
 
@@ -159,7 +169,12 @@ std::string residuals_md(const CalibrationSpec& spec, const CalibrationResult& r
     << r.evaluations.size() + 1 << " points, " << r.simulations << " simulations, "
     << short_number(wall_s, 3) << " s\n";
   std::vector<double> fb, fa, hb, ha;
+  bool any_earlier = false;
   for (const CellRow& c : rows) {
+    if (c.role == "earlier") {
+      any_earlier = true;
+      continue;
+    }
     (c.role == "fitted" ? fb : hb).push_back(c.lr_before);
     (c.role == "fitted" ? fa : ha).push_back(c.lr_after);
   }
@@ -210,13 +225,29 @@ std::string residuals_md(const CalibrationSpec& spec, const CalibrationResult& r
   };
   table("Target cells (fitted)", "fitted");
   if (!hb.empty()) table("Held-out cells (predicted, not fitted)", "held-out");
+  if (any_earlier)
+    table("Cells an earlier calibration fitted (not free here; neither fitted nor held out)",
+          "earlier");
+  if (!spec.duplicates.empty()) {
+    s << "\nRows that repeat a target row exactly, counted once as that target: ";
+    for (std::size_t i = 0; i < spec.duplicates.size(); ++i) {
+      const TableConfig& c = spec.plan.configs[spec.duplicates[i].first];
+      s << (i ? ", " : "") << c.table << "/" << c.gains << "/" << c.scheme
+        << (c.network ? "/" + c.signal : "");
+    }
+    s << ".\n";
+  }
   return s.str();
 }
 
 std::vector<Assignment> with_fitted_marks(ExperimentPlan& plan, const CalibrationSpec& spec,
                                           const CalibrationResult& r) {
-  for (const TargetCell& t : spec.targets) {
-    std::vector<std::string>& f = plan.configs[t.config].fitted;
+  std::vector<std::pair<std::size_t, const TargetCell*>> marked;
+  for (const TargetCell& t : spec.targets) marked.emplace_back(t.config, &t);
+  for (const auto& [row, target] : spec.duplicates) marked.emplace_back(row, &spec.targets[target]);
+  for (const auto& [row, target] : marked) {
+    const TargetCell& t = *target;
+    std::vector<std::string>& f = plan.configs[row].fitted;
     for (const std::string& m : t.measures)
       if (std::find(f.begin(), f.end(), m) == f.end()) f.push_back(m);
     std::sort(f.begin(), f.end(), [](const std::string& a, const std::string& b) {
