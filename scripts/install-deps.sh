@@ -12,6 +12,7 @@ packages=(
   libnlopt-dev libnlopt-cxx-dev  # NLopt 2.7: eta tuning (nlopt.hpp ships in -cxx-dev)
   libcli11-dev         # CLI11: the command line
   libtomlplusplus-dev  # toml++: experiment files
+  nlohmann-json3-dev   # nlohmann/json: run.json, typed
   libgtest-dev         # GoogleTest: the test suite
   libbenchmark-dev     # Google Benchmark: rct_bench
   python3 python3-matplotlib  # plots/*.py

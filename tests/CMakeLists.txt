@@ -2,7 +2,7 @@ include(GoogleTest)
 
 file(GLOB RCT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(rct_tests ${RCT_TEST_SOURCES})
-target_link_libraries(rct_tests PRIVATE ${RCT_LIB} GTest::gtest_main)
+target_link_libraries(rct_tests PRIVATE ${RCT_LIB} GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(rct_tests PRIVATE RCT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
                                              RCT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(rct_tests DISCOVERY_TIMEOUT 60)

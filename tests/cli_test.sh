@@ -23,6 +23,22 @@ bad() { # bad NAME PATTERN CMD...: must exit non-zero with one stderr line match
 }
 
 ok help "$rct" --help
+ok version "$rct" --version
+grep -Eq '^rct [0-9.]+ \(commit [^;]+; SUNDIALS 6\.[0-9.]+, NLopt 2\.[0-9.]+, Eigen 3\.[0-9.]+\)$' "$tmp/out" ||
+  { echo "FAIL version line: $(cat "$tmp/out")"; fail=$((fail + 1)); }
+# rct params: aligned text, CSV, and TOML that rct run --config accepts unchanged.
+ok params_text "$rct" params
+awk '{ print index($0, $2) }' "$tmp/out" | sort -u | wc -l | grep -qx 1 ||
+  { echo "FAIL params: defaults not in one column"; fail=$((fail + 1)); }
+grep -Eq '^task.centre_m +0.5,0.15,0.1 +circle centre' "$tmp/out" ||
+  { echo "FAIL params: shortest numbers"; fail=$((fail + 1)); }
+ok params_csv "$rct" params --format csv
+head -1 "$tmp/out" | grep -qx 'key,default,description' && grep -q '^task.centre_m,"0.5,0.15,0.1",' "$tmp/out" ||
+  { echo "FAIL params csv"; fail=$((fail + 1)); }
+"$rct" params --format toml >"$tmp/params.toml"
+ok params_toml_runs "$rct" run --config "$tmp/params.toml" --cycles 1 --set sim.measure_cycle=1
+grep -q 'scheme=uncompensated gains=high' "$tmp/out" || { echo "FAIL params toml run: $(cat "$tmp/out")"; fail=$((fail + 1)); }
+bad params_bad_format "format" "$rct" params --format yaml
 ok model_csv "$rct" model --q 0,0.5,-0.3 --qd 0.1,0.2,0.3
 grep -q '^D11,D12,D13,D22,D23,D33,Cqd1,Cqd2,Cqd3,G1,G2,G3,F1,F2,F3,x,y,z$' "$tmp/out" ||
   { echo "FAIL model_header"; fail=$((fail + 1)); }
@@ -74,6 +90,19 @@ bad reproduce_bad_scheme "badplan.toml:4: config.scheme: unknown scheme 'Z'" "$r
 [ ! -e "$tmp/rep" ] || { echo "FAIL bad plan wrote files"; fail=$((fail + 1)); }
 bad reproduce_bad_jobs "--jobs must be at least 1" "$rct" reproduce --jobs 0 --out "$tmp/rep"
 ok reproduce_no_plots "$rct" reproduce --experiment "$src/tests/data/short_reproduce.toml" --out "$tmp/rp" --no-plots --quiet
+# run.json: valid JSON for Python's json module, typed values equal to the runs' parameters.
+/usr/bin/python3 - "$tmp/rp/run.json" <<'PY' || { echo "FAIL run.json"; fail=$((fail + 1)); }
+import json, sys
+d = json.load(open(sys.argv[1]))
+c = d["configurations"]
+assert [x["table"] for x in c] == [1, 1], c
+p = c[0]["parameters"]
+assert p["scheme"] == "B" and p["sim.cycles"] == 1 and p["sim.sample_time_s"] == 0.001, p
+assert p["task.centre_m"] == [0.5, 0.15, 0.1] and p["model.friction"] is True, p
+assert c[0]["eta_tuned"] is True and isinstance(p["learning.eta"], float), p
+assert c[1]["parameters"]["scheme"] == "uncompensated"
+assert d["versions"]["sundials"].startswith("6.") and isinstance(d["wall_s"], float), d
+PY
 [ -e "$tmp/rp/table1.csv" ] && [ -e "$tmp/rp/timeseries/table1_uncompensated.csv" ] && [ ! -e "$tmp/rp/figures" ] ||
   { echo "FAIL reproduce --no-plots files"; fail=$((fail + 1)); }
 ok reproduce_no_python "$rct" reproduce --experiment "$src/tests/data/short_reproduce.toml" --out "$tmp/rq" --quiet --python "$tmp/no-python"

@@ -225,6 +225,9 @@ struct BadSweep {
 
 class SweepValidation : public ::testing::TestWithParam<BadSweep> {};
 
+// An empty [base] is a deliberate single run at the defaults; a file with nothing is refused.
+TEST(SweepPlan, AnEmptyBaseIsOneDefaultRun) { EXPECT_EQ(parse("[base]\n").runs.size(), 1u); }
+
 TEST_P(SweepValidation, RejectsWithFileLineAndKey) {
   try {
     parse(GetParam().text);
@@ -260,7 +263,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadSweep{"bad_tuner", "[tuner]\nglobal_evals = -2\n", "t.toml:2: tuner.global_evals"},
         BadSweep{"bad_sweep_table", "[sweep]\nname = 3\n", "t.toml:2: sweep.name"},
         BadSweep{"bad_base_value", "[base]\n\"sim.cycles\" = \"many\"\n", "t.toml:2: sim.cycles"},
-        BadSweep{"syntax", "[axes\n", "t.toml:1: "}),
+        BadSweep{"syntax", "[axes\n", "t.toml:1: "},
+        BadSweep{"nothing_to_sweep", "# only a comment\n", "t.toml: nothing to sweep"},
+        BadSweep{"only_a_tuner", "[tuner]\nglobal_evals = 2\n", "t.toml: nothing to sweep"}),
     [](const ::testing::TestParamInfo<BadSweep>& i) { return std::string(i.param.name); });
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/parse.hpp"
+#include "rct/io/atomic_file.hpp"
 #include "rct/robot/dynamics.hpp"
 #include "rct/robot/puma560.hpp"
 
@@ -37,15 +38,15 @@ void run_model(const ModelOptions& o) {
   const double values[] = {d(0, 0), d(0, 1), d(0, 2), d(1, 1), d(1, 2), d(2, 2), c[0], c[1], c[2],
                            g[0],    g[1],    g[2],    fr[0],   fr[1],   fr[2],   x[0], x[1], x[2]};
   std::ostringstream out;
-  out << std::setprecision(17);
   if (o.format == "csv") {
     for (int i = 0; i < 18; ++i) out << (i ? "," : "") << names[i];
     out << "\n";
-    for (int i = 0; i < 18; ++i) out << (i ? "," : "") << values[i];
+    for (int i = 0; i < 18; ++i) out << (i ? "," : "") << format_double(values[i]);
     out << "\n";
   } else {
     out << "{";
-    for (int i = 0; i < 18; ++i) out << (i ? ", " : "") << '"' << names[i] << "\": " << values[i];
+    for (int i = 0; i < 18; ++i)
+      out << (i ? ", " : "") << '"' << names[i] << "\": " << format_double(values[i]);
     out << "}\n";
   }
   std::cout << out.str();

@@ -4,12 +4,13 @@
 #include <iostream>
 
 #include "cli/commands.hpp"
+#include "rct/build_info.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{
       "rct-bench: reproduce and extend Jung & Hsia's neural-network reference compensation "
       "technique (RCT) on the first three links of the PUMA 560."};
-  app.set_version_flag("--version", std::string("rct ") + RCT_VERSION);
+  app.set_version_flag("--version", rct::version_line());
   app.require_subcommand(1);
   // One line per error, naming the culprit, like every other error of rct.
   app.failure_message([](const CLI::App*, const CLI::Error& e) {

@@ -70,7 +70,7 @@ std::string shortest_text(const std::string& text) {
     const std::vector<double> v = parse_number_list(text);
     if (text.find_first_of(".eE") == std::string::npos) return text;  // whole numbers as they are
     std::string s;
-    for (const double x : v) s += (s.empty() ? "" : ",") + shortest_double(x);
+    for (const double x : v) s += (s.empty() ? "" : ",") + format_double(x);
     return s;
   } catch (const std::invalid_argument&) {
     return text;
@@ -194,7 +194,7 @@ struct CombinationSearch {
   double score(const std::vector<double>& x) {
     std::vector<std::string> v = values;
     for (std::size_t j = 0; j < continuous.size(); ++j)
-      v[continuous[j]] = shortest_double(spec.free[continuous[j]].from_axis(x[j]));
+      v[continuous[j]] = format_double(spec.free[continuous[j]].from_axis(x[j]));
     std::string key;
     for (const std::string& s : v) key += s + '\x1f';
     if (const auto it = cache.find(key); it != cache.end()) return points[it->second].objective;
@@ -301,7 +301,7 @@ CalibrationResult calibrate(const CalibrationSpec& spec, int jobs,
     }
     for (const std::size_t j : continuous) {  // identity at the middle of the continuous range
       const FreeParameter& f = spec.free[j];
-      v[j] = shortest_double(f.from_axis(0.5 * (f.to_axis(f.lo) + f.to_axis(f.hi))));
+      v[j] = format_double(f.from_axis(0.5 * (f.to_axis(f.lo) + f.to_axis(f.hi))));
     }
     std::string id;
     for (const TargetCell& t : spec.targets) id += canonical_identity(eval.config_at(t, v)) + "#";
@@ -370,7 +370,7 @@ CalibrationResult calibrate(const CalibrationSpec& spec, int jobs,
       const int n = spec.search.profile_points;
       for (int k = 0; k < n; ++k) {
         const double x = lo + (hi - lo) * k / (n - 1);
-        profile_jobs.push_back({i, shortest_double(f.from_axis(x)), x});
+        profile_jobs.push_back({i, format_double(f.from_axis(x)), x});
       }
     }
   }

@@ -17,7 +17,7 @@ const std::set<std::string> kRowKeys = {"scheme",   "signal",   "gains.set",
                                         "gains.kp", "gains.kd", "learning.eta"};
 
 std::string scalar_text(const toml::node& n) {
-  if (auto v = n.as_floating_point()) return shortest_double(v->get());
+  if (auto v = n.as_floating_point()) return format_double(v->get());
   if (auto v = n.as_integer()) return std::to_string(v->get());
   if (auto v = n.as_boolean()) return v->get() ? "true" : "false";
   if (auto v = n.as_string()) return v->get();
@@ -322,7 +322,7 @@ CalibrationSpec load_calibration(const std::filesystem::path& file, bool quick) 
         throw ConfigError(at + ": takes whole numbers or names: give it as values = [...]");
       }
       for (const double v : {p.lo, p.hi, p.from_axis(0.5 * (p.to_axis(p.lo) + p.to_axis(p.hi)))})
-        check_value(spec, all, key, shortest_double(v), at);
+        check_value(spec, all, key, format_double(v), at);
     }
     spec.free.push_back(p);
   }

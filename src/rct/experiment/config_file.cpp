@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "rct/io/atomic_file.hpp"
+#include "rct/io/number_text.hpp"
 
 namespace rct {
 
@@ -135,5 +136,27 @@ Assignment parse_set_option(const std::string& text) {
     throw ConfigError("--set '" + text + "': expected key=value");
   return {text.substr(0, eq), text.substr(eq + 1), "--set"};
 }
+
+std::string toml_value(const std::string& text) {
+  if (text == "true" || text == "false") return text;
+  try {
+    const std::vector<double> v = parse_number_list(text);
+    // Integers stay integers (TOML tells them apart); other numbers in their shortest exact form.
+    if (v.size() == 1)
+      return text.find_first_of(".eE") == std::string::npos ? text : format_double(v[0]);
+    std::string s = "[";
+    for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + format_double(v[i]);
+    return s + "]";
+  } catch (const std::invalid_argument&) {
+  }
+  std::string s = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') s += '\\';
+    s += c;
+  }
+  return s + "\"";
+}
+
+std::string toml_quoted_key(const std::string& key) { return toml_value(key); }
 
 }  // namespace rct

@@ -45,6 +45,13 @@ TunerParams tuner_from_toml(const toml::node& table, const std::string& origin_n
 /// "file:line" of a node.
 std::string line_of(const std::string& origin_name, const toml::node& n);
 
+/// A parameter's text form (as get_parameter gives it) as a TOML value that reads back to the same
+/// text: true/false and numbers bare, "a,b,c" as an array [a, b, c], anything else a quoted string.
+std::string toml_value(const std::string& parameter_text);
+
+/// A dotted parameter key as one quoted TOML key ("sim.sample_time_s").
+std::string toml_quoted_key(const std::string& key);
+
 /// "key=value" from the command line.
 Assignment parse_set_option(const std::string& text);
 

@@ -1,27 +1,22 @@
 #include "rct/experiment/reproduce.hpp"
 
-#include <sundials/sundials_config.h>
-
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <map>
 #include <mutex>
-#include <nlopt.hpp>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <thread>
 
+#include "rct/build_info.hpp"
 #include "rct/experiment/claims.hpp"
 #include "rct/experiment/run_output.hpp"
 #include "rct/io/atomic_file.hpp"
 #include "rct/io/csv_text.hpp"
 #include "rct/io/number_text.hpp"
-
-#ifndef RCT_GIT_COMMIT
-#define RCT_GIT_COMMIT "unknown"
-#endif
 
 namespace rct {
 
@@ -177,33 +172,7 @@ ExperimentPlan load_plan(const std::filesystem::path& file,
   return plan;
 }
 
-namespace {
-
-// A parameter's text form as a TOML value: booleans and numbers bare, "a,b,c" as an array,
-// anything else a quoted string.
-std::string toml_value(const std::string& text) {
-  if (text == "true" || text == "false") return text;
-  try {
-    const std::vector<double> v = parse_number_list(text);
-    // Integers stay integers (TOML tells them apart); other numbers in their shortest exact form.
-    if (v.size() == 1)
-      return text.find_first_of(".eE") == std::string::npos ? text : shortest_double(v[0]);
-    std::string s = "[";
-    for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + shortest_double(v[i]);
-    return s + "]";
-  } catch (const std::invalid_argument&) {
-  }
-  std::string s = "\"";
-  for (const char c : text) {
-    if (c == '"' || c == '\\') s += '\\';
-    s += c;
-  }
-  return s + "\"";
-}
-
-std::string quoted_key(const std::string& key) { return "\"" + key + "\""; }
-
-}  // namespace
+namespace {}  // namespace
 
 std::string experiment_toml(const ExperimentPlan& plan, const std::vector<Assignment>& extra,
                             const std::filesystem::path& dir, const std::string& header) {
@@ -217,9 +186,10 @@ std::string experiment_toml(const ExperimentPlan& plan, const std::vector<Assign
       << "\n";
   s << "\n[base]\n";
   for (const Assignment& a : plan.base)
-    s << quoted_key(a.key) << " = " << toml_value(a.value) << "\n";
+    s << toml_quoted_key(a.key) << " = " << toml_value(a.value) << "\n";
   if (!extra.empty()) s << "# fitted by rct calibrate\n";
-  for (const Assignment& a : extra) s << quoted_key(a.key) << " = " << toml_value(a.value) << "\n";
+  for (const Assignment& a : extra)
+    s << toml_quoted_key(a.key) << " = " << toml_value(a.value) << "\n";
   const TunerParams& t = plan.tuner;
   s << "\n[tuner]\nlog10_lo = " << toml_value(format_double(t.log10_lo))
     << "\nlog10_hi = " << toml_value(format_double(t.log10_hi))
@@ -243,7 +213,8 @@ std::string experiment_toml(const ExperimentPlan& plan, const std::vector<Assign
     if (!c.own.empty()) {
       s << "set = {";
       for (std::size_t i = 0; i < c.own.size(); ++i)
-        s << (i ? ", " : " ") << quoted_key(c.own[i].key) << " = " << toml_value(c.own[i].value);
+        s << (i ? ", " : " ") << toml_quoted_key(c.own[i].key) << " = "
+          << toml_value(c.own[i].value);
       s << " }\n";
     }
   }
@@ -553,48 +524,50 @@ std::string claims_md(const ExperimentPlan& plan, const std::vector<ConfigOutcom
   return s.str();
 }
 
-std::string json_string(const std::string& v) {
-  std::string s = "\"";
-  for (char c : v) {
-    if (c == '"' || c == '\\') s += '\\';
-    s += c;
+// A parameter's text as a typed JSON value: true/false, a number, an array of numbers, or a string.
+nlohmann::ordered_json typed_value(const std::string& text) {
+  if (text == "true" || text == "false") return text == "true";
+  try {
+    const std::vector<double> v = parse_number_list(text);
+    if (v.size() == 1) {
+      if (text.find_first_of(".eE") == std::string::npos && std::abs(v[0]) < 9.0e15)
+        return static_cast<long long>(v[0]);
+      return v[0];
+    }
+    return v;
+  } catch (const std::invalid_argument&) {
+    return text;
   }
-  return s + "\"";
 }
 
 std::string run_json(const ExperimentPlan& plan, const std::vector<ConfigOutcome>& out,
                      double wall_s) {
-  std::ostringstream s;
-  int major = 0, minor = 0, bugfix = 0;
-  nlopt::version(major, minor, bugfix);
-  s << "{\n  \"experiment\": " << json_string(plan.source) << ",\n  \"git_commit\": \""
-    << RCT_GIT_COMMIT << "\",\n  \"versions\": {\"sundials\": \"" << SUNDIALS_VERSION
-    << "\", \"nlopt\": \"" << major << "." << minor << "." << bugfix << "\", \"eigen\": \""
-    << EIGEN_WORLD_VERSION << "." << EIGEN_MAJOR_VERSION << "." << EIGEN_MINOR_VERSION
-    << "\"},\n  \"wall_s\": " << fmt(wall_s)
-    << ",\n  \"tuner\": {\"log10_lo\": " << fmt(plan.tuner.log10_lo)
-    << ", \"log10_hi\": " << fmt(plan.tuner.log10_hi)
-    << ", \"global\": " << json_string(plan.tuner.global_algorithm)
-    << ", \"global_evals\": " << plan.tuner.global_evals
-    << ", \"local\": " << json_string(plan.tuner.local_algorithm)
-    << ", \"local_evals\": " << plan.tuner.local_evals
-    << ", \"objective\": " << json_string(plan.tuner.objective) << "},\n  \"configurations\": [\n";
+  const BuildInfo b = build_info();
+  nlohmann::ordered_json j;
+  j["experiment"] = plan.source;
+  j["git_commit"] = b.git_commit;
+  j["versions"] = {
+      {"rct", b.version}, {"sundials", b.sundials}, {"nlopt", b.nlopt}, {"eigen", b.eigen}};
+  j["wall_s"] = wall_s;
+  j["tuner"] = {{"log10_lo", plan.tuner.log10_lo},       {"log10_hi", plan.tuner.log10_hi},
+                {"global", plan.tuner.global_algorithm}, {"global_evals", plan.tuner.global_evals},
+                {"local", plan.tuner.local_algorithm},   {"local_evals", plan.tuner.local_evals},
+                {"objective", plan.tuner.objective}};
+  nlohmann::ordered_json configs = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < plan.configs.size(); ++i) {
     const TableConfig& c = plan.configs[i];
     RunConfig resolved = c.config;
     if (c.network) resolved.eta = out[i].eta;
-    s << "    {\"table\": " << c.table << ", \"eta_tuned\": " << (c.tuned ? "true" : "false")
-      << ", \"tune_evaluations\": " << out[i].tune_evaluations << ", \"parameters\": {";
-    bool first = true;
-    for (const ParameterSpec& p : parameter_specs()) {
-      s << (first ? "" : ", ") << json_string(p.key) << ": "
-        << json_string(get_parameter(resolved, p.key));
-      first = false;
-    }
-    s << "}}" << (i + 1 < plan.configs.size() ? "," : "") << "\n";
+    nlohmann::ordered_json params;
+    for (const ParameterSpec& p : parameter_specs())
+      params[p.key] = typed_value(get_parameter(resolved, p.key));
+    configs.push_back({{"table", c.table},
+                       {"eta_tuned", c.tuned},
+                       {"tune_evaluations", out[i].tune_evaluations},
+                       {"parameters", params}});
   }
-  s << "  ]\n}\n";
-  return s.str();
+  j["configurations"] = configs;
+  return j.dump(2) + "\n";
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -40,8 +41,9 @@ std::string format_double(double v) {
   if (std::isnan(v)) return "nan";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);  // shortest exact form
+  if (ec != std::errc()) throw std::runtime_error("format_double: no room for the number");
+  return std::string(buf, end);
 }
 
 std::optional<std::string> read_text_file(const std::filesystem::path& path) {

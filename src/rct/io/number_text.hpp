@@ -16,9 +16,6 @@ double parse_finite(const std::string& text);
 /// A number for a table, to `digits` significant digits (%g); NaN (missing) as "—".
 std::string short_number(double v, int digits = 4);
 
-/// The shortest text that reads back to the same double (std::to_chars); "nan", "inf", "-inf".
-std::string shortest_double(double v);
-
 /// "a,b,c" -> {a, b, c}; throws std::invalid_argument naming the first bad item.
 std::vector<double> parse_number_list(const std::string& text);
 

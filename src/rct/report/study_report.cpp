@@ -11,6 +11,7 @@
 
 #include "rct/experiment/claims.hpp"
 #include "rct/experiment/parameters.hpp"
+#include "rct/io/atomic_file.hpp"
 #include "rct/io/csv_text.hpp"
 #include "rct/io/number_text.hpp"
 #include "rct/schemes/scheme.hpp"
@@ -228,15 +229,11 @@ std::string summary_csv(const StudySummary& s) {
   std::ostringstream o;
   for (const std::string& f : s.factors) o << f << ",";
   o << "n,diverged,Ep_median,Ep_q1,Ep_q3,rms_median\n";
-  char b[64];
   for (const StudyGroup& g : s.groups) {
     for (const std::string& l : g.levels)
       o << (l.find(',') != std::string::npos ? "\"" + l + "\"" : l) << ",";
     o << g.n << "," << g.diverged;
-    for (double v : {g.median, g.q1, g.q3, g.rms_median}) {
-      std::snprintf(b, sizeof b, "%.17g", v);
-      o << "," << (std::isnan(v) ? "nan" : b);
-    }
+    for (double v : {g.median, g.q1, g.q3, g.rms_median}) o << "," << format_double(v);
     o << "\n";
   }
   return o.str();

@@ -222,6 +222,10 @@ SweepPlan parse_sweep(const std::string& text, const std::string& name,
   plan.source = name;
   if (const auto* t = doc.get("tuner")) plan.tuner = tuner_from_toml(*t, name);
   if (q && q->get("tuner")) plan.tuner = tuner_from_toml(*q->get("tuner"), name, plan.tuner);
+  if (!doc.get("base") && !doc.get("axes") && !doc.get("zip"))
+    throw ConfigError(name +
+                      ": nothing to sweep: no [base], [axes] or [[zip]] (a single run at the "
+                      "defaults needs at least an empty [base] table)");
 
   RunConfig base;
   bool base_tuned = false;
