@@ -54,5 +54,5 @@ for n in names:
     ratios = [ep[k][n] / best[k] for k in ep]
     within = sum(r <= 1.1 for r in ratios)
     geo = math.exp(sum(math.log(r) for r in ratios) / len(ratios))
-    print("%s,%d,%.1f,%d/%d,%.3g,%.3g" % (n, sims[n], wall[n], within, len(ratios), max(ratios), geo))
+    print("%s,%d,%.3g,%d/%d,%.3g,%.3g" % (n, sims[n], wall[n], within, len(ratios), max(ratios), geo))
 PY
