@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "rct/experiment/parameters.hpp"
 #include "rct/experiment/reproduce.hpp"
 #include "rct/experiment/tuning.hpp"
 #include "rct/robot/chain_dynamics.hpp"
@@ -149,9 +150,7 @@ BENCHMARK(BM_ControlSample);
 // One full 8-s run (two cycles, T = 1 ms): ns per sample, real-time factor and RHS evaluations
 // per sample. Per-sample cost = this run's time / 8000; it includes the controller, the network
 // (forward and learning) and CVODE to the next sample.
-void BM_FullRun(benchmark::State& state, const char* scheme) {
-  rct::RunConfig cfg;
-  cfg.scheme = scheme;
+void full_run(benchmark::State& state, const rct::RunConfig& cfg) {
   long samples = 0, rhs = 0;
   double wall = 0.0;
   for (auto _ : state) {
@@ -166,11 +165,30 @@ void BM_FullRun(benchmark::State& state, const char* scheme) {
   state.counters["realtime_factor"] = double(samples) * cfg.sample_time_s / per_run_s;
   state.counters["rhs_per_sample"] = double(rhs) / double(samples);
 }
+
+void BM_FullRun(benchmark::State& state, const char* scheme) {
+  rct::RunConfig cfg;
+  cfg.scheme = scheme;
+  full_run(state, cfg);
+}
 BENCHMARK_CAPTURE(BM_FullRun, A, "A")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_FullRun, B, "B")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_FullRun, C, "C")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_FullRun, feedforward, "feedforward")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_FullRun, uncompensated, "uncompensated")->Unit(benchmark::kMillisecond);
+
+// The same 8-s Scheme B run with another integrator.method (default tolerances; rk4 and euler one
+// step per sample).
+void BM_FullRunIntegrator(benchmark::State& state, const char* method) {
+  rct::RunConfig cfg;
+  cfg.scheme = "B";
+  rct::set_parameter(cfg, "integrator.method", method);
+  full_run(state, cfg);
+}
+BENCHMARK_CAPTURE(BM_FullRunIntegrator, dopri, "dopri")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_FullRunIntegrator, verner, "verner")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_FullRunIntegrator, rk4, "rk4")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_FullRunIntegrator, euler, "euler")->Unit(benchmark::kMillisecond);
 
 // --- whole jobs -----------------------------------------------------------------------------
 

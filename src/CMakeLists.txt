@@ -8,6 +8,7 @@ target_link_libraries(rct
   PUBLIC Eigen3::Eigen rct_warnings
   PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
           SUNDIALS::sunlinsoldense_shared SUNDIALS::sunnonlinsolfixedpoint_shared
+          SUNDIALS::arkode_shared
           NLopt::nlopt tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(rct PRIVATE RCT_GIT_COMMIT="${RCT_GIT_COMMIT}"
                                        RCT_VERSION="${PROJECT_VERSION}")

@@ -62,6 +62,26 @@ TEST_P(PerSampleLoop, AllocatesNothingOverAThousandSamples) {
       << AllocationWindow::kFirst + AllocationWindow::kSamples;
 }
 
+// Every integrator behind the PlantIntegrator contract, with Scheme B.
+class PerSampleLoopIntegrator : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(PerSampleLoopIntegrator, AllocatesNothingOverAThousandSamples) {
+  RunConfig cfg;
+  cfg.scheme = "B";
+  cfg.cycles = 1;
+  cfg.measure_cycle = 1;
+  cfg.integrator.method = parse_integrator_method(GetParam());
+  AllocationWindow w;
+  const RunResult r = run_closed_loop(cfg, &w);
+  ASSERT_FALSE(r.diverged) << r.message;
+  ASSERT_GE(w.at_last_, 0);
+  EXPECT_EQ(w.at_last_ - w.at_first_, 0) << GetParam();
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryMethod, PerSampleLoopIntegrator,
+                         ::testing::Values("adams", "bdf", "dopri", "verner", "rk4", "euler"),
+                         [](const auto& i) { return std::string(i.param); });
+
 INSTANTIATE_TEST_SUITE_P(EveryScheme, PerSampleLoop,
                          ::testing::Values("A", "B", "C", "feedforward", "uncompensated"),
                          [](const auto& i) { return std::string(i.param); });

@@ -46,11 +46,12 @@ void parallel_for(std::size_t n, int jobs, const std::function<void(std::size_t)
   if (failure) std::rethrow_exception(failure);
 }
 
-// A configuration's identity for the integrator-independent settings: CVODE ignores substeps,
+// A configuration's identity for the integrator-independent settings: CVODE and ERKStep ignore
+// substeps,
 // the fixed-step methods ignore CVODE's tolerances, so combinations differing only there are one.
 std::string canonical_identity(RunConfig cfg) {
   const IntegratorParams d;
-  if (is_cvode_method(cfg.integrator.method)) {
+  if (is_adaptive_method(cfg.integrator.method)) {
     cfg.integrator.substeps = d.substeps;
   } else {
     const IntegratorParams::Method m = cfg.integrator.method;

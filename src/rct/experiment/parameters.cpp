@@ -151,7 +151,7 @@ const std::vector<Access>& table() {
       RCT_NUM("sim.max_error_rad", max_error_rad, "divergence bound on |q_d - q| [rad]"),
       RCT_NUM("sim.max_speed_rad_s", max_speed_rad_s, "divergence bound on |qd| [rad/s]"),
       RCT_ENUM("integrator.method", integrator.method, parse_integrator_method,
-               "adams or bdf (CVODE), rk4 or euler (fixed step, integrator.substeps per sample)"),
+               "adams, bdf (CVODE); dopri, verner (ARKODE ERKStep); rk4, euler (fixed step)"),
       RCT_NUM("integrator.rtol", integrator.rtol, "CVODE relative tolerance"),
       RCT_NUM("integrator.atol_q_rad", integrator.atol_q_rad, "CVODE absolute tolerance on q"),
       RCT_NUM("integrator.atol_qd_rad_s", integrator.atol_qd_rad_s,

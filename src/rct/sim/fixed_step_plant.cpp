@@ -10,8 +10,8 @@ FixedStepPlant::FixedStepPlant(const Chain3& plant, const IntegratorParams& para
       plant_(plant),
       rk4_(params.method == IntegratorParams::Method::kRk4),
       substeps_(params.substeps) {
-  if (is_cvode_method(params.method))
-    throw std::invalid_argument("FixedStepPlant: integrator method is one of CVODE's");
+  if (is_adaptive_method(params.method))
+    throw std::invalid_argument("FixedStepPlant: integrator method is an adaptive one");
   if (substeps_ < 1) throw std::invalid_argument("integrator.substeps must be at least 1");
 }
 

@@ -17,11 +17,13 @@ namespace rct {
 /// reports per sample, so integration error never shows in E_p (tests/closed_loop_test checks
 /// this against a run 100x tighter and against fixed-step RK4).
 ///
+/// dopri (Dormand–Prince 5(4)) and verner (Verner 6(5)) are ARKODE's explicit Runge–Kutta stepper
+/// with an embedded error estimate, under the same tolerances (erk_plant.hpp).
 /// rk4 and euler take `substeps` equal steps of T / substeps per sample. The paper gives no
 /// integrator; a simulation of its era most likely used such a fixed-step scheme, and the
 /// compensated errors depend on it (README, "How close to the paper"), so it is a parameter.
 struct IntegratorParams {
-  enum class Method { kAdams, kBdf, kRk4, kEuler } method = Method::kAdams;
+  enum class Method { kAdams, kBdf, kRk4, kEuler, kDormandPrince, kVerner } method = Method::kAdams;
   double rtol = 1e-8;
   double atol_q_rad = 1e-10;
   double atol_qd_rad_s = 1e-8;
@@ -37,10 +39,14 @@ struct IntegratorParams {
 };
 
 const char* to_string(IntegratorParams::Method m);
-/// "adams", "bdf" (CVODE), "rk4", "euler" (fixed step); throws std::invalid_argument otherwise.
+/// "adams", "bdf" (CVODE), "dopri", "verner" (ARKODE ERKStep), "rk4", "euler" (fixed step);
+/// throws std::invalid_argument otherwise.
 IntegratorParams::Method parse_integrator_method(const std::string& s);
-/// Whether the method is one of CVODE's (tolerances apply) or a fixed-step one (substeps apply).
+/// Whether the method is one of CVODE's.
 bool is_cvode_method(IntegratorParams::Method m);
+/// Whether the method adapts its steps to the tolerances (CVODE, ERKStep) or takes `substeps` fixed
+/// steps per sample.
+bool is_adaptive_method(IntegratorParams::Method m);
 
 /// Plant state x = (q, qd), advanced sample by sample with the torque held.
 class PlantIntegrator {

@@ -1,0 +1,38 @@
+// The plant integrated by SUNDIALS ARKODE's explicit Runge–Kutta stepper (ERKStep) with an
+// embedded error estimate: Dormand–Prince 5(4) or Verner 6(5), adaptive within each sample.
+#pragma once
+
+#include <memory>
+
+#include "rct/sim/plant_integrator.hpp"
+
+namespace rct {
+
+/// A one-step method pays nothing for the torque jump at a sample boundary: it never builds a
+/// history. Per sample: ERKStepReset at t_k (the held torque changed, so the derivative that a
+/// first-same-as-last table such as Dormand–Prince kept from the last stage is stale and must be
+/// re-evaluated), with the step it used last as its first step (no new initial-step estimate), a
+/// stop time at t_{k+1}, and tolerances as for CVODE. integrator.restart_each_sample = false skips
+/// the reset: the stale derivative is then reused, which tests/erk_plant_test shows is wrong.
+/// Constructor throws std::invalid_argument for a method that is not an ERK one.
+class ErkPlant final : public PlantIntegrator {
+ public:
+  ErkPlant(const Chain3& plant, const IntegratorParams& params, const JointVec& q0,
+           const JointVec& qd0, double t0_s);
+  ~ErkPlant() override;
+  ErkPlant(const ErkPlant&) = delete;
+  ErkPlant& operator=(const ErkPlant&) = delete;
+
+  bool advance(const JointVec& tau, double t_next_s) override;
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+  double t0_;
+  bool reset_each_sample_;
+  double last_step_ = 0.0;
+  long rhs_evals_base_ = 0, steps_base_ = 0;  // totals before the current ARKODE counters
+};
+
+}  // namespace rct
