@@ -285,6 +285,16 @@ std::vector<ConfigOutcome> run_plan(const ExperimentPlan& plan, int jobs,
     unique_index[i] = it->second;
     want_series[it->second] |= char(plan.configs[i].timeseries);
   }
+  // The longest configurations (tuned ones) first: the wall time is bound by the last to finish.
+  std::vector<std::size_t> order(unique.size());
+  std::vector<double> cost(unique.size());
+  for (std::size_t k = 0; k < unique.size(); ++k) {
+    const TableConfig& c = plan.configs[unique[k]];
+    order[k] = k;
+    cost[k] = expected_cost(c.config, c.tuned, plan.tuner) + (c.network && c.paper ? 1.0 : 0.0);
+  }
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return cost[a] > cost[b]; });
   std::vector<ConfigOutcome> results(unique.size());
   std::atomic<std::size_t> next{0};
   std::atomic<long> evals{0};
@@ -292,7 +302,8 @@ std::vector<ConfigOutcome> run_plan(const ExperimentPlan& plan, int jobs,
   std::mutex report;
   std::exception_ptr failure;
   const auto worker = [&] {
-    for (std::size_t k; (k = next++) < unique.size();) {
+    for (std::size_t n; (n = next++) < unique.size();) {
+      const std::size_t k = order[n];  // results stay in plan order: slot k
       try {
         results[k] = run_one(plan.configs[unique[k]], want_series[k] != 0, plan.tuner, evals);
       } catch (...) {

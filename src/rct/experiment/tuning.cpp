@@ -42,4 +42,9 @@ std::string trace_csv(const TuneResult& r) {
   return s;
 }
 
+double expected_cost(const RunConfig& cfg, bool tuned, const TunerParams& p) {
+  const double samples = cfg.task.period_s * cfg.cycles / cfg.sample_time_s;
+  return samples * (tuned ? double(p.global_evals + p.local_evals) + 1.0 : 1.0);
+}
+
 }  // namespace rct

@@ -1,5 +1,6 @@
 #include "rct/sweep/sweep_runner.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <mutex>
@@ -33,6 +34,12 @@ SweepSummary run_sweep(const SweepPlan& plan, const std::filesystem::path& dir, 
       todo.push_back(&r);
     }
   }
+  // The longest runs (tuned ones, long runs) first: a shard's wall time is bound by its last run.
+  // Rows are written as they finish and merged by id, so the order changes no result.
+  std::stable_sort(todo.begin(), todo.end(), [&](const SweepRun* a, const SweepRun* b) {
+    return expected_cost(a->config, a->tuned, plan.tuner) >
+           expected_cost(b->config, b->tuned, plan.tuner);
+  });
   ShardWriter out(shard_path(dir, shard.k, shard.n));
   const auto start = std::chrono::steady_clock::now();
   std::mutex m;
