@@ -1,0 +1,58 @@
+#include "rct/sim/sundials_plant.hpp"
+
+namespace rct {
+
+SundialsPlant::SundialsPlant(const Chain3& chain, const IntegratorParams& p, const JointVec& q0,
+                             const JointVec& qd0, const char* solver_name)
+    : plant(chain), solver(solver_name) {
+  check(SUNContext_Create(nullptr, &ctx), "SUNContext_Create");
+  y = check_ptr(N_VNew_Serial(2 * kJoints, ctx), "N_VNew_Serial");
+  abstol = check_ptr(N_VNew_Serial(2 * kJoints, ctx), "N_VNew_Serial");
+  double* yv = N_VGetArrayPointer(y);
+  double* at = N_VGetArrayPointer(abstol);
+  for (int i = 0; i < kJoints; ++i) {
+    yv[i] = q0[i];
+    yv[kJoints + i] = qd0[i];
+    at[i] = p.atol_q_rad;
+    at[kJoints + i] = p.atol_qd_rad_s;
+  }
+  // Fused vector operations: fewer calls through the N_Vector table per step (N = 6 is tiny).
+  check(N_VEnableFusedOps_Serial(y, SUNTRUE), "N_VEnableFusedOps_Serial");
+}
+
+SundialsPlant::~SundialsPlant() {
+  if (abstol) N_VDestroy(abstol);
+  if (y) N_VDestroy(y);
+  if (ctx) SUNContext_Free(&ctx);
+}
+
+int SundialsPlant::rhs(sunrealtype, N_Vector y, N_Vector ydot, void* user) {
+  const SundialsPlant& self = *static_cast<const SundialsPlant*>(user);
+  const Eigen::Map<const Eigen::Matrix<double, 2 * kJoints, 1>> x(N_VGetArrayPointer(y));
+  Eigen::Map<Eigen::Matrix<double, 2 * kJoints, 1>> xdot(N_VGetArrayPointer(ydot));
+  const JointVec q = x.head<kJoints>(), qd = x.tail<kJoints>();
+  if (!q.allFinite() || !qd.allFinite()) return -1;
+  xdot.head<kJoints>() = qd;
+  xdot.tail<kJoints>() = self.plant.forward(q, qd, self.tau);
+  return xdot.allFinite() ? 0 : 1;
+}
+
+void SundialsPlant::on_error(int, const char* module, const char* function, char* msg, void* user) {
+  static_cast<SundialsPlant*>(user)->last_message =
+      std::string(module) + "/" + function + ": " + msg;
+}
+
+void SundialsPlant::check(int flag, const char* what) const {
+  if (flag < 0) throw std::runtime_error(std::string(solver) + " setup failed in " + what);
+}
+
+bool SundialsPlant::read_state(JointVec& q, JointVec& qd) const {
+  const double* yv = N_VGetArrayPointer(y);
+  for (int i = 0; i < kJoints; ++i) {
+    q[i] = yv[i];
+    qd[i] = yv[kJoints + i];
+  }
+  return q.allFinite() && qd.allFinite();
+}
+
+}  // namespace rct
