@@ -65,19 +65,6 @@ std::string canonical_identity(RunConfig cfg) {
   return s;
 }
 
-// A parameter's text with its numbers in their shortest exact form (the same values, readable).
-std::string shortest_text(const std::string& text) {
-  try {
-    const std::vector<double> v = parse_number_list(text);
-    if (text.find_first_of(".eE") == std::string::npos) return text;  // whole numbers as they are
-    std::string s;
-    for (const double x : v) s += (s.empty() ? "" : ",") + format_double(x);
-    return s;
-  } catch (const std::invalid_argument&) {
-    return text;
-  }
-}
-
 struct Evaluator {
   const CalibrationSpec& spec;
   std::atomic<long>& simulations;
@@ -122,13 +109,6 @@ struct Evaluator {
     return out;
   }
 
-  static double pick(const CellMeasures& m, const std::string& measure) {
-    return measure == "Ep" ? m.ep : measure == "Ev" ? m.ev : m.ec;
-  }
-  static double pick(const PaperValues& p, const std::string& measure) {
-    return measure == "Ep" ? p.ep : measure == "Ev" ? p.ev : p.ec;
-  }
-
   // The point's objective; rows filled with every target row's measures.
   CalibrationPoint evaluate(const std::vector<std::string>& values, int cell_jobs,
                             std::vector<CellMeasures>* rows = nullptr) const {
@@ -142,14 +122,14 @@ struct Evaluator {
       const TargetCell& t = spec.targets[i];
       if (runs[i].m.diverged) ++p.diverged;
       for (const std::string& m : t.measures) {
-        const double ours = pick(runs[i].m, m);
+        const double ours = measure_value(runs[i].m, m);
         double lr;
         if (runs[i].m.diverged || !std::isfinite(ours) || !(ours > 0)) {
           // Finite, beyond any plausible miss, and larger the earlier the run diverged.
           lr = spec.search.diverged_log_ratio + (1.0 - runs[i].diverged_fraction);
           p.ours.push_back(std::nan(""));
         } else {
-          lr = std::log10(ours / pick(t.target, m));
+          lr = std::log10(ours / measure_value(t.target, m));
           p.ours.push_back(ours);
         }
         p.log_ratios.push_back(lr);
@@ -286,8 +266,7 @@ CalibrationResult calibrate(const CalibrationSpec& spec, int jobs,
     (spec.free[i].discrete ? discrete : continuous).push_back(i);
   std::vector<std::string> current(spec.free.size());
   for (std::size_t i = 0; i < spec.free.size(); ++i)
-    current[i] = shortest_text(
-        get_parameter(spec.plan.configs[spec.targets[0].config].config, spec.free[i].key));
+    current[i] = get_parameter(spec.plan.configs[spec.targets[0].config].config, spec.free[i].key);
   std::vector<std::vector<std::string>> combos;
   std::size_t total = 1;
   for (const std::size_t d : discrete) total *= spec.free[d].values.size();

@@ -39,6 +39,11 @@ struct CellMeasures {
   bool diverged = false;
 };
 
+/// The measure "Ep", "Ev" or "Ec" of a row's measures.
+inline double measure_value(const CellMeasures& m, const std::string& measure) {
+  return measure == "Ep" ? m.ep : measure == "Ev" ? m.ev : m.ec;
+}
+
 struct CalibrationResult {
   std::vector<std::string> cell_names;  ///< "1/high/A/v:Ep", per target measure
   CalibrationPoint before;              ///< the experiment as it stands

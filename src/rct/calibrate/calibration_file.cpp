@@ -16,14 +16,6 @@ namespace {
 const std::set<std::string> kRowKeys = {"scheme",   "signal",   "gains.set",
                                         "gains.kp", "gains.kd", "learning.eta"};
 
-std::string scalar_text(const toml::node& n) {
-  if (auto v = n.as_floating_point()) return format_double(v->get());
-  if (auto v = n.as_integer()) return std::to_string(v->get());
-  if (auto v = n.as_boolean()) return v->get() ? "true" : "false";
-  if (auto v = n.as_string()) return v->get();
-  return {};
-}
-
 int count_of(const toml::node& n, const std::string& at) {
   const auto v = n.value<double>();
   if (!v || *v < 0 || *v != std::floor(*v) || *v > 1e6)
@@ -209,7 +201,7 @@ CalibrationSpec load_calibration(const std::filesystem::path& file, bool quick) 
       throw ConfigError(at + ": target " + row_name + ": no values in " + spec.targets_source);
     cell.target = it->second;
     for (const std::string& m : cell.measures) {
-      const double v = m == "Ep" ? cell.target.ep : m == "Ev" ? cell.target.ev : cell.target.ec;
+      const double v = measure_value(cell.target, m);
       if (!(v > 0) || !std::isfinite(v))
         throw ConfigError(at + ": target " + row_name + ": its " + m + " in " +
                           spec.targets_source + " is not a positive number");
@@ -220,18 +212,12 @@ CalibrationSpec load_calibration(const std::filesystem::path& file, bool quick) 
     spec.targets.push_back(cell);
   }
   // Held out: every other row with values (and, at the paper's eta, an eta for a network row).
-  const auto identity = [](const TableConfig& c) {
-    std::string s = c.gains + "|" + c.scheme + "|" + (c.network ? c.signal : "") + "|" +
-                    (c.tuned ? "tuned" : "fixed");
-    for (const ParameterSpec& p : parameter_specs()) s += "|" + get_parameter(c.config, p.key);
-    return s;
-  };
   for (std::size_t i = 0; i < spec.plan.configs.size(); ++i) {
     const TableConfig& c = spec.plan.configs[i];
     if (used.count(i)) continue;
     bool duplicate = false;
     for (std::size_t t = 0; t < spec.targets.size() && !duplicate; ++t)
-      if (identity(spec.plan.configs[spec.targets[t].config]) == identity(c)) {
+      if (config_identity(spec.plan.configs[spec.targets[t].config]) == config_identity(c)) {
         spec.duplicates.emplace_back(i, t);
         duplicate = true;
       }
@@ -297,7 +283,7 @@ CalibrationSpec load_calibration(const std::filesystem::path& file, bool quick) 
         p.discrete = true;
         std::set<std::string> seen;
         for (const toml::node& e : *a) {
-          const std::string v = scalar_text(e);
+          const std::string v = toml_scalar_text(e).value_or("");
           if (v.empty()) throw ConfigError(here + ": expected numbers, booleans or strings");
           if (!seen.insert(v).second) throw ConfigError(here + ": value " + v + " listed twice");
           p.values.push_back(v);

@@ -7,6 +7,7 @@
 #include "rct/io/atomic_file.hpp"
 #include "rct/io/csv_text.hpp"
 #include "rct/io/number_text.hpp"
+#include "rct/metrics/quantile.hpp"
 
 namespace rct {
 
@@ -21,15 +22,9 @@ std::string row_name(const CalibrationSpec& spec, const TargetCell& t) {
   return k;
 }
 
-double pick(const CellMeasures& m, const std::string& measure) {
-  return measure == "Ep" ? m.ep : measure == "Ev" ? m.ev : m.ec;
-}
-double pick(const PaperValues& p, const std::string& measure) {
-  return measure == "Ep" ? p.ep : measure == "Ev" ? p.ev : p.ec;
-}
 double log_ratio(const CellMeasures& m, const PaperValues& p, const std::string& measure) {
-  const double ours = pick(m, measure);
-  return m.diverged || !(ours > 0) ? std::nan("") : std::log10(ours / pick(p, measure));
+  const double ours = measure_value(m, measure);
+  return m.diverged || !(ours > 0) ? std::nan("") : std::log10(ours / measure_value(p, measure));
 }
 
 std::string column_name(std::string cell) {
@@ -88,9 +83,9 @@ std::vector<CellRow> cell_rows(const CalibrationSpec& spec, const CalibrationRes
       for (const char* m : {"Ep", "Ev", "Ec"}) {
         const bool fitted = std::find(t.measures.begin(), t.measures.end(), m) != t.measures.end();
         if (!every && fitted_part != fitted) continue;
-        rows.push_back({t.config, role, row_name(spec, t), m, pick(t.target, m),
-                        before[i].diverged ? std::nan("") : pick(before[i], m),
-                        after[i].diverged ? std::nan("") : pick(after[i], m),
+        rows.push_back({t.config, role, row_name(spec, t), m, measure_value(t.target, m),
+                        before[i].diverged ? std::nan("") : measure_value(before[i], m),
+                        after[i].diverged ? std::nan("") : measure_value(after[i], m),
                         log_ratio(before[i], t.target, m), log_ratio(after[i], t.target, m)});
       }
     }
@@ -126,13 +121,10 @@ std::string cells_csv(const CalibrationSpec& spec, const std::vector<CellRow>& r
   return s.str();
 }
 
-// Median of |log10 ratio| (NaN: diverged, counted as +inf so it sorts last).
+// Median of |log10 ratio|; NaN (diverged) counts as infinitely far.
 double median_abs(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
   for (double& x : v) x = std::isnan(x) ? INFINITY : std::abs(x);
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  return quantile(v, 0.5);
 }
 
 std::string ratio_text(double lr) { return std::isnan(lr) ? "diverged" : short_number(lr, 3); }

@@ -7,6 +7,14 @@
 
 namespace rct {
 
+std::optional<std::string> toml_scalar_text(const toml::node& n) {
+  if (auto v = n.as_floating_point()) return format_double(v->get());
+  if (auto v = n.as_integer()) return std::to_string(v->get());
+  if (auto v = n.as_boolean()) return std::string(v->get() ? "true" : "false");
+  if (auto v = n.as_string()) return v->get();
+  return std::nullopt;
+}
+
 namespace {
 
 std::string where(const std::string& origin, const toml::source_region& r) {
@@ -14,10 +22,7 @@ std::string where(const std::string& origin, const toml::source_region& r) {
 }
 
 std::string scalar_text(const toml::node& n, const std::string& key, const std::string& at) {
-  if (auto v = n.as_floating_point()) return format_double(v->get());
-  if (auto v = n.as_integer()) return std::to_string(v->get());
-  if (auto v = n.as_boolean()) return v->get() ? "true" : "false";
-  if (auto v = n.as_string()) return v->get();
+  if (auto s = toml_scalar_text(n)) return *s;
   throw ConfigError(at + ": " + key + ": expected a number, boolean or string");
 }
 

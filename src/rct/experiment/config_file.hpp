@@ -4,6 +4,7 @@
 #include <toml++/toml.h>
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -17,6 +18,10 @@ namespace rct {
 struct Assignment {
   std::string key, value, origin;  ///< origin: "file:line" or "--set"
 };
+
+/// A number, boolean or string node as parameter text (numbers in their shortest exact form);
+/// nothing for any other node.
+std::optional<std::string> toml_scalar_text(const toml::node& n);
 
 /// Parses TOML text; a syntax error becomes a ConfigError "origin:line: description".
 toml::table parse_toml(const std::string& text, const std::string& origin_name);

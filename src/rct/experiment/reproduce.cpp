@@ -17,6 +17,7 @@
 #include "rct/io/atomic_file.hpp"
 #include "rct/io/csv_text.hpp"
 #include "rct/io/number_text.hpp"
+#include "rct/metrics/quantile.hpp"
 
 namespace rct {
 
@@ -172,8 +173,6 @@ ExperimentPlan load_plan(const std::filesystem::path& file,
   return plan;
 }
 
-namespace {}  // namespace
-
 std::string experiment_toml(const ExperimentPlan& plan, const std::vector<Assignment>& extra,
                             const std::filesystem::path& dir, const std::string& header) {
   std::ostringstream s;
@@ -227,14 +226,14 @@ std::string TableConfig::timeseries_name() const {
   return s;
 }
 
-namespace {
-
-std::string identity(const TableConfig& c) {
+std::string config_identity(const TableConfig& c) {
   std::string s = c.tuned ? "tuned" : "fixed";
   for (const ParameterSpec& p : parameter_specs())
     if (!(c.tuned && p.key == "learning.eta")) s += "|" + get_parameter(c.config, p.key);
   return s;
 }
+
+namespace {
 
 ConfigOutcome run_one(const TableConfig& tc, bool timeseries, const TunerParams& tuner,
                       std::atomic<long>& evals) {
@@ -277,7 +276,7 @@ std::vector<ConfigOutcome> run_plan(const ExperimentPlan& plan, int jobs,
   std::vector<char> want_series;    // any configuration of the group asks for its time series
   std::map<std::string, std::size_t> seen;
   for (std::size_t i = 0; i < plan.configs.size(); ++i) {
-    const auto [it, inserted] = seen.emplace(identity(plan.configs[i]), unique.size());
+    const auto [it, inserted] = seen.emplace(config_identity(plan.configs[i]), unique.size());
     if (inserted) {
       unique.push_back(i);
       want_series.push_back(0);
@@ -387,11 +386,7 @@ std::string closeness_md(const ExperimentPlan& plan, const std::vector<ConfigOut
       {"feedforward",
        [](const TableConfig& c) { return c.table <= 2 && c.scheme == "feedforward"; }},
       {"Table 3 signals (B)", [](const TableConfig& c) { return c.table == 3; }}};
-  const auto median = [](std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    const std::size_t n = v.size();
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-  };
+  const auto median = [](const std::vector<double>& v) { return quantile(v, 0.5); };
   const auto text = [](double v) {
     return std::isinf(v) ? std::string("diverged") : short_number(v, 2);
   };

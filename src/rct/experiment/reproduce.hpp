@@ -20,6 +20,11 @@ struct PaperValues {
   double ep = 0, ev = 0, ec = 0;
 };
 
+/// The value "Ep", "Ev" or "Ec" of a row.
+inline double measure_value(const PaperValues& p, const std::string& measure) {
+  return measure == "Ep" ? p.ep : measure == "Ev" ? p.ev : p.ec;
+}
+
 /// One row of a table.
 struct TableConfig {
   int table = 0;
@@ -59,6 +64,10 @@ std::map<std::string, PaperValues> read_paper_values(const std::filesystem::path
 /// paper_values written relative to the file's directory `dir`. `header` is a comment block.
 std::string experiment_toml(const ExperimentPlan& plan, const std::vector<Assignment>& extra,
                             const std::filesystem::path& dir, const std::string& header);
+
+/// Equal for two configurations that give the same run (a tuned row's eta does not count): such
+/// rows run once.
+std::string config_identity(const TableConfig& c);
 
 /// Reads and validates an experiment file (see experiments/paper.toml); `overrides` (--set)
 /// apply to every configuration after [base]. Throws ConfigError with file, line and key.

@@ -14,6 +14,7 @@
 #include "rct/io/atomic_file.hpp"
 #include "rct/io/csv_text.hpp"
 #include "rct/io/number_text.hpp"
+#include "rct/metrics/quantile.hpp"
 #include "rct/schemes/scheme.hpp"
 
 namespace rct {
@@ -23,15 +24,6 @@ namespace {
 const std::set<std::string> kReplicateKeys = {"network.seed", "model_error.perturb_seed"};
 // Keys that say which cell of a paper table a run is, rather than under which condition.
 const std::set<std::string> kCellKeys = {"scheme", "signal", "gains.set", "gains.kp", "gains.kd"};
-
-double quantile(std::vector<double> v, double p) {  // linear interpolation (type 7)
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const double h = p * double(v.size() - 1);
-  const std::size_t lo = std::size_t(std::floor(h));
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (h - double(lo)) * (v[hi] - v[lo]);
-}
 
 std::string num(double v) { return short_number(v, 3); }
 
