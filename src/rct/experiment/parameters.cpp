@@ -167,6 +167,11 @@ const std::vector<Access>& table() {
       RCT_VEC("sim.qd0_offset_rad_s", qd0_offset_rad_s, "initial velocity error [rad/s]"),
       RCT_NUM("sim.max_error_rad", max_error_rad, "divergence bound on |q_d - q| [rad]"),
       RCT_NUM("sim.max_speed_rad_s", max_speed_rad_s, "divergence bound on |qd| [rad/s]"),
+      Access{{"pid.ki", "pid scheme: integral gain K_I, all joints (or ki1,ki2,ki3) [1/s^3]"},
+             [](RunConfig& c, const std::string& v) { c.pid.ki = to_vec3(v); },
+             [](const RunConfig& c) { return from_gain(c.pid.ki); }},
+      RCT_NUM("pid.integral_limit_rad_s", pid.integral_limit_rad_s,
+              "pid scheme: anti-windup clamp on each integral of e [rad s]"),
       RCT_ENUM("integrator.method", integrator.method, parse_integrator_method,
                "adams, bdf (CVODE); dopri, verner (ARKODE ERKStep); rk4, euler (fixed step)"),
       RCT_NUM("integrator.rtol", integrator.rtol, "CVODE relative tolerance"),
@@ -297,6 +302,8 @@ void validate(const RunConfig& c) {
   if (!(c.integrator.first_step_s >= 0 && c.integrator.first_step_s < c.sample_time_s))
     fail("integrator.first_step_s", "must be >= 0 and below the sample time");
   if (!(c.input_gain > 0)) fail("network.input_gain", "must be positive");
+  if (!(c.pid.ki.array() >= 0).all() || !c.pid.ki.allFinite()) fail("pid.ki", "must be >= 0");
+  if (!(c.pid.integral_limit_rad_s > 0)) fail("pid.integral_limit_rad_s", "must be positive");
   if (c.network.hidden < 1) fail("network.hidden", "must be at least 1");
   if (!(c.eta >= 0)) fail("learning.eta", "must be >= 0");
   if (!(c.alpha >= 0 && c.alpha < 1)) fail("learning.alpha", "must be in [0, 1)");

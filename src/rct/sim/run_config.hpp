@@ -21,6 +21,14 @@ namespace rct {
 /// Both are critically damped (K_D^2 = 4 K_P).
 Gains gain_set(const std::string& name);
 
+/// The PID computed-torque scheme's gains (schemes/pid.cpp).
+struct PidParams {
+  /// K_I [1/s^3]. The error dynamics s^3 + K_D s^2 + K_P s + K_I are stable for K_I < K_D K_P:
+  /// 31250 at the high gains, 250 at the low ones; 100 is stable at both (tune it per gain set).
+  JointVec ki = JointVec::Constant(100.0);
+  double integral_limit_rad_s = 0.1;  ///< anti-windup clamp on each integral [rad s]
+};
+
 struct RunConfig {
   std::string scheme = "uncompensated";
   std::string signal = "v";
@@ -57,6 +65,7 @@ struct RunConfig {
   /// measuring the true state.
   SensingParams sensing;
   ActuationParams actuation;
+  PidParams pid;
 
   MlpParams network;  ///< inputs and outputs are set from the scheme
   /// Network inputs are (q_d * s_q, qd_d * s_qd, qdd_d * s_qdd): on the default circle this puts

@@ -1,0 +1,45 @@
+// PID computed torque: computed torque with integral action on the measured position error,
+//   u = qdd_d + K_D (qd_d - qd) + K_P (q_d - q) + K_I z,   z_k = clamp(z_{k-1} + T e_k, +-z_max),
+// the textbook remedy for a constant or slowly varying model error (e.g. Craig, "Introduction to
+// Robotics", ch. 10: the PID law with computed torque). The integral enters as the reference
+// acceleration term phi_a = K_I z; the clamp on z is the anti-windup. No network, no training
+// signal: K_I (`pid.ki`) is its gain, z_max (`pid.integral_limit_rad_s`) the clamp.
+#include <algorithm>
+
+#include "rct/schemes/compensator.hpp"
+#include "rct/schemes/scheme.hpp"
+#include "rct/sim/run_config.hpp"
+
+namespace rct {
+namespace {
+
+class IntegralAction final : public Compensator {
+ public:
+  IntegralAction(const JointVec& ki, double limit) : ki_(ki), limit_(limit) {}
+
+  // The integral advances with every sample's error, the first one included (learn() starts at
+  // k = 1, so compensate() takes the k = 0 error itself).
+  void learn(const SampleView&) override {}
+  void compensate(const SampleView& s, Compensation& c) override {
+    for (int i = 0; i < kJoints; ++i) z_[i] = std::clamp(z_[i] + s.T * s.err.e[i], -limit_, limit_);
+    c.phi_a = ki_.cwiseProduct(z_);
+  }
+
+ private:
+  JointVec ki_;
+  double limit_;
+  JointVec z_ = JointVec::Zero();
+};
+
+struct Pid : Scheme {
+  int output_count() const override { return 0; }
+  void apply(const Eigen::VectorXd&, Compensation&) const override {}
+  void output_error(const JointVec&, const Gains&, OutputError, Eigen::VectorXd&) const override {}
+  std::unique_ptr<Compensator> make_compensator(const RunConfig& cfg) const override {
+    return std::make_unique<IntegralAction>(cfg.pid.ki, cfg.pid.integral_limit_rad_s);
+  }
+};
+
+}  // namespace
+RCT_REGISTER_SCHEME(Pid, "pid", "computed torque with integral action on e (K_I, anti-windup)");
+}  // namespace rct

@@ -1,0 +1,72 @@
+// The PID computed-torque scheme (schemes/pid.cpp): its integral and anti-windup against hand
+// computation, its effect in the loop, and its keys' bad values.
+#include <gtest/gtest.h>
+
+#include "rct/experiment/parameters.hpp"
+#include "rct/schemes/compensator.hpp"
+#include "rct/schemes/scheme.hpp"
+#include "rct/sim/closed_loop.hpp"
+
+namespace rct {
+namespace {
+
+TEST(Pid, IntegratesTheErrorAndClampsIt) {
+  RunConfig cfg;
+  cfg.scheme = "pid";
+  cfg.pid.ki = JointVec(100.0, 200.0, 300.0);
+  cfg.pid.integral_limit_rad_s = 2e-3;
+  const auto scheme = schemes().make("pid");
+  EXPECT_EQ(scheme->output_count(), 0);
+  const auto comp = scheme->make_compensator(cfg);
+  const JointReference ref{};
+  const JointVec q = JointVec::Zero(), qd = JointVec::Zero();
+  const TrackingError err{JointVec(0.5, -1.0, 0.25), JointVec::Zero(), JointVec::Zero()};
+  const double T = 1e-3;
+  Compensation c;
+  comp->compensate(SampleView{0, 0.0, T, ref, q, qd, err, cfg.gains}, c);
+  // z = T e = (5e-4, -1e-3, 2.5e-4); phi_a = K_I z.
+  EXPECT_DOUBLE_EQ(c.phi_a[0], 100.0 * 5e-4);
+  EXPECT_DOUBLE_EQ(c.phi_a[1], 200.0 * -1e-3);
+  EXPECT_DOUBLE_EQ(c.phi_a[2], 300.0 * 2.5e-4);
+  comp->compensate(SampleView{1, T, T, ref, q, qd, err, cfg.gains}, c);
+  EXPECT_DOUBLE_EQ(c.phi_a[0], 100.0 * 1e-3);
+  EXPECT_DOUBLE_EQ(c.phi_a[1], 200.0 * -2e-3);  // at the clamp
+  for (int k = 2; k < 10; ++k)
+    comp->compensate(SampleView{k, k * T, T, ref, q, qd, err, cfg.gains}, c);
+  EXPECT_DOUBLE_EQ(c.phi_a[0], 100.0 * 2e-3);  // clamped from sample 4 on
+  EXPECT_DOUBLE_EQ(c.phi_a[1], 200.0 * -2e-3);
+  EXPECT_DOUBLE_EQ(c.phi_a[2], 300.0 * 2e-3);
+  EXPECT_EQ(c.phi_d, JointVec::Zero());
+  EXPECT_EQ(c.phi_tau, JointVec::Zero());
+}
+
+TEST(Pid, IntegralActionCutsTheUncompensatedError) {
+  RunConfig unc;
+  unc.scheme = "uncompensated";
+  RunConfig pid = unc;
+  pid.scheme = "pid";
+  pid.pid.ki = JointVec::Constant(1e4);  // below K_D K_P = 31250: stable at the high gains
+  pid.pid.integral_limit_rad_s = 1.0;
+  const RunResult a = run_closed_loop(unc), b = run_closed_loop(pid);
+  ASSERT_FALSE(b.diverged) << b.message;
+  EXPECT_LT(b.metrics.position.sum_squared(), 0.1 * a.metrics.position.sum_squared());
+  // Deterministic.
+  EXPECT_EQ(run_closed_loop(pid).metrics.position.sum_squared(), b.metrics.position.sum_squared());
+}
+
+TEST(Pid, BadGainsAreOneLineErrorsNamingTheKey) {
+  for (const auto& [key, value] : std::vector<std::pair<std::string, std::string>>{
+           {"pid.ki", "-1"}, {"pid.ki", "nan"}, {"pid.integral_limit_rad_s", "0"}}) {
+    RunConfig c;
+    try {
+      set_parameter(c, key, value);
+      validate(c);
+      ADD_FAILURE() << key << "=" << value << " accepted";
+    } catch (const std::exception& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace rct
