@@ -81,8 +81,8 @@ bad config_missing "cannot read config file" "$rct" run --config "$tmp/none.toml
 
 # rct tune and rct reproduce
 ok tune_small "$rct" tune --scheme B --gains high --cycles 1 --set sim.measure_cycle=1 --global-evals 4 --local-evals 2 --trace "$tmp/trace.csv"
-grep -q '^best eta=' "$tmp/out" && [ "$(wc -l <"$tmp/trace.csv")" -ge 5 ] || { echo "FAIL tune output"; fail=$((fail + 1)); }
-bad tune_no_network "has no network" "$rct" tune --scheme uncompensated
+grep -q "^best learning.eta=" "$tmp/out" && [ "$(wc -l <"$tmp/trace.csv")" -ge 5 ] || { echo "FAIL tune output"; fail=$((fail + 1)); }
+bad tune_no_network "has no learning gain" "$rct" tune --scheme uncompensated
 bad tune_bad_objective "objective" "$rct" tune --scheme B --objective Eq
 bad reproduce_missing "cannot read experiment file" "$rct" reproduce --experiment "$tmp/none.toml" --out "$tmp/rep"
 printf '[[config]]\ntable = 1\ngains = "high"\nscheme = "Z"\n' >"$tmp/badplan.toml"

@@ -77,7 +77,7 @@ TEST(RunJson, IsValidJsonWithTypedValuesWhateverTheStrings) {
   plan.configs[0].config.eta = 2e-4;
   plan.source = std::string("odd\x01name\t\"quoted\"\\.toml");
   std::vector<ConfigOutcome> out(1);
-  out[0].eta = 2e-4;
+  out[0].gain = 2e-4;
   const auto dir = std::filesystem::temp_directory_path() / "rct_run_json_test";
   std::filesystem::remove_all(dir);
   write_reproduction(dir, plan, out, 1.5);

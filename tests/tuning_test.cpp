@@ -9,7 +9,7 @@
 #include "rct/experiment/reproduce.hpp"
 #include "rct/io/atomic_file.hpp"
 #include "rct/io/number_text.hpp"
-#include "rct/tune/eta_tuner.hpp"
+#include "rct/tune/gain_tuner.hpp"
 
 namespace rct {
 namespace {
@@ -19,7 +19,7 @@ namespace {
 TuneEvaluation synthetic(double eta) {
   const double x = std::log10(eta);
   TuneEvaluation e;
-  e.eta = eta;
+  e.value = eta;
   if (x > -2.3) {
     e.diverged = true;
     e.diverged_at_s = 8.0 * std::exp(-(x + 2.3) * 4);  // diverges sooner the larger eta
@@ -32,12 +32,12 @@ TuneEvaluation synthetic(double eta) {
 
 TEST(EtaTuner, FindsTheKnownMinimumBesideADivergingSide) {
   int calls = 0;
-  const TuneResult r = tune_eta(
+  const TuneResult r = tune_gain(
       [&calls](double eta) {
         ++calls;
         return synthetic(eta);
       },
-      TunerParams{}, 8.0);
+      TunerParams{}, Log10Interval{-6, -1}, 8.0);
   ASSERT_TRUE(r.found);
   // The true minimum of the rippled function on a fine grid.
   double best_x = 0, best = 1e300;
@@ -46,7 +46,7 @@ TEST(EtaTuner, FindsTheKnownMinimumBesideADivergingSide) {
     const TuneEvaluation e = synthetic(std::pow(10.0, x));
     if (!e.diverged && e.objective < best) best = e.objective, best_x = x;
   }
-  EXPECT_NEAR(std::log10(r.best.eta), best_x, 0.02);
+  EXPECT_NEAR(std::log10(r.best.value), best_x, 0.02);
   EXPECT_LT(r.best.objective, best * 1.05);
   EXPECT_EQ(r.evaluations, calls);  // cached: no point is simulated twice
   EXPECT_LE(calls, TunerParams{}.global_evals + TunerParams{}.local_evals);
@@ -63,10 +63,10 @@ TEST(EtaTuner, OtherAlgorithmsAreSelectableByName) {
   p.global_algorithm = "GN_DIRECT";
   p.local_algorithm = "LN_COBYLA";
   p.global_evals = 24;
-  const TuneResult r = tune_eta(synthetic, p, 8.0);
+  const TuneResult r = tune_gain(synthetic, p, Log10Interval{-6, -1}, 8.0);
   ASSERT_TRUE(r.found);
   // The basin of the minimum (x = -3, ripple aside), not the diverging side.
-  EXPECT_NEAR(std::log10(r.best.eta), -3.0, 0.3);
+  EXPECT_NEAR(std::log10(r.best.value), -3.0, 0.3);
   EXPECT_LE(r.evaluations, 24 + 10);
 }
 
@@ -95,15 +95,15 @@ TEST(EtaTuner, RejectsUnknownOrGradientAlgorithmsAndEmptyBudgets) {
 }
 
 TEST(EtaTuner, ReportsWhenEveryEtaDiverges) {
-  const TuneResult r = tune_eta(
+  const TuneResult r = tune_gain(
       [](double eta) {
         TuneEvaluation e;
-        e.eta = eta;
+        e.value = eta;
         e.diverged = true;
         e.objective = std::nan("");
         return e;
       },
-      TunerParams{}, 8.0);
+      TunerParams{}, Log10Interval{-6, -1}, 8.0);
   EXPECT_FALSE(r.found);
 }
 
@@ -246,7 +246,7 @@ TEST(Reproduce, JobCountDoesNotChangeResults) {
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) {
     EXPECT_EQ(a[i].run.metrics.position.sum_squared(), b[i].run.metrics.position.sum_squared());
-    EXPECT_TRUE(a[i].eta == b[i].eta || (std::isnan(a[i].eta) && std::isnan(b[i].eta)));
+    EXPECT_TRUE(a[i].gain == b[i].gain || (std::isnan(a[i].gain) && std::isnan(b[i].gain)));
   }
 }
 

@@ -1,5 +1,6 @@
-// `rct tune`: tune eta for one configuration with NLopt.
+// `rct tune`: tune one configuration's learning gain (eta, or the scheme's own) with NLopt.
 #include <iostream>
+#include <optional>
 
 #include "cli/commands.hpp"
 #include "cli/run_options.hpp"
@@ -13,26 +14,39 @@ namespace {
 struct TuneCommand {
   RunOptions run;
   TunerParams tuner;
+  std::optional<double> lo, hi;
   std::string trace, out_dir;
 };
 
 void tune(const TuneCommand& o) {
   const RunConfig cfg = resolve_config(o.run);
-  validate(o.tuner);
-  if (!scheme_has_network(cfg.scheme))
-    throw std::invalid_argument("--scheme " + cfg.scheme + " has no network: nothing to tune");
-  const TuneResult t = tune_config(cfg, o.tuner);
+  const std::optional<LearningGain> gain = tuned_gain(cfg);
+  if (!gain)
+    throw std::invalid_argument("--scheme " + cfg.scheme +
+                                " has no learning gain: nothing to tune");
+  // --lo/--hi bound whichever gain the scheme tunes; unset, the scheme's own interval.
+  TunerParams tuner = o.tuner;
+  Log10Interval in = search_interval(tuner, *gain);
+  if (o.lo) in.lo = *o.lo;
+  if (o.hi) in.hi = *o.hi;
+  if (gain->key == "learning.eta")
+    tuner.log10_lo = in.lo, tuner.log10_hi = in.hi;
+  else
+    tuner.bounds[gain->key] = {in.lo, in.hi};
+  validate(tuner);
+  const TuneResult t = tune_config(cfg, tuner);
   if (!o.trace.empty()) write_file_atomically(o.trace, trace_csv(t));
   if (!t.found) {
-    std::cout << "no eta in [1e" << o.tuner.log10_lo << ", 1e" << o.tuner.log10_hi
+    std::cout << "no " << gain->key << " in [1e" << in.lo << ", 1e" << in.hi
               << "] gave a run that did not diverge (" << t.evaluations << " evaluations)\n";
     return;
   }
   RunConfig best = cfg;
-  best.eta = t.best.eta;
+  set_gain(best, *gain, t.best.value);
   const RunResult r = run_closed_loop(best);
-  std::cout << "best eta=" << format_double(t.best.eta) << " " << o.tuner.objective << "="
-            << t.best.objective << " evaluations=" << t.evaluations << "\n"
+  std::cout << "best " << gain->key << "=" << format_double(t.best.value) << " "
+            << o.tuner.objective << "=" << t.best.objective << " evaluations=" << t.evaluations
+            << "\n"
             << summary_line(best, r) << "\n";
   if (!o.out_dir.empty())
     write_file_atomically(std::filesystem::path(o.out_dir) / "metrics.csv", metrics_csv(best, r));
@@ -43,11 +57,12 @@ void add_tune_command(CLI::App& app) {
   auto o = std::make_shared<TuneCommand>();
   CLI::App* cmd = app.add_subcommand(
       "tune",
-      "Tune the learning rate eta of one configuration (log10 eta: a global pass, then a local "
-      "polish; default DIRECT-L then BOBYQA)");
+      "Tune the learning gain of one configuration: eta for the network schemes, the scheme's "
+      "own gain for the others (`rct list`); in log10, a global pass, then a local polish "
+      "(default DIRECT-L then BOBYQA)");
   add_run_options(cmd, o->run);
-  cmd->add_option("--lo", o->tuner.log10_lo, "lower bound of log10(eta)")->capture_default_str();
-  cmd->add_option("--hi", o->tuner.log10_hi, "upper bound of log10(eta)")->capture_default_str();
+  cmd->add_option("--lo", o->lo, "lower bound of log10(gain) (default: the scheme's own; eta: -6)");
+  cmd->add_option("--hi", o->hi, "upper bound of log10(gain) (default: the scheme's own; eta: -1)");
   cmd->add_option("--global-evals", o->tuner.global_evals, "evaluations of the global pass")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
@@ -64,7 +79,7 @@ void add_tune_command(CLI::App& app) {
       ->check(CLI::IsMember({"Ep", "Ev", "Ec"}))
       ->capture_default_str();
   cmd->add_option("--trace", o->trace, "write every evaluation to FILE (CSV)");
-  cmd->add_option("--out", o->out_dir, "write DIR/metrics.csv for the best eta");
+  cmd->add_option("--out", o->out_dir, "write DIR/metrics.csv for the best value");
   cmd->callback([o] { tune(*o); });
 }
 

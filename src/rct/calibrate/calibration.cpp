@@ -90,15 +90,14 @@ struct Evaluator {
 
   RowRun run_row(const TargetCell& cell, const std::vector<std::string>& values) const {
     RunConfig cfg = config_at(cell, values);
-    if (spec.plan.configs[cell.config].network) {
-      if (spec.eta_tuned) {
-        const TuneResult t = tune_config(cfg, spec.plan.tuner);
-        simulations += t.evaluations;
-        cfg.eta = t.found ? t.best.eta : std::pow(10.0, spec.plan.tuner.log10_lo);
-      } else {
-        cfg.eta = *cell.target.eta;
-        if (cell.target.alpha) cfg.alpha = *cell.target.alpha;
-      }
+    const TableConfig& row = spec.plan.configs[cell.config];
+    if (spec.eta_tuned && row.gain) {
+      const TuneResult t = tune_config(cfg, spec.plan.tuner);
+      simulations += t.evaluations;
+      apply_tuned(cfg, t, spec.plan.tuner);
+    } else if (row.network) {
+      cfg.eta = *cell.target.eta;
+      if (cell.target.alpha) cfg.alpha = *cell.target.alpha;
     }
     const RunResult r = run_closed_loop(cfg);
     ++simulations;

@@ -5,7 +5,7 @@
 
 #include "rct/io/atomic_file.hpp"
 #include "rct/io/number_text.hpp"
-#include "rct/tune/eta_tuner.hpp"
+#include "rct/tune/gain_tuner.hpp"
 
 namespace rct {
 

@@ -1,5 +1,6 @@
 #include "rct/experiment/config_file.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "rct/io/atomic_file.hpp"
@@ -114,6 +115,19 @@ TunerParams tuner_from_toml(const toml::node& t, const std::string& name, TunerP
       const auto s = node.value<std::string>();
       if (!s) throw ConfigError(at + ": expected an NLopt algorithm name");
       (key == "global_algorithm" ? p.global_algorithm : p.local_algorithm) = *s;
+    } else if (key == "bounds") {
+      // [tuner.bounds] "pid.ki" = [lo, hi]: the log10 interval of a non-network scheme's gain.
+      if (!node.is_table()) throw ConfigError(at + ": expected a table of key = [lo, hi]");
+      for (const auto& [gk, gv] : *node.as_table()) {
+        const std::string here = line_of(name, gv) + ": tuner.bounds." + std::string(gk.str());
+        const toml::array* a = gv.as_array();
+        if (!a || a->size() != 2 || !(*a)[0].value<double>() || !(*a)[1].value<double>())
+          throw ConfigError(here + ": expected [log10 lower, log10 upper]");
+        const bool known = std::any_of(parameter_specs().begin(), parameter_specs().end(),
+                                       [&](const ParameterSpec& s) { return s.key == gk.str(); });
+        if (!known) throw ConfigError(here + ": not a parameter key (`rct params`)");
+        p.bounds[std::string(gk.str())] = {*(*a)[0].value<double>(), *(*a)[1].value<double>()};
+      }
     } else if (!num) {
       throw ConfigError(at + ": expected a number");
     } else if (key == "log10_lo") {

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "rct/experiment/parameters.hpp"
-#include "rct/tune/eta_tuner.hpp"
+#include "rct/tune/gain_tuner.hpp"
 
 namespace rct {
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -71,7 +72,8 @@ ExperimentPlan load_plan(const std::filesystem::path& file,
   if (!text) throw ConfigError("cannot read experiment file " + name);
   const toml::table doc = parse_toml(*text, name);
   for (const auto& [k, node] : doc) {
-    static const std::set<std::string> known = {"paper_values", "base", "tuner", "config"};
+    static const std::set<std::string> known = {"paper_values", "base",  "tuner",
+                                                "config",       "title", "titles"};
     if (!known.count(std::string(k.str())))
       throw ConfigError(line_of(name, node) + ": unknown key '" + std::string(k.str()) + "'");
   }
@@ -94,6 +96,25 @@ ExperimentPlan load_plan(const std::filesystem::path& file,
   }
 
   if (const auto* t = doc.get("tuner")) plan.tuner = tuner_from_toml(*t, name);
+  if (const auto* t = doc.get("title")) {
+    const auto s = t->value<std::string>();
+    if (!s) throw ConfigError(line_of(name, *t) + ": title: expected a string");
+    plan.title = *s;
+  }
+  if (const auto* t = doc.get("titles")) {
+    if (!t->is_table())
+      throw ConfigError(line_of(name, *t) + ": titles: expected a table of \"N\" = \"heading\"");
+    for (const auto& [k, v] : *t->as_table()) {
+      const std::string here = line_of(name, v) + ": titles." + std::string(k.str());
+      const auto s = v.value<std::string>();
+      int n = 0;
+      const auto [end, ec] = std::from_chars(k.str().data(), k.str().data() + k.str().size(), n);
+      if (ec != std::errc() || end != k.str().data() + k.str().size() || n < 1)
+        throw ConfigError(here + ": expected a table number >= 1 as the key");
+      if (!s) throw ConfigError(here + ": expected a string");
+      plan.titles[n] = *s;
+    }
+  }
 
   const auto* configs = doc.get("config");
   if (!configs || !configs->is_array_of_tables())
@@ -148,7 +169,8 @@ ExperimentPlan load_plan(const std::filesystem::path& file,
     if (tc.table == 0 || tc.gains.empty() || tc.scheme.empty())
       throw ConfigError(at + ": config needs table, gains and scheme");
     tc.network = scheme_has_network(tc.scheme);
-    tc.tuned = tc.tuned && tc.network;
+    tc.gain = scheme_learning_gain(tc.scheme);
+    tc.tuned = tc.tuned && tc.gain;
     std::vector<Assignment> fixed = {{"gains.set", tc.gains, at + ": config.gains"},
                                      {"scheme", tc.scheme, at + ": config.scheme"}};
     if (!tc.signal.empty()) fixed.push_back({"signal", tc.signal, at + ": config.signal"});
@@ -183,6 +205,12 @@ std::string experiment_toml(const ExperimentPlan& plan, const std::vector<Assign
                                               std::filesystem::absolute(dir))
                         .generic_string())
       << "\n";
+  if (!plan.title.empty()) s << "title = " << toml_value(plan.title) << "\n";
+  if (!plan.titles.empty()) {
+    s << "\n[titles]\n";
+    for (const auto& [n, title] : plan.titles)
+      s << toml_quoted_key(std::to_string(n)) << " = " << toml_value(title) << "\n";
+  }
   s << "\n[base]\n";
   for (const Assignment& a : plan.base)
     s << toml_quoted_key(a.key) << " = " << toml_value(a.value) << "\n";
@@ -196,6 +224,12 @@ std::string experiment_toml(const ExperimentPlan& plan, const std::vector<Assign
     << "\nglobal_algorithm = " << toml_value(t.global_algorithm)
     << "\nlocal_algorithm = " << toml_value(t.local_algorithm)
     << "\nobjective = " << toml_value(t.objective) << "\n";
+  if (!t.bounds.empty()) {
+    s << "\n[tuner.bounds]\n";
+    for (const auto& [key, b] : t.bounds)
+      s << toml_quoted_key(key) << " = [" << format_double(b.first) << ", "
+        << format_double(b.second) << "]\n";
+  }
   for (const TableConfig& c : plan.configs) {
     s << "\n[[config]]\ntable = " << c.table << "\ngains = " << toml_value(c.gains)
       << "\nscheme = " << toml_value(c.scheme) << "\n";
@@ -229,7 +263,7 @@ std::string TableConfig::timeseries_name() const {
 std::string config_identity(const TableConfig& c) {
   std::string s = c.tuned ? "tuned" : "fixed";
   for (const ParameterSpec& p : parameter_specs())
-    if (!(c.tuned && p.key == "learning.eta")) s += "|" + get_parameter(c.config, p.key);
+    if (!(c.tuned && p.key == c.gain->key)) s += "|" + get_parameter(c.config, p.key);
   return s;
 }
 
@@ -244,10 +278,9 @@ ConfigOutcome run_one(const TableConfig& tc, bool timeseries, const TunerParams&
     evals += t.evaluations;
     o.tune_evaluations = t.evaluations;
     o.tune_found = t.found;
-    // Every eta diverged: report the run at the lower bound (it diverges too) as the result.
-    cfg.eta = t.found ? t.best.eta : std::pow(10.0, tuner.log10_lo);
+    apply_tuned(cfg, t, tuner);
   }
-  if (tc.network) o.eta = cfg.eta;
+  if (tc.gain) o.gain = gain_value(cfg, *tc.gain);
   if (timeseries) {
     TimeseriesCsv series(schemes().make(cfg.scheme)->output_count(), kTimeseriesStride);
     o.run = run_closed_loop(cfg, &series);
@@ -340,16 +373,40 @@ Measures measures_of(const RunConfig& cfg, const RunResult& r) {
   return {measure(cfg, r, "Ep"), measure(cfg, r, "Ev"), measure(cfg, r, "Ec"), r.diverged};
 }
 
+// E_p of every cycle of every row (the learning curves), in the row's reading.
+std::string cycles_csv(const ExperimentPlan& plan, const std::vector<ConfigOutcome>& out) {
+  std::string s = "table,gains,scheme,signal,cycle,Ep\n";
+  for (std::size_t i = 0; i < plan.configs.size(); ++i) {
+    const TableConfig& c = plan.configs[i];
+    const std::vector<NormAccumulator>& cycles = out[i].run.cycle_position;
+    for (std::size_t k = 0; k < cycles.size(); ++k) {
+      // A diverged run's later cycles hold no samples: no row rather than a misleading 0.
+      if (cycles[k].count() == 0) continue;
+      s += std::to_string(c.table) + "," + c.gains + "," + c.scheme + "," +
+           (c.network ? c.signal : "") + "," + std::to_string(k + 1) + "," +
+           format_double(cycles[k].reading(c.config.reading)) + "\n";
+    }
+  }
+  return s;
+}
+
+// The learning gain a row ran at: eta as a number, another scheme's gain with its symbol.
+std::string gain_cell(const TableConfig& c, const ConfigOutcome& o) {
+  if (!c.gain) return "—";
+  if (c.gain->key == "learning.eta") return short_number(o.gain);
+  return c.gain->symbol + " = " + short_number(o.gain);
+}
+
 std::string table_csv(const ExperimentPlan& plan, const std::vector<ConfigOutcome>& out, int table,
                       bool paper_eta) {
   std::string s =
       "table,gains,KD,KP,scheme,signal,eta,alpha,Ep,Ev,Ec,status,paper_eta,paper_Ep,paper_Ev,"
-      "paper_Ec,ratio_Ep,ratio_Ev,ratio_Ec\n";
+      "paper_Ec,ratio_Ep,ratio_Ev,ratio_Ec,gain_key,gain\n";
   for (std::size_t i = 0; i < plan.configs.size(); ++i) {
     const TableConfig& c = plan.configs[i];
     if (table && c.table != table) continue;
     const RunResult* r = &out[i].run;
-    double eta = out[i].eta, alpha = c.config.alpha;
+    double eta = out[i].gain, alpha = c.config.alpha;
     if (paper_eta) {
       if (!out[i].paper_eta_run) continue;
       r = &*out[i].paper_eta_run;
@@ -366,7 +423,7 @@ std::string table_csv(const ExperimentPlan& plan, const std::vector<ConfigOutcom
          "," + fmt(m.ev) + "," + fmt(m.ec) + "," + (m.diverged ? "diverged" : "ok") + "," +
          (p.eta ? fmt(*p.eta) : "") + "," + fmt(p.ep) + "," + fmt(p.ev) + "," + fmt(p.ec) + "," +
          fmt(ratio(m.ep, p.ep)) + "," + fmt(ratio(m.ev, p.ev)) + "," + fmt(ratio(m.ec, p.ec)) +
-         "\n";
+         "," + (c.gain ? c.gain->key + "," + fmt(paper_eta ? eta : out[i].gain) : ",") + "\n";
   }
   return s;
 }
@@ -429,11 +486,15 @@ std::string closeness_md(const ExperimentPlan& plan, const std::vector<ConfigOut
 
 std::string tables_md(const ExperimentPlan& plan, const std::vector<ConfigOutcome>& out) {
   std::ostringstream s;
-  s << "# Tables 1–3: ours beside the paper's\n\n"
-    << "Generated by `rct reproduce` from `" << plan.source
-    << "`. Measures over the second cycle; E_p, E_v, E_c as sums of "
-    << to_string(plan.configs.front().config.reading)
-    << " norms (eq. 18). η tuned per configuration (ours) vs the paper's hand-optimised η. "
+  bool second_cycle = true;
+  for (const TableConfig& c : plan.configs)
+    second_cycle = second_cycle && c.config.measure_cycle == 2;
+  s << "# " << (plan.title.empty() ? "Tables 1–3: ours beside the paper's" : plan.title) << "\n\n"
+    << "Generated by `rct reproduce` from `" << plan.source << "`. Measures over "
+    << (second_cycle ? "the second cycle" : "the cycle each table names")
+    << "; E_p, E_v, E_c as sums of " << to_string(plan.configs.front().config.reading)
+    << " norms (eq. 18). η (or the scheme's own learning gain) tuned per configuration (ours) vs "
+       "the paper's hand-optimised η. "
        "The right-hand columns are ours at the paper's own η.\n";
   bool calibrated = false;
   for (const TableConfig& c : plan.configs) calibrated = calibrated || !c.fitted.empty();
@@ -443,12 +504,17 @@ std::string tables_md(const ExperimentPlan& plan, const std::vector<ConfigOutcom
          "of each row were fitted to the paper's values (a network row's at the η the calibration "
          "used, the paper's by default: the column E_p at paper η); every other value is a "
          "prediction.\n";
-  const char* titles[] = {"", "Table 1: high gains (K_D = 50, K_P = 625)",
-                          "Table 2: low gains (K_D = 10, K_P = 25)",
-                          "Table 3: Scheme B with the training signals v, vPD, vP"};
-  for (int t = 1; t <= 3; ++t) {
-    s << "\n## " << titles[t] << "\n\n"
-      << "| gains | scheme | signal | η ours | η paper | E_p ours | E_p paper | E_v ours | E_v "
+  std::map<int, std::string> titles = {
+      {1, "Table 1: high gains (K_D = 50, K_P = 625)"},
+      {2, "Table 2: low gains (K_D = 10, K_P = 25)"},
+      {3, "Table 3: Scheme B with the training signals v, vPD, vP"}};
+  for (const auto& [n, title] : plan.titles) titles[n] = title;
+  std::set<int> tables;
+  for (const TableConfig& c : plan.configs) tables.insert(c.table);
+  for (const int t : tables) {
+    s << "\n## " << (titles.count(t) ? titles[t] : "Table " + std::to_string(t)) << "\n\n"
+      << "| gains | scheme | signal | η (gain) ours | η paper | E_p ours | E_p paper | E_v ours | "
+         "E_v "
          "paper "
          "| E_c ours | E_c paper | E_p at paper η |"
       << (calibrated ? " cell |" : "") << "\n"
@@ -467,7 +533,7 @@ std::string tables_md(const ExperimentPlan& plan, const std::vector<ConfigOutcom
         return c.paper ? short_number((*c.paper).*f) : std::string("—");
       };
       s << "| " << c.gains << " | " << c.scheme << " | " << (network ? c.signal : "—") << " | "
-        << (network ? short_number(out[i].eta) : "—") << " | "
+        << gain_cell(c, out[i]) << " | "
         << (c.paper && c.paper->eta ? short_number(*c.paper->eta) : "—") << " | "
         << (m.diverged ? "diverged" : short_number(m.ep)) << " | " << paper(&PaperValues::ep)
         << " | " << short_number(m.ev) << " | " << paper(&PaperValues::ev) << " | "
@@ -559,11 +625,12 @@ std::string run_json(const ExperimentPlan& plan, const std::vector<ConfigOutcome
                 {"global", plan.tuner.global_algorithm}, {"global_evals", plan.tuner.global_evals},
                 {"local", plan.tuner.local_algorithm},   {"local_evals", plan.tuner.local_evals},
                 {"objective", plan.tuner.objective}};
+  for (const auto& [key, b] : plan.tuner.bounds) j["tuner"]["bounds"][key] = {b.first, b.second};
   nlohmann::ordered_json configs = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < plan.configs.size(); ++i) {
     const TableConfig& c = plan.configs[i];
     RunConfig resolved = c.config;
-    if (c.network) resolved.eta = out[i].eta;
+    if (c.gain) set_gain(resolved, *c.gain, out[i].gain);
     nlohmann::ordered_json params;
     for (const ParameterSpec& p : parameter_specs())
       params[p.key] = typed_value(get_parameter(resolved, p.key));
@@ -587,6 +654,7 @@ void write_reproduction(const std::filesystem::path& out, const ExperimentPlan& 
   for (int t : tables)
     files.emplace_back("table" + std::to_string(t) + ".csv", table_csv(plan, outcomes, t, false));
   files.emplace_back("paper_eta.csv", table_csv(plan, outcomes, 0, true));
+  files.emplace_back("cycles.csv", cycles_csv(plan, outcomes));
   files.emplace_back("tables.md", tables_md(plan, outcomes));
   files.emplace_back("claims.md", claims_md(plan, outcomes));
   files.emplace_back("run.json", run_json(plan, outcomes, wall_s));

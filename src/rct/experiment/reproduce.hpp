@@ -30,7 +30,8 @@ struct TableConfig {
   int table = 0;
   std::string gains, scheme, signal;
   bool network = false;  ///< the scheme has a network (else signal and eta do not apply)
-  bool tuned = false;    ///< eta tuned, else fixed_eta
+  std::optional<LearningGain> gain;  ///< the scheme's learning gain (none: nothing learns)
+  bool tuned = false;  ///< the learning gain tuned (eta = "tuned"); else eta = fixed_eta, if any
   double fixed_eta = 0.0;
   bool timeseries = false;  ///< write timeseries/<timeseries_name()>.csv for the figures
   RunConfig config;         ///< fully resolved (base + overrides + the row's own keys)
@@ -48,6 +49,8 @@ struct ExperimentPlan {
   std::string source;                  ///< the experiment file
   std::filesystem::path paper_values;  ///< the paper's values it names (empty: none)
   std::vector<Assignment> base;        ///< its [base] keys, as written
+  std::string title;                   ///< tables.md's heading (`title`; default the paper's)
+  std::map<int, std::string> titles;   ///< a heading per table ([titles]; default the paper's)
 };
 
 /// "table/gains/scheme/signal" (signal empty for a scheme without network).
@@ -76,8 +79,8 @@ ExperimentPlan load_plan(const std::filesystem::path& file,
 
 /// The outcome of one configuration.
 struct ConfigOutcome {
-  double eta = std::nan("");  ///< the eta used (tuned or fixed); NaN without network
-  RunResult run;              ///< at eta
+  double gain = std::nan("");  ///< the learning gain's value used (tuned or fixed); NaN: none
+  RunResult run;               ///< at eta
   int tune_evaluations = 0;
   bool tune_found = true;
   std::optional<RunResult> paper_eta_run;  ///< at the paper's own eta and alpha

@@ -1,7 +1,10 @@
 #include "rct/experiment/tuning.hpp"
 
+#include <cmath>
+#include <sstream>
 #include <stdexcept>
 
+#include "rct/experiment/parameters.hpp"
 #include "rct/io/atomic_file.hpp"
 
 namespace rct {
@@ -14,28 +17,58 @@ double measure(const RunConfig& cfg, const RunResult& r, const std::string& name
   throw std::invalid_argument("tuner objective '" + name + "' is not one of: Ep, Ev, Ec");
 }
 
+std::optional<LearningGain> tuned_gain(const RunConfig& cfg) {
+  return scheme_learning_gain(cfg.scheme);
+}
+
+Log10Interval search_interval(const TunerParams& p, const LearningGain& g) {
+  if (g.key == "learning.eta") return {p.log10_lo, p.log10_hi};
+  if (const auto it = p.bounds.find(g.key); it != p.bounds.end())
+    return {it->second.first, it->second.second};
+  return {g.log10_lo, g.log10_hi};
+}
+
+void set_gain(RunConfig& cfg, const LearningGain& g, double value) {
+  set_parameter(cfg, g.key, format_double(value));
+}
+
+double gain_value(const RunConfig& cfg, const LearningGain& g) {
+  std::istringstream in(get_parameter(cfg, g.key));  // "a" or "a,b,c": the first joint's
+  double v = std::nan("");
+  in >> v;
+  return v;
+}
+
 TuneResult tune_config(const RunConfig& cfg, const TunerParams& p) {
   measure(cfg, RunResult{}, p.objective);  // validates the objective's name up front
+  const std::optional<LearningGain> g = tuned_gain(cfg);
+  if (!g) throw std::invalid_argument("scheme " + cfg.scheme + " has no learning gain to tune");
   const double run_length = cfg.task.period_s * cfg.cycles;
-  return tune_eta(
-      [&cfg, &p](double eta) {
+  return tune_gain(
+      [&cfg, &p, &g](double value) {
         RunConfig c = cfg;
-        c.eta = eta;
+        set_gain(c, *g, value);
         const RunResult r = run_closed_loop(c);
         TuneEvaluation e;
-        e.eta = eta;
+        e.value = value;
         e.diverged = r.diverged;
         e.diverged_at_s = r.diverged_at_s;
         e.objective = measure(c, r, p.objective);
         return e;
       },
-      p, run_length);
+      p, search_interval(p, *g), run_length);
+}
+
+void apply_tuned(RunConfig& cfg, const TuneResult& t, const TunerParams& p) {
+  const std::optional<LearningGain> g = tuned_gain(cfg);
+  if (!g) return;
+  set_gain(cfg, *g, t.found ? t.best.value : std::pow(10.0, search_interval(p, *g).lo));
 }
 
 std::string trace_csv(const TuneResult& r) {
-  std::string s = "eta,objective,score,diverged,diverged_at_s\n";
+  std::string s = "value,objective,score,diverged,diverged_at_s\n";
   for (const TuneEvaluation& e : r.trace) {
-    s += format_double(e.eta) + "," + format_double(e.objective) + "," + format_double(e.score) +
+    s += format_double(e.value) + "," + format_double(e.objective) + "," + format_double(e.score) +
          "," + (e.diverged ? "true" : "false") + "," +
          (e.diverged ? format_double(e.diverged_at_s) : std::string()) + "\n";
   }

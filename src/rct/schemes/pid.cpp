@@ -38,6 +38,12 @@ struct Pid : Scheme {
   std::unique_ptr<Compensator> make_compensator(const RunConfig& cfg) const override {
     return std::make_unique<IntegralAction>(cfg.pid.ki, cfg.pid.integral_limit_rad_s);
   }
+  // K_I from 1 to 10^4.5: the error dynamics e''' + K_D e'' + K_P e' + K_I e = 0 are stable only
+  // for K_I < K_D K_P (31250 at the paper's high gains, 250 at its low ones); the tuner finds the
+  // edge and scores the diverging side.
+  std::optional<LearningGain> learning_gain() const override {
+    return LearningGain{"pid.ki", "K_I", 0.0, 4.5};
+  }
 };
 
 }  // namespace

@@ -29,6 +29,15 @@ std::unique_ptr<Compensator> Scheme::make_compensator(const RunConfig& cfg) cons
   return std::make_unique<NetworkCompensator>(*this, training_signals().make(cfg.signal), p);
 }
 
+std::optional<LearningGain> Scheme::learning_gain() const {
+  if (output_count() == 0) return std::nullopt;
+  return LearningGain{"learning.eta", "η", -6.0, -1.0};
+}
+
+std::optional<LearningGain> scheme_learning_gain(const std::string& name) {
+  return schemes().make(name)->learning_gain();
+}
+
 bool scheme_has_network(const std::string& name) {
   return schemes().make(name)->output_count() > 0;
 }

@@ -6,6 +6,7 @@
 
 #include <Eigen/Dense>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "rct/control/computed_torque.hpp"
@@ -23,6 +24,15 @@ enum class OutputError { kGradient, kRaw };
 const char* to_string(OutputError e);
 OutputError parse_output_error(const std::string& s);
 
+/// The one gain of a scheme that the tuner searches ("tune eta" generalised): the parameter key
+/// it sets (a three-vector key gets the same value on every joint), its symbol in tables, and the
+/// default search interval of log10(value).
+struct LearningGain {
+  std::string key;     ///< e.g. "learning.eta", "pid.ki"
+  std::string symbol;  ///< e.g. "η", "K_I"
+  double log10_lo = 0.0, log10_hi = 0.0;
+};
+
 class Scheme {
  public:
   virtual ~Scheme() = default;
@@ -38,6 +48,9 @@ class Scheme {
   /// momentum (network_compensator.hpp); for one without, no compensation. A compensator without
   /// a network overrides this (and has output_count() 0).
   virtual std::unique_ptr<Compensator> make_compensator(const RunConfig& cfg) const;
+  /// The gain `eta = "tuned"` tunes, or none (nothing learns). By default the network's learning
+  /// rate eta, in [1e-6, 1e-1], for a scheme with outputs.
+  virtual std::optional<LearningGain> learning_gain() const;
 };
 
 using SchemeRegistry = Registry<Scheme>;
@@ -48,6 +61,10 @@ SchemeRegistry& schemes();
 /// Whether the registered scheme `name` has a network (and so a training signal and eta).
 /// Throws like schemes().make for an unknown name.
 bool scheme_has_network(const std::string& name);
+
+/// The learning gain of the registered scheme `name` (Scheme::learning_gain). Throws for an
+/// unknown name.
+std::optional<LearningGain> scheme_learning_gain(const std::string& name);
 
 #define RCT_REGISTER_SCHEME(Type, name, description)                \
   [[maybe_unused]] static const bool rct_registered_scheme_##Type = \

@@ -68,6 +68,7 @@ RunResult run_closed_loop(const RunConfig& cfg, SampleObserver* observer) {
   Actuator actuator(cfg.actuation);
 
   RunResult result;
+  result.cycle_position.resize(std::size_t(cfg.cycles));
   JointVec qd_prev = plant.qd();  // the previous measured qd (the training signal's acceleration)
   for (long k = 0; k <= n_total; ++k) {
     const double t = double(k) * T;  // computed, never accumulated
@@ -93,6 +94,7 @@ RunResult run_closed_loop(const RunConfig& cfg, SampleObserver* observer) {
     const bool measured = k > window_begin && k <= window_end;
     const Vec3 x = measured || observer ? end_point(plant_model, q)
                                         : Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+    if (k > 0) result.cycle_position[std::size_t((k - 1) / n_cycle)].add(e_true.norm());
     if (measured) {
       result.metrics.position.add(e_true.norm());
       result.metrics.velocity.add(ed_true.norm());

@@ -4,6 +4,7 @@
 
 #include <Eigen/Dense>
 #include <string>
+#include <vector>
 
 #include "rct/sim/run_config.hpp"
 
@@ -34,6 +35,9 @@ struct RunResult {
   double diverged_at_s = 0.0;
   std::string message;  ///< why it diverged
   TrackingMetrics metrics;
+  /// E_p of every cycle c = 1..cycles (samples (c-1)N+1 .. cN, the measured window's shape):
+  /// the learning curve of schemes that converge over cycles. Cycles after a divergence are empty.
+  std::vector<NormAccumulator> cycle_position;
   long samples = 0;
   long rhs_evaluations = 0;
   long integrator_steps = 0;

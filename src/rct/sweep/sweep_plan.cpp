@@ -7,6 +7,7 @@
 #include <optional>
 #include <set>
 
+#include "rct/experiment/tuning.hpp"
 #include "rct/io/atomic_file.hpp"
 #include "rct/io/number_text.hpp"
 #include "rct/schemes/scheme.hpp"
@@ -120,7 +121,8 @@ std::vector<std::string> axis_values(const toml::node& n, const std::string& nam
   return out;
 }
 
-// Applies a run's assignments; "learning.eta" = "tuned" marks the run as tuned.
+// Applies a run's assignments; "learning.eta" = "tuned" marks the run's learning gain as tuned
+// (eta for the network schemes, the scheme's own gain for the others).
 void apply_run(RunConfig& cfg, bool& tuned, const std::vector<Assignment>& as) {
   std::vector<Assignment> rest;
   for (const Assignment& a : as) {
@@ -159,6 +161,8 @@ std::uint64_t fnv1a64(const std::string& text) {
 
 std::string run_id(const RunConfig& in, bool tuned, const TunerParams& tuner) {
   RunConfig cfg = in;
+  const std::optional<LearningGain> gain = scheme_learning_gain(cfg.scheme);
+  if (!gain) tuned = false;
   if (!scheme_has_network(cfg.scheme)) {
     const RunConfig d;
     cfg.signal = d.signal;
@@ -168,16 +172,16 @@ std::string run_id(const RunConfig& in, bool tuned, const TunerParams& tuner) {
     cfg.output_error = d.output_error;
     cfg.input_scale = d.input_scale;
     cfg.input_gain = d.input_gain;
-    tuned = false;
   }
-  if (tuned) cfg.eta = 0.0;
+  if (tuned) set_parameter(cfg, gain->key, "0");
   if (cfg.model_error.perturb == 0.0)
     cfg.model_error.perturb_seed = RunConfig{}.model_error.perturb_seed;
   std::string text;
   for (const ParameterSpec& p : parameter_specs())
     text += p.key + "=" + get_parameter(cfg, p.key) + "\n";
   if (tuned) {
-    text += "tuned:" + format_double(tuner.log10_lo) + "," + format_double(tuner.log10_hi) + "," +
+    const Log10Interval in = search_interval(tuner, *gain);
+    text += "tuned:" + format_double(in.lo) + "," + format_double(in.hi) + "," +
             std::to_string(tuner.global_evals) + "," + std::to_string(tuner.local_evals) + "," +
             tuner.global_algorithm + "," + tuner.local_algorithm + "," + tuner.objective + "\n";
   }
@@ -321,7 +325,7 @@ SweepPlan parse_sweep(const std::string& text, const std::string& name,
       throw ConfigError(what.rfind(name, 0) == 0 ? what
                                                  : name + ": run " + describe(as) + ": " + what);
     }
-    if (!scheme_has_network(r.config.scheme)) r.tuned = false;
+    if (!scheme_learning_gain(r.config.scheme)) r.tuned = false;
     r.id = run_id(r.config, r.tuned, plan.tuner);
     runs.emplace(r.id, r);  // identical runs (e.g. uncompensated along the eta axis) run once
     for (std::size_t i = dims.size(); i-- > 0;) {  // the last axis varies fastest

@@ -9,7 +9,7 @@
 
 #include "rct/experiment/config_file.hpp"
 #include "rct/sim/run_config.hpp"
-#include "rct/tune/eta_tuner.hpp"
+#include "rct/tune/gain_tuner.hpp"
 
 namespace rct {
 

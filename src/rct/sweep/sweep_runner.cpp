@@ -68,8 +68,9 @@ SweepSummary run_sweep(const SweepPlan& plan, const std::filesystem::path& dir, 
         if (run->tuned) {
           const TuneResult t = tune_config(cfg, plan.tuner);
           evals = t.evaluations;
-          // Every eta diverged: the row is the (diverging) run at the lower bound, as in reproduce.
-          cfg.eta = t.found ? t.best.eta : std::pow(10.0, plan.tuner.log10_lo);
+          // Every value diverged: the row is the (diverging) run at the lower bound, as in
+          // reproduce.
+          apply_tuned(cfg, t, plan.tuner);
           write_file_atomically(dir / "traces" / (run->id + ".csv"), trace_csv(t));
         }
         const RunResult r = run_closed_loop(cfg);

@@ -1,4 +1,4 @@
-#include "rct/tune/eta_tuner.hpp"
+#include "rct/tune/gain_tuner.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -11,8 +11,9 @@ namespace rct {
 namespace {
 
 struct Search {
-  const EtaObjective& f;
+  const GainObjective& f;
   const TunerParams& p;
+  Log10Interval in;
   double run_length_s;
   std::map<double, TuneEvaluation> cache;  // DIRECT and BOBYQA revisit points
   TuneResult result;
@@ -22,7 +23,7 @@ struct Search {
     TuneEvaluation e = f(std::pow(10.0, x));
     if (e.diverged || !std::isfinite(e.objective) || e.objective <= 0.0) {
       const double depth = run_length_s > 0 ? 1.0 - e.diverged_at_s / run_length_s : 1.0;
-      e.score = 20.0 + 10.0 * std::clamp(depth, 0.0, 1.0) + (x - p.log10_lo);
+      e.score = 20.0 + 10.0 * std::clamp(depth, 0.0, 1.0) + (x - in.lo);
       e.diverged = e.diverged || !std::isfinite(e.objective);
     } else {
       e.score = std::log10(e.objective);
@@ -41,12 +42,12 @@ struct Search {
     return static_cast<Search*>(data)->score(x[0]);
   }
 
-  // initial_step > 0 (the local polish): the first move, in log10 eta; 0 leaves NLopt's.
+  // initial_step > 0 (the local polish): the first move, in log10 gain; 0 leaves NLopt's.
   void optimise(nlopt::algorithm alg, int evals, double start, double initial_step) {
     if (evals <= 0) return;
     nlopt::opt opt(alg, 1);
-    opt.set_lower_bounds(p.log10_lo);
-    opt.set_upper_bounds(p.log10_hi);
+    opt.set_lower_bounds(in.lo);
+    opt.set_upper_bounds(in.hi);
     opt.set_min_objective(&Search::callback, this);
     opt.set_maxeval(evals);
     opt.set_xtol_abs(1e-3);
@@ -77,6 +78,10 @@ nlopt::algorithm algorithm_named(const std::string& name, const char* prefix, co
 void validate(const TunerParams& p) {
   if (!(std::isfinite(p.log10_lo) && std::isfinite(p.log10_hi) && p.log10_lo < p.log10_hi))
     throw std::invalid_argument("tuner bounds: log10_lo must be below log10_hi");
+  for (const auto& [key, b] : p.bounds)
+    if (!(std::isfinite(b.first) && std::isfinite(b.second) && b.first < b.second))
+      throw std::invalid_argument("tuner bounds of '" + key +
+                                  "': the lower log10 bound must be below the upper");
   if (p.global_evals < 0 || p.local_evals < 0)
     throw std::invalid_argument("tuner budget: evaluation counts must be >= 0");
   if (p.global_evals + p.local_evals == 0)
@@ -87,17 +92,19 @@ void validate(const TunerParams& p) {
   algorithm_named(p.local_algorithm, "LN_", "local");
 }
 
-TuneResult tune_eta(const EtaObjective& f, const TunerParams& p, double run_length_s) {
+TuneResult tune_gain(const GainObjective& f, const TunerParams& p, Log10Interval in,
+                     double run_length_s) {
   validate(p);
+  if (!(std::isfinite(in.lo) && std::isfinite(in.hi) && in.lo < in.hi))
+    throw std::invalid_argument("tuner bounds: the lower log10 bound must be below the upper");
   nlopt::srand(1);  // NLopt's random state is per thread: stochastic algorithms stay repeatable
-  Search s{f, p, run_length_s, {}, {}};
+  Search s{f, p, in, run_length_s, {}, {}};
   s.optimise(algorithm_named(p.global_algorithm, "GN_", "global"), p.global_evals,
-             0.5 * (p.log10_lo + p.log10_hi), 0.0);
-  const double start =
-      s.result.found ? std::log10(s.result.best.eta) : 0.5 * (p.log10_lo + p.log10_hi);
+             0.5 * (in.lo + in.hi), 0.0);
+  const double start = s.result.found ? std::log10(s.result.best.value) : 0.5 * (in.lo + in.hi);
   // Keep the local algorithm's first step (a quarter decade) and trust region inside the bounds.
   s.optimise(algorithm_named(p.local_algorithm, "LN_", "local"), p.local_evals,
-             std::clamp(start, p.log10_lo + 1e-6, p.log10_hi - 1e-6), 0.25);
+             std::clamp(start, in.lo + 1e-6, in.hi - 1e-6), 0.25);
   return s.result;
 }
 

@@ -1,0 +1,63 @@
+// Tunes one positive gain of a configuration with NLopt, in log10 (the paper's "eta optimized",
+// generalised to any scheme's learning gain: eta, an integral gain, an adaptation gain, ...).
+#pragma once
+
+#include <functional>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace rct {
+
+/// The search: log10(gain) in an interval, a global pass of global_evals evaluations, then a
+/// local polish of local_evals from the best point. Algorithms are NLopt names: a derivative-free
+/// global one (GN_*) and a derivative-free local one (LN_*). The defaults are deterministic and
+/// were chosen by a measured comparison (README, "Tuning").
+struct TunerParams {
+  double log10_lo = -6.0;  ///< the interval of log10(eta), the network schemes' gain
+  double log10_hi = -1.0;
+  /// Intervals of log10 for other gains, by parameter key ([tuner.bounds] in experiment files);
+  /// a gain not listed keeps its scheme's own interval.
+  std::map<std::string, std::pair<double, double>> bounds;
+  int global_evals = 18;
+  int local_evals = 10;
+  std::string global_algorithm = "GN_DIRECT_L";
+  std::string local_algorithm = "LN_BOBYQA";
+  std::string objective = "Ep";  ///< Ep, Ev or Ec of the measured cycle
+};
+
+/// One evaluation of the objective at one gain value.
+struct TuneEvaluation {
+  double value = 0.0;
+  double objective = 0.0;  ///< the measure (NaN when diverged)
+  bool diverged = false;
+  double diverged_at_s = 0.0;
+  double score = 0.0;  ///< what NLopt saw: log10(objective), or the divergence penalty
+};
+
+struct TuneResult {
+  TuneEvaluation best;
+  std::vector<TuneEvaluation> trace;  ///< every distinct evaluation, in order
+  int evaluations = 0;                ///< distinct simulations run (cache hits excluded)
+  bool found = false;                 ///< false when every evaluation diverged
+};
+
+/// Evaluates the configuration at one gain value; returns the measure or diverged + time.
+using GainObjective = std::function<TuneEvaluation(double value)>;
+
+/// An interval of log10(gain).
+struct Log10Interval {
+  double lo = 0.0, hi = 0.0;
+};
+
+/// Throws std::invalid_argument naming the culprit for bad bounds, budgets or algorithm names.
+void validate(const TunerParams& p);
+
+/// Runs the search over log10(value) in `in`. `run_length_s` scales the divergence penalty: NLopt
+/// never sees NaN or inf; a diverged run scores 20 + 10 (1 - t_div / run_length) + (x - lo),
+/// finite and growing into the diverging region, above any log10 measure of a finite run.
+TuneResult tune_gain(const GainObjective& f, const TunerParams& p, Log10Interval in,
+                     double run_length_s);
+
+}  // namespace rct
