@@ -32,7 +32,8 @@ struct ProbeScheme : Scheme {
   int output_count() const override { return 0; }
   void apply(const Eigen::VectorXd&, Compensation&) const override {}
   void output_error(const JointVec&, const Gains&, OutputError, Eigen::VectorXd&) const override {}
-  std::unique_ptr<Compensator> make_compensator(const RunConfig&) const override {
+  std::unique_ptr<Compensator> make_compensator(const RunConfig&,
+                                                const ComputedTorque&) const override {
     return std::make_unique<Probe>();
   }
 };
@@ -79,11 +80,12 @@ TEST(Compensator, TheLoopDrivesARegisteredCompensatorWithoutANetwork) {
 TEST(Compensator, ANetworkSchemeMakesANetworkCompensatorAndRecordsItsOutputs) {
   const RunConfig c = short_run("B");
   const std::unique_ptr<Scheme> b = schemes().make("B");
-  const std::unique_ptr<Compensator> comp = b->make_compensator(c);
+  const std::unique_ptr<Compensator> comp = b->make_compensator(c, run_controller(c));
   ASSERT_NE(dynamic_cast<NetworkCompensator*>(comp.get()), nullptr);
   ASSERT_NE(comp->recorded(), nullptr);
   EXPECT_EQ(comp->recorded()->size(), b->output_count());
-  const std::unique_ptr<Compensator> none = schemes().make("uncompensated")->make_compensator(c);
+  const std::unique_ptr<Compensator> none =
+      schemes().make("uncompensated")->make_compensator(c, run_controller(c));
   EXPECT_EQ(none->recorded(), nullptr);
 }
 

@@ -17,7 +17,7 @@ TEST(Pid, IntegratesTheErrorAndClampsIt) {
   cfg.pid.integral_limit_rad_s = 2e-3;
   const auto scheme = schemes().make("pid");
   EXPECT_EQ(scheme->output_count(), 0);
-  const auto comp = scheme->make_compensator(cfg);
+  const auto comp = scheme->make_compensator(cfg, run_controller(cfg));
   const JointReference ref{};
   const JointVec q = JointVec::Zero(), qd = JointVec::Zero();
   const TrackingError err{JointVec(0.5, -1.0, 0.25), JointVec::Zero(), JointVec::Zero()};

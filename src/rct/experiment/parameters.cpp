@@ -172,6 +172,20 @@ const std::vector<Access>& table() {
              [](const RunConfig& c) { return from_gain(c.pid.ki); }},
       RCT_NUM("pid.integral_limit_rad_s", pid.integral_limit_rad_s,
               "pid scheme: anti-windup clamp on each integral of e [rad s]"),
+      RCT_NUM("adaptive.gamma", adaptive.gamma,
+              "slotine_li scheme: adaptation gain, Gamma = gamma I over the arm's parameters"),
+      RCT_INT("lewis.hidden", lewis.hidden, "lewis_nn scheme: hidden sigmoid neurons"),
+      RCT_NUM("lewis.gain", lewis.gain, "lewis_nn scheme: weight-update gains F = G = gain I"),
+      RCT_NUM("lewis.kappa", lewis.kappa, "lewis_nn scheme: e-modification gain kappa"),
+      RCT_NUM("lewis.init_scale", lewis.init_scale,
+              "lewis_nn scheme: first-layer weights uniform in +-init_scale"),
+      RCT_INT("lewis.seed", lewis.seed, "lewis_nn scheme: seed of the first layer's weights"),
+      RCT_NUM("ilc.gain", ilc.gain, "ilc scheme: learning gain gamma"),
+      RCT_ENUM("ilc.type", ilc.type, parse_ilc_type,
+               "ilc scheme: p (gamma K_P e) or pd (gamma (K_P e + K_D edot))"),
+      RCT_NUM("ilc.q_cutoff_hz", ilc.q_cutoff_hz, "ilc scheme: zero-phase Q-filter cutoff [Hz]"),
+      RCT_INT("ilc.lead_samples", ilc.lead_samples,
+              "ilc scheme: the update uses the error this many samples later"),
       RCT_ENUM("integrator.method", integrator.method, parse_integrator_method,
                "adams, bdf (CVODE); dopri, verner (ARKODE ERKStep); rk4, euler (fixed step)"),
       RCT_NUM("integrator.rtol", integrator.rtol, "CVODE relative tolerance"),
@@ -304,6 +318,14 @@ void validate(const RunConfig& c) {
   if (!(c.input_gain > 0)) fail("network.input_gain", "must be positive");
   if (!(c.pid.ki.array() >= 0).all() || !c.pid.ki.allFinite()) fail("pid.ki", "must be >= 0");
   if (!(c.pid.integral_limit_rad_s > 0)) fail("pid.integral_limit_rad_s", "must be positive");
+  if (!(c.adaptive.gamma >= 0)) fail("adaptive.gamma", "must be >= 0");
+  if (c.lewis.hidden < 1) fail("lewis.hidden", "must be at least 1");
+  if (!(c.lewis.gain >= 0)) fail("lewis.gain", "must be >= 0");
+  if (!(c.lewis.kappa >= 0)) fail("lewis.kappa", "must be >= 0");
+  if (!(c.lewis.init_scale >= 0)) fail("lewis.init_scale", "must be >= 0");
+  if (!(c.ilc.gain >= 0)) fail("ilc.gain", "must be >= 0");
+  if (!(c.ilc.q_cutoff_hz > 0)) fail("ilc.q_cutoff_hz", "must be positive");
+  if (c.ilc.lead_samples < 1) fail("ilc.lead_samples", "must be at least 1");
   if (c.network.hidden < 1) fail("network.hidden", "must be at least 1");
   if (!(c.eta >= 0)) fail("learning.eta", "must be >= 0");
   if (!(c.alpha >= 0 && c.alpha < 1)) fail("learning.alpha", "must be in [0, 1)");

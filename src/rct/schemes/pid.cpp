@@ -35,7 +35,8 @@ struct Pid : Scheme {
   int output_count() const override { return 0; }
   void apply(const Eigen::VectorXd&, Compensation&) const override {}
   void output_error(const JointVec&, const Gains&, OutputError, Eigen::VectorXd&) const override {}
-  std::unique_ptr<Compensator> make_compensator(const RunConfig& cfg) const override {
+  std::unique_ptr<Compensator> make_compensator(const RunConfig& cfg,
+                                                const ComputedTorque&) const override {
     return std::make_unique<IntegralAction>(cfg.pid.ki, cfg.pid.integral_limit_rad_s);
   }
   // K_I from 1 to 10^4.5: the error dynamics e''' + K_D e'' + K_P e' + K_I e = 0 are stable only

@@ -18,7 +18,8 @@ SchemeRegistry& schemes() {
   return registry;
 }
 
-std::unique_ptr<Compensator> Scheme::make_compensator(const RunConfig& cfg) const {
+std::unique_ptr<Compensator> Scheme::make_compensator(const RunConfig& cfg,
+                                                      const ComputedTorque&) const {
   if (output_count() == 0) return std::make_unique<NoCompensation>();
   NetworkLearning p;
   p.network = cfg.network;

@@ -43,11 +43,14 @@ class Scheme {
   /// The error injected at the outputs for training signal s (size output_count()).
   virtual void output_error(const JointVec& s, const Gains& g, OutputError mode,
                             Eigen::VectorXd& e) const = 0;
-  /// The compensator of one run of this scheme (the scheme outlives it). By default: for a
-  /// scheme with outputs, the network trained on cfg's training signal, learning rate and
+  /// The compensator of one run of this scheme (the scheme and the controller outlive it); the
+  /// controller gives the run's gains and nominal model (for a law that replaces the computed
+  /// torque's, e.g. an adaptive one, as phi_tau = its torque - the plain law's). By default: for
+  /// a scheme with outputs, the network trained on cfg's training signal, learning rate and
   /// momentum (network_compensator.hpp); for one without, no compensation. A compensator without
   /// a network overrides this (and has output_count() 0).
-  virtual std::unique_ptr<Compensator> make_compensator(const RunConfig& cfg) const;
+  virtual std::unique_ptr<Compensator> make_compensator(const RunConfig& cfg,
+                                                        const ComputedTorque& controller) const;
   /// The gain `eta = "tuned"` tunes, or none (nothing learns). By default the network's learning
   /// rate eta, in [1e-6, 1e-1], for a scheme with outputs.
   virtual std::optional<LearningGain> learning_gain() const;

@@ -23,6 +23,24 @@ std::string diverged_message(double t, const std::string& why) {
 
 }  // namespace
 
+Chain3 plant_arm(const RunConfig& cfg) {
+  Chain3 base = puma560();
+  base.friction_smoothing_rad_s = cfg.friction_smoothing_rad_s;
+  base.include_friction = cfg.plant_friction;
+  for (int i = 0; i < kJoints; ++i) {  // scales of exactly 1 leave the values' bits unchanged
+    LinkParams& l = base.links[i];
+    l.viscous_motor *= cfg.viscous_scale[i];
+    l.coulomb_pos_motor *= cfg.coulomb_scale[i];
+    l.coulomb_neg_motor *= cfg.coulomb_scale[i];
+  }
+  return base;
+}
+
+ComputedTorque run_controller(const RunConfig& cfg) {
+  return ComputedTorque(ArmDynamics(nominal_model(plant_arm(cfg), cfg.model_error), cfg.dynamics),
+                        cfg.gains);
+}
+
 RunResult run_closed_loop(const RunConfig& cfg, SampleObserver* observer) {
   const auto wall_start = std::chrono::steady_clock::now();
   const std::unique_ptr<Scheme> scheme = schemes().make(cfg.scheme);
@@ -37,21 +55,12 @@ RunResult run_closed_loop(const RunConfig& cfg, SampleObserver* observer) {
   const long window_begin = n_cycle * (cfg.measure_cycle - 1);  // exclusive
   const long window_end = n_cycle * cfg.measure_cycle;          // inclusive
 
-  Chain3 base = puma560();
-  base.friction_smoothing_rad_s = cfg.friction_smoothing_rad_s;
-  base.include_friction = cfg.plant_friction;
-  for (int i = 0; i < kJoints; ++i) {  // scales of exactly 1 leave the values' bits unchanged
-    LinkParams& l = base.links[i];
-    l.viscous_motor *= cfg.viscous_scale[i];
-    l.coulomb_pos_motor *= cfg.coulomb_scale[i];
-    l.coulomb_neg_motor *= cfg.coulomb_scale[i];
-  }
+  const Chain3 base = plant_arm(cfg);
   const Chain3 plant_model = with_payload(base, cfg.model_error.payload_kg);
-  const ComputedTorque controller(ArmDynamics(nominal_model(base, cfg.model_error), cfg.dynamics),
-                                  cfg.gains);
+  const ComputedTorque controller = run_controller(cfg);
   const CircleTask task(base, cfg.task);
 
-  const std::unique_ptr<Compensator> compensator = scheme->make_compensator(cfg);
+  const std::unique_ptr<Compensator> compensator = scheme->make_compensator(cfg, controller);
 
   // A payload that appears later: the plant starts without it and switches at that sample.
   const ArmDynamics plant_dynamics(plant_model, cfg.dynamics);

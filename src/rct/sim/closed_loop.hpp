@@ -44,6 +44,12 @@ struct RunResult {
   double wall_s = 0.0;
 };
 
+/// The plant's arm without payload: the PUMA 560 with the configuration's friction settings.
+Chain3 plant_arm(const RunConfig& cfg);
+
+/// The run's computed-torque controller: cfg's gains on the nominal model of plant_arm(cfg).
+ComputedTorque run_controller(const RunConfig& cfg);
+
 /// Runs one configuration. Throws std::invalid_argument for a configuration the loop cannot run
 /// (unknown scheme or signal, a period that is not a whole number of samples, ...); a run that
 /// blows up is a result (RunResult::diverged), not an exception.

@@ -29,6 +29,31 @@ struct PidParams {
   double integral_limit_rad_s = 0.1;  ///< anti-windup clamp on each integral [rad s]
 };
 
+/// The Slotine–Li adaptive scheme's gain (schemes/slotine_li.cpp).
+struct AdaptiveParams {
+  double gamma = 1e-3;  ///< adaptation gain: Gamma = gamma I over the 42 parameters of the arm
+};
+
+/// The Lewis–Yesildirek–Liu neural adaptive scheme (schemes/lewis_nn.cpp).
+struct LewisParams {
+  int hidden = 10;          ///< hidden sigmoid neurons
+  double gain = 10.0;       ///< F = G = gain I, the weight-update gains
+  double kappa = 0.01;      ///< e-modification
+  double init_scale = 0.1;  ///< first-layer weights drawn uniformly in +-init_scale (seeded)
+  unsigned seed = 1;        ///< seed of the first layer's initial weights
+};
+
+/// Iterative learning control (schemes/ilc.cpp).
+enum class IlcType { kP, kPD };
+const char* to_string(IlcType t);
+IlcType parse_ilc_type(const std::string& s);
+struct IlcParams {
+  double gain = 0.1;            ///< learning gain gamma
+  IlcType type = IlcType::kPD;  ///< p: gamma K_P e;  pd: gamma (K_P e + K_D edot)
+  double q_cutoff_hz = 20.0;    ///< zero-phase Q-filter cutoff
+  int lead_samples = 1;         ///< the update uses the error this many samples later
+};
+
 struct RunConfig {
   std::string scheme = "uncompensated";
   std::string signal = "v";
@@ -66,6 +91,9 @@ struct RunConfig {
   SensingParams sensing;
   ActuationParams actuation;
   PidParams pid;
+  AdaptiveParams adaptive;
+  LewisParams lewis;
+  IlcParams ilc;
 
   MlpParams network;  ///< inputs and outputs are set from the scheme
   /// Network inputs are (q_d * s_q, qd_d * s_qd, qdd_d * s_qdd): on the default circle this puts

@@ -1,0 +1,108 @@
+// Iterative learning control on the repeated circle (Arimoto, Kawamura & Miyazaki 1984, "Bettering
+// operation of robots by learning"; the Q-filtered form of Bristow, Tharayil & Alleyne 2006, "A
+// survey of iterative learning control", IEEE Control Systems 26(3)). The circle repeats every N
+// samples; cycle j + 1 adds to the reference acceleration what cycle j learnt:
+//   phi_a^{j+1}(i) = Q[ phi_a^j(i) + gamma L(e^j(i + l)) ],
+//   L(e) = K_P e (P-type)  or  K_P e + K_D edot (PD-type),
+// with l the lead (the compensation of sample i shows in the error from sample i + 1 on) and Q a
+// zero-phase low-pass (a first-order filter run forward and then backward over the cycle). With
+// computed torque the loop from phi_a to K_D edot + K_P e is P(s) = (K_D s + K_P) /
+// (s^2 + K_D s + K_P), whose real part is positive at every frequency when K_D^2 > K_P (both gain
+// sets of the paper): the update contracts for a small enough gamma (`ilc.gain`, tuned). Storage:
+// the cycle being applied and the one being learnt, allocated before the loop. The lead is at
+// least one sample.
+#include <cmath>
+#include <stdexcept>
+
+#include "rct/schemes/compensator.hpp"
+#include "rct/schemes/scheme.hpp"
+#include "rct/sim/run_config.hpp"
+
+namespace rct {
+
+const char* to_string(IlcType t) { return t == IlcType::kP ? "p" : "pd"; }
+
+IlcType parse_ilc_type(const std::string& s) {
+  if (s == "p") return IlcType::kP;
+  if (s == "pd") return IlcType::kPD;
+  throw std::invalid_argument("ILC type '" + s + "' is not one of: p, pd");
+}
+
+namespace {
+
+class IterativeLearning final : public Compensator {
+ public:
+  IterativeLearning(const IlcParams& p, long samples_per_cycle, double T)
+      : p_(p),
+        n_(samples_per_cycle),
+        a_(1.0 - std::exp(-2.0 * M_PI * p.q_cutoff_hz * T)),
+        applied_(3, samples_per_cycle),
+        next_(3, samples_per_cycle) {
+    applied_.setZero();
+    next_.setZero();
+  }
+
+  // The error at sample k is the response to the compensation of sample k - lead: it updates that
+  // sample of the next cycle. The first sample of a cycle closes the previous one; the errors of
+  // the previous cycle's last lead - 1 samples arrive after that and are not used.
+  void learn(const SampleView& s) override {
+    const long m = s.k % n_, l = p_.lead_samples;
+    if (s.k >= l && (m == 0 || m >= l)) {
+      const long i = (s.k - l) % n_;
+      JointVec err = s.gains.kp.cwiseProduct(s.err.e);
+      if (p_.type == IlcType::kPD) err += s.gains.kd.cwiseProduct(s.err.ed);
+      next_.col(i) = applied_.col(i) + p_.gain * err;
+    }
+    if (m == 0) finish_cycle();
+  }
+
+  void compensate(const SampleView& s, Compensation& c) override {
+    c.phi_a = applied_.col(s.k % n_);
+  }
+
+ private:
+  // The Q-filter over the learnt cycle (forward, then backward: no phase lag), then it is applied.
+  // Samples of the cycle whose error arrives only in the next one (the lead) keep last cycle's.
+  void finish_cycle() {
+    for (long i = n_ - p_.lead_samples + 1; i < n_; ++i) next_.col(i) = applied_.col(i);
+    for (int j = 0; j < 3; ++j) {
+      double y = next_(j, 0);
+      for (long i = 0; i < n_; ++i) {
+        y += a_ * (next_(j, i) - y);
+        next_(j, i) = y;
+      }
+      for (long i = n_ - 1; i >= 0; --i) {
+        y += a_ * (next_(j, i) - y);
+        next_(j, i) = y;
+      }
+    }
+    applied_.swap(next_);
+  }
+
+  IlcParams p_;
+  long n_;
+  double a_;
+  Eigen::MatrixXd applied_, next_;  // 3 x N: phi_a of every sample of the cycle
+};
+
+struct Ilc : Scheme {
+  int output_count() const override { return 0; }
+  void apply(const Eigen::VectorXd&, Compensation&) const override {}
+  void output_error(const JointVec&, const Gains&, OutputError, Eigen::VectorXd&) const override {}
+  std::unique_ptr<Compensator> make_compensator(const RunConfig& cfg,
+                                                const ComputedTorque&) const override {
+    const long n = std::lround(cfg.task.period_s / cfg.sample_time_s);
+    if (cfg.ilc.lead_samples >= n)
+      throw std::invalid_argument("ilc.lead_samples must be below the samples of one cycle");
+    return std::make_unique<IterativeLearning>(cfg.ilc, n, cfg.sample_time_s);
+  }
+  std::optional<LearningGain> learning_gain() const override {
+    return LearningGain{"ilc.gain", "γ", -3.0, 0.5};
+  }
+};
+
+}  // namespace
+RCT_REGISTER_SCHEME(
+    Ilc, "ilc",
+    "iterative learning control: phi_a from the last cycle's error (P/PD-type, Q-filter)");
+}  // namespace rct
