@@ -38,6 +38,7 @@ class ComputedTorque {
 
   const Gains& gains() const { return gains_; }
   const Chain3& model() const { return model_.chain(); }
+  const ArmDynamics& dynamics() const { return model_; }
 
  private:
   ArmDynamics model_;

@@ -24,6 +24,7 @@ class ChainDynamics {
     std::array<Vec3, N + 1> o;    ///< frame origins, o[0] = 0
     std::array<Vec3, N> com;      ///< centre of mass of link i
     std::array<Mat3, N> inertia;  ///< inertia of link i about its centre of mass
+    std::array<Mat3, N> rot;      ///< orientation of link i's frame (frame i + 1 of DH)
   };
 
   explicit ChainDynamics(const SerialChain<N>& chain) : chain_(chain) {
@@ -57,6 +58,7 @@ class ChainDynamics {
           0.0, sa, ca;
       s.o[i + 1] = s.o[i] + r * Vec3(l.a_m * ct, l.a_m * st, l.d_m);
       r = r * a;
+      s.rot[i] = r;
       s.com[i] = s.o[i + 1] + r * l.com_m;
       s.inertia[i] = r * l.inertia_kgm2 * r.transpose();
     }
