@@ -82,15 +82,14 @@ TEST(ArmRegressor, ItsCoriolisMatrixMakesDdotMinus2CSkewSymmetric) {
         c.col(j) = (y - y0) * theta;
       }
       const double h = 1e-6;
-      const JointMat ddot = (rne.mass_matrix(rne.state(q + h * qd)) -
-                             rne.mass_matrix(rne.state(q - h * qd))) /
-                            (2 * h);
+      const JointMat ddot =
+          (rne.mass_matrix(rne.state(q + h * qd)) - rne.mass_matrix(rne.state(q - h * qd))) /
+          (2 * h);
       const JointMat n = ddot - 2 * c;
       EXPECT_LT((n + n.transpose()).cwiseAbs().maxCoeff(), 1e-7 * (1.0 + ddot.norm()));
       EXPECT_LT((ddot - c - c.transpose()).cwiseAbs().maxCoeff(), 1e-7 * (1.0 + ddot.norm()));
       // And the velocity product is h(q, qd): C(q, qd) qd + G = the Newton–Euler bias.
-      EXPECT_LE(max_abs(c * qd + y0.leftCols(30) * theta.head(30) -
-                        rne.bias(rne.state(q), qd)),
+      EXPECT_LE(max_abs(c * qd + y0.leftCols(30) * theta.head(30) - rne.bias(rne.state(q), qd)),
                 1e-11 * (1.0 + max_abs(rne.bias(rne.state(q), qd))));
     }
   }

@@ -49,6 +49,10 @@ TEST_P(PerSampleLoop, AllocatesNothingOverAThousandSamples) {
   cfg.scheme = GetParam();
   cfg.cycles = 1;
   cfg.measure_cycle = 1;
+  if (cfg.scheme == "ilc") {  // half-second cycles: the window crosses two of ILC's cycle swaps
+    cfg.task.period_s = 0.5;
+    cfg.cycles = cfg.measure_cycle = 3;
+  }
   AllocationWindow w;
   const long before = g_allocations.load();
   const RunResult r = run_closed_loop(cfg, &w);
@@ -105,7 +109,8 @@ INSTANTIATE_TEST_SUITE_P(EveryMethod, PerSampleLoopIntegrator,
                          [](const auto& i) { return std::string(i.param); });
 
 INSTANTIATE_TEST_SUITE_P(EveryScheme, PerSampleLoop,
-                         ::testing::Values("A", "B", "C", "feedforward", "uncompensated"),
+                         ::testing::Values("A", "B", "C", "feedforward", "uncompensated", "pid",
+                                           "slotine_li", "lewis_nn", "ilc"),
                          [](const auto& i) { return std::string(i.param); });
 
 }  // namespace

@@ -35,7 +35,7 @@ void add_link_columns(const ChainDynamics<kJoints>::State& s, const JointVec& qd
     acc += wd.cross(link) + w.cross(w.cross(link));
     const Vec3& p = s.o[i + 1];
     for (int j = 0; j < kPerLink; ++j) {
-      Vec3 f, n;  // the link's force and moment about p for the unit parameter j
+      Vec3 f, n;     // the link's force and moment about p for the unit parameter j
       if (j == 0) {  // mass
         f = acc;
         n.setZero();

@@ -4,52 +4,39 @@
 //   tau = Y(q, qd, qd_r, qdd_r) theta_hat + Dhat(q) K_D s,
 //   theta_hat' = Gamma Y' s,  Gamma = gamma I  (`adaptive.gamma`, tuned),
 // over the arm's 42 parameters (robot/arm_regressor.hpp: links, rotors, friction), starting from
-// the nominal model's. K_D s = K_D edot + K_P e is the computed torque's PD term, and Dhat(q) K_D is
-// positive definite, so V = s'Ds/2 + (theta - theta_hat)' Gamma^-1 (theta - theta_hat)/2 has
-// V' = -s' Dhat K_D s <= 0 (the Ddot - 2C skew property of the Christoffel C). The update is
-// explicit Euler at the sample rate. It enters the loop as phi_tau = its torque - the plain
-// computed-torque law's.
-#include "rct/robot/arm_regressor.hpp"
-#include "rct/schemes/compensator.hpp"
+// the nominal model's. K_D s = K_D edot + K_P e is the computed torque's PD term, and Dhat(q) K_D
+// is positive definite, so V = s'Ds/2 + (theta - theta_hat)' Gamma^-1 (theta - theta_hat)/2 has V'
+// = -s' Dhat K_D s <= 0 (the Ddot - 2C skew property of the Christoffel C). The update is explicit
+// Euler at the sample rate. It enters the loop as phi_tau = its torque - the plain computed-torque
+// law's.
+#include "rct/schemes/slotine_li.hpp"
+
 #include "rct/schemes/scheme.hpp"
 #include "rct/sim/run_config.hpp"
 
 namespace rct {
+
+SlotineLiAdaptation::SlotineLiAdaptation(const ComputedTorque& controller, double gamma)
+    : controller_(controller),
+      regressor_(controller.model()),
+      theta_(arm_parameters(controller.model())),
+      gamma_(gamma) {}
+
+void SlotineLiAdaptation::compensate(const SampleView& v, Compensation& c) {
+  const JointVec lambda = v.gains.kp.cwiseQuotient(v.gains.kd);
+  const JointVec qd_r = v.ref.qd + lambda.cwiseProduct(v.err.e);
+  const JointVec qdd_r = v.ref.qdd + lambda.cwiseProduct(v.err.ed);
+  const JointVec s = v.err.ed + lambda.cwiseProduct(v.err.e);
+  regressor_.evaluate(v.q, v.qd, qd_r, qdd_r, y_);
+  theta_.noalias() += (v.T * gamma_) * (y_.transpose() * s);
+  JointMat d;
+  JointVec h;
+  controller_.dynamics().mass_and_bias(v.q, v.qd, d, h);
+  const JointVec tau = y_ * theta_ + d * v.gains.kd.cwiseProduct(s);
+  c.phi_tau = tau - controller_.torque(v.q, v.qd, v.ref, Compensation{});
+}
+
 namespace {
-
-class SlotineLiAdaptation final : public Compensator {
- public:
-  SlotineLiAdaptation(const ComputedTorque& controller, double gamma)
-      : controller_(controller),
-        regressor_(controller.model()),
-        theta_(arm_parameters(controller.model())),
-        gamma_(gamma) {}
-
-  void learn(const SampleView&) override {}
-
-  void compensate(const SampleView& v, Compensation& c) override {
-    const JointVec lambda = v.gains.kp.cwiseQuotient(v.gains.kd);
-    const JointVec qd_r = v.ref.qd + lambda.cwiseProduct(v.err.e);
-    const JointVec qdd_r = v.ref.qdd + lambda.cwiseProduct(v.err.ed);
-    const JointVec s = v.err.ed + lambda.cwiseProduct(v.err.e);
-    regressor_.evaluate(v.q, v.qd, qd_r, qdd_r, y_);
-    theta_.noalias() += (v.T * gamma_) * (y_.transpose() * s);
-    JointMat d;
-    JointVec h;
-    controller_.dynamics().mass_and_bias(v.q, v.qd, d, h);
-    const JointVec tau = y_ * theta_ + d * v.gains.kd.cwiseProduct(s);
-    c.phi_tau = tau - controller_.torque(v.q, v.qd, v.ref, Compensation{});
-  }
-
-  const ArmParameters& estimate() const { return theta_; }
-
- private:
-  ComputedTorque controller_;
-  ArmRegressor regressor_;
-  ArmParameters theta_;
-  double gamma_;
-  ArmRegressorMatrix y_;
-};
 
 struct SlotineLi : Scheme {
   int output_count() const override { return 0; }

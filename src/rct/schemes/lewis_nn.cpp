@@ -1,0 +1,93 @@
+// The neural adaptive controller with guaranteed tracking of F. L. Lewis, A. Yesildirek & K. Liu,
+// "Multilayer neural-net robot controller with guaranteed tracking performance", IEEE Trans.
+// Neural Networks 7(2), 1996. A two-layer network f_hat = W' sigma(V' x) with sigmoid hidden
+// units (and a bias unit) on x = (e, edot, q_d, qd_d, qdd_d, 1) adds its torque to the plain
+// computed-torque law, phi_tau = f_hat, and learns from the filtered error r = edot + Lambda e,
+// Lambda = K_P / K_D, by their Lyapunov-derived tuning law with e-modification (their Theorem 3.1):
+//   W'  = F sigma r' - F sigma_prime V' x r' - kappa F |r| W,
+//   V'  = G x (sigma_prime' W r)' - kappa G |r| V,
+// F = G = gain I (`lewis.gain`, tuned), kappa (`lewis.kappa`). The computed torque's PD term is
+// Dhat(q) K_D r, their K_v r with K_v = Dhat K_D; their proof assumes their own law, so with the
+// nominal model in front this is their update used as a compensator, as the paper's networks
+// are. W starts at zero (their choice), V uniform in +-init_scale; Euler steps at the sample rate.
+#include <cstdint>
+#include <random>
+
+#include "rct/schemes/compensator.hpp"
+#include "rct/schemes/scheme.hpp"
+#include "rct/sim/run_config.hpp"
+
+namespace rct {
+namespace {
+
+constexpr int kInputs = 16;  // e, edot, q_d, qd_d, qdd_d (3 each) and the bias input
+
+class LewisNetwork final : public Compensator {
+ public:
+  explicit LewisNetwork(const LewisParams& p)
+      : p_(p),
+        v_(kInputs, p.hidden),
+        w_(p.hidden + 1, kJoints),
+        z_(p.hidden),
+        sigma_(p.hidden + 1),
+        slope_(p.hidden),
+        a_(p.hidden + 1),
+        b_(p.hidden) {
+    std::mt19937_64 rng(p.seed);
+    // Uniform draws from the raw 64-bit stream (as the MLP's): the same on every standard library.
+    for (Eigen::Index i = 0; i < v_.size(); ++i)
+      v_.data()[i] = p.init_scale * (2.0 * double(rng() >> 11) * 0x1.0p-53 - 1.0);
+    w_.setZero();
+  }
+
+  void learn(const SampleView&) override {}
+
+  void compensate(const SampleView& s, Compensation& c) override {
+    const JointVec lambda = s.gains.kp.cwiseQuotient(s.gains.kd);
+    const JointVec r = s.err.ed + lambda.cwiseProduct(s.err.e);
+    x_ << s.err.e, s.err.ed, s.ref.q, s.ref.qd, s.ref.qdd, 1.0;
+    z_.noalias() = v_.transpose() * x_;
+    const Eigen::Index n = z_.size();
+    for (Eigen::Index i = 0; i < n; ++i) {
+      sigma_[i] = 1.0 / (1.0 + std::exp(-z_[i]));
+      slope_[i] = sigma_[i] * (1.0 - sigma_[i]);
+    }
+    sigma_[n] = 1.0;
+    c.phi_tau.noalias() = w_.transpose() * sigma_;
+
+    // The tuning law, from this sample's values (b uses W before its update).
+    const double rn = r.norm(), gain = s.T * p_.gain;
+    b_.noalias() = w_.topRows(n) * r;
+    b_.array() *= slope_.array();
+    a_ = sigma_;
+    a_.head(n).array() -= slope_.array() * z_.array();
+    w_ *= 1.0 - gain * p_.kappa * rn;
+    w_.noalias() += gain * a_ * r.transpose();
+    v_ *= 1.0 - gain * p_.kappa * rn;
+    v_.noalias() += gain * x_ * b_.transpose();
+  }
+
+ private:
+  LewisParams p_;
+  Eigen::MatrixXd v_, w_;  // first layer (inputs x hidden), second (hidden + bias x joints)
+  Eigen::Matrix<double, kInputs, 1> x_;
+  Eigen::VectorXd z_, sigma_, slope_, a_, b_;
+};
+
+struct LewisNn : Scheme {
+  int output_count() const override { return 0; }
+  void apply(const Eigen::VectorXd&, Compensation&) const override {}
+  void output_error(const JointVec&, const Gains&, OutputError, Eigen::VectorXd&) const override {}
+  std::unique_ptr<Compensator> make_compensator(const RunConfig& cfg,
+                                                const ComputedTorque&) const override {
+    return std::make_unique<LewisNetwork>(cfg.lewis);
+  }
+  std::optional<LearningGain> learning_gain() const override {
+    return LearningGain{"lewis.gain", "F", -1.0, 5.0};
+  }
+};
+
+}  // namespace
+RCT_REGISTER_SCHEME(LewisNn, "lewis_nn",
+                    "Lewis-Yesildirek-Liu two-layer NN in the torque loop, e-modification (F = G)");
+}  // namespace rct
