@@ -7,6 +7,8 @@ reads results/timeseries/*.csv and results/table*.csv, writes results/figures/*.
   fig3_endpoint_high.png, fig5_endpoint_low.png    end-point path: uncompensated, Scheme A, reference
   fig4_joint_errors_high.png, fig6_joint_errors_low.png   joint errors: Scheme A vs feedforward
   ep_ours_vs_paper.png                               E_p per configuration, ours vs the paper (log)
+  ep_per_scheme.png                                  the same without paper values (any experiment)
+  error_vs_cycle.png                                 E_p of every cycle, for tables of > 2 cycles
 
 Exit status 3 when matplotlib is missing (rct reports it as a warning), 1 on other errors.
 """
@@ -107,10 +109,17 @@ def measured_ep(row):
     return float(row["Ep"]) if row["status"] == "ok" else float("nan")
 
 
-def ep_chart(directory, out):
-    tables = [(t, read_rows(os.path.join(directory, "table%d.csv" % t))) for t in (1, 2, 3)]
+def table_numbers(directory):
+    names = [n for n in os.listdir(directory) if n.startswith("table") and n.endswith(".csv")]
+    return sorted(int(n[5:-4]) for n in names if n[5:-4].isdigit())
+
+
+def ep_chart(directory, out, with_paper):
+    tables = [(t, read_rows(os.path.join(directory, "table%d.csv" % t)))
+              for t in table_numbers(directory)]
     tables = [(t, rows) for t, rows in tables if rows]
-    if not tables:
+    has_paper = any(r["paper_Ep"] not in ("", "nan") for _, rows in tables for r in rows)
+    if not tables or has_paper != with_paper:
         return None
     key = lambda r: (r["table"], r["gains"], r["scheme"], r["signal"])
     at_paper_eta = {key(r): r for r in read_rows(os.path.join(directory, "paper_eta.csv"))}
@@ -133,19 +142,51 @@ def ep_chart(directory, out):
             ours_paper_eta.append(measured_ep(p) if p else float("nan"))
             paper.append(float(r["paper_Ep"]) if r["paper_Ep"] else float("nan"))
         x = list(range(len(rows)))
-        w = 0.27
-        ax.bar([i - w for i in x], ours, width=w, label="ours, eta tuned", color="tab:blue")
-        ax.bar(x, ours_paper_eta, width=w, label="ours, paper's eta", color="tab:cyan")
-        ax.bar([i + w for i in x], paper, width=w, label="paper", color="0.6")
+        if with_paper:
+            w = 0.27
+            ax.bar([i - w for i in x], ours, width=w, label="ours, eta tuned", color="tab:blue")
+            ax.bar(x, ours_paper_eta, width=w, label="ours, paper's eta", color="tab:cyan")
+            ax.bar([i + w for i in x], paper, width=w, label="paper", color="0.6")
+        else:
+            ax.bar(x, ours, width=0.6, label="learning gain tuned", color="tab:blue")
         ax.set_yscale("log")
         ax.set_xticks(x)
         ax.set_xticklabels(labels, rotation=40, ha="right", fontsize=8)
-        ax.set_ylabel("E_p [rad] (second cycle)")
+        ax.set_ylabel("E_p [rad] (second cycle)" if with_paper else "E_p [rad] (measured cycle)")
         ax.set_title("Table %d (%s gains)" % (t, " and ".join(sorted({r["gains"] for r in rows}))))
         ax.grid(True, axis="y", alpha=0.3)
         ax.legend(fontsize=8)
-    fig.suptitle("E_p per configuration, ours beside the paper (* diverged at the paper's eta)")
+    fig.suptitle("E_p per configuration, ours beside the paper (* diverged at the paper's eta)"
+                 if with_paper else "E_p per configuration (learning gain tuned per row)")
     fig.tight_layout(rect=(0, 0, 1, 0.95))
+    fig.savefig(out, dpi=110, metadata=PNG_META)
+    plt.close(fig)
+    return out
+
+
+def cycle_figure(directory, out):
+    rows = read_rows(os.path.join(directory, "cycles.csv"))
+    curves = {}
+    for r in rows:
+        label = r["scheme"] + ("/" + r["signal"] if r["signal"] else "")
+        curves.setdefault((int(r["table"]), r["gains"]), {}).setdefault(label, []).append(
+            (int(r["cycle"]), float(r["Ep"])))
+    panels = sorted(k for k, v in curves.items() if max(c for l in v.values() for c, _ in l) > 2)
+    if not panels:
+        return None
+    fig, axes = plt.subplots(1, len(panels), figsize=(6 * len(panels), 4.8), squeeze=False)
+    for ax, key in zip(axes[0], panels):
+        for label, points in sorted(curves[key].items()):
+            points.sort()
+            ax.plot([c for c, _ in points], [e for _, e in points], marker="o", ms=3, label=label)
+        ax.set_yscale("log")
+        ax.set_xlabel("cycle")
+        ax.set_ylabel("E_p of the cycle [rad]")
+        ax.set_title("Table %d (%s gains)" % key)
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7, ncol=2)
+    fig.suptitle("Learning curves: E_p per cycle, learning gain tuned on the last cycle")
+    fig.tight_layout(rect=(0, 0, 1, 0.94))
     fig.savefig(out, dpi=110, metadata=PNG_META)
     plt.close(fig)
     return out
@@ -163,7 +204,9 @@ def main(argv):
         joint_error_figure(directory, 1, "high", 4, os.path.join(figures, "fig4_joint_errors_high.png")),
         endpoint_figure(directory, 2, "low", 5, os.path.join(figures, "fig5_endpoint_low.png")),
         joint_error_figure(directory, 2, "low", 6, os.path.join(figures, "fig6_joint_errors_low.png")),
-        ep_chart(directory, os.path.join(figures, "ep_ours_vs_paper.png")),
+        ep_chart(directory, os.path.join(figures, "ep_ours_vs_paper.png"), True),
+        ep_chart(directory, os.path.join(figures, "ep_per_scheme.png"), False),
+        cycle_figure(directory, os.path.join(figures, "error_vs_cycle.png")),
     ]
     made = [m for m in made if m]
     if not made:

@@ -40,9 +40,11 @@ void reproduce(const ReproduceCommand& o) {
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   write_reproduction(o.out, plan, outcomes, wall);
-  std::cout << "wrote " << o.out
-            << "/: table<N>.csv, paper_eta.csv, tables.md, claims.md, run.json, timeseries/ ("
-            << plan.configs.size() << " configurations, " << wall << " s)\n";
+  std::cout
+      << "wrote " << o.out
+      << "/: table<N>.csv, paper_eta.csv, cycles.csv, tables.md, claims.md (beside paper values), "
+         "run.json, timeseries/ ("
+      << plan.configs.size() << " configurations, " << wall << " s)\n";
   o.plots.draw(o.out);
 }
 }  // namespace
