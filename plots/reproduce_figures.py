@@ -126,10 +126,11 @@ def ep_chart(directory, out, with_paper):
     fig, axes = plt.subplots(1, len(tables), figsize=(5.5 * len(tables), 5), squeeze=False)
     for ax, (t, rows) in zip(axes[0], tables):
         several_gains = len({r["gains"] for r in rows}) > 1
+        several_signals = len({r["signal"] for r in rows if r["signal"]}) > 1
         labels, ours, ours_paper_eta, paper = [], [], [], []
         for r in rows:
             label = r["scheme"]
-            if t == 3 and r["signal"]:
+            if several_signals and r["signal"]:
                 label += "/" + r["signal"]
             if several_gains:
                 label += " (" + r["gains"] + ")"
@@ -184,9 +185,10 @@ def cycle_figure(directory, out):
         ax.set_ylabel("E_p of the cycle [rad]")
         ax.set_title("Table %d (%s gains)" % key)
         ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=7, ncol=2)
+    handles, labels = axes[0][0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="center right", fontsize=8)
     fig.suptitle("Learning curves: E_p per cycle, learning gain tuned on the last cycle")
-    fig.tight_layout(rect=(0, 0, 1, 0.94))
+    fig.tight_layout(rect=(0, 0, 0.86, 0.94))
     fig.savefig(out, dpi=110, metadata=PNG_META)
     plt.close(fig)
     return out

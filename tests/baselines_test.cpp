@@ -61,10 +61,7 @@ class KeepsEstimate final : public Compensator {
   SlotineLiAdaptation inner_;
 };
 
-struct ProbeSlotineLi : Scheme {
-  int output_count() const override { return 0; }
-  void apply(const Eigen::VectorXd&, Compensation&) const override {}
-  void output_error(const JointVec&, const Gains&, OutputError, Eigen::VectorXd&) const override {}
+struct ProbeSlotineLi : NonNetworkScheme {
   std::unique_ptr<Compensator> make_compensator(const RunConfig& cfg,
                                                 const ComputedTorque& ct) const override {
     return std::make_unique<KeepsEstimate>(ct, cfg.adaptive.gamma);
@@ -182,7 +179,10 @@ TEST(Baselines, EachLearnsAndIsDeterministic) {
 
 TEST(Baselines, BadGainsAreOneLineErrorsNamingTheKey) {
   for (const auto& [key, value] :
-       std::vector<std::pair<std::string, std::string>>{{"adaptive.gamma", "-1"},
+       std::vector<std::pair<std::string, std::string>>{{"pid.ki", "-1"},
+                                                        {"pid.ki", "nan"},
+                                                        {"pid.integral_limit_rad_s", "0"},
+                                                        {"adaptive.gamma", "-1"},
                                                         {"adaptive.gamma", "nan"},
                                                         {"lewis.gain", "-2"},
                                                         {"lewis.gain", "nan"},

@@ -28,10 +28,7 @@ struct Probe final : Compensator {
   }
 };
 
-struct ProbeScheme : Scheme {
-  int output_count() const override { return 0; }
-  void apply(const Eigen::VectorXd&, Compensation&) const override {}
-  void output_error(const JointVec&, const Gains&, OutputError, Eigen::VectorXd&) const override {}
+struct ProbeScheme : NonNetworkScheme {
   std::unique_ptr<Compensator> make_compensator(const RunConfig&,
                                                 const ComputedTorque&) const override {
     return std::make_unique<Probe>();

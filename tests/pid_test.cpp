@@ -54,19 +54,5 @@ TEST(Pid, IntegralActionCutsTheUncompensatedError) {
   EXPECT_EQ(run_closed_loop(pid).metrics.position.sum_squared(), b.metrics.position.sum_squared());
 }
 
-TEST(Pid, BadGainsAreOneLineErrorsNamingTheKey) {
-  for (const auto& [key, value] : std::vector<std::pair<std::string, std::string>>{
-           {"pid.ki", "-1"}, {"pid.ki", "nan"}, {"pid.integral_limit_rad_s", "0"}}) {
-    RunConfig c;
-    try {
-      set_parameter(c, key, value);
-      validate(c);
-      ADD_FAILURE() << key << "=" << value << " accepted";
-    } catch (const std::exception& e) {
-      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
-    }
-  }
-}
-
 }  // namespace
 }  // namespace rct

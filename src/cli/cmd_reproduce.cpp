@@ -42,8 +42,8 @@ void reproduce(const ReproduceCommand& o) {
   write_reproduction(o.out, plan, outcomes, wall);
   std::cout
       << "wrote " << o.out
-      << "/: table<N>.csv, paper_eta.csv, cycles.csv, tables.md, claims.md (beside paper values), "
-         "run.json, timeseries/ ("
+      << "/: table<N>.csv, cycles.csv, tables.md, run.json, timeseries/, and beside paper "
+         "values paper_eta.csv and claims.md ("
       << plan.configs.size() << " configurations, " << wall << " s)\n";
   o.plots.draw(o.out);
 }

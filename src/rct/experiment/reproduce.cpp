@@ -669,10 +669,11 @@ void write_reproduction(const std::filesystem::path& out, const ExperimentPlan& 
   std::vector<std::pair<std::string, std::string>> files;
   for (int t : tables)
     files.emplace_back("table" + std::to_string(t) + ".csv", table_csv(plan, outcomes, t, false));
-  files.emplace_back("paper_eta.csv", table_csv(plan, outcomes, 0, true));
+  if (has_paper_values(plan))
+    files.emplace_back("paper_eta.csv", table_csv(plan, outcomes, 0, true));
   files.emplace_back("cycles.csv", cycles_csv(plan, outcomes));
   files.emplace_back("tables.md", tables_md(plan, outcomes));
-  // The paper's claims are judged only beside the paper's values.
+  // The runs at the paper's eta and the paper's claims exist only beside the paper's values.
   if (has_paper_values(plan)) files.emplace_back("claims.md", claims_md(plan, outcomes));
   files.emplace_back("run.json", run_json(plan, outcomes, wall_s));
   for (std::size_t i = 0; i < plan.configs.size(); ++i) {

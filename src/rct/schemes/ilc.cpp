@@ -85,10 +85,7 @@ class IterativeLearning final : public Compensator {
   Eigen::MatrixXd applied_, next_;  // 3 x N: phi_a of every sample of the cycle
 };
 
-struct Ilc : Scheme {
-  int output_count() const override { return 0; }
-  void apply(const Eigen::VectorXd&, Compensation&) const override {}
-  void output_error(const JointVec&, const Gains&, OutputError, Eigen::VectorXd&) const override {}
+struct Ilc : NonNetworkScheme {
   std::unique_ptr<Compensator> make_compensator(const RunConfig& cfg,
                                                 const ComputedTorque&) const override {
     const long n = std::lround(cfg.task.period_s / cfg.sample_time_s);

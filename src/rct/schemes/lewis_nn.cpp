@@ -74,10 +74,7 @@ class LewisNetwork final : public Compensator {
   Eigen::VectorXd z_, sigma_, slope_, a_, b_;
 };
 
-struct LewisNn : Scheme {
-  int output_count() const override { return 0; }
-  void apply(const Eigen::VectorXd&, Compensation&) const override {}
-  void output_error(const JointVec&, const Gains&, OutputError, Eigen::VectorXd&) const override {}
+struct LewisNn : NonNetworkScheme {
   std::unique_ptr<Compensator> make_compensator(const RunConfig& cfg,
                                                 const ComputedTorque&) const override {
     return std::make_unique<LewisNetwork>(cfg.lewis);

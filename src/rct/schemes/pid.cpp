@@ -31,10 +31,7 @@ class IntegralAction final : public Compensator {
   JointVec z_ = JointVec::Zero();
 };
 
-struct Pid : Scheme {
-  int output_count() const override { return 0; }
-  void apply(const Eigen::VectorXd&, Compensation&) const override {}
-  void output_error(const JointVec&, const Gains&, OutputError, Eigen::VectorXd&) const override {}
+struct Pid : NonNetworkScheme {
   std::unique_ptr<Compensator> make_compensator(const RunConfig& cfg,
                                                 const ComputedTorque&) const override {
     return std::make_unique<IntegralAction>(cfg.pid.ki, cfg.pid.integral_limit_rad_s);

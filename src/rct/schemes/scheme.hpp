@@ -56,6 +56,15 @@ class Scheme {
   virtual std::optional<LearningGain> learning_gain() const;
 };
 
+/// A scheme without a network (integral action, adaptive laws, iterative learning, none): no
+/// outputs to map, so it only makes its Compensator (and names its learning gain, if any).
+class NonNetworkScheme : public Scheme {
+ public:
+  int output_count() const final { return 0; }
+  void apply(const Eigen::VectorXd&, Compensation&) const final {}
+  void output_error(const JointVec&, const Gains&, OutputError, Eigen::VectorXd&) const final {}
+};
+
 using SchemeRegistry = Registry<Scheme>;
 
 /// The registry of schemes (A, B, C, feedforward, uncompensated, and any a program adds).

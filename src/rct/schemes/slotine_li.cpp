@@ -38,10 +38,7 @@ void SlotineLiAdaptation::compensate(const SampleView& v, Compensation& c) {
 
 namespace {
 
-struct SlotineLi : Scheme {
-  int output_count() const override { return 0; }
-  void apply(const Eigen::VectorXd&, Compensation&) const override {}
-  void output_error(const JointVec&, const Gains&, OutputError, Eigen::VectorXd&) const override {}
+struct SlotineLi : NonNetworkScheme {
   std::unique_ptr<Compensator> make_compensator(const RunConfig& cfg,
                                                 const ComputedTorque& controller) const override {
     return std::make_unique<SlotineLiAdaptation>(controller, cfg.adaptive.gamma);
