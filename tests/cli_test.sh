@@ -83,6 +83,8 @@ bad config_missing "cannot read config file" "$rct" run --config "$tmp/none.toml
 ok tune_small "$rct" tune --scheme B --gains high --cycles 1 --set sim.measure_cycle=1 --global-evals 4 --local-evals 2 --trace "$tmp/trace.csv"
 grep -q "^best learning.eta=" "$tmp/out" && [ "$(wc -l <"$tmp/trace.csv")" -ge 5 ] || { echo "FAIL tune output"; fail=$((fail + 1)); }
 bad tune_no_network "has no learning gain" "$rct" tune --scheme uncompensated
+ok tune_pid "$rct" tune --scheme pid --gains high --cycles 1 --set sim.measure_cycle=1 --global-evals 3 --local-evals 1 --lo 2 --hi 3
+grep -q "^best pid.ki=" "$tmp/out" || { echo "FAIL tune pid output"; fail=$((fail + 1)); }
 bad tune_bad_objective "objective" "$rct" tune --scheme B --objective Eq
 bad reproduce_missing "cannot read experiment file" "$rct" reproduce --experiment "$tmp/none.toml" --out "$tmp/rep"
 printf '[[config]]\ntable = 1\ngains = "high"\nscheme = "Z"\n' >"$tmp/badplan.toml"

@@ -166,8 +166,59 @@ INSTANTIATE_TEST_SUITE_P(
         BadPlan{"bad_timeseries",
                 "[[config]]\ntable = 1\ngains = \"high\"\nscheme = \"A\"\ntimeseries = 1\n",
                 ".toml:5: config.timeseries: expected true or false"},
+        BadPlan{"bounds_unknown_key",
+                "[tuner.bounds]\n\"pid.nope\" = [0, 1]\n[[config]]\ntable=1\ngains=\"high\"\n"
+                "scheme=\"pid\"\n",
+                ".toml:2: tuner.bounds.pid.nope: not a parameter key"},
+        BadPlan{"bounds_not_a_pair",
+                "[tuner.bounds]\n\"pid.ki\" = 3\n[[config]]\ntable=1\ngains=\"high\"\n"
+                "scheme=\"pid\"\n",
+                ".toml:2: tuner.bounds.pid.ki: expected [log10 lower, log10 upper]"},
+        BadPlan{"bounds_reversed",
+                "[tuner.bounds]\n\"pid.ki\" = [3, 1]\n[[config]]\ntable=1\ngains=\"high\"\n"
+                "scheme=\"pid\"\n",
+                "tuner bounds of 'pid.ki'"},
+        BadPlan{"bad_title", "title = 3\n[[config]]\ntable=1\ngains=\"high\"\nscheme=\"A\"\n",
+                ".toml:1: title: expected a string"},
+        BadPlan{"bad_titles_key",
+                "[titles]\nfirst = \"x\"\n[[config]]\ntable=1\ngains=\"high\"\nscheme=\"A\"\n",
+                ".toml:2: titles.first: expected a table number >= 1 as the key"},
         BadPlan{"syntax", "[[config]\n", ".toml:1: "}),
     [](const ::testing::TestParamInfo<BadPlan>& i) { return std::string(i.param.name); });
+
+// "Tune eta" generalised: each scheme's gain, its interval, [tuner.bounds] over it, and a tuned
+// value written back to the key (every joint of a three-vector key).
+TEST(LearningGain, EachSchemeTunesItsOwnGainInItsOwnInterval) {
+  TunerParams p;
+  const auto eta = scheme_learning_gain("B"), ki = scheme_learning_gain("pid");
+  ASSERT_TRUE(eta && ki);
+  EXPECT_EQ(eta->key, "learning.eta");
+  EXPECT_EQ(ki->key, "pid.ki");
+  EXPECT_FALSE(scheme_learning_gain("uncompensated"));
+  EXPECT_EQ(search_interval(p, *eta).lo, p.log10_lo);
+  EXPECT_EQ(search_interval(p, *ki).hi, 4.5);
+  p.bounds["pid.ki"] = {1.0, 2.0};
+  EXPECT_EQ(search_interval(p, *ki).lo, 1.0);
+  EXPECT_EQ(search_interval(p, *ki).hi, 2.0);
+  EXPECT_EQ(search_interval(p, *eta).hi, p.log10_hi);  // bounds of another key leave eta's
+
+  RunConfig cfg;
+  cfg.scheme = "pid";
+  cfg.cycles = cfg.measure_cycle = 1;
+  p.global_evals = 5;
+  p.local_evals = 3;
+  const TuneResult t = tune_config(cfg, p);
+  ASSERT_TRUE(t.found);
+  for (const TuneEvaluation& e : t.trace) {
+    EXPECT_GE(std::log10(e.value), 1.0 - 1e-12);
+    EXPECT_LE(std::log10(e.value), 2.0 + 1e-12);
+  }
+  apply_tuned(cfg, t, p);
+  EXPECT_EQ(cfg.pid.ki, JointVec::Constant(t.best.value));
+  EXPECT_EQ(gain_value(cfg, *ki), t.best.value);
+  RunConfig none;
+  EXPECT_THROW(tune_config(none, p), std::invalid_argument);  // uncompensated: nothing to tune
+}
 
 TEST(ExperimentPlan, PaperFileDeclaresTheThreeTablesWithThePapersValues) {
   const ExperimentPlan plan =
