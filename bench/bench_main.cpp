@@ -12,6 +12,7 @@
 #include "rct/experiment/parameters.hpp"
 #include "rct/experiment/reproduce.hpp"
 #include "rct/experiment/tuning.hpp"
+#include "rct/robot/arm_regressor.hpp"
 #include "rct/robot/chain_dynamics.hpp"
 #include "rct/robot/dynamics.hpp"
 #include "rct/robot/puma560.hpp"
@@ -82,6 +83,18 @@ void BM_Rhs_ClosedForm(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(dyn.forward(kQ, kQd, kTau));
 }
 BENCHMARK(BM_Rhs_ClosedForm);
+
+// The Slotine–Li regressor Y(q, qd, qd_r, qdd_r): 3 x 42, three Newton–Euler passes of unit
+// parameters (what the slotine_li scheme evaluates once per sample).
+void BM_ArmRegressor(benchmark::State& state) {
+  const rct::ArmRegressor reg(rct::puma560());
+  rct::ArmRegressorMatrix y;
+  for (auto _ : state) {
+    reg.evaluate(kQ, kQd, kQd, kQd, y);
+    benchmark::DoNotOptimize(y);
+  }
+}
+BENCHMARK(BM_ArmRegressor);
 
 // --- network --------------------------------------------------------------------------------
 
@@ -228,6 +241,22 @@ void BM_FullRunStep(benchmark::State& state) {
   full_run(state, cfg);
 }
 BENCHMARK(BM_FullRunStep)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
+
+// One 8-s run (two cycles, defaults) of every scheme at a gain where it learns: the per-sample
+// cost of each compensator on top of the plant.
+void BM_FullRunScheme(benchmark::State& state) {
+  static const char* const schemes[][3] = {
+      {"uncompensated", "", ""},          {"B", "learning.eta", "1e-3"},
+      {"pid", "pid.ki", "1e4"},           {"slotine_li", "adaptive.gamma", "1e4"},
+      {"lewis_nn", "lewis.gain", "1000"}, {"ilc", "ilc.gain", "1"}};
+  const auto& s = schemes[state.range(0)];
+  rct::RunConfig cfg;
+  cfg.scheme = s[0];
+  if (*s[1]) rct::set_parameter(cfg, s[1], s[2]);
+  state.SetLabel(s[0]);
+  full_run(state, cfg);
+}
+BENCHMARK(BM_FullRunScheme)->DenseRange(0, 5)->Unit(benchmark::kMillisecond);
 
 // --- whole jobs -----------------------------------------------------------------------------
 
