@@ -40,11 +40,10 @@ void reproduce(const ReproduceCommand& o) {
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   write_reproduction(o.out, plan, outcomes, wall);
-  std::cout
-      << "wrote " << o.out
-      << "/: table<N>.csv, cycles.csv, tables.md, run.json, timeseries/, and beside paper "
-         "values paper_eta.csv and claims.md ("
-      << plan.configs.size() << " configurations, " << wall << " s)\n";
+  std::cout << "wrote " << o.out
+            << "/: table<N>.csv, cycles.csv, tables.md, run.json, timeseries/, and beside paper "
+               "values paper_eta.csv and claims.md ("
+            << plan.configs.size() << " configurations, " << wall << " s)\n";
   o.plots.draw(o.out);
 }
 }  // namespace
