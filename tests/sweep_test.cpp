@@ -92,6 +92,23 @@ TEST(SweepPlan, TunerSettingsArePartOfATunedRunsId) {
   EXPECT_NE(a.runs[0].id, b.runs[0].id);
 }
 
+// "tuned" tunes a baseline's own gain: its id ignores that gain's value and hashes its interval.
+TEST(SweepPlan, ATunedBaselineTunesItsOwnGain) {
+  const SweepPlan a = parse("[base]\nscheme = \"pid\"\n\"learning.eta\" = \"tuned\"\n");
+  const SweepPlan b =
+      parse("[base]\nscheme = \"pid\"\n\"learning.eta\" = \"tuned\"\n\"pid.ki\" = 50\n");
+  const SweepPlan c = parse(
+      "[base]\nscheme = \"pid\"\n\"learning.eta\" = \"tuned\"\n[tuner.bounds]\n\"pid.ki\" = [1, "
+      "3]\n");
+  const SweepPlan fixed = parse("[base]\nscheme = \"pid\"\n");
+  ASSERT_EQ(a.runs.size(), 1u);
+  EXPECT_TRUE(a.runs[0].tuned);
+  EXPECT_FALSE(fixed.runs[0].tuned);
+  EXPECT_EQ(a.runs[0].id, b.runs[0].id);
+  EXPECT_NE(a.runs[0].id, c.runs[0].id);
+  EXPECT_NE(a.runs[0].id, fixed.runs[0].id);
+}
+
 TEST(SweepPlan, ShardsCoverEveryIdExactlyOnce) {
   const SweepPlan p =
       parse("[axes]\nscheme = [\"A\", \"B\", \"C\"]\n\"network.seed\" = { from = 1, to = 20 }\n");
