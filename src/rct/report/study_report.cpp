@@ -97,22 +97,32 @@ StudySummary summarise(const StudyData& d) {
                     status_col = c.of("status", d.name), tuned_col = c.of("eta_tuned", d.name),
                     scheme_col = c.of("scheme", d.name), signal_col = c.of("signal", d.name);
 
-  // Whether a scheme has a network, asked of the registry once per name (a name it does not
-  // know, from a newer rct, counts as none).
-  std::map<std::string, bool> network_of;
-  const auto has_network = [&network_of](const std::string& scheme) {
-    auto it = network_of.find(scheme);
-    if (it == network_of.end())
-      it = network_of.emplace(scheme, schemes().contains(scheme) && scheme_has_network(scheme))
-               .first;
+  // Whether a scheme has a network and the key of its learning gain, asked of the registry once
+  // per name (a name it does not know, from a newer rct, counts as neither).
+  struct SchemeFacts {
+    bool network = false;
+    std::string gain_key;
+  };
+  std::map<std::string, SchemeFacts> facts_of;
+  const auto facts = [&facts_of](const std::string& scheme) -> const SchemeFacts& {
+    auto it = facts_of.find(scheme);
+    if (it == facts_of.end()) {
+      SchemeFacts f;
+      if (schemes().contains(scheme)) {
+        f.network = scheme_has_network(scheme);
+        if (const auto g = scheme_learning_gain(scheme)) f.gain_key = g->key;
+      }
+      it = facts_of.emplace(scheme, f).first;
+    }
     return it->second;
   };
+  const auto has_network = [&facts](const std::string& scheme) { return facts(scheme).network; };
 
-  // A run's value of a key as the report sees it: a tuned eta is "tuned"; the network keys of a
-  // scheme without network are "—" (they do not apply).
+  // A run's value of a key as the report sees it: a tuned learning gain (eta, or a baseline's
+  // own) is "tuned"; the network keys of a scheme without network are "—" (they do not apply).
   const auto level = [&](const std::vector<std::string>& r, const std::string& key) {
     const std::string v = r[c.of(key, d.name)];
-    if (key == "learning.eta" && r[tuned_col] == "true") return std::string("tuned");
+    if (r[tuned_col] == "true" && key == facts(r[scheme_col]).gain_key) return std::string("tuned");
     if ((key == "signal" || key.rfind("learning.", 0) == 0 || key.rfind("network.", 0) == 0) &&
         !has_network(r[scheme_col]))
       return std::string("—");
