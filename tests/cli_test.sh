@@ -51,9 +51,11 @@ bad model_bad_format "format" "$rct" model --q 0,0,0 --format xml
 bad unknown_command "" "$rct" frobnicate
 
 ok list "$rct" list
-for name in A B C feedforward uncompensated v vPD vP; do
+for name in A B C feedforward uncompensated pid slotine_li lewis_nn ilc v vPD vP; do
   grep -Eq "^(scheme|signal) +$name " "$tmp/out" || { echo "FAIL list lacks $name"; fail=$((fail + 1)); }
 done
+grep -Eq "^scheme +pid .*; tunes pid.ki$" "$tmp/out" && grep -Eq "^scheme +B .*; tunes learning.eta$" "$tmp/out" &&
+  ! grep -Eq "^scheme +uncompensated .*tunes" "$tmp/out" || { echo "FAIL list's tuned gains"; fail=$((fail + 1)); }
 ok params "$rct" params
 
 # rct run: a result row, a time series, and divergence as a result.

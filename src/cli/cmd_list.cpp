@@ -2,20 +2,28 @@
 #include <algorithm>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 
 #include "cli/commands.hpp"
 #include "rct/experiment/config_file.hpp"
 #include "rct/experiment/parameters.hpp"
 #include "rct/io/csv_text.hpp"
+#include "rct/schemes/scheme.hpp"
 #include "rct/signals/training_signal.hpp"
 
 namespace rct::cli {
 
 void add_list_command(CLI::App& app) {
-  CLI::App* cmd = app.add_subcommand("list", "List the registered schemes and training signals");
+  CLI::App* cmd = app.add_subcommand(
+      "list",
+      "List the registered schemes (with the learning gain eta = \"tuned\" tunes) and training "
+      "signals");
   cmd->callback([] {
-    for (const auto* e : schemes().entries())
-      std::cout << "scheme  " << std::left << std::setw(14) << e->name << e->description << "\n";
+    for (const auto* e : schemes().entries()) {
+      const std::optional<LearningGain> g = schemes().make(e->name)->learning_gain();
+      std::cout << "scheme  " << std::left << std::setw(14) << e->name << e->description
+                << (g ? "; tunes " + g->key : std::string()) << "\n";
+    }
     for (const auto* e : training_signals().entries())
       std::cout << "signal  " << std::left << std::setw(14) << e->name << e->description << "\n";
   });
