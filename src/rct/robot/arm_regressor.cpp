@@ -4,6 +4,8 @@
 #include <cmath>
 #include <string>
 
+#include "rct/robot/dynamics.hpp"
+
 namespace rct {
 
 namespace {
@@ -21,10 +23,14 @@ Mat3 inertia_basis(int e) {
   return b;
 }
 
+// The six unit inertias of each link (inertia_basis) in the base frame: they depend on q only, so
+// the three passes of one evaluation share them.
+using RotatedBasis = std::array<std::array<Mat3, 6>, kJoints>;
+
 // Adds to y's link columns the joint torques that each unit inertial parameter produces at joint
 // velocities qd and accelerations qdd, with `gravity` (zero or the arm's), times `scale`.
-void add_link_columns(const ChainDynamics<kJoints>::State& s, const JointVec& qd,
-                      const JointVec& qdd, const Vec3& gravity, double scale,
+void add_link_columns(const ChainDynamics<kJoints>::State& s, const RotatedBasis& basis,
+                      const JointVec& qd, const JointVec& qdd, const Vec3& gravity, double scale,
                       ArmRegressorMatrix& y) {
   Vec3 w = Vec3::Zero(), wd = Vec3::Zero(), acc = -gravity;  // of frame i + 1's origin
   for (int i = 0; i < kJoints; ++i) {
@@ -44,7 +50,7 @@ void add_link_columns(const ChainDynamics<kJoints>::State& s, const JointVec& qd
         f = wd.cross(h) + w.cross(w.cross(h));
         n = h.cross(acc);
       } else {  // inertia about p
-        const Mat3 io = s.rot[i] * inertia_basis(j - 4) * s.rot[i].transpose();
+        const Mat3& io = basis[i][j - 4];
         f.setZero();
         n = io * wd + w.cross(io * w);
       }
@@ -65,13 +71,13 @@ ArmParameters arm_parameters(const Chain3& arm) {
     t.segment<kPerLink>(i * kPerLink) << l.mass_kg, h[0], h[1], h[2], io(0, 0), io(0, 1), io(0, 2),
         io(1, 1), io(1, 2), io(2, 2);
     const double g = std::abs(l.gear_ratio);
-    if (arm.include_motor_inertia) t[kRotor + i] = l.motor_inertia_kgm2 * g * g;
     if (arm.include_friction) {
       t[kViscous + i] = l.viscous_motor * g * g;
       t[kCoulombPos + i] = g * l.coulomb_pos_motor;
       t[kCoulombNeg + i] = g * l.coulomb_neg_motor;
     }
   }
+  t.segment<kJoints>(kRotor) = rotor_inertia(arm);
   return t;
 }
 
@@ -88,10 +94,13 @@ void ArmRegressor::evaluate(const JointVec& q, const JointVec& qd, const JointVe
   y.setZero();
   const ChainDynamics<kJoints>::State s = rne_.state(q);
   const Chain3& arm = rne_.chain();
+  RotatedBasis basis;
+  for (int i = 0; i < kJoints; ++i)
+    for (int e = 0; e < 6; ++e) basis[i][e] = s.rot[i] * inertia_basis(e) * s.rot[i].transpose();
   const JointVec zero = JointVec::Zero();
-  add_link_columns(s, zero, qdd_r, arm.gravity_mps2, 1.0, y);
-  add_link_columns(s, qd + qd_r, zero, Vec3::Zero(), 0.25, y);
-  add_link_columns(s, qd - qd_r, zero, Vec3::Zero(), -0.25, y);
+  add_link_columns(s, basis, zero, qdd_r, arm.gravity_mps2, 1.0, y);
+  add_link_columns(s, basis, qd + qd_r, zero, Vec3::Zero(), 0.25, y);
+  add_link_columns(s, basis, qd - qd_r, zero, Vec3::Zero(), -0.25, y);
   for (int i = 0; i < kJoints; ++i) {
     y(i, kRotor + i) = qdd_r[i];
     y(i, kViscous + i) = qd[i];

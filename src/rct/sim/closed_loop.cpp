@@ -103,9 +103,10 @@ RunResult run_closed_loop(const RunConfig& cfg, SampleObserver* observer) {
     const bool measured = k > window_begin && k <= window_end;
     const Vec3 x = measured || observer ? end_point(plant_model, q)
                                         : Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
-    if (k > 0) result.cycle_position[std::size_t((k - 1) / n_cycle)].add(e_true.norm());
+    const double e_norm = e_true.norm();
+    if (k > 0) result.cycle_position[std::size_t((k - 1) / n_cycle)].add(e_norm);
     if (measured) {
-      result.metrics.position.add(e_true.norm());
+      result.metrics.position.add(e_norm);
       result.metrics.velocity.add(ed_true.norm());
       result.metrics.cartesian.add((x_d - x).norm());
     }
