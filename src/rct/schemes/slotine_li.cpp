@@ -29,11 +29,10 @@ void SlotineLiAdaptation::compensate(const SampleView& v, Compensation& c) {
   const JointVec s = v.err.ed + lambda.cwiseProduct(v.err.e);
   regressor_.evaluate(v.q, v.qd, qd_r, qdd_r, y_);
   theta_.noalias() += (v.T * gamma_) * (y_.transpose() * s);
-  JointMat d;
-  JointVec h;
-  controller_.dynamics().mass_and_bias(v.q, v.qd, d, h);
-  const JointVec tau = y_ * theta_ + d * v.gains.kd.cwiseProduct(s);
-  c.phi_tau = tau - controller_.torque(v.q, v.qd, v.ref, Compensation{});
+  // The plain law is Dhat u + hhat + fhat with u = qdd_d + K_D s (K_D s = K_D edot + K_P e), so
+  // its torque minus ours, Y theta_hat + Dhat K_D s, leaves one inverse-dynamics evaluation:
+  // phi_tau = Y theta_hat - (Dhat qdd_d + hhat + fhat).
+  c.phi_tau = y_ * theta_ - controller_.dynamics().inverse(v.q, v.qd, v.ref.qdd);
 }
 
 namespace {
