@@ -17,7 +17,7 @@
 namespace rct {
 
 SlotineLiAdaptation::SlotineLiAdaptation(const ComputedTorque& controller, double gamma)
-    : controller_(controller),
+    : nominal_(controller.dynamics()),
       regressor_(controller.model()),
       theta_(arm_parameters(controller.model())),
       gamma_(gamma) {}
@@ -32,7 +32,7 @@ void SlotineLiAdaptation::compensate(const SampleView& v, Compensation& c) {
   // The plain law is Dhat u + hhat + fhat with u = qdd_d + K_D s (K_D s = K_D edot + K_P e), so
   // its torque minus ours, Y theta_hat + Dhat K_D s, leaves one inverse-dynamics evaluation:
   // phi_tau = Y theta_hat - (Dhat qdd_d + hhat + fhat).
-  c.phi_tau = y_ * theta_ - controller_.dynamics().inverse(v.q, v.qd, v.ref.qdd);
+  c.phi_tau = y_ * theta_ - nominal_.inverse(v.q, v.qd, v.ref.qdd);
 }
 
 namespace {

@@ -21,7 +21,7 @@ class SlotineLiAdaptation final : public Compensator {
   const ArmParameters& estimate() const { return theta_; }
 
  private:
-  ComputedTorque controller_;
+  ArmDynamics nominal_;  // the controller's nominal model
   ArmRegressor regressor_;
   ArmParameters theta_;
   double gamma_;
