@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# The calibrated reading of the paper, end to end (about 10 minutes on 2 cores):
+# The calibrated reading of the paper, end to end (about 30 minutes on 2 cores):
 #   1. the plant's open choices fitted to the uncompensated rows    -> results/calibration/plant
 #   2. the learning setup fitted to Table 1's network rows           -> results/calibration/network
 #      and experiments/paper-calibrated.toml
+#   2b. the same with the network rows' E_v fitted too (evidence only) -> results/calibration/network-with-ev
 #   3. rct reproduce on the calibrated experiment (Tables 2-3 predicted) -> results/calibrated
 # Usage: experiments/run-calibration.sh [--quick] [RCT]   (RCT defaults to build/release/rct)
 # --quick runs the files' [quick] variants into build/calibration-quick/ (stage 2 still starts from
@@ -23,5 +24,7 @@ jobs=$(nproc)
 "$rct" calibrate experiments/calibrate-plant.toml "${quick[@]}" --out "$out/calibration/plant" --jobs "$jobs"
 "$rct" calibrate experiments/calibrate-network.toml "${quick[@]}" --out "$out/calibration/network" \
   --experiment-out "$calibrated" --jobs "$jobs"
+"$rct" calibrate experiments/calibrate-network-with-ev.toml "${quick[@]}" \
+  --out "$out/calibration/network-with-ev" --jobs "$jobs"
 [ "${#quick[@]}" -eq 0 ] || exit 0  # a quick reproduction would be the full one: skip it
 "$rct" reproduce --experiment "$calibrated" --out "$out/calibrated" --jobs "$jobs"

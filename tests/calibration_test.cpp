@@ -8,10 +8,12 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <random>
 
 #include "rct/calibrate/calibration_output.hpp"
 #include "rct/experiment/tuning.hpp"
 #include "rct/io/atomic_file.hpp"
+#include "rct/io/number_text.hpp"
 
 namespace rct {
 namespace {
@@ -158,6 +160,286 @@ profile_points = 4
   EXPECT_GT(coulomb.rise, 0.1);
 }
 
+// The plant stage's six free parameters at once, at five random interior truths: the targets are
+// a richer experiment than the paper's two uncompensated rows (three gain sets, three periods, a
+// row whose nominal model has the friction), so the truth is identifiable and must be found:
+// objective <= 1e-3, the sampling time exact and alone within the threshold, every parameter
+// pinned down with its profile interval holding the truth, the Jacobian of full rank.
+const char* kPlantExperiment = R"(paper_values = "values.csv"
+[base]
+"integrator.method" = "euler"
+"integrator.substeps" = 1
+"task.period_s" = 2.0
+"sim.cycles" = 1
+"sim.measure_cycle" = 1
+[[config]]
+table = 1
+gains = "high"
+scheme = "uncompensated"
+[[config]]
+table = 2
+gains = "low"
+scheme = "uncompensated"
+[[config]]
+table = 4
+gains = "high"
+scheme = "uncompensated"
+set = { "gains.kp" = 100.0, "gains.kd" = 20.0 }
+[[config]]
+table = 5
+gains = "high"
+scheme = "uncompensated"
+set = { "task.period_s" = 1.0 }
+[[config]]
+table = 6
+gains = "high"
+scheme = "uncompensated"
+set = { "model_error.friction_modelled" = true }
+[[config]]
+table = 7
+gains = "high"
+scheme = "uncompensated"
+set = { "task.period_s" = 8.0 }
+)";
+
+const char* kPlantFree = R"(
+[free]
+"sim.sample_time_s" = { values = [2e-3, 4e-3, 5e-3] }
+"model.coulomb_scale" = { lo = 0.1, hi = 10.0, scale = "log" }
+"model.viscous_scale" = { lo = 0.1, hi = 10.0, scale = "log" }
+"model.friction_smoothing_rad_s" = { lo = 1e-3, hi = 0.1, scale = "log" }
+"model_error.mass_scale" = { lo = 0.5, hi = 1.5 }
+"model_error.inertia_scale" = { lo = 0.5, hi = 1.5 }
+[search]
+global_evals = 60
+local_algorithm = "levenberg_marquardt"
+local_evals = 300
+local_starts = 2
+profile_points = 5
+profile_evals = 120
+# The targets are exact, so the fit can be asked for a finer resolution than the 0.05 decades
+# meant for the paper's values: 0.005 (1.2%). At 0.05 the nominal inertia scale and the friction
+# smoothing are (rightly) reported unseen: across their whole ranges they move these cells by
+# 0.01-0.03 decades.
+identified_rise = 0.005
+)";
+
+TEST(Calibration, RecoversAllSixPlantParametersAtRandomInteriorTruths) {
+  std::mt19937 rng(2026);
+  std::uniform_real_distribution<double> interior(0.2, 0.8);
+  for (int trial = 0; trial < 5; ++trial) {
+    const Files f("six_" + std::to_string(trial));
+    const fs::path exp = f.write("experiment.toml", kPlantExperiment);
+    // Placeholder values, to read the free parameters' ranges; the truth's replace them.
+    f.write("values.csv",
+            "table,gains,KD,KP,scheme,signal,eta,alpha,Ep_rad,Ev_rad_s,Ec_m\n"
+            "1,high,,,uncompensated,,,,1,1,1\n2,low,,,uncompensated,,,,1,1,1\n"
+            "4,high,,,uncompensated,,,,1,1,1\n5,high,,,uncompensated,,,,1,1,1\n"
+            "6,high,,,uncompensated,,,,1,1,1\n7,high,,,uncompensated,,,,1,1,1\n");
+    std::string targets;
+    for (const char* t : {"1/high", "2/low", "4/high", "5/high", "6/high", "7/high"}) {
+      const std::string row(t);
+      targets += "[[target]]\ntable = " + row.substr(0, 1) + "\ngains = \"" + row.substr(2) +
+                 "\"\nscheme = \"uncompensated\"\n";
+    }
+    const fs::path file =
+        f.write("calibrate.toml", "experiment = \"experiment.toml\"\n" + targets + kPlantFree);
+    CalibrationSpec spec = load_calibration(file, false);
+    ASSERT_EQ(spec.free.size(), 6u);
+    // The truth: the sampling time drawn from its choices, the others inside their ranges.
+    std::vector<Assignment> truth;
+    std::map<std::string, double> value;
+    for (const FreeParameter& p : spec.free) {
+      std::string v;
+      if (p.discrete) {
+        v = p.values[std::size_t(rng() % p.values.size())];
+      } else {
+        const double x = p.to_axis(p.lo) + interior(rng) * (p.to_axis(p.hi) - p.to_axis(p.lo));
+        v = format_double(p.from_axis(x));
+      }
+      value[p.key] = parse_finite(v);
+      truth.push_back({p.key, v, "truth"});
+    }
+    f.write("values.csv", synthetic_values(exp, truth));
+    spec = load_calibration(file, false);
+    const CalibrationResult r = calibrate(spec, 2, nullptr);
+    std::string said;
+    for (const Assignment& a : truth) said += a.key + "=" + a.value + " ";
+    EXPECT_LE(r.best.objective, 1e-3) << said;
+    EXPECT_EQ(r.identifiability.rank, 5) << said;
+    for (const Profile& p : r.profiles) {
+      const FreeParameter& fp = spec.free[p.parameter];
+      const double fitted = parse_finite(r.best.values[p.parameter]);
+      EXPECT_TRUE(p.identified) << said << fp.key << " rise " << p.rise;
+      if (fp.discrete) {
+        EXPECT_EQ(fitted, value[fp.key]) << said;
+        EXPECT_EQ(p.band_lo, p.band_hi) << said << "another sampling time is as good";
+      } else {
+        EXPECT_LE(parse_finite(p.band_lo), value[fp.key]) << said << fp.key;
+        EXPECT_GE(parse_finite(p.band_hi), value[fp.key]) << said << fp.key;
+        EXPECT_NEAR(fp.to_axis(fitted), fp.to_axis(value[fp.key]),
+                    0.05 * (fp.to_axis(fp.hi) - fp.to_axis(fp.lo)))
+            << said << fp.key;
+      }
+    }
+  }
+}
+
+// One cell fitted by two parameters that both raise it: a ridge of exact fits. The Jacobian names
+// the pair as trading off, and the true profiles (the other re-optimised at every point) stay
+// flat, so neither is reported pinned down.
+TEST(Calibration, AnUnidentifiablePairIsReportedByTheProfilesAndTheJacobian) {
+  const Files f("pair");
+  const fs::path exp = f.write("experiment.toml", kExperiment);
+  f.write("values.csv", "table,gains,KD,KP,scheme,signal,eta,alpha,Ep_rad,Ev_rad_s,Ec_m\n");
+  f.write("values.csv", synthetic_values(exp, {{"model.coulomb_scale", "1", "truth"},
+                                               {"model.viscous_scale", "1", "truth"}}));
+  const fs::path file = f.write("calibrate.toml", R"(experiment = "experiment.toml"
+[[target]]
+table = 1
+gains = "high"
+scheme = "uncompensated"
+measures = ["Ep"]
+[free]
+"model.coulomb_scale" = { lo = 0.9, hi = 1.1, scale = "log" }
+"model.viscous_scale" = { lo = 0.65, hi = 1.5, scale = "log" }
+[search]
+global_evals = 20
+local_algorithm = "levenberg_marquardt"
+local_evals = 60
+profile_points = 5
+profile_evals = 40
+)");
+  const CalibrationSpec spec = load_calibration(file, false);
+  const CalibrationResult r = calibrate(spec, 2, nullptr);
+  EXPECT_LT(r.best.objective, 1e-4);
+  for (const Profile& p : r.profiles) {
+    EXPECT_FALSE(p.identified) << spec.free[p.parameter].key << " rise " << p.rise;
+    EXPECT_LT(p.rise, spec.search.identified_rise) << spec.free[p.parameter].key;
+  }
+  ASSERT_EQ(r.identifiability.singular_values.size(), 2u);
+  EXPECT_GT(r.identifiability.singular_values[0], 0.05);
+  EXPECT_EQ(r.identifiability.rank, 1);
+  ASSERT_EQ(r.identifiability.unseen.size(), 1u);
+  const std::string& words = r.identifiability.unseen[0].text;
+  EXPECT_NE(words.find(" trade off ("), std::string::npos) << words;
+  EXPECT_NE(words.find("`model.coulomb_scale`"), std::string::npos) << words;
+  EXPECT_NE(words.find("`model.viscous_scale`"), std::string::npos) << words;
+  // The profiles follow the ridge: at a profile's ends the other parameter moved to compensate.
+  for (const Profile& p : r.profiles) {
+    const std::size_t other = 1 - p.parameter;
+    bool moved = false;
+    for (const CalibrationPoint& e : r.evaluations)
+      moved = moved ||
+              (e.phase == "profile" && e.values[p.parameter] == p.values.front() &&
+               std::abs(parse_finite(e.values[other]) - parse_finite(r.best.values[other])) > 0.02);
+    EXPECT_TRUE(moved) << spec.free[p.parameter].key;
+  }
+  // Fewer target cells than free parameters: residuals.md warns.
+  write_calibration(f.dir / "out", spec, r, 0.0, std::nullopt);
+  const std::string md = read_text_file(f.dir / "out" / "residuals.md").value_or("");
+  EXPECT_NE(md.find("**Warning: 2 free parameters for 1 target cells**"), std::string::npos);
+  EXPECT_NE(md.find("trade off"), std::string::npos);
+}
+
+// A network stage: the sensing choice (discrete) and the Coulomb scale free, network rows over two
+// seeds. The targets are the seeds' median (in log10, as the fit takes it) at a known truth, so
+// the objective there is 0; the fit must find the velocity estimate and the scale, measure a
+// non-zero seed noise, report each network cell's seed IQR, and not depend on the job count.
+TEST(Calibration, ANetworkStageWithSeedsRecoversTheSensingChoice) {
+  const Files f("seeds");
+  const fs::path exp = f.write("experiment.toml", R"(paper_values = "values.csv"
+[base]
+"integrator.method" = "rk4"
+"integrator.substeps" = 1
+"task.period_s" = 2.0
+"sim.cycles" = 1
+"sim.measure_cycle" = 1
+[[config]]
+table = 1
+gains = "high"
+scheme = "B"
+signal = "v"
+eta = 1e-4
+[[config]]
+table = 1
+gains = "high"
+scheme = "uncompensated"
+)");
+  const std::vector<Assignment> truth = {{"sensing.velocity", "difference", "truth"},
+                                         {"model.coulomb_scale", "0.7", "truth"}};
+  std::string values = "table,gains,KD,KP,scheme,signal,eta,alpha,Ep_rad,Ev_rad_s,Ec_m\n";
+  f.write("values.csv", values);
+  for (const TableConfig& c : load_plan(exp, truth).configs) {
+    double lg[3] = {0, 0, 0};
+    const int seeds = c.network ? 2 : 1;
+    for (int k = 0; k < seeds; ++k) {
+      RunConfig cfg = c.config;
+      cfg.network.seed += unsigned(k);
+      const RunResult r = run_closed_loop(cfg);
+      ASSERT_FALSE(r.diverged);
+      const char* m[3] = {"Ep", "Ev", "Ec"};
+      for (int j = 0; j < 3; ++j) lg[j] += std::log10(measure(cfg, r, m[j])) / seeds;
+    }
+    values += std::to_string(c.table) + "," + c.gains + ",,," + c.scheme + "," +
+              (c.network ? c.signal + "," + format_double(c.config.eta) : std::string(",")) + ",," +
+              format_double(std::pow(10.0, lg[0])) + "," + format_double(std::pow(10.0, lg[1])) +
+              "," + format_double(std::pow(10.0, lg[2])) + "\n";
+  }
+  f.write("values.csv", values);
+  const fs::path file = f.write("calibrate.toml", R"(experiment = "experiment.toml"
+seeds = 2
+[[target]]
+table = 1
+gains = "high"
+scheme = "B"
+signal = "v"
+[[target]]
+table = 1
+gains = "high"
+scheme = "uncompensated"
+[free]
+"sensing.velocity" = { values = ["exact", "difference", "filtered"] }
+"model.coulomb_scale" = { lo = 0.3, hi = 3.0, scale = "log" }
+[search]
+global_evals = 12
+local_algorithm = "levenberg_marquardt"
+local_evals = 40
+local_starts = 2
+profile_points = 4
+profile_evals = 1
+)");
+  const CalibrationSpec spec = load_calibration(file, false);
+  EXPECT_EQ(spec.seeds, 2);
+  const CalibrationResult r = calibrate(spec, 2, nullptr);
+  ASSERT_EQ(spec.free[1].key, "sensing.velocity");  // [free] keys come sorted
+  EXPECT_EQ(r.best.values[1], "difference");
+  EXPECT_NEAR(parse_finite(r.best.values[0]), 0.7, 0.7 * 0.01);
+  EXPECT_LT(r.best.objective, 1e-3);
+  // Two seeds of a learning network differ: the per-seed objectives spread, the network cells too.
+  ASSERT_EQ(r.best.seed_objectives.size(), 2u);
+  EXPECT_GT(r.seed_noise, 0.0);
+  EXPECT_EQ(r.threshold, std::max(spec.search.identified_rise, r.seed_noise));
+  ASSERT_EQ(r.targets_after.size(), 2u);
+  EXPECT_EQ(r.targets_after[0].seeds, 2);
+  EXPECT_GT(r.targets_after[0].ep_iqr, 0.0);
+  EXPECT_EQ(r.targets_after[1].seeds, 1);  // no network: run once
+  EXPECT_EQ(r.targets_after[1].ep_iqr, 0.0);
+  EXPECT_TRUE(r.profiles[1].identified);  // the velocity estimate changes every cell
+  // The files carry the seeds and do not depend on the job count.
+  const CalibrationResult r1 = calibrate(spec, 1, nullptr);
+  write_calibration(f.dir / "two", spec, r, 0.0, std::nullopt);
+  write_calibration(f.dir / "one", spec, r1, 0.0, std::nullopt);
+  for (const char* name : {"fit.csv", "combinations.csv", "profile.csv", "identifiability.csv",
+                           "cells.csv", "residuals.md", "best.toml"})
+    EXPECT_EQ(read_text_file(f.dir / "one" / name), read_text_file(f.dir / "two" / name)) << name;
+  const std::string md = read_text_file(f.dir / "two" / "residuals.md").value_or("");
+  EXPECT_NE(md.find("- Seeds: network rows run at 2 network seeds"), std::string::npos);
+  EXPECT_NE(md.find("seed IQR after (decades)"), std::string::npos);
+  const std::string cells = read_text_file(f.dir / "two" / "cells.csv").value_or("");
+  EXPECT_NE(cells.find(",seeds,seed_iqr_before,seed_iqr_after,"), std::string::npos);
+}
+
 std::string read(const fs::path& p) { return read_text_file(p).value_or("<missing>"); }
 
 TEST(Calibration, FilesDoNotDependOnTheJobCountAndBestTomlReadsBack) {
@@ -267,6 +549,34 @@ INSTANTIATE_TEST_SUITE_P(
                 "[free]\n\"model.coulomb_scale\" = { lo = 1, hi = 2 }\n[search]\n"
                 "global_algorithm = \"LN_BOBYQA\"\n",
                 "search: global algorithm 'LN_BOBYQA'"},
+        BadCase{"seeds_zero",
+                "experiment = \"experiment.toml\"\nseeds = 0\n[[target]]\ntable = 1\n"
+                "gains = \"high\"\nscheme = \"uncompensated\"\n[free]\n"
+                "\"model.coulomb_scale\" = { lo = 1, hi = 2 }\n",
+                ":2: seeds: expected a whole number of network seeds from 1 to 1000"},
+        BadCase{"seeds_fraction",
+                "experiment = \"experiment.toml\"\nseeds = 2.5\n[[target]]\ntable = 1\n"
+                "gains = \"high\"\nscheme = \"uncompensated\"\n[free]\n"
+                "\"model.coulomb_scale\" = { lo = 1, hi = 2 }\n",
+                ":2: seeds: expected a whole number"},
+        BadCase{"local_starts",
+                "[free]\n\"model.coulomb_scale\" = { lo = 1, hi = 2 }\n[search]\n"
+                "local_starts = 0\n",
+                ":16: search.local_starts: expected at least 1"},
+        BadCase{"xtol",
+                "[free]\n\"model.coulomb_scale\" = { lo = 1, hi = 2 }\n[search]\nxtol = 2\n",
+                ":16: search.xtol: expected a fraction of the range in (0, 1)"},
+        BadCase{"ftol",
+                "[free]\n\"model.coulomb_scale\" = { lo = 1, hi = 2 }\n[search]\nftol = -1\n",
+                ":16: search.ftol: must be positive"},
+        BadCase{"profile_combinations",
+                "[free]\n\"model.coulomb_scale\" = { lo = 1, hi = 2 }\n[quick]\n"
+                "profile_combinations = 0\n",
+                ":16: quick.profile_combinations: expected at least 1"},
+        BadCase{"local_algorithm",
+                "[free]\n\"model.coulomb_scale\" = { lo = 1, hi = 2 }\n[search]\n"
+                "local_algorithm = \"levenberg\"\n",
+                "search: local algorithm 'levenberg'"},
         BadCase{"quick_free",
                 "[free]\n\"model.coulomb_scale\" = { lo = 1, hi = 2 }\n[quick]\nfree = [\"x\"]\n",
                 "quick.free: 'x' is not a [free] key"}),

@@ -50,7 +50,9 @@ void calibrate_command(const CalibrateCommand& o) {
             << " simulations, " << wall << " s)\n";
   for (std::size_t i = 0; i < spec.free.size(); ++i)
     std::cout << "  " << spec.free[i].key << " = " << result.best.values[i] << "\n";
-  std::cout << "wrote " << o.out << "/: fit.csv, profile.csv, cells.csv, residuals.md, best.toml"
+  std::cout << "wrote " << o.out
+            << "/: fit.csv, combinations.csv, profile.csv, identifiability.csv, cells.csv, "
+               "residuals.md, best.toml"
             << (experiment_out ? ", and " + o.experiment_out : "") << "\n";
   o.plots.draw(o.out);
 }

@@ -45,6 +45,24 @@ void read_search(const toml::table& t, const std::string& name, const std::strin
     } else if (key == "profile_points") {
       s.profile_points = count_of(node, at);
       if (s.profile_points < 2) throw ConfigError(at + ": expected at least 2");
+    } else if (key == "local_starts") {
+      s.local_starts = count_of(node, at);
+      if (s.local_starts < 1) throw ConfigError(at + ": expected at least 1");
+    } else if (key == "profile_evals") {
+      s.profile_evals = count_of(node, at);
+      if (s.profile_evals < 1) throw ConfigError(at + ": expected at least 1");
+    } else if (key == "profile_combinations") {
+      s.profile_combinations = count_of(node, at);
+      if (s.profile_combinations < 1) throw ConfigError(at + ": expected at least 1");
+    } else if (key == "start_separation" || key == "xtol" || key == "jacobian_step") {
+      const double v = number_of(node, at);
+      if (!(v > 0 && v < 1)) throw ConfigError(at + ": expected a fraction of the range in (0, 1)");
+      (key == "start_separation" ? s.start_separation
+       : key == "xtol"           ? s.xtol
+                                 : s.jacobian_step) = v;
+    } else if (key == "ftol") {
+      s.ftol = number_of(node, at);
+      if (s.ftol <= 0) throw ConfigError(at + ": must be positive");
     } else if (key == "profile_rounds") {
       s.profile_rounds = count_of(node, at);
       if (s.profile_rounds < 1) throw ConfigError(at + ": expected at least 1");
@@ -69,7 +87,7 @@ void read_search(const toml::table& t, const std::string& name, const std::strin
   // The tuner's validation of algorithm names and budgets, in the calibration's words.
   TunerParams probe;
   probe.global_algorithm = s.global_algorithm;
-  probe.local_algorithm = s.local_algorithm;
+  probe.local_algorithm = s.local_algorithm == kLeastSquares ? "LN_BOBYQA" : s.local_algorithm;
   probe.global_evals = s.global_evals;
   probe.local_evals = s.local_evals;
   try {
@@ -77,6 +95,8 @@ void read_search(const toml::table& t, const std::string& name, const std::strin
   } catch (const std::invalid_argument& e) {
     std::string why = e.what();
     if (why.rfind("tuner ", 0) == 0) why = why.substr(6);
+    if (why.find("local algorithm") != std::string::npos)
+      why += " (or \"" + std::string(kLeastSquares) + "\", Levenberg-Marquardt on the residuals)";
     throw ConfigError(line_of(name, t) + ": " + prefix + ": " + why);
   }
 }
@@ -104,8 +124,8 @@ CalibrationSpec load_calibration(const std::filesystem::path& file, bool quick) 
   const toml::table doc = parse_toml(*text, name);
   CalibrationSpec spec;
   spec.source = name;
-  static const std::set<std::string> known = {"experiment", "targets", "eta",  "target",
-                                              "free",       "search",  "quick"};
+  static const std::set<std::string> known = {"experiment", "targets", "eta",   "target",
+                                              "free",       "search",  "quick", "seeds"};
   for (const auto& [k, node] : doc)
     if (!known.count(std::string(k.str())))
       throw ConfigError(line_of(name, node) + ": unknown key '" + std::string(k.str()) + "'");
@@ -138,6 +158,14 @@ CalibrationSpec load_calibration(const std::filesystem::path& file, bool quick) 
     if (!s || (*s != "paper" && *s != "tuned"))
       throw ConfigError(line_of(name, *e) + ": eta: expected \"paper\" or \"tuned\"");
     spec.eta_tuned = *s == "tuned";
+  }
+
+  if (const toml::node* n = doc.get("seeds")) {
+    const auto v = n->value<double>();
+    if (!v || *v < 1 || *v != std::floor(*v) || *v > 1000)
+      throw ConfigError(line_of(name, *n) + ": seeds: expected a whole number of network seeds " +
+                        "from 1 to 1000");
+    spec.seeds = int(*v);
   }
 
   // Targets.

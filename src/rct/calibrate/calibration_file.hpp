@@ -32,21 +32,42 @@ struct FreeParameter {
   double from_axis(double x) const { return log_scale ? std::pow(10.0, x) : x; }
 };
 
-/// The search: per combination of discrete values, a global NLopt pass then a local polish over
-/// the continuous parameters (as the eta tuner); then a profile of the objective along each free
-/// parameter through the optimum.
+/// The search. Per combination of discrete values: a global NLopt pass over the continuous
+/// parameters, then a local refinement from each of its `local_starts` best distinct points
+/// (multi-start): each run of the local algorithm stops when its step falls below `xtol` of every
+/// range, and is restarted from its result until a restart improves the objective by less than
+/// `ftol`, with `local_evals` as a cap per start. Then a profile along each free
+/// parameter that re-optimises the others at every point, and the residuals' Jacobian there.
+/// The local algorithm name for Levenberg-Marquardt on the residuals (not an NLopt algorithm).
+extern const char* const kLeastSquares;
+
 struct CalibrationSearch {
   std::string global_algorithm = "GN_DIRECT_L";
   int global_evals = 40;
   std::string local_algorithm = "LN_BOBYQA";
-  int local_evals = 20;
-  int profile_points = 9;  ///< per continuous parameter, evenly on its axis
-  int profile_rounds = 3;  ///< profiles redrawn through a better point they found, at most
+  int local_evals = 200;  ///< cap per local start (it normally stops on ftol/xtol first)
+  int local_starts = 3;   ///< local refinements per combination, from the global pass's best
+  /// Two global points are distinct starts when they differ by at least this fraction of some
+  /// parameter's range.
+  double start_separation = 0.1;
+  /// Local stop: a restart of the local algorithm from its own result improves the objective by
+  /// less than this (RMS decades).
+  double ftol = 1e-6;
+  /// Local stop of each run: every parameter's step below this fraction of its range (BOBYQA's
+  /// final trust-region radius).
+  double xtol = 1e-5;
+  int profile_points = 9;   ///< per continuous parameter, evenly on its axis
+  int profile_evals = 100;  ///< cap of the re-optimisation of the others at each profile point
+  int profile_rounds = 3;   ///< profiles redrawn through a better point they found, at most
+  /// Profiles re-optimise within every combination whose best is within the pinned-down threshold
+  /// of the optimum (the others cannot bring a profile point within it), at most this many.
+  int profile_combinations = 4;
+  double jacobian_step = 1e-3;  ///< finite-difference step, as a fraction of each range
   /// log10 ratio a diverged or non-positive cell scores (plus up to 1 the earlier it diverged):
   /// finite, so NLopt never sees NaN or inf, and beyond any plausible miss.
   double diverged_log_ratio = 4.0;
-  /// A parameter whose profile rises by less than this (RMS decades) is reported as not pinned
-  /// down by the targets.
+  /// A parameter whose profile rises by less than this (RMS decades), or than the objective's
+  /// seed noise if that is larger, is reported as not pinned down by the targets.
   double identified_rise = 0.05;
 };
 
@@ -56,6 +77,9 @@ struct CalibrationSpec {
   std::string targets_source;  ///< the values file the targets came from
   std::vector<TargetCell> targets;
   bool eta_tuned = false;  ///< false: network rows run at the target values' own eta and alpha
+  /// Network rows run at this many network seeds (the row's network.seed and the next ones); a
+  /// cell's log ratio is the median over them.
+  int seeds = 1;
   std::vector<FreeParameter> free;
   CalibrationSearch search;
   /// Every other row of the experiment that has values in the targets file: not fitted, judged.
