@@ -4,8 +4,9 @@
     python3 plots/calibration_figures.py results/calibration/plant
 
 reads DIR/profile.csv and DIR/cells.csv, writes
-  DIR/profile.png   the objective along each free parameter through the optimum (others held
-                    there): a flat curve is a choice the targets do not pin down
+  DIR/profile.png   the profile of the objective along each free parameter (the others
+                    re-optimised at every point): a flat curve is a choice the targets do not pin
+                    down
   DIR/cells.png     log10(ours / target) of every cell before and after, fitted and held out
 
 Exit status 3 when matplotlib is missing (rct reports it as a warning), 1 on other errors.
@@ -64,7 +65,7 @@ def profile_figure(directory):
         ax.grid(True, alpha=0.3)
     for k in range(len(names), nrows * cols):
         axes[k // cols][k % cols].axis("off")
-    fig.suptitle("Objective along each free parameter through the optimum (star)")
+    fig.suptitle("Profile along each free parameter, the others re-optimised (star: optimum)")
     fig.tight_layout()
     out = os.path.join(directory, "profile.png")
     fig.savefig(out, dpi=110, metadata=PNG_META)

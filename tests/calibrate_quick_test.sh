@@ -15,10 +15,13 @@ plots=--no-plots
 for stage in plant network; do
   f="$src/experiments/calibrate-$stage.toml"
   check "$rct" calibrate "$f" --quick --out "$tmp/$stage" --jobs 2 --quiet $plots
-  for file in fit.csv profile.csv cells.csv residuals.md best.toml; do
+  for file in fit.csv combinations.csv profile.csv identifiability.csv cells.csv residuals.md \
+    best.toml; do
     check test -s "$tmp/$stage/$file"
   done
   check grep -q '^- Objective: \*\*' "$tmp/$stage/residuals.md"
+  check grep -q '^## Local identifiability' "$tmp/$stage/residuals.md"
+  check grep -q '^- Local starts: ' "$tmp/$stage/residuals.md"
   [ -z "$plots" ] && check test -s "$tmp/$stage/profile.png"
   # The calibrated experiment is one rct accepts (checked by a dry reading: calibrate against it).
   check "$rct" calibrate "$f" --quick --out "$tmp/$stage-j1" --jobs 1 --quiet --no-plots

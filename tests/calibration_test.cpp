@@ -408,6 +408,8 @@ local_evals = 40
 local_starts = 2
 profile_points = 4
 profile_evals = 1
+# Far below the seed noise: the threshold must become the noise.
+identified_rise = 1e-4
 )");
   const CalibrationSpec spec = load_calibration(file, false);
   EXPECT_EQ(spec.seeds, 2);
@@ -419,20 +421,29 @@ profile_evals = 1
   // Two seeds of a learning network differ: the per-seed objectives spread, the network cells too.
   ASSERT_EQ(r.best.seed_objectives.size(), 2u);
   EXPECT_GT(r.seed_noise, 0.0);
-  EXPECT_EQ(r.threshold, std::max(spec.search.identified_rise, r.seed_noise));
+  EXPECT_GT(r.seed_noise, spec.search.identified_rise);
+  EXPECT_EQ(r.threshold, r.seed_noise);
+  // The Coulomb scale's true profile holds the truth inside its interval.
+  EXPECT_LE(parse_finite(r.profiles[0].band_lo), 0.7);
+  EXPECT_GE(parse_finite(r.profiles[0].band_hi), 0.7);
   ASSERT_EQ(r.targets_after.size(), 2u);
   EXPECT_EQ(r.targets_after[0].seeds, 2);
   EXPECT_GT(r.targets_after[0].ep_iqr, 0.0);
   EXPECT_EQ(r.targets_after[1].seeds, 1);  // no network: run once
   EXPECT_EQ(r.targets_after[1].ep_iqr, 0.0);
   EXPECT_TRUE(r.profiles[1].identified);  // the velocity estimate changes every cell
-  // The files carry the seeds and do not depend on the job count.
+  // The files carry the seeds and do not depend on the job count (6 jobs over 3 combinations also
+  // run a point's rows and seeds in parallel).
   const CalibrationResult r1 = calibrate(spec, 1, nullptr);
+  const CalibrationResult r6 = calibrate(spec, 6, nullptr);
+  write_calibration(f.dir / "six", spec, r6, 0.0, std::nullopt);
   write_calibration(f.dir / "two", spec, r, 0.0, std::nullopt);
   write_calibration(f.dir / "one", spec, r1, 0.0, std::nullopt);
   for (const char* name : {"fit.csv", "combinations.csv", "profile.csv", "identifiability.csv",
-                           "cells.csv", "residuals.md", "best.toml"})
+                           "cells.csv", "residuals.md", "best.toml"}) {
     EXPECT_EQ(read_text_file(f.dir / "one" / name), read_text_file(f.dir / "two" / name)) << name;
+    EXPECT_EQ(read_text_file(f.dir / "one" / name), read_text_file(f.dir / "six" / name)) << name;
+  }
   const std::string md = read_text_file(f.dir / "two" / "residuals.md").value_or("");
   EXPECT_NE(md.find("- Seeds: network rows run at 2 network seeds"), std::string::npos);
   EXPECT_NE(md.find("seed IQR after (decades)"), std::string::npos);

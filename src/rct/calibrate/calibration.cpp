@@ -72,8 +72,9 @@ std::string canonical_identity(RunConfig cfg) {
 double median_of(const std::vector<double>& v) { return quantile(v, 0.5); }
 double iqr_of(const std::vector<double>& v) {
   if (v.size() < 2) return 0.0;
-  const double q = quantile(v, 0.75) - quantile(v, 0.25);
-  return std::isnan(q) ? 0.0 : q;  // both quartiles diverged: no spread
+  const double hi = quantile(v, 0.75), lo = quantile(v, 0.25);
+  if (std::isinf(hi) && std::isinf(lo)) return 0.0;  // both quartiles diverged: no spread
+  return std::isinf(hi) ? std::nan("") : hi - lo;    // unknown: a quartile diverged
 }
 
 struct Evaluator {
@@ -196,6 +197,16 @@ struct Evaluator {
     return out;
   }
 
+  // How far the objective can move with the seeds: the norm of the cells' seed IQRs, weighted
+  // as in the objective (|‖a‖ − ‖b‖| ≤ ‖a − b‖). 0 with one seed; a cell whose IQR is unknown (a
+  // diverged quartile) counts as the penalty.
+  double seed_noise(const CalibrationPoint& p) const {
+    std::vector<double> iqr = p.log_ratio_iqr;
+    for (double& v : iqr)
+      if (!std::isfinite(v)) v = spec.search.diverged_log_ratio;
+    return objective_of(iqr);
+  }
+
   // The point's objective; rows filled with every target row's measures.
   CalibrationPoint evaluate(const std::vector<std::string>& values, int cell_jobs,
                             std::vector<CellMeasures>* rows = nullptr) const {
@@ -291,12 +302,16 @@ struct LocalSearch {
     cache.emplace(key, points.size());
     points.push_back(p);
     if (points.size() == 1 || p.objective < points[best].objective) best = points.size() - 1;
+    // A tuned row's eta tuner re-seeds NLopt's random state on whichever thread ran it (this one
+    // with one job, a worker with more): re-seed here from the point count, so a stochastic
+    // algorithm's stream is the same whatever the job count.
+    nlopt::srand(static_cast<unsigned long>(points.size()));
     on_point(points.back());
     return points.size() - 1;
   }
 
   // Levenberg-Marquardt on the weighted residuals (the objective is their norm: a least-squares
-  // problem), with forward-difference Jacobians and steps projected onto the bounds. Far better
+  // problem), with central-difference Jacobians and steps projected onto the bounds. Far better
   // than a model-based method where parameters trade off along a curved valley. True when it
   // stopped on ftol/xtol rather than the cap.
   bool least_squares(int evals, std::vector<double> x, int* counted) {
@@ -351,11 +366,27 @@ struct LocalSearch {
       double f1 = f0;
       std::vector<double> x1 = x;
       std::size_t k1 = k0;
+      // A parameter on a bound whose descent direction points out of the box is held there (an
+      // active set): solving for it too would spend every step on a move the bound then undoes.
+      std::vector<bool> held(n, false);
+      for (std::size_t j = 0; j < n; ++j) {
+        const double tol = 1e-12 * (h[j] - l[j]);
+        held[j] = (x[j] <= l[j] + tol && g(Eigen::Index(j)) > 0) ||
+                  (x[j] >= h[j] - tol && g(Eigen::Index(j)) < 0);
+      }
       while (used < evals && lambda < 1e12) {
         Eigen::MatrixXd M = A;
+        Eigen::VectorXd rhs = -g;
         for (Eigen::Index j = 0; j < M.rows(); ++j)
           M(j, j) += lambda * std::max(A(j, j), 1e-12 * (1.0 + A.diagonal().maxCoeff()));
-        const Eigen::VectorXd delta = M.ldlt().solve(-g);
+        for (std::size_t j = 0; j < n; ++j)
+          if (held[j]) {
+            M.row(Eigen::Index(j)).setZero();
+            M.col(Eigen::Index(j)).setZero();
+            M(Eigen::Index(j), Eigen::Index(j)) = 1.0;
+            rhs(Eigen::Index(j)) = 0.0;
+          }
+        const Eigen::VectorXd delta = M.ldlt().solve(rhs);
         std::vector<double> y = x;
         double largest = 0.0;
         for (std::size_t j = 0; j < n; ++j) {
@@ -384,9 +415,18 @@ struct LocalSearch {
 
   // NLopt minimises the mean square, not the RMS: the same minimiser, but smooth where the
   // residuals vanish (the RMS has a kink there, like |x|, which stalls a quadratic model).
+  // An exception inside NLopt would come out as NLopt's own ("nlopt invalid argument"), its text
+  // lost: it is kept here, NLopt is stopped, and it is rethrown after the run.
+  std::exception_ptr failure;
   static double callback(const std::vector<double>& x, std::vector<double>&, void* data) {
-    const double rms = static_cast<LocalSearch*>(data)->score(x);
-    return rms * rms;
+    auto* self = static_cast<LocalSearch*>(data);
+    try {
+      const double rms = self->score(x);
+      return rms * rms;
+    } catch (...) {
+      self->failure = std::current_exception();
+      throw nlopt::forced_stop();
+    }
   }
 
   // One NLopt run; true when it stopped on its tolerances (not on the evaluation cap). `used`
@@ -425,6 +465,7 @@ struct LocalSearch {
       r = nlopt::ROUNDOFF_LIMITED;  // as far as the objective's resolution allows
     } catch (const nlopt::forced_stop&) {
     }
+    if (failure) std::rethrow_exception(failure);
     if (used) *used = opt.get_numevals();
     return r == nlopt::FTOL_REACHED || r == nlopt::XTOL_REACHED || r == nlopt::SUCCESS ||
            r == nlopt::ROUNDOFF_LIMITED || r == nlopt::STOPVAL_REACHED;
@@ -617,7 +658,7 @@ CalibrationResult calibrate(const CalibrationSpec& spec, int jobs,
   std::vector<std::size_t> per_combo_best(combos.size());
   result.combination_summaries.resize(combos.size());
   parallel_for(combos.size(), outer, [&](std::size_t c) {
-    LocalSearch s{eval, spec, c, combos[c], continuous, cell_jobs, on_point, {}, {}, 0, {}, -1};
+    LocalSearch s{eval, spec, c, combos[c], continuous, cell_jobs, on_point, {}, {}, 0, {}, -1, {}};
     result.combination_summaries[c] = s.run_combination();
     per_combo_points[c] = std::move(s.points);
     per_combo_best[c] = s.best;
@@ -629,7 +670,7 @@ CalibrationResult calibrate(const CalibrationSpec& spec, int jobs,
   }
 
   // The seed noise of the objective at the optimum, and the rise that counts as pinned down.
-  result.seed_noise = iqr_of(result.best.seed_objectives);
+  result.seed_noise = eval.seed_noise(result.best);
   result.threshold = std::max(S.identified_rise, result.seed_noise);
 
   // True profiles. A continuous parameter is held at each of its grid points while the other
@@ -650,6 +691,10 @@ CalibrationResult calibrate(const CalibrationSpec& spec, int jobs,
   };
   std::vector<CalibrationPoint> profile_best;  // every job's every grid point
   for (result.profile_rounds = 1;; ++result.profile_rounds) {
+    if (result.profile_rounds > 1) {  // the optimum moved: its seed noise is measured there
+      result.seed_noise = eval.seed_noise(result.best);
+      result.threshold = std::max(S.identified_rise, result.seed_noise);
+    }
     std::vector<std::size_t> near;
     for (std::size_t c = 0; c < combos.size(); ++c)
       if (result.combination_summaries[c].objective <= result.best.objective + result.threshold)
@@ -659,6 +704,7 @@ CalibrationResult calibrate(const CalibrationSpec& spec, int jobs,
     });
     near.erase(std::remove(near.begin(), near.end(), result.best.combination), near.end());
     near.insert(near.begin(), result.best.combination);
+    result.profile_combinations_dropped = std::max(0, int(near.size()) - S.profile_combinations);
     if (int(near.size()) > S.profile_combinations) near.resize(std::size_t(S.profile_combinations));
     profile_jobs.clear();
     for (const std::size_t i : continuous)
@@ -688,7 +734,8 @@ CalibrationResult calibrate(const CalibrationSpec& spec, int jobs,
         if (g == split - 1) from = origin;  // the downward walk starts at the optimum again
         std::vector<std::string> v = from;
         v[j.parameter] = format_double(f.from_axis(grid(f, g)));
-        LocalSearch s{eval, spec, j.combination, v, others, 1, on_point, {}, {}, 0, "profile", -1};
+        LocalSearch s{eval, spec, j.combination, v,  others, 1, on_point, {},
+                      {},   0,    "profile",     -1, {}};
         nlopt::srand(1);
         s.refine(others.empty() ? 1 : S.profile_evals, s.axes_of(v));
         job_best[k][std::size_t(g)] = s.points[s.best];
@@ -718,7 +765,7 @@ CalibrationResult calibrate(const CalibrationSpec& spec, int jobs,
       const CalibrationPoint& from = profile_best[k_min];
       LocalSearch s{
           eval, spec, from.combination, from.values, continuous, std::max(1, jobs), on_point, {},
-          {},   0,    "polish",         -1};
+          {},   0,    "polish",         -1,          {}};
       nlopt::srand(1);
       s.refine(S.local_evals, s.axes_of(from.values));
       result.best = s.points[s.best].objective < from.objective ? s.points[s.best] : from;

@@ -80,10 +80,14 @@ struct CalibrationResult {
   /// How far the last profile's best point is below the optimum (0: the optimum is the profiles'
   /// minimum; > 0 only when profile_rounds ran out).
   double profile_improvement = 0.0;
-  /// The objective's seed noise at the optimum: the IQR of its per-seed objectives (0: one seed).
+  /// The objective's seed noise at the optimum: the cells' seed IQRs combined as the objective
+  /// combines log ratios (0: one seed). The objective can move by up to this with the seeds.
   double seed_noise = 0.0;
   /// The rise a profile needs to call a parameter pinned down: max(identified_rise, seed_noise).
   double threshold = 0.0;
+  /// Combinations within the threshold that the profiles left out (over profile_combinations):
+  /// when > 0 the profiles may lie above the true ones, their intervals too narrow.
+  int profile_combinations_dropped = 0;
   Identifiability identifiability;  ///< at the optimum, over the continuous parameters
   /// Per target row, then per held-out row: measures before and after.
   std::vector<CellMeasures> targets_before, targets_after, held_before, held_after;

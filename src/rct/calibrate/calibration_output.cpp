@@ -99,7 +99,7 @@ std::string identifiability_csv(const CalibrationResult& r) {
     s << "singular_value," << k << "," << fmt(id.singular_values[k])
       << std::string(id.parameters.size() > 1 ? id.parameters.size() - 1 : 0, ',') << "\n";
   for (const UnseenDirection& d : id.unseen) {
-    s << "unseen_direction," << fmt(d.singular_value);
+    s << "unseen_direction," << csv_cell(d.text);
     for (const double v : d.direction) s << "," << fmt(v);
     s << "\n";
   }
@@ -221,11 +221,16 @@ std::string residuals_md(const CalibrationSpec& spec, const CalibrationResult& r
     s << "- Local starts: " << converged << " of " << starts << " stopped on the tolerances"
       << (converged < starts ? " (**the others on the evaluation cap**: raise local_evals)" : "")
       << "\n";
-  if (spec.seeds > 1)
+  const bool any_network =
+      std::any_of(spec.targets.begin(), spec.targets.end(),
+                  [&](const TargetCell& t) { return spec.plan.configs[t.config].network; });
+  if (spec.seeds > 1 && !any_network)
+    s << "- Seeds: " << spec.seeds << " asked for, but no target row has a network: one run each\n";
+  if (spec.seeds > 1 && any_network)
     s << "- Seeds: network rows run at " << spec.seeds
       << " network seeds (each row's network.seed and the next ones); a cell's log ratio is the "
-         "median over them. The objective's seed noise at the optimum (IQR of the per-seed "
-         "objectives): "
+         "median over them. The objective's seed noise at the optimum (the cells' seed IQRs "
+         "combined as the objective combines log ratios): "
       << short_number(r.seed_noise, 3) << "\n";
   s << "- Pinned-down threshold: " << short_number(r.threshold, 3)
     << (r.threshold > spec.search.identified_rise
@@ -239,6 +244,13 @@ std::string residuals_md(const CalibrationSpec& spec, const CalibrationResult& r
     s << "- **Warning: " << spec.free.size() << " free parameters for " << n_cells
       << " target cells**: at least as many knobs as numbers fitted, so a close fit says little "
          "about the values; read the profiles and the identifiability section\n";
+  if (r.profile_combinations_dropped > 0)
+    s << "- **Warning: " << r.profile_combinations_dropped
+      << " combinations within the threshold of the optimum were left out of the profiles** "
+         "(profile_combinations = "
+      << spec.search.profile_combinations
+      << "): the continuous profiles may lie above the true ones, their intervals too narrow and "
+         "their pinned-down verdicts too strong\n";
   if (r.identifiability.rank < int(n_continuous))
     s << "- **Warning: the targets see " << r.identifiability.rank << " of " << n_continuous
       << " continuous directions at the optimum** (see Local identifiability)\n";
