@@ -587,10 +587,10 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"local_algorithm",
                 "[free]\n\"model.coulomb_scale\" = { lo = 1, hi = 2 }\n[search]\n"
                 "local_algorithm = \"levenberg\"\n",
-                "search: local algorithm 'levenberg'"},
+                ":16: search: local algorithm 'levenberg'"},
         BadCase{"quick_free",
                 "[free]\n\"model.coulomb_scale\" = { lo = 1, hi = 2 }\n[quick]\nfree = [\"x\"]\n",
-                "quick.free: 'x' is not a [free] key"}),
+                ":16: quick.free: 'x' is not a [free] key"}),
     [](const auto& info) { return std::string(info.param.name); });
 
 }  // namespace

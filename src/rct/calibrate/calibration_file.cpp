@@ -30,13 +30,17 @@ double number_of(const toml::node& n, const std::string& at) {
 }
 
 void read_search(const toml::table& t, const std::string& name, const std::string& prefix,
-                 CalibrationSearch& s, std::vector<std::string>* keep_free) {
+                 CalibrationSearch& s, std::vector<std::string>* keep_free,
+                 std::string* free_at = nullptr) {
+  // The algorithm keys' lines, for their errors (the table's when a key is absent).
+  std::string global_at = line_of(name, t), local_at = global_at;
   for (const auto& [k, node] : t) {
     const std::string key(k.str());
     const std::string at = line_of(name, node) + ": " + prefix + "." + key;
     if (key == "global_algorithm" || key == "local_algorithm") {
       const auto v = node.value<std::string>();
       if (!v) throw ConfigError(at + ": expected an NLopt algorithm name");
+      (key == "global_algorithm" ? global_at : local_at) = line_of(name, node);
       (key == "global_algorithm" ? s.global_algorithm : s.local_algorithm) = *v;
     } else if (key == "global_evals") {
       s.global_evals = count_of(node, at);
@@ -79,6 +83,7 @@ void read_search(const toml::table& t, const std::string& name, const std::strin
         const auto v = e.value<std::string>();
         if (!v) throw ConfigError(at + ": expected key names");
         keep_free->push_back(*v);
+        if (free_at) *free_at = line_of(name, node);
       }
     } else {
       throw ConfigError(line_of(name, node) + ": unknown key '" + prefix + "." + key + "'");
@@ -97,7 +102,8 @@ void read_search(const toml::table& t, const std::string& name, const std::strin
     if (why.rfind("tuner ", 0) == 0) why = why.substr(6);
     if (why.find("local algorithm") != std::string::npos)
       why += " (or \"" + std::string(kLeastSquares) + "\", Levenberg-Marquardt on the residuals)";
-    throw ConfigError(line_of(name, t) + ": " + prefix + ": " + why);
+    const bool local = why.find("local algorithm") != std::string::npos;
+    throw ConfigError((local ? local_at : global_at) + ": " + prefix + ": " + why);
   }
 }
 
@@ -257,6 +263,7 @@ CalibrationSpec load_calibration(const std::filesystem::path& file, bool quick) 
 
   // Search settings, then the quick variant's.
   std::vector<std::string> keep_free;
+  std::string quick_free_at = name;
   if (const toml::node* s = doc.get("search")) {
     if (!s->is_table()) throw ConfigError(line_of(name, *s) + ": search: expected a table");
     read_search(*s->as_table(), name, "search", spec.search, nullptr);
@@ -264,7 +271,7 @@ CalibrationSpec load_calibration(const std::filesystem::path& file, bool quick) 
   if (const toml::node* q = doc.get("quick")) {
     if (!q->is_table()) throw ConfigError(line_of(name, *q) + ": quick: expected a table");
     CalibrationSearch quick_search = spec.search;
-    read_search(*q->as_table(), name, "quick", quick_search, &keep_free);
+    read_search(*q->as_table(), name, "quick", quick_search, &keep_free, &quick_free_at);
     if (quick) spec.search = quick_search;
   }
 
@@ -349,14 +356,16 @@ CalibrationSpec load_calibration(const std::filesystem::path& file, bool quick) 
           kept.push_back(p);
           found = true;
         }
-      if (!found) throw ConfigError(name + ": quick.free: '" + k + "' is not a [free] key");
+      if (!found)
+        throw ConfigError(quick_free_at + ": quick.free: '" + k + "' is not a [free] key");
     }
     spec.free = kept;
   } else if (!keep_free.empty()) {
     for (const std::string& k : keep_free) {
       bool found = false;
       for (const FreeParameter& p : spec.free) found = found || p.key == k;
-      if (!found) throw ConfigError(name + ": quick.free: '" + k + "' is not a [free] key");
+      if (!found)
+        throw ConfigError(quick_free_at + ": quick.free: '" + k + "' is not a [free] key");
     }
   }
   return spec;
