@@ -1,7 +1,9 @@
-// rct calibrate: recovers known settings from synthetic targets the harness produced itself,
-// shows a flat profile for a parameter the targets cannot see, gives the same files whatever the
-// job count, writes an experiment that reads back to the calibrated configurations, and rejects
-// bad calibration files with file, line and key before anything runs.
+// rct calibrate: recovers known settings from synthetic targets the harness produced itself (all
+// six plant parameters at random interior truths; a network stage over seeds), names an
+// unidentifiable pair by its true profiles and the Jacobian, shows a flat profile for a parameter
+// the targets cannot see, gives the same files whatever the job count, writes an experiment that
+// reads back to the calibrated configurations, and rejects bad calibration files with file, line
+// and key before anything runs.
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -1,4 +1,5 @@
-// The files `rct calibrate` writes: fit.csv, profile.csv, cells.csv, residuals.md, best.toml.
+// The files `rct calibrate` writes: fit.csv, combinations.csv, profile.csv, identifiability.csv,
+// cells.csv, residuals.md, best.toml.
 #pragma once
 
 #include <filesystem>
