@@ -337,7 +337,7 @@ struct LocalSearch {
       x[j] = std::clamp(x[j], l[j], h[j]);
     }
     std::size_t k0 = at(x);
-    double lambda = -1.0;
+    double lambda = 1e-3;
     while (used < evals) {
       const std::vector<double> r0 = eval.weighted_residuals(points[k0]);
       const double f0 = points[k0].objective;
@@ -361,7 +361,6 @@ struct LocalSearch {
       for (Eigen::Index i = 0; i < m; ++i) r(i) = r0[std::size_t(i)];
       const Eigen::MatrixXd A = J.transpose() * J;
       const Eigen::VectorXd g = J.transpose() * r;
-      if (lambda < 0) lambda = 1e-3;
       bool improved = false;
       double f1 = f0;
       std::vector<double> x1 = x;
@@ -550,10 +549,6 @@ struct LocalSearch {
   }
 };
 
-}  // namespace
-
-namespace {
-
 // A continuous profile's interval around the optimum: outward from it while the profile stays
 // within `threshold`, the crossing interpolated linearly on the axis; a bound where it never
 // leaves.
@@ -669,10 +664,6 @@ CalibrationResult calibrate(const CalibrationSpec& spec, int jobs,
     for (const CalibrationPoint& p : per_combo_points[c]) result.evaluations.push_back(p);
   }
 
-  // The seed noise of the objective at the optimum, and the rise that counts as pinned down.
-  result.seed_noise = eval.seed_noise(result.best);
-  result.threshold = std::max(S.identified_rise, result.seed_noise);
-
   // True profiles. A continuous parameter is held at each of its grid points while the other
   // continuous ones are re-optimised (from each near combination's best); a discrete one takes,
   // per value, the best combination holding it. A profile point better than the optimum moves the
@@ -689,12 +680,11 @@ CalibrationResult calibrate(const CalibrationSpec& spec, int jobs,
     const double lo = f.to_axis(f.lo), hi = f.to_axis(f.hi);
     return lo + (hi - lo) * k / (S.profile_points - 1);
   };
-  std::vector<CalibrationPoint> profile_best;  // every job's every grid point
   for (result.profile_rounds = 1;; ++result.profile_rounds) {
-    if (result.profile_rounds > 1) {  // the optimum moved: its seed noise is measured there
-      result.seed_noise = eval.seed_noise(result.best);
-      result.threshold = std::max(S.identified_rise, result.seed_noise);
-    }
+    // The objective's seed noise at the (possibly moved) optimum, and the rise that counts as
+    // pinned down.
+    result.seed_noise = eval.seed_noise(result.best);
+    result.threshold = std::max(S.identified_rise, result.seed_noise);
     std::vector<std::size_t> near;
     for (std::size_t c = 0; c < combos.size(); ++c)
       if (result.combination_summaries[c].objective <= result.best.objective + result.threshold)
@@ -745,15 +735,12 @@ CalibrationResult calibrate(const CalibrationSpec& spec, int jobs,
     });
     for (std::vector<CalibrationPoint>& pts : job_points)
       for (CalibrationPoint& p : pts) result.evaluations.push_back(std::move(p));
-    profile_best.clear();
+    const CalibrationPoint* lowest = nullptr;  // the lowest grid point of every profile
     for (const std::vector<CalibrationPoint>& b : job_best)
-      profile_best.insert(profile_best.end(), b.begin(), b.end());
-    std::size_t k_min = 0;
-    for (std::size_t k = 1; k < profile_best.size(); ++k)
-      if (profile_best[k].objective < profile_best[k_min].objective) k_min = k;
+      for (const CalibrationPoint& p : b)
+        if (!lowest || p.objective < lowest->objective) lowest = &p;
     result.profile_improvement =
-        profile_best.empty() ? 0.0
-                             : std::max(0.0, result.best.objective - profile_best[k_min].objective);
+        lowest ? std::max(0.0, result.best.objective - lowest->objective) : 0.0;
     // Improvements within the local search's own tolerance are no better optimum.
     if (result.profile_improvement <= S.ftol || result.profile_rounds >= S.profile_rounds) {
       if (result.profile_improvement <= S.ftol) result.profile_improvement = 0.0;
@@ -762,7 +749,7 @@ CalibrationResult calibrate(const CalibrationSpec& spec, int jobs,
     // The better point holds one parameter on a grid value: refine every continuous parameter
     // from it before the profiles are drawn again through it.
     {
-      const CalibrationPoint& from = profile_best[k_min];
+      const CalibrationPoint from = *lowest;
       LocalSearch s{
           eval, spec, from.combination, from.values, continuous, std::max(1, jobs), on_point, {},
           {},   0,    "polish",         -1,          {}};

@@ -1,6 +1,8 @@
 #include "rct/calibrate/calibration_file.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <set>
 
 #include "rct/io/atomic_file.hpp"
@@ -29,6 +31,29 @@ double number_of(const toml::node& n, const std::string& at) {
   return *v;
 }
 
+// The search's whole-number settings with their least values, and its fractions of a range.
+struct CountKey {
+  const char* key;
+  int CalibrationSearch::*field;
+  int least;
+};
+const CountKey kCountKeys[] = {
+    {"global_evals", &CalibrationSearch::global_evals, 0},
+    {"local_evals", &CalibrationSearch::local_evals, 0},
+    {"local_starts", &CalibrationSearch::local_starts, 1},
+    {"profile_points", &CalibrationSearch::profile_points, 2},
+    {"profile_evals", &CalibrationSearch::profile_evals, 1},
+    {"profile_rounds", &CalibrationSearch::profile_rounds, 1},
+    {"profile_combinations", &CalibrationSearch::profile_combinations, 1}};
+const std::pair<const char*, double CalibrationSearch::*> kFractionKeys[] = {
+    {"start_separation", &CalibrationSearch::start_separation},
+    {"xtol", &CalibrationSearch::xtol},
+    {"jacobian_step", &CalibrationSearch::jacobian_step}};
+const std::pair<const char*, double CalibrationSearch::*> kPositiveKeys[] = {
+    {"ftol", &CalibrationSearch::ftol},
+    {"diverged_log_ratio", &CalibrationSearch::diverged_log_ratio},
+    {"identified_rise", &CalibrationSearch::identified_rise}};
+
 void read_search(const toml::table& t, const std::string& name, const std::string& prefix,
                  CalibrationSearch& s, std::vector<std::string>* keep_free,
                  std::string* free_at = nullptr) {
@@ -42,40 +67,24 @@ void read_search(const toml::table& t, const std::string& name, const std::strin
       if (!v) throw ConfigError(at + ": expected an NLopt algorithm name");
       (key == "global_algorithm" ? global_at : local_at) = line_of(name, node);
       (key == "global_algorithm" ? s.global_algorithm : s.local_algorithm) = *v;
-    } else if (key == "global_evals") {
-      s.global_evals = count_of(node, at);
-    } else if (key == "local_evals") {
-      s.local_evals = count_of(node, at);
-    } else if (key == "profile_points") {
-      s.profile_points = count_of(node, at);
-      if (s.profile_points < 2) throw ConfigError(at + ": expected at least 2");
-    } else if (key == "local_starts") {
-      s.local_starts = count_of(node, at);
-      if (s.local_starts < 1) throw ConfigError(at + ": expected at least 1");
-    } else if (key == "profile_evals") {
-      s.profile_evals = count_of(node, at);
-      if (s.profile_evals < 1) throw ConfigError(at + ": expected at least 1");
-    } else if (key == "profile_combinations") {
-      s.profile_combinations = count_of(node, at);
-      if (s.profile_combinations < 1) throw ConfigError(at + ": expected at least 1");
-    } else if (key == "start_separation" || key == "xtol" || key == "jacobian_step") {
+    } else if (const auto c = std::find_if(std::begin(kCountKeys), std::end(kCountKeys),
+                                           [&](const CountKey& e) { return key == e.key; });
+               c != std::end(kCountKeys)) {
+      const int v = count_of(node, at);
+      if (v < c->least) throw ConfigError(at + ": expected at least " + std::to_string(c->least));
+      s.*(c->field) = v;
+    } else if (const auto f = std::find_if(std::begin(kFractionKeys), std::end(kFractionKeys),
+                                           [&](const auto& e) { return key == e.first; });
+               f != std::end(kFractionKeys)) {
       const double v = number_of(node, at);
       if (!(v > 0 && v < 1)) throw ConfigError(at + ": expected a fraction of the range in (0, 1)");
-      (key == "start_separation" ? s.start_separation
-       : key == "xtol"           ? s.xtol
-                                 : s.jacobian_step) = v;
-    } else if (key == "ftol") {
-      s.ftol = number_of(node, at);
-      if (s.ftol <= 0) throw ConfigError(at + ": must be positive");
-    } else if (key == "profile_rounds") {
-      s.profile_rounds = count_of(node, at);
-      if (s.profile_rounds < 1) throw ConfigError(at + ": expected at least 1");
-    } else if (key == "diverged_log_ratio") {
-      s.diverged_log_ratio = number_of(node, at);
-      if (s.diverged_log_ratio <= 0) throw ConfigError(at + ": must be positive");
-    } else if (key == "identified_rise") {
-      s.identified_rise = number_of(node, at);
-      if (s.identified_rise <= 0) throw ConfigError(at + ": must be positive");
+      s.*(f->second) = v;
+    } else if (const auto p = std::find_if(std::begin(kPositiveKeys), std::end(kPositiveKeys),
+                                           [&](const auto& e) { return key == e.first; });
+               p != std::end(kPositiveKeys)) {
+      const double v = number_of(node, at);
+      if (v <= 0) throw ConfigError(at + ": must be positive");
+      s.*(p->second) = v;
     } else if (key == "free" && keep_free) {
       const toml::array* a = node.as_array();
       if (!a || a->empty()) throw ConfigError(at + ": expected a non-empty list of free keys");
@@ -100,9 +109,9 @@ void read_search(const toml::table& t, const std::string& name, const std::strin
   } catch (const std::invalid_argument& e) {
     std::string why = e.what();
     if (why.rfind("tuner ", 0) == 0) why = why.substr(6);
-    if (why.find("local algorithm") != std::string::npos)
-      why += " (or \"" + std::string(kLeastSquares) + "\", Levenberg-Marquardt on the residuals)";
     const bool local = why.find("local algorithm") != std::string::npos;
+    if (local)
+      why += " (or \"" + std::string(kLeastSquares) + "\", Levenberg-Marquardt on the residuals)";
     throw ConfigError((local ? local_at : global_at) + ": " + prefix + ": " + why);
   }
 }
