@@ -84,6 +84,7 @@ struct Evaluator {
   RunConfig config_at(const TargetCell& cell, const std::vector<std::string>& values) const {
     RunConfig cfg = spec.plan.configs[cell.config].config;
     for (std::size_t i = 0; i < spec.free.size(); ++i) {
+      if (spec.free[i].key == kPaperEtaScaleKey) continue;  // not a run parameter: see eta_scale
       try {
         set_parameter(cfg, spec.free[i].key, values[i]);
         validate(cfg);
@@ -93,6 +94,13 @@ struct Evaluator {
       }
     }
     return cfg;
+  }
+
+  // The factor on the paper's eta at `values`: free, or the experiment's own.
+  double eta_scale(const std::vector<std::string>& values) const {
+    for (std::size_t i = 0; i < spec.free.size(); ++i)
+      if (spec.free[i].key == kPaperEtaScaleKey) return std::stod(values[i]);
+    return spec.plan.paper_eta_scale;
   }
 
   // A network row runs at `seeds` network seeds; a row without a network once.
@@ -116,7 +124,7 @@ struct Evaluator {
       simulations += t.evaluations;
       apply_tuned(cfg, t, spec.plan.tuner);
     } else if (row.network) {
-      cfg.eta = *cell.target.eta;
+      cfg.eta = eta_scale(values) * *cell.target.eta;
       if (cell.target.alpha) cfg.alpha = *cell.target.alpha;
     }
     const RunResult r = run_closed_loop(cfg);
@@ -592,7 +600,10 @@ CalibrationResult calibrate(const CalibrationSpec& spec, int jobs,
     (spec.free[i].discrete ? discrete : continuous).push_back(i);
   std::vector<std::string> current(spec.free.size());
   for (std::size_t i = 0; i < spec.free.size(); ++i)
-    current[i] = get_parameter(spec.plan.configs[spec.targets[0].config].config, spec.free[i].key);
+    current[i] = spec.free[i].key == kPaperEtaScaleKey
+                     ? format_double(spec.plan.paper_eta_scale)
+                     : get_parameter(spec.plan.configs[spec.targets[0].config].config,
+                                     spec.free[i].key);
   std::vector<std::vector<std::string>> combos, every_combo;
   std::vector<std::size_t> representative;
   std::size_t total = 1;

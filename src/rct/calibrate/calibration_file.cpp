@@ -293,11 +293,15 @@ CalibrationSpec load_calibration(const std::filesystem::path& file, bool quick) 
   for (const auto& [k, node] : *free->as_table()) {
     const std::string key(k.str());
     const std::string at = line_of(name, node) + ": free." + key;
-    try {
-      get_parameter(RunConfig{}, key);
-    } catch (const ConfigError&) {
-      throw ConfigError(at + ": unknown parameter (see `rct params`)");
-    }
+    const bool experiment_key = key == kPaperEtaScaleKey;
+    if (!experiment_key) try {
+        get_parameter(RunConfig{}, key);
+      } catch (const ConfigError&) {
+        throw ConfigError(at + ": unknown parameter (see `rct params` or " +
+                          std::string(kPaperEtaScaleKey) + ")");
+      }
+    if (experiment_key && spec.eta_tuned)
+      throw ConfigError(at + ": scales the paper's eta, but eta = \"tuned\"");
     if (kRowKeys.count(key))
       throw ConfigError(at + ": set by every row of the experiment itself; it cannot be free");
     for (const TableConfig& c : spec.plan.configs)
@@ -336,7 +340,14 @@ CalibrationSpec load_calibration(const std::filesystem::path& file, bool quick) 
         throw ConfigError(here + ": unknown key (lo, hi, scale or values)");
       }
     }
-    if (p.discrete) {
+    if (experiment_key) {
+      // Not a run parameter: a positive factor on every network row's paper eta.
+      if (p.discrete || !has_lo || !has_hi)
+        throw ConfigError(at + ": expected { lo = , hi = , scale = } (a continuous factor)");
+      if (!(p.lo > 0) || !(p.lo < p.hi))
+        throw ConfigError(at + ": expected 0 < lo < hi (a factor on the paper's eta)");
+      p.log_scale = scale == "log";
+    } else if (p.discrete) {
       if (has_lo || has_hi) throw ConfigError(at + ": give either values or lo/hi, not both");
       for (const std::string& v : p.values) check_value(spec, all, key, v, at);
     } else {

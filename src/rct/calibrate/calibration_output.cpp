@@ -409,8 +409,15 @@ std::vector<Assignment> with_fitted_marks(ExperimentPlan& plan, const Calibratio
       return rank(a) < rank(b);
     });
   }
-  // A key the experiment's [base] already sets is replaced, not repeated.
-  const std::vector<Assignment> fitted = fitted_assignments(spec, r);
+  // The eta scale is the experiment's own key, not a [base] one. A key the experiment's [base]
+  // already sets is replaced, not repeated.
+  std::vector<Assignment> fitted;
+  for (const Assignment& a : fitted_assignments(spec, r)) {
+    if (a.key == kPaperEtaScaleKey)
+      plan.paper_eta_scale = std::stod(a.value);
+    else
+      fitted.push_back(a);
+  }
   std::vector<Assignment> base;
   for (const Assignment& a : plan.base)
     if (std::none_of(fitted.begin(), fitted.end(),

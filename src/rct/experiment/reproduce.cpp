@@ -1,6 +1,7 @@
 #include "rct/experiment/reproduce.hpp"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <charconv>
 #include <chrono>
@@ -72,8 +73,9 @@ ExperimentPlan load_plan(const std::filesystem::path& file,
   if (!text) throw ConfigError("cannot read experiment file " + name);
   const toml::table doc = parse_toml(*text, name);
   for (const auto& [k, node] : doc) {
-    static const std::set<std::string> known = {"paper_values", "base",  "tuner",
-                                                "config",       "title", "titles"};
+    static const std::set<std::string> known = {
+        "paper_values", "base", "tuner", "config", "title", "titles", kPaperEtaScaleKey,
+        "claim_seeds"};
     if (!known.count(std::string(k.str())))
       throw ConfigError(line_of(name, node) + ": unknown key '" + std::string(k.str()) + "'");
   }
@@ -96,6 +98,19 @@ ExperimentPlan load_plan(const std::filesystem::path& file,
   }
 
   if (const auto* t = doc.get("tuner")) plan.tuner = tuner_from_toml(*t, name);
+  if (const auto* c = doc.get(kPaperEtaScaleKey)) {
+    const auto v = c->value<double>();
+    if (!v || !(*v > 0) || !std::isfinite(*v))
+      throw ConfigError(line_of(name, *c) + ": " + kPaperEtaScaleKey +
+                        ": expected a positive number");
+    plan.paper_eta_scale = *v;
+  }
+  if (const auto* c = doc.get("claim_seeds")) {
+    const auto v = c->value_exact<int64_t>();
+    if (!v || *v < 1 || *v > 1000)
+      throw ConfigError(line_of(name, *c) + ": claim_seeds: expected a whole number in 1..1000");
+    plan.claim_seeds = int(*v);
+  }
   if (const auto* t = doc.get("title")) {
     const auto s = t->value<std::string>();
     if (!s) throw ConfigError(line_of(name, *t) + ": title: expected a string");
@@ -206,6 +221,9 @@ std::string experiment_toml(const ExperimentPlan& plan, const std::vector<Assign
                         .generic_string())
       << "\n";
   if (!plan.title.empty()) s << "title = " << toml_value(plan.title) << "\n";
+  if (plan.paper_eta_scale != 1.0)
+    s << kPaperEtaScaleKey << " = " << toml_value(format_double(plan.paper_eta_scale)) << "\n";
+  if (plan.claim_seeds != 1) s << "claim_seeds = " << plan.claim_seeds << "\n";
   if (!plan.titles.empty()) {
     s << "\n[titles]\n";
     for (const auto& [n, title] : plan.titles)
@@ -269,16 +287,18 @@ std::string config_identity(const TableConfig& c) {
 
 namespace {
 
-ConfigOutcome run_one(const TableConfig& tc, bool timeseries, const TunerParams& tuner,
+// One configuration at network seed offset `seed` (0: the row's own seed, with its time series).
+ConfigOutcome run_one(const TableConfig& tc, bool timeseries, const ExperimentPlan& plan, int seed,
                       std::atomic<long>& evals) {
   ConfigOutcome o;
   RunConfig cfg = tc.config;
+  cfg.network.seed += unsigned(seed);
   if (tc.tuned) {
-    const TuneResult t = tune_config(cfg, tuner);
+    const TuneResult t = tune_config(cfg, plan.tuner);
     evals += t.evaluations;
     o.tune_evaluations = t.evaluations;
     o.tune_found = t.found;
-    apply_tuned(cfg, t, tuner);
+    apply_tuned(cfg, t, plan.tuner);
   }
   if (tc.gain) o.gain = gain_value(cfg, *tc.gain);
   if (timeseries) {
@@ -289,11 +309,15 @@ ConfigOutcome run_one(const TableConfig& tc, bool timeseries, const TunerParams&
     o.run = run_closed_loop(cfg);
   }
   ++evals;
+  o.seed_ep = {measure(cfg, o.run, "Ep")};
+  o.seed_ep_paper = {std::nan("")};
   if (tc.network && tc.paper && tc.paper->eta) {
     RunConfig p = tc.config;
-    p.eta = *tc.paper->eta;
+    p.network.seed += unsigned(seed);
+    p.eta = plan.paper_eta_scale * *tc.paper->eta;
     if (tc.paper->alpha) p.alpha = *tc.paper->alpha;
     o.paper_eta_run = run_closed_loop(p);
+    o.seed_ep_paper = {measure(p, *o.paper_eta_run, "Ep")};
     ++evals;
   }
   return o;
@@ -317,27 +341,36 @@ std::vector<ConfigOutcome> run_plan(const ExperimentPlan& plan, int jobs,
     unique_index[i] = it->second;
     want_series[it->second] |= char(plan.configs[i].timeseries);
   }
-  // The longest configurations (tuned ones) first: the wall time is bound by the last to finish.
-  std::vector<std::size_t> order(unique.size());
-  std::vector<double> cost(unique.size());
+  // Work: every distinct configuration at each of its claim seeds (a row without a network has
+  // no network seed to vary), the longest (tuned) first: the wall time is bound by the last.
+  std::vector<std::pair<std::size_t, int>> work;  // (distinct configuration, seed offset)
+  std::vector<double> cost;
   for (std::size_t k = 0; k < unique.size(); ++k) {
     const TableConfig& c = plan.configs[unique[k]];
-    order[k] = k;
-    cost[k] = expected_cost(c.config, c.tuned, plan.tuner) + (c.network && c.paper ? 1.0 : 0.0);
+    const double each =
+        expected_cost(c.config, c.tuned, plan.tuner) + (c.network && c.paper ? 1.0 : 0.0);
+    for (int seed = 0; seed < (c.network ? plan.claim_seeds : 1); ++seed) {
+      work.emplace_back(k, seed);
+      cost.push_back(each);
+    }
   }
+  std::vector<std::size_t> order(work.size());
+  for (std::size_t w = 0; w < work.size(); ++w) order[w] = w;
   std::stable_sort(order.begin(), order.end(),
                    [&](std::size_t a, std::size_t b) { return cost[a] > cost[b]; });
-  std::vector<ConfigOutcome> results(unique.size());
+  std::vector<ConfigOutcome> ran(work.size());
   std::atomic<std::size_t> next{0};
   std::atomic<long> evals{0};
   std::atomic<int> done{0};
   std::mutex report;
   std::exception_ptr failure;
   const auto worker = [&] {
-    for (std::size_t n; (n = next++) < unique.size();) {
-      const std::size_t k = order[n];  // results stay in plan order: slot k
+    for (std::size_t n; (n = next++) < work.size();) {
+      const std::size_t w = order[n];  // results stay in work order: slot w
+      const auto [k, seed] = work[w];
       try {
-        results[k] = run_one(plan.configs[unique[k]], want_series[k] != 0, plan.tuner, evals);
+        ran[w] = run_one(plan.configs[unique[k]], seed == 0 && want_series[k] != 0, plan, seed,
+                         evals);
       } catch (...) {
         const std::lock_guard lock(report);
         if (!failure) failure = std::current_exception();
@@ -345,7 +378,7 @@ std::vector<ConfigOutcome> run_plan(const ExperimentPlan& plan, int jobs,
       const std::lock_guard lock(report);
       ++done;
       if (progress)
-        progress({done, int(unique.size()), evals.load(),
+        progress({done, int(work.size()), evals.load(),
                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
     }
   };
@@ -353,6 +386,17 @@ std::vector<ConfigOutcome> run_plan(const ExperimentPlan& plan, int jobs,
   for (int j = 0; j < std::max(1, jobs); ++j) threads.emplace_back(worker);
   for (std::thread& t : threads) t.join();
   if (failure) std::rethrow_exception(failure);
+  // Seed 0 is the configuration's outcome; the other seeds add their E_p to it.
+  std::vector<ConfigOutcome> results(unique.size());
+  for (std::size_t w = 0; w < work.size(); ++w) {
+    const auto [k, seed] = work[w];
+    if (seed == 0) {
+      results[k] = std::move(ran[w]);
+    } else {
+      results[k].seed_ep.push_back(ran[w].seed_ep.front());
+      results[k].seed_ep_paper.push_back(ran[w].seed_ep_paper.front());
+    }
+  }
   std::vector<ConfigOutcome> out;
   for (std::size_t i = 0; i < plan.configs.size(); ++i) out.push_back(results[unique_index[i]]);
   return out;
@@ -410,7 +454,7 @@ std::string table_csv(const ExperimentPlan& plan, const std::vector<ConfigOutcom
     if (paper_eta) {
       if (!out[i].paper_eta_run) continue;
       r = &*out[i].paper_eta_run;
-      eta = *c.paper->eta;
+      eta = plan.paper_eta_scale * *c.paper->eta;
       if (c.paper->alpha) alpha = *c.paper->alpha;
     }
     const bool network = c.network;
@@ -428,7 +472,9 @@ std::string table_csv(const ExperimentPlan& plan, const std::vector<ConfigOutcom
   return s;
 }
 
-// Median |log10(ours / paper)| per row group: a diverged or missing cell counts as infinitely far.
+// Median |log10(ours / paper)| per row group and measure, at tuned and at the paper's eta; then
+// one median over every network cell (all three measures) of the fitted and of the predicted rows,
+// with the count of diverged rows: a diverged or missing cell counts as infinitely far.
 std::string closeness_md(const ExperimentPlan& plan, const std::vector<ConfigOutcome>& out,
                          bool calibrated) {
   struct Group {
@@ -447,39 +493,80 @@ std::string closeness_md(const ExperimentPlan& plan, const std::vector<ConfigOut
   const auto text = [](double v) {
     return std::isinf(v) ? std::string("diverged") : short_number(v, 2);
   };
+  const auto far = [](const Measures& m, double ours, double paper) {
+    return m.diverged || !(ours > 0) ? INFINITY : std::abs(std::log10(ours / paper));
+  };
+  // [tuned/paper][Ep/Ev/Ec] distances of one row.
+  const auto distances = [&](std::size_t i) {
+    const TableConfig& c = plan.configs[i];
+    const Measures t = measures_of(c.config, out[i].run);
+    const Measures p = out[i].paper_eta_run ? measures_of(c.config, *out[i].paper_eta_run) : t;
+    std::array<std::array<double, 3>, 2> d{};
+    for (int k = 0; k < 2; ++k) {
+      const Measures& m = k == 0 ? t : p;
+      d[k] = {far(m, m.ep, c.paper->ep), far(m, m.ev, c.paper->ev), far(m, m.ec, c.paper->ec)};
+    }
+    return d;
+  };
   std::ostringstream s;
   s << "\n## How close to the paper\n\n"
     << "Median over the rows of each group of |log10(ours / paper)| (0 = the paper's value; 1 = "
        "ten times off; a diverged run counts as infinitely far).";
+  if (plan.paper_eta_scale != 1.0)
+    s << " \"Paper η\" runs use " << short_number(plan.paper_eta_scale, 3)
+      << " × the paper's η (`paper_eta_scale`).";
   if (calibrated)
-    s << " Fitted and predicted cells apart (a cell is fitted when the calibration fitted that "
-         "measure of that row; network rows were fitted at the calibration's η setting).";
-  s << "\n\n| row group | cells | rows | E_p tuned η | E_p paper η | E_c tuned η | E_c paper η |\n"
-    << "|---|---|---|---|---|---|---|\n";
+    s << " Fitted rows (a calibration fitted some of their measures, network rows at the "
+         "calibration's η setting) apart from the held-out rows it never saw.";
+  s << "\n\n| row group | cells | rows | E_p tuned η | E_p paper η | E_v tuned η | E_v paper η | "
+       "E_c tuned η | E_c paper η |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const Group& g : groups) {
     for (const bool fitted_part : {true, false}) {
       if (!calibrated && fitted_part) continue;
-      std::vector<double> ep_t, ep_p, ec_t, ec_p;
+      std::array<std::array<std::vector<double>, 3>, 2> d;
+      std::size_t rows = 0;
       for (std::size_t i = 0; i < plan.configs.size(); ++i) {
         const TableConfig& c = plan.configs[i];
         if (!g.has(c) || !c.paper) continue;
-        const bool fitted = !c.fitted.empty();
-        if (calibrated && fitted != fitted_part) continue;
-        const auto far = [](const Measures& m, double ours, double paper) {
-          return m.diverged || !(ours > 0) ? INFINITY : std::abs(std::log10(ours / paper));
-        };
-        const Measures t = measures_of(c.config, out[i].run);
-        const Measures p = out[i].paper_eta_run ? measures_of(c.config, *out[i].paper_eta_run) : t;
-        ep_t.push_back(far(t, t.ep, c.paper->ep));
-        ec_t.push_back(far(t, t.ec, c.paper->ec));
-        ep_p.push_back(far(p, p.ep, c.paper->ep));
-        ec_p.push_back(far(p, p.ec, c.paper->ec));
+        if (calibrated && c.fitted.empty() != !fitted_part) continue;
+        const auto di = distances(i);
+        for (int k = 0; k < 2; ++k)
+          for (int m = 0; m < 3; ++m) d[std::size_t(k)][std::size_t(m)].push_back(di[k][m]);
+        ++rows;
       }
-      if (ep_t.empty()) continue;
+      if (rows == 0) continue;
       s << "| " << g.name << " | " << (calibrated ? (fitted_part ? "fitted" : "predicted") : "all")
-        << " | " << ep_t.size() << " | " << text(median(ep_t)) << " | " << text(median(ep_p))
-        << " | " << text(median(ec_t)) << " | " << text(median(ec_p)) << " |\n";
+        << " | " << rows << " |";
+      for (int m = 0; m < 3; ++m)
+        for (int k = 0; k < 2; ++k) s << " " << text(median(d[std::size_t(k)][std::size_t(m)])) << " |";
+      s << "\n";
     }
+  }
+  // One figure per part: every measure of every network row, and how many of those rows diverged.
+  s << "\nEvery network row, all three measures pooled:\n\n"
+    << "| network rows | rows | cells | median tuned η | diverged rows tuned η | median paper η | "
+       "diverged rows paper η |\n|---|---|---|---|---|---|---|\n";
+  for (const bool fitted_part : {true, false}) {
+    if (!calibrated && fitted_part) continue;
+    std::array<std::vector<double>, 2> pooled;
+    std::array<int, 2> diverged{0, 0};
+    std::size_t rows = 0;
+    for (std::size_t i = 0; i < plan.configs.size(); ++i) {
+      const TableConfig& c = plan.configs[i];
+      if (!c.network || !c.paper) continue;
+      if (calibrated && c.fitted.empty() != !fitted_part) continue;
+      const auto di = distances(i);
+      ++rows;
+      for (std::size_t k = 0; k < 2; ++k) {
+        const RunResult& r = k == 0 || !out[i].paper_eta_run ? out[i].run : *out[i].paper_eta_run;
+        diverged[k] += r.diverged ? 1 : 0;
+        pooled[k].insert(pooled[k].end(), di[k].begin(), di[k].end());
+      }
+    }
+    if (rows == 0) continue;
+    s << "| " << (calibrated ? (fitted_part ? "fitted" : "held out") : "all") << " | "
+      << rows << " | " << pooled[0].size() << " | " << text(median(pooled[0])) << " | "
+      << diverged[0] << " | " << text(median(pooled[1])) << " | " << diverged[1] << " |\n";
   }
   return s.str();
 }
@@ -501,8 +588,11 @@ std::string tables_md(const ExperimentPlan& plan, const std::vector<ConfigOutcom
     << " norms (eq. 18). η (or the scheme's own learning gain) tuned per configuration";
   const bool with_paper = has_paper_values(plan);
   if (with_paper)
-    s << " (ours) vs the paper's hand-optimised η. The right-hand columns are ours at the paper's "
-         "own η.\n";
+    s << " (ours) vs the paper's hand-optimised η. The right-hand column is ours at the paper's "
+      << (plan.paper_eta_scale == 1.0
+              ? std::string("own η")
+              : "η times " + short_number(plan.paper_eta_scale, 3) + " (`paper_eta_scale`)")
+      << ".\n";
   else
     s << ". No paper values: this experiment is not one the paper ran.\n";
   bool calibrated = false;
@@ -566,16 +656,23 @@ std::string tables_md(const ExperimentPlan& plan, const std::vector<ConfigOutcom
   return s.str();
 }
 
-// E_p lookup by (gains, scheme, signal) in the tuned results or the paper-eta runs.
+// E_p lookup by (gains, scheme, signal) in the tuned results or the paper-eta runs, at claim seed
+// `seed` (a row without a network has one value for every seed).
 struct Lookup {
   const ExperimentPlan& plan;
   const std::vector<ConfigOutcome>& out;
   bool paper_eta;
+  std::size_t seed = 0;
   double ep(const std::string& gains, const std::string& scheme, const std::string& signal) const {
     for (std::size_t i = 0; i < plan.configs.size(); ++i) {
       const TableConfig& c = plan.configs[i];
       if (c.gains != gains || c.scheme != scheme) continue;
       if (c.network && c.signal != signal) continue;
+      if (seed > 0) {
+        const std::vector<double>& v =
+            paper_eta && c.network ? out[i].seed_ep_paper : out[i].seed_ep;
+        return c.network ? v.at(seed) : out[i].seed_ep.front();
+      }
       if (paper_eta && c.network) {
         if (!out[i].paper_eta_run) continue;
         return measure(c.config, *out[i].paper_eta_run, "Ep");
@@ -584,26 +681,49 @@ struct Lookup {
     }
     return std::nan("");
   }
+  EpLookup function() const {
+    return [this](const std::string& g, const std::string& sc, const std::string& si) {
+      return ep(g, sc, si);
+    };
+  }
 };
 
 std::string claims_md(const ExperimentPlan& plan, const std::vector<ConfigOutcome>& out) {
   std::ostringstream s;
+  const std::string paper_eta =
+      plan.paper_eta_scale == 1.0
+          ? std::string("the paper's own η")
+          : short_number(plan.paper_eta_scale, 3) + " × the paper's η (`paper_eta_scale`)";
   s << "# The paper's claims, judged\n\n"
     << "Each claim is judged on the tuned-η tables (E_p, "
     << to_string(plan.configs.front().config.reading)
-    << " reading) by the stated test, and again on our runs at the paper's own η. A missing or "
-       "diverged value fails the test.\n\n";
-  const Lookup tuned_cells{plan, out, false}, paper_cells{plan, out, true};
-  const EpLookup tuned = [&](const std::string& g, const std::string& sc, const std::string& si) {
-    return tuned_cells.ep(g, sc, si);
-  };
-  const EpLookup paper = [&](const std::string& g, const std::string& sc, const std::string& si) {
-    return paper_cells.ep(g, sc, si);
-  };
+    << " reading) by the stated test, and again on our runs at " << paper_eta
+    << ". A missing or diverged value fails the test.\n\n";
+  if (plan.claim_seeds > 1) {
+    const std::size_t n = std::size_t(plan.claim_seeds);
+    const unsigned first = plan.configs.front().config.network.seed;
+    s << "## Over " << n << " network seeds\n\n"
+      << "Every network row rerun at network seeds " << first << "–" << first + n - 1
+      << " (η retuned at each seed; the rows without a network do not depend on it); the "
+         "sections below judge seed "
+      << first << " alone.\n\n| claim | tuned η | at " << paper_eta << " |\n|---|---|---|\n";
+    int k = 0;
+    for (const Claim& c : paper_claims()) {
+      int pass = 0, pass_p = 0;
+      for (std::size_t seed = 0; seed < n; ++seed) {
+        pass += c.judge(Lookup{plan, out, false, seed}.function()).first ? 1 : 0;
+        pass_p += c.judge(Lookup{plan, out, true, seed}.function()).first ? 1 : 0;
+      }
+      s << "| " << ++k << ". " << c.statement << " | PASS " << pass << "/" << n << " | PASS "
+        << pass_p << "/" << n << " |\n";
+    }
+    s << "\n";
+  }
+  const Lookup tuned{plan, out, false}, paper{plan, out, true};
   int k = 0;
   for (const Claim& c : paper_claims()) {
-    const auto [ok, figures] = c.judge(tuned);
-    const auto [ok_p, figures_p] = c.judge(paper);
+    const auto [ok, figures] = c.judge(tuned.function());
+    const auto [ok_p, figures_p] = c.judge(paper.function());
     s << "## " << ++k << ". " << (ok ? "PASS" : "FAIL") << " — " << c.statement << "\n\n"
       << "- Test: " << c.test << "\n- Tuned η: " << figures
       << "\n- At the paper's η: " << (ok_p ? "PASS" : "FAIL") << " ("
@@ -637,6 +757,8 @@ std::string run_json(const ExperimentPlan& plan, const std::vector<ConfigOutcome
   j["versions"] = {
       {"rct", b.version}, {"sundials", b.sundials}, {"nlopt", b.nlopt}, {"eigen", b.eigen}};
   j["wall_s"] = wall_s;
+  j["paper_eta_scale"] = plan.paper_eta_scale;
+  j["claim_seeds"] = plan.claim_seeds;
   j["tuner"] = {{"log10_lo", plan.tuner.log10_lo},       {"log10_hi", plan.tuner.log10_hi},
                 {"global", plan.tuner.global_algorithm}, {"global_evals", plan.tuner.global_evals},
                 {"local", plan.tuner.local_algorithm},   {"local_evals", plan.tuner.local_evals},

@@ -51,7 +51,16 @@ struct ExperimentPlan {
   std::vector<Assignment> base;        ///< its [base] keys, as written
   std::string title;                   ///< tables.md's heading (`title`; default the paper's)
   std::map<int, std::string> titles;   ///< a heading per table ([titles]; default the paper's)
+  /// Runs "at the paper's eta" use this multiple of it (`paper_eta_scale`): the paper does not
+  /// state its eta's units, so a calibration may fit one common factor. 1: the paper's own.
+  double paper_eta_scale = 1.0;
+  /// The claims are also judged over this many network seeds (`claim_seeds`: the rows' own
+  /// network.seed and the next ones), at tuned and at the paper's (scaled) eta. 1: one seed.
+  int claim_seeds = 1;
 };
+
+/// The experiment file's key of ExperimentPlan::paper_eta_scale; a calibration may free it.
+inline constexpr const char* kPaperEtaScaleKey = "paper_eta_scale";
 
 /// "table/gains/scheme/signal" (signal empty for a scheme without network).
 std::string paper_key(int table, const std::string& gains, const std::string& scheme,
@@ -83,8 +92,11 @@ struct ConfigOutcome {
   RunResult run;               ///< at eta
   int tune_evaluations = 0;
   bool tune_found = true;
-  std::optional<RunResult> paper_eta_run;  ///< at the paper's own eta and alpha
+  std::optional<RunResult> paper_eta_run;  ///< at the paper's own eta (scaled) and alpha
   std::string timeseries_csv;              ///< the run at eta, every kTimeseriesStride samples
+  /// E_p at each of the plan's claim seeds (index 0: the row's own seed, as `run`), at eta and at
+  /// the paper's eta (NaN: diverged, or no paper eta). A row without a network: one entry.
+  std::vector<double> seed_ep, seed_ep_paper;
 };
 
 /// Samples between two rows of a reproduction's time series (10 ms at T = 1 ms: enough for the
