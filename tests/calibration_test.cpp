@@ -453,6 +453,72 @@ identified_rise = 1e-4
   EXPECT_NE(cells.find(",seeds,seed_iqr_before,seed_iqr_after,"), std::string::npos);
 }
 
+// The paper's eta in a unit the run does not use: targets made at 0.3 x the values file's eta,
+// recovered by freeing paper_eta_scale, which best.toml then carries as the experiment's own key.
+TEST(Calibration, RecoversACommonScaleOfThePapersEta) {
+  const Files f("eta_scale");
+  const fs::path exp = f.write("experiment.toml", R"(paper_values = "values.csv"
+[base]
+"integrator.method" = "rk4"
+"integrator.substeps" = 1
+"task.period_s" = 2.0
+"sim.cycles" = 1
+"sim.measure_cycle" = 1
+[[config]]
+table = 1
+gains = "high"
+scheme = "B"
+signal = "v"
+eta = "tuned"
+)");
+  f.write("values.csv", "table,gains,KD,KP,scheme,signal,eta,alpha,Ep_rad,Ev_rad_s,Ec_m\n");
+  RunConfig cfg = load_plan(exp, {}).configs[0].config;
+  cfg.eta = 0.3 * 2e-4;
+  cfg.alpha = 0.9;
+  const RunResult truth = run_closed_loop(cfg);
+  ASSERT_FALSE(truth.diverged);
+  f.write("values.csv", "table,gains,KD,KP,scheme,signal,eta,alpha,Ep_rad,Ev_rad_s,Ec_m\n"
+                        "1,high,50,625,B,v,2e-4,0.9," +
+                            format_double(measure(cfg, truth, "Ep")) + "," +
+                            format_double(measure(cfg, truth, "Ev")) + "," +
+                            format_double(measure(cfg, truth, "Ec")) + "\n");
+  const fs::path file = f.write("calibrate.toml", R"(experiment = "experiment.toml"
+[[target]]
+table = 1
+gains = "high"
+scheme = "B"
+signal = "v"
+[free]
+"paper_eta_scale" = { lo = 0.05, hi = 1.0, scale = "log" }
+[search]
+global_evals = 10
+local_algorithm = "levenberg_marquardt"
+local_evals = 40
+local_starts = 1
+profile_points = 5
+profile_evals = 1
+)");
+  const CalibrationSpec spec = load_calibration(file, false);
+  const CalibrationResult r = calibrate(spec, 2, nullptr);
+  EXPECT_EQ(r.before.values[0], "1");  // the experiment's own scale: the paper's eta
+  EXPECT_NEAR(parse_finite(r.best.values[0]), 0.3, 0.3 * 0.01);
+  EXPECT_LT(r.best.objective, 1e-3);
+  EXPECT_GT(r.before.objective, 0.1);
+  EXPECT_TRUE(r.profiles[0].identified);
+  EXPECT_LE(parse_finite(r.profiles[0].band_lo), 0.3);
+  EXPECT_GE(parse_finite(r.profiles[0].band_hi), 0.3);
+  write_calibration(f.dir / "out", spec, r, 0.0, std::nullopt);
+  const ExperimentPlan best = load_plan(f.dir / "out" / "best.toml", {});
+  EXPECT_EQ(best.paper_eta_scale, parse_finite(r.best.values[0]));
+  for (const Assignment& a : best.base) EXPECT_NE(a.key, kPaperEtaScaleKey);
+  // The reproduction at the paper's (scaled) eta is the fitted run.
+  const auto outcomes = run_plan(best, 1, nullptr);
+  ASSERT_TRUE(outcomes[0].paper_eta_run.has_value());
+  EXPECT_NEAR(std::log10(measure(cfg, *outcomes[0].paper_eta_run, "Ep") /
+                         measure(cfg, truth, "Ep")),
+              0.0, 1e-3);
+}
+
 std::string read(const fs::path& p) { return read_text_file(p).value_or("<missing>"); }
 
 TEST(Calibration, FilesDoNotDependOnTheJobCountAndBestTomlReadsBack) {
@@ -537,6 +603,15 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         BadCase{"unknown_key", "[free]\n\"model.frobnication\" = { lo = 1, hi = 2 }\n",
                 ":14: free.model.frobnication: unknown parameter"},
+        BadCase{"eta_scale_values", "[free]\n\"paper_eta_scale\" = { values = [0.1, 1] }\n",
+                ":14: free.paper_eta_scale: expected { lo = , hi = , scale = } (a continuous"},
+        BadCase{"eta_scale_zero", "[free]\n\"paper_eta_scale\" = { lo = 0, hi = 1 }\n",
+                ":14: free.paper_eta_scale: expected 0 < lo < hi"},
+        BadCase{"eta_scale_tuned",
+                "experiment = \"experiment.toml\"\neta = \"tuned\"\n[[target]]\ntable = 1\n"
+                "gains = \"high\"\nscheme = \"uncompensated\"\n[free]\n"
+                "\"paper_eta_scale\" = { lo = 0.1, hi = 1 }\n",
+                ":8: free.paper_eta_scale: scales the paper's eta, but eta = \"tuned\""},
         BadCase{"inverted", "[free]\n\"model.coulomb_scale\" = { lo = 2, hi = 1 }\n",
                 ":14: free.model.coulomb_scale: lo must be below hi"},
         BadCase{"log_nonpositive",

@@ -133,6 +133,14 @@ INSTANTIATE_TEST_SUITE_P(
     Table, ExperimentValidation,
     ::testing::Values(
         BadPlan{"unknown_top", "bogus = 1\n", ".toml:1: unknown key 'bogus'"},
+        BadPlan{"zero_eta_scale", "paper_eta_scale = 0\n",
+                ".toml:1: paper_eta_scale: expected a positive number"},
+        BadPlan{"text_eta_scale", "paper_eta_scale = \"half\"\n",
+                ".toml:1: paper_eta_scale: expected a positive number"},
+        BadPlan{"zero_claim_seeds", "\nclaim_seeds = 0\n",
+                ".toml:2: claim_seeds: expected a whole number in 1..1000"},
+        BadPlan{"fractional_claim_seeds", "claim_seeds = 2.5\n",
+                ".toml:1: claim_seeds: expected a whole number in 1..1000"},
         BadPlan{"no_configs", "[base]\n", "expected [[config]] entries"},
         BadPlan{"unknown_param",
                 "[base]\n\"sim.bogus\" = 1\n[[config]]\ntable=1\ngains=\"high\"\nscheme=\"A\"\n",
@@ -316,13 +324,30 @@ TEST(Reproduce, TablesMarkFittedRowsAndSayHowCloseTheyAre) {
   EXPECT_NE(md.find("| predicted |"), std::string::npos);
   const double unc_ep = measure(plan.configs[1].config, outcomes[1].run, "Ep");
   const double unc_ec = measure(plan.configs[1].config, outcomes[1].run, "Ec");
-  const std::string want = "| uncompensated | fitted | 1 | " +
-                           short_number(std::abs(std::log10(unc_ep / 0.9412)), 2) + " | " +
-                           short_number(std::abs(std::log10(unc_ep / 0.9412)), 2) + " | " +
-                           short_number(std::abs(std::log10(unc_ec / 0.2495)), 2) + " | " +
-                           short_number(std::abs(std::log10(unc_ec / 0.2495)), 2) + " |";
+  const double unc_ev = measure(plan.configs[1].config, outcomes[1].run, "Ev");
+  // Paper: E_p 0.9412, E_v 1.6467, E_c 0.2495 (Table 1, uncompensated); no network: the same at
+  // tuned and at the paper's eta.
+  const auto d = [](double ours, double paper) {
+    const std::string t = short_number(std::abs(std::log10(ours / paper)), 2);
+    return t + " | " + t + " | ";
+  };
+  std::string want = "| uncompensated | fitted | 1 | " + d(unc_ep, 0.9412) + d(unc_ev, 1.6467) +
+                     d(unc_ec, 0.2495);
+  want.pop_back();
   EXPECT_NE(md.find(want), std::string::npos) << want << "\n" << md;
   EXPECT_NE(md.find("| A, B (Tables 1–2) | predicted | 1 |"), std::string::npos);
+  // The pooled line of the held-out network rows: B's three measures, none diverged.
+  const struct { double ep, ev, ec; } b{measure(plan.configs[0].config, outcomes[0].run, "Ep"),
+                    measure(plan.configs[0].config, outcomes[0].run, "Ev"),
+                    measure(plan.configs[0].config, outcomes[0].run, "Ec")};
+  std::vector<double> pooled = {std::abs(std::log10(b.ep / 0.00028)),
+                                std::abs(std::log10(b.ev / 1.10915)),
+                                std::abs(std::log10(b.ec / 0.000055))};
+  std::sort(pooled.begin(), pooled.end());
+  ASSERT_FALSE(outcomes[0].run.diverged);
+  EXPECT_NE(md.find("| held out | 1 | 3 | " + short_number(pooled[1], 2) + " | 0 |"),
+            std::string::npos)
+      << md;
 
   // Without marks: one line per group, no cell column.
   plan.configs[1].fitted.clear();
@@ -330,6 +355,70 @@ TEST(Reproduce, TablesMarkFittedRowsAndSayHowCloseTheyAre) {
   const std::string plain = read_text_file(out / "tables.md").value_or("");
   EXPECT_EQ(plain.find("predicted"), std::string::npos);
   EXPECT_NE(plain.find("| uncompensated | all | 1 |"), std::string::npos);
+  std::filesystem::remove_all(out);
+}
+
+// Runs "at the paper's eta" use paper_eta_scale times it: B's paper eta is 2e-4 (Table 1).
+TEST(Reproduce, PaperEtaScaleMultipliesThePaperEta) {
+  ExperimentPlan plan =
+      load_plan(std::filesystem::path(RCT_TEST_DATA_DIR) / "short_reproduce.toml", {});
+  plan.paper_eta_scale = 0.25;
+  const auto outcomes = run_plan(plan, 2, nullptr);
+  ASSERT_TRUE(outcomes[0].paper_eta_run.has_value());
+  RunConfig cfg = plan.configs[0].config;
+  cfg.eta = 0.25 * 2e-4;
+  cfg.alpha = 0.9;
+  const RunResult direct = run_closed_loop(cfg);
+  EXPECT_EQ(outcomes[0].paper_eta_run->metrics.position.sum_squared(),
+            direct.metrics.position.sum_squared());
+  cfg.eta = 2e-4;  // and not the paper's own
+  EXPECT_NE(outcomes[0].paper_eta_run->metrics.position.sum_squared(),
+            run_closed_loop(cfg).metrics.position.sum_squared());
+  const auto out = std::filesystem::temp_directory_path() / "rct_eta_scale_test";
+  std::filesystem::remove_all(out);
+  write_reproduction(out, plan, outcomes, 0.0);
+  const auto paper_eta = read_csv(out / "paper_eta.csv");
+  ASSERT_GE(paper_eta.size(), 2u);
+  EXPECT_EQ(paper_eta[1][6], format_double(0.25 * 2e-4));  // the eta run
+  EXPECT_EQ(paper_eta[1][12], format_double(2e-4));        // the paper's
+  EXPECT_NE(read_text_file(out / "claims.md").value_or("").find("0.25 × the paper's η"),
+            std::string::npos);
+  std::filesystem::remove_all(out);
+}
+
+// claim_seeds = 3: every network row also runs at network seeds +1 and +2 (tuned again), each the
+// same as a plan whose rows start at that seed; a row without a network runs once. The claims are
+// tallied over the seeds, whatever the job count.
+TEST(Reproduce, ClaimSeedsRerunNetworkRowsAtTheNextSeeds) {
+  const auto file = std::filesystem::path(RCT_TEST_DATA_DIR) / "short_reproduce.toml";
+  ExperimentPlan plan = load_plan(file, {});
+  plan.claim_seeds = 3;
+  const auto a = run_plan(plan, 1, nullptr), b = run_plan(plan, 2, nullptr);
+  ASSERT_EQ(a[0].seed_ep.size(), 3u);
+  ASSERT_EQ(a[0].seed_ep_paper.size(), 3u);
+  EXPECT_EQ(a[1].seed_ep.size(), 1u);
+  EXPECT_EQ(a[0].seed_ep[0], measure(plan.configs[0].config, a[0].run, "Ep"));
+  const ExperimentPlan third = load_plan(file, {{"network.seed", "3", "test"}});
+  const auto c = run_plan(third, 2, nullptr);
+  EXPECT_EQ(a[0].seed_ep[2], measure(third.configs[0].config, c[0].run, "Ep"));
+  EXPECT_EQ(a[0].seed_ep_paper[2],
+            measure(third.configs[0].config, *c[0].paper_eta_run, "Ep"));
+  EXPECT_NE(a[0].seed_ep[1], a[0].seed_ep[2]);
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_EQ(a[0].seed_ep[k], b[0].seed_ep[k]);
+    EXPECT_EQ(a[0].seed_ep_paper[k], b[0].seed_ep_paper[k]);
+  }
+  const auto out = std::filesystem::temp_directory_path() / "rct_claim_seeds_test";
+  std::filesystem::remove_all(out);
+  write_reproduction(out, plan, a, 0.0);
+  const std::string md = read_text_file(out / "claims.md").value_or("");
+  EXPECT_NE(md.find("## Over 3 network seeds"), std::string::npos) << md;
+  // Claim 1 needs every scheme at both gains: this plan has only B at high gains, so it fails at
+  // every seed.
+  EXPECT_NE(md.find("| 1. Every NN scheme tracks far better than the uncompensated controller, "
+                    "at both gains. | PASS 0/3 | PASS 0/3 |"),
+            std::string::npos)
+      << md;
   std::filesystem::remove_all(out);
 }
 
