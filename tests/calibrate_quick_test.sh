@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Both shipped calibration stages in their --quick variants (what CI runs of them), the same
-# files with --jobs 1 and --jobs 2, a best.toml that rct accepts as an experiment, and bad input:
+# The shipped calibration stages in their --quick variants (what CI runs of them), the same
+# files with --jobs 1 and --jobs 2 (the calibrated reading's two stages), a best.toml that rct accepts as an experiment, and bad input:
 # one stderr line naming file, line and key, and no output directory.
 set -u
 rct=$1
@@ -12,7 +12,7 @@ check() { if "$@"; then pass=$((pass + 1)); else echo "FAIL: $*"; fail=$((fail +
 
 plots=--no-plots
 /usr/bin/python3 -c 'import matplotlib' 2>/dev/null && plots=
-for stage in plant network; do
+for stage in plant network sensing-plant sensing-network; do
   f="$src/experiments/calibrate-$stage.toml"
   check "$rct" calibrate "$f" --quick --out "$tmp/$stage" --jobs 2 --quiet $plots
   for file in fit.csv combinations.csv profile.csv identifiability.csv cells.csv residuals.md \
@@ -23,6 +23,7 @@ for stage in plant network; do
   check grep -q '^## Local identifiability' "$tmp/$stage/residuals.md"
   check grep -q '^- Local starts: ' "$tmp/$stage/residuals.md"
   [ -z "$plots" ] && check test -s "$tmp/$stage/profile.png"
+  case $stage in sensing-*) continue ;; esac
   # The calibrated experiment is one rct accepts (checked by a dry reading: calibrate against it).
   check "$rct" calibrate "$f" --quick --out "$tmp/$stage-j1" --jobs 1 --quiet --no-plots
   check cmp -s "$tmp/$stage/fit.csv" "$tmp/$stage-j1/fit.csv"
@@ -30,6 +31,11 @@ for stage in plant network; do
 done
 check grep -q 'fitted = \["Ep", "Ev", "Ec"\]' "$tmp/network/best.toml"
 check grep -q '^## Held-out cells' "$tmp/network/residuals.md"
+# The sensing reading's eta scale is the experiment's own key, not a [base] one; Table 2's
+# uncompensated row is held out of its plant stage.
+check grep -q '^paper_eta_scale = ' "$tmp/sensing-network/best.toml"
+check grep -q '^claim_seeds = 10$' "$tmp/sensing-network/best.toml"
+check grep -q '^| 2/low/uncompensated | Ep |' "$tmp/sensing-plant/residuals.md"
 
 # Bad input: one line, non-zero, nothing written.
 printf 'experiment = "%s"\n[[target]]\ntable = 1\ngains = "high"\nscheme = "uncompensated"\n[free]\n"sim.sample_time_s" = { values = [3e-3] }\n' \

@@ -508,15 +508,39 @@ profile_evals = 1
   EXPECT_LE(parse_finite(r.profiles[0].band_lo), 0.3);
   EXPECT_GE(parse_finite(r.profiles[0].band_hi), 0.3);
   write_calibration(f.dir / "out", spec, r, 0.0, std::nullopt);
+  // The scale is the experiment's top-level key (load_plan would reject it in [base]).
+  const std::string text = read_text_file(f.dir / "out" / "best.toml").value_or("");
+  const std::size_t key = text.find("\npaper_eta_scale = " + r.best.values[0] + "\n");
+  ASSERT_NE(key, std::string::npos) << text;
+  EXPECT_LT(key, text.find("[base]"));
   const ExperimentPlan best = load_plan(f.dir / "out" / "best.toml", {});
   EXPECT_EQ(best.paper_eta_scale, parse_finite(r.best.values[0]));
-  for (const Assignment& a : best.base) EXPECT_NE(a.key, kPaperEtaScaleKey);
+  // One job gives the same files.
+  write_calibration(f.dir / "one", spec, calibrate(spec, 1, nullptr), 0.0, std::nullopt);
+  EXPECT_EQ(read_text_file(f.dir / "one" / "fit.csv"), read_text_file(f.dir / "out" / "fit.csv"));
+  EXPECT_EQ(read_text_file(f.dir / "one" / "best.toml"), text);
   // The reproduction at the paper's (scaled) eta is the fitted run.
   const auto outcomes = run_plan(best, 1, nullptr);
   ASSERT_TRUE(outcomes[0].paper_eta_run.has_value());
   EXPECT_NEAR(std::log10(measure(cfg, *outcomes[0].paper_eta_run, "Ep") /
                          measure(cfg, truth, "Ep")),
               0.0, 1e-3);
+  // Targets whose eta is not the experiment's paper_values eta: the fitted factor would scale
+  // another eta in best.toml's reproduction, so it is refused.
+  f.write("other.csv", "table,gains,KD,KP,scheme,signal,eta,alpha,Ep_rad,Ev_rad_s,Ec_m\n"
+                       "1,high,50,625,B,v,3e-4,0.9,1e-6,1e-3,1e-7\n");
+  const std::string calib = read_text_file(file).value_or("");
+  const fs::path other =
+      f.write("other.toml", "targets = \"other.csv\"\n" + calib);
+  try {
+    load_calibration(other, false);
+    ADD_FAILURE() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(
+                  "free.paper_eta_scale: target 1/high/B/v: its eta in "),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 std::string read(const fs::path& p) { return read_text_file(p).value_or("<missing>"); }
@@ -607,6 +631,8 @@ INSTANTIATE_TEST_SUITE_P(
                 ":14: free.paper_eta_scale: expected { lo = , hi = , scale = } (a continuous"},
         BadCase{"eta_scale_zero", "[free]\n\"paper_eta_scale\" = { lo = 0, hi = 1 }\n",
                 ":14: free.paper_eta_scale: expected 0 < lo < hi"},
+        BadCase{"eta_scale_no_network", "[free]\n\"paper_eta_scale\" = { lo = 0.1, hi = 1 }\n",
+                ":14: free.paper_eta_scale: no target is a network row at the paper's eta"},
         BadCase{"eta_scale_tuned",
                 "experiment = \"experiment.toml\"\neta = \"tuned\"\n[[target]]\ntable = 1\n"
                 "gains = \"high\"\nscheme = \"uncompensated\"\n[free]\n"

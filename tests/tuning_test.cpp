@@ -335,7 +335,7 @@ TEST(Reproduce, TablesMarkFittedRowsAndSayHowCloseTheyAre) {
                      d(unc_ec, 0.2495);
   want.pop_back();
   EXPECT_NE(md.find(want), std::string::npos) << want << "\n" << md;
-  EXPECT_NE(md.find("| A, B (Tables 1–2) | predicted | 1 |"), std::string::npos);
+  EXPECT_NE(md.find("| A, B (Tables 1–2) | held out | 1 |"), std::string::npos);
   // The pooled line of the held-out network rows: B's three measures, none diverged.
   const struct { double ep, ev, ec; } b{measure(plan.configs[0].config, outcomes[0].run, "Ep"),
                     measure(plan.configs[0].config, outcomes[0].run, "Ev"),
@@ -345,7 +345,7 @@ TEST(Reproduce, TablesMarkFittedRowsAndSayHowCloseTheyAre) {
                                 std::abs(std::log10(b.ec / 0.000055))};
   std::sort(pooled.begin(), pooled.end());
   ASSERT_FALSE(outcomes[0].run.diverged);
-  EXPECT_NE(md.find("| held out | 1 | 3 | " + short_number(pooled[1], 2) + " | 0 |"),
+  EXPECT_NE(md.find("| held out | 1 | " + short_number(pooled[1], 2) + " | 0 | 1 | "),
             std::string::npos)
       << md;
 
@@ -397,7 +397,13 @@ TEST(Reproduce, ClaimSeedsRerunNetworkRowsAtTheNextSeeds) {
   ASSERT_EQ(a[0].seed_ep.size(), 3u);
   ASSERT_EQ(a[0].seed_ep_paper.size(), 3u);
   EXPECT_EQ(a[1].seed_ep.size(), 1u);
-  EXPECT_EQ(a[0].seed_ep[0], measure(plan.configs[0].config, a[0].run, "Ep"));
+  // Seed 0 is the plain reproduction's outcome, time series and tuned eta included.
+  const auto one = run_plan(load_plan(file, {}), 2, nullptr);
+  EXPECT_EQ(a[0].run.metrics.position.sum_squared(), one[0].run.metrics.position.sum_squared());
+  EXPECT_EQ(a[0].gain, one[0].gain);
+  EXPECT_EQ(a[1].timeseries_csv, one[1].timeseries_csv);
+  EXPECT_FALSE(a[1].timeseries_csv.empty());
+  EXPECT_EQ(a[0].seed_ep[0], measure(plan.configs[0].config, one[0].run, "Ep"));
   const ExperimentPlan third = load_plan(file, {{"network.seed", "3", "test"}});
   const auto c = run_plan(third, 2, nullptr);
   EXPECT_EQ(a[0].seed_ep[2], measure(third.configs[0].config, c[0].run, "Ep"));
@@ -413,13 +419,49 @@ TEST(Reproduce, ClaimSeedsRerunNetworkRowsAtTheNextSeeds) {
   write_reproduction(out, plan, a, 0.0);
   const std::string md = read_text_file(out / "claims.md").value_or("");
   EXPECT_NE(md.find("## Over 3 network seeds"), std::string::npos) << md;
-  // Claim 1 needs every scheme at both gains: this plan has only B at high gains, so it fails at
-  // every seed.
-  EXPECT_NE(md.find("| 1. Every NN scheme tracks far better than the uncompensated controller, "
-                    "at both gains. | PASS 0/3 | PASS 0/3 |"),
+  const auto csv = read_csv(out / "claim_seeds.csv");
+  ASSERT_EQ(csv.size(), 4u);  // header and B/v at seeds 1, 2, 3
+  EXPECT_EQ(csv[3][4], "3");
+  EXPECT_EQ(csv[3][5], format_double(a[0].seed_ep[2]));
+  std::filesystem::remove_all(out);
+}
+
+// The tallies count the seeds at which a claim holds, at tuned and at the paper's eta: claim 2
+// (max/min of A and B ≤ 3 at both gains) on E_p values set by hand over the paper's rows.
+TEST(Reproduce, ClaimTalliesCountTheSeedsAtWhichAClaimHolds) {
+  ExperimentPlan plan =
+      load_plan(std::filesystem::path(RCT_SOURCE_DIR) / "experiments" / "paper.toml", {});
+  plan.claim_seeds = 3;
+  std::vector<ConfigOutcome> out(plan.configs.size());
+  for (std::size_t i = 0; i < plan.configs.size(); ++i) {
+    const TableConfig& c = plan.configs[i];
+    ConfigOutcome& o = out[i];
+    if (!c.network) {
+      o.seed_ep = {1.0};
+      continue;
+    }
+    o.gain = 1e-3;
+    o.seed_ep = {1e-3, 1e-3, 1e-3};
+    o.seed_ep_paper = {1e-3, 1e-3, 1e-3};
+    o.paper_eta_run = RunResult{};
+    if (c.scheme == "A" && c.gains == "low") {
+      o.seed_ep = {2e-3, 4e-3, 2e-3};        // ratio 2, 4, 2: holds at seeds 1 and 3
+      o.seed_ep_paper = {4e-3, 2e-3, 4e-3};  // holds at seed 2 only
+    }
+  }
+  const auto dir = std::filesystem::temp_directory_path() / "rct_claim_tally_test";
+  std::filesystem::remove_all(dir);
+  write_reproduction(dir, plan, out, 0.0);
+  const std::string md = read_text_file(dir / "claims.md").value_or("");
+  EXPECT_NE(md.find("| 2. Schemes A and B are excellent and comparable (B the best choice for its "
+                    "size). | PASS 2/3 | PASS 1/3 |"),
             std::string::npos)
       << md;
-  std::filesystem::remove_all(out);
+  // Claim 6 needs v < vPD < vP: equal values fail it at every seed.
+  EXPECT_NE(md.find("at both gains. | PASS 0/3 | PASS 0/3 |"), std::string::npos) << md;
+  // The first seed's detailed verdict agrees with its tally entry.
+  EXPECT_NE(md.find("## 2. PASS — Schemes A and B"), std::string::npos) << md;
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

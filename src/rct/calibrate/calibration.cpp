@@ -84,7 +84,7 @@ struct Evaluator {
   RunConfig config_at(const TargetCell& cell, const std::vector<std::string>& values) const {
     RunConfig cfg = spec.plan.configs[cell.config].config;
     for (std::size_t i = 0; i < spec.free.size(); ++i) {
-      if (spec.free[i].key == kPaperEtaScaleKey) continue;  // not a run parameter: see eta_scale
+      if (spec.free[i].experiment_key) continue;  // not a run parameter: see eta_scale
       try {
         set_parameter(cfg, spec.free[i].key, values[i]);
         validate(cfg);
@@ -99,7 +99,7 @@ struct Evaluator {
   // The factor on the paper's eta at `values`: free, or the experiment's own.
   double eta_scale(const std::vector<std::string>& values) const {
     for (std::size_t i = 0; i < spec.free.size(); ++i)
-      if (spec.free[i].key == kPaperEtaScaleKey) return std::stod(values[i]);
+      if (spec.free[i].experiment_key) return parse_finite(values[i]);
     return spec.plan.paper_eta_scale;
   }
 
@@ -124,7 +124,7 @@ struct Evaluator {
       simulations += t.evaluations;
       apply_tuned(cfg, t, spec.plan.tuner);
     } else if (row.network) {
-      cfg.eta = eta_scale(values) * *cell.target.eta;
+      cfg.eta = eta_scale(values) * *cell.target.eta;  // as scaled_paper_eta, at the free scale
       if (cell.target.alpha) cfg.alpha = *cell.target.alpha;
     }
     const RunResult r = run_closed_loop(cfg);
@@ -600,7 +600,7 @@ CalibrationResult calibrate(const CalibrationSpec& spec, int jobs,
     (spec.free[i].discrete ? discrete : continuous).push_back(i);
   std::vector<std::string> current(spec.free.size());
   for (std::size_t i = 0; i < spec.free.size(); ++i)
-    current[i] = spec.free[i].key == kPaperEtaScaleKey
+    current[i] = spec.free[i].experiment_key
                      ? format_double(spec.plan.paper_eta_scale)
                      : get_parameter(spec.plan.configs[spec.targets[0].config].config,
                                      spec.free[i].key);

@@ -104,7 +104,8 @@ struct CalibrationProgress {
 CalibrationResult calibrate(const CalibrationSpec& spec, int jobs,
                             const std::function<void(const CalibrationProgress&)>& progress);
 
-/// The fitted values as assignments (key, value text), in the order of spec.free.
+/// The fitted values as assignments (key, value text), in the order of spec.free (a free
+/// paper_eta_scale among them: an experiment key, not a run parameter).
 std::vector<Assignment> fitted_assignments(const CalibrationSpec& spec, const CalibrationResult& r);
 
 }  // namespace rct

@@ -130,6 +130,25 @@ void check_value(const CalibrationSpec& spec, const std::vector<TargetCell>& cel
   }
 }
 
+// A free paper_eta_scale needs network targets run at the paper's eta, and that eta must be the
+// one the experiment's reproduction scales (its paper_values), or best.toml would apply the
+// fitted factor to another eta.
+void check_eta_scale_targets(const CalibrationSpec& spec, const std::string& at) {
+  if (spec.eta_tuned) throw ConfigError(at + ": scales the paper's eta, but eta = \"tuned\"");
+  bool network = false;
+  for (const TargetCell& t : spec.targets) {
+    const TableConfig& c = spec.plan.configs[t.config];
+    if (!c.network) continue;
+    network = true;
+    if (!c.paper || !c.paper->eta || *c.paper->eta != *t.target.eta)
+      throw ConfigError(at + ": target " +
+                        paper_key(c.table, c.gains, c.scheme, c.signal) + ": its eta in " +
+                        spec.targets_source +
+                        " is not the experiment's paper_values eta, which best.toml would scale");
+  }
+  if (!network) throw ConfigError(at + ": no target is a network row at the paper's eta");
+}
+
 }  // namespace
 
 CalibrationSpec load_calibration(const std::filesystem::path& file, bool quick) {
@@ -300,8 +319,6 @@ CalibrationSpec load_calibration(const std::filesystem::path& file, bool quick) 
         throw ConfigError(at + ": unknown parameter (see `rct params` or " +
                           std::string(kPaperEtaScaleKey) + ")");
       }
-    if (experiment_key && spec.eta_tuned)
-      throw ConfigError(at + ": scales the paper's eta, but eta = \"tuned\"");
     if (kRowKeys.count(key))
       throw ConfigError(at + ": set by every row of the experiment itself; it cannot be free");
     for (const TableConfig& c : spec.plan.configs)
@@ -312,6 +329,7 @@ CalibrationSpec load_calibration(const std::filesystem::path& file, bool quick) 
     if (!t) throw ConfigError(at + ": expected { lo = , hi = , scale = } or { values = [...] }");
     FreeParameter p;
     p.key = key;
+    p.experiment_key = experiment_key;
     std::string scale = "linear";
     bool has_lo = false, has_hi = false;
     for (const auto& [fk, fv] : *t) {
@@ -347,6 +365,7 @@ CalibrationSpec load_calibration(const std::filesystem::path& file, bool quick) 
       if (!(p.lo > 0) || !(p.lo < p.hi))
         throw ConfigError(at + ": expected 0 < lo < hi (a factor on the paper's eta)");
       p.log_scale = scale == "log";
+      check_eta_scale_targets(spec, at);
     } else if (p.discrete) {
       if (has_lo || has_hi) throw ConfigError(at + ": give either values or lo/hi, not both");
       for (const std::string& v : p.values) check_value(spec, all, key, v, at);

@@ -22,7 +22,10 @@ struct TargetCell {
 /// A free parameter: continuous in [lo, hi] (searched on a log10 or linear axis), or discrete
 /// (values enumerated).
 struct FreeParameter {
-  std::string key;  ///< an `rct params` key
+  std::string key;  ///< an `rct params` key, or kPaperEtaScaleKey
+  /// The experiment's own paper_eta_scale rather than a run parameter: it scales every network
+  /// row's paper eta, and best.toml writes it as that top-level key.
+  bool experiment_key = false;
   bool discrete = false;
   double lo = 0, hi = 0;
   bool log_scale = false;

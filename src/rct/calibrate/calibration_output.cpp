@@ -412,11 +412,11 @@ std::vector<Assignment> with_fitted_marks(ExperimentPlan& plan, const Calibratio
   // The eta scale is the experiment's own key, not a [base] one. A key the experiment's [base]
   // already sets is replaced, not repeated.
   std::vector<Assignment> fitted;
-  for (const Assignment& a : fitted_assignments(spec, r)) {
-    if (a.key == kPaperEtaScaleKey)
-      plan.paper_eta_scale = std::stod(a.value);
+  for (std::size_t i = 0; i < spec.free.size(); ++i) {
+    if (spec.free[i].experiment_key)
+      plan.paper_eta_scale = parse_finite(r.best.values[i]);
     else
-      fitted.push_back(a);
+      fitted.push_back({spec.free[i].key, r.best.values[i], spec.source});
   }
   std::vector<Assignment> base;
   for (const Assignment& a : plan.base)

@@ -310,11 +310,10 @@ ConfigOutcome run_one(const TableConfig& tc, bool timeseries, const ExperimentPl
   }
   ++evals;
   o.seed_ep = {measure(cfg, o.run, "Ep")};
-  o.seed_ep_paper = {std::nan("")};
   if (tc.network && tc.paper && tc.paper->eta) {
     RunConfig p = tc.config;
     p.network.seed += unsigned(seed);
-    p.eta = plan.paper_eta_scale * *tc.paper->eta;
+    p.eta = scaled_paper_eta(plan, *tc.paper->eta);
     if (tc.paper->alpha) p.alpha = *tc.paper->alpha;
     o.paper_eta_run = run_closed_loop(p);
     o.seed_ep_paper = {measure(p, *o.paper_eta_run, "Ep")};
@@ -394,7 +393,8 @@ std::vector<ConfigOutcome> run_plan(const ExperimentPlan& plan, int jobs,
       results[k] = std::move(ran[w]);
     } else {
       results[k].seed_ep.push_back(ran[w].seed_ep.front());
-      results[k].seed_ep_paper.push_back(ran[w].seed_ep_paper.front());
+      if (!ran[w].seed_ep_paper.empty())
+        results[k].seed_ep_paper.push_back(ran[w].seed_ep_paper.front());
     }
   }
   std::vector<ConfigOutcome> out;
@@ -454,7 +454,7 @@ std::string table_csv(const ExperimentPlan& plan, const std::vector<ConfigOutcom
     if (paper_eta) {
       if (!out[i].paper_eta_run) continue;
       r = &*out[i].paper_eta_run;
-      eta = plan.paper_eta_scale * *c.paper->eta;
+      eta = scaled_paper_eta(plan, *c.paper->eta);
       if (c.paper->alpha) alpha = *c.paper->alpha;
     }
     const bool network = c.network;
@@ -528,45 +528,49 @@ std::string closeness_md(const ExperimentPlan& plan, const std::vector<ConfigOut
       for (std::size_t i = 0; i < plan.configs.size(); ++i) {
         const TableConfig& c = plan.configs[i];
         if (!g.has(c) || !c.paper) continue;
-        if (calibrated && c.fitted.empty() != !fitted_part) continue;
+        if (calibrated && c.fitted.empty() == fitted_part) continue;
         const auto di = distances(i);
         for (int k = 0; k < 2; ++k)
           for (int m = 0; m < 3; ++m) d[std::size_t(k)][std::size_t(m)].push_back(di[k][m]);
         ++rows;
       }
       if (rows == 0) continue;
-      s << "| " << g.name << " | " << (calibrated ? (fitted_part ? "fitted" : "predicted") : "all")
+      s << "| " << g.name << " | " << (calibrated ? (fitted_part ? "fitted" : "held out") : "all")
         << " | " << rows << " |";
       for (int m = 0; m < 3; ++m)
         for (int k = 0; k < 2; ++k) s << " " << text(median(d[std::size_t(k)][std::size_t(m)])) << " |";
       s << "\n";
     }
   }
-  // One figure per part: every measure of every network row, and how many of those rows diverged.
-  s << "\nEvery network row, all three measures pooled:\n\n"
-    << "| network rows | rows | cells | median tuned η | diverged rows tuned η | median paper η | "
-       "diverged rows paper η |\n|---|---|---|---|---|---|---|\n";
+  // One figure per part: every measure of every distinct network row (Table 3 repeats B/v of
+  // Tables 1-2: counted once), and how many of those rows diverged. The paper-eta figures leave
+  // out a row without a paper eta.
+  s << "\nEvery distinct network row, all three measures pooled:\n\n"
+    << "| network rows | rows | median tuned η | diverged rows tuned η | rows at paper η | "
+       "median paper η | diverged rows paper η |\n|---|---|---|---|---|---|---|\n";
   for (const bool fitted_part : {true, false}) {
     if (!calibrated && fitted_part) continue;
     std::array<std::vector<double>, 2> pooled;
-    std::array<int, 2> diverged{0, 0};
-    std::size_t rows = 0;
+    std::array<int, 2> diverged{0, 0}, rows{0, 0};
+    std::set<std::string> seen;
     for (std::size_t i = 0; i < plan.configs.size(); ++i) {
       const TableConfig& c = plan.configs[i];
       if (!c.network || !c.paper) continue;
-      if (calibrated && c.fitted.empty() != !fitted_part) continue;
+      if (calibrated && c.fitted.empty() == fitted_part) continue;
+      if (!seen.insert(config_identity(c)).second) continue;
       const auto di = distances(i);
-      ++rows;
       for (std::size_t k = 0; k < 2; ++k) {
-        const RunResult& r = k == 0 || !out[i].paper_eta_run ? out[i].run : *out[i].paper_eta_run;
+        if (k == 1 && !out[i].paper_eta_run) continue;
+        const RunResult& r = k == 0 ? out[i].run : *out[i].paper_eta_run;
+        ++rows[k];
         diverged[k] += r.diverged ? 1 : 0;
         pooled[k].insert(pooled[k].end(), di[k].begin(), di[k].end());
       }
     }
-    if (rows == 0) continue;
-    s << "| " << (calibrated ? (fitted_part ? "fitted" : "held out") : "all") << " | "
-      << rows << " | " << pooled[0].size() << " | " << text(median(pooled[0])) << " | "
-      << diverged[0] << " | " << text(median(pooled[1])) << " | " << diverged[1] << " |\n";
+    if (rows[0] == 0) continue;
+    s << "| " << (calibrated ? (fitted_part ? "fitted" : "held out") : "all") << " | " << rows[0]
+      << " | " << text(median(pooled[0])) << " | " << diverged[0] << " | " << rows[1] << " | "
+      << (rows[1] ? text(median(pooled[1])) : std::string("—")) << " | " << diverged[1] << " |\n";
   }
   return s.str();
 }
@@ -657,7 +661,8 @@ std::string tables_md(const ExperimentPlan& plan, const std::vector<ConfigOutcom
 }
 
 // E_p lookup by (gains, scheme, signal) in the tuned results or the paper-eta runs, at claim seed
-// `seed` (a row without a network has one value for every seed).
+// `seed` (0: the rows' own). A row without a network has one value for every seed; at the paper's
+// eta a network row without a paper eta is passed over, as if missing.
 struct Lookup {
   const ExperimentPlan& plan;
   const std::vector<ConfigOutcome>& out;
@@ -668,16 +673,10 @@ struct Lookup {
       const TableConfig& c = plan.configs[i];
       if (c.gains != gains || c.scheme != scheme) continue;
       if (c.network && c.signal != signal) continue;
-      if (seed > 0) {
-        const std::vector<double>& v =
-            paper_eta && c.network ? out[i].seed_ep_paper : out[i].seed_ep;
-        return c.network ? v.at(seed) : out[i].seed_ep.front();
-      }
-      if (paper_eta && c.network) {
-        if (!out[i].paper_eta_run) continue;
-        return measure(c.config, *out[i].paper_eta_run, "Ep");
-      }
-      return measure(c.config, out[i].run, "Ep");
+      if (!c.network) return out[i].seed_ep.at(0);
+      const std::vector<double>& v = paper_eta ? out[i].seed_ep_paper : out[i].seed_ep;
+      if (v.empty()) continue;
+      return v.at(seed);
     }
     return std::nan("");
   }
@@ -687,6 +686,20 @@ struct Lookup {
     };
   }
 };
+
+// E_p of every network row at every claim seed (what claims.md's tallies are judged on).
+std::string claim_seeds_csv(const ExperimentPlan& plan, const std::vector<ConfigOutcome>& out) {
+  std::string s = "table,gains,scheme,signal,network_seed,Ep,Ep_paper_eta\n";
+  for (std::size_t i = 0; i < plan.configs.size(); ++i) {
+    const TableConfig& c = plan.configs[i];
+    if (!c.network) continue;
+    for (std::size_t k = 0; k < out[i].seed_ep.size(); ++k)
+      s += std::to_string(c.table) + "," + c.gains + "," + c.scheme + "," + c.signal + "," +
+           std::to_string(c.config.network.seed + k) + "," + fmt(out[i].seed_ep[k]) + "," +
+           (k < out[i].seed_ep_paper.size() ? fmt(out[i].seed_ep_paper[k]) : "") + "\n";
+  }
+  return s;
+}
 
 std::string claims_md(const ExperimentPlan& plan, const std::vector<ConfigOutcome>& out) {
   std::ostringstream s;
@@ -701,12 +714,11 @@ std::string claims_md(const ExperimentPlan& plan, const std::vector<ConfigOutcom
     << ". A missing or diverged value fails the test.\n\n";
   if (plan.claim_seeds > 1) {
     const std::size_t n = std::size_t(plan.claim_seeds);
-    const unsigned first = plan.configs.front().config.network.seed;
     s << "## Over " << n << " network seeds\n\n"
-      << "Every network row rerun at network seeds " << first << "–" << first + n - 1
-      << " (η retuned at each seed; the rows without a network do not depend on it); the "
-         "sections below judge seed "
-      << first << " alone.\n\n| claim | tuned η | at " << paper_eta << " |\n|---|---|---|\n";
+      << "Every network row run at its network.seed and the " << n - 1
+      << " next ones (η retuned at each seed; the rows without a network do not depend on it; "
+         "every E_p in claim_seeds.csv); the sections below judge each row's own seed alone.\n\n"
+      << "| claim | tuned η | at " << paper_eta << " |\n|---|---|---|\n";
     int k = 0;
     for (const Claim& c : paper_claims()) {
       int pass = 0, pass_p = 0;
@@ -797,6 +809,7 @@ void write_reproduction(const std::filesystem::path& out, const ExperimentPlan& 
   files.emplace_back("tables.md", tables_md(plan, outcomes));
   // The runs at the paper's eta and the paper's claims exist only beside the paper's values.
   if (has_paper_values(plan)) files.emplace_back("claims.md", claims_md(plan, outcomes));
+  if (plan.claim_seeds > 1) files.emplace_back("claim_seeds.csv", claim_seeds_csv(plan, outcomes));
   files.emplace_back("run.json", run_json(plan, outcomes, wall_s));
   for (std::size_t i = 0; i < plan.configs.size(); ++i) {
     const TableConfig& c = plan.configs[i];

@@ -62,6 +62,11 @@ struct ExperimentPlan {
 /// The experiment file's key of ExperimentPlan::paper_eta_scale; a calibration may free it.
 inline constexpr const char* kPaperEtaScaleKey = "paper_eta_scale";
 
+/// The eta a row runs at "at the paper's eta": the paper's times the plan's paper_eta_scale.
+inline double scaled_paper_eta(const ExperimentPlan& plan, double paper_eta) {
+  return plan.paper_eta_scale * paper_eta;
+}
+
 /// "table/gains/scheme/signal" (signal empty for a scheme without network).
 std::string paper_key(int table, const std::string& gains, const std::string& scheme,
                       const std::string& signal);
@@ -95,7 +100,8 @@ struct ConfigOutcome {
   std::optional<RunResult> paper_eta_run;  ///< at the paper's own eta (scaled) and alpha
   std::string timeseries_csv;              ///< the run at eta, every kTimeseriesStride samples
   /// E_p at each of the plan's claim seeds (index 0: the row's own seed, as `run`), at eta and at
-  /// the paper's eta (NaN: diverged, or no paper eta). A row without a network: one entry.
+  /// the paper's eta (NaN: diverged). A row without a network: one entry of seed_ep; a row
+  /// without a paper eta: no seed_ep_paper.
   std::vector<double> seed_ep, seed_ep_paper;
 };
 
