@@ -477,11 +477,12 @@ eta = "tuned"
   cfg.alpha = 0.9;
   const RunResult truth = run_closed_loop(cfg);
   ASSERT_FALSE(truth.diverged);
-  f.write("values.csv", "table,gains,KD,KP,scheme,signal,eta,alpha,Ep_rad,Ev_rad_s,Ec_m\n"
-                        "1,high,50,625,B,v,2e-4,0.9," +
-                            format_double(measure(cfg, truth, "Ep")) + "," +
-                            format_double(measure(cfg, truth, "Ev")) + "," +
-                            format_double(measure(cfg, truth, "Ec")) + "\n");
+  f.write("values.csv",
+          "table,gains,KD,KP,scheme,signal,eta,alpha,Ep_rad,Ev_rad_s,Ec_m\n"
+          "1,high,50,625,B,v,2e-4,0.9," +
+              format_double(measure(cfg, truth, "Ep")) + "," +
+              format_double(measure(cfg, truth, "Ev")) + "," +
+              format_double(measure(cfg, truth, "Ec")) + "\n");
   const fs::path file = f.write("calibrate.toml", R"(experiment = "experiment.toml"
 [[target]]
 table = 1
@@ -522,22 +523,21 @@ profile_evals = 1
   // The reproduction at the paper's (scaled) eta is the fitted run.
   const auto outcomes = run_plan(best, 1, nullptr);
   ASSERT_TRUE(outcomes[0].paper_eta_run.has_value());
-  EXPECT_NEAR(std::log10(measure(cfg, *outcomes[0].paper_eta_run, "Ep") /
-                         measure(cfg, truth, "Ep")),
-              0.0, 1e-3);
+  EXPECT_NEAR(
+      std::log10(measure(cfg, *outcomes[0].paper_eta_run, "Ep") / measure(cfg, truth, "Ep")), 0.0,
+      1e-3);
   // Targets whose eta is not the experiment's paper_values eta: the fitted factor would scale
   // another eta in best.toml's reproduction, so it is refused.
-  f.write("other.csv", "table,gains,KD,KP,scheme,signal,eta,alpha,Ep_rad,Ev_rad_s,Ec_m\n"
-                       "1,high,50,625,B,v,3e-4,0.9,1e-6,1e-3,1e-7\n");
+  f.write("other.csv",
+          "table,gains,KD,KP,scheme,signal,eta,alpha,Ep_rad,Ev_rad_s,Ec_m\n"
+          "1,high,50,625,B,v,3e-4,0.9,1e-6,1e-3,1e-7\n");
   const std::string calib = read_text_file(file).value_or("");
-  const fs::path other =
-      f.write("other.toml", "targets = \"other.csv\"\n" + calib);
+  const fs::path other = f.write("other.toml", "targets = \"other.csv\"\n" + calib);
   try {
     load_calibration(other, false);
     ADD_FAILURE() << "accepted";
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find(
-                  "free.paper_eta_scale: target 1/high/B/v: its eta in "),
+    EXPECT_NE(std::string(e.what()).find("free.paper_eta_scale: target 1/high/B/v: its eta in "),
               std::string::npos)
         << e.what();
   }

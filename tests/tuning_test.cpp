@@ -331,15 +331,17 @@ TEST(Reproduce, TablesMarkFittedRowsAndSayHowCloseTheyAre) {
     const std::string t = short_number(std::abs(std::log10(ours / paper)), 2);
     return t + " | " + t + " | ";
   };
-  std::string want = "| uncompensated | fitted | 1 | " + d(unc_ep, 0.9412) + d(unc_ev, 1.6467) +
-                     d(unc_ec, 0.2495);
+  std::string want =
+      "| uncompensated | fitted | 1 | " + d(unc_ep, 0.9412) + d(unc_ev, 1.6467) + d(unc_ec, 0.2495);
   want.pop_back();
   EXPECT_NE(md.find(want), std::string::npos) << want << "\n" << md;
   EXPECT_NE(md.find("| A, B (Tables 1–2) | held out | 1 |"), std::string::npos);
   // The pooled line of the held-out network rows: B's three measures, none diverged.
-  const struct { double ep, ev, ec; } b{measure(plan.configs[0].config, outcomes[0].run, "Ep"),
-                    measure(plan.configs[0].config, outcomes[0].run, "Ev"),
-                    measure(plan.configs[0].config, outcomes[0].run, "Ec")};
+  const struct {
+    double ep, ev, ec;
+  } b{measure(plan.configs[0].config, outcomes[0].run, "Ep"),
+      measure(plan.configs[0].config, outcomes[0].run, "Ev"),
+      measure(plan.configs[0].config, outcomes[0].run, "Ec")};
   std::vector<double> pooled = {std::abs(std::log10(b.ep / 0.00028)),
                                 std::abs(std::log10(b.ev / 1.10915)),
                                 std::abs(std::log10(b.ec / 0.000055))};
@@ -407,8 +409,7 @@ TEST(Reproduce, ClaimSeedsRerunNetworkRowsAtTheNextSeeds) {
   const ExperimentPlan third = load_plan(file, {{"network.seed", "3", "test"}});
   const auto c = run_plan(third, 2, nullptr);
   EXPECT_EQ(a[0].seed_ep[2], measure(third.configs[0].config, c[0].run, "Ep"));
-  EXPECT_EQ(a[0].seed_ep_paper[2],
-            measure(third.configs[0].config, *c[0].paper_eta_run, "Ep"));
+  EXPECT_EQ(a[0].seed_ep_paper[2], measure(third.configs[0].config, *c[0].paper_eta_run, "Ep"));
   EXPECT_NE(a[0].seed_ep[1], a[0].seed_ep[2]);
   for (std::size_t k = 0; k < 3; ++k) {
     EXPECT_EQ(a[0].seed_ep[k], b[0].seed_ep[k]);

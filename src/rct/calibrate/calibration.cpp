@@ -600,10 +600,10 @@ CalibrationResult calibrate(const CalibrationSpec& spec, int jobs,
     (spec.free[i].discrete ? discrete : continuous).push_back(i);
   std::vector<std::string> current(spec.free.size());
   for (std::size_t i = 0; i < spec.free.size(); ++i)
-    current[i] = spec.free[i].experiment_key
-                     ? format_double(spec.plan.paper_eta_scale)
-                     : get_parameter(spec.plan.configs[spec.targets[0].config].config,
-                                     spec.free[i].key);
+    current[i] =
+        spec.free[i].experiment_key
+            ? format_double(spec.plan.paper_eta_scale)
+            : get_parameter(spec.plan.configs[spec.targets[0].config].config, spec.free[i].key);
   std::vector<std::vector<std::string>> combos, every_combo;
   std::vector<std::size_t> representative;
   std::size_t total = 1;

@@ -141,9 +141,8 @@ void check_eta_scale_targets(const CalibrationSpec& spec, const std::string& at)
     if (!c.network) continue;
     network = true;
     if (!c.paper || !c.paper->eta || *c.paper->eta != *t.target.eta)
-      throw ConfigError(at + ": target " +
-                        paper_key(c.table, c.gains, c.scheme, c.signal) + ": its eta in " +
-                        spec.targets_source +
+      throw ConfigError(at + ": target " + paper_key(c.table, c.gains, c.scheme, c.signal) +
+                        ": its eta in " + spec.targets_source +
                         " is not the experiment's paper_values eta, which best.toml would scale");
   }
   if (!network) throw ConfigError(at + ": no target is a network row at the paper's eta");

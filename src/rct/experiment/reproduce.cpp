@@ -73,9 +73,9 @@ ExperimentPlan load_plan(const std::filesystem::path& file,
   if (!text) throw ConfigError("cannot read experiment file " + name);
   const toml::table doc = parse_toml(*text, name);
   for (const auto& [k, node] : doc) {
-    static const std::set<std::string> known = {
-        "paper_values", "base", "tuner", "config", "title", "titles", kPaperEtaScaleKey,
-        "claim_seeds"};
+    static const std::set<std::string> known = {"paper_values",    "base",       "tuner",
+                                                "config",          "title",      "titles",
+                                                kPaperEtaScaleKey, "claim_seeds"};
     if (!known.count(std::string(k.str())))
       throw ConfigError(line_of(name, node) + ": unknown key '" + std::string(k.str()) + "'");
   }
@@ -368,8 +368,8 @@ std::vector<ConfigOutcome> run_plan(const ExperimentPlan& plan, int jobs,
       const std::size_t w = order[n];  // results stay in work order: slot w
       const auto [k, seed] = work[w];
       try {
-        ran[w] = run_one(plan.configs[unique[k]], seed == 0 && want_series[k] != 0, plan, seed,
-                         evals);
+        ran[w] =
+            run_one(plan.configs[unique[k]], seed == 0 && want_series[k] != 0, plan, seed, evals);
       } catch (...) {
         const std::lock_guard lock(report);
         if (!failure) failure = std::current_exception();
@@ -538,7 +538,8 @@ std::string closeness_md(const ExperimentPlan& plan, const std::vector<ConfigOut
       s << "| " << g.name << " | " << (calibrated ? (fitted_part ? "fitted" : "held out") : "all")
         << " | " << rows << " |";
       for (int m = 0; m < 3; ++m)
-        for (int k = 0; k < 2; ++k) s << " " << text(median(d[std::size_t(k)][std::size_t(m)])) << " |";
+        for (int k = 0; k < 2; ++k)
+          s << " " << text(median(d[std::size_t(k)][std::size_t(m)])) << " |";
       s << "\n";
     }
   }
