@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The two fitted readings of the paper, end to end (about 75 minutes on 2 cores).
+# The two fitted readings of the paper, end to end (about 1.2 hours on 2 cores).
 # The calibrated reading:
 #   1. the plant's open choices fitted to the uncompensated rows    -> results/calibration/plant
 #   2. the learning setup fitted to Table 1's network rows           -> results/calibration/network
