@@ -415,6 +415,11 @@ identified_rise = 1e-4
 )");
   const CalibrationSpec spec = load_calibration(file, false);
   EXPECT_EQ(spec.seeds, 2);
+  // [quick] may run fewer seeds; only --quick applies it.
+  const fs::path with_quick = f.write(
+      "quick.toml", read_text_file(file).value_or("") + "[quick]\nseeds = 1\nglobal_evals = 3\n");
+  EXPECT_EQ(load_calibration(with_quick, true).seeds, 1);
+  EXPECT_EQ(load_calibration(with_quick, false).seeds, 2);
   const CalibrationResult r = calibrate(spec, 2, nullptr);
   ASSERT_EQ(spec.free[1].key, "sensing.velocity");  // [free] keys come sorted
   EXPECT_EQ(r.best.values[1], "difference");
@@ -631,6 +636,9 @@ INSTANTIATE_TEST_SUITE_P(
                 ":14: free.paper_eta_scale: expected { lo = , hi = , scale = } (a continuous"},
         BadCase{"eta_scale_zero", "[free]\n\"paper_eta_scale\" = { lo = 0, hi = 1 }\n",
                 ":14: free.paper_eta_scale: expected 0 < lo < hi"},
+        BadCase{"quick_seeds",
+                "[free]\n\"model.coulomb_scale\" = { lo = 1, hi = 2 }\n[quick]\nseeds = 0\n",
+                ":16: quick.seeds: expected a whole number of network seeds"},
         BadCase{"eta_scale_no_network", "[free]\n\"paper_eta_scale\" = { lo = 0.1, hi = 1 }\n",
                 ":14: free.paper_eta_scale: no target is a network row at the paper's eta"},
         BadCase{"eta_scale_tuned",

@@ -54,9 +54,19 @@ const std::pair<const char*, double CalibrationSearch::*> kPositiveKeys[] = {
     {"diverged_log_ratio", &CalibrationSearch::diverged_log_ratio},
     {"identified_rise", &CalibrationSearch::identified_rise}};
 
+// A count of network seeds, 1 to 1000.
+int seeds_value(const toml::node& n, const std::string& name, const std::string& key) {
+  const auto v = n.value<double>();
+  if (!v || *v < 1 || *v != std::floor(*v) || *v > 1000)
+    throw ConfigError(line_of(name, n) + ": " + key +
+                      ": expected a whole number of network seeds from 1 to 1000");
+  return int(*v);
+}
+
+// [search] or [quick]; [quick] also takes `free` (keep_free) and `seeds` (quick_seeds).
 void read_search(const toml::table& t, const std::string& name, const std::string& prefix,
                  CalibrationSearch& s, std::vector<std::string>* keep_free,
-                 std::string* free_at = nullptr) {
+                 std::string* free_at = nullptr, std::optional<int>* quick_seeds = nullptr) {
   // The algorithm keys' lines, for their errors (the table's when a key is absent).
   std::string global_at = line_of(name, t), local_at = global_at;
   for (const auto& [k, node] : t) {
@@ -85,6 +95,8 @@ void read_search(const toml::table& t, const std::string& name, const std::strin
       const double v = number_of(node, at);
       if (v <= 0) throw ConfigError(at + ": must be positive");
       s.*(p->second) = v;
+    } else if (key == "seeds" && quick_seeds) {
+      *quick_seeds = seeds_value(node, name, prefix + ".seeds");
     } else if (key == "free" && keep_free) {
       const toml::array* a = node.as_array();
       if (!a || a->empty()) throw ConfigError(at + ": expected a non-empty list of free keys");
@@ -193,13 +205,7 @@ CalibrationSpec load_calibration(const std::filesystem::path& file, bool quick) 
     spec.eta_tuned = *s == "tuned";
   }
 
-  if (const toml::node* n = doc.get("seeds")) {
-    const auto v = n->value<double>();
-    if (!v || *v < 1 || *v != std::floor(*v) || *v > 1000)
-      throw ConfigError(line_of(name, *n) + ": seeds: expected a whole number of network seeds " +
-                        "from 1 to 1000");
-    spec.seeds = int(*v);
-  }
+  if (const toml::node* n = doc.get("seeds")) spec.seeds = seeds_value(*n, name, "seeds");
 
   // Targets.
   const toml::node* targets = doc.get("target");
@@ -298,7 +304,10 @@ CalibrationSpec load_calibration(const std::filesystem::path& file, bool quick) 
   if (const toml::node* q = doc.get("quick")) {
     if (!q->is_table()) throw ConfigError(line_of(name, *q) + ": quick: expected a table");
     CalibrationSearch quick_search = spec.search;
-    read_search(*q->as_table(), name, "quick", quick_search, &keep_free, &quick_free_at);
+    std::optional<int> quick_seeds;  // [quick] may run fewer network seeds
+    read_search(*q->as_table(), name, "quick", quick_search, &keep_free, &quick_free_at,
+                &quick_seeds);
+    if (quick && quick_seeds) spec.seeds = *quick_seeds;
     if (quick) spec.search = quick_search;
   }
 
