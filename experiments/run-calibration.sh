@@ -11,6 +11,7 @@
 #   5. sensing, friction smoothing and the paper's eta scale fitted to Table 1's network rows (all
 #      three measures, three seeds)   -> results/calibration/sensing-network, experiments/paper-sensing.toml
 #   6. rct reproduce on it (Tables 2-3 and Table 2's uncompensated row predicted) -> results/sensing
+# and the readings side by side (with the default one, results/)  -> results/readings.md
 # Usage: experiments/run-calibration.sh [--quick] [RCT]   (RCT defaults to build/release/rct)
 # --quick runs the files' [quick] variants into build/calibration-quick/ (stages 2 and 5 still start from
 # the committed stages 1 and 4), leaving the committed results alone.
@@ -41,3 +42,5 @@ jobs=$(nproc)
 [ "${#quick[@]}" -eq 0 ] || exit 0  # a quick reproduction would be the full one: skip it
 "$rct" reproduce --experiment "$calibrated" --out "$out/calibrated" --jobs "$jobs"
 "$rct" reproduce --experiment "$sensing" --out "$out/sensing" --jobs "$jobs"
+python3 plots/compare_readings.py "$out/readings.md" default="$out" calibrated="$out/calibrated" \
+  sensing="$out/sensing"

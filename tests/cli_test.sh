@@ -120,5 +120,16 @@ fi
 bad reproduce_bad_plots_dir "plot script .* not found" "$rct" reproduce --experiment "$src/tests/data/short_reproduce.toml" --out "$tmp/rr" --quiet --plots-dir "$tmp"
 [ ! -e "$tmp/rr" ] || { echo "FAIL missing plot script still ran"; fail=$((fail + 1)); }
 
+# results/readings.md is what plots/compare_readings.py makes of the committed readings.
+if command -v python3 >/dev/null; then
+  ok compare_readings python3 "$src/plots/compare_readings.py" "$tmp/readings.md" \
+    default="$src/results" calibrated="$src/results/calibrated" sensing="$src/results/sensing"
+  # The directories as given differ (absolute here); nothing else may.
+  sed 's#(`[^`]*`)##g' "$tmp/readings.md" >"$tmp/readings.a"
+  sed 's#(`[^`]*`)##g' "$src/results/readings.md" >"$tmp/readings.b"
+  cmp -s "$tmp/readings.a" "$tmp/readings.b" ||
+    { echo "FAIL results/readings.md does not regenerate"; fail=$((fail + 1)); }
+fi
+
 echo "cli: $pass passed, $fail failed"
 ((fail == 0))
