@@ -344,13 +344,9 @@ profile_evals = 40
   EXPECT_NE(md.find("trade off"), std::string::npos);
 }
 
-// A network stage: the sensing choice (discrete) and the Coulomb scale free, network rows over two
-// seeds. The targets are the seeds' median (in log10, as the fit takes it) at a known truth, so
-// the objective there is 0; the fit must find the velocity estimate and the scale, measure a
-// non-zero seed noise, report each network cell's seed IQR, and not depend on the job count.
-TEST(Calibration, ANetworkStageWithSeedsRecoversTheSensingChoice) {
-  const Files f("seeds");
-  const fs::path exp = f.write("experiment.toml", R"(paper_values = "values.csv"
+// Scheme B at high gains over one short cycle by RK4 (fast, and the same for targets and fit); each
+// test appends the row's eta and any further rows.
+const char* kNetworkExperiment = R"(paper_values = "values.csv"
 [base]
 "integrator.method" = "rk4"
 "integrator.substeps" = 1
@@ -362,7 +358,15 @@ table = 1
 gains = "high"
 scheme = "B"
 signal = "v"
-eta = 1e-4
+)";
+
+// A network stage: the sensing choice (discrete) and the Coulomb scale free, network rows over two
+// seeds. The targets are the seeds' median (in log10, as the fit takes it) at a known truth, so
+// the objective there is 0; the fit must find the velocity estimate and the scale, measure a
+// non-zero seed noise, report each network cell's seed IQR, and not depend on the job count.
+TEST(Calibration, ANetworkStageWithSeedsRecoversTheSensingChoice) {
+  const Files f("seeds");
+  const fs::path exp = f.write("experiment.toml", std::string(kNetworkExperiment) + R"(eta = 1e-4
 [[config]]
 table = 1
 gains = "high"
@@ -462,19 +466,7 @@ identified_rise = 1e-4
 // recovered by freeing paper_eta_scale, which best.toml then carries as the experiment's own key.
 TEST(Calibration, RecoversACommonScaleOfThePapersEta) {
   const Files f("eta_scale");
-  const fs::path exp = f.write("experiment.toml", R"(paper_values = "values.csv"
-[base]
-"integrator.method" = "rk4"
-"integrator.substeps" = 1
-"task.period_s" = 2.0
-"sim.cycles" = 1
-"sim.measure_cycle" = 1
-[[config]]
-table = 1
-gains = "high"
-scheme = "B"
-signal = "v"
-eta = "tuned"
+  const fs::path exp = f.write("experiment.toml", std::string(kNetworkExperiment) + R"(eta = "tuned"
 )");
   f.write("values.csv", "table,gains,KD,KP,scheme,signal,eta,alpha,Ep_rad,Ev_rad_s,Ec_m\n");
   RunConfig cfg = load_plan(exp, {}).configs[0].config;
