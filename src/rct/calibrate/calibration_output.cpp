@@ -411,12 +411,13 @@ std::vector<Assignment> with_fitted_marks(ExperimentPlan& plan, const Calibratio
   }
   // The eta scale is the experiment's own key, not a [base] one. A key the experiment's [base]
   // already sets is replaced, not repeated.
+  const std::vector<Assignment> all = fitted_assignments(spec, r);  // in the order of spec.free
   std::vector<Assignment> fitted;
-  for (std::size_t i = 0; i < spec.free.size(); ++i) {
+  for (std::size_t i = 0; i < all.size(); ++i) {
     if (spec.free[i].experiment_key)
-      plan.paper_eta_scale = parse_finite(r.best.values[i]);
+      plan.paper_eta_scale = parse_finite(all[i].value);
     else
-      fitted.push_back({spec.free[i].key, r.best.values[i], spec.source});
+      fitted.push_back(all[i]);
   }
   std::vector<Assignment> base;
   for (const Assignment& a : plan.base)
