@@ -112,6 +112,7 @@ TEST(ClosedLoop, IntegrationAgreesWithATighterRunAndBdf) {
   ASSERT_EQ(base.q.size(), tight.q.size());
   ASSERT_EQ(kept.q.size(), tight.q.size());
   ASSERT_EQ(reused.q.size(), tight.q.size());
+  ASSERT_EQ(bdf.q.size(), tight.q.size());
   double dev = 0.0, dev_bdf = 0.0, dev_kept = 0.0, dev_reused = 0.0;
   for (std::size_t k = 0; k < base.q.size(); ++k) {
     dev = std::max(dev, (base.q[k] - tight.q[k]).cwiseAbs().maxCoeff());

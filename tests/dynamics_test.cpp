@@ -54,7 +54,20 @@ JointMat christoffel_coriolis(const Chain3& c, const JointVec& q, const JointVec
   return cm;
 }
 
-TEST(Dynamics, RneCoriolisMatchesChristoffelSymbolsAndDdotMinus2CIsSkew) {
+// RNE's velocity terms c(qd) = C(q, qd) qd are exactly quadratic in qd, so polarisation gives the
+// matrix with symmetric Christoffel symbols from RNE alone: C e_j = (c(qd + e_j) - c(qd - e_j))
+// / 4.
+JointMat rne_coriolis_matrix(const Chain3& c, const ChainFrames<kJoints>& f, const JointVec& qd) {
+  JointMat cm;
+  for (int j = 0; j < kJoints; ++j) {
+    const JointVec e = JointVec::Unit(j);
+    cm.col(j) =
+        (coriolis_torque(c, f, JointVec(qd + e)) - coriolis_torque(c, f, JointVec(qd - e))) / 4;
+  }
+  return cm;
+}
+
+TEST(Dynamics, RneCoriolisMatchesChristoffelSymbols) {
   const Chain3 chain = puma560();
   std::mt19937_64 rng(2);
   for (int k = 0; k < kSamples; ++k) {
@@ -65,13 +78,34 @@ TEST(Dynamics, RneCoriolisMatchesChristoffelSymbolsAndDdotMinus2CIsSkew) {
     forward_kinematics(chain, q, f);
     const JointVec cqd = coriolis_torque(chain, f, qd);
     EXPECT_LT((cm * qd - cqd).norm(), 1e-7 * (1 + cqd.norm())) << "q = " << q.transpose();
+    EXPECT_LT((rne_coriolis_matrix(chain, f, qd) - cm).cwiseAbs().maxCoeff(),
+              1e-7 * (1 + cm.cwiseAbs().maxCoeff()))
+        << "q = " << q.transpose();
+  }
+}
 
+// Ddot - 2C is skew-symmetric with Ddot from finite differences of D along the motion and C from
+// RNE's own velocity terms: the mass matrix and the velocity terms come from separate RNE passes
+// (unit accelerations at rest; the velocities without acceleration or gravity), so an error in
+// either breaks the identity. (With C from Christoffel symbols of the same D it would hold for any
+// symmetric D.)
+TEST(Dynamics, DdotMinus2CFromRneVelocityTermsIsSkew) {
+  const Chain3 chain = puma560();
+  std::mt19937_64 rng(2);
+  for (int k = 0; k < kSamples; ++k) {
+    const JointVec q = test::random_vec(rng, std::numbers::pi);
+    const JointVec qd = test::random_vec(rng, 2.0);
+    ChainFrames<kJoints> f;
+    forward_kinematics(chain, q, f);
+    const JointMat cm = rne_coriolis_matrix(chain, f, qd);
     constexpr double h = 1e-6;
     const JointMat ddot = (mass_at(chain, q + h * qd) - mass_at(chain, q - h * qd)) / (2 * h);
     const JointMat n = ddot - 2 * cm;
-    EXPECT_LT((n + n.transpose()).cwiseAbs().maxCoeff(), 1e-7);
-    // The energy form needs only RNE's C qd: qd' (Ddot - 2C) qd = 0.
-    EXPECT_NEAR(qd.dot(ddot * qd - 2 * cqd), 0.0, 1e-7 * (1 + qd.squaredNorm()));
+    EXPECT_LT((n + n.transpose()).cwiseAbs().maxCoeff(), 1e-7 * (1 + ddot.cwiseAbs().maxCoeff()))
+        << "q = " << q.transpose() << ", qd = " << qd.transpose();
+    // The energy form: qd' (Ddot - 2C) qd = 0.
+    EXPECT_NEAR(qd.dot(ddot * qd - 2 * coriolis_torque(chain, f, qd)), 0.0,
+                1e-7 * (1 + qd.squaredNorm()));
   }
 }
 

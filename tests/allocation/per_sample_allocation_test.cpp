@@ -1,32 +1,72 @@
-// No heap allocation inside the per-sample loop. This binary replaces the global operator new to
-// count allocations; an observer marks sample 100 and sample 1100 of a real closed-loop run, and
-// every allocation between the two marks happened inside the loop.
+// No heap allocation inside the per-sample loop. This binary counts every allocation the process
+// makes, through operator new and through the C allocator (Eigen's dynamic matrices, SUNDIALS and
+// NLopt call malloc directly); an observer marks sample 100 and sample 1100 of a real closed-loop
+// run, and every allocation between the two marks happened inside the loop.
+//
+// Counting the C allocator: in a plain build this executable defines malloc, calloc, realloc,
+// posix_memalign, aligned_alloc and memalign, which the dynamic linker binds for every shared
+// library too, and forwards them to glibc's own entry points (__libc_*); libstdc++'s operator new
+// allocates through malloc, so it is counted there. Under AddressSanitizer the sanitizer owns
+// malloc, so the count comes from its allocation hook, which sees operator new as well.
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
 #include <atomic>
+#include <cerrno>
 #include <cstdlib>
 #include <new>
 
 #include "rct/sim/closed_loop.hpp"
 
-// GCC pairs the replaced operators' malloc/free with new/delete and warns of a mismatch that is
-// not one: every operator below allocates and frees through malloc/free.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-
 namespace {
 std::atomic<long> g_allocations{0};
 }  // namespace
 
-void* operator new(std::size_t n) {
+#if defined(__SANITIZE_ADDRESS__)
+#include <sanitizer/allocator_interface.h>
+namespace {
+void count_malloc(const volatile void*, std::size_t) { ++g_allocations; }
+void ignore_free(const volatile void*) {}
+[[maybe_unused]] const int g_hooks_installed =
+    __sanitizer_install_malloc_and_free_hooks(count_malloc, ignore_free);
+}  // namespace
+#else
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* __libc_memalign(std::size_t, std::size_t);
+
+void* malloc(std::size_t n) {
   ++g_allocations;
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
+  return __libc_malloc(n);
 }
-void* operator new[](std::size_t n) { return ::operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void* calloc(std::size_t count, std::size_t n) {
+  ++g_allocations;
+  return __libc_calloc(count, n);
+}
+void* realloc(void* p, std::size_t n) {
+  ++g_allocations;
+  return __libc_realloc(p, n);
+}
+void* memalign(std::size_t alignment, std::size_t n) {
+  ++g_allocations;
+  return __libc_memalign(alignment, n);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t n) {
+  ++g_allocations;
+  return __libc_memalign(alignment, n);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t n) {
+  ++g_allocations;
+  if (alignment < sizeof(void*) || (alignment & (alignment - 1)) != 0) return EINVAL;
+  void* p = __libc_memalign(alignment, n);
+  if (p == nullptr) return ENOMEM;
+  *out = p;
+  return 0;
+}
+}  // extern "C"
+#endif
 
 namespace rct {
 namespace {
@@ -41,6 +81,83 @@ class AllocationWindow : public SampleObserver {
   static constexpr long kFirst = 100, kSamples = 1000;
   long sample_ = 0, at_first_ = -1, at_last_ = -1;
 };
+
+// Keeps the optimiser from removing an allocation whose result is unused.
+void escape(const void* p) { asm volatile("" : : "g"(p) : "memory"); }
+
+// The counter itself: every way of allocating that the loop's code could use is counted.
+TEST(AllocationCounter, CountsEveryAllocator) {
+  const auto counted = [](auto&& allocate) {
+    const long before = g_allocations.load();
+    allocate();
+    return g_allocations.load() - before;
+  };
+  EXPECT_GE(counted([] {
+              auto* p = new double[8];
+              escape(p);
+              delete[] p;
+            }),
+            1);
+  EXPECT_GE(counted([] {
+              void* p = std::malloc(64);
+              escape(p);
+              std::free(p);
+            }),
+            1);
+  EXPECT_GE(counted([] {
+              void* p = std::calloc(8, 8);
+              escape(p);
+              std::free(p);
+            }),
+            1);
+  EXPECT_GE(counted([] {
+              void* p = std::malloc(8);
+              escape(p);
+              p = std::realloc(p, 4096);
+              escape(p);
+              std::free(p);
+            }),
+            2);
+  EXPECT_GE(counted([] {
+              void* p = nullptr;
+              ASSERT_EQ(posix_memalign(&p, 64, 256), 0);
+              escape(p);
+              std::free(p);
+            }),
+            1);
+  EXPECT_GE(counted([] {
+              void* p = std::aligned_alloc(64, 256);
+              escape(p);
+              std::free(p);
+            }),
+            1);
+  EXPECT_GE(counted([] {
+              Eigen::VectorXd v = Eigen::VectorXd::Ones(16);
+              escape(v.data());
+            }),
+            1);
+}
+
+// The window sees an allocation made inside the loop: an observer that builds one VectorXd per
+// sample (the regression the test exists to catch) is counted once per sample.
+class AllocatingObserver : public AllocationWindow {
+ public:
+  void on_sample(const SampleRecord& s) override {
+    Eigen::VectorXd v = Eigen::VectorXd::Constant(6, s.t_s);
+    escape(v.data());
+    AllocationWindow::on_sample(s);
+  }
+};
+
+TEST(AllocationCounter, SeesAVectorXdMadeEverySample) {
+  RunConfig cfg;
+  cfg.scheme = "B";
+  cfg.cycles = cfg.measure_cycle = 1;
+  AllocatingObserver w;
+  const RunResult r = run_closed_loop(cfg, &w);
+  ASSERT_FALSE(r.diverged) << r.message;
+  EXPECT_GE(w.at_last_ - w.at_first_, AllocationWindow::kSamples);
+}
 
 class PerSampleLoop : public ::testing::TestWithParam<const char*> {};
 
