@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 
 #include "rct/experiment/parameters.hpp"
@@ -109,26 +110,32 @@ TEST(SweepPlan, ATunedBaselineTunesItsOwnGain) {
   EXPECT_NE(a.runs[0].id, fixed.runs[0].id);
 }
 
+// The shards a sweep runs, asked one at a time as separate processes would: for N = 1..7 every id
+// is in exactly one shard, the union is the whole plan, and no shard is empty for these 60 ids.
 TEST(SweepPlan, ShardsCoverEveryIdExactlyOnce) {
   const SweepPlan p =
       parse("[axes]\nscheme = [\"A\", \"B\", \"C\"]\n\"network.seed\" = { from = 1, to = 20 }\n");
   ASSERT_EQ(p.runs.size(), 60u);
+  std::set<std::string> all;
+  for (const SweepRun& r : p.runs) all.insert(r.id);
+  ASSERT_EQ(all.size(), 60u);
   for (int n = 1; n <= 7; ++n) {
-    std::vector<int> count(std::size_t(n), 0);
-    for (const SweepRun& r : p.runs) {
-      const int k = shard_of(r.id, n);
-      ASSERT_GE(k, 1);
-      ASSERT_LE(k, n);
-      ++count[std::size_t(k - 1)];
-      EXPECT_EQ(shard_of(r.id, n), k);  // deterministic
+    std::map<std::string, int> owner;
+    for (int k = 1; k <= n; ++k) {
+      const auto mine = runs_of_shard(p, {k, n});
+      EXPECT_FALSE(mine.empty()) << "shard " << k << "/" << n;
+      for (const SweepRun* r : mine) {
+        const auto [it, fresh] = owner.emplace(r->id, k);
+        EXPECT_TRUE(fresh) << r->id << " in shards " << it->second << " and " << k << " of " << n;
+      }
+      EXPECT_EQ(runs_of_shard(p, {k, n}).size(), mine.size());  // deterministic
     }
-    int total = 0;
-    for (int c : count) total += c;
-    EXPECT_EQ(total, 60) << "n=" << n;
-    if (n <= 3) {
-      for (int c : count) EXPECT_GT(c, 0) << "n=" << n;  // 60 ids spread over few shards
-    }
+    std::set<std::string> covered;
+    for (const auto& [id, k] : owner) covered.insert(id);
+    EXPECT_EQ(covered, all) << "n=" << n;
   }
+  EXPECT_THROW(runs_of_shard(p, {0, 3}), std::invalid_argument);
+  EXPECT_THROW(runs_of_shard(p, {4, 3}), std::invalid_argument);
 }
 
 TEST(SweepPlan, TheQuickVariantReplacesAxesBaseAndTuner) {

@@ -85,16 +85,13 @@ void sweep(const SweepCommand& o) {
     return emit_slurm(o, plan);
   }
   if (o.dry_run) {
-    std::vector<long> per(std::size_t(shard.n), 0);
     long tuned = 0;
-    for (const SweepRun& r : plan.runs) {
-      ++per[std::size_t(shard_of(r.id, shard.n) - 1)];
-      tuned += r.tuned;
-    }
+    for (const SweepRun& r : plan.runs) tuned += r.tuned;
     std::cout << plan.runs.size() << " runs (" << tuned << " with eta tuned), sweep " << plan.hash
               << "\n";
     for (int k = 1; k <= shard.n; ++k)
-      std::cout << "shard " << k << "/" << shard.n << ": " << per[std::size_t(k - 1)] << " runs\n";
+      std::cout << "shard " << k << "/" << shard.n << ": "
+                << runs_of_shard(plan, {k, shard.n}).size() << " runs\n";
     return;
   }
   if (!o.resume && std::filesystem::exists(std::filesystem::path(o.out) / "manifest.txt"))

@@ -13,25 +13,32 @@
 
 namespace rct {
 
-SweepSummary run_sweep(const SweepPlan& plan, const std::filesystem::path& dir, ShardSpec shard,
-                       int jobs, const std::atomic<bool>* stop,
-                       const std::function<void(const SweepProgress&)>& progress) {
+std::vector<const SweepRun*> runs_of_shard(const SweepPlan& plan, ShardSpec shard) {
   if (shard.n < 1 || shard.k < 1 || shard.k > shard.n)
     throw std::invalid_argument("shard " + std::to_string(shard.k) + "/" + std::to_string(shard.n) +
                                 ": expected K/N with 1 <= K <= N");
+  std::vector<const SweepRun*> mine;
+  for (const SweepRun& r : plan.runs)
+    if (shard_of(r.id, shard.n) == shard.k) mine.push_back(&r);
+  return mine;
+}
+
+SweepSummary run_sweep(const SweepPlan& plan, const std::filesystem::path& dir, ShardSpec shard,
+                       int jobs, const std::atomic<bool>* stop,
+                       const std::function<void(const SweepProgress&)>& progress) {
+  const std::vector<const SweepRun*> mine = runs_of_shard(plan, shard);
   std::filesystem::create_directories(dir);
   write_manifest(dir, plan);
   const auto done_rows = read_shard_rows(dir);
   std::vector<const SweepRun*> todo;
   SweepSummary s;
-  for (const SweepRun& r : plan.runs) {
-    if (shard_of(r.id, shard.n) != shard.k) continue;
+  for (const SweepRun* r : mine) {
     ++s.total;
-    if (const auto it = done_rows.find(r.id); it != done_rows.end()) {
+    if (const auto it = done_rows.find(r->id); it != done_rows.end()) {
       ++s.skipped;
       if (it->second.find(",diverged,") != std::string::npos) ++s.diverged;
     } else {
-      todo.push_back(&r);
+      todo.push_back(r);
     }
   }
   // The longest runs (tuned ones, long runs) first: a shard's wall time is bound by its last run.

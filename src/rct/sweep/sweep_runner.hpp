@@ -4,6 +4,7 @@
 #include <atomic>
 #include <filesystem>
 #include <functional>
+#include <vector>
 
 #include "rct/sweep/sweep_plan.hpp"
 
@@ -24,6 +25,10 @@ struct SweepSummary {
   long total = 0, skipped = 0, ran = 0, diverged = 0;
   bool interrupted = false;
 };
+
+/// The runs of `shard` in plan order: the ones whose id shard_of assigns to shard.k. Throws
+/// std::invalid_argument unless 1 <= k <= n.
+std::vector<const SweepRun*> runs_of_shard(const SweepPlan& plan, ShardSpec shard);
 
 /// Runs the runs of `shard` not yet in `dir`, `jobs` at a time, appending one row per finished
 /// run to DIR/shard-K-of-N.csv (and DIR/traces/<id>.csv for tuned runs). When *stop becomes true
