@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <string>
 #include <tuple>
 
@@ -93,17 +94,31 @@ INSTANTIATE_TEST_SUITE_P(
         Edge{"c6_low_vP", 6, {"low", "B", "vP"}, 2.02e-2, 2e-2}),
     [](const auto& info) { return std::string(info.param.name); });
 
-// A missing or diverged (NaN) cell fails every claim that reads it.
+// A missing or diverged (NaN) cell fails every claim that reads it: for each claim, each cell it
+// asks for, set to NaN and then removed, one at a time.
 TEST(Claims, AMissingCellFailsTheClaimsThatReadIt) {
-  Table t = passing();
+  for (int c = 1; c <= 6; ++c) {
+    std::set<Cell> read;
+    const EpLookup spy = [&](const std::string& g, const std::string& s, const std::string& sig) {
+      const Cell cell{g, s, s == "uncompensated" ? "" : sig};
+      read.insert(cell);
+      return passing().at(cell);
+    };
+    paper_claims().at(std::size_t(c - 1)).judge(spy);
+    EXPECT_GE(read.size(), 2u) << "claim " << c;
+    for (const Cell& cell : read) {
+      Table t = passing();
+      t[cell] = std::nan("");
+      EXPECT_FALSE(judge(c, t)) << "claim " << c << " with " << std::get<0>(cell) << " "
+                                << std::get<1>(cell) << " " << std::get<2>(cell) << " diverged";
+      t.erase(cell);
+      EXPECT_FALSE(judge(c, t)) << "claim " << c << " without " << std::get<0>(cell) << " "
+                                << std::get<1>(cell) << " " << std::get<2>(cell);
+    }
+  }
+  Table t = passing();  // a cell a claim does not read leaves it alone
   t.erase({"low", "B", "vP"});
-  EXPECT_FALSE(judge(6, t));
-  EXPECT_TRUE(judge(2, t));  // does not read it
-  t = passing();
-  t[{"high", "uncompensated", ""}] = std::nan("");
-  EXPECT_FALSE(judge(1, t));
-  EXPECT_FALSE(judge(5, t));
-  EXPECT_TRUE(judge(3, t));
+  EXPECT_TRUE(judge(2, t));
 }
 
 // The paper's own values (experiments/paper_tables.csv, Jung & Hsia Tables 1-3) pass claims 2-6.

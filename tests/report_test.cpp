@@ -2,7 +2,9 @@
 // claims tallied per condition and replicate against a direct reading of the same rows.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <map>
 
 #include "rct/experiment/claims.hpp"
 #include "rct/io/csv_text.hpp"
@@ -67,81 +69,134 @@ std::string tiny_study_csv(const std::string& name, const std::string& base_extr
   return m.csv;
 }
 
-// A real (tiny) study: every scheme at both gain sets, two seeds.
-TEST(StudyReport, ClaimTalliesAgreeWithTheRowsReadDirectly) {
-  const std::string csv = tiny_study_csv("tiny", "", "\"network.seed\" = [1, 2]\n");
-  const StudyData d = study_from_csv("tiny", csv, "tiny");
-  const StudySummary s = summarise(d);
-  EXPECT_EQ(s.runs, 4 * 2 * 2 + 2);
-  EXPECT_EQ(s.replicates, (std::vector<std::string>{"network.seed"}));
-  ASSERT_EQ(s.claims.size(), paper_claims().size());
+// --- claim tallies on made-up E_p cells with known verdicts ----------------------------------
 
-  // Claim 1 read directly: per seed, unc/S >= 10 for every network scheme at both gain sets.
-  const auto rows = parse_csv(csv, "tiny");
-  std::map<std::string, std::size_t> col;
-  for (std::size_t i = 0; i < rows[0].size(); ++i) col[rows[0][i]] = i;
-  const auto ep = [&](const std::string& scheme, const std::string& gains,
-                      const std::string& seed) {
-    for (std::size_t r = 1; r < rows.size(); ++r)
-      if (rows[r][col["scheme"]] == scheme && rows[r][col["gains.set"]] == gains &&
-          (scheme == "uncompensated" || rows[r][col["network.seed"]] == seed))
-        return rows[r][col["status"]] == "ok" ? std::stod(rows[r][col["Ep"]]) : std::nan("");
-    return std::nan("");
-  };
-  int pass1 = 0, pass3 = 0;
-  for (const char* seed : {"1", "2"}) {
-    bool ok = true;
-    for (const char* g : {"high", "low"})
-      for (const char* sc : {"A", "B", "C", "feedforward"})
-        ok = ok && ep("uncompensated", g, seed) / ep(sc, g, seed) >= 10;
-    pass1 += ok;
-    pass3 += ep("C", "high", seed) / ep("B", "high", seed) >= 5 &&
-             ep("C", "low", seed) / ep("B", "low", seed) >= 100;
-  }
-  EXPECT_EQ(s.claims[0].evaluated, 2);
-  EXPECT_EQ(s.claims[0].passed, pass1);
-  EXPECT_EQ(s.claims[2].evaluated, 2);
-  EXPECT_EQ(s.claims[2].passed, pass3);
-  EXPECT_EQ(s.claims[5].evaluated, 0);  // no vPD/vP runs: claim 6 cannot be judged
-  const std::string md = report_markdown({s}, {{}});
-  EXPECT_NE(md.find("| tiny |"), std::string::npos);
-  EXPECT_NE(md.find(std::to_string(pass1) + "/2"), std::string::npos);
+using CellValues = std::map<std::string, double>;  // "gains|scheme|signal" -> E_p (NaN: diverged)
+
+// One replicate in which all six claims hold (each by a clear margin; see claims.cpp).
+CellValues all_claims_hold() {
+  return {{"high|A|v", 1.2e-5}, {"high|B|v", 1e-5},
+          {"high|C|v", 1e-4},   {"high|feedforward|v", 3e-5},
+          {"high|B|vPD", 2e-5}, {"high|B|vP", 4e-5},
+          {"low|A|v", 2e-5},    {"low|B|v", 1.5e-5},
+          {"low|C|v", 5e-3},    {"low|feedforward|v", 1e-4},
+          {"low|B|vPD", 3e-5},  {"low|B|vP", 6e-5}};
+}
+// Claim 3 fails (C/B = 4 at high gains) and claim 6 fails (vPD below v at high gains).
+CellValues claims_3_and_6_fail() {
+  CellValues c = all_claims_hold();
+  c["high|C|v"] = 4e-5;
+  c["high|B|vPD"] = 5e-6;
+  return c;
+}
+// B diverges at low gains: every claim that reads B at low gains fails (1, 2, 3, 5, 6); 4 holds.
+CellValues b_diverges_at_low_gains() {
+  CellValues c = all_claims_hold();
+  c["low|B|v"] = std::nan("");
+  return c;
 }
 
-// Claims per condition (issue 13): a study with a sensing condition tallies each claim within
-// each condition, from that condition's rows alone, and the conditions add up to the study's tally.
+const std::vector<std::string> kStudyHeader = {
+    "id",     "eta_tuned", "Ep",       "Ep_rms",   "status",       "scheme",
+    "signal", "gains.set", "gains.kp", "gains.kd", "network.seed", "sensing.velocity"};
+
+std::vector<std::string> study_row(const std::string& cell, double ep, int seed,
+                                   const std::string& condition) {
+  const auto bar = cell.find('|'), bar2 = cell.rfind('|');
+  const std::string gains = cell.substr(0, bar), scheme = cell.substr(bar + 1, bar2 - bar - 1),
+                    signal = cell.substr(bar2 + 1);
+  const bool ok = !std::isnan(ep);
+  return {cell + "|" + std::to_string(seed) + "|" + condition,
+          "false",
+          ok ? std::to_string(ep) : "nan",
+          ok ? "0.1" : "nan",
+          ok ? "ok" : "diverged",
+          scheme,
+          signal.empty() ? "v" : signal,
+          gains,
+          gains == "high" ? "625" : "25",
+          gains == "high" ? "50" : "10",
+          std::to_string(seed),
+          condition};
+}
+
+// Uncompensated rows (no network seed) once per condition, then each replicate's network cells.
+StudyData made_up_study(const std::map<std::string, std::vector<CellValues>>& by_condition) {
+  StudyData d;
+  d.name = "made_up";
+  d.header = kStudyHeader;
+  for (const auto& [condition, seeds] : by_condition) {
+    d.rows.push_back(study_row("high|uncompensated|", 1e-2, 1, condition));
+    d.rows.push_back(study_row("low|uncompensated|", 1e-1, 1, condition));
+    for (std::size_t i = 0; i < seeds.size(); ++i)
+      for (const auto& [cell, ep] : seeds[i])
+        d.rows.push_back(study_row(cell, ep, int(i) + 1, condition));
+  }
+  return d;
+}
+
+std::vector<int> passed(const std::vector<ClaimTally>& t) {
+  std::vector<int> p;
+  for (const ClaimTally& c : t) p.push_back(c.passed);
+  return p;
+}
+
+TEST(StudyReport, ClaimTalliesCountEachReplicatesVerdict) {
+  const StudySummary s = summarise(made_up_study(
+      {{"exact", {all_claims_hold(), claims_3_and_6_fail(), b_diverges_at_low_gains()}}}));
+  EXPECT_EQ(s.replicates, (std::vector<std::string>{"network.seed"}));
+  EXPECT_TRUE(s.condition_factors.empty());
+  ASSERT_EQ(s.claims.size(), 6u);
+  for (const ClaimTally& c : s.claims) EXPECT_EQ(c.evaluated, 3);
+  EXPECT_EQ(passed(s.claims), (std::vector<int>{2, 2, 1, 3, 2, 1}));
+  const std::string md = report_markdown({s}, {{}});
+  EXPECT_NE(md.find("| made_up |"), std::string::npos);
+}
+
+// Claims per condition (issue 13): each condition tallied from its own rows alone, and the
+// conditions adding up to the study's tally.
 TEST(StudyReport, ClaimsAreTalliedPerCondition) {
-  const std::string csv = tiny_study_csv("conditions", "\"learning.eta\" = 1e-4\n",
-                                         "\"sensing.velocity\" = [\"exact\", \"difference\"]\n");
-  const StudySummary s = summarise(study_from_csv("conditions", csv, "conditions"));
+  const StudySummary s =
+      summarise(made_up_study({{"exact", {all_claims_hold(), claims_3_and_6_fail()}},
+                               {"difference", {b_diverges_at_low_gains(), all_claims_hold()}}}));
   EXPECT_EQ(s.condition_factors, (std::vector<std::string>{"sensing.velocity"}));
   ASSERT_EQ(s.condition_claims.size(), 2u);
-  const auto rows = parse_csv(csv, "conditions");
-  std::map<std::string, std::size_t> col;
-  for (std::size_t i = 0; i < rows[0].size(); ++i) col[rows[0][i]] = i;
-  const auto ep = [&](const std::string& scheme, const std::string& gains, const std::string& v) {
-    for (std::size_t r = 1; r < rows.size(); ++r)
-      if (rows[r][col["scheme"]] == scheme && rows[r][col["gains.set"]] == gains &&
-          rows[r][col["sensing.velocity"]] == v)
-        return rows[r][col["status"]] == "ok" ? std::stod(rows[r][col["Ep"]]) : std::nan("");
-    return std::nan("");
-  };
-  int total1 = 0;
+  std::map<std::string, std::vector<int>> by_condition;
   for (const auto& [condition, tallies] : s.condition_claims) {
     ASSERT_EQ(condition.size(), 1u);
-    bool ok = true;
-    for (const char* g : {"high", "low"})
-      for (const char* sc : {"A", "B", "C", "feedforward"})
-        ok = ok && ep("uncompensated", g, condition[0]) / ep(sc, g, condition[0]) >= 10;
-    EXPECT_EQ(tallies[0].evaluated, 1) << condition[0];
-    EXPECT_EQ(tallies[0].passed, int(ok)) << condition[0];
-    total1 += tallies[0].passed;
+    for (const ClaimTally& c : tallies) EXPECT_EQ(c.evaluated, 2) << condition[0];
+    by_condition[condition[0]] = passed(tallies);
   }
-  EXPECT_EQ(s.claims[0].evaluated, 2);
-  EXPECT_EQ(s.claims[0].passed, total1);
+  EXPECT_EQ(by_condition["exact"], (std::vector<int>{2, 2, 1, 2, 2, 1}));
+  EXPECT_EQ(by_condition["difference"], (std::vector<int>{1, 1, 1, 2, 1, 1}));
+  for (const ClaimTally& c : s.claims) EXPECT_EQ(c.evaluated, 4);
+  EXPECT_EQ(passed(s.claims), (std::vector<int>{3, 3, 2, 4, 3, 2}));
   const std::string md = report_markdown({s}, {{}});
   EXPECT_NE(md.find("Claims per condition"), std::string::npos);
   EXPECT_NE(md.find("| difference |"), std::string::npos);
+}
+
+// A claim whose cells a study lacks is not judged: no vPD/vP rows, claim 6 judged 0 times.
+TEST(StudyReport, AClaimWithoutItsCellsIsNotJudged) {
+  CellValues c = all_claims_hold();
+  for (const char* cell : {"high|B|vPD", "high|B|vP", "low|B|vPD", "low|B|vP"}) c.erase(cell);
+  const StudySummary s = summarise(made_up_study({{"exact", {c, c}}}));
+  EXPECT_EQ(s.claims[5].evaluated, 0);
+  EXPECT_EQ(s.claims[0].evaluated, 2);
+  EXPECT_EQ(s.claims[0].passed, 2);
+}
+
+// A real (tiny) study through rct sweep: every scheme at both gain sets, two seeds; the
+// uncompensated runs are shared by both seeds, and claim 6 (no vPD/vP runs) is not judged.
+TEST(StudyReport, ARealTinyStudyIsSummarised) {
+  const std::string csv = tiny_study_csv("tiny", "", "\"network.seed\" = [1, 2]\n");
+  const StudySummary s = summarise(study_from_csv("tiny", csv, "tiny"));
+  EXPECT_EQ(s.runs, 4 * 2 * 2 + 2);
+  EXPECT_EQ(s.replicates, (std::vector<std::string>{"network.seed"}));
+  ASSERT_EQ(s.claims.size(), paper_claims().size());
+  for (std::size_t i = 0; i < 5; ++i) EXPECT_EQ(s.claims[i].evaluated, 2) << "claim " << i + 1;
+  EXPECT_EQ(s.claims[5].evaluated, 0);
+  EXPECT_NE(report_markdown({s}, {{}}).find("| tiny |"), std::string::npos);
 }
 
 }  // namespace

@@ -36,7 +36,9 @@ const std::vector<Claim>& paper_claims() {
          std::string f;
          for (const char* g : {"high", "low"}) {
            const double a = ep(g, "A", "v"), b = ep(g, "B", "v");
-           const double r = std::max(a, b) / std::min(a, b);
+           // Not max(a, b) / min(a, b): std::max and std::min return their first argument when
+           // the second is NaN, so a diverged B would give a / a = 1 and pass.
+           const double r = std::max(a / b, b / a);
            ok = ok && r <= 3;
            f += std::string(g) + ": A " + num(a) + ", B " + num(b) + ", ratio " + num(r) + "; ";
          }
