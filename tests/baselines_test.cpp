@@ -4,6 +4,7 @@
 
 #include "rct/experiment/parameters.hpp"
 #include "rct/robot/arm_regressor.hpp"
+#include "rct/robot/dynamics.hpp"
 #include "rct/schemes/compensator.hpp"
 #include "rct/schemes/scheme.hpp"
 #include "rct/schemes/slotine_li.hpp"
@@ -42,6 +43,63 @@ TEST(SlotineLi, ItsLawAtASampleIsTheNominalInverseDynamicsAtTheReferenceAccelera
   const JointVec got = c.phi_tau + ct.torque(q, qd, ref, Compensation{});
   EXPECT_LT((got - want).cwiseAbs().maxCoeff(), 1e-10 * want.norm());
   EXPECT_EQ(c.phi_a, JointVec::Zero());
+}
+
+// Slotine–Li at gamma > 0 on a state with s != 0, two samples, against the law written out with
+// an independent model: D(q) qdd_r + C(q, qd) qd_r + G(q) + f(qd) from the Newton–Euler mass
+// matrix, the polarised velocity terms and the gravity and friction torques (not the regressor),
+// plus Dhat K_D s; and the update theta_hat += T gamma Y' s by hand between the two samples.
+TEST(SlotineLi, ItsLawAndUpdateAtAStateWithSlidingError) {
+  RunConfig cfg = config("slotine_li");
+  cfg.adaptive.gamma = 50.0;
+  const ComputedTorque ct = run_controller(cfg);
+  const auto probe = std::make_unique<SlotineLiAdaptation>(ct, cfg.adaptive.gamma);
+  const JointVec lambda = cfg.gains.kp.cwiseQuotient(cfg.gains.kd);
+  JointReference ref;
+  ref.q = JointVec(0.3, -0.8, 1.2);
+  ref.qd = JointVec(0.2, 0.1, -0.3);
+  ref.qdd = JointVec(-0.5, 0.4, 0.9);
+  const JointVec e(0.01, -0.02, 0.005), ed(0.3, 0.2, -0.4);
+  const JointVec s = ed + lambda.cwiseProduct(e);
+  ASSERT_GT(s.norm(), 0.1);
+  const JointVec q = ref.q - e, qd = ref.qd - ed;
+  const JointVec qd_r = ref.qd + lambda.cwiseProduct(e), qdd_r = ref.qdd + lambda.cwiseProduct(ed);
+  const TrackingError err{e, ed, JointVec::Zero()};
+  const double T = 1e-3;
+
+  // The nominal model's D qdd_r + C(q, qd) qd_r + G + f(qd), with C qd_r by polarisation.
+  const Chain3& m = ct.model();
+  ChainFrames<kJoints> f;
+  forward_kinematics(m, q, f);
+  const JointMat d = mass_matrix(m, f);
+  const JointVec c_qdr =
+      (coriolis_torque(m, f, JointVec(qd + qd_r)) - coriolis_torque(m, f, JointVec(qd - qd_r))) / 4;
+  const JointVec y_theta0 = d * qdd_r + c_qdr + gravity_torque(m, f) + friction_torque(m, qd);
+  const JointVec kd_s = cfg.gains.kd.cwiseProduct(s);
+  const ArmParameters theta0 = arm_parameters(m);
+  ArmRegressorMatrix y;
+  ArmRegressor(m).evaluate(q, qd, qd_r, qdd_r, y);
+  ASSERT_LT((y * theta0 - y_theta0).cwiseAbs().maxCoeff(), 1e-9 * y_theta0.norm());
+
+  // Sample 1: the estimate moves by T gamma Y' s first, and the torque uses the moved estimate.
+  const ArmParameters theta1 = theta0 + T * cfg.adaptive.gamma * y.transpose() * s;
+  Compensation c;
+  probe->compensate(SampleView{0, 0.0, T, ref, q, qd, err, cfg.gains}, c);
+  EXPECT_LT((probe->estimate() - theta1).cwiseAbs().maxCoeff(), 1e-12 * theta1.norm());
+  const JointVec want1 = y_theta0 + T * cfg.adaptive.gamma * y * (y.transpose() * s) + d * kd_s;
+  const JointVec got1 = c.phi_tau + ct.torque(q, qd, ref, Compensation{});
+  EXPECT_LT((got1 - want1).cwiseAbs().maxCoeff(), 1e-9 * want1.norm())
+      << "got " << got1.transpose() << ", want " << want1.transpose();
+  EXPECT_GT((d * kd_s).norm(), 0.01 * want1.norm());          // the K_D s term matters here
+  EXPECT_GT((theta1 - theta0).norm(), 1e-3 * theta0.norm());  // and so does the update
+
+  // Sample 2, same state: a second step of the same size.
+  probe->compensate(SampleView{1, T, T, ref, q, qd, err, cfg.gains}, c);
+  const ArmParameters theta2 = theta1 + T * cfg.adaptive.gamma * y.transpose() * s;
+  EXPECT_LT((probe->estimate() - theta2).cwiseAbs().maxCoeff(), 1e-12 * theta2.norm());
+  const JointVec want2 = y * theta2 + d * kd_s;
+  EXPECT_LT((c.phi_tau + ct.torque(q, qd, ref, Compensation{}) - want2).cwiseAbs().maxCoeff(),
+            1e-9 * want2.norm());
 }
 
 // Gamma = gamma I makes |theta_hat - theta|^2 / (2 gamma) + s'Ds/2 a Lyapunov function that falls
