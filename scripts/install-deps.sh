@@ -17,6 +17,7 @@ packages=(
   libbenchmark-dev     # Google Benchmark: rct_bench
   python3 python3-matplotlib  # plots/*.py
   python3-sympy        # tests/generated_dynamics_test.sh reruns the dynamics generator (the build does not)
+  clang-format         # tests/format_test.sh: every C++ source is formatted (.clang-format)
 )
 case "${1:-}" in
   "") ;;

@@ -12,7 +12,7 @@ add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_
                           ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli PROPERTIES LABELS cli)
 
-# Allocation counting replaces the global operator new: a binary of its own.
+# Allocation counting replaces malloc and its kin for the whole process: a binary of its own.
 add_executable(rct_alloc_tests allocation/per_sample_allocation_test.cpp)
 target_link_libraries(rct_alloc_tests PRIVATE ${RCT_LIB} GTest::gtest_main)
 gtest_discover_tests(rct_alloc_tests DISCOVERY_TIMEOUT 60)
@@ -22,7 +22,8 @@ add_test(NAME sweep_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_cli_test.
                                 $<TARGET_FILE:rct_cli> ${CMAKE_SOURCE_DIR})
 set_tests_properties(sweep_cli PROPERTIES LABELS cli)
 
-# A real single-node Slurm runs the emitted job array (installs slurm-wlm's daemons and munge).
+# A real single-node Slurm runs the emitted job array (needs install-deps.sh --with-slurm; skipped
+# without it, except under CI=true).
 add_test(NAME slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:rct_cli>
                             ${CMAKE_SOURCE_DIR})
 set_tests_properties(slurm PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 900)
@@ -32,7 +33,7 @@ add_test(NAME studies_quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/studies_qui
                                     $<TARGET_FILE:rct_cli> ${CMAKE_SOURCE_DIR})
 set_tests_properties(studies_quick PROPERTIES LABELS studies)
 
-# clang-format, where it is installed.
+# clang-format (install-deps.sh installs it; skipped without it, except under CI=true).
 add_test(NAME format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format_test.sh ${CMAKE_SOURCE_DIR})
 set_tests_properties(format PROPERTIES SKIP_RETURN_CODE 77)
 
@@ -41,7 +42,8 @@ add_test(NAME calibrate_quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/calibrate
                                       $<TARGET_FILE:rct_cli> ${CMAKE_SOURCE_DIR})
 set_tests_properties(calibrate_quick PROPERTIES LABELS cli)
 
-# The committed closed-form dynamics against their generator, where python3-sympy is installed.
+# The committed closed-form dynamics against their generator (python3-sympy; skipped without it,
+# except under CI=true).
 add_test(NAME generated_dynamics COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/generated_dynamics_test.sh
                                          ${CMAKE_SOURCE_DIR})
 set_tests_properties(generated_dynamics PROPERTIES SKIP_RETURN_CODE 77)

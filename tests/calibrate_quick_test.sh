@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The shipped calibration stages in their --quick variants (what CI runs of them), the same
-# files with --jobs 1 and --jobs 2 (the calibrated reading's two stages), a best.toml that rct accepts as an experiment, and bad input:
-# one stderr line naming file, line and key, and no output directory.
+# files with --jobs 1 and --jobs 2 (the calibrated reading's two stages), each best.toml read back
+# by rct as an experiment, and bad input: one stderr line naming file, line and key, and no output
+# directory.
 set -u
 rct=$1
 src=$2
@@ -10,8 +11,9 @@ trap 'rm -rf "$tmp"' EXIT
 pass=0 fail=0
 check() { if "$@"; then pass=$((pass + 1)); else echo "FAIL: $*"; fail=$((fail + 1)); fi; }
 
+. "$src/tests/requirements.sh"
 plots=--no-plots
-/usr/bin/python3 -c 'import matplotlib' 2>/dev/null && plots=
+have_matplotlib "calibrate quick" && plots=
 for stage in plant network sensing-plant sensing-network; do
   f="$src/experiments/calibrate-$stage.toml"
   check "$rct" calibrate "$f" --quick --out "$tmp/$stage" --jobs 2 --quiet $plots
@@ -23,8 +25,12 @@ for stage in plant network sensing-plant sensing-network; do
   check grep -q '^## Local identifiability' "$tmp/$stage/residuals.md"
   check grep -q '^- Local starts: ' "$tmp/$stage/residuals.md"
   [ -z "$plots" ] && check test -s "$tmp/$stage/profile.png"
+  # The calibrated experiment is one rct accepts: best.toml read back as an experiment (parsed
+  # and validated, every row resolved, nothing run).
+  check "$rct" reproduce --experiment "$tmp/$stage/best.toml" --dry-run --out "$tmp/$stage-rp"
+  check test ! -e "$tmp/$stage-rp"
   case $stage in sensing-*) continue ;; esac
-  # The calibrated experiment is one rct accepts (checked by a dry reading: calibrate against it).
+  # The same fit with one job as with two.
   check "$rct" calibrate "$f" --quick --out "$tmp/$stage-j1" --jobs 1 --quiet --no-plots
   check cmp -s "$tmp/$stage/fit.csv" "$tmp/$stage-j1/fit.csv"
   check cmp -s "$tmp/$stage/best.toml" "$tmp/$stage-j1/best.toml"

@@ -16,6 +16,7 @@
 #include "rct/experiment/tuning.hpp"
 #include "rct/io/atomic_file.hpp"
 #include "rct/io/number_text.hpp"
+#include "test_util.hpp"
 
 namespace rct {
 namespace {
@@ -48,12 +49,9 @@ scheme = "uncompensated"
 )";
 
 struct Files {
+  test::ScratchDir scratch;
   fs::path dir;
-  explicit Files(const std::string& name) : dir(fs::temp_directory_path() / ("rct_cal_" + name)) {
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  ~Files() { fs::remove_all(dir); }
+  explicit Files(const std::string& name) : scratch("cal_" + name), dir(scratch.path()) {}
   fs::path write(const std::string& name, const std::string& text) const {
     std::ofstream(dir / name) << text;
     return dir / name;

@@ -4,6 +4,7 @@
 set -u
 rct=$1
 src=$2
+. "$src/tests/requirements.sh"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 pass=0 fail=0
@@ -113,7 +114,7 @@ ok reproduce_no_python "$rct" reproduce --experiment "$src/tests/data/short_repr
 grep -q "warning: figures not drawn" "$tmp/err" && [ -e "$tmp/rq/table1.csv" ] ||
   { echo "FAIL reproduce without python: $(cat "$tmp/err")"; fail=$((fail + 1)); }
 # The plot script itself, wherever Debian's matplotlib is installed (the project's install step).
-if /usr/bin/python3 -c 'import matplotlib' 2>/dev/null; then
+if have_matplotlib cli; then
   ok plot_script /usr/bin/python3 "$src/plots/reproduce_figures.py" "$tmp/rq"
   [ -s "$tmp/rq/figures/ep_ours_vs_paper.png" ] || { echo "FAIL plot script output"; fail=$((fail + 1)); }
 fi
@@ -121,15 +122,13 @@ bad reproduce_bad_plots_dir "plot script .* not found" "$rct" reproduce --experi
 [ ! -e "$tmp/rr" ] || { echo "FAIL missing plot script still ran"; fail=$((fail + 1)); }
 
 # results/readings.md is what plots/compare_readings.py makes of the committed readings.
-if command -v python3 >/dev/null; then
-  ok compare_readings python3 "$src/plots/compare_readings.py" "$tmp/readings.md" \
-    default="$src/results" calibrated="$src/results/calibrated" sensing="$src/results/sensing"
-  # The directories as given differ (absolute here); nothing else may.
-  sed 's#(`[^`]*`)##g' "$tmp/readings.md" >"$tmp/readings.a"
-  sed 's#(`[^`]*`)##g' "$src/results/readings.md" >"$tmp/readings.b"
-  cmp -s "$tmp/readings.a" "$tmp/readings.b" ||
-    { echo "FAIL results/readings.md does not regenerate"; fail=$((fail + 1)); }
-fi
+ok compare_readings python3 "$src/plots/compare_readings.py" "$tmp/readings.md" \
+  default="$src/results" calibrated="$src/results/calibrated" sensing="$src/results/sensing"
+# The directories as given differ (absolute here); nothing else may.
+sed 's#(`[^`]*`)##g' "$tmp/readings.md" >"$tmp/readings.a"
+sed 's#(`[^`]*`)##g' "$src/results/readings.md" >"$tmp/readings.b"
+cmp -s "$tmp/readings.a" "$tmp/readings.b" ||
+  { echo "FAIL results/readings.md does not regenerate"; fail=$((fail + 1)); }
 
 echo "cli: $pass passed, $fail failed"
 ((fail == 0))

@@ -12,6 +12,7 @@
 #include "rct/experiment/reproduce.hpp"
 #include "rct/io/atomic_file.hpp"
 #include "rct/io/csv_text.hpp"
+#include "test_util.hpp"
 
 namespace rct {
 namespace {
@@ -78,8 +79,7 @@ TEST(RunJson, IsValidJsonWithTypedValuesWhateverTheStrings) {
   plan.source = std::string("odd\x01name\t\"quoted\"\\.toml");
   std::vector<ConfigOutcome> out(1);
   out[0].gain = 2e-4;
-  const auto dir = std::filesystem::temp_directory_path() / "rct_run_json_test";
-  std::filesystem::remove_all(dir);
+  const test::ScratchDir dir("run_json_test");
   write_reproduction(dir, plan, out, 1.5);
   const nlohmann::json j = nlohmann::json::parse(read_text_file(dir / "run.json").value());
   EXPECT_EQ(j["experiment"], plan.source);

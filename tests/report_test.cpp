@@ -11,6 +11,7 @@
 #include "rct/report/study_report.hpp"
 #include "rct/sweep/sweep_runner.hpp"
 #include "rct/sweep/sweep_store.hpp"
+#include "test_util.hpp"
 
 namespace rct {
 namespace {
@@ -61,8 +62,7 @@ std::string tiny_study_csv(const std::string& name, const std::string& base_extr
           "[axes]\nscheme = [\"A\", \"B\", \"C\", \"feedforward\", \"uncompensated\"]\n" +
           "\"gains.set\" = [\"high\", \"low\"]\n" + axes_extra,
       name + ".toml", {});
-  const auto dir = std::filesystem::temp_directory_path() / ("rct_report_test_" + name);
-  std::filesystem::remove_all(dir);
+  const test::ScratchDir dir("report_test_" + name);
   run_sweep(plan, dir, {1, 1}, 2, nullptr, nullptr);
   const MergeResult m = merge_shards(dir);
   EXPECT_TRUE(m.missing.empty());

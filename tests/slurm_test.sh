@@ -2,19 +2,20 @@
 # On a real Slurm: starts munged, slurmctld and slurmd for this one machine (private config,
 # ports and state directory), submits the job array `rct sweep --emit slurm` writes for a small
 # sweep, waits for its merge job, and checks the merged CSV equals a local `rct sweep` of the same
-# file. Installs Debian's slurm packages through scripts/install-deps.sh --with-slurm. Stops every
-# daemon it started, by PID. Exit 77 (ctest: skipped) when not root, or when Debian's packages
-# cannot be installed here (seen in sandboxes that forbid the munge user a shell, which munge's
-# post-install script needs); everything after the install is a hard failure.
+# file. Stops every daemon it started, by PID. It installs nothing: Debian's Slurm packages come
+# from `scripts/install-deps.sh --with-slurm` (.ci/run calls it). Exit 77 (ctest: skipped) when not
+# root or when those packages are not installed; with CI=true either one fails. Everything after
+# those two checks is a hard failure.
 set -u
 rct=$1
 src=$2
+. "$src/tests/requirements.sh"
 sweep=$src/experiments/sweep-smoke.toml
-if ((EUID != 0)); then echo "slurm test: skipped (needs root to install and run Slurm)"; exit 77; fi
-if ! "$src/scripts/install-deps.sh" --with-slurm; then
-  echo "slurm test: SKIPPED: Debian's slurmctld, slurmd, slurm-client and munge could not be installed on this machine"
-  exit 77
-fi
+((EUID == 0)) || skip_test "slurm test" "needs root to run Slurm's daemons"
+for p in slurmctld slurmd slurm-client munge; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" ||
+    skip_test "slurm test" "Debian's $p is not installed: run scripts/install-deps.sh --with-slurm"
+done
 
 tmp=$(mktemp -d /tmp/rct-slurm.XXXXXX)
 chmod 755 "$tmp"

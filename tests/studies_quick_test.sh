@@ -17,8 +17,9 @@ for f in "$src"/experiments/study-*.toml; do
   fi
   dirs+=("$tmp/$name")
 done
+. "$src/tests/requirements.sh"
 plots=--no-plots
-/usr/bin/python3 -c 'import matplotlib' 2>/dev/null && plots=
+have_matplotlib "studies quick" && plots=
 "$rct" report "${dirs[@]}" --out "$tmp/report" $plots >/dev/null || { echo "FAIL report"; fail=$((fail + 1)); }
 for d in "${dirs[@]}"; do
   name=$(basename "$d")

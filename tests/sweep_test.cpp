@@ -11,6 +11,7 @@
 #include "rct/sweep/sweep_plan.hpp"
 #include "rct/sweep/sweep_runner.hpp"
 #include "rct/sweep/sweep_store.hpp"
+#include "test_util.hpp"
 
 namespace rct {
 namespace {
@@ -162,10 +163,8 @@ TEST(SweepPlan, TheQuickVariantReplacesAxesBaseAndTuner) {
 
 // --- the store -------------------------------------------------------------------------------
 
-std::filesystem::path fresh_dir(const std::string& name) {
-  const auto d = std::filesystem::temp_directory_path() / ("rct_sweep_test_" + name);
-  std::filesystem::remove_all(d);
-  return d;
+test::ScratchDir fresh_dir(const std::string& name) {
+  return test::ScratchDir("sweep_test_" + name);
 }
 
 const char* kTiny =

@@ -1,7 +1,13 @@
 // Helpers shared by the tests.
 #pragma once
 
+#include <stdlib.h>
+
+#include <filesystem>
 #include <random>
+#include <stdexcept>
+#include <string>
+#include <utility>
 
 #include "rct/types.hpp"
 
@@ -26,5 +32,32 @@ void rk4_step(const Acc& acc, JointVec& q, JointVec& qd, double h) {
   q += h / 6 * (k1q + 2 * k2q + 2 * k3q + k4q);
   qd += h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
 }
+
+/// A new, empty directory of its own under the system's temporary directory,
+/// rct-<name>-XXXXXX (mkdtemp), removed with everything in it when the object goes. Two build
+/// trees tested at once, or one test run twice in parallel, never share one.
+class ScratchDir {
+ public:
+  explicit ScratchDir(const std::string& name) {
+    std::string pattern = (std::filesystem::temp_directory_path() / ("rct-" + name + "-XXXXXX"));
+    if (!mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed for " + pattern);
+    path_ = pattern;
+  }
+  ~ScratchDir() {
+    std::error_code ignored;
+    if (!path_.empty()) std::filesystem::remove_all(path_, ignored);
+  }
+  ScratchDir(ScratchDir&& o) noexcept : path_(std::exchange(o.path_, {})) {}
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+  ScratchDir& operator=(ScratchDir&&) = delete;
+
+  const std::filesystem::path& path() const { return path_; }
+  operator const std::filesystem::path&() const { return path_; }
+  std::filesystem::path operator/(const std::filesystem::path& p) const { return path_ / p; }
+
+ private:
+  std::filesystem::path path_;
+};
 
 }  // namespace rct::test

@@ -10,6 +10,7 @@
 #include "rct/io/atomic_file.hpp"
 #include "rct/io/number_text.hpp"
 #include "rct/tune/gain_tuner.hpp"
+#include "test_util.hpp"
 
 namespace rct {
 namespace {
@@ -117,8 +118,7 @@ struct BadPlan {
 class ExperimentValidation : public ::testing::TestWithParam<BadPlan> {};
 
 TEST_P(ExperimentValidation, RejectsWithFileLineAndKey) {
-  const auto dir = std::filesystem::temp_directory_path() / "rct_plan_test";
-  std::filesystem::create_directories(dir);
+  const test::ScratchDir dir("plan_test");
   const auto file = dir / (std::string(GetParam().name) + ".toml");
   std::ofstream(file) << GetParam().text;
   try {
@@ -269,8 +269,7 @@ std::vector<std::vector<std::string>> read_csv(const std::filesystem::path& f) {
 TEST(Reproduce, ShortenedRunMatchesItsGoldenCsv) {
   const std::filesystem::path data(RCT_TEST_DATA_DIR);
   const ExperimentPlan plan = load_plan(data / "short_reproduce.toml", {});
-  const auto out = std::filesystem::temp_directory_path() / "rct_golden_test";
-  std::filesystem::remove_all(out);
+  const test::ScratchDir out("golden_test");
   write_reproduction(out, plan, run_plan(plan, 2, nullptr), 0.0);
   // The uncompensated row asks for its time series: one cycle (4000 samples and the final one)
   // every kTimeseriesStride samples, and a header.
@@ -316,8 +315,7 @@ TEST(Reproduce, TablesMarkFittedRowsAndSayHowCloseTheyAre) {
       load_plan(std::filesystem::path(RCT_TEST_DATA_DIR) / "short_reproduce.toml", {});
   plan.configs[1].fitted = {"Ep", "Ec"};
   const auto outcomes = run_plan(plan, 2, nullptr);
-  const auto out = std::filesystem::temp_directory_path() / "rct_fitted_marks_test";
-  std::filesystem::remove_all(out);
+  const test::ScratchDir out("fitted_marks_test");
   write_reproduction(out, plan, outcomes, 0.0);
   const std::string md = read_text_file(out / "tables.md").value_or("");
   EXPECT_NE(md.find("| fitted: Ep, Ec |"), std::string::npos) << md;
@@ -376,8 +374,7 @@ TEST(Reproduce, PaperEtaScaleMultipliesThePaperEta) {
   cfg.eta = 2e-4;  // and not the paper's own
   EXPECT_NE(outcomes[0].paper_eta_run->metrics.position.sum_squared(),
             run_closed_loop(cfg).metrics.position.sum_squared());
-  const auto out = std::filesystem::temp_directory_path() / "rct_eta_scale_test";
-  std::filesystem::remove_all(out);
+  const test::ScratchDir out("eta_scale_test");
   write_reproduction(out, plan, outcomes, 0.0);
   const auto paper_eta = read_csv(out / "paper_eta.csv");
   ASSERT_GE(paper_eta.size(), 2u);
@@ -415,8 +412,7 @@ TEST(Reproduce, ClaimSeedsRerunNetworkRowsAtTheNextSeeds) {
     EXPECT_EQ(a[0].seed_ep[k], b[0].seed_ep[k]);
     EXPECT_EQ(a[0].seed_ep_paper[k], b[0].seed_ep_paper[k]);
   }
-  const auto out = std::filesystem::temp_directory_path() / "rct_claim_seeds_test";
-  std::filesystem::remove_all(out);
+  const test::ScratchDir out("claim_seeds_test");
   write_reproduction(out, plan, a, 0.0);
   const std::string md = read_text_file(out / "claims.md").value_or("");
   EXPECT_NE(md.find("## Over 3 network seeds"), std::string::npos) << md;
@@ -450,8 +446,7 @@ TEST(Reproduce, ClaimTalliesCountTheSeedsAtWhichAClaimHolds) {
       o.seed_ep_paper = {4e-3, 2e-3, 4e-3};  // holds at seed 2 only
     }
   }
-  const auto dir = std::filesystem::temp_directory_path() / "rct_claim_tally_test";
-  std::filesystem::remove_all(dir);
+  const test::ScratchDir dir("claim_tally_test");
   write_reproduction(dir, plan, out, 0.0);
   const std::string md = read_text_file(dir / "claims.md").value_or("");
   EXPECT_NE(md.find("| 2. Schemes A and B are excellent and comparable (B the best choice for its "

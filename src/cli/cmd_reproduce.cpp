@@ -18,7 +18,7 @@ struct ReproduceCommand {
   std::string out = "results";
   int jobs = int(std::max(1u, std::thread::hardware_concurrency()));
   std::vector<std::string> sets;
-  bool quiet = false;
+  bool quiet = false, dry_run = false;
   PlotOptions plots{"reproduce_figures.py"};
 };
 
@@ -27,6 +27,18 @@ void reproduce(const ReproduceCommand& o) {
   std::vector<Assignment> overrides;
   for (const std::string& s : o.sets) overrides.push_back(parse_set_option(s));
   const ExperimentPlan plan = load_plan(o.experiment, overrides);
+  if (o.dry_run) {  // everything is read and validated by now; nothing runs, nothing is written
+    int tuned = 0, with_paper = 0;
+    for (const TableConfig& c : plan.configs) {
+      tuned += c.tuned;
+      with_paper += c.paper.has_value();
+    }
+    std::cout << o.experiment << ": " << plan.configs.size() << " configurations (" << tuned
+              << " with the learning gain tuned, " << with_paper
+              << " with paper values), claim seeds " << plan.claim_seeds << ", paper eta scale "
+              << plan.paper_eta_scale << "\n";
+    return;
+  }
   o.plots.check();  // found out before the runs, not after them
   const auto start = std::chrono::steady_clock::now();
   const auto outcomes = run_plan(plan, o.jobs, [&o](const Progress& p) {
@@ -59,6 +71,8 @@ void add_reproduce_command(CLI::App& app) {
   cmd->add_option("--jobs", o->jobs, "configurations run in parallel (default: all cores)");
   cmd->add_option("--set", o->sets, "override a parameter of every configuration: key=value");
   cmd->add_flag("--quiet", o->quiet, "no progress line");
+  cmd->add_flag("--dry-run", o->dry_run,
+                "read and check the experiment file, print what it would run, and stop");
   o->plots.add_to(cmd);
   cmd->callback([o] { reproduce(*o); });
 }

@@ -1,0 +1,123 @@
+#!/usr/bin/env bash
+# Checks that the committed results are what this code produces; CI runs it after the tests.
+#   scripts/check-committed-results.sh [BUILD_DIR]       (default build/release; needs its rct)
+# Each result is regenerated into a temporary folder and compared with the committed one by
+# scripts/check-results.py (CSV cells equal after parsing; run.json's wall time and commit masked).
+#
+# Regenerated in full:
+#   results/                  rct reproduce, experiments/paper.toml
+#   results/calibrated/       rct reproduce, experiments/paper-calibrated.toml
+# Too slow to regenerate in full here (minutes to an hour), so checked in part:
+#   results/sensing/          (2.3 min) the same experiment at claim_seeds = 1: every table,
+#                             cycles.csv, paper_eta.csv and the time series; the ten-seed
+#                             claim_seeds.csv and claims.md are not rerun
+#   results/baselines/        (2 min) Tables 1 and 2 (two cycles) and their time series; the
+#                             ten-cycle Tables 3 and 4 are not rerun
+#   results/studies/          (13 min) every 25th run of each study (at least one) rerun, the rest
+#                             taken from the committed CSV; the sweep must accept those rows as its
+#                             own (same ids, same columns) and the merged CSVs must be the
+#                             committed ones; then the whole report regenerates from them
+#   results/sweeps/           the same for sweep-gains.csv
+#   results/calibration/      (1.2 h) not rerun: experiments/paper-calibrated.toml and
+#                             paper-sensing.toml must be the fits' best.toml (the calibrated and
+#                             sensing reproductions above are checked from them), and every
+#                             stage's --quick variant runs in the tests (ctest calibrate_quick)
+#   results/readings.md       regenerated from the committed readings by the tests (ctest cli)
+#   results/tuner-comparison.csv  (nine reproductions) not checked
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${1:-build/release}
+rct=$build/rct
+[ -x "$rct" ] || { echo "check-committed-results: $rct not found: build first" >&2; exit 2; }
+jobs=$(nproc)
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/rct-check-results.XXXXXX")
+trap 'rm -rf "$tmp"' EXIT
+failed=0
+compare() { # compare COMMITTED REGENERATED [check-results options]
+  python3 scripts/check-results.py "$@" || failed=1
+}
+timed() { # timed LABEL COMMAND...: runs the command, then prints how long it took
+  local label=$1 start=$SECONDS
+  shift
+  "$@"
+  echo "check-committed-results: $label took $((SECONDS - start)) s"
+}
+reproduce() { # reproduce EXPERIMENT OUT
+  "$rct" reproduce --experiment "$1" --out "$2" --jobs "$jobs" --no-plots --quiet >/dev/null
+}
+# A copy of an experiment file with its paper values found from anywhere and a line changed.
+experiment_copy() { # experiment_copy FILE OUT SED-EXPRESSION
+  sed -e "s#^paper_values = \"paper_tables.csv\"#paper_values = \"$PWD/experiments/paper_tables.csv\"#" \
+    -e "$3" "$1" >"$2"
+}
+
+# --- in full ---
+timed reproduce reproduce experiments/paper.toml "$tmp/default"
+compare results "$tmp/default" --not-regenerated readings.md --not-regenerated tuner-comparison.csv
+timed reproduce-calibrated reproduce experiments/paper-calibrated.toml "$tmp/calibrated"
+compare results/calibrated "$tmp/calibrated"
+
+# --- in part ---
+experiment_copy experiments/paper-sensing.toml "$tmp/sensing.toml" 's/^claim_seeds = .*/claim_seeds = 1/'
+timed reproduce-sensing-one-seed reproduce "$tmp/sensing.toml" "$tmp/sensing"
+rm "$tmp/sensing/claim_seeds.csv" "$tmp/sensing/claims.md" "$tmp/sensing/run.json"
+compare results/sensing "$tmp/sensing" --not-regenerated claim_seeds.csv \
+  --not-regenerated claims.md --not-regenerated run.json
+
+# Baselines: only the [[config]] blocks of Tables 1 and 2.
+python3 - experiments/baselines.toml "$tmp/baselines.toml" "$PWD/experiments/paper_tables.csv" <<'PY'
+import re, sys
+text = open(sys.argv[1]).read()
+head, *blocks = re.split(r"(?m)^\[\[config\]\]\n", text)
+keep = [b for b in blocks if re.search(r"(?m)^table = [12]\s*$", b)]
+head = re.sub(r'(?m)^paper_values = "paper_tables.csv"', f'paper_values = "{sys.argv[3]}"', head)
+open(sys.argv[2], "w").write(head + "".join("[[config]]\n" + b for b in keep))
+PY
+timed reproduce-baselines-tables-1-2 reproduce "$tmp/baselines.toml" "$tmp/baselines"
+(cd "$tmp/baselines" && rm -f table3.csv table4.csv tables.md claims.md cycles.csv run.json \
+  paper_eta.csv claim_seeds.csv)
+compare results/baselines "$tmp/baselines" --not-regenerated table3.csv \
+  --not-regenerated table4.csv --not-regenerated tables.md --not-regenerated cycles.csv \
+  --not-regenerated run.json
+
+# A sweep resumed from its committed merged CSV with every 25th run dropped reruns those runs.
+resumed_sweep() { # resumed_sweep SWEEP_FILE COMMITTED_CSV DIR
+  mkdir -p "$3"
+  awk 'NR == 1 || (NR - 2) % 25 != 0' "$2" >"$3/shard-1-of-1.csv"
+  "$rct" sweep "$1" --out "$3" --jobs "$jobs" --quiet >/dev/null
+}
+studies_in_part() {
+  local dirs=() f name
+  for f in experiments/study-*.toml; do
+    name=$(basename "$f" .toml)
+    name=${name#study-}
+    resumed_sweep "$f" "results/studies/$name.csv" "$tmp/studies/$name"
+    dirs+=("$tmp/studies/$name")
+  done
+  "$rct" report "${dirs[@]}" --out "$tmp/studies-report" >/dev/null
+}
+timed studies-every-25th-run studies_in_part
+compare results/studies "$tmp/studies-report"
+sweep_in_part() {
+  resumed_sweep experiments/sweep-gains.toml results/sweeps/sweep-gains.csv "$tmp/sweep-gains"
+  mkdir -p "$tmp/sweeps"
+  "$rct" merge "$tmp/sweep-gains" -o "$tmp/sweeps/sweep-gains.csv" >/dev/null
+}
+timed sweep-gains-every-25th-run sweep_in_part
+compare results/sweeps "$tmp/sweeps"
+
+# The calibrated experiments are the fits' own output.
+for pair in network:paper-calibrated sensing-network:paper-sensing; do
+  best=results/calibration/${pair%%:*}/best.toml
+  experiment=experiments/${pair##*:}.toml
+  if ! diff <(grep -v '^paper_values = ' "$best") <(grep -v '^paper_values = ' "$experiment") >/dev/null; then
+    echo "$experiment is not $best (apart from paper_values): rerun experiments/run-calibration.sh"
+    failed=1
+  fi
+done
+
+if ((failed)); then
+  echo "check-committed-results: the committed results do not match this code" >&2
+  exit 1
+fi
+echo "check-committed-results: every committed result checked matches this code"
