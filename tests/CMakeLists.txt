@@ -47,3 +47,8 @@ set_tests_properties(calibrate_quick PROPERTIES LABELS cli)
 add_test(NAME generated_dynamics COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/generated_dynamics_test.sh
                                          ${CMAKE_SOURCE_DIR})
 set_tests_properties(generated_dynamics PROPERTIES SKIP_RETURN_CODE 77)
+
+# scripts/check-results.py, which CI uses to compare regenerated results with the committed ones.
+add_test(NAME check_results COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_results_test.sh
+                                    ${CMAKE_SOURCE_DIR})
+set_tests_properties(check_results PROPERTIES LABELS cli)
