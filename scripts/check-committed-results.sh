@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Checks that the committed results are what this code produces; CI runs it after the tests.
-#   scripts/check-committed-results.sh [BUILD_DIR]       (default build/release; needs its rct)
+#   scripts/check-committed-results.sh [BUILD_DIR [PART...]]   (default build/release, every part)
+# PART: default calibrated sensing baselines studies sweeps calibration (the headings below).
 # Each result is regenerated into a temporary folder and compared with the committed one by
 # scripts/check-results.py (CSV cells equal after parsing; run.json's wall time and commit masked).
 #
@@ -27,6 +28,13 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build/release}
+(($#)) && shift
+all_parts=(default calibrated sensing baselines studies sweeps calibration)
+parts=("${@:-${all_parts[@]}}")
+for part in "${parts[@]}"; do
+  [[ " ${all_parts[*]} " == *" $part "* ]] ||
+    { echo "check-committed-results: unknown part '$part' (${all_parts[*]})" >&2; exit 2; }
+done
 rct=$build/rct
 [ -x "$rct" ] || { echo "check-committed-results: $rct not found: build first" >&2; exit 2; }
 jobs=$(nproc)
@@ -52,39 +60,56 @@ experiment_copy() { # experiment_copy FILE OUT SED-EXPRESSION
 }
 
 # --- in full ---
-timed reproduce reproduce experiments/paper.toml "$tmp/default"
-compare results "$tmp/default" --not-regenerated readings.md --not-regenerated tuner-comparison.csv
-timed reproduce-calibrated reproduce experiments/paper-calibrated.toml "$tmp/calibrated"
-compare results/calibrated "$tmp/calibrated"
+part_default() {
+  timed reproduce reproduce experiments/paper.toml "$tmp/default"
+  compare results "$tmp/default" --not-regenerated readings.md --not-regenerated tuner-comparison.csv
+}
+part_calibrated() {
+  timed reproduce-calibrated reproduce experiments/paper-calibrated.toml "$tmp/calibrated"
+  compare results/calibrated "$tmp/calibrated"
+}
 
 # --- in part ---
-experiment_copy experiments/paper-sensing.toml "$tmp/sensing.toml" 's/^claim_seeds = .*/claim_seeds = 1/'
-timed reproduce-sensing-one-seed reproduce "$tmp/sensing.toml" "$tmp/sensing"
-rm "$tmp/sensing/claim_seeds.csv" "$tmp/sensing/claims.md" "$tmp/sensing/run.json"
-compare results/sensing "$tmp/sensing" --not-regenerated claim_seeds.csv \
-  --not-regenerated claims.md --not-regenerated run.json
+part_sensing() {
+  experiment_copy experiments/paper-sensing.toml "$tmp/sensing.toml" 's/^claim_seeds = .*/claim_seeds = 1/'
+  timed reproduce-sensing-one-seed reproduce "$tmp/sensing.toml" "$tmp/sensing"
+  # tables.md names the file it was run from: the copy's name is the one difference allowed.
+  sed -i "s#\`$tmp/sensing.toml\`#\`experiments/paper-sensing.toml\`#" "$tmp/sensing/tables.md"
+  rm -f "$tmp/sensing/claim_seeds.csv" "$tmp/sensing/claims.md" "$tmp/sensing/run.json"
+  compare results/sensing "$tmp/sensing" --not-regenerated claim_seeds.csv \
+    --not-regenerated claims.md --not-regenerated run.json
+}
 
 # Baselines: only the [[config]] blocks of Tables 1 and 2.
-python3 - experiments/baselines.toml "$tmp/baselines.toml" "$PWD/experiments/paper_tables.csv" <<'PY'
+part_baselines() {
+  python3 - experiments/baselines.toml "$tmp/baselines.toml" <<'PY'
 import re, sys
 text = open(sys.argv[1]).read()
 head, *blocks = re.split(r"(?m)^\[\[config\]\]\n", text)
 keep = [b for b in blocks if re.search(r"(?m)^table = [12]\s*$", b)]
-head = re.sub(r'(?m)^paper_values = "paper_tables.csv"', f'paper_values = "{sys.argv[3]}"', head)
+assert len(keep) > 0 and not re.search(r"(?m)^paper_values", head), "baselines.toml changed shape"
 open(sys.argv[2], "w").write(head + "".join("[[config]]\n" + b for b in keep))
 PY
-timed reproduce-baselines-tables-1-2 reproduce "$tmp/baselines.toml" "$tmp/baselines"
-(cd "$tmp/baselines" && rm -f table3.csv table4.csv tables.md claims.md cycles.csv run.json \
-  paper_eta.csv claim_seeds.csv)
-compare results/baselines "$tmp/baselines" --not-regenerated table3.csv \
-  --not-regenerated table4.csv --not-regenerated tables.md --not-regenerated cycles.csv \
-  --not-regenerated run.json
+  timed reproduce-baselines-tables-1-2 reproduce "$tmp/baselines.toml" "$tmp/baselines"
+  (cd "$tmp/baselines" && rm -f table3.csv table4.csv tables.md claims.md cycles.csv run.json \
+    paper_eta.csv claim_seeds.csv)
+  compare results/baselines "$tmp/baselines" --not-regenerated table3.csv \
+    --not-regenerated table4.csv --not-regenerated tables.md --not-regenerated cycles.csv \
+    --not-regenerated run.json
+}
 
 # A sweep resumed from its committed merged CSV with every 25th run dropped reruns those runs.
 resumed_sweep() { # resumed_sweep SWEEP_FILE COMMITTED_CSV DIR
   mkdir -p "$3"
   awk 'NR == 1 || (NR - 2) % 25 != 0' "$2" >"$3/shard-1-of-1.csv"
-  "$rct" sweep "$1" --out "$3" --jobs "$jobs" --quiet >/dev/null
+  local kept dropped said
+  kept=$(($(wc -l <"$3/shard-1-of-1.csv") - 1))
+  dropped=$(($(wc -l <"$2") - 1 - kept))
+  said=$("$rct" sweep "$1" --out "$3" --jobs "$jobs" --quiet)
+  if [[ $said != *"($kept already done, $dropped run now"* ]]; then
+    echo "$1: expected $kept runs taken from $2 and $dropped rerun; rct sweep said: $said"
+    failed=1
+  fi
 }
 studies_in_part() {
   local dirs=() f name
@@ -96,28 +121,38 @@ studies_in_part() {
   done
   "$rct" report "${dirs[@]}" --out "$tmp/studies-report" >/dev/null
 }
-timed studies-every-25th-run studies_in_part
-compare results/studies "$tmp/studies-report"
+part_studies() {
+  timed studies-every-25th-run studies_in_part
+  compare results/studies "$tmp/studies-report"
+}
 sweep_in_part() {
   resumed_sweep experiments/sweep-gains.toml results/sweeps/sweep-gains.csv "$tmp/sweep-gains"
   mkdir -p "$tmp/sweeps"
   "$rct" merge "$tmp/sweep-gains" -o "$tmp/sweeps/sweep-gains.csv" >/dev/null
 }
-timed sweep-gains-every-25th-run sweep_in_part
-compare results/sweeps "$tmp/sweeps"
+part_sweeps() {
+  timed sweep-gains-every-25th-run sweep_in_part
+  compare results/sweeps "$tmp/sweeps"
+}
 
 # The calibrated experiments are the fits' own output.
-for pair in network:paper-calibrated sensing-network:paper-sensing; do
-  best=results/calibration/${pair%%:*}/best.toml
-  experiment=experiments/${pair##*:}.toml
-  if ! diff <(grep -v '^paper_values = ' "$best") <(grep -v '^paper_values = ' "$experiment") >/dev/null; then
-    echo "$experiment is not $best (apart from paper_values): rerun experiments/run-calibration.sh"
-    failed=1
-  fi
-done
+part_calibration() {
+  local pair best experiment
+  for pair in network:paper-calibrated sensing-network:paper-sensing; do
+    best=results/calibration/${pair%%:*}/best.toml
+    experiment=experiments/${pair##*:}.toml
+    if ! diff <(grep -v '^paper_values = ' "$best") <(grep -v '^paper_values = ' "$experiment") >/dev/null; then
+      echo "$experiment is not $best (apart from paper_values): rerun experiments/run-calibration.sh"
+      failed=1
+    else
+      echo "check-results: $experiment is $best"
+    fi
+  done
+}
 
+for part in "${parts[@]}"; do "part_$part"; done
 if ((failed)); then
   echo "check-committed-results: the committed results do not match this code" >&2
   exit 1
 fi
-echo "check-committed-results: every committed result checked matches this code"
+echo "check-committed-results: the committed results checked (${parts[*]}) match this code"
