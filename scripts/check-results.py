@@ -26,7 +26,7 @@ import sys
 from pathlib import Path
 
 MASKED_JSON_KEYS = {"wall_s", "git_commit"}
-MAX_REPORTED = 20  # differences listed per file
+MAX_REPORTED = 5  # differences listed per file
 
 
 def number(text):
