@@ -110,6 +110,12 @@ assert d["versions"]["sundials"].startswith("6.") and isinstance(d["wall_s"], fl
 PY
 [ -e "$tmp/rp/table1.csv" ] && [ -e "$tmp/rp/timeseries/table1_uncompensated.csv" ] && [ ! -e "$tmp/rp/figures" ] ||
   { echo "FAIL reproduce --no-plots files"; fail=$((fail + 1)); }
+# --dry-run: the experiment read and checked, nothing run or written.
+ok reproduce_dry_run "$rct" reproduce --experiment "$src/tests/data/short_reproduce.toml" --out "$tmp/rd" --dry-run
+grep -Eq 'short_reproduce.toml: [0-9]+ configurations \([0-9]+ with the learning gain tuned' "$tmp/out" && [ ! -e "$tmp/rd" ] ||
+  { echo "FAIL reproduce --dry-run: $(cat "$tmp/out")"; fail=$((fail + 1)); }
+bad reproduce_dry_run_bad "gains.kp: must be positive" "$rct" reproduce --experiment "$src/tests/data/short_reproduce.toml" --out "$tmp/rd" --dry-run --set gains.kp=-1
+[ ! -e "$tmp/rd" ] || { echo "FAIL reproduce --dry-run wrote $tmp/rd"; fail=$((fail + 1)); }
 ok reproduce_no_python "$rct" reproduce --experiment "$src/tests/data/short_reproduce.toml" --out "$tmp/rq" --quiet --python "$tmp/no-python"
 grep -q "warning: figures not drawn" "$tmp/err" && [ -e "$tmp/rq/table1.csv" ] ||
   { echo "FAIL reproduce without python: $(cat "$tmp/err")"; fail=$((fail + 1)); }
