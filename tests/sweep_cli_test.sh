@@ -66,6 +66,16 @@ wait_for "$pid" has_rows "$tmp/int/shard-1-of-1.csv" 1
 kill -INT "$pid"
 wait "$pid"
 rc=$?
+check sigint_status_130 $([ "$rc" -eq 130 ]; echo $?)
+grep -q "interrupted: .* run the same command to resume" "$tmp/int.err"
+check sigint_message $?
+rows=$(shard_rows "$tmp/int/shard-1-of-1.csv")
+check sigint_kept_whole_rows $([ "$rows" -ge 1 ] && [ "$rows" -lt 32 ] && [ "$(tail -c 1 "$tmp/int/shard-1-of-1.csv" | od -An -c | tr -d ' ')" = '\n' ]; echo $?)
+"$rct" sweep "$sweep" --out "$tmp/int" --jobs 2 --quiet >/dev/null 2>&1
+"$rct" merge "$tmp/int" -o "$tmp/int.csv" >/dev/null
+cmp -s "$tmp/ref.csv" "$tmp/int.csv"
+check sigint_resume_identical $?
+
 # Shards, one process each, merge to the same bytes.
 for k in 1 2 3 4 5; do "$rct" sweep "$sweep" --out "$tmp/sh" --shard "$k/5" --jobs 1 --quiet >/dev/null 2>&1; done
 "$rct" merge "$tmp/sh" -o "$tmp/sh.csv" >/dev/null
