@@ -5,11 +5,9 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
-#include <algorithm>
-#include <cmath>
-#include <limits>
 #include <stdexcept>
 
+#include "rct/sim/dq_jacobian.hpp"
 #include "rct/sim/sundials_plant.hpp"
 
 namespace rct {
@@ -23,38 +21,18 @@ struct CvodePlant::Impl : SundialsPlant {
 
   N_Vector ewt = nullptr;  ///< the error weights, copied out for the Jacobian's increments
 
-  /// The Newton iteration's Jacobian by forward differences, with the increments of CVODE's own
-  /// difference-quotient Jacobian (cvLsDenseDQJac, SUNDIALS 6.4: srur |y_j| or, when larger,
-  /// 1000 |h| uround N ||f||_wrms / w_j). CVODE's version clones an N_Vector on every call, i.e.
-  /// three mallocs per Jacobian, once or more per sample; this one works in CVODE's own
-  /// temporaries. h is the step CVODE reports as current, which can differ from the step being
-  /// attempted after a stop-time clamp; only the Newton iteration's speed depends on it.
+  /// The Newton iteration's Jacobian (dq_jacobian.hpp) in CVODE's temporaries. h is the step
+  /// CVODE reports as current (CVodeGetCurrentStep), which can differ from the step being
+  /// attempted, where CVODE's own version reads the latter; it only sets the smallest increment.
   static int jacobian(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix jac, void* user,
                       N_Vector ytrial, N_Vector ftrial, N_Vector) {
     auto& s = *static_cast<Impl*>(static_cast<SundialsPlant*>(user));
     sunrealtype h = 0;
     if (CVodeGetErrWeights(s.mem, s.ewt) < 0 || CVodeGetCurrentStep(s.mem, &h) < 0) return -1;
-    const sunindextype n = N_VGetLength(y);
-    const sunrealtype uround = std::numeric_limits<sunrealtype>::epsilon();
-    const sunrealtype srur = std::sqrt(uround);
-    const sunrealtype fnorm = N_VWrmsNorm(fy, s.ewt);
-    const sunrealtype min_inc =
-        fnorm != 0 ? 1000 * std::abs(h) * uround * static_cast<sunrealtype>(n) * fnorm : 1;
-    const sunrealtype* w = N_VGetArrayPointer(s.ewt);
-    const sunrealtype* f0 = N_VGetArrayPointer(fy);
-    const sunrealtype* f1 = N_VGetArrayPointer(ftrial);
-    sunrealtype* yt = N_VGetArrayPointer(ytrial);
-    N_VScale(1, y, ytrial);
-    for (sunindextype j = 0; j < n; ++j) {
-      const sunrealtype yj = yt[j];
-      const sunrealtype inc = std::max(srur * std::abs(yj), min_inc / w[j]);
-      yt[j] = yj + inc;
-      if (const int flag = rhs(t, ytrial, ftrial, user); flag != 0) return flag;
-      yt[j] = yj;
-      sunrealtype* col = SUNDenseMatrix_Column(jac, j);
-      for (sunindextype i = 0; i < n; ++i) col[i] = (f1[i] - f0[i]) / inc;
-    }
-    return 0;
+    return dq_jacobian([&] { return rhs(t, ytrial, ftrial, user); }, int(N_VGetLength(y)),
+                       N_VGetArrayPointer(y), N_VGetArrayPointer(fy), N_VGetArrayPointer(s.ewt), h,
+                       SUNDenseMatrix_Data(jac), N_VGetArrayPointer(ytrial),
+                       N_VGetArrayPointer(ftrial));
   }
 
   ~Impl() {  // the solver before the vectors and context the base frees
