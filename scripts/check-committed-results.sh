@@ -10,19 +10,22 @@
 #   results/calibrated/       rct reproduce, experiments/paper-calibrated.toml
 # Too slow to regenerate in full here (minutes to an hour), so checked in part:
 #   results/sensing/          (2.3 min) the same experiment at claim_seeds = 1: every table,
-#                             cycles.csv, paper_eta.csv and the time series; the ten-seed
-#                             claim_seeds.csv and claims.md are not rerun
-#   results/baselines/        (2 min) Tables 1 and 2 (two cycles) and their time series; the
-#                             ten-cycle Tables 3 and 4 are not rerun
+#                             tables.md, cycles.csv, paper_eta.csv and the time series; the
+#                             ten-seed claim_seeds.csv and claims.md, and run.json, are not rerun
+#   results/baselines/        (2 min) table1.csv and table2.csv (the two-cycle tables); the
+#                             ten-cycle Tables 3 and 4, and tables.md, cycles.csv and run.json,
+#                             which hold all four, are not rerun
 #   results/studies/          (13 min) every 25th run of each study (at least one) rerun, the rest
-#                             taken from the committed CSV; the sweep must accept those rows as its
-#                             own (same ids, same columns) and the merged CSVs must be the
-#                             committed ones; then the whole report regenerates from them
+#                             taken from the committed CSV: the sweep must accept those rows as its
+#                             own (same ids, same columns) and the rerun rows must come out as
+#                             committed; then the whole report regenerates from the merged CSVs
 #   results/sweeps/           the same for sweep-gains.csv
-#   results/calibration/      (1.2 h) not rerun: experiments/paper-calibrated.toml and
-#                             paper-sensing.toml must be the fits' best.toml (the calibrated and
-#                             sensing reproductions above are checked from them), and every
-#                             stage's --quick variant runs in the tests (ctest calibrate_quick)
+#   results/calibration/      (1.2 h; the plant stage alone 14 min) not rerun: only
+#                             experiments/paper-calibrated.toml and paper-sensing.toml must be the
+#                             network and sensing-network fits' best.toml (the reproductions above
+#                             are checked from them). The stages' own files are guarded only by
+#                             the tests: the synthetic recoveries and every stage's --quick variant
+#                             (ctest calibrate_quick)
 #   results/readings.md       regenerated from the committed readings by the tests (ctest cli)
 #   results/tuner-comparison.csv  (nine reproductions) not checked
 set -euo pipefail
@@ -62,7 +65,9 @@ experiment_copy() { # experiment_copy FILE OUT SED-EXPRESSION
 # --- in full ---
 part_default() {
   timed reproduce reproduce experiments/paper.toml "$tmp/default"
-  compare results "$tmp/default" --not-regenerated readings.md --not-regenerated tuner-comparison.csv
+  compare results "$tmp/default" --not-regenerated readings.md --not-regenerated tuner-comparison.csv \
+    --other baselines --other calibrated --other calibration --other sensing --other studies \
+    --other sweeps
 }
 part_calibrated() {
   timed reproduce-calibrated reproduce experiments/paper-calibrated.toml "$tmp/calibrated"
@@ -72,6 +77,8 @@ part_calibrated() {
 # --- in part ---
 part_sensing() {
   experiment_copy experiments/paper-sensing.toml "$tmp/sensing.toml" 's/^claim_seeds = .*/claim_seeds = 1/'
+  grep -qx 'claim_seeds = 1' "$tmp/sensing.toml" ||
+    { echo "experiments/paper-sensing.toml: no claim_seeds line to set to 1"; failed=1; return; }
   timed reproduce-sensing-one-seed reproduce "$tmp/sensing.toml" "$tmp/sensing"
   # tables.md names the file it was run from: the copy's name is the one difference allowed.
   sed -i "s#\`$tmp/sensing.toml\`#\`experiments/paper-sensing.toml\`#" "$tmp/sensing/tables.md"

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Checks that a regenerated results folder matches the committed one.
 
-    scripts/check-results.py COMMITTED REGENERATED [--not-regenerated NAME ...]
+    scripts/check-results.py COMMITTED REGENERATED [--not-regenerated NAME ...] [--other DIR ...]
 
 Every file under REGENERATED must exist under COMMITTED and hold the same results:
   - CSV: the same header and rows, each cell equal as text or, where both parse as numbers, equal
@@ -9,9 +9,9 @@ Every file under REGENERATED must exist under COMMITTED and hold the same result
   - JSON (run.json): equal after parsing, with the run's wall time ("wall_s") and the commit it was
     built from ("git_commit") masked, since those change with every run;
   - anything else (Markdown): equal byte for byte.
-Every file directly in COMMITTED that the regeneration did not write is an error too (a result the
-code no longer produces), except the names given with --not-regenerated (files other commands
-write) and subfolders the regeneration has no counterpart of (other experiments' results).
+Every file under COMMITTED that the regeneration did not write is an error too (a result the code
+no longer produces), except the paths given with --not-regenerated (files other commands write)
+and the folders given with --other (other experiments' results, checked on their own).
 Figures (a "figures" folder, any .png) are never compared: they are drawn by matplotlib, not
 computed by rct.
 
@@ -110,7 +110,7 @@ def is_figure(rel):
     return "figures" in rel.parts or rel.suffix == ".png"
 
 
-def compare(committed_root, regenerated_root, not_regenerated):
+def compare(committed_root, regenerated_root, not_regenerated, others):
     diffs = []
     for new in sorted(regenerated_root.rglob("*")):
         rel = new.relative_to(regenerated_root)
@@ -130,7 +130,7 @@ def compare(committed_root, regenerated_root, not_regenerated):
         rel = old.relative_to(committed_root)
         if old.is_dir() or is_figure(rel) or str(rel) in not_regenerated:
             continue
-        if len(rel.parts) > 1 and not (regenerated_root / rel.parts[0]).is_dir():
+        if len(rel.parts) > 1 and rel.parts[0] in others:
             continue  # another experiment's folder
         if not (regenerated_root / rel).exists():
             diffs.append(f"{committed_root / rel}: committed but no longer produced")
@@ -141,13 +141,15 @@ def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("committed", type=Path)
     p.add_argument("regenerated", type=Path)
-    p.add_argument("--not-regenerated", action="append", default=[], metavar="NAME",
-                   help="a file directly in COMMITTED that another command writes")
+    p.add_argument("--not-regenerated", action="append", default=[], metavar="PATH",
+                   help="a file under COMMITTED (relative path) that another command writes")
+    p.add_argument("--other", action="append", default=[], metavar="DIR",
+                   help="a folder directly in COMMITTED holding another experiment's results")
     a = p.parse_args()
     for d in (a.committed, a.regenerated):
         if not d.is_dir():
             sys.exit(f"check-results: {d}: not a folder")
-    diffs = compare(a.committed, a.regenerated, set(a.not_regenerated))
+    diffs = compare(a.committed, a.regenerated, set(a.not_regenerated), set(a.other))
     for d in diffs:
         print(d)
     if diffs:

@@ -40,4 +40,11 @@ fi
 echo "install-deps: installing ${missing[*]}" >&2
 export DEBIAN_FRONTEND=noninteractive
 apt-get update -qq
-apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+log=$(mktemp)
+if ! apt-get install -y -qq --no-install-recommends "${missing[@]}" >"$log" 2>&1; then
+  grep -E '^(E:|dpkg:|su:|Errors|  *[a-z0-9.+-]+$)' "$log" >&2 || tail -n 20 "$log" >&2
+  rm -f "$log"
+  echo "install-deps: apt-get could not install ${missing[*]} (its errors above)" >&2
+  exit 1
+fi
+rm -f "$log"

@@ -6,15 +6,16 @@ src=$1
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 pass=0 fail=0
+others=(--other other) # the folder of "another experiment" in the fixtures below
 same() { # same NAME: the comparison of $tmp/a with $tmp/b passes
-  if python3 "$src/scripts/check-results.py" "$tmp/a" "$tmp/b" "${@:2}" >"$tmp/out" 2>&1; then
+  if python3 "$src/scripts/check-results.py" "$tmp/a" "$tmp/b" "${others[@]}" "${@:2}" >"$tmp/out" 2>&1; then
     pass=$((pass + 1))
   else
     echo "FAIL $1 (should match): $(cat "$tmp/out")"; fail=$((fail + 1))
   fi
 }
 differs() { # differs NAME PATTERN: the comparison fails and names the difference
-  if ! python3 "$src/scripts/check-results.py" "$tmp/a" "$tmp/b" >"$tmp/out" 2>&1 &&
+  if ! python3 "$src/scripts/check-results.py" "$tmp/a" "$tmp/b" "${others[@]}" >"$tmp/out" 2>&1 &&
     grep -q -- "$2" "$tmp/out"; then
     pass=$((pass + 1))
   else
@@ -60,8 +61,15 @@ fresh
 rm "$tmp/b/timeseries/t.csv"
 differs no_longer_produced "committed but no longer produced"
 fresh
+rm -r "$tmp/b/timeseries"
+differs folder_no_longer_produced "timeseries/t.csv: committed but no longer produced"
+fresh
 rm "$tmp/b/tables.md"
 same not_regenerated_allowed --not-regenerated tables.md
+fresh
+others=()
+differs another_experiment_not_named "other/x.md: committed but no longer produced"
+others=(--other other)
 printf 'new\n' >"$tmp/b/extra.md"
 differs not_committed "regenerated but not committed"
 

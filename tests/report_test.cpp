@@ -7,6 +7,7 @@
 #include <map>
 
 #include "rct/experiment/claims.hpp"
+#include "rct/io/atomic_file.hpp"
 #include "rct/io/csv_text.hpp"
 #include "rct/report/study_report.hpp"
 #include "rct/sweep/sweep_runner.hpp"
@@ -108,7 +109,7 @@ std::vector<std::string> study_row(const std::string& cell, double ep, int seed,
   const bool ok = !std::isnan(ep);
   return {cell + "|" + std::to_string(seed) + "|" + condition,
           "false",
-          ok ? std::to_string(ep) : "nan",
+          ok ? format_double(ep) : "nan",
           ok ? "0.1" : "nan",
           ok ? "ok" : "diverged",
           scheme,

@@ -2,9 +2,10 @@
 # is missing. Outside CI it skips (exit 77, ctest's "skipped") or leaves a check out, saying so; with
 # CI=true it fails instead, so that CI never passes with fewer tests than the README promises.
 
-# skip_test TEST REASON: exit 77 with "TEST: skipped (REASON)", or exit 1 when CI=true.
+# skip_test TEST REASON: exit 77 with "TEST: skipped (REASON)", or exit 1 when CI=true (unless
+# .ci/run allowed this test to skip, in CI_ALLOWED_SKIPS, having said why).
 skip_test() {
-  if [ "${CI:-}" = true ]; then
+  if [ "${CI:-}" = true ] && [[ " ${CI_ALLOWED_SKIPS:-} " != *" $1 "* ]]; then
     echo "$1: FAIL: $2 (CI=true: a dependency of the install step is missing)"
     exit 1
   fi

@@ -11,10 +11,10 @@ rct=$1
 src=$2
 . "$src/tests/requirements.sh"
 sweep=$src/experiments/sweep-smoke.toml
-((EUID == 0)) || skip_test "slurm test" "needs root to run Slurm's daemons"
+((EUID == 0)) || skip_test slurm "needs root to run Slurm's daemons"
 for p in slurmctld slurmd slurm-client munge; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" ||
-    skip_test "slurm test" "Debian's $p is not installed: run scripts/install-deps.sh --with-slurm"
+    skip_test slurm "Debian's $p is not installed: run scripts/install-deps.sh --with-slurm"
 done
 
 tmp=$(mktemp -d /tmp/rct-slurm.XXXXXX)

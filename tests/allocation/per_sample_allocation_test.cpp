@@ -4,10 +4,11 @@
 // run, and every allocation between the two marks happened inside the loop.
 //
 // Counting the C allocator: in a plain build this executable defines malloc, calloc, realloc,
-// posix_memalign, aligned_alloc and memalign, which the dynamic linker binds for every shared
-// library too, and forwards them to glibc's own entry points (__libc_*); libstdc++'s operator new
-// allocates through malloc, so it is counted there. Under AddressSanitizer the sanitizer owns
-// malloc, so the count comes from its allocation hook, which sees operator new as well.
+// posix_memalign, aligned_alloc, memalign, valloc and pvalloc, which the dynamic linker binds for
+// every shared library too, and forwards them to glibc's own entry points (__libc_*); libstdc++'s
+// operator new allocates through malloc, so it is counted there. Under AddressSanitizer the
+// sanitizer owns malloc, so the count comes from its allocation hook, which sees operator new as
+// well.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -22,7 +23,15 @@ namespace {
 std::atomic<long> g_allocations{0};
 }  // namespace
 
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(__SANITIZE_ADDRESS__)  // GCC
+#define RCT_ALLOC_TEST_ASAN 1
+#elif defined(__has_feature)  // Clang
+#if __has_feature(address_sanitizer)
+#define RCT_ALLOC_TEST_ASAN 1
+#endif
+#endif
+
+#if defined(RCT_ALLOC_TEST_ASAN)
 // From compiler-rt's sanitizer/allocator_interface.h, which GCC's libsanitizer implements but
 // does not install.
 extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*,
@@ -40,6 +49,8 @@ void* __libc_malloc(std::size_t);
 void* __libc_calloc(std::size_t, std::size_t);
 void* __libc_realloc(void*, std::size_t);
 void* __libc_memalign(std::size_t, std::size_t);
+void* __libc_valloc(std::size_t);
+void* __libc_pvalloc(std::size_t);
 
 void* malloc(std::size_t n) {
   ++g_allocations;
@@ -56,6 +67,14 @@ void* realloc(void* p, std::size_t n) {
 void* memalign(std::size_t alignment, std::size_t n) {
   ++g_allocations;
   return __libc_memalign(alignment, n);
+}
+void* valloc(std::size_t n) {
+  ++g_allocations;
+  return __libc_valloc(n);
+}
+void* pvalloc(std::size_t n) {
+  ++g_allocations;
+  return __libc_pvalloc(n);
 }
 void* aligned_alloc(std::size_t alignment, std::size_t n) {
   ++g_allocations;
