@@ -1,4 +1,6 @@
 // The eta tuner on synthetic objectives, and experiment-file validation.
+#include "rct/experiment/tuning.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -108,6 +110,106 @@ TEST(EtaTuner, ReportsWhenEveryEtaDiverges) {
   EXPECT_FALSE(r.found);
 }
 
+// The stability guard on a synthetic case: the two-cycle objective is best at eta = 1e-3, but
+// every eta above 1e-4 diverges after cycle 2 (only the guard's long run sees it). Unguarded, the
+// tuner picks the knife edge; guarded, the best stable eta below it, with the edge reported.
+TuneEvaluation smooth_valley(double eta) {
+  const double x = std::log10(eta);
+  TuneEvaluation e;
+  e.value = eta;
+  e.objective = std::pow(10.0, (x + 3) * (x + 3)) * 1e-6;
+  e.ev = 1.0;
+  return e;
+}
+
+TEST(StabilityGuard, RejectsAGainThatDivergesOnlyAfterCycleTwo) {
+  const TuneResult plain = tune_gain(smooth_valley, TunerParams{}, Log10Interval{-6, -1}, 8.0);
+  ASSERT_TRUE(plain.found);
+  EXPECT_NEAR(std::log10(plain.best.value), -3.0, 0.05);
+  EXPECT_TRUE(std::isnan(plain.edge_value));  // nothing diverges within two cycles
+
+  TunerParams p;
+  p.guard_cycles = 30;
+  int asked = 0;
+  const GainGuard guard = [&asked](TuneEvaluation& e) {
+    ++asked;
+    e.guard = e.value > 1e-4 ? "unstable" : "ok";
+    if (e.guard == "unstable") e.guard_diverged_at_s = 40.0;
+  };
+  const TuneResult r = tune_gain(smooth_valley, p, Log10Interval{-6, -1}, 8.0, guard);
+  ASSERT_TRUE(r.found);
+  EXPECT_LE(r.best.value, 1e-4);
+  EXPECT_GT(std::log10(r.best.value), -4.3);  // the best stable value, near the edge
+  EXPECT_EQ(r.best.guard, "ok");
+  EXPECT_GE(r.rejected, 1);
+  ASSERT_TRUE(std::isfinite(r.edge_value));
+  EXPECT_GT(r.edge_value, 1e-4);
+  EXPECT_FALSE(r.on_bound);
+  int rejected = 0;
+  for (const TuneEvaluation& e : r.trace) {
+    rejected += e.rejected();
+    if (e.rejected()) {
+      EXPECT_GT(e.score, 20.0);  // scored as diverged
+    }
+    EXPECT_TRUE(std::isfinite(e.score));
+  }
+  EXPECT_EQ(rejected, r.rejected);
+  EXPECT_LT(asked, r.evaluations);  // asked only of candidates better than the best so far
+  EXPECT_NE(trace_csv(r).find(",guard,guard_diverged_at_s\n"), std::string::npos);
+  EXPECT_NE(trace_csv(r).find(",unstable,40\n"), std::string::npos);
+  EXPECT_EQ(trace_csv(plain).find("guard"), std::string::npos);  // unguarded layout unchanged
+}
+
+// A best on the search's bound is flagged.
+TEST(StabilityGuard, FlagsABestOnABound) {
+  const TuneResult r = tune_gain(
+      [](double eta) {
+        TuneEvaluation e;
+        e.value = eta;
+        e.objective = 1.0 / eta;  // better the larger: the optimum is the upper bound
+        return e;
+      },
+      TunerParams{}, Log10Interval{-6, -1}, 8.0);
+  ASSERT_TRUE(r.found);
+  EXPECT_TRUE(r.on_bound);
+}
+
+// The guard in the loop: pid's integral gain at low gains. The error dynamics
+// s^3 + K_D s^2 + K_P s + K_I are stable only for K_I < K_D K_P (Routh-Hurwitz; 250 here), which
+// two cycles do not show: unguarded, the tuner picks a ki above it. Guarded (30 cycles, a margin
+// of 0.1 decade, E_v no worse than uncompensated), the tuned ki is stable over 30 cycles, and so is
+// 10^0.1 ki.
+TEST(StabilityGuard, KeepsPidsIntegralGainStableOverThirtyCycles) {
+  RunConfig cfg;
+  cfg.scheme = "pid";
+  cfg.gains = gain_set("low");
+  cfg.integrator.method = IntegratorParams::Method::kRk4;  // fast and accurate enough here
+  cfg.integrator.substeps = 2;
+  TunerParams p;
+  p.global_evals = 9;
+  p.local_evals = 5;
+  const TuneResult plain = tune_config(cfg, p);
+  ASSERT_TRUE(plain.found);
+  EXPECT_GT(plain.best.value, 250.0);  // the knife edge the guard exists for
+  p.guard_cycles = 30;
+  p.guard_margin = 0.1;
+  p.guard_ev_factor = 1.0;
+  const TuneResult r = tune_config(cfg, p);
+  ASSERT_TRUE(r.found);
+  EXPECT_EQ(r.best.guard, "ok");
+  for (const double ki : {r.best.value, r.best.value * std::pow(10.0, 0.1)}) {
+    RunConfig c = cfg;
+    c.pid.ki = JointVec::Constant(ki);
+    c.cycles = 30;
+    EXPECT_FALSE(run_closed_loop(c).diverged) << "ki = " << ki;
+  }
+  RunConfig u = cfg;
+  u.scheme = "uncompensated";
+  RunConfig b = cfg;
+  b.pid.ki = JointVec::Constant(r.best.value);
+  EXPECT_LE(measure(b, run_closed_loop(b), "Ev"), measure(u, run_closed_loop(u), "Ev"));
+}
+
 // Malformed experiment files, each with the message it must give (file, line, key).
 struct BadPlan {
   const char* name;
@@ -142,6 +244,16 @@ INSTANTIATE_TEST_SUITE_P(
         BadPlan{"fractional_claim_seeds", "claim_seeds = 2.5\n",
                 ".toml:1: claim_seeds: expected a whole number in 1..1000"},
         BadPlan{"no_configs", "[base]\n", "expected [[config]] entries"},
+        BadPlan{"negative_guard_cycles", "[tuner]\nguard_cycles = -1\n",
+                ".toml:2: tuner.guard_cycles: expected a count >= 0"},
+        BadPlan{"fractional_guard_cycles", "[tuner]\nguard_cycles = 2.5\n",
+                ".toml:2: tuner.guard_cycles: expected a count >= 0"},
+        BadPlan{"negative_guard_margin", "[tuner]\nguard_margin = -0.1\n",
+                ".toml:2: tuner.guard_margin: expected decades >= 0"},
+        BadPlan{"negative_guard_ev_factor", "[tuner]\nguard_ev_factor = -1\n",
+                ".toml:2: tuner.guard_ev_factor: expected a number >= 0"},
+        BadPlan{"text_guard_ev_factor", "[tuner]\nguard_ev_factor = \"one\"\n",
+                ".toml:2: tuner.guard_ev_factor: expected a number"},
         BadPlan{"unknown_param",
                 "[base]\n\"sim.bogus\" = 1\n[[config]]\ntable=1\ngains=\"high\"\nscheme=\"A\"\n",
                 ".toml:2: unknown parameter 'sim.bogus'"},

@@ -1,4 +1,5 @@
 // `rct tune`: tune one configuration's learning gain (eta, or the scheme's own) with NLopt.
+#include <cmath>
 #include <iostream>
 #include <optional>
 
@@ -46,7 +47,9 @@ void tune(const TuneCommand& o) {
   const RunResult r = run_closed_loop(best);
   std::cout << "best " << gain->key << "=" << format_double(t.best.value) << " "
             << o.tuner.objective << "=" << t.best.objective << " evaluations=" << t.evaluations
-            << "\n"
+            << " edge=" << (std::isfinite(t.edge_value) ? format_double(t.edge_value) : "none")
+            << (t.on_bound ? " (on a bound of the search)" : "")
+            << (tuner.guarded() ? " rejected=" + std::to_string(t.rejected) : "") << "\n"
             << summary_line(best, r) << "\n";
   if (!o.out_dir.empty())
     write_file_atomically(std::filesystem::path(o.out_dir) / "metrics.csv", metrics_csv(best, r));
@@ -74,6 +77,20 @@ void add_tune_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--local-algorithm", o->tuner.local_algorithm,
                   "NLopt local algorithm (LN_*, derivative-free)")
+      ->capture_default_str();
+  cmd->add_option("--guard-cycles", o->tuner.guard_cycles,
+                  "stability guard: the best must also run this many cycles without diverging "
+                  "(0: off)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--guard-margin", o->tuner.guard_margin,
+                  "stability guard: the gain this many decades above the best must be stable too "
+                  "(0: off)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--guard-ev-factor", o->tuner.guard_ev_factor,
+                  "stability guard: the best's E_v at most this times uncompensated's (0: off)")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->add_option("--objective", o->tuner.objective, "measure minimised")
       ->check(CLI::IsMember({"Ep", "Ev", "Ec"}))

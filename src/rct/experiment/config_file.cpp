@@ -134,9 +134,19 @@ TunerParams tuner_from_toml(const toml::node& t, const std::string& name, TunerP
       p.log10_lo = *num;
     } else if (key == "log10_hi") {
       p.log10_hi = *num;
-    } else if (key == "global_evals" || key == "local_evals") {
+    } else if (key == "global_evals" || key == "local_evals" || key == "guard_cycles") {
       if (*num < 0 || *num != std::floor(*num)) throw ConfigError(at + ": expected a count >= 0");
-      (key == "global_evals" ? p.global_evals : p.local_evals) = int(*num);
+      (key == "global_evals"  ? p.global_evals
+       : key == "local_evals" ? p.local_evals
+                              : p.guard_cycles) = int(*num);
+    } else if (key == "guard_margin") {
+      if (!(*num >= 0) || !std::isfinite(*num))
+        throw ConfigError(at + ": expected decades >= 0 (0: no margin)");
+      p.guard_margin = *num;
+    } else if (key == "guard_ev_factor") {
+      if (!(*num >= 0) || !std::isfinite(*num))
+        throw ConfigError(at + ": expected a number >= 0 (0: no E_v bound)");
+      p.guard_ev_factor = *num;
     } else {
       throw ConfigError(line_of(name, node) + ": unknown key 'tuner." + key + "'");
     }

@@ -242,6 +242,10 @@ std::string experiment_toml(const ExperimentPlan& plan, const std::vector<Assign
     << "\nglobal_algorithm = " << toml_value(t.global_algorithm)
     << "\nlocal_algorithm = " << toml_value(t.local_algorithm)
     << "\nobjective = " << toml_value(t.objective) << "\n";
+  if (t.guarded())  // only where set: experiment files written before the guard stay as they were
+    s << "guard_cycles = " << t.guard_cycles
+      << "\nguard_margin = " << toml_value(format_double(t.guard_margin))
+      << "\nguard_ev_factor = " << toml_value(format_double(t.guard_ev_factor)) << "\n";
   if (!t.bounds.empty()) {
     s << "\n[tuner.bounds]\n";
     for (const auto& [key, b] : t.bounds)
@@ -298,6 +302,10 @@ ConfigOutcome run_one(const TableConfig& tc, bool timeseries, const ExperimentPl
     evals += t.evaluations;
     o.tune_evaluations = t.evaluations;
     o.tune_found = t.found;
+    o.tune_edge = t.edge_value;
+    o.tune_on_bound = t.on_bound;
+    o.tune_guard = t.found ? t.best.guard : "";
+    o.tune_rejected = t.rejected;
     apply_tuned(cfg, t, plan.tuner);
   }
   if (tc.gain) o.gain = gain_value(cfg, *tc.gain);
@@ -581,6 +589,69 @@ bool has_paper_values(const ExperimentPlan& plan) {
                      [](const TableConfig& c) { return c.paper.has_value(); });
 }
 
+// Decades from a tuned gain up to the smallest gain seen to diverge (or be rejected) above it.
+double decades_to_edge(const ConfigOutcome& o) { return std::log10(o.tune_edge / o.gain); }
+
+// Every tuned row's gain against its stability edge: the tuner's trace, read from above.
+std::string tuned_gains_csv(const ExperimentPlan& plan, const std::vector<ConfigOutcome>& out) {
+  std::string s =
+      "table,gains,scheme,signal,gain_key,gain,edge,decades_to_edge,on_bound,guard,rejected,"
+      "evaluations\n";
+  for (std::size_t i = 0; i < plan.configs.size(); ++i) {
+    const TableConfig& c = plan.configs[i];
+    const ConfigOutcome& o = out[i];
+    if (!c.tuned) continue;
+    s += std::to_string(c.table) + "," + c.gains + "," + c.scheme + "," +
+         (c.network ? c.signal : "") + "," + c.gain->key + "," + fmt(o.gain) + "," +
+         fmt(o.tune_edge) + "," + fmt(decades_to_edge(o)) + "," +
+         (o.tune_on_bound ? "true" : "false") + "," + o.tune_guard + "," +
+         std::to_string(o.tune_rejected) + "," + std::to_string(o.tune_evaluations) + "\n";
+  }
+  return s;
+}
+
+std::string tuned_gains_md(const ExperimentPlan& plan, const std::vector<ConfigOutcome>& out) {
+  std::ostringstream s;
+  const TunerParams& t = plan.tuner;
+  s << "\n## Tuned gains and their stability edge\n\n"
+    << "The edge is the smallest gain the tuner evaluated above the tuned one that diverged";
+  if (t.guarded()) {
+    s << " or that the stability guard rejected (the guard: ";
+    std::vector<std::string> rules;
+    if (t.guard_cycles > 0)
+      rules.push_back("stable over " + std::to_string(t.guard_cycles) + " cycles");
+    if (t.guard_margin > 0)
+      rules.push_back("so is the gain " + short_number(t.guard_margin) + " decades above");
+    if (t.guard_ev_factor > 0)
+      rules.push_back("E_v within " + short_number(t.guard_ev_factor) + " × uncompensated's");
+    for (std::size_t k = 0; k < rules.size(); ++k) s << (k ? ", " : "") << rules[k];
+    s << ", asked of every candidate that would become the best; "
+      << "a rejected one scores as "
+      << "diverged)";
+  } else {
+    s << " within the run (no stability guard: `[tuner] guard_cycles`, `guard_ev_factor`)";
+  }
+  s << "; \"—\": none did below the search's upper bound. Within a few hundredths of a decade of "
+       "the edge, a tuned gain sits on a knife edge.\n\n"
+    << "| table | gains | scheme | signal | tuned gain | edge | decades to edge | on a bound |"
+    << (t.guarded() ? " rejected |" : "") << "\n|---|---|---|---|---|---|---|---|"
+    << (t.guarded() ? "---|" : "") << "\n";
+  for (std::size_t i = 0; i < plan.configs.size(); ++i) {
+    const TableConfig& c = plan.configs[i];
+    const ConfigOutcome& o = out[i];
+    if (!c.tuned) continue;
+    const bool edge = std::isfinite(o.tune_edge);
+    s << "| " << c.table << " | " << c.gains << " | " << c.scheme << " | "
+      << (c.network ? c.signal : "—") << " | " << gain_cell(c, o) << " | "
+      << (edge ? short_number(o.tune_edge) : "—") << " | "
+      << (edge ? short_number(decades_to_edge(o), 2) : "—") << " | "
+      << (o.tune_on_bound ? "**yes**" : "no") << " |";
+    if (t.guarded()) s << " " << o.tune_rejected << " |";
+    s << "\n";
+  }
+  return s.str();
+}
+
 std::string tables_md(const ExperimentPlan& plan, const std::vector<ConfigOutcome>& out) {
   std::ostringstream s;
   bool second_cycle = true;
@@ -658,6 +729,9 @@ std::string tables_md(const ExperimentPlan& plan, const std::vector<ConfigOutcom
     }
   }
   if (with_paper) s << closeness_md(plan, out, calibrated);
+  bool any_tuned = false;
+  for (const TableConfig& c : plan.configs) any_tuned = any_tuned || c.tuned;
+  if (any_tuned) s << tuned_gains_md(plan, out);
   return s.str();
 }
 
@@ -777,6 +851,10 @@ std::string run_json(const ExperimentPlan& plan, const std::vector<ConfigOutcome
                 {"local", plan.tuner.local_algorithm},   {"local_evals", plan.tuner.local_evals},
                 {"objective", plan.tuner.objective}};
   for (const auto& [key, b] : plan.tuner.bounds) j["tuner"]["bounds"][key] = {b.first, b.second};
+  if (plan.tuner.guarded())
+    j["tuner"]["guard"] = {{"cycles", plan.tuner.guard_cycles},
+                           {"margin_decades", plan.tuner.guard_margin},
+                           {"ev_factor", plan.tuner.guard_ev_factor}};
   nlohmann::ordered_json configs = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < plan.configs.size(); ++i) {
     const TableConfig& c = plan.configs[i];
@@ -807,6 +885,9 @@ void write_reproduction(const std::filesystem::path& out, const ExperimentPlan& 
   if (has_paper_values(plan))
     files.emplace_back("paper_eta.csv", table_csv(plan, outcomes, 0, true));
   files.emplace_back("cycles.csv", cycles_csv(plan, outcomes));
+  if (std::any_of(plan.configs.begin(), plan.configs.end(),
+                  [](const TableConfig& c) { return c.tuned; }))
+    files.emplace_back("tuned_gains.csv", tuned_gains_csv(plan, outcomes));
   files.emplace_back("tables.md", tables_md(plan, outcomes));
   // The runs at the paper's eta and the paper's claims exist only beside the paper's values.
   if (has_paper_values(plan)) files.emplace_back("claims.md", claims_md(plan, outcomes));

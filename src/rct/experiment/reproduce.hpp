@@ -97,6 +97,13 @@ struct ConfigOutcome {
   RunResult run;               ///< at eta
   int tune_evaluations = 0;
   bool tune_found = true;
+  /// The tuned gain against its stability edge (TuneResult): the smallest evaluated gain above it
+  /// that diverged or that the guard rejected (NaN: none), whether it sits on a bound of the
+  /// search, the guard's verdict on it ("" without guard) and how many candidates it rejected.
+  double tune_edge = std::nan("");
+  bool tune_on_bound = false;
+  std::string tune_guard;
+  int tune_rejected = 0;
   std::optional<RunResult> paper_eta_run;  ///< at the paper's own eta (scaled) and alpha
   std::string timeseries_csv;              ///< the run at eta, every kTimeseriesStride samples
   /// E_p at each of the plan's claim seeds (index 0: the row's own seed, as `run`), at eta and at

@@ -1,5 +1,6 @@
 #include "rct/experiment/tuning.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -44,6 +45,45 @@ TuneResult tune_config(const RunConfig& cfg, const TunerParams& p) {
   const std::optional<LearningGain> g = tuned_gain(cfg);
   if (!g) throw std::invalid_argument("scheme " + cfg.scheme + " has no learning gain to tune");
   const double run_length = cfg.task.period_s * cfg.cycles;
+  // The guard's E_v bound is relative to the uncompensated controller on the same configuration,
+  // run once, when first needed.
+  std::optional<double> uncompensated_ev;
+  const GainGuard guard = [&](TuneEvaluation& e) {
+    if (p.guard_ev_factor > 0) {
+      if (!uncompensated_ev) {
+        RunConfig u = cfg;
+        u.scheme = "uncompensated";
+        uncompensated_ev = measure(u, run_closed_loop(u), "Ev");
+      }
+      if (!(e.ev <= p.guard_ev_factor * *uncompensated_ev)) {
+        e.guard = "Ev";
+        return;
+      }
+    }
+    // Over the guard's horizon (the run's own when shorter): the candidate, then its margin.
+    const auto diverges_at = [&](double value) -> std::optional<double> {
+      RunConfig c = cfg;
+      set_gain(c, *g, value);
+      c.cycles = std::max(cfg.cycles, p.guard_cycles);
+      const RunResult r = run_closed_loop(c);
+      return r.diverged ? std::optional(r.diverged_at_s) : std::nullopt;
+    };
+    if (p.guard_cycles > cfg.cycles) {
+      if (const auto t = diverges_at(e.value)) {
+        e.guard = "unstable";
+        e.guard_diverged_at_s = *t;
+        return;
+      }
+    }
+    if (p.guard_margin > 0) {
+      if (const auto t = diverges_at(e.value * std::pow(10.0, p.guard_margin))) {
+        e.guard = "margin";
+        e.guard_diverged_at_s = *t;
+        return;
+      }
+    }
+    e.guard = "ok";
+  };
   return tune_gain(
       [&cfg, &p, &g](double value) {
         RunConfig c = cfg;
@@ -54,9 +94,10 @@ TuneResult tune_config(const RunConfig& cfg, const TunerParams& p) {
         e.diverged = r.diverged;
         e.diverged_at_s = r.diverged_at_s;
         e.objective = measure(c, r, p.objective);
+        e.ev = measure(c, r, "Ev");
         return e;
       },
-      p, search_interval(p, *g), run_length);
+      p, search_interval(p, *g), run_length, p.guarded() ? guard : GainGuard{});
 }
 
 void apply_tuned(RunConfig& cfg, const TuneResult& t, const TunerParams& p) {
@@ -66,11 +107,21 @@ void apply_tuned(RunConfig& cfg, const TuneResult& t, const TunerParams& p) {
 }
 
 std::string trace_csv(const TuneResult& r) {
-  std::string s = "value,objective,score,diverged,diverged_at_s\n";
+  // The guard's columns only where a guard was asked: traces of unguarded searches keep their
+  // layout.
+  bool guarded = false;
+  for (const TuneEvaluation& e : r.trace) guarded = guarded || !e.guard.empty();
+  std::string s = "value,objective,score,diverged,diverged_at_s";
+  s += guarded ? ",guard,guard_diverged_at_s\n" : "\n";
   for (const TuneEvaluation& e : r.trace) {
     s += format_double(e.value) + "," + format_double(e.objective) + "," + format_double(e.score) +
          "," + (e.diverged ? "true" : "false") + "," +
-         (e.diverged ? format_double(e.diverged_at_s) : std::string()) + "\n";
+         (e.diverged ? format_double(e.diverged_at_s) : std::string());
+    if (guarded)
+      s += "," + e.guard + "," +
+           (e.guard == "unstable" || e.guard == "margin" ? format_double(e.guard_diverged_at_s)
+                                                         : std::string());
+    s += "\n";
   }
   return s;
 }

@@ -12,6 +12,7 @@ namespace {
 
 struct Search {
   const GainObjective& f;
+  const GainGuard& guard;
   const TunerParams& p;
   Log10Interval in;
   double run_length_s;
@@ -27,11 +28,18 @@ struct Search {
       e.diverged = e.diverged || !std::isfinite(e.objective);
     } else {
       e.score = std::log10(e.objective);
+      if (guard && (!result.found || e.score < result.best.score)) {
+        guard(e);
+        if (e.rejected()) {
+          e.score = 20.0 + (x - in.lo);
+          ++result.rejected;
+        }
+      }
     }
     cache.emplace(x, e);
     result.trace.push_back(e);
     ++result.evaluations;
-    if (!e.diverged && (!result.found || e.score < result.best.score)) {
+    if (!e.diverged && !e.rejected() && (!result.found || e.score < result.best.score)) {
       result.best = e;
       result.found = true;
     }
@@ -86,6 +94,11 @@ void validate(const TunerParams& p) {
     throw std::invalid_argument("tuner budget: evaluation counts must be >= 0");
   if (p.global_evals + p.local_evals == 0)
     throw std::invalid_argument("tuner budget: global_evals + local_evals must be at least 1");
+  if (p.guard_cycles < 0) throw std::invalid_argument("tuner guard_cycles: expected a count >= 0");
+  if (!(std::isfinite(p.guard_margin) && p.guard_margin >= 0))
+    throw std::invalid_argument("tuner guard_margin: expected decades >= 0 (0: no margin)");
+  if (!(std::isfinite(p.guard_ev_factor) && p.guard_ev_factor >= 0))
+    throw std::invalid_argument("tuner guard_ev_factor: expected a number >= 0 (0: no E_v bound)");
   if (p.objective != "Ep" && p.objective != "Ev" && p.objective != "Ec")
     throw std::invalid_argument("tuner objective '" + p.objective + "': expected Ep, Ev or Ec");
   algorithm_named(p.global_algorithm, "GN_", "global");
@@ -93,19 +106,28 @@ void validate(const TunerParams& p) {
 }
 
 TuneResult tune_gain(const GainObjective& f, const TunerParams& p, Log10Interval in,
-                     double run_length_s) {
+                     double run_length_s, const GainGuard& guard) {
   validate(p);
   if (!(std::isfinite(in.lo) && std::isfinite(in.hi) && in.lo < in.hi))
     throw std::invalid_argument("tuner bounds: the lower log10 bound must be below the upper");
   nlopt::srand(1);  // NLopt's random state is per thread: stochastic algorithms stay repeatable
-  Search s{f, p, in, run_length_s, {}, {}};
+  Search s{f, guard, p, in, run_length_s, {}, {}};
   s.optimise(algorithm_named(p.global_algorithm, "GN_", "global"), p.global_evals,
              0.5 * (in.lo + in.hi), 0.0);
   const double start = s.result.found ? std::log10(s.result.best.value) : 0.5 * (in.lo + in.hi);
   // Keep the local algorithm's first step (a quarter decade) and trust region inside the bounds.
   s.optimise(algorithm_named(p.local_algorithm, "LN_", "local"), p.local_evals,
              std::clamp(start, in.lo + 1e-6, in.hi - 1e-6), 0.25);
-  return s.result;
+  TuneResult& r = s.result;
+  if (r.found) {
+    for (const TuneEvaluation& e : r.trace)
+      if (e.value > r.best.value && (e.diverged || e.rejected()) &&
+          !(e.value >= r.edge_value))  // NaN compares false: the first one found
+        r.edge_value = e.value;
+    const double x = std::log10(r.best.value);
+    r.on_bound = x - in.lo < 0.01 || in.hi - x < 0.01;
+  }
+  return r;
 }
 
 }  // namespace rct

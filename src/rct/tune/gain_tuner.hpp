@@ -2,6 +2,7 @@
 // generalised to any scheme's learning gain: eta, an integral gain, an adaptation gain, ...).
 #pragma once
 
+#include <cmath>
 #include <functional>
 #include <map>
 #include <string>
@@ -25,6 +26,16 @@ struct TunerParams {
   std::string global_algorithm = "GN_DIRECT_L";
   std::string local_algorithm = "LN_BOBYQA";
   std::string objective = "Ep";  ///< Ep, Ev or Ec of the measured cycle
+  /// The stability guard, the same for every scheme (all 0: off). A candidate that would become
+  /// the search's best must also run guard_cycles cycles of the task without diverging, and so
+  /// must the gain guard_margin decades above it (a gain margin: the tuned gain is not on a knife
+  /// edge); when guard_ev_factor > 0 it must keep the measured cycle's E_v within guard_ev_factor
+  /// times the uncompensated controller's. One that fails is scored as diverged and never chosen.
+  int guard_cycles = 0;
+  double guard_margin = 0.0;  ///< decades (log10 of the gain ratio)
+  double guard_ev_factor = 0.0;
+
+  bool guarded() const { return guard_cycles > 0 || guard_margin > 0 || guard_ev_factor > 0; }
 };
 
 /// One evaluation of the objective at one gain value.
@@ -33,18 +44,35 @@ struct TuneEvaluation {
   double objective = 0.0;  ///< the measure (NaN when diverged)
   bool diverged = false;
   double diverged_at_s = 0.0;
-  double score = 0.0;  ///< what NLopt saw: log10(objective), or the divergence penalty
+  double score = 0.0;        ///< what NLopt saw: log10(objective), or the divergence penalty
+  double ev = std::nan("");  ///< E_v of the measured cycle (for the guard's E_v bound)
+  /// The stability guard's verdict: "" (not asked: guard off, diverged, or no better than the
+  /// best so far), "ok", "unstable" (diverged within the guard's cycles, at guard_diverged_at_s),
+  /// "margin" (stable, but the gain guard_margin decades above diverged, at guard_diverged_at_s)
+  /// or "Ev" (E_v above the bound). Anything but "" and "ok" rejects the candidate.
+  std::string guard;
+  double guard_diverged_at_s = 0.0;
+
+  bool rejected() const { return !guard.empty() && guard != "ok"; }
 };
 
 struct TuneResult {
   TuneEvaluation best;
   std::vector<TuneEvaluation> trace;  ///< every distinct evaluation, in order
   int evaluations = 0;                ///< distinct simulations run (cache hits excluded)
-  bool found = false;                 ///< false when every evaluation diverged
+  bool found = false;                 ///< false when every evaluation diverged (or was rejected)
+  /// The smallest evaluated gain above the best that diverged or that the guard rejected: the
+  /// search's view of the stability edge, from above (NaN: none did within the bound).
+  double edge_value = std::nan("");
+  bool on_bound = false;  ///< the best lies within 0.01 decades of a bound of the search
+  int rejected = 0;       ///< candidates the guard rejected
 };
 
 /// Evaluates the configuration at one gain value; returns the measure or diverged + time.
 using GainObjective = std::function<TuneEvaluation(double value)>;
+
+/// The stability guard: sets e.guard (and e.guard_diverged_at_s) for a finite candidate.
+using GainGuard = std::function<void(TuneEvaluation& e)>;
 
 /// An interval of log10(gain).
 struct Log10Interval {
@@ -56,8 +84,10 @@ void validate(const TunerParams& p);
 
 /// Runs the search over log10(value) in `in`. `run_length_s` scales the divergence penalty: NLopt
 /// never sees NaN or inf; a diverged run scores 20 + 10 (1 - t_div / run_length) + (x - lo),
-/// finite and growing into the diverging region, above any log10 measure of a finite run.
+/// finite and growing into the diverging region, above any log10 measure of a finite run. A
+/// candidate the guard rejects scores 20 + (x - lo), as a run diverging at its very end. The guard
+/// is asked only of candidates better than the best so far (the only ones that could be chosen).
 TuneResult tune_gain(const GainObjective& f, const TunerParams& p, Log10Interval in,
-                     double run_length_s);
+                     double run_length_s, const GainGuard& guard = {});
 
 }  // namespace rct
