@@ -144,6 +144,8 @@ TEST(StabilityGuard, RejectsAGainThatDivergesOnlyAfterCycleTwo) {
   EXPECT_GE(r.rejected, 1);
   ASSERT_TRUE(std::isfinite(r.edge_value));
   EXPECT_GT(r.edge_value, 1e-4);
+  EXPECT_EQ(r.edge_reason, "unstable");
+  EXPECT_EQ(plain.edge_reason, "");
   EXPECT_FALSE(r.on_bound);
   int rejected = 0;
   for (const TuneEvaluation& e : r.trace) {
@@ -390,6 +392,17 @@ TEST(Reproduce, ShortenedRunMatchesItsGoldenCsv) {
   EXPECT_EQ(series[0][0], "t");
   EXPECT_EQ(std::stod(series[2][0]), kTimeseriesStride * 1e-3);
   EXPECT_FALSE(std::filesystem::exists(out / "timeseries" / "table1_B_v.csv"));
+  // tuned_gains.csv: the one tuned row (B), its gain equal to table1.csv's, the edge above it.
+  const auto gains = read_csv(out / "tuned_gains.csv");
+  ASSERT_EQ(gains.size(), 2u);
+  EXPECT_EQ(gains[0][0], "table");
+  EXPECT_EQ(gains[1][2], "B");
+  EXPECT_EQ(gains[1][4], "learning.eta");
+  const double gain = std::stod(gains[1][5]), edge = std::stod(gains[1][6]);
+  ASSERT_TRUE(std::isfinite(edge));  // the search's grid reaches the diverging side (3.2e-3)
+  EXPECT_GT(edge, gain);
+  EXPECT_EQ(gains[1][7], "diverged");  // no guard here: only divergence within the run
+  EXPECT_NEAR(std::stod(gains[1][8]), std::log10(edge / gain), 1e-12);
   const auto got = read_csv(out / "table1.csv");
   const auto want = read_csv(data / "short_reproduce_golden.csv");
   ASSERT_EQ(got.size(), want.size());

@@ -303,6 +303,7 @@ ConfigOutcome run_one(const TableConfig& tc, bool timeseries, const ExperimentPl
     o.tune_evaluations = t.evaluations;
     o.tune_found = t.found;
     o.tune_edge = t.edge_value;
+    o.tune_edge_reason = t.edge_reason;
     o.tune_on_bound = t.on_bound;
     o.tune_guard = t.found ? t.best.guard : "";
     o.tune_rejected = t.rejected;
@@ -595,19 +596,27 @@ double decades_to_edge(const ConfigOutcome& o) { return std::log10(o.tune_edge /
 // Every tuned row's gain against its stability edge: the tuner's trace, read from above.
 std::string tuned_gains_csv(const ExperimentPlan& plan, const std::vector<ConfigOutcome>& out) {
   std::string s =
-      "table,gains,scheme,signal,gain_key,gain,edge,decades_to_edge,on_bound,guard,rejected,"
-      "evaluations\n";
+      "table,gains,scheme,signal,gain_key,gain,edge,edge_reason,decades_to_edge,on_bound,guard,"
+      "rejected,evaluations\n";
   for (std::size_t i = 0; i < plan.configs.size(); ++i) {
     const TableConfig& c = plan.configs[i];
     const ConfigOutcome& o = out[i];
     if (!c.tuned) continue;
     s += std::to_string(c.table) + "," + c.gains + "," + c.scheme + "," +
          (c.network ? c.signal : "") + "," + c.gain->key + "," + fmt(o.gain) + "," +
-         fmt(o.tune_edge) + "," + fmt(decades_to_edge(o)) + "," +
+         fmt(o.tune_edge) + "," + o.tune_edge_reason + "," + fmt(decades_to_edge(o)) + "," +
          (o.tune_on_bound ? "true" : "false") + "," + o.tune_guard + "," +
          std::to_string(o.tune_rejected) + "," + std::to_string(o.tune_evaluations) + "\n";
   }
   return s;
+}
+
+// The edge's reason in words, for tables.md.
+std::string edge_by(const std::string& reason) {
+  if (reason == "unstable") return "diverged later";
+  if (reason == "margin") return "margin";
+  if (reason == "Ev") return "E_v bound";
+  return reason;  // "diverged": within the run
 }
 
 std::string tuned_gains_md(const ExperimentPlan& plan, const std::vector<ConfigOutcome>& out) {
@@ -629,12 +638,16 @@ std::string tuned_gains_md(const ExperimentPlan& plan, const std::vector<ConfigO
       << "a rejected one scores as "
       << "diverged)";
   } else {
-    s << " within the run (no stability guard: `[tuner] guard_cycles`, `guard_ev_factor`)";
+    s << " within the run (no stability guard: `[tuner] guard_cycles`, `guard_margin`, "
+         "`guard_ev_factor`)";
   }
-  s << "; \"—\": none did below the search's upper bound. Within a few hundredths of a decade of "
-       "the edge, a tuned gain sits on a knife edge.\n\n"
-    << "| table | gains | scheme | signal | tuned gain | edge | decades to edge | on a bound |"
-    << (t.guarded() ? " rejected |" : "") << "\n|---|---|---|---|---|---|---|---|"
+  s << "; \"—\": none did below the search's upper bound. *Edge by* says why that gain was unfit: "
+       "it diverged within the run, diverged later (over the guard's cycles), its margin gain "
+       "diverged, or its E_v broke the guard's bound (not a stability edge). Within a few "
+       "hundredths of a decade of a stability edge, a tuned gain sits on a knife edge.\n\n"
+    << "| table | gains | scheme | signal | tuned gain | edge | edge by | decades to edge | on a "
+       "bound |"
+    << (t.guarded() ? " rejected |" : "") << "\n|---|---|---|---|---|---|---|---|---|"
     << (t.guarded() ? "---|" : "") << "\n";
   for (std::size_t i = 0; i < plan.configs.size(); ++i) {
     const TableConfig& c = plan.configs[i];
@@ -644,6 +657,7 @@ std::string tuned_gains_md(const ExperimentPlan& plan, const std::vector<ConfigO
     s << "| " << c.table << " | " << c.gains << " | " << c.scheme << " | "
       << (c.network ? c.signal : "—") << " | " << gain_cell(c, o) << " | "
       << (edge ? short_number(o.tune_edge) : "—") << " | "
+      << (edge ? edge_by(o.tune_edge_reason) : "—") << " | "
       << (edge ? short_number(decades_to_edge(o), 2) : "—") << " | "
       << (o.tune_on_bound ? "**yes**" : "no") << " |";
     if (t.guarded()) s << " " << o.tune_rejected << " |";

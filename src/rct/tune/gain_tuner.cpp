@@ -122,8 +122,10 @@ TuneResult tune_gain(const GainObjective& f, const TunerParams& p, Log10Interval
   if (r.found) {
     for (const TuneEvaluation& e : r.trace)
       if (e.value > r.best.value && (e.diverged || e.rejected()) &&
-          !(e.value >= r.edge_value))  // NaN compares false: the first one found
+          !(e.value >= r.edge_value)) {  // NaN compares false: the first one found
         r.edge_value = e.value;
+        r.edge_reason = e.diverged ? "diverged" : e.guard;
+      }
     const double x = std::log10(r.best.value);
     r.on_bound = x - in.lo < 0.01 || in.hi - x < 0.01;
   }

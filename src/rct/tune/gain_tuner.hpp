@@ -64,6 +64,9 @@ struct TuneResult {
   /// The smallest evaluated gain above the best that diverged or that the guard rejected: the
   /// search's view of the stability edge, from above (NaN: none did within the bound).
   double edge_value = std::nan("");
+  /// Why that gain was unfit: "diverged" (within the run), or the guard's verdict ("unstable",
+  /// "margin", "Ev"); empty when there is no edge.
+  std::string edge_reason;
   bool on_bound = false;  ///< the best lies within 0.01 decades of a bound of the search
   int rejected = 0;       ///< candidates the guard rejected
 };
