@@ -12,9 +12,10 @@
 #   results/sensing/          (2.3 min) the same experiment at claim_seeds = 1: every table,
 #                             tables.md, cycles.csv, paper_eta.csv and the time series; the
 #                             ten-seed claim_seeds.csv and claims.md, and run.json, are not rerun
-#   results/baselines/        (2 min) table1.csv and table2.csv (the two-cycle tables); the
-#                             ten-cycle Tables 3 and 4, and tables.md, cycles.csv and run.json,
-#                             which hold all four, are not rerun
+#   results/baselines/        (9 min) four rows of Table 1 (uncompensated, A, pid, slotine_li)
+#                             in table1.csv and tuned_gains.csv; the other rows and Tables 2-4,
+#                             and tables.md, cycles.csv and run.json, which hold them all, are
+#                             not rerun
 #   results/studies/          (13 min) every 25th run of each study (at least one) rerun, the rest
 #                             taken from the committed CSV: the sweep must accept those rows as its
 #                             own (same ids, same columns) and the rerun rows must come out as
@@ -87,22 +88,34 @@ part_sensing() {
     --not-regenerated claims.md --not-regenerated run.json
 }
 
-# Baselines: only the [[config]] blocks of Tables 1 and 2.
+# Baselines: four rows of Table 1 (uncompensated, RCT A, pid, Slotine-Li: a network row, the
+# guard's E_v bound and its margin at work), against the same rows of the committed files.
 part_baselines() {
-  python3 - experiments/baselines.toml "$tmp/baselines.toml" <<'PY'
-import re, sys
+  python3 - experiments/baselines.toml "$tmp/baselines.toml" results/baselines \
+    "$tmp/baselines-committed" <<'PY'
+import csv, io, os, re, sys
+keep = {"uncompensated", "A", "pid", "slotine_li"}
 text = open(sys.argv[1]).read()
 head, *blocks = re.split(r"(?m)^\[\[config\]\]\n", text)
-keep = [b for b in blocks if re.search(r"(?m)^table = [12]\s*$", b)]
-assert len(keep) > 0 and not re.search(r"(?m)^paper_values", head), "baselines.toml changed shape"
-open(sys.argv[2], "w").write(head + "".join("[[config]]\n" + b for b in keep))
+def field(block, key):
+    m = re.search(rf'(?m)^{key} = "?([^"\n]*)"?\s*$', block)
+    return m.group(1) if m else None
+rows = [b for b in blocks if field(b, "table") == "1" and field(b, "scheme") in keep]
+assert len(rows) == len(keep) and not re.search(r"(?m)^paper_values", head), \
+    "baselines.toml changed shape: update scripts/check-committed-results.sh"
+open(sys.argv[2], "w").write(head + "".join("[[config]]\n" + b for b in rows))
+os.makedirs(sys.argv[4])
+for name in ("table1.csv", "tuned_gains.csv"):
+    table = list(csv.reader(open(os.path.join(sys.argv[3], name))))
+    col = table[0].index("scheme")
+    out = io.StringIO()
+    csv.writer(out, lineterminator="\n").writerows(
+        [table[0]] + [r for r in table[1:] if r[0] == "1" and r[col] in keep])
+    open(os.path.join(sys.argv[4], name), "w").write(out.getvalue())
 PY
-  timed reproduce-baselines-tables-1-2 reproduce "$tmp/baselines.toml" "$tmp/baselines"
-  (cd "$tmp/baselines" && rm -f table3.csv table4.csv tables.md claims.md cycles.csv run.json \
-    paper_eta.csv claim_seeds.csv)
-  compare results/baselines "$tmp/baselines" --not-regenerated table3.csv \
-    --not-regenerated table4.csv --not-regenerated tables.md --not-regenerated cycles.csv \
-    --not-regenerated run.json
+  timed reproduce-baselines-table-1-four-rows reproduce "$tmp/baselines.toml" "$tmp/baselines"
+  (cd "$tmp/baselines" && rm -f tables.md cycles.csv run.json)
+  compare "$tmp/baselines-committed" "$tmp/baselines"
 }
 
 # A sweep resumed from its committed merged CSV with every 25th run dropped reruns those runs.
