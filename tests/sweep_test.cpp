@@ -113,6 +113,19 @@ TEST(SweepPlan, ATunedBaselineTunesItsOwnGain) {
 
 // The shards a sweep runs, asked one at a time as separate processes would: for N = 1..7 every id
 // is in exactly one shard, the union is the whole plan, and no shard is empty for these 60 ids.
+// A guarded search is another search: its runs get other ids (and an unguarded one keeps its own).
+TEST(SweepPlan, TheStabilityGuardIsPartOfATunedRunsId) {
+  const char* base = "[base]\nscheme = \"B\"\n\"learning.eta\" = \"tuned\"\n";
+  const SweepPlan plain = parse(base);
+  const SweepPlan guarded = parse(std::string(base) + "[tuner]\nguard_cycles = 30\n");
+  const SweepPlan margin =
+      parse(std::string(base) + "[tuner]\nguard_cycles = 30\nguard_margin = 0.1\n");
+  const SweepPlan fixed = parse("[base]\nscheme = \"B\"\n[tuner]\nguard_cycles = 30\n");
+  EXPECT_NE(plain.runs[0].id, guarded.runs[0].id);
+  EXPECT_NE(guarded.runs[0].id, margin.runs[0].id);
+  EXPECT_EQ(fixed.runs[0].id, parse("[base]\nscheme = \"B\"\n").runs[0].id);  // nothing tuned
+}
+
 TEST(SweepPlan, ShardsCoverEveryIdExactlyOnce) {
   const SweepPlan p =
       parse("[axes]\nscheme = [\"A\", \"B\", \"C\"]\n\"network.seed\" = { from = 1, to = 20 }\n");

@@ -184,6 +184,10 @@ std::string run_id(const RunConfig& in, bool tuned, const TunerParams& tuner) {
     text += "tuned:" + format_double(in.lo) + "," + format_double(in.hi) + "," +
             std::to_string(tuner.global_evals) + "," + std::to_string(tuner.local_evals) + "," +
             tuner.global_algorithm + "," + tuner.local_algorithm + "," + tuner.objective + "\n";
+    // Only a guarded search adds its guard: the ids of unguarded sweeps stay what they were.
+    if (tuner.guarded())
+      text += "guard:" + std::to_string(tuner.guard_cycles) + "," +
+              format_double(tuner.guard_margin) + "," + format_double(tuner.guard_ev_factor) + "\n";
   }
   return hex16(fnv1a64(text));
 }
