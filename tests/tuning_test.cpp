@@ -134,7 +134,10 @@ TEST(StabilityGuard, RejectsAGainThatDivergesOnlyAfterCycleTwo) {
   const GainGuard guard = [&asked](TuneEvaluation& e) {
     ++asked;
     e.guard = e.value > 1e-4 ? "unstable" : "ok";
-    if (e.guard == "unstable") e.guard_diverged_at_s = 40.0;
+    if (e.guard == "unstable") {
+      e.guard_diverged_at_s = 40.0;
+      e.guard_unstable_value = e.value;
+    }
   };
   const TuneResult r = tune_gain(smooth_valley, p, Log10Interval{-6, -1}, 8.0, guard);
   ASSERT_TRUE(r.found);
@@ -146,6 +149,18 @@ TEST(StabilityGuard, RejectsAGainThatDivergesOnlyAfterCycleTwo) {
   EXPECT_GT(r.edge_value, 1e-4);
   EXPECT_EQ(r.edge_reason, "unstable");
   EXPECT_EQ(plain.edge_reason, "");
+  EXPECT_TRUE(std::isnan(r.ev_limit_value));
+
+  // The same cut made by the E_v bound instead: an E_v limit, and no stability edge.
+  const GainGuard ev_guard = [](TuneEvaluation& e) { e.guard = e.value > 1e-4 ? "Ev" : "ok"; };
+  TunerParams q;
+  q.guard_ev_factor = 1.0;
+  const TuneResult v = tune_gain(smooth_valley, q, Log10Interval{-6, -1}, 8.0, ev_guard);
+  ASSERT_TRUE(v.found);
+  EXPECT_LE(v.best.value, 1e-4);
+  EXPECT_TRUE(std::isnan(v.edge_value));
+  ASSERT_TRUE(std::isfinite(v.ev_limit_value));
+  EXPECT_GT(v.ev_limit_value, 1e-4);
   EXPECT_FALSE(r.on_bound);
   int rejected = 0;
   for (const TuneEvaluation& e : r.trace) {
@@ -176,11 +191,12 @@ TEST(StabilityGuard, FlagsABestOnABound) {
   EXPECT_TRUE(r.on_bound);
 }
 
-// The guard in the loop: pid's integral gain at low gains. The error dynamics
-// s^3 + K_D s^2 + K_P s + K_I are stable only for K_I < K_D K_P (Routh-Hurwitz; 250 here), which
-// two cycles do not show: unguarded, the tuner picks a ki above it. Guarded (30 cycles, a margin
-// of 0.1 decade, E_v no worse than uncompensated), the tuned ki is stable over 30 cycles, and so is
-// 10^0.1 ki.
+// The guard in the loop: pid's integral gain at low gains. The linear error dynamics
+// s^3 + K_D s^2 + K_P s + K_I are stable only for K_I < K_D K_P (Routh-Hurwitz; 250 here); the
+// integral clamp bounds the growth (here, with RK4, 276 runs 100 cycles and 348 runs 30).
+// Unguarded, the tuner picks a K_I above 250, whose E_v is worse than uncompensated's; guarded (30
+// cycles, a margin of 0.1 decade, E_v no worse than uncompensated), the tuned K_I is below it, and
+// it and 10^0.1 K_I are both stable over 30 cycles.
 TEST(StabilityGuard, KeepsPidsIntegralGainStableOverThirtyCycles) {
   RunConfig cfg;
   cfg.scheme = "pid";
@@ -199,6 +215,15 @@ TEST(StabilityGuard, KeepsPidsIntegralGainStableOverThirtyCycles) {
   const TuneResult r = tune_config(cfg, p);
   ASSERT_TRUE(r.found);
   EXPECT_EQ(r.best.guard, "ok");
+  EXPECT_LT(r.best.value, plain.best.value);
+  EXPECT_GT(r.guard_simulations, 0);
+  // Here the E_v bound is what binds (above the tuned K_I, E_v exceeds uncompensated's): the real
+  // guard's verdicts are in the trace and its limit is reported.
+  bool saw_ev = false;
+  for (const TuneEvaluation& e : r.trace) saw_ev = saw_ev || e.guard == "Ev";
+  EXPECT_TRUE(saw_ev);
+  ASSERT_TRUE(std::isfinite(r.ev_limit_value));
+  EXPECT_GT(r.ev_limit_value, r.best.value);
   for (const double ki : {r.best.value, r.best.value * std::pow(10.0, 0.1)}) {
     RunConfig c = cfg;
     c.pid.ki = JointVec::Constant(ki);
@@ -248,6 +273,12 @@ INSTANTIATE_TEST_SUITE_P(
         BadPlan{"no_configs", "[base]\n", "expected [[config]] entries"},
         BadPlan{"negative_guard_cycles", "[tuner]\nguard_cycles = -1\n",
                 ".toml:2: tuner.guard_cycles: expected a count >= 0"},
+        BadPlan{"huge_guard_cycles", "[tuner]\nguard_cycles = 1e10\n",
+                ".toml:2: tuner.guard_cycles: expected a count >= 0"},
+        BadPlan{"infinite_guard_margin", "[tuner]\nguard_margin = inf\n",
+                ".toml:2: tuner.guard_margin: expected decades >= 0"},
+        BadPlan{"text_guard_margin", "[tuner]\nguard_margin = \"wide\"\n",
+                ".toml:2: tuner.guard_margin: expected a number"},
         BadPlan{"fractional_guard_cycles", "[tuner]\nguard_cycles = 2.5\n",
                 ".toml:2: tuner.guard_cycles: expected a count >= 0"},
         BadPlan{"negative_guard_margin", "[tuner]\nguard_margin = -0.1\n",

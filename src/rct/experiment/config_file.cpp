@@ -135,7 +135,8 @@ TunerParams tuner_from_toml(const toml::node& t, const std::string& name, TunerP
     } else if (key == "log10_hi") {
       p.log10_hi = *num;
     } else if (key == "global_evals" || key == "local_evals" || key == "guard_cycles") {
-      if (*num < 0 || *num != std::floor(*num)) throw ConfigError(at + ": expected a count >= 0");
+      if (!(*num >= 0 && *num <= 1e6) || *num != std::floor(*num))
+        throw ConfigError(at + ": expected a count >= 0 (at most 1000000)");
       (key == "global_evals"  ? p.global_evals
        : key == "local_evals" ? p.local_evals
                               : p.guard_cycles) = int(*num);

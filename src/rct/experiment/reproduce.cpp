@@ -299,8 +299,10 @@ ConfigOutcome run_one(const TableConfig& tc, bool timeseries, const ExperimentPl
   cfg.network.seed += unsigned(seed);
   if (tc.tuned) {
     const TuneResult t = tune_config(cfg, plan.tuner);
-    evals += t.evaluations;
+    evals += t.evaluations + t.guard_simulations;
     o.tune_evaluations = t.evaluations;
+    o.tune_guard_simulations = t.guard_simulations;
+    o.tune_ev_limit = t.ev_limit_value;
     o.tune_found = t.found;
     o.tune_edge = t.edge_value;
     o.tune_edge_reason = t.edge_reason;
@@ -596,8 +598,8 @@ double decades_to_edge(const ConfigOutcome& o) { return std::log10(o.tune_edge /
 // Every tuned row's gain against its stability edge: the tuner's trace, read from above.
 std::string tuned_gains_csv(const ExperimentPlan& plan, const std::vector<ConfigOutcome>& out) {
   std::string s =
-      "table,gains,scheme,signal,gain_key,gain,edge,edge_reason,decades_to_edge,on_bound,guard,"
-      "rejected,evaluations\n";
+      "table,gains,scheme,signal,gain_key,gain,edge,edge_reason,decades_to_edge,ev_limit,on_bound,"
+      "guard,rejected,evaluations,guard_simulations\n";
   for (std::size_t i = 0; i < plan.configs.size(); ++i) {
     const TableConfig& c = plan.configs[i];
     const ConfigOutcome& o = out[i];
@@ -605,27 +607,20 @@ std::string tuned_gains_csv(const ExperimentPlan& plan, const std::vector<Config
     s += std::to_string(c.table) + "," + c.gains + "," + c.scheme + "," +
          (c.network ? c.signal : "") + "," + c.gain->key + "," + fmt(o.gain) + "," +
          fmt(o.tune_edge) + "," + o.tune_edge_reason + "," + fmt(decades_to_edge(o)) + "," +
-         (o.tune_on_bound ? "true" : "false") + "," + o.tune_guard + "," +
-         std::to_string(o.tune_rejected) + "," + std::to_string(o.tune_evaluations) + "\n";
+         fmt(o.tune_ev_limit) + "," + (o.tune_on_bound ? "true" : "false") + "," + o.tune_guard +
+         "," + std::to_string(o.tune_rejected) + "," + std::to_string(o.tune_evaluations) + "," +
+         std::to_string(o.tune_guard_simulations) + "\n";
   }
   return s;
-}
-
-// The edge's reason in words, for tables.md.
-std::string edge_by(const std::string& reason) {
-  if (reason == "unstable") return "diverged later";
-  if (reason == "margin") return "margin";
-  if (reason == "Ev") return "E_v bound";
-  return reason;  // "diverged": within the run
 }
 
 std::string tuned_gains_md(const ExperimentPlan& plan, const std::vector<ConfigOutcome>& out) {
   std::ostringstream s;
   const TunerParams& t = plan.tuner;
   s << "\n## Tuned gains and their stability edge\n\n"
-    << "The edge is the smallest gain the tuner evaluated above the tuned one that diverged";
+    << "The edge is the smallest gain above the tuned one that the tuner saw diverge: within the "
+       "run";
   if (t.guarded()) {
-    s << " or that the stability guard rejected (the guard: ";
     std::vector<std::string> rules;
     if (t.guard_cycles > 0)
       rules.push_back("stable over " + std::to_string(t.guard_cycles) + " cycles");
@@ -633,22 +628,25 @@ std::string tuned_gains_md(const ExperimentPlan& plan, const std::vector<ConfigO
       rules.push_back("so is the gain " + short_number(t.guard_margin) + " decades above");
     if (t.guard_ev_factor > 0)
       rules.push_back("E_v within " + short_number(t.guard_ev_factor) + " × uncompensated's");
+    s << ", or over the stability guard's cycles (*later*: a candidate or its margin gain). The "
+         "guard: ";
     for (std::size_t k = 0; k < rules.size(); ++k) s << (k ? ", " : "") << rules[k];
-    s << ", asked of every candidate that would become the best; "
-      << "a rejected one scores as "
-      << "diverged)";
+    s << ", asked of every candidate that would become the best; a rejected one scores as "
+         "diverged";
   } else {
-    s << " within the run (no stability guard: `[tuner] guard_cycles`, `guard_margin`, "
-         "`guard_ev_factor`)";
+    s << " (no stability guard: `[tuner] guard_cycles`, `guard_margin`, `guard_ev_factor`)";
   }
-  s << "; \"—\": none did below the search's upper bound. *Edge by* says why that gain was unfit: "
-       "it diverged within the run, diverged later (over the guard's cycles), its margin gain "
-       "diverged, or its E_v broke the guard's bound (not a stability edge). Within a few "
-       "hundredths of a decade of a stability edge, a tuned gain sits on a knife edge.\n\n"
-    << "| table | gains | scheme | signal | tuned gain | edge | edge by | decades to edge | on a "
-       "bound |"
-    << (t.guarded() ? " rejected |" : "") << "\n|---|---|---|---|---|---|---|---|---|"
-    << (t.guarded() ? "---|" : "") << "\n";
+  s << ". The true edge lies at or below it";
+  if (t.guard_margin > 0)
+    s << ", and above the tuned gain × 10^" << short_number(t.guard_margin) << ", which ran stable";
+  s << "; \"—\": nothing diverged below the search's upper bound.";
+  if (t.guard_ev_factor > 0)
+    s << " *E_v limit*: the smallest gain above that the E_v bound rejected (a limit of the "
+         "protocol, not of stability).";
+  s << "\n\n| table | gains | scheme | signal | tuned gain | edge | diverged | decades to edge |"
+    << (t.guard_ev_factor > 0 ? " E_v limit |" : "") << " on a bound |"
+    << (t.guarded() ? " rejected | guard runs |" : "") << "\n|---|---|---|---|---|---|---|---|"
+    << (t.guard_ev_factor > 0 ? "---|" : "") << "---|" << (t.guarded() ? "---|---|" : "") << "\n";
   for (std::size_t i = 0; i < plan.configs.size(); ++i) {
     const TableConfig& c = plan.configs[i];
     const ConfigOutcome& o = out[i];
@@ -657,10 +655,12 @@ std::string tuned_gains_md(const ExperimentPlan& plan, const std::vector<ConfigO
     s << "| " << c.table << " | " << c.gains << " | " << c.scheme << " | "
       << (c.network ? c.signal : "—") << " | " << gain_cell(c, o) << " | "
       << (edge ? short_number(o.tune_edge) : "—") << " | "
-      << (edge ? edge_by(o.tune_edge_reason) : "—") << " | "
-      << (edge ? short_number(decades_to_edge(o), 2) : "—") << " | "
-      << (o.tune_on_bound ? "**yes**" : "no") << " |";
-    if (t.guarded()) s << " " << o.tune_rejected << " |";
+      << (edge ? (o.tune_edge_reason == "diverged" ? "in the run" : "later") : "—") << " | "
+      << (edge ? short_number(decades_to_edge(o), 2) : "—") << " |";
+    if (t.guard_ev_factor > 0)
+      s << " " << (std::isfinite(o.tune_ev_limit) ? short_number(o.tune_ev_limit) : "—") << " |";
+    s << " " << (o.tune_on_bound ? "**yes**" : "no") << " |";
+    if (t.guarded()) s << " " << o.tune_rejected << " | " << o.tune_guard_simulations << " |";
     s << "\n";
   }
   return s.str();
@@ -877,10 +877,11 @@ std::string run_json(const ExperimentPlan& plan, const std::vector<ConfigOutcome
     nlohmann::ordered_json params;
     for (const ParameterSpec& p : parameter_specs())
       params[p.key] = typed_value(get_parameter(resolved, p.key));
-    configs.push_back({{"table", c.table},
-                       {"eta_tuned", c.tuned},
-                       {"tune_evaluations", out[i].tune_evaluations},
-                       {"parameters", params}});
+    nlohmann::ordered_json entry = {
+        {"table", c.table}, {"eta_tuned", c.tuned}, {"tune_evaluations", out[i].tune_evaluations}};
+    if (plan.tuner.guarded()) entry["guard_simulations"] = out[i].tune_guard_simulations;
+    entry["parameters"] = params;
+    configs.push_back(entry);
   }
   j["configurations"] = configs;
   return j.dump(2) + "\n";

@@ -101,7 +101,9 @@ struct ConfigOutcome {
   /// that diverged or that the guard rejected (NaN: none), whether it sits on a bound of the
   /// search, the guard's verdict on it ("" without guard) and how many candidates it rejected.
   double tune_edge = std::nan("");
-  std::string tune_edge_reason;  ///< TuneResult::edge_reason
+  std::string tune_edge_reason;         ///< TuneResult::edge_reason
+  double tune_ev_limit = std::nan("");  ///< TuneResult::ev_limit_value
+  int tune_guard_simulations = 0;
   bool tune_on_bound = false;
   std::string tune_guard;
   int tune_rejected = 0;

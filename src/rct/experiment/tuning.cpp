@@ -54,6 +54,7 @@ TuneResult tune_config(const RunConfig& cfg, const TunerParams& p) {
         RunConfig u = cfg;
         u.scheme = "uncompensated";
         uncompensated_ev = measure(u, run_closed_loop(u), "Ev");
+        ++e.guard_simulations;
       }
       if (!(e.ev <= p.guard_ev_factor * *uncompensated_ev)) {
         e.guard = "Ev";
@@ -66,19 +67,23 @@ TuneResult tune_config(const RunConfig& cfg, const TunerParams& p) {
       set_gain(c, *g, value);
       c.cycles = std::max(cfg.cycles, p.guard_cycles);
       const RunResult r = run_closed_loop(c);
+      ++e.guard_simulations;
       return r.diverged ? std::optional(r.diverged_at_s) : std::nullopt;
     };
     if (p.guard_cycles > cfg.cycles) {
       if (const auto t = diverges_at(e.value)) {
         e.guard = "unstable";
         e.guard_diverged_at_s = *t;
+        e.guard_unstable_value = e.value;
         return;
       }
     }
     if (p.guard_margin > 0) {
-      if (const auto t = diverges_at(e.value * std::pow(10.0, p.guard_margin))) {
+      const double above = e.value * std::pow(10.0, p.guard_margin);
+      if (const auto t = diverges_at(above)) {
         e.guard = "margin";
         e.guard_diverged_at_s = *t;
+        e.guard_unstable_value = above;
         return;
       }
     }
@@ -128,7 +133,12 @@ std::string trace_csv(const TuneResult& r) {
 
 double expected_cost(const RunConfig& cfg, bool tuned, const TunerParams& p) {
   const double samples = cfg.task.period_s * cfg.cycles / cfg.sample_time_s;
-  return samples * (tuned ? double(p.global_evals + p.local_evals) + 1.0 : 1.0);
+  double runs = tuned ? double(p.global_evals + p.local_evals) + 1.0 : 1.0;
+  // The guard's long runs: about five improving candidates a search, one or two runs each
+  // (measured on experiments/baselines.toml: 3 to 8), each guard_cycles / cycles times as long.
+  if (tuned && p.guard_cycles > cfg.cycles)
+    runs += 5.0 * (p.guard_margin > 0 ? 2.0 : 1.0) * p.guard_cycles / cfg.cycles;
+  return samples * runs;
 }
 
 }  // namespace rct

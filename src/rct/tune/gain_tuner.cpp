@@ -30,6 +30,7 @@ struct Search {
       e.score = std::log10(e.objective);
       if (guard && (!result.found || e.score < result.best.score)) {
         guard(e);
+        result.guard_simulations += e.guard_simulations;
         if (e.rejected()) {
           e.score = 20.0 + (x - in.lo);
           ++result.rejected;
@@ -120,12 +121,15 @@ TuneResult tune_gain(const GainObjective& f, const TunerParams& p, Log10Interval
              std::clamp(start, in.lo + 1e-6, in.hi - 1e-6), 0.25);
   TuneResult& r = s.result;
   if (r.found) {
-    for (const TuneEvaluation& e : r.trace)
-      if (e.value > r.best.value && (e.diverged || e.rejected()) &&
-          !(e.value >= r.edge_value)) {  // NaN compares false: the first one found
-        r.edge_value = e.value;
-        r.edge_reason = e.diverged ? "diverged" : e.guard;
+    for (const TuneEvaluation& e : r.trace) {
+      const double v = e.diverged ? e.value : e.guard_unstable_value;  // NaN: neither
+      if (v > r.best.value && !(v >= r.edge_value)) {  // NaN compares false: the first one found
+        r.edge_value = v;
+        r.edge_reason = e.diverged ? "diverged" : "unstable";
       }
+      if (e.guard == "Ev" && e.value > r.best.value && !(e.value >= r.ev_limit_value))
+        r.ev_limit_value = e.value;
+    }
     const double x = std::log10(r.best.value);
     r.on_bound = x - in.lo < 0.01 || in.hi - x < 0.01;
   }

@@ -52,6 +52,10 @@ struct TuneEvaluation {
   /// or "Ev" (E_v above the bound). Anything but "" and "ok" rejects the candidate.
   std::string guard;
   double guard_diverged_at_s = 0.0;
+  /// The gain whose long run diverged: this one ("unstable") or the one guard_margin decades above
+  /// ("margin"); NaN otherwise.
+  double guard_unstable_value = std::nan("");
+  int guard_simulations = 0;  ///< simulations the guard ran for this candidate
 
   bool rejected() const { return !guard.empty() && guard != "ok"; }
 };
@@ -61,14 +65,18 @@ struct TuneResult {
   std::vector<TuneEvaluation> trace;  ///< every distinct evaluation, in order
   int evaluations = 0;                ///< distinct simulations run (cache hits excluded)
   bool found = false;                 ///< false when every evaluation diverged (or was rejected)
-  /// The smallest evaluated gain above the best that diverged or that the guard rejected: the
-  /// search's view of the stability edge, from above (NaN: none did within the bound).
+  /// The stability edge as the search saw it: the smallest gain above the best that diverged,
+  /// within the run ("diverged") or over the guard's cycles ("unstable": a candidate or its margin
+  /// gain). The true edge lies at or below it (NaN: none diverged within the bound); under a guard
+  /// with a margin it lies above best x 10^margin, which ran stable.
   double edge_value = std::nan("");
-  /// Why that gain was unfit: "diverged" (within the run), or the guard's verdict ("unstable",
-  /// "margin", "Ev"); empty when there is no edge.
   std::string edge_reason;
-  bool on_bound = false;  ///< the best lies within 0.01 decades of a bound of the search
-  int rejected = 0;       ///< candidates the guard rejected
+  /// The smallest gain above the best that the guard's E_v bound rejected (NaN: none): a limit of
+  /// the protocol, not of stability.
+  double ev_limit_value = std::nan("");
+  int guard_simulations = 0;  ///< simulations the guard ran, over the whole search
+  bool on_bound = false;      ///< the best lies within 0.01 decades of a bound of the search
+  int rejected = 0;           ///< candidates the guard rejected
 };
 
 /// Evaluates the configuration at one gain value; returns the measure or diverged + time.
