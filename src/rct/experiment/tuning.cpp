@@ -134,10 +134,9 @@ std::string trace_csv(const TuneResult& r) {
 double expected_cost(const RunConfig& cfg, bool tuned, const TunerParams& p) {
   const double samples = cfg.task.period_s * cfg.cycles / cfg.sample_time_s;
   double runs = tuned ? double(p.global_evals + p.local_evals) + 1.0 : 1.0;
-  // The guard's long runs: about five improving candidates a search, one or two runs each
-  // (measured on experiments/baselines.toml: 3 to 8), each guard_cycles / cycles times as long.
-  if (tuned && p.guard_cycles > cfg.cycles)
-    runs += 5.0 * (p.guard_margin > 0 ? 2.0 : 1.0) * p.guard_cycles / cfg.cycles;
+  // The guard's long runs, each guard_cycles / cycles times as long: 7 to 25 a search on
+  // experiments/baselines.toml (tuned_gains.csv's guard_simulations), about 15.
+  if (tuned && p.guard_cycles > cfg.cycles) runs += 15.0 * p.guard_cycles / cfg.cycles;
   return samples * runs;
 }
 
