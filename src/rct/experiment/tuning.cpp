@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "rct/experiment/parameters.hpp"
 #include "rct/io/atomic_file.hpp"
@@ -45,6 +46,13 @@ TuneResult tune_config(const RunConfig& cfg, const TunerParams& p) {
   const std::optional<LearningGain> g = tuned_gain(cfg);
   if (!g) throw std::invalid_argument("scheme " + cfg.scheme + " has no learning gain to tune");
   const double run_length = cfg.task.period_s * cfg.cycles;
+  // The configuration at one gain value, over `cycles` cycles: the search's run and the guard's.
+  const auto run_at = [&cfg, &g](double value, int cycles) {
+    RunConfig c = cfg;
+    set_gain(c, *g, value);
+    c.cycles = cycles;
+    return std::pair{c, run_closed_loop(c)};
+  };
   // The guard's E_v bound is relative to the uncompensated controller on the same configuration,
   // run once, when first needed.
   std::optional<double> uncompensated_ev;
@@ -63,10 +71,7 @@ TuneResult tune_config(const RunConfig& cfg, const TunerParams& p) {
     }
     // Over the guard's horizon (the run's own when shorter): the candidate, then its margin.
     const auto diverges_at = [&](double value) -> std::optional<double> {
-      RunConfig c = cfg;
-      set_gain(c, *g, value);
-      c.cycles = std::max(cfg.cycles, p.guard_cycles);
-      const RunResult r = run_closed_loop(c);
+      const RunResult r = run_at(value, std::max(cfg.cycles, p.guard_cycles)).second;
       ++e.guard_simulations;
       return r.diverged ? std::optional(r.diverged_at_s) : std::nullopt;
     };
@@ -90,10 +95,8 @@ TuneResult tune_config(const RunConfig& cfg, const TunerParams& p) {
     e.guard = "ok";
   };
   return tune_gain(
-      [&cfg, &p, &g](double value) {
-        RunConfig c = cfg;
-        set_gain(c, *g, value);
-        const RunResult r = run_closed_loop(c);
+      [&](double value) {
+        const auto [c, r] = run_at(value, cfg.cycles);
         TuneEvaluation e;
         e.value = value;
         e.diverged = r.diverged;
