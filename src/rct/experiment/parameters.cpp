@@ -163,6 +163,9 @@ const std::vector<Access>& table() {
       RCT_NUM("sim.sample_time_s", sample_time_s, "controller sampling time T [s]"),
       RCT_INT("sim.cycles", cycles, "cycles of the circle simulated"),
       RCT_INT("sim.measure_cycle", measure_cycle, "cycle the measures are taken over"),
+      RCT_BOOL(
+          "sim.reset_each_cycle", reset_each_cycle,
+          "put the arm back at its start state after every cycle (true ILC); false: it runs on"),
       RCT_VEC("sim.q0_offset_rad", q0_offset_rad, "initial position error q(0) - q_d(0) [rad]"),
       RCT_VEC("sim.qd0_offset_rad_s", qd0_offset_rad_s, "initial velocity error [rad/s]"),
       RCT_NUM("sim.max_error_rad", max_error_rad, "divergence bound on |q_d - q| [rad]"),
@@ -173,17 +176,36 @@ const std::vector<Access>& table() {
       RCT_NUM("pid.integral_limit_rad_s", pid.integral_limit_rad_s,
               "pid scheme: anti-windup clamp on each integral of e [rad s]"),
       RCT_NUM("adaptive.gamma", adaptive.gamma,
-              "slotine_li scheme: adaptation gain, Gamma = gamma I over the arm's parameters"),
+              "slotine_li scheme: adaptation gain gamma (Gamma = gamma I, or scaled)"),
+      RCT_ENUM("adaptive.gamma_scaling", adaptive.gamma_scaling, parse_gamma_scaling,
+               "slotine_li scheme: identity (Gamma = gamma I) or regressor (per-parameter, from "
+               "the regressor's column norms on the reference)"),
+      RCT_NUM("adaptive.composite_weight", adaptive.composite_weight,
+              "slotine_li scheme: weight rho of the torque prediction error (composite "
+              "adaptation, 1989); 0: off"),
+      RCT_NUM("adaptive.composite_cutoff_hz", adaptive.composite_cutoff_hz,
+              "slotine_li scheme: low-pass cutoff of the composite law's torque and regressor "
+              "[Hz]"),
       RCT_INT("lewis.hidden", lewis.hidden, "lewis_nn scheme: hidden sigmoid neurons"),
-      RCT_NUM("lewis.gain", lewis.gain, "lewis_nn scheme: weight-update gains F = G = gain I"),
+      RCT_NUM("lewis.gain", lewis.gain, "lewis_nn scheme: second layer's update gain F = gain I"),
+      RCT_NUM("lewis.g_ratio", lewis.g_ratio,
+              "lewis_nn scheme: first layer's update gain G = g_ratio F (1: F = G)"),
       RCT_NUM("lewis.kappa", lewis.kappa, "lewis_nn scheme: e-modification gain kappa"),
+      RCT_NUM("lewis.kz", lewis.kz,
+              "lewis_nn scheme: robustifying gain K_Z of -K_Z (|Z|_F + Z_B) r [N m s/rad]; 0: off"),
+      RCT_NUM("lewis.zb", lewis.zb, "lewis_nn scheme: bound Z_B on the ideal weights' norm"),
+      RCT_BOOL("lewis.scale_inputs", lewis.scale_inputs,
+               "lewis_nn scheme: inputs scaled as the paper's networks' (network.input_scale)"),
       RCT_NUM("lewis.init_scale", lewis.init_scale,
               "lewis_nn scheme: first-layer weights uniform in +-init_scale"),
       RCT_INT("lewis.seed", lewis.seed, "lewis_nn scheme: seed of the first layer's weights"),
       RCT_NUM("ilc.gain", ilc.gain, "ilc scheme: learning gain gamma"),
       RCT_ENUM("ilc.type", ilc.type, parse_ilc_type,
-               "ilc scheme: p (gamma K_P e) or pd (gamma (K_P e + K_D edot))"),
+               "ilc scheme: p (gamma K_P e), pd (gamma (K_P e + K_D edot)) or model (gamma (edd "
+               "+ K_D edot + K_P e): the nominal closed loop inverted)"),
       RCT_NUM("ilc.q_cutoff_hz", ilc.q_cutoff_hz, "ilc scheme: zero-phase Q-filter cutoff [Hz]"),
+      RCT_BOOL("ilc.q_wrap", ilc.q_wrap,
+               "ilc scheme: the Q-filter treats the cycle as one period of a periodic signal"),
       RCT_INT("ilc.lead_samples", ilc.lead_samples,
               "ilc scheme: the update uses the error this many samples later"),
       RCT_ENUM("integrator.method", integrator.method, parse_integrator_method,
@@ -319,9 +341,15 @@ void validate(const RunConfig& c) {
   if (!(c.pid.ki.array() >= 0).all() || !c.pid.ki.allFinite()) fail("pid.ki", "must be >= 0");
   if (!(c.pid.integral_limit_rad_s > 0)) fail("pid.integral_limit_rad_s", "must be positive");
   if (!(c.adaptive.gamma >= 0)) fail("adaptive.gamma", "must be >= 0");
+  if (!(c.adaptive.composite_weight >= 0)) fail("adaptive.composite_weight", "must be >= 0");
+  if (!(c.adaptive.composite_cutoff_hz > 0))
+    fail("adaptive.composite_cutoff_hz", "must be positive");
   if (c.lewis.hidden < 1) fail("lewis.hidden", "must be at least 1");
   if (!(c.lewis.gain >= 0)) fail("lewis.gain", "must be >= 0");
   if (!(c.lewis.kappa >= 0)) fail("lewis.kappa", "must be >= 0");
+  if (!(c.lewis.g_ratio >= 0)) fail("lewis.g_ratio", "must be >= 0");
+  if (!(c.lewis.kz >= 0)) fail("lewis.kz", "must be >= 0");
+  if (!(c.lewis.zb >= 0)) fail("lewis.zb", "must be >= 0");
   if (!(c.lewis.init_scale >= 0)) fail("lewis.init_scale", "must be >= 0");
   if (!(c.ilc.gain >= 0)) fail("ilc.gain", "must be >= 0");
   if (!(c.ilc.q_cutoff_hz > 0)) fail("ilc.q_cutoff_hz", "must be positive");

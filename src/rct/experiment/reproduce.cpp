@@ -19,6 +19,7 @@
 #include "rct/io/atomic_file.hpp"
 #include "rct/io/csv_text.hpp"
 #include "rct/io/number_text.hpp"
+#include "rct/metrics/converged_level.hpp"
 #include "rct/metrics/quantile.hpp"
 
 namespace rct {
@@ -73,9 +74,9 @@ ExperimentPlan load_plan(const std::filesystem::path& file,
   if (!text) throw ConfigError("cannot read experiment file " + name);
   const toml::table doc = parse_toml(*text, name);
   for (const auto& [k, node] : doc) {
-    static const std::set<std::string> known = {"paper_values",    "base",       "tuner",
-                                                "config",          "title",      "titles",
-                                                kPaperEtaScaleKey, "claim_seeds"};
+    static const std::set<std::string> known = {"paper_values",    "base",        "tuner",
+                                                "config",          "title",       "titles",
+                                                kPaperEtaScaleKey, "claim_seeds", "converged"};
     if (!known.count(std::string(k.str())))
       throw ConfigError(line_of(name, node) + ": unknown key '" + std::string(k.str()) + "'");
   }
@@ -110,6 +111,27 @@ ExperimentPlan load_plan(const std::filesystem::path& file,
     if (!v || *v < 1 || *v > 1000)
       throw ConfigError(line_of(name, *c) + ": claim_seeds: expected a whole number in 1..1000");
     plan.claim_seeds = int(*v);
+  }
+  if (const auto* c = doc.get("converged")) {
+    if (!c->is_table()) throw ConfigError(line_of(name, *c) + ": converged: expected a table");
+    for (const auto& [k, v] : *c->as_table()) {
+      const std::string here = line_of(name, v) + ": converged." + std::string(k.str());
+      if (k.str() == "cycles") {
+        const auto n = v.value_exact<int64_t>();
+        if (!n || *n < 1 || *n > 1000000)
+          throw ConfigError(here + ": expected a whole number of cycles >= 1");
+        plan.converged_cycles = int(*n);
+      } else if (k.str() == "reference") {
+        const auto s = v.value<std::string>();
+        if (!s || !schemes().contains(*s))
+          throw ConfigError(here + ": expected a scheme name; valid: " + schemes().names_joined());
+        plan.converged_reference = *s;
+      } else {
+        throw ConfigError(here + ": unknown key (cycles, reference)");
+      }
+    }
+    if (plan.converged_cycles == 0)
+      throw ConfigError(line_of(name, *c) + ": converged: needs cycles");
   }
   if (const auto* t = doc.get("title")) {
     const auto s = t->value<std::string>();
@@ -184,6 +206,7 @@ ExperimentPlan load_plan(const std::filesystem::path& file,
     if (tc.table == 0 || tc.gains.empty() || tc.scheme.empty())
       throw ConfigError(at + ": config needs table, gains and scheme");
     tc.network = scheme_has_network(tc.scheme);
+    tc.seeded = scheme_random_start(tc.scheme);
     tc.gain = scheme_learning_gain(tc.scheme);
     tc.tuned = tc.tuned && tc.gain;
     std::vector<Assignment> fixed = {{"gains.set", tc.gains, at + ": config.gains"},
@@ -200,6 +223,7 @@ ExperimentPlan load_plan(const std::filesystem::path& file,
     } catch (const ConfigError& e) {
       throw ConfigError(at + ": " + e.what());
     }
+    tc.seeded = tc.seeded || tc.config.sensing.q_noise_rad > 0;
     // Without a network the training signal does not apply: the paper's row has none.
     if (const auto it =
             paper.find(paper_key(tc.table, tc.gains, tc.scheme, tc.network ? tc.signal : ""));
@@ -207,6 +231,11 @@ ExperimentPlan load_plan(const std::filesystem::path& file,
       tc.paper = it->second;
     plan.configs.push_back(tc);
   }
+  if (!plan.converged_reference.empty() &&
+      std::none_of(plan.configs.begin(), plan.configs.end(),
+                   [&](const TableConfig& c) { return c.scheme == plan.converged_reference; }))
+    throw ConfigError(name + ": converged.reference: no [[config]] has scheme '" +
+                      plan.converged_reference + "'");
   return plan;
 }
 
@@ -224,6 +253,11 @@ std::string experiment_toml(const ExperimentPlan& plan, const std::vector<Assign
   if (plan.paper_eta_scale != 1.0)
     s << kPaperEtaScaleKey << " = " << toml_value(format_double(plan.paper_eta_scale)) << "\n";
   if (plan.claim_seeds != 1) s << "claim_seeds = " << plan.claim_seeds << "\n";
+  if (plan.converged_cycles > 0) {
+    s << "\n[converged]\ncycles = " << plan.converged_cycles << "\n";
+    if (!plan.converged_reference.empty())
+      s << "reference = " << toml_value(plan.converged_reference) << "\n";
+  }
   if (!plan.titles.empty()) {
     s << "\n[titles]\n";
     for (const auto& [n, title] : plan.titles)
@@ -291,12 +325,31 @@ std::string config_identity(const TableConfig& c) {
 
 namespace {
 
-// One configuration at network seed offset `seed` (0: the row's own seed, with its time series).
+// The configuration at seed offset `seed`: every seed a run draws from moves by it.
+RunConfig at_seed(RunConfig cfg, int seed) {
+  cfg.network.seed += unsigned(seed);
+  cfg.lewis.seed += unsigned(seed);
+  cfg.sensing.seed += unsigned(seed);
+  return cfg;
+}
+
+// E_p and E_v of every cycle of a run in its reading (NaN where a divergence left it empty).
+void cycle_measures(const RunConfig& cfg, const RunResult& r, std::vector<double>& ep,
+                    std::vector<double>& ev) {
+  ep.clear();
+  ev.clear();
+  for (std::size_t k = 0; k < r.cycle_position.size(); ++k) {
+    const bool empty = r.diverged || r.cycle_position[k].count() == 0;
+    ep.push_back(empty ? std::nan("") : r.cycle_position[k].reading(cfg.reading));
+    ev.push_back(empty ? std::nan("") : r.cycle_velocity[k].reading(cfg.reading));
+  }
+}
+
+// One configuration at seed offset `seed` (0: the row's own seeds, with its time series).
 ConfigOutcome run_one(const TableConfig& tc, bool timeseries, const ExperimentPlan& plan, int seed,
                       std::atomic<long>& evals) {
   ConfigOutcome o;
-  RunConfig cfg = tc.config;
-  cfg.network.seed += unsigned(seed);
+  RunConfig cfg = at_seed(tc.config, seed);
   if (tc.tuned) {
     const TuneResult t = tune_config(cfg, plan.tuner);
     evals += t.evaluations + t.guard_simulations;
@@ -321,9 +374,11 @@ ConfigOutcome run_one(const TableConfig& tc, bool timeseries, const ExperimentPl
   }
   ++evals;
   o.seed_ep = {measure(cfg, o.run, "Ep")};
+  o.seed_cycle_ep.resize(1);
+  o.seed_cycle_ev.resize(1);
+  cycle_measures(cfg, o.run, o.seed_cycle_ep[0], o.seed_cycle_ev[0]);
   if (tc.network && tc.paper && tc.paper->eta) {
-    RunConfig p = tc.config;
-    p.network.seed += unsigned(seed);
+    RunConfig p = at_seed(tc.config, seed);
     p.eta = scaled_paper_eta(plan, *tc.paper->eta);
     if (tc.paper->alpha) p.alpha = *tc.paper->alpha;
     o.paper_eta_run = run_closed_loop(p);
@@ -351,15 +406,15 @@ std::vector<ConfigOutcome> run_plan(const ExperimentPlan& plan, int jobs,
     unique_index[i] = it->second;
     want_series[it->second] |= char(plan.configs[i].timeseries);
   }
-  // Work: every distinct configuration at each of its claim seeds (a row without a network has
-  // no network seed to vary), the longest (tuned) first: the wall time is bound by the last.
+  // Work: every distinct configuration at each of its claim seeds (a row whose run draws from no
+  // seed has one), the longest (tuned) first: the wall time is bound by the last.
   std::vector<std::pair<std::size_t, int>> work;  // (distinct configuration, seed offset)
   std::vector<double> cost;
   for (std::size_t k = 0; k < unique.size(); ++k) {
     const TableConfig& c = plan.configs[unique[k]];
     const double each =
         expected_cost(c.config, c.tuned, plan.tuner) + (c.network && c.paper ? 1.0 : 0.0);
-    for (int seed = 0; seed < (c.network ? plan.claim_seeds : 1); ++seed) {
+    for (int seed = 0; seed < (c.seeded ? plan.claim_seeds : 1); ++seed) {
       work.emplace_back(k, seed);
       cost.push_back(each);
     }
@@ -404,6 +459,8 @@ std::vector<ConfigOutcome> run_plan(const ExperimentPlan& plan, int jobs,
       results[k] = std::move(ran[w]);
     } else {
       results[k].seed_ep.push_back(ran[w].seed_ep.front());
+      results[k].seed_cycle_ep.push_back(ran[w].seed_cycle_ep.front());
+      results[k].seed_cycle_ev.push_back(ran[w].seed_cycle_ev.front());
       if (!ran[w].seed_ep_paper.empty())
         results[k].seed_ep_paper.push_back(ran[w].seed_ep_paper.front());
     }
@@ -428,9 +485,9 @@ Measures measures_of(const RunConfig& cfg, const RunResult& r) {
   return {measure(cfg, r, "Ep"), measure(cfg, r, "Ev"), measure(cfg, r, "Ec"), r.diverged};
 }
 
-// E_p of every cycle of every row (the learning curves), in the row's reading.
+// E_p and E_v of every cycle of every row (the learning curves), in the row's reading.
 std::string cycles_csv(const ExperimentPlan& plan, const std::vector<ConfigOutcome>& out) {
-  std::string s = "table,gains,scheme,signal,cycle,Ep\n";
+  std::string s = "table,gains,scheme,signal,cycle,Ep,Ev\n";
   for (std::size_t i = 0; i < plan.configs.size(); ++i) {
     const TableConfig& c = plan.configs[i];
     const std::vector<NormAccumulator>& cycles = out[i].run.cycle_position;
@@ -439,10 +496,132 @@ std::string cycles_csv(const ExperimentPlan& plan, const std::vector<ConfigOutco
       if (cycles[k].count() == 0) continue;
       s += std::to_string(c.table) + "," + c.gains + "," + c.scheme + "," +
            (c.network ? c.signal : "") + "," + std::to_string(k + 1) + "," +
-           format_double(cycles[k].reading(c.config.reading)) + "\n";
+           format_double(cycles[k].reading(c.config.reading)) + "," +
+           format_double(out[i].run.cycle_velocity[k].reading(c.config.reading)) + "\n";
     }
   }
   return s;
+}
+
+// E_p and E_v of every cycle of every seeded row at every claim seed.
+std::string seed_cycles_csv(const ExperimentPlan& plan, const std::vector<ConfigOutcome>& out) {
+  std::string s = "table,gains,scheme,signal,seed_offset,cycle,Ep,Ev\n";
+  for (std::size_t i = 0; i < plan.configs.size(); ++i) {
+    const TableConfig& c = plan.configs[i];
+    const ConfigOutcome& o = out[i];
+    for (std::size_t seed = 0; seed < o.seed_cycle_ep.size(); ++seed)
+      for (std::size_t k = 0; k < o.seed_cycle_ep[seed].size(); ++k)
+        s += std::to_string(c.table) + "," + c.gains + "," + c.scheme + "," +
+             (c.network ? c.signal : "") + "," + std::to_string(seed) + "," +
+             std::to_string(k + 1) + "," + format_double(o.seed_cycle_ep[seed][k]) + "," +
+             format_double(o.seed_cycle_ev[seed][k]) + "\n";
+  }
+  return s;
+}
+
+// The rows the converged-level comparison covers (they run at least twice its cycles), each with
+// its E_p and E_v levels, and the index of its table's reference row (or npos).
+struct ConvergedRow {
+  std::size_t index, reference;
+  ConvergedLevel ep, ev;
+};
+
+std::vector<ConvergedRow> converged_rows(const ExperimentPlan& plan,
+                                         const std::vector<ConfigOutcome>& out) {
+  std::vector<ConvergedRow> rows;
+  const int n = plan.converged_cycles;
+  if (n == 0) return rows;
+  for (std::size_t i = 0; i < plan.configs.size(); ++i) {
+    const TableConfig& c = plan.configs[i];
+    if (c.config.cycles < 2 * n) continue;
+    rows.push_back({i, std::string::npos, converged_level(out[i].seed_cycle_ep, n),
+                    converged_level(out[i].seed_cycle_ev, n)});
+  }
+  for (ConvergedRow& r : rows)
+    for (const ConvergedRow& ref : rows)
+      if (plan.configs[ref.index].table == plan.configs[r.index].table &&
+          plan.configs[ref.index].scheme == plan.converged_reference) {
+        r.reference = &ref - rows.data();
+        break;
+      }
+  return rows;
+}
+
+std::string converged_csv(const ExperimentPlan& plan, const std::vector<ConfigOutcome>& out) {
+  std::string s =
+      "table,gains,scheme,signal,seeds,diverged_seeds,first_cycle,last_cycle,Ep,Ep_lo,Ep_hi,Ev,"
+      "Ev_lo,Ev_hi,reference,Ep_verdict,Ep_ratio,Ev_verdict,Ev_ratio\n";
+  const std::vector<ConvergedRow> rows = converged_rows(plan, out);
+  for (const ConvergedRow& r : rows) {
+    const TableConfig& c = plan.configs[r.index];
+    s += std::to_string(c.table) + "," + c.gains + "," + c.scheme + "," +
+         (c.network ? c.signal : "") + "," + std::to_string(r.ep.seeds) + "," +
+         std::to_string(r.ep.diverged) + "," +
+         std::to_string(c.config.cycles - plan.converged_cycles + 1) + "," +
+         std::to_string(c.config.cycles) + "," + fmt(r.ep.level) + "," + fmt(r.ep.lo) + "," +
+         fmt(r.ep.hi) + "," + fmt(r.ev.level) + "," + fmt(r.ev.lo) + "," + fmt(r.ev.hi) + ",";
+    if (r.reference == std::string::npos) {
+      s += ",,,,\n";
+      continue;
+    }
+    const ConvergedRow& ref = rows[r.reference];
+    const Verdict p = compare_levels(r.ep, ref.ep), v = compare_levels(r.ev, ref.ev);
+    s += plan.converged_reference + "," + (&r == &ref ? "reference" : p.verdict) + "," +
+         fmt(p.ratio) + "," + (&r == &ref ? "reference" : v.verdict) + "," + fmt(v.ratio) + "\n";
+  }
+  return s;
+}
+
+std::string level_cell(const ConvergedLevel& l) {
+  if (l.diverged > 0)
+    return "diverged (" + std::to_string(l.diverged) + " of " + std::to_string(l.seeds) + " seeds)";
+  return short_number(l.level) + " [" + short_number(l.lo) + ", " + short_number(l.hi) + "]";
+}
+
+std::string verdict_cell(const Verdict& v) {
+  if (v.verdict == "diverged") return "—";
+  const std::string ratio = short_number(v.ratio, 2) + "×";
+  return v.verdict == "tie" ? "tie (" + ratio + ")" : "**" + v.verdict + "** (" + ratio + ")";
+}
+
+std::string converged_md(const ExperimentPlan& plan, const std::vector<ConfigOutcome>& out) {
+  const std::vector<ConvergedRow> rows = converged_rows(plan, out);
+  if (rows.empty()) return "";
+  std::ostringstream s;
+  const int n = plan.converged_cycles;
+  s << "\n## Converged level: the last " << n << " cycles";
+  if (plan.claim_seeds > 1) s << ", " << plan.claim_seeds << " seeds where the run draws from one";
+  s << "\n\nPer row and seed, the median of E_p (and of E_v) over the last " << n
+    << " cycles; the level is the median over the seeds (a row whose run draws from no seed has "
+       "one), and [lo, hi] the smallest and largest single cycle over those cycles and seeds. "
+       "Every gain tuned at each seed. Against `"
+    << plan.converged_reference
+    << "` in the same table: **ahead** only when the row's whole spread lies below the "
+       "reference's, **behind** when above, *tie* when they overlap; the ratio is the row's level "
+       "over the reference's (< 1: lower). Rows that run fewer than "
+    << 2 * n << " cycles are left out.\n";
+  int table = -1;
+  for (const ConvergedRow& r : rows) {
+    const TableConfig& c = plan.configs[r.index];
+    if (c.table != table) {
+      table = c.table;
+      s << "\n| table | gains | scheme | signal | seeds | E_p level [lo, hi] | E_p vs "
+        << plan.converged_reference << " | E_v level [lo, hi] | E_v vs " << plan.converged_reference
+        << " |\n|---|---|---|---|---|---|---|---|---|\n";
+    }
+    s << "| " << c.table << " | " << c.gains << " | " << c.scheme << " | "
+      << (c.network ? c.signal : "—") << " | " << r.ep.seeds << " | " << level_cell(r.ep) << " | ";
+    if (r.reference == std::string::npos) {
+      s << "— | " << level_cell(r.ev) << " | — |\n";
+      continue;
+    }
+    const ConvergedRow& ref = rows[r.reference];
+    const bool self = &r == &ref;
+    s << (self ? "reference" : verdict_cell(compare_levels(r.ep, ref.ep))) << " | "
+      << level_cell(r.ev) << " | "
+      << (self ? "reference" : verdict_cell(compare_levels(r.ev, ref.ev))) << " |\n";
+  }
+  return s.str();
 }
 
 // The learning gain a row ran at: eta as a number, another scheme's gain with its symbol.
@@ -745,6 +924,7 @@ std::string tables_md(const ExperimentPlan& plan, const std::vector<ConfigOutcom
   if (with_paper) s << closeness_md(plan, out, calibrated);
   bool any_tuned = false;
   for (const TableConfig& c : plan.configs) any_tuned = any_tuned || c.tuned;
+  s << converged_md(plan, out);
   if (any_tuned) s << tuned_gains_md(plan, out);
   return s.str();
 }
@@ -860,6 +1040,8 @@ std::string run_json(const ExperimentPlan& plan, const std::vector<ConfigOutcome
   j["wall_s"] = wall_s;
   j["paper_eta_scale"] = plan.paper_eta_scale;
   j["claim_seeds"] = plan.claim_seeds;
+  if (plan.converged_cycles > 0)
+    j["converged"] = {{"cycles", plan.converged_cycles}, {"reference", plan.converged_reference}};
   j["tuner"] = {{"log10_lo", plan.tuner.log10_lo},       {"log10_hi", plan.tuner.log10_hi},
                 {"global", plan.tuner.global_algorithm}, {"global_evals", plan.tuner.global_evals},
                 {"local", plan.tuner.local_algorithm},   {"local_evals", plan.tuner.local_evals},
@@ -907,6 +1089,11 @@ void write_reproduction(const std::filesystem::path& out, const ExperimentPlan& 
   // The runs at the paper's eta and the paper's claims exist only beside the paper's values.
   if (has_paper_values(plan)) files.emplace_back("claims.md", claims_md(plan, outcomes));
   if (plan.claim_seeds > 1) files.emplace_back("claim_seeds.csv", claim_seeds_csv(plan, outcomes));
+  if (plan.converged_cycles > 0) {
+    files.emplace_back("converged.csv", converged_csv(plan, outcomes));
+    if (plan.claim_seeds > 1)
+      files.emplace_back("seed_cycles.csv", seed_cycles_csv(plan, outcomes));
+  }
   files.emplace_back("run.json", run_json(plan, outcomes, wall_s));
   for (std::size_t i = 0; i < plan.configs.size(); ++i) {
     const TableConfig& c = plan.configs[i];

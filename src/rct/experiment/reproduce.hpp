@@ -30,6 +30,10 @@ struct TableConfig {
   int table = 0;
   std::string gains, scheme, signal;
   bool network = false;  ///< the scheme has a network (else signal and eta do not apply)
+  /// The run depends on a seed: the scheme's start is random (Scheme::random_start) or the
+  /// measurements are noisy. Reruns at the claim seeds offset network.seed, lewis.seed and
+  /// sensing.seed.
+  bool seeded = false;
   std::optional<LearningGain> gain;  ///< the scheme's learning gain (none: nothing learns)
   bool tuned = false;  ///< the learning gain tuned (eta = "tuned"); else eta = fixed_eta, if any
   double fixed_eta = 0.0;
@@ -54,9 +58,17 @@ struct ExperimentPlan {
   /// Runs "at the paper's eta" use this multiple of it (`paper_eta_scale`): the paper does not
   /// state its eta's units, so a calibration may fit one common factor. 1: the paper's own.
   double paper_eta_scale = 1.0;
-  /// The claims are also judged over this many network seeds (`claim_seeds`: the rows' own
-  /// network.seed and the next ones), at tuned and at the paper's (scaled) eta. 1: one seed.
+  /// Every row with a random start (TableConfig::seeded) is also run at this many seeds
+  /// (`claim_seeds`: the rows' own seeds and the next ones), its gain retuned at each (and a
+  /// network row at the paper's (scaled) eta): the claims and the converged levels are judged
+  /// over them. 1: one seed.
   int claim_seeds = 1;
+  /// The converged-level comparison (`[converged]`, converged.csv): each row's E_p and E_v as the
+  /// median over its last `converged_cycles` cycles (0: no comparison), the spread over those
+  /// cycles and the seeds, and a verdict against the row of scheme `converged_reference` in the
+  /// same table. Rows that run fewer than 2 converged_cycles cycles are left out.
+  int converged_cycles = 0;
+  std::string converged_reference;
 };
 
 /// The experiment file's key of ExperimentPlan::paper_eta_scale; a calibration may free it.
@@ -113,6 +125,8 @@ struct ConfigOutcome {
   /// the paper's eta (NaN: diverged). A row without a network: one entry of seed_ep; a row
   /// without a paper eta: no seed_ep_paper.
   std::vector<double> seed_ep, seed_ep_paper;
+  /// E_p and E_v of every cycle at each claim seed (index 0: `run`); NaN after a divergence.
+  std::vector<std::vector<double>> seed_cycle_ep, seed_cycle_ev;
 };
 
 /// Samples between two rows of a reproduction's time series (10 ms at T = 1 ms: enough for the

@@ -3,9 +3,15 @@
 // survey of iterative learning control", IEEE Control Systems 26(3)). The circle repeats every N
 // samples; cycle j + 1 adds to the reference acceleration what cycle j learnt:
 //   phi_a^{j+1}(i) = Q[ phi_a^j(i) + gamma L(e^j(i + l)) ],
-//   L(e) = K_P e (P-type)  or  K_P e + K_D edot (PD-type),
+//   L(e) = K_P e (P-type),  K_P e + K_D edot (PD-type)  or  edd + K_D edot + K_P e (model),
 // with l the lead (the compensation of sample i shows in the error from sample i + 1 on) and Q a
-// zero-phase low-pass (a first-order filter run forward and then backward over the cycle). With
+// zero-phase low-pass (a first-order filter run forward and then backward over the cycle; wrapped
+// around it with `ilc.q_wrap`, ilc_q_filter.hpp). The model-based type is plant-inversion ILC
+// (Bristow et al., section "Plant inversion methods"): under computed torque with a perfect model
+// the error obeys edd + K_D edot + K_P e = -phi_a + d, d the model error in acceleration terms, so
+// L = edd + K_D edot + K_P e at gamma = 1 cancels last cycle's d in one step (the nominal closed
+// loop inverted; the same signal v that RCT trains on). edd is the backward difference of the
+// measured velocity, the mean over the interval the last compensation acted on. With
 // computed torque the loop from phi_a to K_D edot + K_P e is P(s) = (K_D s + K_P) /
 // (s^2 + K_D s + K_P), whose real part is positive at every frequency when K_D^2 > K_P (both gain
 // sets of the paper): the update contracts for a small enough gamma (`ilc.gain`, tuned). Storage:
@@ -15,17 +21,29 @@
 #include <stdexcept>
 
 #include "rct/schemes/compensator.hpp"
+#include "rct/schemes/ilc_q_filter.hpp"
 #include "rct/schemes/scheme.hpp"
 #include "rct/sim/run_config.hpp"
 
 namespace rct {
 
-const char* to_string(IlcType t) { return t == IlcType::kP ? "p" : "pd"; }
+const char* to_string(IlcType t) {
+  switch (t) {
+    case IlcType::kP:
+      return "p";
+    case IlcType::kPD:
+      return "pd";
+    case IlcType::kModel:
+      return "model";
+  }
+  return "?";
+}
 
 IlcType parse_ilc_type(const std::string& s) {
   if (s == "p") return IlcType::kP;
   if (s == "pd") return IlcType::kPD;
-  throw std::invalid_argument("ILC type '" + s + "' is not one of: p, pd");
+  if (s == "model") return IlcType::kModel;
+  throw std::invalid_argument("ILC type '" + s + "' is not one of: p, pd, model");
 }
 
 namespace {
@@ -50,7 +68,8 @@ class IterativeLearning final : public Compensator {
     if (s.k >= l && (m == 0 || m >= l)) {
       const long i = (s.k - l) % n_;
       JointVec err = s.gains.kp.cwiseProduct(s.err.e);
-      if (p_.type == IlcType::kPD) err += s.gains.kd.cwiseProduct(s.err.ed);
+      if (p_.type != IlcType::kP) err += s.gains.kd.cwiseProduct(s.err.ed);
+      if (p_.type == IlcType::kModel) err += s.err.edd;
       next_.col(i) = applied_.col(i) + p_.gain * err;
     }
     if (m == 0) finish_cycle();
@@ -65,17 +84,7 @@ class IterativeLearning final : public Compensator {
   // Samples of the cycle whose error arrives only in the next one (the lead) keep last cycle's.
   void finish_cycle() {
     for (long i = n_ - p_.lead_samples + 1; i < n_; ++i) next_.col(i) = applied_.col(i);
-    for (int j = 0; j < 3; ++j) {
-      double y = next_(j, 0);
-      for (long i = 0; i < n_; ++i) {
-        y += a_ * (next_(j, i) - y);
-        next_(j, i) = y;
-      }
-      for (long i = n_ - 1; i >= 0; --i) {
-        y += a_ * (next_(j, i) - y);
-        next_(j, i) = y;
-      }
-    }
+    zero_phase_lowpass(next_, a_, p_.q_wrap);
     applied_.swap(next_);
   }
 
@@ -101,5 +110,5 @@ struct Ilc : NonNetworkScheme {
 }  // namespace
 RCT_REGISTER_SCHEME(
     Ilc, "ilc",
-    "iterative learning control: phi_a from the last cycle's error (P/PD-type, Q-filter)");
+    "iterative learning control: phi_a from the last cycle's error (P/PD/model-based, Q-filter)");
 }  // namespace rct

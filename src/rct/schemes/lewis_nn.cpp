@@ -6,10 +6,17 @@
 // Lambda = K_P / K_D, by their Lyapunov-derived tuning law with e-modification (their Theorem 3.1):
 //   W'  = F sigma r' - F sigma_prime V' x r' - kappa F |r| W,
 //   V'  = G x (sigma_prime' W r)' - kappa G |r| V,
-// F = G = gain I (`lewis.gain`, tuned), kappa (`lewis.kappa`). The computed torque's PD term is
-// Dhat(q) K_D r, their K_v r with K_v = Dhat K_D; their proof assumes their own law, so with the
-// nominal model in front this is their update used as a compensator, as the paper's networks
-// are. W starts at zero (their choice), V uniform in +-init_scale; Euler steps at the sample rate.
+// F = gain I (`lewis.gain`, tuned), G = g_ratio F (their examples take F = G), kappa
+// (`lewis.kappa`). Their control law adds the robustifying term -v = K_Z (|Z_hat|_F + Z_B) r,
+// Z_hat = diag(W_hat, V_hat), without which their Theorem 3.1 does not hold: phi_tau = f_hat +
+// K_Z (|Z_hat|_F + Z_B) r (`lewis.kz`, `lewis.zb`; K_Z = 0 leaves it out). The computed torque's PD
+// term is Dhat(q) K_D r, their K_v r with K_v = Dhat K_D; their proof assumes their own law, so
+// with the nominal model in front this is their update used as a compensator, as the paper's
+// networks are. Their inputs are raw; `lewis.scale_inputs` scales them as the paper's networks'
+// (e with q_d, edot with qd_d), so that the sigmoids are not saturated by q_d of a few radians. W
+// starts at zero (their choice), V uniform in +-init_scale; Euler steps at the sample rate.
+#include <array>
+#include <cmath>
 #include <cstdint>
 #include <random>
 
@@ -24,8 +31,9 @@ constexpr int kInputs = 16;  // e, edot, q_d, qd_d, qdd_d (3 each) and the bias 
 
 class LewisNetwork final : public Compensator {
  public:
-  explicit LewisNetwork(const LewisParams& p)
+  LewisNetwork(const LewisParams& p, const std::array<double, 3>& scale)
       : p_(p),
+        scale_(p.scale_inputs ? scale : std::array<double, 3>{1.0, 1.0, 1.0}),
         v_(kInputs, p.hidden),
         w_(p.hidden + 1, kJoints),
         z_(p.hidden),
@@ -45,7 +53,8 @@ class LewisNetwork final : public Compensator {
   void compensate(const SampleView& s, Compensation& c) override {
     const JointVec lambda = s.gains.kp.cwiseQuotient(s.gains.kd);
     const JointVec r = s.err.ed + lambda.cwiseProduct(s.err.e);
-    x_ << s.err.e, s.err.ed, s.ref.q, s.ref.qd, s.ref.qdd, 1.0;
+    x_ << s.err.e * scale_[0], s.err.ed * scale_[1], s.ref.q * scale_[0], s.ref.qd * scale_[1],
+        s.ref.qdd * scale_[2], 1.0;
     z_.noalias() = v_.transpose() * x_;
     const Eigen::Index n = z_.size();
     for (Eigen::Index i = 0; i < n; ++i) {
@@ -54,22 +63,25 @@ class LewisNetwork final : public Compensator {
     }
     sigma_[n] = 1.0;
     c.phi_tau.noalias() = w_.transpose() * sigma_;
+    if (p_.kz > 0)
+      c.phi_tau += (p_.kz * (std::sqrt(w_.squaredNorm() + v_.squaredNorm()) + p_.zb)) * r;
 
     // The tuning law, from this sample's values (b uses W before its update).
-    const double rn = r.norm(), gain = s.T * p_.gain;
+    const double rn = r.norm(), gain = s.T * p_.gain, gain_v = gain * p_.g_ratio;
     b_.noalias() = w_.topRows(n) * r;
     b_.array() *= slope_.array();
     a_ = sigma_;
     a_.head(n).array() -= slope_.array() * z_.array();
     w_ *= 1.0 - gain * p_.kappa * rn;
     w_.noalias() += gain * a_ * r.transpose();
-    v_ *= 1.0 - gain * p_.kappa * rn;
-    v_.noalias() += gain * x_ * b_.transpose();
+    v_ *= 1.0 - gain_v * p_.kappa * rn;
+    v_.noalias() += gain_v * x_ * b_.transpose();
   }
 
  private:
   LewisParams p_;
-  Eigen::MatrixXd v_, w_;  // first layer (inputs x hidden), second (hidden + bias x joints)
+  std::array<double, 3> scale_;  // of positions, velocities, accelerations among the inputs
+  Eigen::MatrixXd v_, w_;        // first layer (inputs x hidden), second (hidden + bias x joints)
   Eigen::Matrix<double, kInputs, 1> x_;
   Eigen::VectorXd z_, sigma_, slope_, a_, b_;
 };
@@ -77,14 +89,18 @@ class LewisNetwork final : public Compensator {
 struct LewisNn : NonNetworkScheme {
   std::unique_ptr<Compensator> make_compensator(const RunConfig& cfg,
                                                 const ComputedTorque&) const override {
-    return std::make_unique<LewisNetwork>(cfg.lewis);
+    std::array<double, 3> scale{};
+    for (int i = 0; i < 3; ++i) scale[i] = cfg.input_scale[i] * cfg.input_gain;
+    return std::make_unique<LewisNetwork>(cfg.lewis, scale);
   }
   std::optional<LearningGain> learning_gain() const override {
     return LearningGain{"lewis.gain", "F", -1.0, 5.0};
   }
+  bool random_start() const override { return true; }  // V's initial weights (lewis.seed)
 };
 
 }  // namespace
-RCT_REGISTER_SCHEME(LewisNn, "lewis_nn",
-                    "Lewis-Yesildirek-Liu two-layer NN in the torque loop, e-modification (F = G)");
+RCT_REGISTER_SCHEME(
+    LewisNn, "lewis_nn",
+    "Lewis-Yesildirek-Liu two-layer NN in the torque loop, e-modification (F, G, K_Z)");
 }  // namespace rct

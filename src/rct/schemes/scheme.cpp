@@ -39,6 +39,8 @@ std::optional<LearningGain> scheme_learning_gain(const std::string& name) {
   return schemes().make(name)->learning_gain();
 }
 
+bool scheme_random_start(const std::string& name) { return schemes().make(name)->random_start(); }
+
 bool scheme_has_network(const std::string& name) {
   return schemes().make(name)->output_count() > 0;
 }

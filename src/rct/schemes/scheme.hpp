@@ -54,6 +54,9 @@ class Scheme {
   /// The gain `eta = "tuned"` tunes, or none (nothing learns). By default the network's learning
   /// rate eta, in [1e-6, 1e-1], for a scheme with outputs.
   virtual std::optional<LearningGain> learning_gain() const;
+  /// Whether a run's start is drawn from a seed (a network's initial weights), so that reruns at
+  /// other seeds tell the scheme from its draw. By default: the scheme has a network.
+  virtual bool random_start() const { return output_count() > 0; }
 };
 
 /// A scheme without a network (integral action, adaptive laws, iterative learning, none): no
@@ -73,6 +76,9 @@ SchemeRegistry& schemes();
 /// Whether the registered scheme `name` has a network (and so a training signal and eta).
 /// Throws like schemes().make for an unknown name.
 bool scheme_has_network(const std::string& name);
+
+/// Scheme::random_start of the registered scheme `name`. Throws for an unknown name.
+bool scheme_random_start(const std::string& name);
 
 /// The learning gain of the registered scheme `name` (Scheme::learning_gain). Throws for an
 /// unknown name.

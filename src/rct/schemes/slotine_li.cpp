@@ -9,18 +9,87 @@
 // = -s' Dhat K_D s <= 0 (the Ddot - 2C skew property of the Christoffel C). The update is explicit
 // Euler at the sample rate. It enters the loop as phi_tau = its torque - the plain computed-torque
 // law's.
+//
+// Two standard strengthenings, both options:
+//  - A normalised Gamma (`adaptive.gamma_scaling = "regressor"`): the parameters' units span kg to
+//    N m, so gamma I adapts some a million times faster than others in torque terms. Gamma_ii =
+//    gamma g / c_i, with c_i the mean square of regressor column i along the reference, equalises
+//    each parameter's torque contribution's rate (the diagonal preconditioning of a gradient law;
+//    any constant positive-definite Gamma keeps the Lyapunov argument above).
+//  - Composite adaptation (J.-J. E. Slotine & W. Li, "Composite adaptive control of robot
+//    manipulators", Automatica 25(4), 1989): theta_hat' = Gamma Y' s - rho S W_f' eps (Gamma =
+//    gamma S, S the scaling), with the prediction error eps = W_f theta_hat - tau_f of the torque
+//    model tau = W(q, qd, qdd) theta: their weighting R = rho / gamma, so that rho sets the
+//    prediction term's rate apart from the tuned gamma (its explicit Euler step is stable for T
+//    rho lambda_max(S W_f' W_f) < 2 whatever gamma is).
+//    Here W is the regressor at the midpoint state of the last sample interval and its measured
+//    mean acceleration (the backward difference of qd), tau the torque this law held over that
+//    interval, both through the same first-order low-pass (their filtered form, which avoids
+//    differentiating noise). With a servo that delays or saturates the torque the commanded torque
+//    is not the applied one; the ideal loop applies it exactly.
 #include "rct/schemes/slotine_li.hpp"
+
+#include <cmath>
+#include <stdexcept>
 
 #include "rct/schemes/scheme.hpp"
 #include "rct/sim/run_config.hpp"
 
 namespace rct {
 
+const char* to_string(GammaScaling g) {
+  return g == GammaScaling::kIdentity ? "identity" : "regressor";
+}
+
+GammaScaling parse_gamma_scaling(const std::string& s) {
+  if (s == "identity") return GammaScaling::kIdentity;
+  if (s == "regressor") return GammaScaling::kRegressor;
+  throw std::invalid_argument("Gamma scaling '" + s + "' is not one of: identity, regressor");
+}
+
+ArmParameters regressor_normalised_gamma(const ArmRegressor& regressor, const CircleTask& task,
+                                         double period_s, double gamma, int points) {
+  ArmParameters c = ArmParameters::Zero();
+  ArmRegressorMatrix y;
+  for (int i = 0; i < points; ++i) {
+    const JointReference r = task.joint(period_s * i / points);
+    regressor.evaluate(r.q, r.qd, r.qd, r.qdd, y);
+    c += y.colwise().squaredNorm().transpose() / points;
+  }
+  const double floor = 1e-8 * c.maxCoeff();
+  double log_sum = 0;
+  int excited = 0;
+  for (int i = 0; i < kArmParameters; ++i)
+    if (c[i] >= floor && c[i] > 0) {
+      log_sum += std::log(c[i]);
+      ++excited;
+    }
+  const double g = std::exp(log_sum / excited);
+  ArmParameters out = ArmParameters::Zero();
+  for (int i = 0; i < kArmParameters; ++i)
+    if (c[i] >= floor && c[i] > 0) out[i] = gamma * g / c[i];
+  return out;
+}
+
 SlotineLiAdaptation::SlotineLiAdaptation(const ComputedTorque& controller, double gamma)
-    : nominal_(controller.dynamics()),
+    : controller_(controller),
       regressor_(controller.model()),
       theta_(arm_parameters(controller.model())),
-      gamma_(gamma) {}
+      gamma_(gamma),
+      gamma_scale_(ArmParameters::Ones()),
+      rho_(0.0),
+      a_(1.0) {}
+
+SlotineLiAdaptation::SlotineLiAdaptation(const ComputedTorque& controller, double gamma,
+                                         const ArmParameters& scale, double composite_weight,
+                                         double composite_a)
+    : controller_(controller),
+      regressor_(controller.model()),
+      theta_(arm_parameters(controller.model())),
+      gamma_(gamma),
+      gamma_scale_(scale),
+      rho_(composite_weight),
+      a_(composite_a) {}
 
 void SlotineLiAdaptation::compensate(const SampleView& v, Compensation& c) {
   const JointVec lambda = v.gains.kp.cwiseQuotient(v.gains.kd);
@@ -28,11 +97,37 @@ void SlotineLiAdaptation::compensate(const SampleView& v, Compensation& c) {
   const JointVec qdd_r = v.ref.qdd + lambda.cwiseProduct(v.err.ed);
   const JointVec s = v.err.ed + lambda.cwiseProduct(v.err.e);
   regressor_.evaluate(v.q, v.qd, qd_r, qdd_r, y_);
-  theta_.noalias() += (v.T * gamma_) * (y_.transpose() * s);
+  if (rho_ == 0 && (gamma_scale_.array() == 1.0).all()) {
+    theta_.noalias() += (v.T * gamma_) * (y_.transpose() * s);  // the 1987 law, Gamma = gamma I
+  } else {
+    step_.noalias() = (v.T * gamma_) * (y_.transpose() * s);
+    if (rho_ > 0 && samples_ > 0) {
+      // The last interval: mean acceleration qdd_d - edd at the midpoint state, and its torque.
+      const JointVec q_mid = 0.5 * (q_prev_ + v.q), qd_mid = 0.5 * (qd_prev_ + v.qd);
+      const JointVec qdd = v.ref.qdd - v.err.edd;
+      regressor_.evaluate(q_mid, qd_mid, qd_mid, qdd, w_);
+      if (samples_ == 1) {
+        w_f_ = w_;
+        tau_f_ = tau_prev_;
+      } else {
+        w_f_ += a_ * (w_ - w_f_);
+        tau_f_ += a_ * (tau_prev_ - tau_f_);
+      }
+      eps_.noalias() = w_f_ * theta_ - tau_f_;
+      step_.noalias() -= (v.T * rho_) * (w_f_.transpose() * eps_);
+    }
+    theta_ += gamma_scale_.cwiseProduct(step_);
+  }
   // The plain law is Dhat u + hhat + fhat with u = qdd_d + K_D s (K_D s = K_D edot + K_P e), so
   // its torque minus ours, Y theta_hat + Dhat K_D s, leaves one inverse-dynamics evaluation:
   // phi_tau = Y theta_hat - (Dhat qdd_d + hhat + fhat).
-  c.phi_tau = y_ * theta_ - nominal_.inverse(v.q, v.qd, v.ref.qdd);
+  c.phi_tau = y_ * theta_ - controller_.dynamics().inverse(v.q, v.qd, v.ref.qdd);
+  if (rho_ > 0) {
+    tau_prev_ = c.phi_tau + controller_.torque(v.q, v.qd, v.ref, Compensation{});
+    q_prev_ = v.q;
+    qd_prev_ = v.qd;
+    ++samples_;
+  }
 }
 
 namespace {
@@ -40,7 +135,16 @@ namespace {
 struct SlotineLi : NonNetworkScheme {
   std::unique_ptr<Compensator> make_compensator(const RunConfig& cfg,
                                                 const ComputedTorque& controller) const override {
-    return std::make_unique<SlotineLiAdaptation>(controller, cfg.adaptive.gamma);
+    const AdaptiveParams& p = cfg.adaptive;
+    if (p.gamma_scaling == GammaScaling::kIdentity && p.composite_weight == 0)
+      return std::make_unique<SlotineLiAdaptation>(controller, p.gamma);
+    ArmParameters scale = ArmParameters::Ones();
+    if (p.gamma_scaling == GammaScaling::kRegressor)
+      scale = regressor_normalised_gamma(ArmRegressor(controller.model()),
+                                         CircleTask(controller.model(), cfg.task),
+                                         cfg.task.period_s, 1.0);
+    const double a = 1.0 - std::exp(-2.0 * M_PI * p.composite_cutoff_hz * cfg.sample_time_s);
+    return std::make_unique<SlotineLiAdaptation>(controller, p.gamma, scale, p.composite_weight, a);
   }
   std::optional<LearningGain> learning_gain() const override {
     return LearningGain{"adaptive.gamma", "γ", -1.0, 5.0};
@@ -48,6 +152,7 @@ struct SlotineLi : NonNetworkScheme {
 };
 
 }  // namespace
-RCT_REGISTER_SCHEME(SlotineLi, "slotine_li",
-                    "Slotine-Li adaptive computed torque over the arm's 42 parameters (gamma)");
+RCT_REGISTER_SCHEME(
+    SlotineLi, "slotine_li",
+    "Slotine-Li adaptive computed torque over the arm's 42 parameters (gamma; composite option)");
 }  // namespace rct

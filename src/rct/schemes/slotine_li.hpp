@@ -1,31 +1,53 @@
-// The Slotine–Li adaptive compensator (the equations and source are in slotine_li.cpp), public so
-// that tests can read its parameter estimate.
+// The Slotine–Li adaptive compensator (the equations and sources are in slotine_li.cpp), public so
+// that tests can read its parameter estimate and its gains.
 #pragma once
 
 #include "rct/control/computed_torque.hpp"
 #include "rct/robot/arm_regressor.hpp"
 #include "rct/schemes/compensator.hpp"
+#include "rct/task/circle_task.hpp"
 
 namespace rct {
 
+/// The diagonal of the regressor-normalised Gamma: gamma g / c_i with c_i the mean over `points`
+/// equally spaced times of one period of |Y_i(q_d, qd_d, qd_d, qdd_d)|^2 (column i, all joints)
+/// and g the geometric mean of the c_i at least 1e-8 of the largest; the others get 0.
+ArmParameters regressor_normalised_gamma(const ArmRegressor& regressor, const CircleTask& task,
+                                         double period_s, double gamma, int points = 400);
+
 class SlotineLiAdaptation final : public Compensator {
  public:
-  /// Starts from the parameters of the controller's nominal model; gamma: Gamma = gamma I.
+  /// Starts from the parameters of the controller's nominal model; Gamma = gamma I, no composite
+  /// term (the 1987 law).
   SlotineLiAdaptation(const ComputedTorque& controller, double gamma);
+  /// Gamma = gamma diag(scale); the composite term's gain rho diag(scale) (rho = 0: off), and the
+  /// first-order low-pass coefficient a in (0, 1] of its filtered regressor and torque (y += a
+  /// (x - y) per sample).
+  SlotineLiAdaptation(const ComputedTorque& controller, double gamma, const ArmParameters& scale,
+                      double composite_weight, double composite_a);
 
   void learn(const SampleView&) override {}
-  /// Updates the estimate from this sample's s, then returns its torque minus the plain law's.
+  /// Updates the estimate from this sample's s (and prediction error), then returns its torque
+  /// minus the plain law's.
   void compensate(const SampleView& v, Compensation& c) override;
 
   /// theta_hat (arm_regressor.hpp's order).
   const ArmParameters& estimate() const { return theta_; }
+  /// The filtered torque prediction error W_f theta_hat - tau_f of the last update (zero without
+  /// the composite term or before its second sample).
+  const JointVec& prediction_error() const { return eps_; }
 
  private:
-  ArmDynamics nominal_;  // the controller's nominal model
+  ComputedTorque controller_;  // the plain law and its nominal model
   ArmRegressor regressor_;
   ArmParameters theta_;
   double gamma_;
-  ArmRegressorMatrix y_;
+  ArmParameters gamma_scale_;  // Gamma = gamma_ diag(gamma_scale_)
+  double rho_, a_;
+  ArmRegressorMatrix y_, w_, w_f_;
+  ArmParameters step_;
+  JointVec tau_prev_, tau_f_, q_prev_, qd_prev_, eps_ = JointVec::Zero();
+  long samples_ = 0;
 };
 
 }  // namespace rct

@@ -24,6 +24,10 @@ class Sensor {
   /// noise stream and the velocity estimate advance with each call).
   void measure(const JointVec& q, const JointVec& qd, JointVec& q_m, JointVec& qd_m);
 
+  /// The next measure() starts the velocity estimate afresh, as at t = 0 (the arm brought back to
+  /// the start of the task).
+  void restart() { first_ = true; }
+
   /// q on the encoder grid (nearest count), joint by joint.
   JointVec quantize(const JointVec& q) const;
 

@@ -78,6 +78,7 @@ RunResult run_closed_loop(const RunConfig& cfg, SampleObserver* observer) {
 
   RunResult result;
   result.cycle_position.resize(std::size_t(cfg.cycles));
+  result.cycle_velocity.resize(std::size_t(cfg.cycles));
   JointVec qd_prev = plant.qd();  // the previous measured qd (the training signal's acceleration)
   for (long k = 0; k <= n_total; ++k) {
     const double t = double(k) * T;  // computed, never accumulated
@@ -104,7 +105,10 @@ RunResult run_closed_loop(const RunConfig& cfg, SampleObserver* observer) {
     const Vec3 x = measured || observer ? end_point(plant_model, q)
                                         : Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
     const double e_norm = e_true.norm();
-    if (k > 0) result.cycle_position[std::size_t((k - 1) / n_cycle)].add(e_norm);
+    if (k > 0) {
+      result.cycle_position[std::size_t((k - 1) / n_cycle)].add(e_norm);
+      result.cycle_velocity[std::size_t((k - 1) / n_cycle)].add(ed_true.norm());
+    }
     if (measured) {
       result.metrics.position.add(e_norm);
       result.metrics.velocity.add(ed_true.norm());
@@ -114,6 +118,18 @@ RunResult run_closed_loop(const RunConfig& cfg, SampleObserver* observer) {
     // Learn from the error that the last output produced, at that output's activations.
     const SampleView view{k, t, T, ref, q_m, qd_m, err, cfg.gains};
     if (k > 0) compensator->learn(view);
+
+    // A reset: this sample closed the cycle (measured and learnt from as it was); the next one
+    // starts from the start state, controlled from a fresh measurement of it.
+    JointVec q_c = q, qd_c = qd;
+    if (cfg.reset_each_cycle && k > 0 && k < n_total && k % n_cycle == 0) {
+      plant.reset_state(ref0.q + cfg.q0_offset_rad, ref0.qd + cfg.qd0_offset_rad_s);
+      q_c = plant.q();
+      qd_c = plant.qd();
+      sensor.restart();
+      sensor.measure(q_c, qd_c, q_m, qd_m);
+      err = TrackingError{ref.q - q_m, ref.qd - qd_m, JointVec::Zero()};
+    }
 
     const JointVec nan = JointVec::Constant(std::numeric_limits<double>::quiet_NaN());
     SampleRecord rec{t, &ref, &x_d, q, qd, x, nan, nan, nullptr};

@@ -38,6 +38,7 @@ struct RunResult {
   /// E_p of every cycle c = 1..cycles (samples (c-1)N+1 .. cN, the measured window's shape):
   /// the learning curve of schemes that converge over cycles. Cycles after a divergence are empty.
   std::vector<NormAccumulator> cycle_position;
+  std::vector<NormAccumulator> cycle_velocity;  ///< E_v of every cycle, likewise
   long samples = 0;
   long rhs_evaluations = 0;
   long integrator_steps = 0;

@@ -81,11 +81,19 @@ CvodePlant::~CvodePlant() = default;
 
 void CvodePlant::set_plant(const ArmDynamics& plant) { impl_->plant = plant; }
 
+void CvodePlant::reset_state(const JointVec& q, const JointVec& qd) {
+  impl_->write_state(q, qd);
+  q_ = q;
+  qd_ = qd;
+  state_reset_ = true;
+}
+
 bool CvodePlant::advance(const JointVec& tau, double t_next_s) {
   Impl& s = *impl_;
   s.tau = tau;
   // The input jumps at t_: restart the multistep history there (or, if asked, keep it).
-  const bool restart = params_restart_ && t_ > t0_;
+  const bool restart = (params_restart_ && t_ > t0_) || state_reset_;
+  state_reset_ = false;
   if (restart) {  // ReInit zeroes CVODE's counters: bank them first
     rhs_evals_base_ = rhs_evals_;
     steps_base_ = steps_;

@@ -26,6 +26,7 @@ class CvodePlant final : public PlantIntegrator {
   /// error()) when CVODE fails or the right-hand side meets a non-finite value.
   bool advance(const JointVec& tau, double t_next_s) override;
   void set_plant(const ArmDynamics& plant) override;
+  void reset_state(const JointVec& q, const JointVec& qd) override;
 
   struct Impl;
 
@@ -33,6 +34,7 @@ class CvodePlant final : public PlantIntegrator {
   std::unique_ptr<Impl> impl_;
   double t0_;
   bool params_restart_, reuse_step_;
+  bool state_reset_ = false;  // reset_state() since the last advance: restart regardless
   double last_step_ = 0.0;
   long rhs_evals_base_ = 0, steps_base_ = 0;  // totals before the current CVODE counters
 };

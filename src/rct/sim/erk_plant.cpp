@@ -47,11 +47,19 @@ ErkPlant::~ErkPlant() = default;
 
 void ErkPlant::set_plant(const ArmDynamics& plant) { impl_->plant = plant; }
 
+void ErkPlant::reset_state(const JointVec& q, const JointVec& qd) {
+  impl_->write_state(q, qd);
+  q_ = q;
+  qd_ = qd;
+  state_reset_ = true;
+}
+
 bool ErkPlant::advance(const JointVec& tau, double t_next_s) {
   Impl& s = *impl_;
   s.tau = tau;
   // The held torque jumps at t_: drop the derivative kept from the last stage, keep the step.
-  if (reset_each_sample_ && t_ > t0_) {
+  if ((reset_each_sample_ && t_ > t0_) || state_reset_) {
+    state_reset_ = false;
     if (last_step_ > 0) ERKStepSetInitStep(s.mem, last_step_);
     long nfe_before = 0, nst_before = 0, nfe_after = 0, nst_after = 0;
     ERKStepGetNumRhsEvals(s.mem, &nfe_before);

@@ -25,6 +25,7 @@ class ErkPlant final : public PlantIntegrator {
 
   bool advance(const JointVec& tau, double t_next_s) override;
   void set_plant(const ArmDynamics& plant) override;
+  void reset_state(const JointVec& q, const JointVec& qd) override;
 
   struct Impl;
 
@@ -32,6 +33,7 @@ class ErkPlant final : public PlantIntegrator {
   std::unique_ptr<Impl> impl_;
   double t0_;
   bool reset_each_sample_;
+  bool state_reset_ = false;  // reset_state() since the last advance: restart regardless
   double last_step_ = 0.0;
   long rhs_evals_base_ = 0, steps_base_ = 0;  // totals before the current ARKODE counters
 };

@@ -17,6 +17,11 @@ FixedStepPlant::FixedStepPlant(const ArmDynamics& plant, const IntegratorParams&
 
 void FixedStepPlant::set_plant(const ArmDynamics& plant) { plant_ = plant; }
 
+void FixedStepPlant::reset_state(const JointVec& q, const JointVec& qd) {
+  q_ = q;
+  qd_ = qd;
+}
+
 bool FixedStepPlant::advance(const JointVec& tau, double t_next_s) {
   const double h = (t_next_s - t_) / substeps_;
   // qdd of the state (q, qd); counted as one right-hand side.

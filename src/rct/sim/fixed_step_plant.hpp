@@ -16,6 +16,7 @@ class FixedStepPlant final : public PlantIntegrator {
                  const JointVec& qd0, double t0_s);
   bool advance(const JointVec& tau, double t_next_s) override;
   void set_plant(const ArmDynamics& plant) override;
+  void reset_state(const JointVec& q, const JointVec& qd) override;
 
  private:
   ArmDynamics plant_;

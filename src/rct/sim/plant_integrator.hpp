@@ -67,6 +67,10 @@ class PlantIntegrator {
   /// advance() integrates the new ones; the state is kept.
   virtual void set_plant(const ArmDynamics& plant) = 0;
 
+  /// Puts the plant at (q, qd) at the current time (the arm brought back to the start of a
+  /// repeated task, as iterative learning control assumes); a solver with history restarts there.
+  virtual void reset_state(const JointVec& q, const JointVec& qd) = 0;
+
   const JointVec& q() const { return q_; }
   const JointVec& qd() const { return qd_; }
   double time() const { return t_; }

@@ -29,29 +29,53 @@ struct PidParams {
   double integral_limit_rad_s = 0.1;  ///< anti-windup clamp on each integral [rad s]
 };
 
-/// The Slotine–Li adaptive scheme's gain (schemes/slotine_li.cpp).
+/// The Slotine–Li adaptive scheme's gains (schemes/slotine_li.cpp).
+enum class GammaScaling { kIdentity, kRegressor };
+const char* to_string(GammaScaling g);
+GammaScaling parse_gamma_scaling(const std::string& s);
 struct AdaptiveParams {
-  double gamma = 1e-3;  ///< adaptation gain: Gamma = gamma I over the 42 parameters of the arm
+  double gamma = 1e-3;  ///< adaptation gain
+  /// identity: Gamma = gamma I over the 42 parameters of the arm, whose units span kg to N m;
+  /// regressor: Gamma_ii = gamma g / c_i, c_i the mean square of regressor column i along the
+  /// reference cycle and g their geometric mean (so gamma keeps its interval); unexcited columns
+  /// (c_i below 1e-8 of the largest) are not adapted.
+  GammaScaling gamma_scaling = GammaScaling::kIdentity;
+  /// Composite adaptation (Slotine & Li 1989): the torque prediction error eps = W theta_hat -
+  /// tau, both low-passed at composite_cutoff_hz, joins the update as - rho S W' eps (S: Gamma's
+  /// scaling, so rho's effect does not move with gamma); 0: the 1987 law alone.
+  double composite_weight = 0.0;
+  double composite_cutoff_hz = 20.0;
 };
 
 /// The Lewis–Yesildirek–Liu neural adaptive scheme (schemes/lewis_nn.cpp).
 struct LewisParams {
-  int hidden = 10;          ///< hidden sigmoid neurons
-  double gain = 10.0;       ///< F = G = gain I, the weight-update gains
-  double kappa = 0.01;      ///< e-modification
+  int hidden = 10;       ///< hidden sigmoid neurons
+  double gain = 10.0;    ///< F = gain I, the second layer's update gain
+  double g_ratio = 1.0;  ///< G = g_ratio F, the first layer's (1: their F = G)
+  double kappa = 0.01;   ///< e-modification
+  /// The robustifying term v = -K_Z (|Z_hat|_F + Z_B) r of their Theorem 3.1 (K_Z = 0 leaves it
+  /// out), Z_hat = diag(W_hat, V_hat): K_Z [N m s/rad] and the bound Z_B on the ideal weights.
+  double kz = 0.0;
+  double zb = 0.0;
+  /// Inputs scaled as the paper's networks' (RunConfig::input_scale, input_gain): e and q_d by the
+  /// position scale, edot and qd_d by the velocity scale, qdd_d by the acceleration scale.
+  bool scale_inputs = false;
   double init_scale = 0.1;  ///< first-layer weights drawn uniformly in +-init_scale (seeded)
   unsigned seed = 1;        ///< seed of the first layer's initial weights
 };
 
 /// Iterative learning control (schemes/ilc.cpp).
-enum class IlcType { kP, kPD };
+enum class IlcType { kP, kPD, kModel };
 const char* to_string(IlcType t);
 IlcType parse_ilc_type(const std::string& s);
 struct IlcParams {
-  double gain = 0.1;            ///< learning gain gamma
-  IlcType type = IlcType::kPD;  ///< p: gamma K_P e;  pd: gamma (K_P e + K_D edot)
-  double q_cutoff_hz = 20.0;    ///< zero-phase Q-filter cutoff
-  int lead_samples = 1;         ///< the update uses the error this many samples later
+  double gain = 0.1;  ///< learning gain gamma
+  /// p: gamma K_P e;  pd: gamma (K_P e + K_D edot);  model: gamma (edd + K_D edot + K_P e), the
+  /// nominal closed loop inverted (plant-inversion ILC; the signal v RCT learns from).
+  IlcType type = IlcType::kPD;
+  double q_cutoff_hz = 20.0;  ///< zero-phase Q-filter cutoff
+  bool q_wrap = false;        ///< the Q-filter treats the cycle as periodic (ilc_q_filter.hpp)
+  int lead_samples = 1;       ///< the update uses the error this many samples later
 };
 
 struct RunConfig {
@@ -79,6 +103,10 @@ struct RunConfig {
   double sample_time_s = 1e-3;
   int cycles = 2;         ///< cycles of the circle simulated
   int measure_cycle = 2;  ///< the cycle the measures are taken over (t in ((c-1)P, cP])
+  /// Iterative learning control's setting: at the end of every cycle but the last the arm is put
+  /// back at the start state (q_d(0) + offset, qd_d(0) + offset) and the velocity estimate starts
+  /// afresh. false: the arm runs on (repetitive control), the paper's setting.
+  bool reset_each_cycle = false;
   JointVec q0_offset_rad = JointVec::Zero();     ///< q(0) = q_d(0) + offset
   JointVec qd0_offset_rad_s = JointVec::Zero();  ///< qd(0) = qd_d(0) + offset
   /// The run has diverged when any |q_d - q| exceeds this, or any |qd| exceeds max_speed.

@@ -46,6 +46,14 @@ void SundialsPlant::check(int flag, const char* what) const {
   if (flag < 0) throw std::runtime_error(std::string(solver) + " setup failed in " + what);
 }
 
+void SundialsPlant::write_state(const JointVec& q, const JointVec& qd) {
+  double* yv = N_VGetArrayPointer(y);
+  for (int i = 0; i < kJoints; ++i) {
+    yv[i] = q[i];
+    yv[kJoints + i] = qd[i];
+  }
+}
+
 bool SundialsPlant::read_state(JointVec& q, JointVec& qd) const {
   const double* yv = N_VGetArrayPointer(y);
   for (int i = 0; i < kJoints; ++i) {

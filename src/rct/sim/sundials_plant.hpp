@@ -46,6 +46,7 @@ struct SundialsPlant {
 
   /// Copies y into (q, qd); false when a value is not finite.
   bool read_state(JointVec& q, JointVec& qd) const;
+  void write_state(const JointVec& q, const JointVec& qd);
 };
 
 }  // namespace rct
