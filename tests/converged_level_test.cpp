@@ -168,3 +168,68 @@ set = { "lewis.gain" = 100 }
 
 }  // namespace
 }  // namespace rct
+
+namespace rct {
+namespace {
+
+// An experiment that extends another: its [base] keys lay over the other's one by one, its rows
+// are the other's, its title its own; errors name the file the bad node came from; a cycle and a
+// missing file are refused.
+TEST(ExperimentExtends, LaysItsKeysOverTheOthersDocument) {
+  const test::ScratchDir dir("extends_test");
+  std::ofstream(dir / "parent.toml") << R"(title = "parent"
+[base]
+"sim.cycles" = 3
+"sim.measure_cycle" = 3
+"sensing.velocity" = "exact"
+[tuner]
+global_evals = 7
+local_evals = 2
+[[config]]
+table = 1
+gains = "high"
+scheme = "uncompensated"
+[[config]]
+table = 2
+gains = "low"
+scheme = "uncompensated"
+)";
+  std::ofstream(dir / "child.toml") << R"(extends = "parent.toml"
+title = "child"
+[base]
+"sensing.velocity" = "difference"
+"sensing.encoder_counts" = 250
+[tuner]
+local_evals = 4
+)";
+  const ExperimentPlan p = load_plan(dir / "child.toml", {});
+  EXPECT_EQ(p.title, "child");
+  ASSERT_EQ(p.configs.size(), 2u);
+  for (const TableConfig& c : p.configs) {
+    EXPECT_EQ(c.config.cycles, 3);
+    EXPECT_EQ(c.config.sensing.velocity, VelocityEstimate::kDifference);
+    EXPECT_EQ(c.config.sensing.encoder_counts[0], 250.0);
+  }
+  EXPECT_EQ(p.tuner.global_evals, 7);
+  EXPECT_EQ(p.tuner.local_evals, 4);
+  const ExperimentPlan parent = load_plan(dir / "parent.toml", {});
+  EXPECT_EQ(parent.configs[0].config.sensing.velocity, VelocityEstimate::kExact);
+
+  const auto refused = [&](const std::string& text, const std::string& message) {
+    std::ofstream(dir / "bad.toml") << text;
+    try {
+      load_plan(dir / "bad.toml", {});
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  };
+  refused("extends = 3\n", "bad.toml:1: extends: expected a file name");
+  refused("extends = \"absent.toml\"\n", "cannot read experiment file");
+  refused("extends = \"bad.toml\"\n", "extends: more than 8 files deep");
+  std::ofstream(dir / "broken.toml") << "[[config]]\ntable = 1\ngains = \"high\"\nscheme = \"D\"\n";
+  refused("extends = \"broken.toml\"\n", "broken.toml:4: config.scheme: unknown scheme 'D'");
+}
+
+}  // namespace
+}  // namespace rct

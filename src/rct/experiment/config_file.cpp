@@ -18,8 +18,9 @@ std::optional<std::string> toml_scalar_text(const toml::node& n) {
 
 namespace {
 
+// A node read from another file (an experiment's `extends`) names that file.
 std::string where(const std::string& origin, const toml::source_region& r) {
-  return origin + ":" + std::to_string(r.begin.line);
+  return (r.path && !r.path->empty() ? *r.path : origin) + ":" + std::to_string(r.begin.line);
 }
 
 std::string scalar_text(const toml::node& n, const std::string& key, const std::string& at) {

@@ -67,12 +67,44 @@ std::map<std::string, PaperValues> read_paper_values(const std::filesystem::path
   return m;
 }
 
-ExperimentPlan load_plan(const std::filesystem::path& file,
-                         const std::vector<Assignment>& overrides) {
+namespace {
+
+// An experiment file as one document: with `extends = "other.toml"` (relative to the file), the
+// other file's document with this one's keys laid over it: the keys of its [base], [tuner],
+// [titles] and [converged] tables one by one, any other key (the [[config]] list among them)
+// whole. Nodes keep the file they came from, so errors name it.
+toml::table experiment_document(const std::filesystem::path& file, int depth = 0) {
   const std::string name = file.string();
   const auto text = read_text_file(file);
   if (!text) throw ConfigError("cannot read experiment file " + name);
-  const toml::table doc = parse_toml(*text, name);
+  toml::table doc = parse_toml(*text, name);
+  const toml::node* extends = doc.get("extends");
+  if (!extends) return doc;
+  const auto parent = extends->value<std::string>();
+  if (!parent) throw ConfigError(line_of(name, *extends) + ": extends: expected a file name");
+  if (depth >= 8)
+    throw ConfigError(line_of(name, *extends) + ": extends: more than 8 files deep (a cycle?)");
+  toml::table merged = experiment_document(file.parent_path() / *parent, depth + 1);
+  for (const auto& [k, node] : doc) {
+    const std::string key(k.str());
+    if (key == "extends") continue;
+    toml::table* into = merged.get_as<toml::table>(key);
+    if (into && node.is_table() &&
+        (key == "base" || key == "tuner" || key == "titles" || key == "converged")) {
+      for (const auto& [k2, v2] : *node.as_table()) into->insert_or_assign(k2, v2);
+    } else {
+      merged.insert_or_assign(k, node);
+    }
+  }
+  return merged;
+}
+
+}  // namespace
+
+ExperimentPlan load_plan(const std::filesystem::path& file,
+                         const std::vector<Assignment>& overrides) {
+  const std::string name = file.string();
+  const toml::table doc = experiment_document(file);
   for (const auto& [k, node] : doc) {
     static const std::set<std::string> known = {"paper_values",    "base",        "tuner",
                                                 "config",          "title",       "titles",
@@ -87,7 +119,11 @@ ExperimentPlan load_plan(const std::filesystem::path& file,
   if (const auto* pv = doc.get("paper_values")) {
     const auto s = pv->value<std::string>();
     if (!s) throw ConfigError(line_of(name, *pv) + ": paper_values: expected a file name");
-    plan.paper_values = (file.parent_path() / *s).lexically_normal();
+    // Relative to the file that names it (the extended one, if it comes from there).
+    const auto& from = pv->source().path;
+    const std::filesystem::path dir =
+        from && !from->empty() ? std::filesystem::path(*from).parent_path() : file.parent_path();
+    plan.paper_values = (dir / *s).lexically_normal();
     paper = read_paper_values(plan.paper_values);
   }
 
