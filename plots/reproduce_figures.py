@@ -8,13 +8,15 @@ reads results/timeseries/*.csv and results/table*.csv, writes results/figures/*.
   fig4_joint_errors_high.png, fig6_joint_errors_low.png   joint errors: Scheme A vs feedforward
   ep_ours_vs_paper.png                               E_p per configuration, ours vs the paper (log)
   ep_per_scheme.png                                  the same without paper values (any experiment)
-  error_vs_cycle.png                                 E_p of every cycle, for tables of > 2 cycles
+  error_vs_cycle.png                                 E_p and E_v of every cycle, for tables of > 2 cycles
 
 Exit status 3 when matplotlib is missing (rct reports it as a warning), 1 on other errors.
 """
 
 import csv
+import math
 import os
+import statistics
 import sys
 
 from plotlib import PNG_META, pyplot, run
@@ -166,29 +168,42 @@ def ep_chart(directory, out, with_paper):
 
 
 def cycle_figure(directory, out):
-    rows = read_rows(os.path.join(directory, "cycles.csv"))
-    curves = {}
+    """E_p and E_v of every cycle; with seed_cycles.csv the median over seeds and their range."""
+    seeded = os.path.exists(os.path.join(directory, "seed_cycles.csv"))
+    rows = read_rows(os.path.join(directory, "seed_cycles.csv" if seeded else "cycles.csv"))
+    curves = {}  # (table, gains) -> label -> cycle -> measure -> [values over seeds]
     for r in rows:
         label = r["scheme"] + ("/" + r["signal"] if r["signal"] else "")
-        curves.setdefault((int(r["table"]), r["gains"]), {}).setdefault(label, []).append(
-            (int(r["cycle"]), float(r["Ep"])))
-    panels = sorted(k for k, v in curves.items() if max(c for l in v.values() for c, _ in l) > 2)
+        cycle = curves.setdefault((int(r["table"]), r["gains"]), {}).setdefault(label, {})
+        for m in ("Ep", "Ev"):
+            cycle.setdefault(int(r["cycle"]), {}).setdefault(m, []).append(float(r[m]))
+    panels = sorted(k for k, v in curves.items() if max(c for l in v.values() for c in l) > 2)
     if not panels:
         return None
-    fig, axes = plt.subplots(1, len(panels), figsize=(6 * len(panels), 4.8), squeeze=False)
-    for ax, key in zip(axes[0], panels):
-        for label, points in sorted(curves[key].items()):
-            points.sort()
-            ax.plot([c for c, _ in points], [e for _, e in points], marker="o", ms=3, label=label)
-        ax.set_yscale("log")
-        ax.set_xlabel("cycle")
-        ax.set_ylabel("E_p of the cycle [rad]")
-        ax.set_title("Table %d (%s gains)" % key)
-        ax.grid(True, alpha=0.3)
+    fig, axes = plt.subplots(2, len(panels), figsize=(6 * len(panels), 8.6), squeeze=False)
+    for col, key in enumerate(panels):
+        for row, (m, unit) in enumerate((("Ep", "rad"), ("Ev", "rad/s"))):
+            ax = axes[row][col]
+            for label, cycles in sorted(curves[key].items()):
+                xs = sorted(c for c in cycles if all(math.isfinite(v) for v in cycles[c][m]))
+                if not xs:
+                    continue
+                mid = [statistics.median(cycles[c][m]) for c in xs]
+                line, = ax.plot(xs, mid, marker="o", ms=2.5, label=label)
+                if seeded and max(len(cycles[c][m]) for c in xs) > 1:
+                    ax.fill_between(xs, [min(cycles[c][m]) for c in xs],
+                                    [max(cycles[c][m]) for c in xs],
+                                    color=line.get_color(), alpha=0.18, lw=0)
+            ax.set_yscale("log")
+            ax.set_xlabel("cycle")
+            ax.set_ylabel("%s of the cycle [%s]" % ("E_p" if m == "Ep" else "E_v", unit))
+            ax.set_title("Table %d (%s gains)" % key)
+            ax.grid(True, alpha=0.3)
     handles, labels = axes[0][0].get_legend_handles_labels()
     fig.legend(handles, labels, loc="center right", fontsize=8)
-    fig.suptitle("Learning curves: E_p per cycle, learning gain tuned on the last cycle")
-    fig.tight_layout(rect=(0, 0, 0.86, 0.94))
+    fig.suptitle("Learning curves: E_p and E_v per cycle, learning gain tuned on the last cycle" +
+                 (" (median over seeds, band: their range)" if seeded else ""))
+    fig.tight_layout(rect=(0, 0, 0.86, 0.95))
     fig.savefig(out, dpi=110, metadata=PNG_META)
     plt.close(fig)
     return out

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Checks that the committed results are what this code produces; CI runs it after the tests.
 #   scripts/check-committed-results.sh [BUILD_DIR [PART...]]   (default build/release, every part)
-# PART: default calibrated sensing baselines studies sweeps calibration (the headings below).
+# PART: default calibrated sensing baselines baselines-sensing studies sweeps calibration (the
+# headings below).
 # Each result is regenerated into a temporary folder and compared with the committed one by
 # scripts/check-results.py (CSV cells equal after parsing; run.json's wall time and commit masked).
 #
@@ -12,10 +13,12 @@
 #   results/sensing/          (2.3 min) the same experiment at claim_seeds = 1: every table,
 #                             tables.md, cycles.csv, paper_eta.csv and the time series; the
 #                             ten-seed claim_seeds.csv and claims.md, and run.json, are not rerun
-#   results/baselines/        (9 min) four rows of Table 1 (uncompensated, A, pid, slotine_li)
-#                             in table1.csv and tuned_gains.csv; the other rows and Tables 2-4,
-#                             and tables.md, cycles.csv and run.json, which hold them all, are
-#                             not rerun
+#   results/baselines/        (30 min) four rows of Table 1 (uncompensated, A at its own seed,
+#                             pid, slotine_li) in table1.csv and tuned_gains.csv; the other rows,
+#                             seeds and tables, and tables.md, cycles.csv, converged.csv,
+#                             seed_cycles.csv, claim_seeds.csv and run.json, which hold them all,
+#                             are not rerun
+#   results/baselines-sensing/  the same four rows under experiments/baselines-sensing.toml
 #   results/studies/          (13 min) every 25th run of each study (at least one) rerun, the rest
 #                             taken from the committed CSV: the sweep must accept those rows as its
 #                             own (same ids, same columns) and the rerun rows must come out as
@@ -33,7 +36,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build/release}
 (($#)) && shift
-all_parts=(default calibrated sensing baselines studies sweeps calibration)
+all_parts=(default calibrated sensing baselines baselines-sensing studies sweeps calibration)
 parts=("${@:-${all_parts[@]}}")
 for part in "${parts[@]}"; do
   [[ " ${all_parts[*]} " == *" $part "* ]] ||
@@ -67,7 +70,8 @@ experiment_copy() { # experiment_copy FILE OUT SED-EXPRESSION
 part_default() {
   timed reproduce reproduce experiments/paper.toml "$tmp/default"
   compare results "$tmp/default" --not-regenerated readings.md --not-regenerated tuner-comparison.csv \
-    --other baselines --other calibrated --other calibration --other sensing --other studies \
+    --other baselines --other baselines-sensing --other calibrated --other calibration \
+    --other sensing --other studies \
     --other sweeps
 }
 part_calibrated() {
@@ -88,11 +92,11 @@ part_sensing() {
     --not-regenerated claims.md --not-regenerated run.json
 }
 
-# Baselines: four rows of Table 1 (uncompensated, RCT A, pid, Slotine-Li: a network row, the
-# guard's E_v bound and its margin at work), against the same rows of the committed files.
-part_baselines() {
-  python3 - experiments/baselines.toml "$tmp/baselines.toml" results/baselines \
-    "$tmp/baselines-committed" <<'PY'
+# Baselines: four rows of Table 1 (uncompensated, RCT A, pid, Slotine-Li: a network row at its
+# seeds, the guard's E_v bound and its margin at work), against the same rows of the committed
+# files. The sensing variant extends the same four-row file.
+baselines_four_rows() { # baselines_four_rows COMMITTED_DIR COMMITTED_COPY
+  python3 - experiments/baselines.toml "$tmp/baselines.toml" "$1" "$2" <<'PY'
 import csv, io, os, re, sys
 keep = {"uncompensated", "A", "pid", "slotine_li"}
 text = open(sys.argv[1]).read()
@@ -103,6 +107,10 @@ def field(block, key):
 rows = [b for b in blocks if field(b, "table") == "1" and field(b, "scheme") in keep]
 assert len(rows) == len(keep) and not re.search(r"(?m)^paper_values", head), \
     "baselines.toml changed shape: update scripts/check-committed-results.sh"
+# One seed: a row's own seed runs as it does among five (the other seeds feed only files that
+# hold every row, which are not compared).
+head, n = re.subn(r"(?m)^claim_seeds = \d+$", "claim_seeds = 1", head)
+assert n == 1, "baselines.toml: no claim_seeds line to set to 1"
 open(sys.argv[2], "w").write(head + "".join("[[config]]\n" + b for b in rows))
 os.makedirs(sys.argv[4])
 for name in ("table1.csv", "tuned_gains.csv"):
@@ -113,9 +121,26 @@ for name in ("table1.csv", "tuned_gains.csv"):
         [table[0]] + [r for r in table[1:] if r[0] == "1" and r[col] in keep])
     open(os.path.join(sys.argv[4], name), "w").write(out.getvalue())
 PY
+}
+baselines_generated_in_part() { # what the four rows cannot regenerate
+  (cd "$1" && rm -f tables.md cycles.csv converged.csv run.json)
+}
+part_baselines() {
+  baselines_four_rows results/baselines "$tmp/baselines-committed"
   timed reproduce-baselines-table-1-four-rows reproduce "$tmp/baselines.toml" "$tmp/baselines"
-  (cd "$tmp/baselines" && rm -f tables.md cycles.csv run.json)
+  baselines_generated_in_part "$tmp/baselines"
   compare "$tmp/baselines-committed" "$tmp/baselines"
+}
+part_baselines-sensing() {
+  baselines_four_rows results/baselines-sensing "$tmp/baselines-sensing-committed"
+  sed "s#^extends = \"baselines.toml\"#extends = \"$tmp/baselines.toml\"#" \
+    experiments/baselines-sensing.toml >"$tmp/baselines-sensing.toml"
+  grep -q "^extends = \"$tmp/baselines.toml\"" "$tmp/baselines-sensing.toml" ||
+    { echo "experiments/baselines-sensing.toml: no extends line to redirect"; failed=1; return; }
+  timed reproduce-baselines-sensing-table-1-four-rows reproduce "$tmp/baselines-sensing.toml" \
+    "$tmp/baselines-sensing"
+  baselines_generated_in_part "$tmp/baselines-sensing"
+  compare "$tmp/baselines-sensing-committed" "$tmp/baselines-sensing"
 }
 
 # A sweep resumed from its committed merged CSV with every 25th run dropped reruns those runs.

@@ -4,6 +4,7 @@
 // the arm reset between cycles.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "rct/experiment/parameters.hpp"
@@ -24,33 +25,36 @@ RunConfig config(const std::string& scheme) {
   return c;
 }
 
-// Three samples of Lewis' network at one state, with V starting at 0 (init_scale 0). By hand:
-// sample 1: z = 0, sigma = 1/2 (slope 1/4) on every hidden unit, W = 0 so f_hat = 0, Z_hat = 0
-// and the robustifying term is K_Z Z_B r; then W1 = gain a r' (a = (1/2, ..., 1/2, 1), gain = T F)
-// and V1 = 0 (b = slope * W r = 0). Sample 2: f_hat = W1' sigma = gain (h/4 + 1) r, |Z_hat|_F =
-// |W1|_F = gain |a| |r| with |a|^2 = h/4 + 1; then W2 = W1 (1 - gain kappa |r|) + gain a r' and
-// V2 = gain_v x b' with b = slope W1 r = gain |r|^2 / 8 on every unit (gain_v = G T = g_ratio
-// gain). Sample 3: z = V2' x = gain_v (x'x) b, the same on every unit, and f_hat = W2' sigma(z).
+// Lewis' network at one constant state, V starting at 0 (init_scale 0), by symmetry: every hidden
+// unit sees the same input, so the layers stay W = (c r' on every hidden row; d r' on the bias
+// row) and V = beta x 1' for three scalars that start at 0. Per sample, with gain = T F and gain_v
+// = g_ratio gain: z = beta |x|^2, sigma = 1/(1 + e^-z), slope = sigma (1 - sigma);
+//   f_hat = (h c sigma + d) r,  |Z_hat|_F^2 = (h c^2 + d^2) |r|^2 + h beta^2 |x|^2,
+//   phi_tau = f_hat + K_Z (|Z_hat|_F + Z_B) r;
+// then (their law, e-modification kappa) c <- c (1 - gain kappa |r|) + gain (sigma - slope z),
+// d <- d (1 - gain kappa |r|) + gain, beta <- beta (1 - gain_v kappa |r|) + gain_v slope c |r|^2.
+// A scalar recursion written from the law, not the matrix code; from sample 3 on the first layer
+// has moved, and from sample 4 on its e-modification shrink (gain_v) counts too.
 struct LewisByHand {
   int h = 6;
   double T = 1e-3, F = 50.0, g_ratio = 1.0, kappa = 0.01, kz = 0.0, zb = 0.0;
   JointVec r;
   Eigen::VectorXd x;  // the network's input as it sees it (scaled or not)
 
-  JointVec sample(int n) const {
-    const double gain = T * F, gain_v = gain * g_ratio, rn = r.norm();
-    const double a_norm = std::sqrt(h / 4.0 + 1.0);
-    if (n == 1) return kz * zb * r;
-    if (n == 2) return gain * (h / 4.0 + 1.0) * r + kz * (gain * a_norm * rn + zb) * r;
-    // Sample 3. W2 rows: hidden units c r' with c = gain/2 (2 - gain kappa |r|); bias row d r'.
-    const double shrink = 1.0 - gain * kappa * rn;
-    const double c = 0.5 * gain * shrink + 0.5 * gain, d = gain * shrink + gain;
-    const double b = gain * rn * rn / 8.0;
-    const double z = gain_v * x.squaredNorm() * b;
-    const double sigma = 1.0 / (1.0 + std::exp(-z));
-    const double w_norm2 = h * c * c * rn * rn + d * d * rn * rn;
-    const double v_norm2 = std::pow(gain_v * b, 2) * x.squaredNorm() * h;
-    return (h * c * sigma + d) * r + kz * (std::sqrt(w_norm2 + v_norm2) + zb) * r;
+  std::vector<JointVec> samples(int n) const {
+    const double gain = T * F, gain_v = gain * g_ratio, rn = r.norm(), xx = x.squaredNorm();
+    double c = 0, d = 0, beta = 0;
+    std::vector<JointVec> out;
+    for (int k = 0; k < n; ++k) {
+      const double z = beta * xx, sigma = 1.0 / (1.0 + std::exp(-z)), slope = sigma * (1 - sigma);
+      const double z_norm = std::sqrt((h * c * c + d * d) * rn * rn + h * beta * beta * xx);
+      out.push_back((h * c * sigma + d) * r + kz * (z_norm + zb) * r);
+      const double b = slope * c * rn * rn;
+      c = c * (1 - gain * kappa * rn) + gain * (sigma - slope * z);
+      d = d * (1 - gain * kappa * rn) + gain;
+      beta = beta * (1 - gain_v * kappa * rn) + gain_v * b;
+    }
+    return out;
   }
 };
 
@@ -66,11 +70,12 @@ void expect_lewis_by_hand(RunConfig cfg, const LewisByHand& want, const JointRef
   validate(cfg);
   const auto comp = schemes().make("lewis_nn")->make_compensator(cfg, run_controller(cfg));
   const JointVec q = JointVec::Zero(), qd = JointVec::Zero();
-  for (int n = 1; n <= 3; ++n) {
+  const std::vector<JointVec> by_hand = want.samples(8);
+  for (int n = 0; n < 8; ++n) {
     Compensation c;
-    comp->compensate(SampleView{n - 1, (n - 1) * want.T, want.T, ref, q, qd, err, cfg.gains}, c);
-    const JointVec w = want.sample(n);
-    EXPECT_LT((c.phi_tau - w).cwiseAbs().maxCoeff(), 1e-12 * (1.0 + w.norm()))
+    comp->compensate(SampleView{n, n * want.T, want.T, ref, q, qd, err, cfg.gains}, c);
+    const JointVec& w = by_hand[std::size_t(n)];
+    EXPECT_LT((c.phi_tau - w).cwiseAbs().maxCoeff(), 1e-11 * (1.0 + w.norm()))
         << "sample " << n << ": got " << c.phi_tau.transpose() << ", want " << w.transpose();
   }
 }
@@ -109,8 +114,8 @@ TEST(LewisNnForms, TheRobustifyingTermAtAStateWithNonzeroR) {
   want.r = st.r(cfg.gains);
   ASSERT_GT(want.r.norm(), 0.1);
   want.x = st.x({1.0, 1.0, 1.0});
-  // The term is not small beside the network's own output at sample 2.
-  EXPECT_GT(want.kz * want.zb, 0.5 * want.T * want.F * (want.h / 4.0 + 1.0));
+  // The term is not small beside the network's own output at the second sample.
+  EXPECT_GT(want.kz * want.zb * want.r.norm(), 0.5 * want.samples(2)[1].norm());
   expect_lewis_by_hand(cfg, want, st.ref, st.err);
 }
 
@@ -119,7 +124,7 @@ TEST(LewisNnForms, SeparateFAndGAndScaledInputs) {
   cfg.lewis.scale_inputs = true;
   const LewisState st;
   LewisByHand want;
-  want.g_ratio = 40.0;  // the first layer learns 40 times faster: z of sample 3 is 40 times larger
+  want.g_ratio = 40.0;  // the first layer learns 40 times faster, and leaks 40 times faster
   want.kz = 0.5;
   want.zb = 1.0;
   want.r = st.r(cfg.gains);
@@ -256,6 +261,60 @@ TEST(SlotineLiForms, TheCompositeUpdateOverTwoSamplesByHand) {
   EXPECT_LT((probe.estimate() - theta_b).cwiseAbs().maxCoeff(), 1e-12 * theta_b.norm());
   // The prediction term is not negligible beside the tracking term in this sample's step.
   EXPECT_GT((rho * (w.transpose() * eps)).norm(), 0.01 * gamma * (y1.transpose() * s1).norm());
+}
+
+// The composite law's prediction error is the torque model's error, measured independently of the
+// estimate's use: with the nominal model exact (masses, inertias, friction) and gamma = 0, so that
+// theta_hat stays the plant's parameters, eps = W_f theta_hat - tau_f stays at the discretisation
+// level along a closed-loop run (the filters, the midpoint state and the measured acceleration at
+// work: 5e-6 N m without friction); with the 20% mass error it is of the order of the torque
+// error (tens of N m).
+class KeepsPredictionError final : public Compensator {
+ public:
+  explicit KeepsPredictionError(const ComputedTorque& ct)
+      : inner_(ct, 0.0, ArmParameters::Ones(), 1e-30, 1.0 - std::exp(-2.0 * M_PI * 20.0 * 1e-3)) {}
+  void learn(const SampleView&) override {}
+  void compensate(const SampleView& v, Compensation& c) override {
+    inner_.compensate(v, c);
+    if (v.k >= 2) largest = std::max(largest, inner_.prediction_error().norm());
+  }
+  static inline double largest = 0;
+
+ private:
+  SlotineLiAdaptation inner_;
+};
+struct ProbeComposite : NonNetworkScheme {
+  std::unique_ptr<Compensator> make_compensator(const RunConfig&,
+                                                const ComputedTorque& ct) const override {
+    return std::make_unique<KeepsPredictionError>(ct);
+  }
+};
+RCT_REGISTER_SCHEME(ProbeComposite, "test-composite-probe", "test: composite prediction error");
+
+TEST(SlotineLiForms, ThePredictionErrorIsTheTorqueModelsError) {
+  RunConfig exact = config("test-composite-probe");
+  exact.cycles = exact.measure_cycle = 1;
+  exact.model_error.mass_scale = {1.0, 1.0, 1.0};
+  exact.model_error.inertia_scale = {1.0, 1.0, 1.0};
+  exact.model_error.friction_modelled = true;
+  exact.plant_friction = false;
+  KeepsPredictionError::largest = 0;
+  ASSERT_FALSE(run_closed_loop(exact).diverged);
+  const double exact_eps = KeepsPredictionError::largest;
+  // With the (modelled) friction, a velocity reversal within one sample is where the midpoint
+  // state's smoothed Coulomb torque differs from the interval's mean: 0.13 N m at most.
+  exact.plant_friction = true;
+  KeepsPredictionError::largest = 0;
+  ASSERT_FALSE(run_closed_loop(exact).diverged);
+  EXPECT_LT(KeepsPredictionError::largest, 0.2);
+  RunConfig wrong = exact;
+  wrong.model_error.mass_scale = {0.8, 0.8, 0.8};
+  wrong.model_error.inertia_scale = {0.8, 0.8, 0.8};
+  wrong.model_error.friction_modelled = false;
+  KeepsPredictionError::largest = 0;
+  ASSERT_FALSE(run_closed_loop(wrong).diverged);
+  EXPECT_LT(exact_eps, 1e-4);
+  EXPECT_GT(KeepsPredictionError::largest, 1.0);
 }
 
 // The model-based ILC: cycle 2's phi_a at sample i is gamma (edd + K_D edot + K_P e) of sample

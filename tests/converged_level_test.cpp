@@ -229,6 +229,19 @@ local_evals = 4
   refused("extends = \"bad.toml\"\n", "extends: more than 8 files deep");
   std::ofstream(dir / "broken.toml") << "[[config]]\ntable = 1\ngains = \"high\"\nscheme = \"D\"\n";
   refused("extends = \"broken.toml\"\n", "broken.toml:4: config.scheme: unknown scheme 'D'");
+  // A bad key of the extending file's own [base] names it, at its line.
+  refused("extends = \"parent.toml\"\n[base]\n\"sim.cycles\" = \"two\"\n",
+          "bad.toml:3: sim.cycles: 'two' is not a whole number");
+  // Three files: an error in the middle one names the middle one.
+  std::ofstream(dir / "middle.toml") << "extends = \"parent.toml\"\n[tuner]\nlocal_evals = -3\n";
+  refused("extends = \"middle.toml\"\n", "middle.toml:3: tuner.local_evals");
+  std::ofstream(dir / "middle.toml") << "extends = \"parent.toml\"\n[base]\n\"sim.cycles\" = 5\n";
+  std::ofstream(dir / "top.toml")
+      << "extends = \"middle.toml\"\n[base]\n\"sim.measure_cycle\" = 5\n";
+  const ExperimentPlan top = load_plan(dir / "top.toml", {});
+  EXPECT_EQ(top.configs[0].config.cycles, 5);
+  EXPECT_EQ(top.configs[0].config.measure_cycle, 5);
+  EXPECT_EQ(top.tuner.global_evals, 7);
 }
 
 }  // namespace

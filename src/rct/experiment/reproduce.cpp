@@ -72,7 +72,8 @@ namespace {
 // An experiment file as one document: with `extends = "other.toml"` (relative to the file), the
 // other file's document with this one's keys laid over it: the keys of its [base], [tuner],
 // [titles] and [converged] tables one by one, any other key (the [[config]] list among them)
-// whole. Nodes keep the file they came from, so errors name it.
+// whole (a nested table such as [tuner.bounds] too). Nodes keep the file they came from, so
+// errors name it: they are moved, never copied (a copy of a toml++ node loses its source).
 toml::table experiment_document(const std::filesystem::path& file, int depth = 0) {
   const std::string name = file.string();
   const auto text = read_text_file(file);
@@ -85,15 +86,15 @@ toml::table experiment_document(const std::filesystem::path& file, int depth = 0
   if (depth >= 8)
     throw ConfigError(line_of(name, *extends) + ": extends: more than 8 files deep (a cycle?)");
   toml::table merged = experiment_document(file.parent_path() / *parent, depth + 1);
-  for (const auto& [k, node] : doc) {
+  for (auto&& [k, node] : doc) {
     const std::string key(k.str());
     if (key == "extends") continue;
     toml::table* into = merged.get_as<toml::table>(key);
     if (into && node.is_table() &&
         (key == "base" || key == "tuner" || key == "titles" || key == "converged")) {
-      for (const auto& [k2, v2] : *node.as_table()) into->insert_or_assign(k2, v2);
+      for (auto&& [k2, v2] : *node.as_table()) into->insert_or_assign(k2, std::move(v2));
     } else {
-      merged.insert_or_assign(k, node);
+      merged.insert_or_assign(k, std::move(node));
     }
   }
   return merged;
@@ -166,8 +167,8 @@ ExperimentPlan load_plan(const std::filesystem::path& file,
         throw ConfigError(here + ": unknown key (cycles, reference)");
       }
     }
-    if (plan.converged_cycles == 0)
-      throw ConfigError(line_of(name, *c) + ": converged: needs cycles");
+    if (plan.converged_cycles == 0 || plan.converged_reference.empty())
+      throw ConfigError(line_of(name, *c) + ": converged: needs cycles and reference");
   }
   if (const auto* t = doc.get("title")) {
     const auto s = t->value<std::string>();
@@ -267,7 +268,7 @@ ExperimentPlan load_plan(const std::filesystem::path& file,
       tc.paper = it->second;
     plan.configs.push_back(tc);
   }
-  if (!plan.converged_reference.empty() &&
+  if (plan.converged_cycles > 0 &&
       std::none_of(plan.configs.begin(), plan.configs.end(),
                    [&](const TableConfig& c) { return c.scheme == plan.converged_reference; }))
     throw ConfigError(name + ": converged.reference: no [[config]] has scheme '" +
@@ -375,7 +376,10 @@ void cycle_measures(const RunConfig& cfg, const RunResult& r, std::vector<double
   ep.clear();
   ev.clear();
   for (std::size_t k = 0; k < r.cycle_position.size(); ++k) {
-    const bool empty = r.diverged || r.cycle_position[k].count() == 0;
+    // A diverged run's last cycle with samples is cut short: not a cycle's measure either.
+    const bool cut =
+        r.diverged && (k + 1 == r.cycle_position.size() || r.cycle_position[k + 1].count() == 0);
+    const bool empty = cut || r.cycle_position[k].count() == 0;
     ep.push_back(empty ? std::nan("") : r.cycle_position[k].reading(cfg.reading));
     ev.push_back(empty ? std::nan("") : r.cycle_velocity[k].reading(cfg.reading));
   }
@@ -614,8 +618,8 @@ std::string level_cell(const ConvergedLevel& l) {
   return short_number(l.level) + " [" + short_number(l.lo) + ", " + short_number(l.hi) + "]";
 }
 
-std::string verdict_cell(const Verdict& v) {
-  if (v.verdict == "diverged") return "—";
+std::string verdict_cell(const Verdict& v, const ConvergedLevel& row) {
+  if (v.verdict == "diverged") return row.diverged > 0 ? "—" : "reference diverged";
   const std::string ratio = short_number(v.ratio, 2) + "×";
   return v.verdict == "tie" ? "tie (" + ratio + ")" : "**" + v.verdict + "** (" + ratio + ")";
 }
@@ -653,9 +657,9 @@ std::string converged_md(const ExperimentPlan& plan, const std::vector<ConfigOut
     }
     const ConvergedRow& ref = rows[r.reference];
     const bool self = &r == &ref;
-    s << (self ? "reference" : verdict_cell(compare_levels(r.ep, ref.ep))) << " | "
+    s << (self ? "reference" : verdict_cell(compare_levels(r.ep, ref.ep), r.ep)) << " | "
       << level_cell(r.ev) << " | "
-      << (self ? "reference" : verdict_cell(compare_levels(r.ev, ref.ev))) << " |\n";
+      << (self ? "reference" : verdict_cell(compare_levels(r.ev, ref.ev), r.ev)) << " |\n";
   }
   return s.str();
 }

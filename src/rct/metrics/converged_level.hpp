@@ -23,8 +23,8 @@ ConvergedLevel converged_level(const std::vector<std::vector<double>>& per_seed,
 
 /// A row against a reference row: "ahead" when the row's whole spread lies below the reference's
 /// (row.hi < ref.lo: every cycle of every seed better), "behind" when above, "tie" when the
-/// spreads overlap, "diverged" when either diverged. ratio = row.level / ref.level (< 1: the
-/// row's level is lower).
+/// spreads overlap, "diverged" when either diverged (the caller tells which). ratio = row.level /
+/// ref.level (< 1: the row's level is lower).
 struct Verdict {
   std::string verdict;
   double ratio;

@@ -9,9 +9,11 @@
 // around it with `ilc.q_wrap`, ilc_q_filter.hpp). The model-based type is plant-inversion ILC
 // (Bristow et al., section "Plant inversion methods"): under computed torque with a perfect model
 // the error obeys edd + K_D edot + K_P e = -phi_a + d, d the model error in acceleration terms, so
-// L = edd + K_D edot + K_P e at gamma = 1 cancels last cycle's d in one step (the nominal closed
-// loop inverted; the same signal v that RCT trains on). edd is the backward difference of the
-// measured velocity, the mean over the interval the last compensation acted on. With
+// in continuous time L = edd + K_D edot + K_P e at gamma = 1 would cancel last cycle's d in one
+// step (the nominal closed loop inverted; the same signal v that RCT trains on). Sampled, edd is
+// the backward difference of the measured velocity, the mean over the interval the last
+// compensation acted on, paired with e and edot at its end: a residual of order K_D T per cycle,
+// and with the model error (D^-1 Dhat != I) the contraction is 1 - gamma D^-1 Dhat, not 0. With
 // computed torque the loop from phi_a to K_D edot + K_P e is P(s) = (K_D s + K_P) /
 // (s^2 + K_D s + K_P), whose real part is positive at every frequency when K_D^2 > K_P (both gain
 // sets of the paper): the update contracts for a small enough gamma (`ilc.gain`, tuned). Storage:

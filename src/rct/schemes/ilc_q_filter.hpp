@@ -16,8 +16,9 @@ namespace rct {
 inline void zero_phase_lowpass(Eigen::MatrixXd& x, double a, bool wrap) {
   const Eigen::Index n = x.cols();
   if (n == 0) return;
-  // After a whole pass from y = 0, y = S; the periodic start y0 solves y0 = (1-a)^n y0 + S.
-  const double carry = 1.0 / (1.0 - std::pow(1.0 - a, double(n)));
+  // After a whole pass from y = 0, y = S; the periodic start y0 solves y0 = (1-a)^n y0 + S
+  // (1 - (1-a)^n by expm1: exact where a n is small, never 0 where a underflows).
+  const double carry = -1.0 / std::expm1(double(n) * std::log1p(-a));
   for (Eigen::Index j = 0; j < x.rows(); ++j) {
     double y = x(j, 0);
     if (wrap) {

@@ -24,9 +24,11 @@
 //    rho lambda_max(S W_f' W_f) < 2 whatever gamma is).
 //    Here W is the regressor at the midpoint state of the last sample interval and its measured
 //    mean acceleration (the backward difference of qd), tau the torque this law held over that
-//    interval, both through the same first-order low-pass (their filtered form, which avoids
-//    differentiating noise). With a servo that delays or saturates the torque the commanded torque
-//    is not the applied one; the ideal loop applies it exactly.
+//    interval, both through the same first-order low-pass. Their own filtered form avoids the
+//    acceleration altogether (integrating D qd by parts); this one differentiates the measured
+//    velocity, which is fine on the ideal loop and noise under a differenced, quantised one (so
+//    experiments/baselines-sensing.toml turns it off). With a servo that delays or saturates the
+//    torque the commanded torque is not the applied one; the ideal loop applies it exactly.
 #include "rct/schemes/slotine_li.hpp"
 
 #include <cmath>
@@ -64,6 +66,10 @@ ArmParameters regressor_normalised_gamma(const ArmRegressor& regressor, const Ci
       log_sum += std::log(c[i]);
       ++excited;
     }
+  if (excited == 0)
+    throw std::invalid_argument(
+        "adaptive.gamma_scaling = regressor: the reference excites no "
+        "regressor column");
   const double g = std::exp(log_sum / excited);
   ArmParameters out = ArmParameters::Zero();
   for (int i = 0; i < kArmParameters; ++i)
