@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "bad_parameters.hpp"
 #include "rct/experiment/parameters.hpp"
 #include "rct/robot/arm_regressor.hpp"
 #include "rct/robot/dynamics.hpp"
@@ -449,31 +450,19 @@ TEST(BaselineForms, EachLearnsAndIsDeterministic) {
 }
 
 TEST(BaselineForms, BadValuesAreOneLineErrorsNamingTheKey) {
-  for (const auto& [key, value] :
-       std::vector<std::pair<std::string, std::string>>{{"lewis.kz", "-1"},
-                                                        {"lewis.kz", "nan"},
-                                                        {"lewis.zb", "-0.5"},
-                                                        {"lewis.g_ratio", "-1"},
-                                                        {"lewis.g_ratio", "inf"},
-                                                        {"lewis.scale_inputs", "yes"},
-                                                        {"adaptive.gamma_scaling", "unit"},
-                                                        {"adaptive.composite_weight", "-1"},
-                                                        {"adaptive.composite_cutoff_hz", "0"},
-                                                        {"adaptive.composite_cutoff_hz", "nan"},
-                                                        {"ilc.type", "inverse"},
-                                                        {"ilc.q_wrap", "2"},
-                                                        {"sim.reset_each_cycle", "sometimes"}}) {
-    RunConfig c;
-    try {
-      set_parameter(c, key, value);
-      validate(c);
-      ADD_FAILURE() << key << "=" << value << " accepted";
-    } catch (const std::exception& e) {
-      const std::string what = e.what();
-      EXPECT_NE(what.find(key), std::string::npos) << what;
-      EXPECT_EQ(what.find('\n'), std::string::npos) << what;
-    }
-  }
+  test::expect_refused_naming_the_key({{"lewis.kz", "-1"},
+                                       {"lewis.kz", "nan"},
+                                       {"lewis.zb", "-0.5"},
+                                       {"lewis.g_ratio", "-1"},
+                                       {"lewis.g_ratio", "inf"},
+                                       {"lewis.scale_inputs", "yes"},
+                                       {"adaptive.gamma_scaling", "unit"},
+                                       {"adaptive.composite_weight", "-1"},
+                                       {"adaptive.composite_cutoff_hz", "0"},
+                                       {"adaptive.composite_cutoff_hz", "nan"},
+                                       {"ilc.type", "inverse"},
+                                       {"ilc.q_wrap", "2"},
+                                       {"sim.reset_each_cycle", "sometimes"}});
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // sample computed by hand or by an independent model, learning in the loop, determinism, bad gains.
 #include <gtest/gtest.h>
 
+#include "bad_parameters.hpp"
 #include "rct/experiment/parameters.hpp"
 #include "rct/robot/arm_regressor.hpp"
 #include "rct/robot/dynamics.hpp"
@@ -236,33 +237,21 @@ TEST(Baselines, EachLearnsAndIsDeterministic) {
 }
 
 TEST(Baselines, BadGainsAreOneLineErrorsNamingTheKey) {
-  for (const auto& [key, value] :
-       std::vector<std::pair<std::string, std::string>>{{"pid.ki", "-1"},
-                                                        {"pid.ki", "nan"},
-                                                        {"pid.integral_limit_rad_s", "0"},
-                                                        {"adaptive.gamma", "-1"},
-                                                        {"adaptive.gamma", "nan"},
-                                                        {"lewis.gain", "-2"},
-                                                        {"lewis.gain", "nan"},
-                                                        {"lewis.kappa", "-0.1"},
-                                                        {"lewis.hidden", "0"},
-                                                        {"lewis.init_scale", "-1"},
-                                                        {"ilc.gain", "-0.5"},
-                                                        {"ilc.gain", "nan"},
-                                                        {"ilc.q_cutoff_hz", "0"},
-                                                        {"ilc.lead_samples", "0"},
-                                                        {"ilc.type", "q"}}) {
-    RunConfig c;
-    try {
-      set_parameter(c, key, value);
-      validate(c);
-      ADD_FAILURE() << key << "=" << value << " accepted";
-    } catch (const std::exception& e) {
-      const std::string what = e.what();
-      EXPECT_NE(what.find(key), std::string::npos) << what;
-      EXPECT_EQ(what.find('\n'), std::string::npos) << what;
-    }
-  }
+  test::expect_refused_naming_the_key({{"pid.ki", "-1"},
+                                       {"pid.ki", "nan"},
+                                       {"pid.integral_limit_rad_s", "0"},
+                                       {"adaptive.gamma", "-1"},
+                                       {"adaptive.gamma", "nan"},
+                                       {"lewis.gain", "-2"},
+                                       {"lewis.gain", "nan"},
+                                       {"lewis.kappa", "-0.1"},
+                                       {"lewis.hidden", "0"},
+                                       {"lewis.init_scale", "-1"},
+                                       {"ilc.gain", "-0.5"},
+                                       {"ilc.gain", "nan"},
+                                       {"ilc.q_cutoff_hz", "0"},
+                                       {"ilc.lead_samples", "0"},
+                                       {"ilc.type", "q"}});
 }
 
 }  // namespace

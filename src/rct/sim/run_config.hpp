@@ -105,7 +105,10 @@ struct RunConfig {
   int measure_cycle = 2;  ///< the cycle the measures are taken over (t in ((c-1)P, cP])
   /// Iterative learning control's setting: at the end of every cycle but the last the arm is put
   /// back at the start state (q_d(0) + offset, qd_d(0) + offset) and the velocity estimate starts
-  /// afresh. false: the arm runs on (repetitive control), the paper's setting.
+  /// afresh. false: the arm runs on (repetitive control), the paper's setting. What the servo and
+  /// the learning laws hold carries over: torques still queued by servo.delay_samples are applied
+  /// after the reset, and a law that reads the last sample interval (Slotine–Li's composite term)
+  /// sees one that straddles it.
   bool reset_each_cycle = false;
   JointVec q0_offset_rad = JointVec::Zero();     ///< q(0) = q_d(0) + offset
   JointVec qd0_offset_rad_s = JointVec::Zero();  ///< qd(0) = qd_d(0) + offset
