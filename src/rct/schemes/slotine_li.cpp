@@ -84,7 +84,8 @@ SlotineLiAdaptation::SlotineLiAdaptation(const ComputedTorque& controller, doubl
       gamma_(gamma),
       gamma_scale_(ArmParameters::Ones()),
       rho_(0.0),
-      a_(1.0) {}
+      a_(1.0),
+      plain_(rho_ == 0 && (gamma_scale_.array() == 1.0).all()) {}
 
 SlotineLiAdaptation::SlotineLiAdaptation(const ComputedTorque& controller, double gamma,
                                          const ArmParameters& scale, double composite_weight,
@@ -95,7 +96,8 @@ SlotineLiAdaptation::SlotineLiAdaptation(const ComputedTorque& controller, doubl
       gamma_(gamma),
       gamma_scale_(scale),
       rho_(composite_weight),
-      a_(composite_a) {}
+      a_(composite_a),
+      plain_(rho_ == 0 && (gamma_scale_.array() == 1.0).all()) {}
 
 void SlotineLiAdaptation::compensate(const SampleView& v, Compensation& c) {
   const JointVec lambda = v.gains.kp.cwiseQuotient(v.gains.kd);
@@ -103,7 +105,7 @@ void SlotineLiAdaptation::compensate(const SampleView& v, Compensation& c) {
   const JointVec qdd_r = v.ref.qdd + lambda.cwiseProduct(v.err.ed);
   const JointVec s = v.err.ed + lambda.cwiseProduct(v.err.e);
   regressor_.evaluate(v.q, v.qd, qd_r, qdd_r, y_);
-  if (rho_ == 0 && (gamma_scale_.array() == 1.0).all()) {
+  if (plain_) {
     theta_.noalias() += (v.T * gamma_) * (y_.transpose() * s);  // the 1987 law, Gamma = gamma I
   } else {
     step_.noalias() = (v.T * gamma_) * (y_.transpose() * s);

@@ -44,6 +44,7 @@ class SlotineLiAdaptation final : public Compensator {
   double gamma_;
   ArmParameters gamma_scale_;  // Gamma = gamma_ diag(gamma_scale_)
   double rho_, a_;
+  bool plain_;  // Gamma = gamma I and no composite term: the 1987 law, computed as such
   ArmRegressorMatrix y_, w_, w_f_;
   ArmParameters step_;
   JointVec tau_prev_, tau_f_, q_prev_, qd_prev_, eps_ = JointVec::Zero();

@@ -121,13 +121,10 @@ RunResult run_closed_loop(const RunConfig& cfg, SampleObserver* observer) {
 
     // A reset: this sample closed the cycle (measured and learnt from as it was); the next one
     // starts from the start state, controlled from a fresh measurement of it.
-    JointVec q_c = q, qd_c = qd;
     if (cfg.reset_each_cycle && k > 0 && k < n_total && k % n_cycle == 0) {
       plant.reset_state(ref0.q + cfg.q0_offset_rad, ref0.qd + cfg.qd0_offset_rad_s);
-      q_c = plant.q();
-      qd_c = plant.qd();
       sensor.restart();
-      sensor.measure(q_c, qd_c, q_m, qd_m);
+      sensor.measure(plant.q(), plant.qd(), q_m, qd_m);
       err = TrackingError{ref.q - q_m, ref.qd - qd_m, JointVec::Zero()};
     }
 
