@@ -8,10 +8,10 @@
 #include <cmath>
 
 #include "bad_parameters.hpp"
+#include "rct/control/compensator.hpp"
 #include "rct/experiment/parameters.hpp"
 #include "rct/robot/arm_regressor.hpp"
 #include "rct/robot/dynamics.hpp"
-#include "rct/schemes/compensator.hpp"
 #include "rct/schemes/ilc_q_filter.hpp"
 #include "rct/schemes/scheme.hpp"
 #include "rct/schemes/slotine_li.hpp"

@@ -2,7 +2,7 @@
 // file and one line, and the loop drives it as it drives the paper's network schemes — learn()
 // from the second sample on, with the measured error of that sample, compensate() every sample
 // that computes a torque, and its compensation enters the control law.
-#include "rct/schemes/compensator.hpp"
+#include "rct/control/compensator.hpp"
 
 #include <gtest/gtest.h>
 

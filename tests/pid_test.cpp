@@ -2,8 +2,8 @@
 // computation, its effect in the loop, and its keys' bad values.
 #include <gtest/gtest.h>
 
+#include "rct/control/compensator.hpp"
 #include "rct/experiment/parameters.hpp"
-#include "rct/schemes/compensator.hpp"
 #include "rct/schemes/scheme.hpp"
 #include "rct/sim/closed_loop.hpp"
 

@@ -4,7 +4,7 @@
 
 #include "rct/robot/arm_dynamics.hpp"
 #include "rct/robot/puma560.hpp"
-#include "rct/task/circle_task.hpp"
+#include "rct/task/reference.hpp"
 
 namespace rct {
 

@@ -22,7 +22,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "rct/schemes/compensator.hpp"
+#include "rct/control/compensator.hpp"
 #include "rct/schemes/ilc_q_filter.hpp"
 #include "rct/schemes/scheme.hpp"
 #include "rct/sim/run_config.hpp"

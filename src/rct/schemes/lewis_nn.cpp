@@ -20,7 +20,7 @@
 #include <cstdint>
 #include <random>
 
-#include "rct/schemes/compensator.hpp"
+#include "rct/control/compensator.hpp"
 #include "rct/schemes/scheme.hpp"
 #include "rct/sim/run_config.hpp"
 

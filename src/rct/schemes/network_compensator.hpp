@@ -5,9 +5,10 @@
 #include <array>
 #include <memory>
 
+#include "rct/control/compensator.hpp"
 #include "rct/nn/mlp.hpp"
-#include "rct/schemes/compensator.hpp"
 #include "rct/schemes/scheme.hpp"
+#include "rct/signals/training_signal.hpp"
 
 namespace rct {
 

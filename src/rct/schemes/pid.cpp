@@ -6,7 +6,7 @@
 // signal: K_I (`pid.ki`) is its gain, z_max (`pid.integral_limit_rad_s`) the clamp.
 #include <algorithm>
 
-#include "rct/schemes/compensator.hpp"
+#include "rct/control/compensator.hpp"
 #include "rct/schemes/scheme.hpp"
 #include "rct/sim/run_config.hpp"
 

@@ -2,9 +2,9 @@
 // that tests can read its parameter estimate and its gains.
 #pragma once
 
+#include "rct/control/compensator.hpp"
 #include "rct/control/computed_torque.hpp"
 #include "rct/robot/arm_regressor.hpp"
-#include "rct/schemes/compensator.hpp"
 #include "rct/task/circle_task.hpp"
 
 namespace rct {

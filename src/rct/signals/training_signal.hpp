@@ -3,15 +3,10 @@
 #pragma once
 
 #include "rct/control/computed_torque.hpp"
+#include "rct/control/tracking_error.hpp"
 #include "rct/registry.hpp"
 
 namespace rct {
-
-/// Tracking errors at one sample: eps = q_d - q, its rate, and its acceleration with the plant's
-/// acceleration taken by the backward difference (qd(t) - qd(t - T)) / T (eq. 19).
-struct TrackingError {
-  JointVec e, ed, edd;
-};
 
 class TrainingSignal {
  public:

@@ -5,8 +5,8 @@
 #include <limits>
 #include <sstream>
 
+#include "rct/control/compensator.hpp"
 #include "rct/robot/kinematics.hpp"
-#include "rct/schemes/compensator.hpp"
 #include "rct/servo/actuator.hpp"
 #include "rct/servo/sensor.hpp"
 #include "rct/signals/training_signal.hpp"

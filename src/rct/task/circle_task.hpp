@@ -4,6 +4,7 @@
 #include <string>
 
 #include "rct/robot/puma560.hpp"
+#include "rct/task/reference.hpp"
 
 namespace rct {
 
@@ -30,16 +31,6 @@ struct CircleParams {
   double period_s = 4.0;
   double start_phase_deg = 0.0;
   IkBranch branch{};
-};
-
-/// Desired joint trajectory at one instant.
-struct JointReference {
-  JointVec q, qd, qdd;
-};
-
-/// Desired Cartesian trajectory at one instant.
-struct CartesianReference {
-  Vec3 x, xd, xdd;
 };
 
 /// The circle as a joint-space reference for a PUMA-geometry chain: q_d by analytic IK,

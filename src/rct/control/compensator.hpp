@@ -1,6 +1,6 @@
 // The per-run contract of every compensator: what it sees at each controller sample, how it
-// learns, and what it returns to the computed-torque law. A registered Scheme (scheme.hpp) makes
-// one per run (Scheme::make_compensator); the simulation loop sees only this interface, so a
+// learns, and what it returns to the computed-torque law. A registered Scheme (schemes/scheme.hpp)
+// makes one per run (Scheme::make_compensator); the simulation loop sees only this interface, so a
 // compensator without a network (integral action, adaptive laws, iterative learning) fits the
 // same loop as the paper's network schemes.
 #pragma once
@@ -8,8 +8,8 @@
 #include <Eigen/Dense>
 
 #include "rct/control/computed_torque.hpp"
-#include "rct/signals/training_signal.hpp"
-#include "rct/task/circle_task.hpp"
+#include "rct/control/tracking_error.hpp"
+#include "rct/task/reference.hpp"
 
 namespace rct {
 
@@ -26,11 +26,18 @@ struct SampleView {
   const Gains& gains;
 };
 
+/// The loop calls, at every sample k: learn(view) (from k = 1 on), then compensate(view) (up to
+/// the last sample but one), with the same view. Where a law updates is its own choice, and both
+/// are used:
+///  - learn: a law that learns from the error its previous output produced, at that output's
+///    activations (the paper's networks, ILC's stored trial);
+///  - compensate: a law whose update is part of this sample's output (integral action, Slotine–Li
+///    and Lewis' continuous-time adaptive laws, integrated over the sample), so its first update
+///    uses the k = 0 error; learn() is then empty.
 class Compensator {
  public:
   virtual ~Compensator() = default;
-  /// Learns from the error that the previous sample's compensation produced (called from k = 1
-  /// on, before compensate()).
+  /// Learns from what the previous sample's compensation produced.
   virtual void learn(const SampleView& s) = 0;
   /// The compensation applied over this sample (only the fields the compensator uses).
   virtual void compensate(const SampleView& s, Compensation& c) = 0;
