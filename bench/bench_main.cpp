@@ -9,7 +9,8 @@
 #include <filesystem>
 #include <memory>
 
-#include "rct/experiment/parameters.hpp"
+#include "rct/config/assembly.hpp"
+#include "rct/config/parameters.hpp"
 #include "rct/experiment/reproduce.hpp"
 #include "rct/experiment/tuning.hpp"
 #include "rct/robot/arm_regressor.hpp"
@@ -17,7 +18,6 @@
 #include "rct/robot/dynamics.hpp"
 #include "rct/robot/puma560.hpp"
 #include "rct/signals/training_signal.hpp"
-#include "rct/sim/closed_loop.hpp"
 #include "rct/sim/cvode_plant.hpp"
 
 #ifndef RCT_SOURCE_DIR

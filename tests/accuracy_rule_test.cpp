@@ -11,8 +11,8 @@
 #include <utility>
 #include <vector>
 
-#include "rct/experiment/parameters.hpp"
-#include "rct/sim/closed_loop.hpp"
+#include "rct/config/assembly.hpp"
+#include "rct/config/parameters.hpp"
 
 namespace rct {
 namespace {

@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "rct/experiment/parameters.hpp"
+#include "rct/config/parameters.hpp"
 
 namespace rct::test {
 

@@ -8,14 +8,16 @@
 #include <cmath>
 
 #include "bad_parameters.hpp"
+#include "rct/config/assembly.hpp"
+#include "rct/config/parameters.hpp"
 #include "rct/control/compensator.hpp"
-#include "rct/experiment/parameters.hpp"
 #include "rct/robot/arm_regressor.hpp"
 #include "rct/robot/dynamics.hpp"
+#include "rct/schemes/ilc.hpp"
 #include "rct/schemes/ilc_q_filter.hpp"
+#include "rct/schemes/lewis_nn.hpp"
 #include "rct/schemes/scheme.hpp"
 #include "rct/schemes/slotine_li.hpp"
-#include "rct/sim/closed_loop.hpp"
 
 namespace rct {
 namespace {
@@ -61,15 +63,15 @@ struct LewisByHand {
 
 void expect_lewis_by_hand(RunConfig cfg, const LewisByHand& want, const JointReference& ref,
                           const TrackingError& err) {
-  cfg.lewis.init_scale = 0.0;
-  cfg.lewis.hidden = want.h;
-  cfg.lewis.gain = want.F;
-  cfg.lewis.g_ratio = want.g_ratio;
-  cfg.lewis.kappa = want.kappa;
-  cfg.lewis.kz = want.kz;
-  cfg.lewis.zb = want.zb;
+  cfg.block<LewisParams>().init_scale = 0.0;
+  cfg.block<LewisParams>().hidden = want.h;
+  cfg.block<LewisParams>().gain = want.F;
+  cfg.block<LewisParams>().g_ratio = want.g_ratio;
+  cfg.block<LewisParams>().kappa = want.kappa;
+  cfg.block<LewisParams>().kz = want.kz;
+  cfg.block<LewisParams>().zb = want.zb;
   validate(cfg);
-  const auto comp = schemes().make("lewis_nn")->make_compensator(cfg, run_controller(cfg));
+  const auto comp = make_compensator(*schemes().make("lewis_nn"), cfg, run_controller(cfg));
   const JointVec q = JointVec::Zero(), qd = JointVec::Zero();
   const std::vector<JointVec> by_hand = want.samples(8);
   for (int n = 0; n < 8; ++n) {
@@ -122,7 +124,7 @@ TEST(LewisNnForms, TheRobustifyingTermAtAStateWithNonzeroR) {
 
 TEST(LewisNnForms, SeparateFAndGAndScaledInputs) {
   RunConfig cfg = config("lewis_nn");
-  cfg.lewis.scale_inputs = true;
+  cfg.block<LewisParams>().scale_inputs = true;
   const LewisState st;
   LewisByHand want;
   want.g_ratio = 40.0;  // the first layer learns 40 times faster, and leaks 40 times faster
@@ -285,9 +287,8 @@ class KeepsPredictionError final : public Compensator {
   SlotineLiAdaptation inner_;
 };
 struct ProbeComposite : NonNetworkScheme {
-  std::unique_ptr<Compensator> make_compensator(const RunConfig&,
-                                                const ComputedTorque& ct) const override {
-    return std::make_unique<KeepsPredictionError>(ct);
+  std::unique_ptr<Compensator> make_compensator(const SchemeContext& ctx) const override {
+    return std::make_unique<KeepsPredictionError>(ctx.controller);
   }
 };
 RCT_REGISTER_SCHEME(ProbeComposite, "test-composite-probe", "test: composite prediction error");
@@ -323,10 +324,10 @@ TEST(SlotineLiForms, ThePredictionErrorIsTheTorqueModelsError) {
 TEST(IlcForms, TheModelBasedUpdateAddsTheGainTimesTheLeadingV) {
   RunConfig cfg = config("ilc");
   cfg.task.period_s = 0.01;  // ten samples per cycle
-  cfg.ilc.gain = 0.7;
-  cfg.ilc.type = IlcType::kModel;
-  cfg.ilc.q_cutoff_hz = 1e9;
-  const auto comp = schemes().make("ilc")->make_compensator(cfg, run_controller(cfg));
+  cfg.block<IlcParams>().gain = 0.7;
+  cfg.block<IlcParams>().type = IlcType::kModel;
+  cfg.block<IlcParams>().q_cutoff_hz = 1e9;
+  const auto comp = make_compensator(*schemes().make("ilc"), cfg, run_controller(cfg));
   const JointReference ref{};
   const JointVec z = JointVec::Zero();
   const auto e_of = [](long k) { return JointVec(0.001 * k, -0.002, 0.0005 * k * k); };
@@ -402,9 +403,9 @@ TEST(ResetEachCycle, EveryCycleStartsAtTheStartState) {
   RunConfig ilc = config("ilc");
   ilc.cycles = ilc.measure_cycle = 4;
   ilc.reset_each_cycle = true;
-  ilc.ilc.gain = 0.5;
-  ilc.ilc.type = IlcType::kModel;
-  ilc.ilc.q_wrap = true;
+  ilc.block<IlcParams>().gain = 0.5;
+  ilc.block<IlcParams>().type = IlcType::kModel;
+  ilc.block<IlcParams>().q_wrap = true;
   const RunResult r = run_closed_loop(ilc);
   ASSERT_FALSE(r.diverged) << r.message;
   for (std::size_t k = 1; k < 4; ++k)

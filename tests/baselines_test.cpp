@@ -3,13 +3,15 @@
 #include <gtest/gtest.h>
 
 #include "bad_parameters.hpp"
+#include "rct/config/assembly.hpp"
+#include "rct/config/parameters.hpp"
 #include "rct/control/compensator.hpp"
-#include "rct/experiment/parameters.hpp"
 #include "rct/robot/arm_regressor.hpp"
 #include "rct/robot/dynamics.hpp"
+#include "rct/schemes/ilc.hpp"
+#include "rct/schemes/lewis_nn.hpp"
 #include "rct/schemes/scheme.hpp"
 #include "rct/schemes/slotine_li.hpp"
-#include "rct/sim/closed_loop.hpp"
 
 namespace rct {
 namespace {
@@ -25,9 +27,9 @@ RunConfig config(const std::string& scheme) {
 // computed-torque law's.
 TEST(SlotineLi, ItsLawAtASampleIsTheNominalInverseDynamicsAtTheReferenceAcceleration) {
   RunConfig cfg = config("slotine_li");
-  cfg.adaptive.gamma = 0.0;
+  cfg.block<AdaptiveParams>().gamma = 0.0;
   const ComputedTorque ct = run_controller(cfg);
-  const auto comp = schemes().make("slotine_li")->make_compensator(cfg, ct);
+  const auto comp = make_compensator(*schemes().make("slotine_li"), cfg, ct);
   const JointVec lambda = cfg.gains.kp.cwiseQuotient(cfg.gains.kd);
   JointReference ref;
   ref.q = JointVec(0.3, -0.8, 1.2);
@@ -52,9 +54,9 @@ TEST(SlotineLi, ItsLawAtASampleIsTheNominalInverseDynamicsAtTheReferenceAccelera
 // plus Dhat K_D s; and the update theta_hat += T gamma Y' s by hand between the two samples.
 TEST(SlotineLi, ItsLawAndUpdateAtAStateWithSlidingError) {
   RunConfig cfg = config("slotine_li");
-  cfg.adaptive.gamma = 50.0;
+  cfg.block<AdaptiveParams>().gamma = 50.0;
   const ComputedTorque ct = run_controller(cfg);
-  const auto probe = std::make_unique<SlotineLiAdaptation>(ct, cfg.adaptive.gamma);
+  const auto probe = std::make_unique<SlotineLiAdaptation>(ct, cfg.block<AdaptiveParams>().gamma);
   const JointVec lambda = cfg.gains.kp.cwiseQuotient(cfg.gains.kd);
   JointReference ref;
   ref.q = JointVec(0.3, -0.8, 1.2);
@@ -83,11 +85,12 @@ TEST(SlotineLi, ItsLawAndUpdateAtAStateWithSlidingError) {
   ASSERT_LT((y * theta0 - y_theta0).cwiseAbs().maxCoeff(), 1e-9 * y_theta0.norm());
 
   // Sample 1: the estimate moves by T gamma Y' s first, and the torque uses the moved estimate.
-  const ArmParameters theta1 = theta0 + T * cfg.adaptive.gamma * y.transpose() * s;
+  const ArmParameters theta1 = theta0 + T * cfg.block<AdaptiveParams>().gamma * y.transpose() * s;
   Compensation c;
   probe->compensate(SampleView{0, 0.0, T, ref, q, qd, err, cfg.gains}, c);
   EXPECT_LT((probe->estimate() - theta1).cwiseAbs().maxCoeff(), 1e-12 * theta1.norm());
-  const JointVec want1 = y_theta0 + T * cfg.adaptive.gamma * y * (y.transpose() * s) + d * kd_s;
+  const JointVec want1 =
+      y_theta0 + T * cfg.block<AdaptiveParams>().gamma * y * (y.transpose() * s) + d * kd_s;
   const JointVec got1 = c.phi_tau + ct.torque(q, qd, ref, Compensation{});
   EXPECT_LT((got1 - want1).cwiseAbs().maxCoeff(), 1e-9 * want1.norm())
       << "got " << got1.transpose() << ", want " << want1.transpose();
@@ -96,7 +99,7 @@ TEST(SlotineLi, ItsLawAndUpdateAtAStateWithSlidingError) {
 
   // Sample 2, same state: a second step of the same size.
   probe->compensate(SampleView{1, T, T, ref, q, qd, err, cfg.gains}, c);
-  const ArmParameters theta2 = theta1 + T * cfg.adaptive.gamma * y.transpose() * s;
+  const ArmParameters theta2 = theta1 + T * cfg.block<AdaptiveParams>().gamma * y.transpose() * s;
   EXPECT_LT((probe->estimate() - theta2).cwiseAbs().maxCoeff(), 1e-12 * theta2.norm());
   const JointVec want2 = y * theta2 + d * kd_s;
   EXPECT_LT((c.phi_tau + ct.torque(q, qd, ref, Compensation{}) - want2).cwiseAbs().maxCoeff(),
@@ -121,16 +124,16 @@ class KeepsEstimate final : public Compensator {
 };
 
 struct ProbeSlotineLi : NonNetworkScheme {
-  std::unique_ptr<Compensator> make_compensator(const RunConfig& cfg,
-                                                const ComputedTorque& ct) const override {
-    return std::make_unique<KeepsEstimate>(ct, cfg.adaptive.gamma);
+  std::unique_ptr<Compensator> make_compensator(const SchemeContext& ctx) const override {
+    return std::make_unique<KeepsEstimate>(ctx.controller,
+                                           ctx.parameters.get<AdaptiveParams>().gamma);
   }
 };
 RCT_REGISTER_SCHEME(ProbeSlotineLi, "test-slotine-probe", "test: Slotine-Li, estimate readable");
 
 TEST(SlotineLi, ItsEstimateMovesTowardThePlantsParameters) {
   RunConfig cfg = config("test-slotine-probe");
-  cfg.adaptive.gamma = 100.0;
+  cfg.block<AdaptiveParams>().gamma = 100.0;
   cfg.cycles = 3;
   cfg.measure_cycle = 3;
   const RunResult r = run_closed_loop(cfg);
@@ -146,10 +149,10 @@ TEST(SlotineLi, ItsEstimateMovesTowardThePlantsParameters) {
 // the second sample's output is W' sigma = T F r1 (hidden/4 + 1) and V stays 0 for one sample.
 TEST(LewisNn, ItsFirstTwoSamplesByHand) {
   RunConfig cfg = config("lewis_nn");
-  cfg.lewis.init_scale = 0.0;
-  cfg.lewis.gain = 50.0;
-  cfg.lewis.hidden = 6;
-  const auto comp = schemes().make("lewis_nn")->make_compensator(cfg, run_controller(cfg));
+  cfg.block<LewisParams>().init_scale = 0.0;
+  cfg.block<LewisParams>().gain = 50.0;
+  cfg.block<LewisParams>().hidden = 6;
+  const auto comp = make_compensator(*schemes().make("lewis_nn"), cfg, run_controller(cfg));
   const JointReference ref{};
   const JointVec q = JointVec::Zero(), qd = JointVec::Zero();
   const TrackingError err{JointVec(0.01, -0.02, 0.03), JointVec(0.1, 0.2, -0.1), JointVec::Zero()};
@@ -159,7 +162,7 @@ TEST(LewisNn, ItsFirstTwoSamplesByHand) {
   comp->compensate(SampleView{0, 0.0, T, ref, q, qd, err, cfg.gains}, c);
   EXPECT_EQ(c.phi_tau, JointVec::Zero());
   comp->compensate(SampleView{1, T, T, ref, q, qd, err, cfg.gains}, c);
-  const JointVec want = T * cfg.lewis.gain * (6 / 4.0 + 1.0) * r1;
+  const JointVec want = T * cfg.block<LewisParams>().gain * (6 / 4.0 + 1.0) * r1;
   EXPECT_LT((c.phi_tau - want).cwiseAbs().maxCoeff(), 1e-14);
 }
 
@@ -169,9 +172,9 @@ TEST(LewisNn, ItsFirstTwoSamplesByHand) {
 TEST(Ilc, TheNextCycleAddsTheGainTimesTheLeadingError) {
   RunConfig cfg = config("ilc");
   cfg.task.period_s = 0.01;  // ten samples per cycle
-  cfg.ilc.gain = 0.5;
-  cfg.ilc.q_cutoff_hz = 1e9;
-  const auto comp = schemes().make("ilc")->make_compensator(cfg, run_controller(cfg));
+  cfg.block<IlcParams>().gain = 0.5;
+  cfg.block<IlcParams>().q_cutoff_hz = 1e9;
+  const auto comp = make_compensator(*schemes().make("ilc"), cfg, run_controller(cfg));
   const JointReference ref{};
   const JointVec z = JointVec::Zero();
   const auto e_of = [](long k) { return JointVec(0.001 * k, -0.002, 0.0005 * k * k); };
@@ -199,7 +202,7 @@ TEST(Ilc, TheNextCycleAddsTheGainTimesTheLeadingError) {
 
 TEST(Ilc, ItsErrorFallsCycleToCycleOnTheCircle) {
   RunConfig cfg = config("ilc");
-  cfg.ilc.gain = 0.3;
+  cfg.block<IlcParams>().gain = 0.3;
   cfg.cycles = 6;
   cfg.measure_cycle = 6;
   const RunResult r = run_closed_loop(cfg);

@@ -1,12 +1,11 @@
 // The sampled closed loop against closed-form responses, a tighter integration, an independent
 // RK4 loop, and the paper's qualitative gain effect.
-#include "rct/sim/closed_loop.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
 
+#include "rct/config/assembly.hpp"
 #include "rct/robot/dynamics.hpp"
 #include "test_util.hpp"
 

@@ -8,8 +8,8 @@
 
 #include <vector>
 
+#include "rct/config/assembly.hpp"
 #include "rct/schemes/network_compensator.hpp"
-#include "rct/sim/closed_loop.hpp"
 
 namespace rct {
 namespace {
@@ -29,8 +29,7 @@ struct Probe final : Compensator {
 };
 
 struct ProbeScheme : NonNetworkScheme {
-  std::unique_ptr<Compensator> make_compensator(const RunConfig&,
-                                                const ComputedTorque&) const override {
+  std::unique_ptr<Compensator> make_compensator(const SchemeContext&) const override {
     return std::make_unique<Probe>();
   }
 };
@@ -77,12 +76,12 @@ TEST(Compensator, TheLoopDrivesARegisteredCompensatorWithoutANetwork) {
 TEST(Compensator, ANetworkSchemeMakesANetworkCompensatorAndRecordsItsOutputs) {
   const RunConfig c = short_run("B");
   const std::unique_ptr<Scheme> b = schemes().make("B");
-  const std::unique_ptr<Compensator> comp = b->make_compensator(c, run_controller(c));
+  const std::unique_ptr<Compensator> comp = make_compensator(*b, c, run_controller(c));
   ASSERT_NE(dynamic_cast<NetworkCompensator*>(comp.get()), nullptr);
   ASSERT_NE(comp->recorded(), nullptr);
   EXPECT_EQ(comp->recorded()->size(), b->output_count());
   const std::unique_ptr<Compensator> none =
-      schemes().make("uncompensated")->make_compensator(c, run_controller(c));
+      make_compensator(*schemes().make("uncompensated"), c, run_controller(c));
   EXPECT_EQ(none->recorded(), nullptr);
 }
 

@@ -8,12 +8,13 @@
 #include <cmath>
 #include <fstream>
 
+#include "rct/config/assembly.hpp"
 #include "rct/experiment/reproduce.hpp"
 #include "rct/experiment/tuning.hpp"
 #include "rct/io/atomic_file.hpp"
 #include "rct/io/csv_text.hpp"
 #include "rct/io/number_text.hpp"
-#include "rct/sim/closed_loop.hpp"
+#include "rct/schemes/lewis_nn.hpp"
 #include "test_util.hpp"
 
 namespace rct {
@@ -116,7 +117,7 @@ set = { "lewis.gain" = 100 }
 
   // lewis_nn at seed offset 1 is the plain run at lewis.seed + 1.
   RunConfig lewis = plan.configs[2].config;
-  lewis.lewis.seed += 1;
+  lewis.block<LewisParams>().seed += 1;
   const RunResult r = run_closed_loop(lewis);
   for (std::size_t k = 0; k < 4; ++k) {
     EXPECT_EQ(out[2].seed_cycle_ep[1][k], r.cycle_position[k].reading(lewis.reading));

@@ -6,8 +6,8 @@
 
 #include <cmath>
 
-#include "rct/experiment/parameters.hpp"
-#include "rct/sim/closed_loop.hpp"
+#include "rct/config/assembly.hpp"
+#include "rct/config/parameters.hpp"
 #include "rct/sim/cvode_plant.hpp"
 
 namespace rct {

@@ -1,11 +1,13 @@
 // The PID computed-torque scheme (schemes/pid.cpp): its integral and anti-windup against hand
 // computation, its effect in the loop, and its keys' bad values.
+#include "rct/schemes/pid.hpp"
+
 #include <gtest/gtest.h>
 
+#include "rct/config/assembly.hpp"
+#include "rct/config/parameters.hpp"
 #include "rct/control/compensator.hpp"
-#include "rct/experiment/parameters.hpp"
 #include "rct/schemes/scheme.hpp"
-#include "rct/sim/closed_loop.hpp"
 
 namespace rct {
 namespace {
@@ -13,11 +15,11 @@ namespace {
 TEST(Pid, IntegratesTheErrorAndClampsIt) {
   RunConfig cfg;
   cfg.scheme = "pid";
-  cfg.pid.ki = JointVec(100.0, 200.0, 300.0);
-  cfg.pid.integral_limit_rad_s = 2e-3;
+  cfg.block<PidParams>().ki = JointVec(100.0, 200.0, 300.0);
+  cfg.block<PidParams>().integral_limit_rad_s = 2e-3;
   const auto scheme = schemes().make("pid");
   EXPECT_EQ(scheme->output_count(), 0);
-  const auto comp = scheme->make_compensator(cfg, run_controller(cfg));
+  const auto comp = make_compensator(*scheme, cfg, run_controller(cfg));
   const JointReference ref{};
   const JointVec q = JointVec::Zero(), qd = JointVec::Zero();
   const TrackingError err{JointVec(0.5, -1.0, 0.25), JointVec::Zero(), JointVec::Zero()};
@@ -45,8 +47,9 @@ TEST(Pid, IntegralActionCutsTheUncompensatedError) {
   unc.scheme = "uncompensated";
   RunConfig pid = unc;
   pid.scheme = "pid";
-  pid.pid.ki = JointVec::Constant(1e4);  // below K_D K_P = 31250: stable at the high gains
-  pid.pid.integral_limit_rad_s = 1.0;
+  pid.block<PidParams>().ki =
+      JointVec::Constant(1e4);  // below K_D K_P = 31250: stable at the high gains
+  pid.block<PidParams>().integral_limit_rad_s = 1.0;
   const RunResult a = run_closed_loop(unc), b = run_closed_loop(pid);
   ASSERT_FALSE(b.diverged) << b.message;
   EXPECT_LT(b.metrics.position.sum_squared(), 0.1 * a.metrics.position.sum_squared());

@@ -4,11 +4,11 @@
 
 #include <random>
 
+#include "rct/config/assembly.hpp"
 #include "rct/experiment/run_output.hpp"
 #include "rct/robot/dynamics.hpp"
 #include "rct/schemes/scheme.hpp"
 #include "rct/signals/training_signal.hpp"
-#include "rct/sim/closed_loop.hpp"
 
 namespace rct {
 namespace {

@@ -7,10 +7,10 @@
 #include <numbers>
 #include <vector>
 
-#include "rct/experiment/parameters.hpp"
+#include "rct/config/assembly.hpp"
+#include "rct/config/parameters.hpp"
 #include "rct/servo/actuator.hpp"
 #include "rct/servo/sensor.hpp"
-#include "rct/sim/closed_loop.hpp"
 #include "test_util.hpp"
 
 namespace rct {

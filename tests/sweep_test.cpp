@@ -7,7 +7,7 @@
 #include <map>
 #include <set>
 
-#include "rct/experiment/parameters.hpp"
+#include "rct/config/parameters.hpp"
 #include "rct/sweep/sweep_plan.hpp"
 #include "rct/sweep/sweep_runner.hpp"
 #include "rct/sweep/sweep_store.hpp"

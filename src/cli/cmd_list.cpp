@@ -5,8 +5,8 @@
 #include <optional>
 
 #include "cli/commands.hpp"
+#include "rct/config/parameters.hpp"
 #include "rct/experiment/config_file.hpp"
-#include "rct/experiment/parameters.hpp"
 #include "rct/io/csv_text.hpp"
 #include "rct/schemes/scheme.hpp"
 #include "rct/signals/training_signal.hpp"

@@ -5,6 +5,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/run_options.hpp"
+#include "rct/config/assembly.hpp"
 #include "rct/experiment/run_output.hpp"
 #include "rct/experiment/tuning.hpp"
 #include "rct/io/atomic_file.hpp"

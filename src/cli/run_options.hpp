@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "rct/sim/run_config.hpp"
+#include "rct/config/run_config.hpp"
 
 namespace rct::cli {
 

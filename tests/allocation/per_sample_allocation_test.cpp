@@ -17,7 +17,7 @@
 #include <cstdlib>
 #include <new>
 
-#include "rct/sim/closed_loop.hpp"
+#include "rct/config/assembly.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};

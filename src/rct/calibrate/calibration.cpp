@@ -13,6 +13,7 @@
 #include <thread>
 #include <tuple>
 
+#include "rct/config/assembly.hpp"
 #include "rct/experiment/tuning.hpp"
 #include "rct/io/atomic_file.hpp"
 #include "rct/io/number_text.hpp"

@@ -9,7 +9,7 @@
 #include <utility>
 #include <vector>
 
-#include "rct/experiment/parameters.hpp"
+#include "rct/config/parameters.hpp"
 #include "rct/tune/gain_tuner.hpp"
 
 namespace rct {

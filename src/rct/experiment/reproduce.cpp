@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "rct/build_info.hpp"
+#include "rct/config/assembly.hpp"
 #include "rct/experiment/claims.hpp"
 #include "rct/experiment/run_output.hpp"
 #include "rct/io/atomic_file.hpp"
@@ -361,14 +362,6 @@ std::string config_identity(const TableConfig& c) {
 }
 
 namespace {
-
-// The configuration at seed offset `seed`: every seed a run draws from moves by it.
-RunConfig at_seed(RunConfig cfg, int seed) {
-  cfg.network.seed += unsigned(seed);
-  cfg.lewis.seed += unsigned(seed);
-  cfg.sensing.seed += unsigned(seed);
-  return cfg;
-}
 
 // E_p and E_v of every cycle of a run in its reading (NaN where a divergence left it empty).
 void cycle_measures(const RunConfig& cfg, const RunResult& r, std::vector<double>& ep,

@@ -3,9 +3,10 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "rct/experiment/parameters.hpp"
+#include "rct/config/parameters.hpp"
 #include "rct/io/atomic_file.hpp"
 #include "rct/io/csv_text.hpp"
+#include "rct/schemes/scheme.hpp"
 
 namespace rct {
 

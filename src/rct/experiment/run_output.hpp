@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "rct/config/run_config.hpp"
 #include "rct/sim/closed_loop.hpp"
 
 namespace rct {

@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <utility>
 
-#include "rct/experiment/parameters.hpp"
+#include "rct/config/parameters.hpp"
 #include "rct/io/atomic_file.hpp"
 
 namespace rct {

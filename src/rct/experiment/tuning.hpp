@@ -4,8 +4,8 @@
 
 #include <optional>
 
+#include "rct/config/assembly.hpp"
 #include "rct/schemes/scheme.hpp"
-#include "rct/sim/closed_loop.hpp"
 #include "rct/tune/gain_tuner.hpp"
 
 namespace rct {

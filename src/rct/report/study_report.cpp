@@ -9,8 +9,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "rct/config/parameters.hpp"
 #include "rct/experiment/claims.hpp"
-#include "rct/experiment/parameters.hpp"
 #include "rct/io/atomic_file.hpp"
 #include "rct/io/csv_text.hpp"
 #include "rct/io/number_text.hpp"

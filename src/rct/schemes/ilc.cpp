@@ -19,13 +19,15 @@
 // sets of the paper): the update contracts for a small enough gamma (`ilc.gain`, tuned). Storage:
 // the cycle being applied and the one being learnt, allocated before the loop. The lead is at
 // least one sample.
+#include "rct/schemes/ilc.hpp"
+
 #include <cmath>
 #include <stdexcept>
 
 #include "rct/control/compensator.hpp"
+#include "rct/params/parameter_blocks.hpp"
 #include "rct/schemes/ilc_q_filter.hpp"
 #include "rct/schemes/scheme.hpp"
-#include "rct/sim/run_config.hpp"
 
 namespace rct {
 
@@ -97,19 +99,39 @@ class IterativeLearning final : public Compensator {
 };
 
 struct Ilc : NonNetworkScheme {
-  std::unique_ptr<Compensator> make_compensator(const RunConfig& cfg,
-                                                const ComputedTorque&) const override {
-    const long n = std::lround(cfg.task.period_s / cfg.sample_time_s);
-    if (cfg.ilc.lead_samples >= n)
+  std::unique_ptr<Compensator> make_compensator(const SchemeContext& ctx) const override {
+    const IlcParams& p = ctx.parameters.get<IlcParams>();
+    const long n = std::lround(ctx.task.period_s / ctx.sample_time_s);
+    if (p.lead_samples >= n)
       throw std::invalid_argument("ilc.lead_samples must be below the samples of one cycle");
-    return std::make_unique<IterativeLearning>(cfg.ilc, n, cfg.sample_time_s);
+    return std::make_unique<IterativeLearning>(p, n, ctx.sample_time_s);
   }
   std::optional<LearningGain> learning_gain() const override {
     return LearningGain{"ilc.gain", "γ", -3.0, 0.5};
   }
 };
 
+std::vector<ParameterRow<IlcParams>> ilc_rows() {
+  using P = IlcParams;
+  return {
+      number_row<P>("ilc.gain", "ilc scheme: learning gain gamma", RCT_FIELD(gain), non_negative()),
+      choice_row<P>("ilc.type",
+                    "ilc scheme: p (gamma K_P e), pd (gamma (K_P e + K_D edot)) or model (gamma "
+                    "(edd + K_D edot + K_P e): the nominal closed loop inverted)",
+                    RCT_FIELD(type), parse_ilc_type),
+      number_row<P>("ilc.q_cutoff_hz", "ilc scheme: zero-phase Q-filter cutoff [Hz]",
+                    RCT_FIELD(q_cutoff_hz), positive()),
+      bool_row<P>("ilc.q_wrap",
+                  "ilc scheme: the Q-filter treats the cycle as one period of a periodic signal",
+                  RCT_FIELD(q_wrap)),
+      integer_row<P>("ilc.lead_samples",
+                     "ilc scheme: the update uses the error this many samples later",
+                     RCT_FIELD(lead_samples), at_least(1)),
+  };
+}
+
 }  // namespace
+RCT_REGISTER_PARAMETERS(IlcParams, "ilc", 40, ilc_rows(), "ilc");
 RCT_REGISTER_SCHEME(
     Ilc, "ilc",
     "iterative learning control: phi_a from the last cycle's error (P/PD/model-based, Q-filter)");

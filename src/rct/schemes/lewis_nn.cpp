@@ -15,14 +15,16 @@
 // networks are. Their inputs are raw; `lewis.scale_inputs` scales them as the paper's networks'
 // (e with q_d, edot with qd_d), so that the sigmoids are not saturated by q_d of a few radians. W
 // starts at zero (their choice), V uniform in +-init_scale; Euler steps at the sample rate.
+#include "rct/schemes/lewis_nn.hpp"
+
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <random>
 
 #include "rct/control/compensator.hpp"
+#include "rct/params/parameter_blocks.hpp"
 #include "rct/schemes/scheme.hpp"
-#include "rct/sim/run_config.hpp"
 
 namespace rct {
 namespace {
@@ -87,11 +89,9 @@ class LewisNetwork final : public Compensator {
 };
 
 struct LewisNn : NonNetworkScheme {
-  std::unique_ptr<Compensator> make_compensator(const RunConfig& cfg,
-                                                const ComputedTorque&) const override {
-    std::array<double, 3> scale{};
-    for (int i = 0; i < 3; ++i) scale[i] = cfg.input_scale[i] * cfg.input_gain;
-    return std::make_unique<LewisNetwork>(cfg.lewis, scale);
+  std::unique_ptr<Compensator> make_compensator(const SchemeContext& ctx) const override {
+    return std::make_unique<LewisNetwork>(ctx.parameters.get<LewisParams>(),
+                                          ctx.network.input_scale);
   }
   std::optional<LearningGain> learning_gain() const override {
     return LearningGain{"lewis.gain", "F", -1.0, 5.0};
@@ -99,7 +99,38 @@ struct LewisNn : NonNetworkScheme {
   bool random_start() const override { return true; }  // V's initial weights (lewis.seed)
 };
 
+std::vector<ParameterRow<LewisParams>> lewis_rows() {
+  using P = LewisParams;
+  return {
+      integer_row<P>("lewis.hidden", "lewis_nn scheme: hidden sigmoid neurons", RCT_FIELD(hidden),
+                     at_least(1)),
+      number_row<P>("lewis.gain", "lewis_nn scheme: second layer's update gain F = gain I",
+                    RCT_FIELD(gain), non_negative()),
+      number_row<P>("lewis.g_ratio",
+                    "lewis_nn scheme: first layer's update gain G = g_ratio F (1: F = G)",
+                    RCT_FIELD(g_ratio), non_negative()),
+      number_row<P>("lewis.kappa", "lewis_nn scheme: e-modification gain kappa", RCT_FIELD(kappa),
+                    non_negative()),
+      number_row<P>(
+          "lewis.kz",
+          "lewis_nn scheme: robustifying gain K_Z of -K_Z (|Z|_F + Z_B) r [N m s/rad]; 0: off",
+          RCT_FIELD(kz), non_negative()),
+      number_row<P>("lewis.zb", "lewis_nn scheme: bound Z_B on the ideal weights' norm",
+                    RCT_FIELD(zb), non_negative()),
+      bool_row<P>("lewis.scale_inputs",
+                  "lewis_nn scheme: inputs scaled as the paper's networks' (network.input_scale)",
+                  RCT_FIELD(scale_inputs)),
+      number_row<P>("lewis.init_scale",
+                    "lewis_nn scheme: first-layer weights uniform in +-init_scale",
+                    RCT_FIELD(init_scale), non_negative()),
+      integer_row<P>("lewis.seed", "lewis_nn scheme: seed of the first layer's weights",
+                     RCT_FIELD(seed), non_negative())
+          .seeds(SeedRole::kRun),
+  };
+}
+
 }  // namespace
+RCT_REGISTER_PARAMETERS(LewisParams, "lewis", 30, lewis_rows(), "lewis_nn");
 RCT_REGISTER_SCHEME(
     LewisNn, "lewis_nn",
     "Lewis-Yesildirek-Liu two-layer NN in the torque loop, e-modification (F, G, K_Z)");

@@ -7,20 +7,11 @@
 
 #include "rct/control/compensator.hpp"
 #include "rct/nn/mlp.hpp"
+#include "rct/schemes/network_learning.hpp"
 #include "rct/schemes/scheme.hpp"
 #include "rct/signals/training_signal.hpp"
 
 namespace rct {
-
-struct NetworkLearning {
-  /// The network's layout; inputs and outputs are set from the scheme.
-  MlpParams network;
-  /// Inputs are (q_d s_0, qd_d s_1, qdd_d s_2).
-  std::array<double, 3> input_scale{1.0, 1.0, 1.0};
-  double eta = 1e-3;
-  double alpha = 0.9;
-  OutputError output_error = OutputError::kRaw;
-};
 
 class NetworkCompensator final : public Compensator {
  public:

@@ -4,11 +4,13 @@
 // Robotics", ch. 10: the PID law with computed torque). The integral enters as the reference
 // acceleration term phi_a = K_I z; the clamp on z is the anti-windup. No network, no training
 // signal: K_I (`pid.ki`) is its gain, z_max (`pid.integral_limit_rad_s`) the clamp.
+#include "rct/schemes/pid.hpp"
+
 #include <algorithm>
 
 #include "rct/control/compensator.hpp"
+#include "rct/params/parameter_blocks.hpp"
 #include "rct/schemes/scheme.hpp"
-#include "rct/sim/run_config.hpp"
 
 namespace rct {
 namespace {
@@ -32,9 +34,9 @@ class IntegralAction final : public Compensator {
 };
 
 struct Pid : NonNetworkScheme {
-  std::unique_ptr<Compensator> make_compensator(const RunConfig& cfg,
-                                                const ComputedTorque&) const override {
-    return std::make_unique<IntegralAction>(cfg.pid.ki, cfg.pid.integral_limit_rad_s);
+  std::unique_ptr<Compensator> make_compensator(const SchemeContext& ctx) const override {
+    const PidParams& p = ctx.parameters.get<PidParams>();
+    return std::make_unique<IntegralAction>(p.ki, p.integral_limit_rad_s);
   }
   // K_I from 1 to 10^4.5: the error dynamics e''' + K_D e'' + K_P e' + K_I e = 0 are stable only
   // for K_I < K_D K_P (31250 at the paper's high gains, 250 at its low ones); the tuner finds the
@@ -44,6 +46,18 @@ struct Pid : NonNetworkScheme {
   }
 };
 
+std::vector<ParameterRow<PidParams>> pid_rows() {
+  using P = PidParams;
+  return {
+      triple_row<P>("pid.ki", "pid scheme: integral gain K_I, all joints (or ki1,ki2,ki3) [1/s^3]",
+                    RCT_FIELD(ki), non_negative(), true),
+      number_row<P>("pid.integral_limit_rad_s",
+                    "pid scheme: anti-windup clamp on each integral of e [rad s]",
+                    RCT_FIELD(integral_limit_rad_s), positive()),
+  };
+}
+
 }  // namespace
+RCT_REGISTER_PARAMETERS(PidParams, "pid", 10, pid_rows(), "pid");
 RCT_REGISTER_SCHEME(Pid, "pid", "computed torque with integral action on e (K_I, anti-windup)");
 }  // namespace rct

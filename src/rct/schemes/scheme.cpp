@@ -1,7 +1,7 @@
 #include "rct/schemes/scheme.hpp"
 
 #include "rct/schemes/network_compensator.hpp"
-#include "rct/sim/run_config.hpp"
+#include "rct/signals/training_signal.hpp"
 
 namespace rct {
 
@@ -18,16 +18,10 @@ SchemeRegistry& schemes() {
   return registry;
 }
 
-std::unique_ptr<Compensator> Scheme::make_compensator(const RunConfig& cfg,
-                                                      const ComputedTorque&) const {
+std::unique_ptr<Compensator> Scheme::make_compensator(const SchemeContext& ctx) const {
   if (output_count() == 0) return std::make_unique<NoCompensation>();
-  NetworkLearning p;
-  p.network = cfg.network;
-  for (int i = 0; i < 3; ++i) p.input_scale[i] = cfg.input_scale[i] * cfg.input_gain;
-  p.eta = cfg.eta;
-  p.alpha = cfg.alpha;
-  p.output_error = cfg.output_error;
-  return std::make_unique<NetworkCompensator>(*this, training_signals().make(cfg.signal), p);
+  return std::make_unique<NetworkCompensator>(*this, training_signals().make(ctx.signal),
+                                              ctx.network);
 }
 
 std::optional<LearningGain> Scheme::learning_gain() const {

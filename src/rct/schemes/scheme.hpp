@@ -11,18 +11,24 @@
 
 #include "rct/control/computed_torque.hpp"
 #include "rct/registry.hpp"
+#include "rct/schemes/network_learning.hpp"
+#include "rct/task/circle_task.hpp"
 
 namespace rct {
 
-struct RunConfig;
 class Compensator;
+class ParameterBlocks;
 
-/// Error injected at the network's output groups (see README, "Open choices").
-///  - kGradient: eq. 17 literally, (dPhi/dy)' s, i.e. s, K_D s, K_P s into phi_a, phi_d, phi_q.
-///  - kRaw: s into every group unscaled (what the paper's eta values fit).
-enum class OutputError { kGradient, kRaw };
-const char* to_string(OutputError e);
-OutputError parse_output_error(const std::string& s);
+/// What one run's compensator is made from (config/assembly.cpp fills it from the run's
+/// configuration; everything outlives the compensator).
+struct SchemeContext {
+  const ComputedTorque& controller;  ///< the run's gains and nominal model
+  const CircleParams& task;          ///< the reference's path (for a law that scales from it)
+  double sample_time_s;
+  const ParameterBlocks& parameters;  ///< every declared block; a scheme reads its own
+  const NetworkLearning& network;     ///< the network schemes' learning, input scales applied
+  const std::string& signal;          ///< the training signal's registered name
+};
 
 /// The one gain of a scheme that the tuner searches ("tune eta" generalised): the parameter key
 /// it sets (a three-vector key gets the same value on every joint), its symbol in tables, and the
@@ -43,14 +49,13 @@ class Scheme {
   /// The error injected at the outputs for training signal s (size output_count()).
   virtual void output_error(const JointVec& s, const Gains& g, OutputError mode,
                             Eigen::VectorXd& e) const = 0;
-  /// The compensator of one run of this scheme (the scheme and the controller outlive it); the
+  /// The compensator of one run of this scheme (the scheme and the context outlive it); the
   /// controller gives the run's gains and nominal model (for a law that replaces the computed
   /// torque's, e.g. an adaptive one, as phi_tau = its torque - the plain law's). By default: for
-  /// a scheme with outputs, the network trained on cfg's training signal, learning rate and
-  /// momentum (network_compensator.hpp); for one without, no compensation. A compensator without
-  /// a network overrides this (and has output_count() 0).
-  virtual std::unique_ptr<Compensator> make_compensator(const RunConfig& cfg,
-                                                        const ComputedTorque& controller) const;
+  /// a scheme with outputs, the network trained on the context's training signal and learning
+  /// (network_compensator.hpp); for one without, no compensation. A compensator without a
+  /// network overrides this (and has output_count() 0).
+  virtual std::unique_ptr<Compensator> make_compensator(const SchemeContext& context) const;
   /// The gain `eta = "tuned"` tunes, or none (nothing learns). By default the network's learning
   /// rate eta, in [1e-6, 1e-1], for a scheme with outputs.
   virtual std::optional<LearningGain> learning_gain() const;

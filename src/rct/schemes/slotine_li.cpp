@@ -34,8 +34,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "rct/params/parameter_blocks.hpp"
 #include "rct/schemes/scheme.hpp"
-#include "rct/sim/run_config.hpp"
 
 namespace rct {
 
@@ -141,17 +141,17 @@ void SlotineLiAdaptation::compensate(const SampleView& v, Compensation& c) {
 namespace {
 
 struct SlotineLi : NonNetworkScheme {
-  std::unique_ptr<Compensator> make_compensator(const RunConfig& cfg,
-                                                const ComputedTorque& controller) const override {
-    const AdaptiveParams& p = cfg.adaptive;
+  std::unique_ptr<Compensator> make_compensator(const SchemeContext& ctx) const override {
+    const AdaptiveParams& p = ctx.parameters.get<AdaptiveParams>();
+    const ComputedTorque& controller = ctx.controller;
     if (p.gamma_scaling == GammaScaling::kIdentity && p.composite_weight == 0)
       return std::make_unique<SlotineLiAdaptation>(controller, p.gamma);
     ArmParameters scale = ArmParameters::Ones();
     if (p.gamma_scaling == GammaScaling::kRegressor)
       scale = regressor_normalised_gamma(ArmRegressor(controller.model()),
-                                         CircleTask(controller.model(), cfg.task),
-                                         cfg.task.period_s, 1.0);
-    const double a = 1.0 - std::exp(-2.0 * M_PI * p.composite_cutoff_hz * cfg.sample_time_s);
+                                         CircleTask(controller.model(), ctx.task),
+                                         ctx.task.period_s, 1.0);
+    const double a = 1.0 - std::exp(-2.0 * M_PI * p.composite_cutoff_hz * ctx.sample_time_s);
     return std::make_unique<SlotineLiAdaptation>(controller, p.gamma, scale, p.composite_weight, a);
   }
   std::optional<LearningGain> learning_gain() const override {
@@ -159,7 +159,29 @@ struct SlotineLi : NonNetworkScheme {
   }
 };
 
+std::vector<ParameterRow<AdaptiveParams>> adaptive_rows() {
+  using P = AdaptiveParams;
+  return {
+      number_row<P>("adaptive.gamma",
+                    "slotine_li scheme: adaptation gain gamma (Gamma = gamma I, or scaled)",
+                    RCT_FIELD(gamma), non_negative()),
+      choice_row<P>("adaptive.gamma_scaling",
+                    "slotine_li scheme: identity (Gamma = gamma I) or regressor (per-parameter, "
+                    "from the regressor's column norms on the reference)",
+                    RCT_FIELD(gamma_scaling), parse_gamma_scaling),
+      number_row<P>("adaptive.composite_weight",
+                    "slotine_li scheme: weight rho of the torque prediction error (composite "
+                    "adaptation, 1989); 0: off",
+                    RCT_FIELD(composite_weight), non_negative()),
+      number_row<P>("adaptive.composite_cutoff_hz",
+                    "slotine_li scheme: low-pass cutoff of the composite law's torque and "
+                    "regressor [Hz]",
+                    RCT_FIELD(composite_cutoff_hz), positive()),
+  };
+}
+
 }  // namespace
+RCT_REGISTER_PARAMETERS(AdaptiveParams, "adaptive", 20, adaptive_rows(), "slotine_li");
 RCT_REGISTER_SCHEME(
     SlotineLi, "slotine_li",
     "Slotine-Li adaptive computed torque over the arm's 42 parameters (gamma; composite option)");

@@ -1,6 +1,8 @@
 // The Slotine–Li adaptive compensator (the equations and sources are in slotine_li.cpp), public so
-// that tests can read its parameter estimate and its gains.
+// that tests can read its parameter estimate and its gains, and its parameters.
 #pragma once
+
+#include <string>
 
 #include "rct/control/compensator.hpp"
 #include "rct/control/computed_torque.hpp"
@@ -8,6 +10,25 @@
 #include "rct/task/circle_task.hpp"
 
 namespace rct {
+
+enum class GammaScaling { kIdentity, kRegressor };
+const char* to_string(GammaScaling g);
+GammaScaling parse_gamma_scaling(const std::string& s);
+
+/// Its gains: the `adaptive.*` keys.
+struct AdaptiveParams {
+  double gamma = 1e-3;  ///< adaptation gain
+  /// identity: Gamma = gamma I over the 42 parameters of the arm, whose units span kg to N m;
+  /// regressor: Gamma_ii = gamma g / c_i, c_i the mean square of regressor column i along the
+  /// reference cycle and g their geometric mean (so gamma keeps its interval); unexcited columns
+  /// (c_i below 1e-8 of the largest) are not adapted.
+  GammaScaling gamma_scaling = GammaScaling::kIdentity;
+  /// Composite adaptation (Slotine & Li 1989): the torque prediction error eps = W theta_hat -
+  /// tau, both low-passed at composite_cutoff_hz, joins the update as - rho S W' eps (S: Gamma's
+  /// scaling, so rho's effect does not move with gamma); 0: the 1987 law alone.
+  double composite_weight = 0.0;
+  double composite_cutoff_hz = 20.0;
+};
 
 /// The diagonal of the regressor-normalised Gamma: gamma g / c_i with c_i the mean over `points`
 /// equally spaced times of one period of |Y_i(q_d, qd_d, qd_d, qdd_d)|^2 (column i, all joints)

@@ -1,12 +1,21 @@
-// The sampled-data closed loop: plant (CVODE), computed-torque controller, compensation scheme,
-// online learning, and the paper's measures.
+// The sampled-data closed loop: plant (CVODE), computed-torque controller, compensator, online
+// learning, and the paper's measures. The loop runs the parts it is handed; config/assembly.hpp
+// makes them from a run's configuration.
 #pragma once
 
 #include <Eigen/Dense>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
-#include "rct/sim/run_config.hpp"
+#include "rct/control/compensator.hpp"
+#include "rct/control/computed_torque.hpp"
+#include "rct/metrics/tracking_metrics.hpp"
+#include "rct/servo/actuator.hpp"
+#include "rct/servo/sensor.hpp"
+#include "rct/sim/plant_integrator.hpp"
+#include "rct/task/circle_task.hpp"
 
 namespace rct {
 
@@ -45,15 +54,38 @@ struct RunResult {
   double wall_s = 0.0;
 };
 
-/// The plant's arm without payload: the PUMA 560 with the configuration's friction settings.
-Chain3 plant_arm(const RunConfig& cfg);
+/// How long a run lasts, what it measures and when it has diverged.
+struct LoopTiming {
+  double sample_time_s = 1e-3;
+  long samples_per_cycle = 1;
+  int cycles = 1;
+  int measure_cycle = 1;  ///< the measures are taken over samples ((c-1)N, cN]
+  /// At the end of every cycle but the last the arm is put back at the start state and the
+  /// velocity estimate starts afresh (RunConfig::reset_each_cycle).
+  bool reset_each_cycle = false;
+  double max_error_rad = 3.0;  ///< diverged when any |q_d - q| exceeds this
+  double max_speed_rad_s = 50.0;
+};
 
-/// The run's computed-torque controller: cfg's gains on the nominal model of plant_arm(cfg).
-ComputedTorque run_controller(const RunConfig& cfg);
+/// One run's parts, assembled. The compensator may refer to the controller; the object stays
+/// where it was made.
+struct ClosedLoop {
+  LoopTiming timing;
+  JointVec q0, qd0;  ///< the start state (a reset returns to it)
+  Chain3 arm;        ///< the plant's arm (with its payload): the end point is measured on it
+  ComputedTorque controller;
+  CircleTask task;
+  std::unique_ptr<PlantIntegrator> plant;
+  /// The plant from sample later_plant_sample on (a payload that appears), if it changes.
+  std::optional<ArmDynamics> later_plant;
+  long later_plant_sample = 0;
+  Sensor sensor;
+  Actuator actuator;
+  std::unique_ptr<Compensator> compensator;
+};
 
-/// Runs one configuration. Throws std::invalid_argument for a configuration the loop cannot run
-/// (unknown scheme or signal, a period that is not a whole number of samples, ...); a run that
-/// blows up is a result (RunResult::diverged), not an exception.
-RunResult run_closed_loop(const RunConfig& cfg, SampleObserver* observer = nullptr);
+/// Runs the loop once (it consumes the parts' state). A run that blows up is a result
+/// (RunResult::diverged), not an exception. wall_s covers the loop only.
+RunResult run_loop(ClosedLoop& loop, SampleObserver* observer = nullptr);
 
 }  // namespace rct

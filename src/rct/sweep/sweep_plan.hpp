@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "rct/config/run_config.hpp"
 #include "rct/experiment/config_file.hpp"
-#include "rct/sim/run_config.hpp"
 #include "rct/tune/gain_tuner.hpp"
 
 namespace rct {

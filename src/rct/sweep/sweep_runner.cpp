@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "rct/config/assembly.hpp"
 #include "rct/experiment/tuning.hpp"
 #include "rct/io/atomic_file.hpp"
 #include "rct/sweep/sweep_store.hpp"

@@ -1,5 +1,6 @@
 // Every parameter of one closed-loop run, as a plain value. Parsed and validated at the edge
-// (experiment/parameters.hpp); the core only reads it.
+// (config/parameters.hpp), turned into a runnable loop by config/assembly.hpp; the core only reads
+// the parts it is handed.
 #pragma once
 
 #include <array>
@@ -10,73 +11,14 @@
 #include "rct/control/model_error.hpp"
 #include "rct/metrics/tracking_metrics.hpp"
 #include "rct/nn/mlp.hpp"
-#include "rct/schemes/scheme.hpp"
+#include "rct/paper/gain_sets.hpp"
+#include "rct/params/parameter_blocks.hpp"
+#include "rct/schemes/network_learning.hpp"
 #include "rct/servo/servo_params.hpp"
 #include "rct/sim/plant_integrator.hpp"
 #include "rct/task/circle_task.hpp"
 
 namespace rct {
-
-/// The paper's two gain sets (Section 6): high K_D = 50, K_P = 625; low K_D = 10, K_P = 25.
-/// Both are critically damped (K_D^2 = 4 K_P).
-Gains gain_set(const std::string& name);
-
-/// The PID computed-torque scheme's gains (schemes/pid.cpp).
-struct PidParams {
-  /// K_I [1/s^3]. The error dynamics s^3 + K_D s^2 + K_P s + K_I are stable for K_I < K_D K_P:
-  /// 31250 at the high gains, 250 at the low ones; 100 is stable at both (tune it per gain set).
-  JointVec ki = JointVec::Constant(100.0);
-  double integral_limit_rad_s = 0.1;  ///< anti-windup clamp on each integral [rad s]
-};
-
-/// The Slotine–Li adaptive scheme's gains (schemes/slotine_li.cpp).
-enum class GammaScaling { kIdentity, kRegressor };
-const char* to_string(GammaScaling g);
-GammaScaling parse_gamma_scaling(const std::string& s);
-struct AdaptiveParams {
-  double gamma = 1e-3;  ///< adaptation gain
-  /// identity: Gamma = gamma I over the 42 parameters of the arm, whose units span kg to N m;
-  /// regressor: Gamma_ii = gamma g / c_i, c_i the mean square of regressor column i along the
-  /// reference cycle and g their geometric mean (so gamma keeps its interval); unexcited columns
-  /// (c_i below 1e-8 of the largest) are not adapted.
-  GammaScaling gamma_scaling = GammaScaling::kIdentity;
-  /// Composite adaptation (Slotine & Li 1989): the torque prediction error eps = W theta_hat -
-  /// tau, both low-passed at composite_cutoff_hz, joins the update as - rho S W' eps (S: Gamma's
-  /// scaling, so rho's effect does not move with gamma); 0: the 1987 law alone.
-  double composite_weight = 0.0;
-  double composite_cutoff_hz = 20.0;
-};
-
-/// The Lewis–Yesildirek–Liu neural adaptive scheme (schemes/lewis_nn.cpp).
-struct LewisParams {
-  int hidden = 10;       ///< hidden sigmoid neurons
-  double gain = 10.0;    ///< F = gain I, the second layer's update gain
-  double g_ratio = 1.0;  ///< G = g_ratio F, the first layer's (1: their F = G)
-  double kappa = 0.01;   ///< e-modification
-  /// The robustifying term v = -K_Z (|Z_hat|_F + Z_B) r of their Theorem 3.1 (K_Z = 0 leaves it
-  /// out), Z_hat = diag(W_hat, V_hat): K_Z [N m s/rad] and the bound Z_B on the ideal weights.
-  double kz = 0.0;
-  double zb = 0.0;
-  /// Inputs scaled as the paper's networks' (RunConfig::input_scale, input_gain): e and q_d by the
-  /// position scale, edot and qd_d by the velocity scale, qdd_d by the acceleration scale.
-  bool scale_inputs = false;
-  double init_scale = 0.1;  ///< first-layer weights drawn uniformly in +-init_scale (seeded)
-  unsigned seed = 1;        ///< seed of the first layer's initial weights
-};
-
-/// Iterative learning control (schemes/ilc.cpp).
-enum class IlcType { kP, kPD, kModel };
-const char* to_string(IlcType t);
-IlcType parse_ilc_type(const std::string& s);
-struct IlcParams {
-  double gain = 0.1;  ///< learning gain gamma
-  /// p: gamma K_P e;  pd: gamma (K_P e + K_D edot);  model: gamma (edd + K_D edot + K_P e), the
-  /// nominal closed loop inverted (plant-inversion ILC; the signal v RCT learns from).
-  IlcType type = IlcType::kPD;
-  double q_cutoff_hz = 20.0;  ///< zero-phase Q-filter cutoff
-  bool q_wrap = false;        ///< the Q-filter treats the cycle as periodic (ilc_q_filter.hpp)
-  int lead_samples = 1;       ///< the update uses the error this many samples later
-};
 
 struct RunConfig {
   std::string scheme = "uncompensated";
@@ -90,7 +32,7 @@ struct RunConfig {
   double friction_smoothing_rad_s = 0.01;
   /// Scales on the plant's Coulomb (Tc+ and Tc-) and viscous (B) friction, joint by joint: the
   /// paper gives no friction values, and how much of it is Coulomb and how much viscous sets E_v
-  /// (README, "How close to the paper"). 1 = mdl_puma560's values. The nominal model, when it
+  /// (docs/reproduction.md). 1 = mdl_puma560's values. The nominal model, when it
   /// models friction, models the scaled friction.
   std::array<double, 3> coulomb_scale{1.0, 1.0, 1.0};
   std::array<double, 3> viscous_scale{1.0, 1.0, 1.0};
@@ -121,10 +63,17 @@ struct RunConfig {
   /// measuring the true state.
   SensingParams sensing;
   ActuationParams actuation;
-  PidParams pid;
-  AdaptiveParams adaptive;
-  LewisParams lewis;
-  IlcParams ilc;
+  /// The blocks the schemes declare with their own keys (pid.*, adaptive.*, lewis.*, ilc.*):
+  /// `cfg.block<PidParams>()`.
+  ParameterBlocks blocks;
+  template <class T>
+  T& block() {
+    return blocks.get<T>();
+  }
+  template <class T>
+  const T& block() const {
+    return blocks.get<T>();
+  }
 
   MlpParams network;  ///< inputs and outputs are set from the scheme
   /// Network inputs are (q_d * s_q, qd_d * s_qd, qdd_d * s_qdd): on the default circle this puts

@@ -1,4 +1,4 @@
-#include "rct/sim/run_config.hpp"
+#include "rct/paper/gain_sets.hpp"
 
 #include <stdexcept>
 

@@ -1,0 +1,332 @@
+#include "rct/config/parameters.hpp"
+
+#include <cmath>
+#include <map>
+
+#include "rct/schemes/scheme.hpp"
+#include "rct/signals/training_signal.hpp"
+
+namespace rct {
+
+namespace {
+
+using C = RunConfig;
+
+std::string run_seconds_check(const C& c, double t, const std::string& why) {
+  return t >= c.cycles * c.task.period_s ? why : "";
+}
+
+// The run's rows up to sim.* (before the declared blocks).
+std::vector<ParameterRow<C>> leading_rows() {
+  return {
+      name_row<C>("scheme", "compensation scheme (see `rct list`)", RCT_FIELD(scheme),
+                  [](const C& c) {
+                    return schemes().contains(c.scheme)
+                               ? std::string()
+                               : "unknown scheme '" + c.scheme +
+                                     "'; valid: " + schemes().names_joined();
+                  }),
+      name_row<C>("signal", "training signal (see `rct list`)", RCT_FIELD(signal),
+                  [](const C& c) {
+                    return training_signals().contains(c.signal)
+                               ? std::string()
+                               : "unknown training signal '" + c.signal +
+                                     "'; valid: " + training_signals().names_joined();
+                  })
+          .applies_to({Scope::kNetworkSchemes, {}}),
+      make_row<C>(
+          "gains.set", "paper gain set: high (K_D 50, K_P 625) or low (K_D 10, K_P 25)",
+          [](C& c, const std::string& v) {
+            c.gains = gain_set(trim(v));
+            c.gains_set = trim(v);
+          },
+          [](const C& c) { return c.gains_set; }),
+      make_row<C>(
+          "gains.kp", "K_P, all joints (or kp1,kp2,kp3) [1/s^2]",
+          [](C& c, const std::string& v) {
+            assign_triple(c.gains.kp, parse_triple(v));
+            c.gains_set = "custom";
+          },
+          [](const C& c) { return triple_text(c.gains.kp, true); },
+          [](const C& c) { return (c.gains.kp.array() > 0).all() ? "" : "must be positive"; },
+          positive()),
+      make_row<C>(
+          "gains.kd", "K_D, all joints (or kd1,kd2,kd3) [1/s]",
+          [](C& c, const std::string& v) {
+            assign_triple(c.gains.kd, parse_triple(v));
+            c.gains_set = "custom";
+          },
+          [](const C& c) { return triple_text(c.gains.kd, true); },
+          [](const C& c) { return (c.gains.kd.array() > 0).all() ? "" : "must be positive"; },
+          positive()),
+      choice_row<C>("task.shape", "path of the end point: circle (the paper's) or figure8",
+                    RCT_FIELD(task.shape), parse_path_shape),
+      triple_row<C>("task.centre_m", "circle centre in the base frame [m]",
+                    RCT_FIELD(task.centre_m)),
+      number_row<C>("task.diameter_m", "circle diameter [m]", RCT_FIELD(task.diameter_m),
+                    positive()),
+      triple_row<C>("task.tilt_axis", "axis the circle's plane is tilted about",
+                    RCT_FIELD(task.tilt_axis)),
+      number_row<C>("task.tilt_deg", "tilt of the circle's plane [deg]", RCT_FIELD(task.tilt_deg)),
+      number_row<C>("task.period_s", "time for one cycle P [s]", RCT_FIELD(task.period_s),
+                    positive()),
+      number_row<C>("task.start_phase_deg", "phase of the start point [deg]",
+                    RCT_FIELD(task.start_phase_deg)),
+      choice_row<C>("task.shoulder", "IK branch: right or left", RCT_FIELD(task.branch.shoulder),
+                    parse_shoulder),
+      choice_row<C>("task.elbow", "IK branch: up or down", RCT_FIELD(task.branch.elbow),
+                    parse_elbow),
+      bool_row<C>("model.friction", "the plant has viscous and Coulomb friction",
+                  RCT_FIELD(plant_friction)),
+      number_row<C>("model.friction_smoothing_rad_s",
+                    "eps of the smooth Coulomb sign tanh(qd/eps) [rad/s]",
+                    RCT_FIELD(friction_smoothing_rad_s), positive()),
+      triple_row<C>("model.coulomb_scale",
+                    "factor on the plant's Coulomb friction Tc+-, all joints or per joint",
+                    RCT_FIELD(coulomb_scale), non_negative()),
+      triple_row<C>("model.viscous_scale",
+                    "factor on the plant's viscous friction B, all joints or per joint",
+                    RCT_FIELD(viscous_scale), non_negative()),
+      choice_row<C>("model.dynamics",
+                    "how the plant and nominal model evaluate D, h: closed_form (generated) or rne",
+                    RCT_FIELD(dynamics), parse_dynamics_form),
+      triple_row<C>("model_error.mass_scale", "nominal/plant link mass",
+                    RCT_FIELD(model_error.mass_scale), non_negative()),
+      triple_row<C>("model_error.inertia_scale", "nominal/plant link inertia",
+                    RCT_FIELD(model_error.inertia_scale), non_negative()),
+      bool_row<C>("model_error.friction_modelled", "the nominal model includes friction",
+                  RCT_FIELD(model_error.friction_modelled)),
+      bool_row<C>("model_error.motor_inertia_modelled",
+                  "the nominal model includes the rotor inertia Jm G^2",
+                  RCT_FIELD(model_error.motor_inertia_modelled)),
+      number_row<C>(
+          "model_error.perturb",
+          "random factor in [1-p, 1+p] on each nominal link mass and inertia (Corke perturb)",
+          RCT_FIELD(model_error.perturb), interval(0, false, 1, true, "must be in [0, 1)")),
+      integer_row<C>("model_error.perturb_seed", "seed of model_error.perturb",
+                     RCT_FIELD(model_error.perturb_seed), non_negative())
+          .seeds(SeedRole::kModel),
+      number_row<C>("model_error.payload_kg", "unmodelled point mass at the end point [kg]",
+                    RCT_FIELD(model_error.payload_kg), non_negative()),
+      number_row<C>("model_error.payload_at_s",
+                    "when the payload appears [s] (first sample at or after; 0: from the start)",
+                    RCT_FIELD(model_error.payload_at_s),
+                    interval(0, false, Domain{}.hi, false, "must be >= 0 and before the run ends"))
+          .also([](const C& c) {
+            return run_seconds_check(c, c.model_error.payload_at_s,
+                                     "must be >= 0 and before the run ends");
+          }),
+      triple_row<C>("sensing.encoder_counts",
+                    "encoder counts per motor revolution, all joints or per joint; 0: ideal q",
+                    RCT_FIELD(sensing.encoder_counts), non_negative()),
+      number_row<C>("sensing.q_noise_rad", "std of Gaussian noise on measured q",
+                    RCT_FIELD(sensing.q_noise_rad), non_negative()),
+      integer_row<C>("sensing.seed", "seed of the measurement noise", RCT_FIELD(sensing.seed),
+                     non_negative())
+          .seeds(SeedRole::kRun),
+      choice_row<C>("sensing.velocity",
+                    "qd the loop sees: exact, difference (of measured q) or filtered (low-pass)",
+                    RCT_FIELD(sensing.velocity), parse_velocity_estimate),
+      number_row<C>("sensing.velocity_cutoff_hz", "cutoff of the filtered velocity estimate [Hz]",
+                    RCT_FIELD(sensing.velocity_cutoff_hz), positive()),
+      integer_row<C>("servo.delay_samples",
+                     "torque computed at t_k is applied from t_k+d (d samples)",
+                     RCT_FIELD(actuation.delay_samples), non_negative())
+          .also([](const C& c) {
+            return run_seconds_check(c, double(c.actuation.delay_samples) * c.sample_time_s,
+                                     "must be shorter than the run");
+          }),
+      bool_row<C>("servo.saturate", "clamp the applied torque to the limits",
+                  RCT_FIELD(actuation.saturate)),
+      triple_row<C>("servo.torque_limit_nm",
+                    "joint torque limits when saturating [N m], all joints or per joint",
+                    RCT_FIELD(actuation.torque_limit_nm))
+          .also([](const C& c) {
+            if (c.actuation.saturate)
+              for (int i = 0; i < kJoints; ++i)
+                if (!(c.actuation.torque_limit_nm[i] > 0))
+                  return std::string("must be positive when servo.saturate is on");
+            return std::string();
+          }),
+      number_row<C>("sim.sample_time_s", "controller sampling time T [s]", RCT_FIELD(sample_time_s),
+                    positive())
+          .also([](const C& c) {
+            const double per_cycle = c.task.period_s / c.sample_time_s;
+            if (std::abs(per_cycle - std::round(per_cycle)) > 1e-9 * per_cycle || per_cycle < 1)
+              return std::string("the period task.period_s must be a whole number of samples");
+            return std::string();
+          }),
+      integer_row<C>("sim.cycles", "cycles of the circle simulated", RCT_FIELD(cycles),
+                     at_least(1)),
+      integer_row<C>("sim.measure_cycle", "cycle the measures are taken over",
+                     RCT_FIELD(measure_cycle),
+                     interval(1, false, Domain{}.hi, false, "must be between 1 and sim.cycles"))
+          .also([](const C& c) {
+            return c.measure_cycle > c.cycles ? "must be between 1 and sim.cycles" : "";
+          }),
+      bool_row<C>(
+          "sim.reset_each_cycle",
+          "put the arm back at its start state after every cycle (true ILC); false: it runs on",
+          RCT_FIELD(reset_each_cycle)),
+      triple_row<C>("sim.q0_offset_rad", "initial position error q(0) - q_d(0) [rad]",
+                    RCT_FIELD(q0_offset_rad)),
+      triple_row<C>("sim.qd0_offset_rad_s", "initial velocity error [rad/s]",
+                    RCT_FIELD(qd0_offset_rad_s)),
+      number_row<C>("sim.max_error_rad", "divergence bound on |q_d - q| [rad]",
+                    RCT_FIELD(max_error_rad), positive()),
+      number_row<C>("sim.max_speed_rad_s", "divergence bound on |qd| [rad/s]",
+                    RCT_FIELD(max_speed_rad_s), positive()),
+  };
+}
+
+// The run's rows after the declared blocks.
+std::vector<ParameterRow<C>> trailing_rows() {
+  const Scope network{Scope::kNetworkSchemes, {}};
+  return {
+      choice_row<C>("integrator.method",
+                    "adams, bdf (CVODE); dopri, verner (ARKODE ERKStep); rk4, euler (fixed step)",
+                    RCT_FIELD(integrator.method), parse_integrator_method),
+      number_row<C>("integrator.rtol", "CVODE relative tolerance", RCT_FIELD(integrator.rtol),
+                    interval(0, true, 1e-3, false, "must be in (0, 1e-3]")),
+      number_row<C>("integrator.atol_q_rad", "CVODE absolute tolerance on q",
+                    RCT_FIELD(integrator.atol_q_rad), positive()),
+      number_row<C>("integrator.atol_qd_rad_s", "CVODE absolute tolerance on qd",
+                    RCT_FIELD(integrator.atol_qd_rad_s), positive()),
+      integer_row<C>("integrator.max_steps_per_sample", "CVODE step limit within one sample",
+                     RCT_FIELD(integrator.max_steps_per_sample), at_least(1)),
+      bool_row<C>("integrator.restart_each_sample",
+                  "CVodeReInit at every sample (where the held torque jumps)",
+                  RCT_FIELD(integrator.restart_each_sample)),
+      number_row<C>(
+          "integrator.first_step_s",
+          "CVODE's first step after each restart [s]; 0: its own estimate",
+          RCT_FIELD(integrator.first_step_s),
+          interval(0, false, Domain{}.hi, false, "must be >= 0 and below the sample time"))
+          .also([](const C& c) {
+            return c.integrator.first_step_s < c.sample_time_s
+                       ? ""
+                       : "must be >= 0 and below the sample time";
+          }),
+      bool_row<C>("integrator.reuse_step",
+                  "after a restart, first try the step CVODE last used (overrides first_step_s)",
+                  RCT_FIELD(integrator.reuse_step)),
+      integer_row<C>("integrator.substeps",
+                     "rk4/euler: fixed steps per sample (the torque held over the sample)",
+                     RCT_FIELD(integrator.substeps), at_least(1)),
+      integer_row<C>("network.hidden", "hidden neurons", RCT_FIELD(network.hidden), at_least(1))
+          .applies_to(network),
+      choice_row<C>("network.activation", "hidden activation: tanh or logistic",
+                    RCT_FIELD(network.activation), parse_activation)
+          .applies_to(network),
+      integer_row<C>("network.seed", "seed of the weight initialisation", RCT_FIELD(network.seed),
+                     non_negative())
+          .applies_to(network)
+          .seeds(SeedRole::kRun),
+      number_row<C>("network.init_hidden", "hidden weights ~ U(+-init_hidden/sqrt(fan_in))",
+                    RCT_FIELD(network.init_hidden))
+          .applies_to(network),
+      number_row<C>("network.init_output", "output weights ~ U(+-init_output/sqrt(fan_in))",
+                    RCT_FIELD(network.init_output))
+          .applies_to(network),
+      triple_row<C>("network.input_scale", "input scales for q_d, qd_d, qdd_d",
+                    RCT_FIELD(input_scale))
+          .applies_to({Scope::kNetworkSchemes, {"lewis_nn"}}),
+      number_row<C>("network.input_gain", "factor on all three network.input_scale",
+                    RCT_FIELD(input_gain), positive())
+          .applies_to({Scope::kNetworkSchemes, {"lewis_nn"}}),
+      number_row<C>("learning.eta", "learning rate eta", RCT_FIELD(eta), non_negative())
+          .applies_to(network),
+      number_row<C>("learning.alpha", "momentum alpha", RCT_FIELD(alpha),
+                    interval(0, false, 1, true, "must be in [0, 1)"))
+          .applies_to(network),
+      choice_row<C>("learning.output_error",
+                    "error at the outputs: raw (s into every group) or gradient (eq. 17)",
+                    RCT_FIELD(output_error), parse_output_error)
+          .applies_to(network),
+      choice_row<C>("metrics.reading",
+                    "Ep/Ev/Ec as sums of squared norms (squared) or of norms (norm)",
+                    RCT_FIELD(reading), parse_metric_reading),
+  };
+}
+
+std::vector<ParameterRow<C>> assemble_table() {
+  std::vector<ParameterRow<C>> t = leading_rows();
+  const std::vector<BlockDeclaration>& blocks = parameter_blocks();
+  for (std::size_t i = 0; i < blocks.size(); ++i)
+    for (const ParameterRow<std::any>& r : blocks[i].rows)
+      t.push_back(lift<C>(
+          r, [i](auto& c) -> auto& { return c.blocks.at(i); }));
+  for (ParameterRow<C>& r : trailing_rows()) t.push_back(std::move(r));
+  return t;
+}
+
+const ParameterRow<C>& find(const std::string& key) {
+  static const std::map<std::string, const ParameterRow<C>*> index = [] {
+    std::map<std::string, const ParameterRow<C>*> m;
+    for (const ParameterRow<C>& r : parameter_rows())
+      if (!m.emplace(r.key, &r).second)
+        throw std::logic_error("parameter '" + r.key + "' is declared twice");
+    return m;
+  }();
+  const auto it = index.find(key);
+  if (it == index.end()) throw ConfigError("unknown parameter '" + key + "'");
+  return *it->second;
+}
+
+}  // namespace
+
+const std::vector<ParameterRow<RunConfig>>& parameter_rows() {
+  static const std::vector<ParameterRow<C>> t = assemble_table();
+  return t;
+}
+
+const std::vector<ParameterSpec>& parameter_specs() {
+  static const std::vector<ParameterSpec> specs = [] {
+    std::vector<ParameterSpec> v;
+    for (const ParameterRow<C>& r : parameter_rows())
+      v.push_back({r.key, r.description, r.domain, r.scope, r.seed});
+    return v;
+  }();
+  return specs;
+}
+
+void set_parameter(RunConfig& cfg, const std::string& key, const std::string& value) {
+  const ParameterRow<C>& r = find(key);
+  try {
+    r.set(cfg, value);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(key + ": " + e.what());
+  }
+}
+
+std::string get_parameter(const RunConfig& cfg, const std::string& key) {
+  return find(key).get(cfg);
+}
+
+bool parameter_applies(const ParameterSpec& p, const std::string& scheme) {
+  switch (p.scope.kind) {
+    case Scope::kEveryRun:
+      return true;
+    case Scope::kNetworkSchemes:
+      if (scheme_has_network(scheme)) return true;
+      [[fallthrough]];
+    case Scope::kSchemes:
+      for (const std::string& s : p.scope.schemes)
+        if (s == scheme) return true;
+  }
+  return false;
+}
+
+void validate(const RunConfig& c) {
+  for (const ParameterRow<C>& r : parameter_rows())
+    if (const std::string why = r.check(c); !why.empty()) throw ConfigError(r.key + ": " + why);
+}
+
+RunConfig at_seed(RunConfig cfg, int offset) {
+  for (const ParameterRow<C>& r : parameter_rows())
+    if (r.seed == SeedRole::kRun)
+      set_parameter(cfg, r.key, std::to_string(parse_whole_number(r.get(cfg)) + offset));
+  return cfg;
+}
+
+}  // namespace rct

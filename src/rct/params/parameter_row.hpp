@@ -1,0 +1,192 @@
+// One named parameter ("sim.sample_time_s", "pid.ki"): how it is read from and written to text,
+// the values it accepts, and which schemes it matters to. The rows of a struct are declared
+// beside the code that reads it (the run's in config/parameters.cpp, a scheme's in its own file),
+// and config/parameters.hpp assembles them into the one table that experiment files, --set
+// overrides, result columns and sweep axes all speak.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "rct/params/parameter_text.hpp"
+
+namespace rct {
+
+/// A bad key or value; what() names the key.
+struct ConfigError : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
+
+/// The interval a number (or every component of a vector) must lie in, and the words that refuse
+/// a value outside it ("must be positive").
+struct Domain {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  bool lo_open = false, hi_open = false;
+  std::string rule;  ///< empty: every finite value
+
+  bool contains(double v) const {
+    return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+  }
+  bool bounded() const { return !rule.empty(); }
+};
+inline Domain positive() { return {0.0, Domain{}.hi, true, false, "must be positive"}; }
+inline Domain non_negative() { return {0.0, Domain{}.hi, false, false, "must be >= 0"}; }
+inline Domain at_least(long n) {
+  return {double(n), Domain{}.hi, false, false, "must be at least " + std::to_string(n)};
+}
+/// [lo, hi) or (lo, hi], with the rule spelled as the caller wants it shown.
+inline Domain interval(double lo, bool lo_open, double hi, bool hi_open, std::string rule) {
+  return {lo, hi, lo_open, hi_open, std::move(rule)};
+}
+
+/// Which runs a parameter changes: every run, the schemes with a network, or named schemes.
+struct Scope {
+  enum Kind { kEveryRun, kNetworkSchemes, kSchemes } kind = kEveryRun;
+  std::vector<std::string> schemes;  ///< for kSchemes
+  std::string describe() const;      ///< "", "network schemes", "pid", "a, b"
+};
+
+/// Whether a seed's draw is the run's (moved by reruns at other seeds: a network's initial
+/// weights, measurement noise) or the model's (a perturbed nominal model, fixed across reruns).
+enum class SeedRole { kNone, kRun, kModel };
+
+/// A parameter of struct T. set() throws std::invalid_argument saying why the text is not a value
+/// (the caller adds the key); check() returns why a value set is refused ("" when accepted), and
+/// may read the rest of T (a measured cycle no later than the last cycle).
+template <class T>
+struct ParameterRow {
+  std::string key, description;
+  std::function<void(T&, const std::string&)> set;
+  std::function<std::string(const T&)> get;
+  std::function<std::string(const T&)> check = [](const T&) { return std::string(); };
+  Domain domain;  ///< the per-value interval check() applies (for docs and contract tests)
+  Scope scope;
+  SeedRole seed = SeedRole::kNone;
+
+  /// A rule across fields, applied after the domain's ("" when satisfied).
+  ParameterRow&& also(std::function<std::string(const T&)> rule) && {
+    check = [first = std::move(check), rule = std::move(rule)](const T& c) {
+      std::string why = first(c);
+      return why.empty() ? rule(c) : why;
+    };
+    return std::move(*this);
+  }
+  ParameterRow&& applies_to(Scope s) && {
+    scope = std::move(s);
+    return std::move(*this);
+  }
+  ParameterRow&& seeds(SeedRole r) && {
+    seed = r;
+    return std::move(*this);
+  }
+};
+
+/// A row from its parts (an empty check accepts every value).
+template <class T>
+ParameterRow<T> make_row(std::string key, std::string description,
+                         std::function<void(T&, const std::string&)> set,
+                         std::function<std::string(const T&)> get,
+                         std::function<std::string(const T&)> check = nullptr, Domain domain = {}) {
+  ParameterRow<T> r;
+  r.key = std::move(key);
+  r.description = std::move(description);
+  r.set = std::move(set);
+  r.get = std::move(get);
+  if (check) r.check = std::move(check);
+  r.domain = std::move(domain);
+  return r;
+}
+
+/// The rows of S seen through a member of T (a block's rows as rows of the whole configuration).
+template <class T, class S, class Get>
+ParameterRow<T> lift(const ParameterRow<S>& r, Get part) {
+  ParameterRow<T> t = make_row<T>(
+      r.key, r.description, [set = r.set, part](T& c, const std::string& v) { set(part(c), v); },
+      [get = r.get, part](const T& c) { return get(part(c)); },
+      [check = r.check, part](const T& c) { return check(part(c)); }, r.domain);
+  t.scope = r.scope;
+  t.seed = r.seed;
+  return t;
+}
+
+// Row builders. `field` is a generic lambda returning a reference to the field (RCT_FIELD), so
+// one accessor serves set (on T&) and get and check (on const T&).
+#define RCT_FIELD(member) \
+  [](auto& c) -> auto& { return c.member; }
+
+namespace row_detail {
+template <class V>
+std::string check_all(const V& v, const Domain& d) {
+  for (int i = 0; i < int(v.size()); ++i)
+    if (!d.contains(double(v[i]))) return d.rule;
+  return "";
+}
+}  // namespace row_detail
+
+template <class T, class F>
+ParameterRow<T> number_row(std::string key, std::string doc, F field, Domain d = {}) {
+  return make_row<T>(
+      std::move(key), std::move(doc),
+      [field](T& c, const std::string& v) { field(c) = parse_finite(v); },
+      [field](const T& c) { return format_double(field(c)); },
+      [field, d](const T& c) { return d.contains(field(c)) ? std::string() : d.rule; }, d);
+}
+
+/// A whole number, refused at set() when it does not fit the field's type (a negative seed in an
+/// unsigned one).
+template <class T, class F>
+ParameterRow<T> integer_row(std::string key, std::string doc, F field, Domain d = {}) {
+  using I = std::remove_reference_t<decltype(field(std::declval<T&>()))>;
+  return make_row<T>(
+      std::move(key), std::move(doc),
+      [field](T& c, const std::string& v) { field(c) = whole_number_as<I>(v); },
+      [field](const T& c) { return std::to_string(field(c)); },
+      [field, d](const T& c) { return d.contains(double(field(c))) ? std::string() : d.rule; }, d);
+}
+
+template <class T, class F>
+ParameterRow<T> bool_row(std::string key, std::string doc, F field) {
+  return make_row<T>(
+      std::move(key), std::move(doc),
+      [field](T& c, const std::string& v) { field(c) = parse_bool(v); },
+      [field](const T& c) { return bool_text(field(c)); });
+}
+
+/// Three numbers ("a,b,c"; one number sets all three) in a Vec3, JointVec or std::array<double,3>.
+/// `per_joint_text`: written as one number when all three are equal (the paper's gains).
+template <class T, class F>
+ParameterRow<T> triple_row(std::string key, std::string doc, F field, Domain d = {},
+                           bool one_when_equal = false) {
+  return make_row<T>(
+      std::move(key), std::move(doc),
+      [field](T& c, const std::string& v) { assign_triple(field(c), parse_triple(v)); },
+      [field, one_when_equal](const T& c) { return triple_text(field(c), one_when_equal); },
+      [field, d](const T& c) { return row_detail::check_all(field(c), d); }, d);
+}
+
+/// A name parsed by `parse` and written by to_string (an enum).
+template <class T, class F, class Parse>
+ParameterRow<T> choice_row(std::string key, std::string doc, F field, Parse parse) {
+  return make_row<T>(
+      std::move(key), std::move(doc),
+      [field, parse](T& c, const std::string& v) { field(c) = parse(trim(v)); },
+      [field](const T& c) { return std::string(to_string(field(c))); });
+}
+
+/// Free text (a registered name), checked by `check`.
+template <class T, class F>
+ParameterRow<T> name_row(std::string key, std::string doc, F field,
+                         std::function<std::string(const T&)> check) {
+  return make_row<T>(
+      std::move(key), std::move(doc), [field](T& c, const std::string& v) { field(c) = trim(v); },
+      [field](const T& c) { return std::string(field(c)); }, std::move(check));
+}
+
+}  // namespace rct

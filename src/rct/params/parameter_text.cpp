@@ -1,0 +1,39 @@
+#include "rct/params/parameter_text.hpp"
+
+#include <vector>
+
+namespace rct {
+
+long parse_whole_number(const std::string& text) {
+  const std::string s = trim(text);
+  long v = 0;
+  const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (s.empty() || ec != std::errc() || p != s.data() + s.size())
+    throw std::invalid_argument("'" + text + "' is not a whole number");
+  return v;
+}
+
+bool parse_bool(const std::string& text) {
+  const std::string s = trim(text);
+  if (s == "true" || s == "1") return true;
+  if (s == "false" || s == "0") return false;
+  throw std::invalid_argument("'" + text + "' is not true or false");
+}
+
+std::array<double, 3> parse_triple(const std::string& text) {
+  const std::vector<double> v = parse_number_list(text);
+  if (v.size() == 1) return {v[0], v[0], v[0]};
+  if (v.size() != 3) throw std::invalid_argument("'" + text + "' needs 1 or 3 numbers");
+  return {v[0], v[1], v[2]};
+}
+
+std::string triple_text(const std::array<double, 3>& v, bool one_when_equal) {
+  if (one_when_equal && v[1] == v[0] && v[2] == v[0]) return format_double(v[0]);
+  return format_double(v[0]) + "," + format_double(v[1]) + "," + format_double(v[2]);
+}
+
+std::string triple_text(const Vec3& v, bool one_when_equal) {
+  return triple_text(std::array<double, 3>{v[0], v[1], v[2]}, one_when_equal);
+}
+
+}  // namespace rct
