@@ -33,6 +33,10 @@ add_test(NAME studies_quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/studies_qui
                                     $<TARGET_FILE:rct_cli> ${CMAKE_SOURCE_DIR})
 set_tests_properties(studies_quick PROPERTIES LABELS studies)
 
+# The folders' layers (src/rct/README.md): no include climbs a layer; long files are named.
+add_test(NAME layering COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/layering_test.py
+                                ${CMAKE_SOURCE_DIR})
+
 # clang-format (install-deps.sh installs it; skipped without it, except under CI=true).
 add_test(NAME format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format_test.sh ${CMAKE_SOURCE_DIR})
 set_tests_properties(format PROPERTIES SKIP_RETURN_CODE 77)

@@ -320,6 +320,8 @@ bool parameter_applies(const ParameterSpec& p, const std::string& scheme) {
 void validate(const RunConfig& c) {
   for (const ParameterRow<C>& r : parameter_rows())
     if (const std::string why = r.check(c); !why.empty()) throw ConfigError(r.key + ": " + why);
+  for (const ParameterRow<C>& r : parameter_rows())
+    if (const std::string why = r.rule(c); !why.empty()) throw ConfigError(r.key + ": " + why);
 }
 
 RunConfig at_seed(RunConfig cfg, int offset) {

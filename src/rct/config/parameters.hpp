@@ -39,8 +39,9 @@ std::string get_parameter(const RunConfig& cfg, const std::string& key);
 /// Whether `key` changes a run of `scheme` (its row's Scope).
 bool parameter_applies(const ParameterSpec& p, const std::string& scheme);
 
-/// Checks the values together (positive gains and times, a known scheme and signal, ...): every
-/// row's check in table order. Throws ConfigError naming the first offending key.
+/// Checks the values (positive gains and times, a known scheme and signal, ...): every row's
+/// check in table order, then every row's rule across fields. Throws ConfigError naming the first
+/// offending key.
 void validate(const RunConfig& cfg);
 
 /// cfg with every run seed (SeedRole::kRun: a network's initial weights, measurement noise)

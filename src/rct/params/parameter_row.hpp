@@ -58,24 +58,24 @@ struct Scope {
 enum class SeedRole { kNone, kRun, kModel };
 
 /// A parameter of struct T. set() throws std::invalid_argument saying why the text is not a value
-/// (the caller adds the key); check() returns why a value set is refused ("" when accepted), and
-/// may read the rest of T (a measured cycle no later than the last cycle).
+/// (the caller adds the key). check() returns why the value set is refused ("" when accepted): its
+/// domain's rule; rule() then checks it against other fields (a measured cycle no later than the
+/// last cycle). Every row's check() runs before any row's rule(), so a bad value is named by its
+/// own key, not by a rule that reads it.
 template <class T>
 struct ParameterRow {
   std::string key, description;
   std::function<void(T&, const std::string&)> set;
   std::function<std::string(const T&)> get;
   std::function<std::string(const T&)> check = [](const T&) { return std::string(); };
+  std::function<std::string(const T&)> rule = [](const T&) { return std::string(); };
   Domain domain;  ///< the per-value interval check() applies (for docs and contract tests)
   Scope scope;
   SeedRole seed = SeedRole::kNone;
 
-  /// A rule across fields, applied after the domain's ("" when satisfied).
-  ParameterRow&& also(std::function<std::string(const T&)> rule) && {
-    check = [first = std::move(check), rule = std::move(rule)](const T& c) {
-      std::string why = first(c);
-      return why.empty() ? rule(c) : why;
-    };
+  /// A rule across fields ("" when satisfied).
+  ParameterRow&& also(std::function<std::string(const T&)> r) && {
+    rule = std::move(r);
     return std::move(*this);
   }
   ParameterRow&& applies_to(Scope s) && {
@@ -111,6 +111,7 @@ ParameterRow<T> lift(const ParameterRow<S>& r, Get part) {
       r.key, r.description, [set = r.set, part](T& c, const std::string& v) { set(part(c), v); },
       [get = r.get, part](const T& c) { return get(part(c)); },
       [check = r.check, part](const T& c) { return check(part(c)); }, r.domain);
+  t.rule = [rule = r.rule, part](const T& c) { return rule(part(c)); };
   t.scope = r.scope;
   t.seed = r.seed;
   return t;

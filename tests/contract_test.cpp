@@ -1,0 +1,204 @@
+// The contracts every registered part keeps, checked by looping over the registries rather than
+// over hand-typed lists: a scheme, a training signal or a parameter row added later is checked
+// the day it is registered.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "rct/config/assembly.hpp"
+#include "rct/config/parameters.hpp"
+#include "rct/schemes/scheme.hpp"
+#include "rct/signals/training_signal.hpp"
+
+namespace rct {
+namespace {
+
+// Schemes registered by the library (tests register probes named "test-...").
+std::vector<std::string> library_schemes() {
+  std::vector<std::string> v;
+  for (const auto* e : schemes().entries())
+    if (e->name.rfind("test-", 0) != 0) v.push_back(e->name);
+  return v;
+}
+
+RunConfig short_run(const std::string& scheme) {
+  RunConfig c;
+  c.scheme = scheme;
+  c.task.period_s = 1.0;  // two cycles of a small, fast circle: every scheme learns across one
+  c.task.diameter_m = 0.1;
+  c.cycles = 2;
+  c.measure_cycle = 2;
+  return c;
+}
+
+// Bits of a run's outcome: equal only when the runs were the same.
+std::vector<double> outcome(const RunConfig& c) {
+  const RunResult r = run_closed_loop(c);
+  return {double(r.diverged), r.metrics.position.sum_squared(), r.metrics.velocity.sum_squared(),
+          r.metrics.cartesian.sum_squared(), r.cycle_position[0].sum_squared()};
+}
+
+TEST(SchemeContract, EveryRegisteredSchemeRunsAndIsDeterministic) {
+  ASSERT_GE(library_schemes().size(), 9u);
+  for (const std::string& name : library_schemes()) {
+    SCOPED_TRACE(name);
+    EXPECT_FALSE(schemes().at(name).description.empty());
+    const RunConfig c = short_run(name);
+    const std::vector<double> a = outcome(c);
+    EXPECT_EQ(a[0], 0.0) << "diverged at the defaults";
+    EXPECT_GT(a[1], 0.0);
+    EXPECT_EQ(a, outcome(c));
+  }
+}
+
+TEST(SchemeContract, ALearningGainIsAKeyOfTheSchemeWithAnInterval) {
+  for (const std::string& name : library_schemes()) {
+    SCOPED_TRACE(name);
+    const std::optional<LearningGain> g = scheme_learning_gain(name);
+    if (!g) continue;
+    const auto& specs = parameter_specs();
+    const auto it = std::find_if(specs.begin(), specs.end(),
+                                 [&](const ParameterSpec& p) { return p.key == g->key; });
+    ASSERT_NE(it, specs.end()) << g->key;
+    EXPECT_TRUE(parameter_applies(*it, name)) << g->key;
+    EXPECT_LT(g->log10_lo, g->log10_hi);
+    EXPECT_FALSE(g->symbol.empty());
+  }
+}
+
+// random_start() is what reruns at other seeds rely on: a scheme that says its start is drawn
+// must change with the seeds at_seed moves, and one that says it is not must not.
+TEST(SchemeContract, RandomStartSaysWhetherTheSeedsMoveTheRun) {
+  for (const std::string& name : library_schemes()) {
+    SCOPED_TRACE(name);
+    const RunConfig c = short_run(name);
+    const bool moved = outcome(c) != outcome(at_seed(c, 1));
+    EXPECT_EQ(moved, scheme_random_start(name));
+  }
+}
+
+// Another value of `key` that its row accepts, or "" when none is at hand (a choice row).
+std::string another_value(const ParameterRow<RunConfig>& row, const RunConfig& c) {
+  const std::string now = row.get(c);
+  std::vector<std::string> tries;
+  if (now == "true" || now == "false") tries.push_back(now == "true" ? "false" : "true");
+  try {
+    const double v = parse_finite(now);
+    tries.push_back(format_double(std::floor(v * 1.5) + 1.0));
+    tries.push_back(format_double(v * 0.5));
+  } catch (const std::invalid_argument&) {
+  }
+  for (const std::string& t : tries) {
+    RunConfig d = c;
+    try {
+      set_parameter(d, row.key, t);
+      validate(d);
+      if (row.get(d) != now) return t;
+    } catch (const std::exception&) {
+    }
+  }
+  return "";
+}
+
+// A row's scope is what run identity and reports rely on: a key outside a scheme's scope must
+// leave that scheme's run unchanged, bit for bit.
+TEST(ParameterContract, AKeyOutsideASchemesScopeChangesNothingInItsRun) {
+  int probed = 0;
+  for (const std::string& name : library_schemes()) {
+    const RunConfig c = short_run(name);
+    const std::vector<double> base = outcome(c);
+    for (const ParameterRow<RunConfig>& row : parameter_rows()) {
+      const ParameterSpec spec{row.key, row.description, row.domain, row.scope, row.seed};
+      if (parameter_applies(spec, name)) continue;
+      const std::string v = another_value(row, c);
+      if (v.empty()) continue;
+      SCOPED_TRACE(name + ": " + row.key + "=" + v);
+      RunConfig d = c;
+      set_parameter(d, row.key, v);
+      EXPECT_EQ(outcome(d), base);
+      ++probed;
+    }
+  }
+  EXPECT_GT(probed, 100);
+}
+
+void expect_refused(const std::string& key, const std::string& value) {
+  SCOPED_TRACE(key + "=" + value);
+  RunConfig c;
+  try {
+    set_parameter(c, key, value);
+    validate(c);
+    ADD_FAILURE() << "accepted";
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind(key + ":", 0), 0u) << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+  }
+}
+
+TEST(ParameterContract, EveryRowRoundTripsItsDefaultAndRefusesNonNumbers) {
+  const RunConfig defaults;
+  ASSERT_NO_THROW(validate(defaults));
+  for (const ParameterRow<RunConfig>& row : parameter_rows()) {
+    SCOPED_TRACE(row.key);
+    EXPECT_FALSE(row.description.empty());
+    RunConfig c;
+    const std::string text = row.get(c);
+    set_parameter(c, row.key, text);
+    EXPECT_EQ(row.get(c), text);
+    EXPECT_NO_THROW(validate(c));
+    for (const char* bad : {"nan", "inf", "-inf", "", "1x"}) expect_refused(row.key, bad);
+  }
+}
+
+TEST(ParameterContract, EveryBoundedRowRefusesAValueJustOutside) {
+  int bounded = 0;
+  for (const ParameterRow<RunConfig>& row : parameter_rows()) {
+    const Domain& d = row.domain;
+    if (!d.bounded()) continue;
+    ++bounded;
+    if (std::isfinite(d.lo)) expect_refused(row.key, format_double(d.lo_open ? d.lo : d.lo - 1));
+    if (std::isfinite(d.hi)) expect_refused(row.key, format_double(d.hi_open ? d.hi : 2 * d.hi));
+  }
+  EXPECT_GT(bounded, 40);
+}
+
+TEST(ParameterContract, SeedsAreWholeNumbersAndAtSeedMovesOnlyTheRunSeeds) {
+  RunConfig c;
+  const RunConfig moved = at_seed(c, 3);
+  int run_seeds = 0;
+  for (const ParameterRow<RunConfig>& row : parameter_rows()) {
+    SCOPED_TRACE(row.key);
+    if (row.seed == SeedRole::kNone) {
+      EXPECT_EQ(row.get(moved), row.get(c));
+      continue;
+    }
+    expect_refused(row.key, "-1");
+    expect_refused(row.key, "1.5");
+    const long a = std::stol(row.get(c)), b = std::stol(row.get(moved));
+    EXPECT_EQ(b - a, row.seed == SeedRole::kRun ? 3 : 0);
+    run_seeds += row.seed == SeedRole::kRun;
+  }
+  EXPECT_EQ(run_seeds, 3);  // network.seed, lewis.seed, sensing.seed
+}
+
+TEST(SignalContract, EverySignalVanishesWithTheErrorAndIsFinite) {
+  ASSERT_GE(training_signals().entries().size(), 3u);
+  const Gains g;
+  for (const auto* e : training_signals().entries()) {
+    SCOPED_TRACE(e->name);
+    EXPECT_FALSE(e->description.empty());
+    const auto s = training_signals().make(e->name);
+    const TrackingError zero{JointVec::Zero(), JointVec::Zero(), JointVec::Zero()};
+    EXPECT_EQ(s->compute(zero, g), JointVec::Zero());
+    const TrackingError x{JointVec(0.1, -0.2, 0.3), JointVec(1, 2, -1), JointVec(-3, 0.5, 2)};
+    EXPECT_TRUE(s->compute(x, g).allFinite());
+    EXPECT_NE(s->compute(x, g), JointVec::Zero());
+  }
+}
+
+}  // namespace
+}  // namespace rct
