@@ -10,6 +10,7 @@
 
 #include "rct/config/assembly.hpp"
 #include "rct/config/parameters.hpp"
+#include "rct/config/run_identity.hpp"
 #include "rct/schemes/scheme.hpp"
 #include "rct/signals/training_signal.hpp"
 
@@ -103,26 +104,46 @@ std::string another_value(const ParameterRow<RunConfig>& row, const RunConfig& c
   return "";
 }
 
-// A row's scope is what run identity and reports rely on: a key outside a scheme's scope must
-// leave that scheme's run unchanged, bit for bit.
-TEST(ParameterContract, AKeyOutsideASchemesScopeChangesNothingInItsRun) {
+// A row's scope and condition are what run identity relies on (config/run_identity.hpp): a key
+// outside a scheme's scope, or whose condition fails, must leave the run unchanged, bit for bit.
+// Probed for every scheme on CVODE, and on the fixed-step rk4 (where CVODE's settings drop out).
+TEST(ParameterContract, AKeyThatDoesNotMatterChangesNothingInTheRun) {
   int probed = 0;
   for (const std::string& name : library_schemes()) {
-    const RunConfig c = short_run(name);
-    const std::vector<double> base = outcome(c);
-    for (const ParameterRow<RunConfig>& row : parameter_rows()) {
-      const ParameterSpec spec{row.key, row.description, row.domain, row.scope, row.seed};
-      if (parameter_applies(spec, name)) continue;
-      const std::string v = another_value(row, c);
-      if (v.empty()) continue;
-      SCOPED_TRACE(name + ": " + row.key + "=" + v);
-      RunConfig d = c;
-      set_parameter(d, row.key, v);
-      EXPECT_EQ(outcome(d), base);
-      ++probed;
+    for (const char* method : {"adams", "rk4"}) {
+      RunConfig c = short_run(name);
+      set_parameter(c, "integrator.method", method);
+      const std::vector<double> base = outcome(c);
+      for (std::size_t i = 0; i < parameter_rows().size(); ++i) {
+        const ParameterRow<RunConfig>& row = parameter_rows()[i];
+        if (parameter_applies(parameter_specs()[i], name) && row.matters(c)) continue;
+        const std::string v = another_value(row, c);
+        if (v.empty()) continue;
+        SCOPED_TRACE(name + " on " + method + ": " + row.key + "=" + v);
+        RunConfig d = c;
+        set_parameter(d, row.key, v);
+        EXPECT_EQ(outcome(d), base);
+        EXPECT_EQ(run_identity(d), run_identity(c));
+        ++probed;
+      }
     }
   }
-  EXPECT_GT(probed, 100);
+  EXPECT_GT(probed, 200);
+}
+
+TEST(RunIdentity, NamesOnlyWhatDiffersFromTheDefaultsAndMatters) {
+  RunConfig c;
+  EXPECT_EQ(run_identity(c), "");
+  c.scheme = "B";
+  c.eta = 0.02;
+  EXPECT_EQ(run_identity(c), "scheme=B\nlearning.eta=0.02\n");
+  EXPECT_EQ(run_identity(c, "learning.eta"), "scheme=B\n");
+  c.scheme = "pid";  // no network: its learning rate is not part of the run
+  EXPECT_EQ(run_identity(c), "scheme=pid\n");
+  c.model_error.perturb_seed = 7;  // draws nothing without a perturbation
+  EXPECT_EQ(run_identity(c), "scheme=pid\n");
+  c.model_error.perturb = 0.1;
+  EXPECT_EQ(run_identity(c), "scheme=pid\nmodel_error.perturb=0.1\nmodel_error.perturb_seed=7\n");
 }
 
 void expect_refused(const std::string& key, const std::string& value) {

@@ -14,6 +14,7 @@
 #include <tuple>
 
 #include "rct/config/assembly.hpp"
+#include "rct/config/run_identity.hpp"
 #include "rct/experiment/tuning.hpp"
 #include "rct/io/atomic_file.hpp"
 #include "rct/io/number_text.hpp"
@@ -48,25 +49,6 @@ void parallel_for(std::size_t n, int jobs, const std::function<void(std::size_t)
     });
   for (std::thread& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
-}
-
-// A configuration's identity for the integrator-independent settings: CVODE and ERKStep ignore
-// substeps,
-// the fixed-step methods ignore CVODE's tolerances, so combinations differing only there are one.
-std::string canonical_identity(RunConfig cfg) {
-  const IntegratorParams d;
-  if (is_adaptive_method(cfg.integrator.method)) {
-    cfg.integrator.substeps = d.substeps;
-  } else {
-    const IntegratorParams::Method m = cfg.integrator.method;
-    const int sub = cfg.integrator.substeps;
-    cfg.integrator = d;
-    cfg.integrator.method = m;
-    cfg.integrator.substeps = sub;
-  }
-  std::string s;
-  for (const ParameterSpec& p : parameter_specs()) s += get_parameter(cfg, p.key) + "|";
-  return s;
 }
 
 // Median and IQR of a sample (+inf counts as the largest value).
@@ -623,7 +605,7 @@ CalibrationResult calibrate(const CalibrationSpec& spec, int jobs,
       v[j] = format_double(f.from_axis(0.5 * (f.to_axis(f.lo) + f.to_axis(f.hi))));
     }
     std::string id;
-    for (const TargetCell& t : spec.targets) id += canonical_identity(eval.config_at(t, v)) + "#";
+    for (const TargetCell& t : spec.targets) id += run_identity(eval.config_at(t, v)) + "#";
     const auto [it, inserted] = seen.emplace(id, combos.size());
     if (inserted) combos.push_back(v);
     every_combo.push_back(v);

@@ -105,7 +105,8 @@ std::vector<ParameterRow<C>> leading_rows() {
           RCT_FIELD(model_error.perturb), interval(0, false, 1, true, "must be in [0, 1)")),
       integer_row<C>("model_error.perturb_seed", "seed of model_error.perturb",
                      RCT_FIELD(model_error.perturb_seed), non_negative())
-          .seeds(SeedRole::kModel),
+          .seeds(SeedRole::kModel)
+          .matters_when([](const C& c) { return c.model_error.perturb != 0.0; }),
       number_row<C>("model_error.payload_kg", "unmodelled point mass at the end point [kg]",
                     RCT_FIELD(model_error.payload_kg), non_negative()),
       number_row<C>("model_error.payload_at_s",
@@ -179,6 +180,11 @@ std::vector<ParameterRow<C>> leading_rows() {
   };
 }
 
+// CVODE's and ERKStep's settings do nothing to a fixed-step integrator, and its substeps nothing
+// to them.
+bool adaptive_integrator(const C& c) { return is_adaptive_method(c.integrator.method); }
+bool fixed_step_integrator(const C& c) { return !is_adaptive_method(c.integrator.method); }
+
 // The run's rows after the declared blocks.
 std::vector<ParameterRow<C>> trailing_rows() {
   const Scope network{Scope::kNetworkSchemes, {}};
@@ -187,16 +193,21 @@ std::vector<ParameterRow<C>> trailing_rows() {
                     "adams, bdf (CVODE); dopri, verner (ARKODE ERKStep); rk4, euler (fixed step)",
                     RCT_FIELD(integrator.method), parse_integrator_method),
       number_row<C>("integrator.rtol", "CVODE relative tolerance", RCT_FIELD(integrator.rtol),
-                    interval(0, true, 1e-3, false, "must be in (0, 1e-3]")),
+                    interval(0, true, 1e-3, false, "must be in (0, 1e-3]"))
+          .matters_when(adaptive_integrator),
       number_row<C>("integrator.atol_q_rad", "CVODE absolute tolerance on q",
-                    RCT_FIELD(integrator.atol_q_rad), positive()),
+                    RCT_FIELD(integrator.atol_q_rad), positive())
+          .matters_when(adaptive_integrator),
       number_row<C>("integrator.atol_qd_rad_s", "CVODE absolute tolerance on qd",
-                    RCT_FIELD(integrator.atol_qd_rad_s), positive()),
+                    RCT_FIELD(integrator.atol_qd_rad_s), positive())
+          .matters_when(adaptive_integrator),
       integer_row<C>("integrator.max_steps_per_sample", "CVODE step limit within one sample",
-                     RCT_FIELD(integrator.max_steps_per_sample), at_least(1)),
+                     RCT_FIELD(integrator.max_steps_per_sample), at_least(1))
+          .matters_when(adaptive_integrator),
       bool_row<C>("integrator.restart_each_sample",
                   "CVodeReInit at every sample (where the held torque jumps)",
-                  RCT_FIELD(integrator.restart_each_sample)),
+                  RCT_FIELD(integrator.restart_each_sample))
+          .matters_when(adaptive_integrator),
       number_row<C>(
           "integrator.first_step_s",
           "CVODE's first step after each restart [s]; 0: its own estimate",
@@ -206,13 +217,16 @@ std::vector<ParameterRow<C>> trailing_rows() {
             return c.integrator.first_step_s < c.sample_time_s
                        ? ""
                        : "must be >= 0 and below the sample time";
-          }),
+          })
+          .matters_when(adaptive_integrator),
       bool_row<C>("integrator.reuse_step",
                   "after a restart, first try the step CVODE last used (overrides first_step_s)",
-                  RCT_FIELD(integrator.reuse_step)),
+                  RCT_FIELD(integrator.reuse_step))
+          .matters_when(adaptive_integrator),
       integer_row<C>("integrator.substeps",
                      "rk4/euler: fixed steps per sample (the torque held over the sample)",
-                     RCT_FIELD(integrator.substeps), at_least(1)),
+                     RCT_FIELD(integrator.substeps), at_least(1))
+          .matters_when(fixed_step_integrator),
       integer_row<C>("network.hidden", "hidden neurons", RCT_FIELD(network.hidden), at_least(1))
           .applies_to(network),
       choice_row<C>("network.activation", "hidden activation: tanh or logistic",

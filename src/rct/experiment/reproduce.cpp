@@ -15,6 +15,7 @@
 
 #include "rct/build_info.hpp"
 #include "rct/config/assembly.hpp"
+#include "rct/config/run_identity.hpp"
 #include "rct/experiment/claims.hpp"
 #include "rct/experiment/run_output.hpp"
 #include "rct/io/atomic_file.hpp"
@@ -355,10 +356,7 @@ std::string TableConfig::timeseries_name() const {
 }
 
 std::string config_identity(const TableConfig& c) {
-  std::string s = c.tuned ? "tuned" : "fixed";
-  for (const ParameterSpec& p : parameter_specs())
-    if (!(c.tuned && p.key == c.gain->key)) s += "|" + get_parameter(c.config, p.key);
-  return s;
+  return (c.tuned ? "tuned\n" : "fixed\n") + run_identity(c.config, c.tuned ? c.gain->key : "");
 }
 
 namespace {

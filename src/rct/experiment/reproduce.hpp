@@ -94,8 +94,8 @@ std::map<std::string, PaperValues> read_paper_values(const std::filesystem::path
 std::string experiment_toml(const ExperimentPlan& plan, const std::vector<Assignment>& extra,
                             const std::filesystem::path& dir, const std::string& header);
 
-/// Equal for two configurations that give the same run (a tuned row's eta does not count): such
-/// rows run once.
+/// Equal for two configurations that give the same run (run_identity; a tuned row's gain does not
+/// count): such rows run once.
 std::string config_identity(const TableConfig& c);
 
 /// Reads and validates an experiment file (see experiments/paper.toml); `overrides` (--set)

@@ -69,6 +69,9 @@ struct ParameterRow {
   std::function<std::string(const T&)> get;
   std::function<std::string(const T&)> check = [](const T&) { return std::string(); };
   std::function<std::string(const T&)> rule = [](const T&) { return std::string(); };
+  /// Whether the value can change a run configured as the argument (beyond the scope: a seed
+  /// that draws nothing, a tolerance the integrator does not use).
+  std::function<bool(const T&)> matters = [](const T&) { return true; };
   Domain domain;  ///< the per-value interval check() applies (for docs and contract tests)
   Scope scope;
   SeedRole seed = SeedRole::kNone;
@@ -76,6 +79,10 @@ struct ParameterRow {
   /// A rule across fields ("" when satisfied).
   ParameterRow&& also(std::function<std::string(const T&)> r) && {
     rule = std::move(r);
+    return std::move(*this);
+  }
+  ParameterRow&& matters_when(std::function<bool(const T&)> m) && {
+    matters = std::move(m);
     return std::move(*this);
   }
   ParameterRow&& applies_to(Scope s) && {
@@ -112,6 +119,7 @@ ParameterRow<T> lift(const ParameterRow<S>& r, Get part) {
       [get = r.get, part](const T& c) { return get(part(c)); },
       [check = r.check, part](const T& c) { return check(part(c)); }, r.domain);
   t.rule = [rule = r.rule, part](const T& c) { return rule(part(c)); };
+  t.matters = [matters = r.matters, part](const T& c) { return matters(part(c)); };
   t.scope = r.scope;
   t.seed = r.seed;
   return t;

@@ -7,6 +7,7 @@
 #include <optional>
 #include <set>
 
+#include "rct/config/run_identity.hpp"
 #include "rct/experiment/tuning.hpp"
 #include "rct/io/atomic_file.hpp"
 #include "rct/io/number_text.hpp"
@@ -159,26 +160,12 @@ std::uint64_t fnv1a64(const std::string& text) {
   return h;
 }
 
-std::string run_id(const RunConfig& in, bool tuned, const TunerParams& tuner) {
-  RunConfig cfg = in;
+std::string run_id(const RunConfig& cfg, bool tuned, const TunerParams& tuner) {
   const std::optional<LearningGain> gain = scheme_learning_gain(cfg.scheme);
   if (!gain) tuned = false;
-  if (!scheme_has_network(cfg.scheme)) {
-    const RunConfig d;
-    cfg.signal = d.signal;
-    cfg.network = d.network;
-    cfg.eta = d.eta;
-    cfg.alpha = d.alpha;
-    cfg.output_error = d.output_error;
-    cfg.input_scale = d.input_scale;
-    cfg.input_gain = d.input_gain;
-  }
-  if (tuned) set_parameter(cfg, gain->key, "0");
-  if (cfg.model_error.perturb == 0.0)
-    cfg.model_error.perturb_seed = RunConfig{}.model_error.perturb_seed;
-  std::string text;
-  for (const ParameterSpec& p : parameter_specs())
-    text += p.key + "=" + get_parameter(cfg, p.key) + "\n";
+  // Ids v2: only what can change the run, and differs from its default (config/run_identity.hpp),
+  // so that a key added at a default that changes nothing keeps every id.
+  std::string text = "rct-run-id 2\n" + run_identity(cfg, tuned ? gain->key : "");
   if (tuned) {
     const Log10Interval in = search_interval(tuner, *gain);
     text += "tuned:" + format_double(in.lo) + "," + format_double(in.hi) + "," +
