@@ -2,12 +2,15 @@
 // messages for malformed sweep files.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
 
 #include "rct/config/parameters.hpp"
+#include "rct/io/atomic_file.hpp"
+#include "rct/io/csv_text.hpp"
 #include "rct/sweep/sweep_plan.hpp"
 #include "rct/sweep/sweep_runner.hpp"
 #include "rct/sweep/sweep_store.hpp"
@@ -240,6 +243,55 @@ TEST(SweepStore, ATornLastLineIsDroppedAndRerun) {
   const SweepSummary s = run_sweep(p, d, {1, 1}, 1, nullptr, nullptr);
   EXPECT_EQ(s.ran, 1);
   EXPECT_EQ(merge_shards(d).csv, whole);
+}
+
+// A sweep directory written before a parameter key was added (at a default that changes nothing)
+// resumes: its rows are read with the key at its default, their ids are this version's, and the
+// shard is rewritten in this version's columns before rows are added.
+TEST(SweepStore, AShardWrittenBeforeAKeyWasAddedResumesWithTheKeyAtItsDefault) {
+  const SweepPlan p = parse(kTiny);
+  const auto d = fresh_dir("older");
+  run_sweep(p, d, {1, 1}, 1, nullptr, nullptr);
+  const std::string whole = merge_shards(d).csv;
+  const auto shard = shard_path(d, 1, 1);
+  const auto rows = parse_csv(*read_text_file(shard), "shard");
+  const auto drop = std::find(rows[0].begin(), rows[0].end(), "ilc.q_wrap") - rows[0].begin();
+  ASSERT_LT(std::size_t(drop), rows[0].size());
+  std::string older;
+  for (const auto& row : rows) {
+    for (std::size_t i = 0, n = 0; i < row.size(); ++i)
+      if (long(i) != drop) older += (n++ ? "," : "") + csv_cell(row[i]);
+    older += "\n";
+  }
+  write_file_atomically(shard, older);
+  EXPECT_EQ(merge_shards(d).csv, whole);
+  const SweepSummary s = run_sweep(p, d, {1, 1}, 1, nullptr, nullptr);
+  EXPECT_EQ(s.ran, 0);
+  EXPECT_EQ(s.skipped, 3);
+  EXPECT_EQ(read_text_file(shard)->rfind(sweep_csv_header(), 0), 0u);
+  EXPECT_EQ(merge_shards(d).csv, whole);
+}
+
+TEST(SweepStore, ADirectoryOfRunIdsV1IsRefusedWithAClearMessage) {
+  const SweepPlan p = parse(kTiny);
+  const auto d = fresh_dir("ids-v1");
+  run_sweep(p, d, {1, 1}, 1, nullptr, nullptr);
+  std::string m = *read_text_file(d / "manifest.txt");
+  m.replace(0, m.find('\n'), "rct-sweep-manifest 1");
+  write_file_atomically(d / "manifest.txt", m);
+  for (const bool resume : {true, false}) {
+    try {
+      if (resume)
+        run_sweep(p, d, {1, 1}, 1, nullptr, nullptr);
+      else
+        merge_shards(d);
+      ADD_FAILURE() << "a v1 directory was " << (resume ? "resumed" : "merged");
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("manifest.txt: written by an rct before run ids v2"),
+                std::string::npos)
+          << e.what();
+    }
+  }
 }
 
 TEST(SweepStore, AStopRequestEndsTheShardEarly) {

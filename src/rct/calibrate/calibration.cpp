@@ -13,6 +13,7 @@
 #include <thread>
 #include <tuple>
 
+#include "rct/batch/job_pool.hpp"
 #include "rct/config/assembly.hpp"
 #include "rct/config/run_identity.hpp"
 #include "rct/experiment/tuning.hpp"
@@ -27,28 +28,7 @@ namespace {
 // Runs fn(0..n-1) on up to `jobs` threads; fn writes only its own slot, so the outcome does not
 // depend on the thread count.
 void parallel_for(std::size_t n, int jobs, const std::function<void(std::size_t)>& fn) {
-  const std::size_t threads = std::min<std::size_t>(n, std::size_t(std::max(1, jobs)));
-  if (threads <= 1) {
-    for (std::size_t i = 0; i < n; ++i) fn(i);
-    return;
-  }
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr failure;
-  std::mutex m;
-  std::vector<std::thread> pool;
-  for (std::size_t t = 0; t < threads; ++t)
-    pool.emplace_back([&] {
-      for (std::size_t i; (i = next++) < n;) {
-        try {
-          fn(i);
-        } catch (...) {
-          const std::lock_guard lock(m);
-          if (!failure) failure = std::current_exception();
-        }
-      }
-    });
-  for (std::thread& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+  run_jobs(n, jobs, fn);
 }
 
 // Median and IQR of a sample (+inf counts as the largest value).

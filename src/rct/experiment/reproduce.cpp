@@ -13,6 +13,7 @@
 #include <sstream>
 #include <thread>
 
+#include "rct/batch/job_pool.hpp"
 #include "rct/build_info.hpp"
 #include "rct/config/assembly.hpp"
 #include "rct/config/run_identity.hpp"
@@ -450,38 +451,19 @@ std::vector<ConfigOutcome> run_plan(const ExperimentPlan& plan, int jobs,
       cost.push_back(each);
     }
   }
-  std::vector<std::size_t> order(work.size());
-  for (std::size_t w = 0; w < work.size(); ++w) order[w] = w;
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t a, std::size_t b) { return cost[a] > cost[b]; });
   std::vector<ConfigOutcome> ran(work.size());
-  std::atomic<std::size_t> next{0};
   std::atomic<long> evals{0};
-  std::atomic<int> done{0};
+  int done = 0;
   std::mutex report;
-  std::exception_ptr failure;
-  const auto worker = [&] {
-    for (std::size_t n; (n = next++) < work.size();) {
-      const std::size_t w = order[n];  // results stay in work order: slot w
-      const auto [k, seed] = work[w];
-      try {
-        ran[w] =
-            run_one(plan.configs[unique[k]], seed == 0 && want_series[k] != 0, plan, seed, evals);
-      } catch (...) {
-        const std::lock_guard lock(report);
-        if (!failure) failure = std::current_exception();
-      }
-      const std::lock_guard lock(report);
-      ++done;
-      if (progress)
-        progress({done, int(work.size()), evals.load(),
-                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
-    }
-  };
-  std::vector<std::thread> threads;
-  for (int j = 0; j < std::max(1, jobs); ++j) threads.emplace_back(worker);
-  for (std::thread& t : threads) t.join();
-  if (failure) std::rethrow_exception(failure);
+  run_jobs(longest_first(cost), jobs, [&](std::size_t w) {  // results stay in work order: slot w
+    const auto [k, seed] = work[w];
+    ran[w] = run_one(plan.configs[unique[k]], seed == 0 && want_series[k] != 0, plan, seed, evals);
+    const std::lock_guard lock(report);
+    ++done;
+    if (progress)
+      progress({done, int(work.size()), evals.load(),
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
+  });
   // Seed 0 is the configuration's outcome; the other seeds add their E_p to it.
   std::vector<ConfigOutcome> results(unique.size());
   for (std::size_t w = 0; w < work.size(); ++w) {

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "rct/batch/job_pool.hpp"
 #include "rct/config/assembly.hpp"
 #include "rct/experiment/tuning.hpp"
 #include "rct/io/atomic_file.hpp"
@@ -29,6 +30,7 @@ SweepSummary run_sweep(const SweepPlan& plan, const std::filesystem::path& dir, 
                        const std::function<void(const SweepProgress&)>& progress) {
   const std::vector<const SweepRun*> mine = runs_of_shard(plan, shard);
   std::filesystem::create_directories(dir);
+  if (std::filesystem::exists(dir / "manifest.txt")) (void)read_manifest(dir);  // a v1 one: refused
   write_manifest(dir, plan);
   const auto done_rows = read_shard_rows(dir);
   std::vector<const SweepRun*> todo;
@@ -44,15 +46,11 @@ SweepSummary run_sweep(const SweepPlan& plan, const std::filesystem::path& dir, 
   }
   // The longest runs (tuned ones, long runs) first: a shard's wall time is bound by its last run.
   // Rows are written as they finish and merged by id, so the order changes no result.
-  std::stable_sort(todo.begin(), todo.end(), [&](const SweepRun* a, const SweepRun* b) {
-    return expected_cost(a->config, a->tuned, plan.tuner) >
-           expected_cost(b->config, b->tuned, plan.tuner);
-  });
+  std::vector<double> cost;
+  for (const SweepRun* r : todo) cost.push_back(expected_cost(r->config, r->tuned, plan.tuner));
   ShardWriter out(shard_path(dir, shard.k, shard.n));
   const auto start = std::chrono::steady_clock::now();
   std::mutex m;
-  std::exception_ptr failure;
-  std::size_t next = 0;
   const auto report = [&] {  // under m
     if (progress)
       progress({s.skipped + s.ran, s.total, s.diverged, s.ran,
@@ -62,15 +60,10 @@ SweepSummary run_sweep(const SweepPlan& plan, const std::filesystem::path& dir, 
     const std::lock_guard lock(m);
     report();
   }
-  const auto worker = [&] {
-    for (;;) {
-      const SweepRun* run;
-      {
-        const std::lock_guard lock(m);
-        if (next >= todo.size() || failure || (stop && stop->load())) return;
-        run = todo[next++];
-      }
-      try {
+  run_jobs(
+      longest_first(cost), jobs,
+      [&](std::size_t i) {
+        const SweepRun* run = todo[i];
         RunConfig cfg = run->config;
         int evals = 0;
         if (run->tuned) {
@@ -87,16 +80,8 @@ SweepSummary run_sweep(const SweepPlan& plan, const std::filesystem::path& dir, 
         ++s.ran;
         if (r.diverged) ++s.diverged;
         report();
-      } catch (...) {
-        const std::lock_guard lock(m);
-        if (!failure) failure = std::current_exception();
-      }
-    }
-  };
-  std::vector<std::thread> threads;
-  for (int j = 0; j < std::max(1, jobs); ++j) threads.emplace_back(worker);
-  for (std::thread& t : threads) t.join();
-  if (failure) std::rethrow_exception(failure);
+      },
+      stop);
   s.interrupted = s.skipped + s.ran < s.total;
   return s;
 }

@@ -7,17 +7,23 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <map>
+#include <optional>
 #include <set>
 #include <stdexcept>
 
+#include "rct/config/parameters.hpp"
 #include "rct/experiment/run_output.hpp"
 #include "rct/io/atomic_file.hpp"
+#include "rct/io/csv_text.hpp"
 
 namespace rct {
 
 namespace {
 
-const char* kManifestMagic = "rct-sweep-manifest 1";
+// Version 2: run ids v2 (config/run_identity.hpp). A version-1 directory's ids cannot be matched.
+const char* kManifestMagic = "rct-sweep-manifest 2";
+const char* kManifestV1 = "rct-sweep-manifest 1";
 
 const std::vector<std::size_t>& kept_columns() {  // metrics columns without wall_s
   static const std::vector<std::size_t> keep = [] {
@@ -97,7 +103,11 @@ Manifest read_manifest(const std::filesystem::path& dir) {
     throw std::runtime_error(p.string() +
                              ": no sweep manifest (is this an `rct sweep` directory?)");
   std::string line;
-  if (!std::getline(in, line) || line != kManifestMagic)
+  if (std::getline(in, line) && line == kManifestV1)
+    throw std::runtime_error(p.string() +
+                             ": written by an rct before run ids v2, whose ids this version does "
+                             "not match; sweep into a new directory");
+  if (!in || line != kManifestMagic)
     throw std::runtime_error(p.string() + ": not an rct sweep manifest");
   Manifest m;
   while (std::getline(in, line)) {
@@ -120,10 +130,53 @@ struct ShardRow {
   std::string id, line;  ///< line with its newline
 };
 
+// A shard written before parameter keys were added: the same columns but for some parameter
+// keys, which ran at their defaults (so their run ids are those of this version). Its complete rows
+// in this version's columns, those keys at their defaults; nullopt when it is not such a file.
+std::optional<std::string> upgraded_shard(const std::string& text, const std::string& origin) {
+  const std::size_t eol = text.find('\n');
+  if (eol == std::string::npos) return std::nullopt;
+  const std::vector<std::vector<std::string>> head = parse_csv(text.substr(0, eol + 1), origin);
+  if (head.size() != 1) return std::nullopt;
+  const std::vector<std::string>& old = head[0];
+  std::vector<std::string> now = {"id", "eta_tuned", "tune_evaluations"};
+  const std::vector<std::string> c = metrics_columns();
+  for (std::size_t i : kept_columns()) now.push_back(c[i]);
+  std::map<std::string, std::size_t> where;
+  for (std::size_t i = 0; i < old.size(); ++i) where[old[i]] = i;
+  const RunConfig defaults;
+  std::vector<std::string> fill(now.size());
+  for (std::size_t i = 0; i < now.size(); ++i) {
+    if (where.count(now[i])) continue;
+    try {
+      fill[i] = csv_cell(get_parameter(defaults, now[i]));  // only a parameter may be missing
+    } catch (const ConfigError&) {
+      return std::nullopt;
+    }
+  }
+  if (where.size() != old.size()) return std::nullopt;
+  for (const std::string& o : old)
+    if (std::find(now.begin(), now.end(), o) == now.end()) return std::nullopt;
+  const std::size_t last = text.rfind('\n');
+  std::string out = sweep_csv_header();
+  for (const std::vector<std::string>& row : parse_csv(text.substr(eol + 1, last - eol), origin)) {
+    if (row.size() != old.size()) return std::nullopt;
+    std::string line;
+    for (std::size_t i = 0; i < now.size(); ++i) {
+      const auto it = where.find(now[i]);
+      line += (i ? "," : "") + (it == where.end() ? fill[i] : csv_cell(row[it->second]));
+    }
+    out += line + "\n";
+  }
+  return out;
+}
+
 // The complete rows of one shard file (a torn last line, or a torn header, is not a row).
 std::vector<ShardRow> complete_rows(const std::filesystem::path& file) {
   const std::string header = sweep_csv_header();
-  const std::string text = read_whole(file);
+  std::string text = read_whole(file);
+  if (text.compare(0, header.size(), header) != 0)
+    if (std::optional<std::string> up = upgraded_shard(text, file.string())) text = std::move(*up);
   if (text.compare(0, header.size(), header) != 0) {
     if (text.size() < header.size() && header.compare(0, text.size(), text) == 0) return {};
     throw std::runtime_error(file.string() + ": its header is not this version's (" +
@@ -164,6 +217,11 @@ ShardWriter::ShardWriter(const std::filesystem::path& path) : path_(path) {
   const std::string header = sweep_csv_header();
   std::string text;
   if (std::filesystem::exists(path)) text = read_whole(path);
+  if (!text.empty() && text.compare(0, header.size(), header) != 0)
+    if (std::optional<std::string> up = upgraded_shard(text, path.string())) {
+      write_file_atomically(path, *up);  // in this version's columns before rows are added
+      text = std::move(*up);
+    }
   // Keep the header and the complete lines; drop a torn tail (a process killed mid-write).
   std::size_t keep = text.rfind('\n');
   keep = keep == std::string::npos ? 0 : keep + 1;
