@@ -11,8 +11,7 @@ std::string run_identity(const RunConfig& cfg, const std::string& tuned_key) {
   const std::vector<ParameterSpec>& specs = parameter_specs();
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const ParameterRow<RunConfig>& r = rows[i];
-    if (r.key == tuned_key || !parameter_applies(specs[i], cfg.scheme) || !r.matters(cfg))
-      continue;
+    if (r.key == tuned_key || !parameter_applies(specs[i], cfg.scheme) || !r.matters(cfg)) continue;
     const std::string value = r.get(cfg);
     if (value != r.get(defaults)) text += r.key + "=" + value + "\n";
   }
