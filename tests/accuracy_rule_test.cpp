@@ -4,7 +4,7 @@
 // independent evaluation as well as the integrators by a tighter one. (Euler is offered as the
 // paper era's scheme; it, RK4 with one step per sample, BDF, and the restart variants that keep
 // the history, reuse the last step or let CVODE estimate the first step miss the rule by 2e-6 to
-// 1e-5 on E_v and are documented as such in the README, "Performance".)
+// 1e-5 on E_v and are documented as such in docs/performance.md.)
 #include <gtest/gtest.h>
 
 #include <string>

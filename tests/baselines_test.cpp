@@ -108,8 +108,7 @@ TEST(SlotineLi, ItsLawAndUpdateAtAStateWithSlidingError) {
 
 // Gamma = gamma I makes |theta_hat - theta|^2 / (2 gamma) + s'Ds/2 a Lyapunov function that falls
 // while s != 0: the estimate ends nearer the plant's parameters than the nominal model it starts
-// from. (It does not converge to them: the circle does not excite all 42; README, "Against the
-// field".)
+// from. (It does not converge to them: the circle does not excite all 42; docs/baselines.md.)
 // Runs Slotine–Li and keeps its final estimate (the loop destroys its compensator on return).
 class KeepsEstimate final : public Compensator {
  public:

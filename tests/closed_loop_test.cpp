@@ -100,7 +100,7 @@ TEST(ClosedLoop, IntegrationAgreesWithATighterRunAndBdf) {
   RunConfig cb = c;
   cb.integrator.method = IntegratorParams::Method::kBdf;
   run_closed_loop(cb, &bdf);
-  // The restart options (README, "Performance") must not change the answer either.
+  // The restart options (docs/performance.md) must not change the answer either.
   Recorder kept, reused;
   RunConfig ck = c;
   ck.integrator.restart_each_sample = false;

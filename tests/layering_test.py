@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Checks src/rct against the layers declared in src/rct/README.md: every include of another
-folder goes to an earlier layer, and a file over 400 lines is listed under "Long files"."""
+folder goes to an earlier layer, a file over 400 lines is listed under "Long files", and the
+documentation pages that comments cite exist."""
 import pathlib
 import re
 import sys
@@ -43,6 +44,16 @@ for path in sorted(root.rglob("*.[ch]pp")):
 for f in long_files:
     if not (root / f).exists():
         failures.append(f"Long files lists {f}, which does not exist")
+
+# Comments cite documentation pages that exist (docs/*.md), not README sections.
+repo = root.parent.parent
+for path in sorted(list(root.rglob("*.[ch]pp")) + list((repo / "tests").rglob("*.[ch]pp"))):
+    text = path.read_text()
+    for page in re.findall(r"docs/([a-z_]+\.md)", text):
+        if not (repo / "docs" / page).exists():
+            failures.append(f"{path.relative_to(repo)}: cites docs/{page}, which does not exist")
+    if re.search(r'README, "', text):
+        failures.append(f"{path.relative_to(repo)}: cites a README section; cite a docs/ page")
 
 if len(layer_of) < 8:
     failures.append(f"only {len(layer_of)} folders read from the layer list")

@@ -41,7 +41,8 @@ struct RunConfig {
   DynamicsForm dynamics = DynamicsForm::kClosedForm;
 
   /// Sampling time of the controller. 1 ms: the usual servo rate of a computed-torque PUMA
-  /// controller, and the rate at which the paper's A-beats-feedforward gap shows (README).
+  /// controller, and the rate at which the paper's A-beats-feedforward gap shows (docs/model.md,
+  /// Simulation).
   double sample_time_s = 1e-3;
   int cycles = 2;         ///< cycles of the circle simulated
   int measure_cycle = 2;  ///< the cycle the measures are taken over (t in ((c-1)P, cP])

@@ -13,7 +13,7 @@ namespace rct {
 /// Default (the one every result uses unless it says otherwise): the nominal model
 /// underestimates every link's mass and inertia tensor by 20% (scale 0.8), models the rotor
 /// inertia, and leaves friction out. This is the error the paper's numbers suggest (see
-/// README, "Open choices"): with it the uncompensated high-gain run lands near the paper's E_p,
+/// docs/model.md): with it the uncompensated high-gain run lands near the paper's E_p,
 /// and friction, unmodelled, carries most of the error, as in a computed-torque controller
 /// built from a rigid-body model.
 struct ModelError {

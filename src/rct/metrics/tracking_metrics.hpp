@@ -9,7 +9,7 @@ namespace rct {
 
 /// Which reading of eq. 18 the columns Ep, Ev, Ec carry. The extracted formula is ambiguous
 /// between a sum of norms and a sum of squared norms; the paper's magnitudes and its
-/// low/high-gain ratio fit squares (README, "Open choices"), hence the default.
+/// low/high-gain ratio fit squares (docs/model.md, Simulation), hence the default.
 enum class MetricReading { kSquared, kNorm };
 const char* to_string(MetricReading r);
 MetricReading parse_metric_reading(const std::string& s);

@@ -9,7 +9,7 @@
 
 namespace rct {
 
-/// Error injected at the network's output groups (docs/model.md, "Open choices").
+/// Error injected at the network's output groups (docs/schemes.md).
 ///  - kGradient: eq. 17 literally, (dPhi/dy)' s, i.e. s, K_D s, K_P s into phi_a, phi_d, phi_q.
 ///  - kRaw: s into every group unscaled (what the paper's eta values fit).
 enum class OutputError { kGradient, kRaw };

@@ -21,7 +21,7 @@ VelocityEstimate parse_velocity_estimate(const std::string& s);
 struct SensingParams {
   /// Encoder counts per motor revolution, joint by joint; 0 = an ideal (unquantized) q. A count
   /// is 2 pi / (counts |G|) rad at the joint. The PUMA 560's are 1000, 800, 1000 for joints 1–3
-  /// (README, "On a realistic servo").
+  /// (docs/servo.md).
   std::array<double, 3> encoder_counts{0.0, 0.0, 0.0};
   double q_noise_rad = 0.0;  ///< standard deviation of Gaussian noise on the measured q
   long seed = 1;             ///< seeds the noise (>= 0)

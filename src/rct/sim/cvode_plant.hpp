@@ -10,7 +10,7 @@ namespace rct {
 
 /// Plant state x = (q, qd) and its integration from one sample to the next with the torque held.
 ///
-/// Per sample (see NOTES in README, "Integration"): the torque changes at every sample, so the
+/// Per sample (docs/model.md, Simulation): the torque changes at every sample, so the
 /// solver restarts there (CVodeReInit) and may not step past the next sample (CVodeSetStopTime):
 /// the integrated input is exactly the held one. Owns every SUNDIALS object (RAII); one instance
 /// per concurrent simulation.

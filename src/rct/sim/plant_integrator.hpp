@@ -21,7 +21,7 @@ namespace rct {
 /// with an embedded error estimate, under the same tolerances (erk_plant.hpp).
 /// rk4 and euler take `substeps` equal steps of T / substeps per sample. The paper gives no
 /// integrator; a simulation of its era most likely used such a fixed-step scheme, and the
-/// compensated errors depend on it (README, "How close to the paper"), so it is a parameter.
+/// compensated errors depend on it (docs/reproduction.md), so it is a parameter.
 struct IntegratorParams {
   enum class Method { kAdams, kBdf, kRk4, kEuler, kDormandPrince, kVerner } method = Method::kAdams;
   double rtol = 2e-9;
@@ -30,13 +30,13 @@ struct IntegratorParams {
   long max_steps_per_sample = 20000;
   /// CVodeReInit at every sample (the input jumps there; restarting drops the multistep history
   /// built on the old input). false keeps the history and lets CVODE's error test handle the
-  /// jump: fewer evaluations, measured in the README ("Performance").
+  /// jump: fewer evaluations, measured in docs/performance.md.
   bool restart_each_sample = true;
   /// CVODE's first step after each restart; 0 lets CVODE estimate it (cvHin, which costs
   /// right-hand-side evaluations and, once learning has cut the error, picks steps near 1e-7 s
   /// that take five steps to grow out of). The error test still accepts or shrinks the step, so
   /// this choice moves cost, not accuracy: any value from 1e-6 to 3e-5 s saves 18% of the
-  /// evaluations at T = 1 ms (README, "Performance").
+  /// evaluations at T = 1 ms (docs/performance.md).
   double first_step_s = 3e-6;
   /// After a restart, start with the step CVODE last used (overrides first_step_s).
   bool reuse_step = false;

@@ -14,7 +14,7 @@ namespace rct {
 /// The search: log10(gain) in an interval, a global pass of global_evals evaluations, then a
 /// local polish of local_evals from the best point. Algorithms are NLopt names: a derivative-free
 /// global one (GN_*) and a derivative-free local one (LN_*). The defaults are deterministic and
-/// were chosen by a measured comparison (README, "Tuning").
+/// were chosen by a measured comparison (docs/tuning.md).
 struct TunerParams {
   double log10_lo = -6.0;  ///< the interval of log10(eta), the network schemes' gain
   double log10_hi = -1.0;
