@@ -142,7 +142,8 @@ void BM_ControlSample(benchmark::State& state) {
   const rct::CircleTask task(plant_model, cfg.task);
   rct::MlpParams p = cfg.network;
   p.inputs = 9;
-  p.outputs = scheme->output_count();
+  const rct::OutputMap& map = *scheme->network();
+  p.outputs = map.output_count();
   rct::Mlp net(p);
   Eigen::VectorXd input(9), out_error(p.outputs);
   const double T = cfg.sample_time_s;
@@ -166,12 +167,12 @@ void BM_ControlSample(benchmark::State& state) {
     rct::TrackingError err{ref.q - q, ref.qd - qd, rct::JointVec::Zero()};
     if (k > 0) {
       err.edd = ref.qdd - (qd - qd_prev) / T;
-      scheme->output_error(signal->compute(err, cfg.gains), cfg.gains, cfg.output_error, out_error);
+      map.output_error(signal->compute(err, cfg.gains), cfg.gains, cfg.output_error, out_error);
       net.learn(out_error, cfg.eta, cfg.alpha);
     }
     input << ref.q * cfg.input_scale[0], ref.qd * cfg.input_scale[1], ref.qdd * cfg.input_scale[2];
     rct::Compensation comp;
-    scheme->apply(net.forward(input), comp);
+    map.apply(net.forward(input), comp);
     const rct::JointVec tau = controller.torque(q, qd, ref, comp);
     benchmark::DoNotOptimize(plant->advance(tau, double(k + 1) * T));
     qd_prev = qd;

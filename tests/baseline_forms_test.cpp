@@ -286,7 +286,7 @@ class KeepsPredictionError final : public Compensator {
  private:
   SlotineLiAdaptation inner_;
 };
-struct ProbeComposite : NonNetworkScheme {
+struct ProbeComposite : Scheme {
   std::unique_ptr<Compensator> make_compensator(const SchemeContext& ctx) const override {
     return std::make_unique<KeepsPredictionError>(ctx.controller);
   }

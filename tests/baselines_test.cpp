@@ -122,7 +122,7 @@ class KeepsEstimate final : public Compensator {
   SlotineLiAdaptation inner_;
 };
 
-struct ProbeSlotineLi : NonNetworkScheme {
+struct ProbeSlotineLi : Scheme {
   std::unique_ptr<Compensator> make_compensator(const SchemeContext& ctx) const override {
     return std::make_unique<KeepsEstimate>(ctx.controller,
                                            ctx.parameters.get<AdaptiveParams>().gamma);

@@ -28,7 +28,7 @@ struct Probe final : Compensator {
   }
 };
 
-struct ProbeScheme : NonNetworkScheme {
+struct ProbeScheme : Scheme {
   std::unique_ptr<Compensator> make_compensator(const SchemeContext&) const override {
     return std::make_unique<Probe>();
   }
@@ -79,7 +79,7 @@ TEST(Compensator, ANetworkSchemeMakesANetworkCompensatorAndRecordsItsOutputs) {
   const std::unique_ptr<Compensator> comp = make_compensator(*b, c, run_controller(c));
   ASSERT_NE(dynamic_cast<NetworkCompensator*>(comp.get()), nullptr);
   ASSERT_NE(comp->recorded(), nullptr);
-  EXPECT_EQ(comp->recorded()->size(), b->output_count());
+  EXPECT_EQ(comp->recorded()->size(), network_outputs(*b));
   const std::unique_ptr<Compensator> none =
       make_compensator(*schemes().make("uncompensated"), c, run_controller(c));
   EXPECT_EQ(none->recorded(), nullptr);

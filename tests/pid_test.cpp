@@ -18,7 +18,7 @@ TEST(Pid, IntegratesTheErrorAndClampsIt) {
   cfg.block<PidParams>().ki = JointVec(100.0, 200.0, 300.0);
   cfg.block<PidParams>().integral_limit_rad_s = 2e-3;
   const auto scheme = schemes().make("pid");
-  EXPECT_EQ(scheme->output_count(), 0);
+  EXPECT_EQ(scheme->network(), nullptr);
   const auto comp = make_compensator(*scheme, cfg, run_controller(cfg));
   const JointReference ref{};
   const JointVec q = JointVec::Zero(), qd = JointVec::Zero();

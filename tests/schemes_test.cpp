@@ -34,13 +34,14 @@ class EveryNetworkScheme : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(EveryNetworkScheme, BackPropagatedGradientMatchesFiniteDifferences) {
   const std::unique_ptr<Scheme> scheme = schemes().make(GetParam());
-  const int m = scheme->output_count();
+  const OutputMap& map = *scheme->network();
+  const int m = map.output_count();
   Mlp net = random_net(m, 3);
   Eigen::VectorXd x(9);
   x << 0.3, -0.2, 0.9, 0.1, 0.5, -0.7, 0.2, 0.05, -0.4;
   const JointVec s(0.7, -1.3, 0.4);
   Eigen::VectorXd e(m);
-  scheme->output_error(s, kGains, OutputError::kGradient, e);
+  map.output_error(s, kGains, OutputError::kGradient, e);
   net.forward(x);
   const Eigen::VectorXd g = net.gradient(e);
 
@@ -50,7 +51,7 @@ TEST_P(EveryNetworkScheme, BackPropagatedGradientMatchesFiniteDifferences) {
     Mlp probe = net;
     probe.set_weights(w);
     Compensation c;
-    scheme->apply(probe.forward(x), c);
+    map.apply(probe.forward(x), c);
     return s.dot(combined_output(GetParam(), c, kGains));
   };
   double max_rel = 0.0;
@@ -77,13 +78,14 @@ TEST_P(EveryNetworkScheme, TorqueFollowsThePapersControlLaw) {
   const ComputedTorque ct(ArmDynamics(nominal), kGains);
   std::mt19937_64 rng(9);
   std::uniform_real_distribution<double> u(-1, 1);
-  Eigen::VectorXd y(scheme->output_count());
+  const OutputMap& map = *scheme->network();
+  Eigen::VectorXd y(map.output_count());
   for (Eigen::Index i = 0; i < y.size(); ++i) y[i] = u(rng);
   const JointVec q(0.4, 1.0, -3.1), qd(0.2, -0.1, 0.3);
   const JointReference ref{JointVec(0.41, 0.98, -3.12), JointVec(0.25, -0.05, 0.2),
                            JointVec(0.5, 0.4, -0.6)};
   Compensation c;
-  scheme->apply(y, c);
+  map.apply(y, c);
   const JointVec tau = ct.torque(q, qd, ref, c);
 
   // Eqs. 6 (A), 9 (B), 11 (C), and the feedforward law, written out from the outputs y.
@@ -127,7 +129,8 @@ INSTANTIATE_TEST_SUITE_P(Schemes, EveryNetworkScheme,
 
 TEST(Schemes, RawOutputErrorPutsSIntoEveryGroup) {
   const JointVec s(1, 2, 3);
-  const std::unique_ptr<Scheme> a = schemes().make("A");
+  const std::unique_ptr<Scheme> scheme_a = schemes().make("A");
+  const OutputMap* a = scheme_a->network();
   Eigen::VectorXd e(9);
   a->output_error(s, kGains, OutputError::kRaw, e);
   for (int g = 0; g < 3; ++g) EXPECT_EQ(JointVec(e.segment<3>(3 * g)), s);
@@ -166,7 +169,7 @@ TEST(Learning, SameSeedIsBitIdenticalAndAnotherSeedDiffers) {
   c.cycles = 1;
   c.measure_cycle = 1;
   const auto series = [](const RunConfig& cfg) {
-    TimeseriesCsv ts(schemes().make(cfg.scheme)->output_count());
+    TimeseriesCsv ts(network_outputs(*schemes().make(cfg.scheme)));
     run_closed_loop(cfg, &ts);
     return ts.text();
   };
@@ -177,7 +180,7 @@ TEST(Learning, SameSeedIsBitIdenticalAndAnotherSeedDiffers) {
 }
 
 // A scheme defined here, registered with one line, runs through the unchanged loop.
-struct HalfPositionScheme : Scheme {
+struct HalfPositionScheme : NetworkScheme {
   int output_count() const override { return kJoints; }
   void apply(const Eigen::VectorXd& y, Compensation& c) const override { c.phi_q = 0.5 * y; }
   void output_error(const JointVec& s, const Gains&, OutputError,

@@ -24,7 +24,7 @@ void run(const RunCommand& o) {
     throw std::invalid_argument("--timeseries needs --out DIR");
   std::unique_ptr<TimeseriesCsv> series;
   if (o.timeseries)
-    series = std::make_unique<TimeseriesCsv>(schemes().make(cfg.scheme)->output_count());
+    series = std::make_unique<TimeseriesCsv>(network_outputs(*schemes().make(cfg.scheme)));
   const RunResult r = run_closed_loop(cfg, series.get());
   std::cout << summary_line(cfg, r) << "\n";
   if (!o.out_dir.empty()) {

@@ -398,7 +398,7 @@ ConfigOutcome run_one(const TableConfig& tc, bool timeseries, const ExperimentPl
   }
   if (tc.gain) o.gain = gain_value(cfg, *tc.gain);
   if (timeseries) {
-    TimeseriesCsv series(schemes().make(cfg.scheme)->output_count(), kTimeseriesStride);
+    TimeseriesCsv series(network_outputs(*schemes().make(cfg.scheme)), kTimeseriesStride);
     o.run = run_closed_loop(cfg, &series);
     o.timeseries_csv = series.text();
   } else {

@@ -61,8 +61,7 @@ std::string metrics_csv(const RunConfig& cfg, const RunResult& r) {
 std::string summary_line(const RunConfig& cfg, const RunResult& r) {
   std::ostringstream s;
   s << "scheme=" << cfg.scheme;
-  if (schemes().make(cfg.scheme)->output_count() > 0)
-    s << " signal=" << cfg.signal << " eta=" << cfg.eta;
+  if (scheme_has_network(cfg.scheme)) s << " signal=" << cfg.signal << " eta=" << cfg.eta;
   s << " gains=" << cfg.gains_set << " (KD=" << get_parameter(cfg, "gains.kd")
     << " KP=" << get_parameter(cfg, "gains.kp") << ")";
   if (r.diverged) {

@@ -5,7 +5,7 @@
 
 namespace rct {
 namespace {
-struct Feedforward : Scheme {
+struct Feedforward : NetworkScheme {
   int output_count() const override { return kJoints; }
   void apply(const Eigen::VectorXd& y, Compensation& c) const override {
     c.phi_tau = y.head<kJoints>();

@@ -98,7 +98,7 @@ class IterativeLearning final : public Compensator {
   Eigen::MatrixXd applied_, next_;  // 3 x N: phi_a of every sample of the cycle
 };
 
-struct Ilc : NonNetworkScheme {
+struct Ilc : Scheme {
   std::unique_ptr<Compensator> make_compensator(const SchemeContext& ctx) const override {
     const IlcParams& p = ctx.parameters.get<IlcParams>();
     const long n = std::lround(ctx.task.period_s / ctx.sample_time_s);

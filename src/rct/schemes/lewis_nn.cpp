@@ -88,7 +88,7 @@ class LewisNetwork final : public Compensator {
   Eigen::VectorXd z_, sigma_, slope_, a_, b_;
 };
 
-struct LewisNn : NonNetworkScheme {
+struct LewisNn : Scheme {
   std::unique_ptr<Compensator> make_compensator(const SchemeContext& ctx) const override {
     return std::make_unique<LewisNetwork>(ctx.parameters.get<LewisParams>(),
                                           ctx.network.input_scale);

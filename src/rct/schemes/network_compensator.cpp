@@ -5,7 +5,7 @@
 namespace rct {
 
 namespace {
-MlpParams layout(const Scheme& scheme, MlpParams p) {
+MlpParams layout(const OutputMap& scheme, MlpParams p) {
   if (scheme.output_count() < 1)
     throw std::invalid_argument("NetworkCompensator: the scheme has no network outputs");
   p.inputs = 3 * kJoints;
@@ -14,7 +14,8 @@ MlpParams layout(const Scheme& scheme, MlpParams p) {
 }
 }  // namespace
 
-NetworkCompensator::NetworkCompensator(const Scheme& scheme, std::unique_ptr<TrainingSignal> signal,
+NetworkCompensator::NetworkCompensator(const OutputMap& scheme,
+                                       std::unique_ptr<TrainingSignal> signal,
                                        const NetworkLearning& p)
     : scheme_(scheme),
       signal_(std::move(signal)),

@@ -16,7 +16,7 @@ namespace rct {
 class NetworkCompensator final : public Compensator {
  public:
   /// `scheme` maps outputs to the control law and errors back; it must have outputs.
-  NetworkCompensator(const Scheme& scheme, std::unique_ptr<TrainingSignal> signal,
+  NetworkCompensator(const OutputMap& scheme, std::unique_ptr<TrainingSignal> signal,
                      const NetworkLearning& p);
 
   /// Back-propagates the training signal of this sample's error at the outputs the previous
@@ -26,7 +26,7 @@ class NetworkCompensator final : public Compensator {
   const Eigen::VectorXd* recorded() const override { return &net_.output(); }
 
  private:
-  const Scheme& scheme_;
+  const OutputMap& scheme_;
   std::unique_ptr<TrainingSignal> signal_;
   NetworkLearning p_;
   Mlp net_;

@@ -33,7 +33,7 @@ class IntegralAction final : public Compensator {
   JointVec z_ = JointVec::Zero();
 };
 
-struct Pid : NonNetworkScheme {
+struct Pid : Scheme {
   std::unique_ptr<Compensator> make_compensator(const SchemeContext& ctx) const override {
     const PidParams& p = ctx.parameters.get<PidParams>();
     return std::make_unique<IntegralAction>(p.ki, p.integral_limit_rad_s);

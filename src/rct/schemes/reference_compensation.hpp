@@ -8,7 +8,7 @@
 
 namespace rct {
 
-class ReferenceCompensation : public Scheme {
+class ReferenceCompensation : public NetworkScheme {
  public:
   /// Which of the groups phi_a, phi_d, phi_q the network outputs, in that order.
   struct Groups {

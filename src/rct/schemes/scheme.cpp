@@ -19,13 +19,13 @@ SchemeRegistry& schemes() {
 }
 
 std::unique_ptr<Compensator> Scheme::make_compensator(const SchemeContext& ctx) const {
-  if (output_count() == 0) return std::make_unique<NoCompensation>();
-  return std::make_unique<NetworkCompensator>(*this, training_signals().make(ctx.signal),
+  if (!network()) return std::make_unique<NoCompensation>();
+  return std::make_unique<NetworkCompensator>(*network(), training_signals().make(ctx.signal),
                                               ctx.network);
 }
 
 std::optional<LearningGain> Scheme::learning_gain() const {
-  if (output_count() == 0) return std::nullopt;
+  if (!network()) return std::nullopt;
   return LearningGain{"learning.eta", "η", -6.0, -1.0};
 }
 
@@ -36,7 +36,7 @@ std::optional<LearningGain> scheme_learning_gain(const std::string& name) {
 bool scheme_random_start(const std::string& name) { return schemes().make(name)->random_start(); }
 
 bool scheme_has_network(const std::string& name) {
-  return schemes().make(name)->output_count() > 0;
+  return schemes().make(name)->network() != nullptr;
 }
 
 }  // namespace rct

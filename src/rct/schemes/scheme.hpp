@@ -1,7 +1,7 @@
-// A compensation scheme: a registered name that makes each run's Compensator (compensator.hpp).
-// For the paper's schemes it also says how a network's outputs enter the computed-torque law and
-// how the training signal is injected back at those outputs. Each scheme is one file that
-// registers itself by name (RCT_REGISTER_SCHEME).
+// A compensation scheme: a registered name that makes each run's Compensator
+// (control/compensator.hpp). The paper's schemes also have an OutputMap: how a network's outputs
+// enter the computed-torque law and how the training signal is injected back at them. Each scheme
+// is one file that registers itself by name (RCT_REGISTER_SCHEME).
 #pragma once
 
 #include <Eigen/Dense>
@@ -39,39 +39,52 @@ struct LearningGain {
   double log10_lo = 0.0, log10_hi = 0.0;
 };
 
-class Scheme {
+/// How a network's outputs enter the computed-torque law, and how the training signal is
+/// injected back at them (the paper's schemes, reference_compensation.hpp and feedforward.cpp).
+class OutputMap {
  public:
-  virtual ~Scheme() = default;
-  /// Network outputs; 0 means the scheme has no network.
+  virtual ~OutputMap() = default;
+  /// Network outputs (at least 1).
   virtual int output_count() const = 0;
-  /// Writes the compensation that the outputs y stand for (only the fields the scheme uses).
+  /// Writes the compensation that the outputs y stand for (only the fields the map uses).
   virtual void apply(const Eigen::VectorXd& y, Compensation& c) const = 0;
   /// The error injected at the outputs for training signal s (size output_count()).
   virtual void output_error(const JointVec& s, const Gains& g, OutputError mode,
                             Eigen::VectorXd& e) const = 0;
+};
+
+/// A registered scheme: it makes each run's Compensator, names the gain the tuner searches, and
+/// says whether its start is drawn from a seed.
+class Scheme {
+ public:
+  virtual ~Scheme() = default;
+  /// The map of the scheme's network outputs, or null for a scheme without a network.
+  virtual const OutputMap* network() const { return nullptr; }
   /// The compensator of one run of this scheme (the scheme and the context outlive it); the
   /// controller gives the run's gains and nominal model (for a law that replaces the computed
   /// torque's, e.g. an adaptive one, as phi_tau = its torque - the plain law's). By default: for
-  /// a scheme with outputs, the network trained on the context's training signal and learning
+  /// a scheme with a network, the network trained on the context's training signal and learning
   /// (network_compensator.hpp); for one without, no compensation. A compensator without a
-  /// network overrides this (and has output_count() 0).
+  /// network overrides this.
   virtual std::unique_ptr<Compensator> make_compensator(const SchemeContext& context) const;
   /// The gain `eta = "tuned"` tunes, or none (nothing learns). By default the network's learning
-  /// rate eta, in [1e-6, 1e-1], for a scheme with outputs.
+  /// rate eta, in [1e-6, 1e-1], for a scheme with a network.
   virtual std::optional<LearningGain> learning_gain() const;
   /// Whether a run's start is drawn from a seed (a network's initial weights), so that reruns at
   /// other seeds tell the scheme from its draw. By default: the scheme has a network.
-  virtual bool random_start() const { return output_count() > 0; }
+  virtual bool random_start() const { return network() != nullptr; }
 };
 
-/// A scheme without a network (integral action, adaptive laws, iterative learning, none): no
-/// outputs to map, so it only makes its Compensator (and names its learning gain, if any).
-class NonNetworkScheme : public Scheme {
+/// A scheme whose network's outputs it maps itself (the paper's schemes).
+class NetworkScheme : public Scheme, public OutputMap {
  public:
-  int output_count() const final { return 0; }
-  void apply(const Eigen::VectorXd&, Compensation&) const final {}
-  void output_error(const JointVec&, const Gains&, OutputError, Eigen::VectorXd&) const final {}
+  const OutputMap* network() const final { return this; }
 };
+
+/// The outputs of a scheme's network, 0 without one.
+inline int network_outputs(const Scheme& s) {
+  return s.network() ? s.network()->output_count() : 0;
+}
 
 using SchemeRegistry = Registry<Scheme>;
 

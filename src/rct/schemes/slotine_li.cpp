@@ -140,7 +140,7 @@ void SlotineLiAdaptation::compensate(const SampleView& v, Compensation& c) {
 
 namespace {
 
-struct SlotineLi : NonNetworkScheme {
+struct SlotineLi : Scheme {
   std::unique_ptr<Compensator> make_compensator(const SchemeContext& ctx) const override {
     const AdaptiveParams& p = ctx.parameters.get<AdaptiveParams>();
     const ComputedTorque& controller = ctx.controller;

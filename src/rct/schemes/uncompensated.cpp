@@ -3,7 +3,7 @@
 
 namespace rct {
 namespace {
-struct Uncompensated : NonNetworkScheme {};
+struct Uncompensated : Scheme {};
 }  // namespace
 RCT_REGISTER_SCHEME(Uncompensated, "uncompensated",
                     "computed torque on the nominal model, no network");
