@@ -142,6 +142,21 @@ std::vector<int> passed(const std::vector<ClaimTally>& t) {
   return p;
 }
 
+// Every seed row of the parameter table is a replicate key, lewis_nn's among them (it was once
+// left out of a hand-typed list and read as a condition).
+TEST(StudyReport, EverySeedKeyIsAReplicateNotACondition) {
+  StudyData d;
+  d.name = "s";
+  d.header = {"id",     "eta_tuned", "Ep",       "Ep_rms",   "status",    "scheme",
+              "signal", "gains.set", "gains.kp", "gains.kd", "lewis.seed"};
+  for (int seed = 1; seed <= 3; ++seed)
+    d.rows.push_back({"id" + std::to_string(seed), "false", std::to_string(seed), "0.1", "ok",
+                      "lewis_nn", "v", "high", "625", "50", std::to_string(seed)});
+  const StudySummary s = summarise(d);
+  EXPECT_TRUE(s.factors.empty());
+  EXPECT_EQ(s.replicates, (std::vector<std::string>{"lewis.seed"}));
+}
+
 TEST(StudyReport, ClaimTalliesCountEachReplicatesVerdict) {
   const StudySummary s = summarise(made_up_study(
       {{"exact", {all_claims_hold(), claims_3_and_6_fail(), b_diverges_at_low_gains()}}}));

@@ -21,8 +21,6 @@ namespace rct {
 
 namespace {
 
-const std::set<std::string> kReplicateKeys = {"network.seed", "model_error.perturb_seed",
-                                              "sensing.seed"};
 // Keys that say which cell of a paper table a run is, rather than under which condition.
 const std::set<std::string> kCellKeys = {"scheme", "signal", "gains.set", "gains.kp", "gains.kd"};
 
@@ -137,7 +135,7 @@ StudySummary summarise(const StudyData& d) {
     for (const auto& r : d.rows)
       if (const std::string v = level(r, p.key); v != "—") values.insert(v);
     if (values.size() < 2) continue;
-    if (kReplicateKeys.count(p.key)) {
+    if (p.seed != SeedRole::kNone) {  // a seed's levels are replicates, not conditions
       s.replicates.push_back(p.key);
     } else if (!((p.key == "gains.kp" || p.key == "gains.kd") && !custom_gains) &&
                !(p.key == "gains.set" && custom_gains)) {
