@@ -11,19 +11,9 @@
 
 #include "rct/experiment/config_file.hpp"
 #include "rct/experiment/tuning.hpp"
+#include "rct/paper/paper_values.hpp"
 
 namespace rct {
-
-/// The paper's reported numbers for one configuration.
-struct PaperValues {
-  std::optional<double> eta, alpha;
-  double ep = 0, ev = 0, ec = 0;
-};
-
-/// The value "Ep", "Ev" or "Ec" of a row.
-inline double measure_value(const PaperValues& p, const std::string& measure) {
-  return measure == "Ep" ? p.ep : measure == "Ev" ? p.ev : p.ec;
-}
 
 /// One row of a table.
 struct TableConfig {
@@ -78,15 +68,6 @@ inline constexpr const char* kPaperEtaScaleKey = "paper_eta_scale";
 inline double scaled_paper_eta(const ExperimentPlan& plan, double paper_eta) {
   return plan.paper_eta_scale * paper_eta;
 }
-
-/// "table/gains/scheme/signal" (signal empty for a scheme without network).
-std::string paper_key(int table, const std::string& gains, const std::string& scheme,
-                      const std::string& signal);
-
-/// Reads a values file in the layout of experiments/paper_tables.csv
-/// (table,gains,KD,KP,scheme,signal,eta,alpha,Ep_rad,Ev_rad_s,Ec_m), keyed by paper_key. Throws
-/// ConfigError naming file and line.
-std::map<std::string, PaperValues> read_paper_values(const std::filesystem::path& file);
 
 /// The plan as an experiment file that load_plan reads back to the same configurations, with
 /// `extra` keys appended to [base] (a calibration's fitted values; no row may set them itself) and

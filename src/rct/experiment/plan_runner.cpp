@@ -1,0 +1,159 @@
+// `rct reproduce`'s plan run: each distinct configuration once, at each of its claim seeds, tuned
+// and rerun at the paper's eta, on the job pool.
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "rct/batch/job_pool.hpp"
+#include "rct/build_info.hpp"
+#include "rct/config/assembly.hpp"
+#include "rct/config/run_identity.hpp"
+#include "rct/experiment/claims.hpp"
+#include "rct/experiment/reproduce.hpp"
+#include "rct/experiment/reproduce_writers.hpp"
+#include "rct/experiment/run_output.hpp"
+#include "rct/io/atomic_file.hpp"
+#include "rct/io/csv_text.hpp"
+#include "rct/io/number_text.hpp"
+#include "rct/metrics/converged_level.hpp"
+#include "rct/metrics/quantile.hpp"
+
+namespace rct {
+
+std::string config_identity(const TableConfig& c) {
+  return (c.tuned ? "tuned\n" : "fixed\n") + run_identity(c.config, c.tuned ? c.gain->key : "");
+}
+
+namespace {
+
+// E_p and E_v of every cycle of a run in its reading (NaN where a divergence left it empty).
+void cycle_measures(const RunConfig& cfg, const RunResult& r, std::vector<double>& ep,
+                    std::vector<double>& ev) {
+  ep.clear();
+  ev.clear();
+  for (std::size_t k = 0; k < r.cycle_position.size(); ++k) {
+    // A diverged run's last cycle with samples is cut short: not a cycle's measure either.
+    const bool cut =
+        r.diverged && (k + 1 == r.cycle_position.size() || r.cycle_position[k + 1].count() == 0);
+    const bool empty = cut || r.cycle_position[k].count() == 0;
+    ep.push_back(empty ? std::nan("") : r.cycle_position[k].reading(cfg.reading));
+    ev.push_back(empty ? std::nan("") : r.cycle_velocity[k].reading(cfg.reading));
+  }
+}
+
+// One configuration at seed offset `seed` (0: the row's own seeds, with its time series).
+ConfigOutcome run_one(const TableConfig& tc, bool timeseries, const ExperimentPlan& plan, int seed,
+                      std::atomic<long>& evals) {
+  ConfigOutcome o;
+  RunConfig cfg = at_seed(tc.config, seed);
+  if (tc.tuned) {
+    const TuneResult t = tune_config(cfg, plan.tuner);
+    evals += t.evaluations + t.guard_simulations;
+    o.tune_evaluations = t.evaluations;
+    o.tune_guard_simulations = t.guard_simulations;
+    o.tune_ev_limit = t.ev_limit_value;
+    o.tune_found = t.found;
+    o.tune_edge = t.edge_value;
+    o.tune_edge_reason = t.edge_reason;
+    o.tune_on_bound = t.on_bound;
+    o.tune_guard = t.found ? t.best.guard : "";
+    o.tune_rejected = t.rejected;
+    apply_tuned(cfg, t, plan.tuner);
+  }
+  if (tc.gain) o.gain = gain_value(cfg, *tc.gain);
+  if (timeseries) {
+    TimeseriesCsv series(network_outputs(*schemes().make(cfg.scheme)), kTimeseriesStride);
+    o.run = run_closed_loop(cfg, &series);
+    o.timeseries_csv = series.text();
+  } else {
+    o.run = run_closed_loop(cfg);
+  }
+  ++evals;
+  o.seed_ep = {measure(cfg, o.run, "Ep")};
+  o.seed_cycle_ep.resize(1);
+  o.seed_cycle_ev.resize(1);
+  cycle_measures(cfg, o.run, o.seed_cycle_ep[0], o.seed_cycle_ev[0]);
+  if (tc.network && tc.paper && tc.paper->eta) {
+    RunConfig p = at_seed(tc.config, seed);
+    p.eta = scaled_paper_eta(plan, *tc.paper->eta);
+    if (tc.paper->alpha) p.alpha = *tc.paper->alpha;
+    o.paper_eta_run = run_closed_loop(p);
+    o.seed_ep_paper = {measure(p, *o.paper_eta_run, "Ep")};
+    ++evals;
+  }
+  return o;
+}
+
+}  // namespace
+
+std::vector<ConfigOutcome> run_plan(const ExperimentPlan& plan, int jobs,
+                                    const std::function<void(const Progress&)>& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<std::size_t> unique_index(plan.configs.size());
+  std::vector<std::size_t> unique;  // plan index of each distinct configuration
+  std::vector<char> want_series;    // any configuration of the group asks for its time series
+  std::map<std::string, std::size_t> seen;
+  for (std::size_t i = 0; i < plan.configs.size(); ++i) {
+    const auto [it, inserted] = seen.emplace(config_identity(plan.configs[i]), unique.size());
+    if (inserted) {
+      unique.push_back(i);
+      want_series.push_back(0);
+    }
+    unique_index[i] = it->second;
+    want_series[it->second] |= char(plan.configs[i].timeseries);
+  }
+  // Work: every distinct configuration at each of its claim seeds (a row whose run draws from no
+  // seed has one), the longest (tuned) first: the wall time is bound by the last.
+  std::vector<std::pair<std::size_t, int>> work;  // (distinct configuration, seed offset)
+  std::vector<double> cost;
+  for (std::size_t k = 0; k < unique.size(); ++k) {
+    const TableConfig& c = plan.configs[unique[k]];
+    const double each =
+        expected_cost(c.config, c.tuned, plan.tuner) + (c.network && c.paper ? 1.0 : 0.0);
+    for (int seed = 0; seed < (c.seeded ? plan.claim_seeds : 1); ++seed) {
+      work.emplace_back(k, seed);
+      cost.push_back(each);
+    }
+  }
+  std::vector<ConfigOutcome> ran(work.size());
+  std::atomic<long> evals{0};
+  int done = 0;
+  std::mutex report;
+  run_jobs(longest_first(cost), jobs, [&](std::size_t w) {  // results stay in work order: slot w
+    const auto [k, seed] = work[w];
+    ran[w] = run_one(plan.configs[unique[k]], seed == 0 && want_series[k] != 0, plan, seed, evals);
+    const std::lock_guard lock(report);
+    ++done;
+    if (progress)
+      progress({done, int(work.size()), evals.load(),
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
+  });
+  // Seed 0 is the configuration's outcome; the other seeds add their E_p to it.
+  std::vector<ConfigOutcome> results(unique.size());
+  for (std::size_t w = 0; w < work.size(); ++w) {
+    const auto [k, seed] = work[w];
+    if (seed == 0) {
+      results[k] = std::move(ran[w]);
+    } else {
+      results[k].seed_ep.push_back(ran[w].seed_ep.front());
+      results[k].seed_cycle_ep.push_back(ran[w].seed_cycle_ep.front());
+      results[k].seed_cycle_ev.push_back(ran[w].seed_cycle_ev.front());
+      if (!ran[w].seed_ep_paper.empty())
+        results[k].seed_ep_paper.push_back(ran[w].seed_ep_paper.front());
+    }
+  }
+  std::vector<ConfigOutcome> out;
+  for (std::size_t i = 0; i < plan.configs.size(); ++i) out.push_back(results[unique_index[i]]);
+  return out;
+}
+
+}  // namespace rct

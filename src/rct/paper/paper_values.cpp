@@ -1,0 +1,52 @@
+#include "rct/paper/paper_values.hpp"
+
+#include "rct/io/atomic_file.hpp"
+#include "rct/io/csv_text.hpp"
+#include "rct/params/parameter_row.hpp"
+
+namespace rct {
+
+std::string paper_key(int table, const std::string& gains, const std::string& scheme,
+                      const std::string& signal) {
+  return std::to_string(table) + "/" + gains + "/" + scheme + "/" + signal;
+}
+
+std::map<std::string, PaperValues> read_paper_values(const std::filesystem::path& file) {
+  const auto text = read_text_file(file);
+  if (!text) throw ConfigError("cannot read paper values " + file.string());
+  std::vector<std::vector<std::string>> rows;
+  try {
+    rows = parse_csv(*text, file.string());
+  } catch (const std::runtime_error& e) {
+    throw ConfigError(e.what());
+  }
+  const std::vector<std::string> expected = {"table",  "gains",    "KD",  "KP",
+                                             "scheme", "signal",   "eta", "alpha",
+                                             "Ep_rad", "Ev_rad_s", "Ec_m"};
+  if (rows.empty() || rows[0] != expected)
+    throw ConfigError(file.string() + ":1: unexpected header (want " +
+                      "table,gains,KD,KP,scheme,signal,eta,alpha,Ep_rad,Ev_rad_s,Ec_m)");
+  std::map<std::string, PaperValues> m;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const std::vector<std::string>& c = rows[i];
+    const std::string at = file.string() + ":" + std::to_string(i + 1);
+    if (c.size() == 1 && c[0].empty()) continue;  // a blank line
+    if (c.size() != expected.size()) throw ConfigError(at + ": expected 11 cells");
+    PaperValues p;
+    int table = 0;
+    try {
+      table = std::stoi(c[0]);
+      if (!c[6].empty()) p.eta = std::stod(c[6]);
+      if (!c[7].empty()) p.alpha = std::stod(c[7]);
+      p.ep = std::stod(c[8]);
+      p.ev = std::stod(c[9]);
+      p.ec = std::stod(c[10]);
+    } catch (const std::exception&) {
+      throw ConfigError(at + ": malformed number");
+    }
+    m[paper_key(table, c[1], c[4], c[5])] = p;
+  }
+  return m;
+}
+
+}  // namespace rct
