@@ -1,6 +1,6 @@
 // The paper's six claims as predicates (claims.hpp), each judged on made-up E_p tables just inside
 // and just outside its stated threshold, and on the paper's own Table 1-3 values.
-#include "rct/experiment/claims.hpp"
+#include "rct/paper/claims.hpp"
 
 #include <gtest/gtest.h>
 

@@ -6,9 +6,9 @@
 #include <filesystem>
 #include <map>
 
-#include "rct/experiment/claims.hpp"
 #include "rct/io/atomic_file.hpp"
 #include "rct/io/csv_text.hpp"
+#include "rct/paper/claims.hpp"
 #include "rct/report/study_report.hpp"
 #include "rct/sweep/sweep_runner.hpp"
 #include "rct/sweep/sweep_store.hpp"

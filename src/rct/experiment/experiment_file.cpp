@@ -16,7 +16,6 @@
 #include "rct/build_info.hpp"
 #include "rct/config/assembly.hpp"
 #include "rct/config/run_identity.hpp"
-#include "rct/experiment/claims.hpp"
 #include "rct/experiment/reproduce.hpp"
 #include "rct/experiment/reproduce_writers.hpp"
 #include "rct/experiment/run_output.hpp"
@@ -25,6 +24,7 @@
 #include "rct/io/number_text.hpp"
 #include "rct/metrics/converged_level.hpp"
 #include "rct/metrics/quantile.hpp"
+#include "rct/paper/claims.hpp"
 
 namespace rct {
 

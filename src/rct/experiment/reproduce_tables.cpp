@@ -17,7 +17,6 @@
 #include "rct/build_info.hpp"
 #include "rct/config/assembly.hpp"
 #include "rct/config/run_identity.hpp"
-#include "rct/experiment/claims.hpp"
 #include "rct/experiment/reproduce.hpp"
 #include "rct/experiment/reproduce_writers.hpp"
 #include "rct/experiment/run_output.hpp"
@@ -26,6 +25,8 @@
 #include "rct/io/number_text.hpp"
 #include "rct/metrics/converged_level.hpp"
 #include "rct/metrics/quantile.hpp"
+#include "rct/paper/claims.hpp"
+#include "rct/paper/paper_tables.hpp"
 
 namespace rct::reproduce_detail {
 
@@ -72,18 +73,6 @@ std::string table_csv(const ExperimentPlan& plan, const std::vector<ConfigOutcom
 // with the count of diverged rows: a diverged or missing cell counts as infinitely far.
 std::string closeness_md(const ExperimentPlan& plan, const std::vector<ConfigOutcome>& out,
                          bool calibrated) {
-  struct Group {
-    const char* name;
-    std::function<bool(const TableConfig&)> has;
-  };
-  const std::vector<Group> groups = {
-      {"uncompensated", [](const TableConfig& c) { return c.scheme == "uncompensated"; }},
-      {"A, B (Tables 1–2)",
-       [](const TableConfig& c) { return c.table <= 2 && (c.scheme == "A" || c.scheme == "B"); }},
-      {"C", [](const TableConfig& c) { return c.table <= 2 && c.scheme == "C"; }},
-      {"feedforward",
-       [](const TableConfig& c) { return c.table <= 2 && c.scheme == "feedforward"; }},
-      {"Table 3 signals (B)", [](const TableConfig& c) { return c.table == 3; }}};
   const auto median = [](const std::vector<double>& v) { return quantile(v, 0.5); };
   const auto text = [](double v) {
     return std::isinf(v) ? std::string("diverged") : short_number(v, 2);
@@ -115,14 +104,14 @@ std::string closeness_md(const ExperimentPlan& plan, const std::vector<ConfigOut
          "calibration's η setting) apart from the held-out rows it never saw.";
   s << "\n\n| row group | cells | rows | E_p tuned η | E_p paper η | E_v tuned η | E_v paper η | "
        "E_c tuned η | E_c paper η |\n|---|---|---|---|---|---|---|---|---|\n";
-  for (const Group& g : groups) {
+  for (const PaperRowGroup& g : paper_row_groups()) {
     for (const bool fitted_part : {true, false}) {
       if (!calibrated && fitted_part) continue;
       std::array<std::array<std::vector<double>, 3>, 2> d;
       std::size_t rows = 0;
       for (std::size_t i = 0; i < plan.configs.size(); ++i) {
         const TableConfig& c = plan.configs[i];
-        if (!g.has(c) || !c.paper) continue;
+        if (!g.has(c.table, c.scheme) || !c.paper) continue;
         if (calibrated && c.fitted.empty() == fitted_part) continue;
         const auto di = distances(i);
         for (int k = 0; k < 2; ++k)
@@ -277,10 +266,7 @@ std::string tables_md(const ExperimentPlan& plan, const std::vector<ConfigOutcom
          "of each row were fitted to the paper's values (a network row's at the η the calibration "
          "used, the paper's by default: the column E_p at paper η); every other value is a "
          "prediction.\n";
-  std::map<int, std::string> titles = {
-      {1, "Table 1: high gains (K_D = 50, K_P = 625)"},
-      {2, "Table 2: low gains (K_D = 10, K_P = 25)"},
-      {3, "Table 3: Scheme B with the training signals v, vPD, vP"}};
+  std::map<int, std::string> titles = paper_table_titles();
   for (const auto& [n, title] : plan.titles) titles[n] = title;
   std::set<int> tables;
   for (const TableConfig& c : plan.configs) tables.insert(c.table);

@@ -10,19 +10,18 @@
 #include <stdexcept>
 
 #include "rct/config/parameters.hpp"
-#include "rct/experiment/claims.hpp"
 #include "rct/io/atomic_file.hpp"
 #include "rct/io/csv_text.hpp"
 #include "rct/io/number_text.hpp"
 #include "rct/metrics/quantile.hpp"
+#include "rct/paper/claims.hpp"
+#include "rct/paper/gain_sets.hpp"
+#include "rct/paper/paper_tables.hpp"
 #include "rct/schemes/scheme.hpp"
 
 namespace rct {
 
 namespace {
-
-// Keys that say which cell of a paper table a run is, rather than under which condition.
-const std::set<std::string> kCellKeys = {"scheme", "signal", "gains.set", "gains.kp", "gains.kd"};
 
 std::string num(double v) { return short_number(v, 3); }
 
@@ -40,8 +39,10 @@ std::string gains_class(const std::vector<std::string>& r, const Columns& c, con
   const std::string set = r[c.of("gains.set", s)];
   if (set == "high" || set == "low") return set;
   const std::string kp = r[c.of("gains.kp", s)], kd = r[c.of("gains.kd", s)];
-  if (kp == "625" && kd == "50") return "high";
-  if (kp == "25" && kd == "10") return "low";
+  for (const char* name : {"high", "low"}) {  // the paper's sets, as rct writes their numbers
+    const Gains g = gain_set(name);
+    if (kp == format_double(g.kp[0]) && kd == format_double(g.kd[0])) return name;
+  }
   return "";
 }
 
@@ -187,7 +188,7 @@ StudySummary summarise(const StudyData& d) {
     if (g.empty()) continue;
     Key k;
     for (const std::string& f : s.factors)
-      if (!kCellKeys.count(f)) k.condition.push_back(level(r, f));
+      if (!paper_cell_keys().count(f)) k.condition.push_back(level(r, f));
     const bool net = has_network(r[scheme_col]);
     // A scheme without network has no network seed: its run serves every network replicate.
     for (const std::string& rep : s.replicates)
@@ -198,7 +199,7 @@ StudySummary summarise(const StudyData& d) {
   }
   s.claims.assign(paper_claims().size(), {});
   for (const std::string& f : s.factors)
-    if (!kCellKeys.count(f)) s.condition_factors.push_back(f);
+    if (!paper_cell_keys().count(f)) s.condition_factors.push_back(f);
   for (const auto& [condition, reps] : replicates_of) {
     std::vector<ClaimTally> here(paper_claims().size());
     for (const auto& rep : reps) {

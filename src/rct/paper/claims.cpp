@@ -1,4 +1,4 @@
-#include "rct/experiment/claims.hpp"
+#include "rct/paper/claims.hpp"
 
 #include <algorithm>
 #include <cmath>
