@@ -111,17 +111,13 @@ void read_search(const toml::table& t, const std::string& name, const std::strin
       throw ConfigError(line_of(name, node) + ": unknown key '" + prefix + "." + key + "'");
     }
   }
-  // The tuner's validation of algorithm names and budgets, in the calibration's words.
-  TunerParams probe;
-  probe.global_algorithm = s.global_algorithm;
-  probe.local_algorithm = s.local_algorithm == kLeastSquares ? "LN_BOBYQA" : s.local_algorithm;
-  probe.global_evals = s.global_evals;
-  probe.local_evals = s.local_evals;
+  // The search's validation of algorithm names and budgets (shared with the tuner's).
   try {
-    validate(probe);
+    validate_search(s.global_algorithm,
+                    s.local_algorithm == kLeastSquares ? "LN_BOBYQA" : s.local_algorithm,
+                    s.global_evals, s.local_evals);
   } catch (const std::invalid_argument& e) {
     std::string why = e.what();
-    if (why.rfind("tuner ", 0) == 0) why = why.substr(6);
     const bool local = why.find("local algorithm") != std::string::npos;
     if (local)
       why += " (or \"" + std::string(kLeastSquares) + "\", Levenberg-Marquardt on the residuals)";

@@ -75,7 +75,7 @@ struct Search {
 nlopt::algorithm algorithm_named(const std::string& name, const char* prefix, const char* role) {
   const int a = nlopt_algorithm_from_string(name.c_str());
   if (a < 0 || name.rfind(prefix, 0) != 0)
-    throw std::invalid_argument(std::string("tuner ") + role + " algorithm '" + name +
+    throw std::invalid_argument(std::string(role) + " algorithm '" + name +
                                 "': expected an NLopt " + prefix +
                                 "* name (derivative-free), e.g. " +
                                 (std::string(prefix) == "GN_" ? "GN_DIRECT_L" : "LN_BOBYQA"));
@@ -84,6 +84,16 @@ nlopt::algorithm algorithm_named(const std::string& name, const char* prefix, co
 
 }  // namespace
 
+void validate_search(const std::string& global_algorithm, const std::string& local_algorithm,
+                     int global_evals, int local_evals) {
+  if (global_evals < 0 || local_evals < 0)
+    throw std::invalid_argument("budget: evaluation counts must be >= 0");
+  if (global_evals + local_evals == 0)
+    throw std::invalid_argument("budget: global_evals + local_evals must be at least 1");
+  algorithm_named(global_algorithm, "GN_", "global");
+  algorithm_named(local_algorithm, "LN_", "local");
+}
+
 void validate(const TunerParams& p) {
   if (!(std::isfinite(p.log10_lo) && std::isfinite(p.log10_hi) && p.log10_lo < p.log10_hi))
     throw std::invalid_argument("tuner bounds: log10_lo must be below log10_hi");
@@ -91,10 +101,13 @@ void validate(const TunerParams& p) {
     if (!(std::isfinite(b.first) && std::isfinite(b.second) && b.first < b.second))
       throw std::invalid_argument("tuner bounds of '" + key +
                                   "': the lower log10 bound must be below the upper");
-  if (p.global_evals < 0 || p.local_evals < 0)
-    throw std::invalid_argument("tuner budget: evaluation counts must be >= 0");
-  if (p.global_evals + p.local_evals == 0)
-    throw std::invalid_argument("tuner budget: global_evals + local_evals must be at least 1");
+  // The search's algorithms and budget first, as before the guard's settings existed.
+  try {
+    if (p.global_evals < 0 || p.local_evals < 0 || p.global_evals + p.local_evals == 0)
+      validate_search(p.global_algorithm, p.local_algorithm, p.global_evals, p.local_evals);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("tuner ") + e.what());
+  }
   if (p.guard_cycles < 0) throw std::invalid_argument("tuner guard_cycles: expected a count >= 0");
   if (!(std::isfinite(p.guard_margin) && p.guard_margin >= 0))
     throw std::invalid_argument("tuner guard_margin: expected decades >= 0 (0: no margin)");
@@ -102,8 +115,11 @@ void validate(const TunerParams& p) {
     throw std::invalid_argument("tuner guard_ev_factor: expected a number >= 0 (0: no E_v bound)");
   if (p.objective != "Ep" && p.objective != "Ev" && p.objective != "Ec")
     throw std::invalid_argument("tuner objective '" + p.objective + "': expected Ep, Ev or Ec");
-  algorithm_named(p.global_algorithm, "GN_", "global");
-  algorithm_named(p.local_algorithm, "LN_", "local");
+  try {
+    validate_search(p.global_algorithm, p.local_algorithm, p.global_evals, p.local_evals);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("tuner ") + e.what());
+  }
 }
 
 TuneResult tune_gain(const GainObjective& f, const TunerParams& p, Log10Interval in,

@@ -90,8 +90,14 @@ struct Log10Interval {
   double lo = 0.0, hi = 0.0;
 };
 
-/// Throws std::invalid_argument naming the culprit for bad bounds, budgets or algorithm names.
+/// Throws std::invalid_argument naming the culprit for bad bounds, budgets or algorithm names
+/// ("tuner budget: ...", "tuner local algorithm 'X': ...").
 void validate(const TunerParams& p);
+
+/// The part of validate() any NLopt search shares (the calibration's too): algorithm names and
+/// the budget, in words without the "tuner " prefix ("budget: ...", "global algorithm 'X': ...").
+void validate_search(const std::string& global_algorithm, const std::string& local_algorithm,
+                     int global_evals, int local_evals);
 
 /// Runs the search over log10(value) in `in`. `run_length_s` scales the divergence penalty: NLopt
 /// never sees NaN or inf; a diverged run scores 20 + 10 (1 - t_div / run_length) + (x - lo),
