@@ -35,10 +35,7 @@ bool known_key(const std::string& key) {
 }
 
 std::string value_text(const toml::node& n, const std::string& at) {
-  if (auto v = n.as_floating_point()) return format_double(v->get());
-  if (auto v = n.as_integer()) return std::to_string(v->get());
-  if (auto v = n.as_boolean()) return v->get() ? "true" : "false";
-  if (auto v = n.as_string()) return v->get();
+  if (auto s = toml_scalar_text(n)) return *s;  // the text experiment files give it too
   if (auto a = n.as_array()) {  // a three-vector value
     std::string joined;
     for (const toml::node& e : *a) {
