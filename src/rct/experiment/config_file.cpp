@@ -169,16 +169,22 @@ Assignment parse_set_option(const std::string& text) {
 }
 
 std::string toml_value(const std::string& text) {
-  if (text == "true" || text == "false") return text;
-  try {
-    const std::vector<double> v = parse_number_list(text);
-    // Integers stay integers (TOML tells them apart); other numbers in their shortest exact form.
-    if (v.size() == 1)
-      return text.find_first_of(".eE") == std::string::npos ? text : format_double(v[0]);
-    std::string s = "[";
-    for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + format_double(v[i]);
-    return s + "]";
-  } catch (const std::invalid_argument&) {
+  const TypedText t = typed_text(text);
+  // Integers stay integers (TOML tells them apart); other numbers in their shortest exact form.
+  switch (t.kind) {
+    case TypedText::kBool:
+    case TypedText::kWhole:
+      return text;
+    case TypedText::kNumber:
+      return format_double(t.numbers[0]);
+    case TypedText::kNumbers: {
+      std::string s = "[";
+      for (std::size_t i = 0; i < t.numbers.size(); ++i)
+        s += (i ? ", " : "") + format_double(t.numbers[i]);
+      return s + "]";
+    }
+    case TypedText::kText:
+      break;
   }
   std::string s = "\"";
   for (const char c : text) {

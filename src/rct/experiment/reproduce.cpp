@@ -32,18 +32,21 @@ namespace reproduce_detail {
 
 // A parameter's text as a typed JSON value: true/false, a number, an array of numbers, or a string.
 nlohmann::ordered_json typed_value(const std::string& text) {
-  if (text == "true" || text == "false") return text == "true";
-  try {
-    const std::vector<double> v = parse_number_list(text);
-    if (v.size() == 1) {
-      if (text.find_first_of(".eE") == std::string::npos && std::abs(v[0]) < 9.0e15)
-        return static_cast<long long>(v[0]);
-      return v[0];
-    }
-    return v;
-  } catch (const std::invalid_argument&) {
-    return text;
+  const TypedText t = typed_text(text);
+  switch (t.kind) {
+    case TypedText::kBool:
+      return text == "true";
+    case TypedText::kWhole:
+      if (std::abs(t.numbers[0]) < 9.0e15) return static_cast<long long>(t.numbers[0]);
+      return t.numbers[0];
+    case TypedText::kNumber:
+      return t.numbers[0];
+    case TypedText::kNumbers:
+      return t.numbers;
+    case TypedText::kText:
+      break;
   }
+  return text;
 }
 
 std::string run_json(const ExperimentPlan& plan, const std::vector<ConfigOutcome>& out,

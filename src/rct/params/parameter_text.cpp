@@ -32,6 +32,18 @@ std::string triple_text(const std::array<double, 3>& v, bool one_when_equal) {
   return format_double(v[0]) + "," + format_double(v[1]) + "," + format_double(v[2]);
 }
 
+TypedText typed_text(const std::string& text) {
+  if (text == "true" || text == "false") return {TypedText::kBool, {}};
+  try {
+    std::vector<double> v = parse_number_list(text);
+    if (v.size() != 1) return {TypedText::kNumbers, std::move(v)};
+    const bool whole = text.find_first_of(".eE") == std::string::npos;
+    return {whole ? TypedText::kWhole : TypedText::kNumber, std::move(v)};
+  } catch (const std::invalid_argument&) {
+    return {TypedText::kText, {}};
+  }
+}
+
 std::string triple_text(const Vec3& v, bool one_when_equal) {
   return triple_text(std::array<double, 3>{v[0], v[1], v[2]}, one_when_equal);
 }

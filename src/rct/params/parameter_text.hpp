@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <vector>
 
 #include "rct/io/atomic_file.hpp"
 #include "rct/io/number_text.hpp"
@@ -45,5 +46,13 @@ inline void assign_triple(std::array<double, 3>& v, const std::array<double, 3>&
 /// "a,b,c"; with one_when_equal, "a" when all three are equal.
 std::string triple_text(const Vec3& v, bool one_when_equal = false);
 std::string triple_text(const std::array<double, 3>& v, bool one_when_equal = false);
+
+/// What a parameter's text form holds, for writers that keep types (TOML, JSON): true/false, one
+/// whole number (written without '.', 'e' or 'E'), one other number, several numbers, or text.
+struct TypedText {
+  enum Kind { kBool, kWhole, kNumber, kNumbers, kText } kind = kText;
+  std::vector<double> numbers;  ///< for kWhole, kNumber, kNumbers
+};
+TypedText typed_text(const std::string& text);
 
 }  // namespace rct
