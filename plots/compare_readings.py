@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The paper's readings side by side (README, "How close to the paper"): for each reading's
+"""The paper's readings side by side (docs/reproduction.md): for each reading's
 `rct reproduce` output, the median |log10(ours / paper)| over every measure of its distinct
 network rows, Table 1 apart from Tables 2-3, with diverged rows counted; Table 2's uncompensated
 row per measure; and the claims' seed tallies from claims.md.

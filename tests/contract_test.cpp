@@ -5,12 +5,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "rct/config/assembly.hpp"
 #include "rct/config/parameters.hpp"
 #include "rct/config/run_identity.hpp"
+#include "rct/schemes/pid.hpp"
 #include "rct/schemes/scheme.hpp"
 #include "rct/signals/training_signal.hpp"
 
@@ -81,15 +83,25 @@ TEST(SchemeContract, RandomStartSaysWhetherTheSeedsMoveTheRun) {
   }
 }
 
-// Another value of `key` that its row accepts, or "" when none is at hand (a choice row).
+// Another value of `key` that its row accepts, or "" when none is (a registered name with one
+// entry). Every kind of row has one: the other choices, the other signals, the other truth value,
+// a number or triple moved.
 std::string another_value(const ParameterRow<RunConfig>& row, const RunConfig& c) {
   const std::string now = row.get(c);
-  std::vector<std::string> tries;
+  std::vector<std::string> tries = row.choices;
+  if (row.key == "signal")
+    for (const auto* e : training_signals().entries()) tries.push_back(e->name);
   if (now == "true" || now == "false") tries.push_back(now == "true" ? "false" : "true");
   try {
-    const double v = parse_finite(now);
-    tries.push_back(format_double(std::floor(v * 1.5) + 1.0));
-    tries.push_back(format_double(v * 0.5));
+    const std::vector<double> v = parse_number_list(now);
+    for (const auto& move : std::vector<std::function<double(double)>>{
+             [](double x) { return std::floor(x * 1.5) + 1.0; },  // whole numbers stay whole
+             [](double x) { return x - 1.0; }, [](double x) { return x * 0.5; },
+             [](double x) { return x == 0 ? 1e-4 : x; }}) {
+      std::string t;
+      for (const double x : v) t += (t.empty() ? "" : ",") + format_double(move(x));
+      tries.push_back(t);
+    }
   } catch (const std::invalid_argument&) {
   }
   for (const std::string& t : tries) {
@@ -118,6 +130,7 @@ TEST(ParameterContract, AKeyThatDoesNotMatterChangesNothingInTheRun) {
         const ParameterRow<RunConfig>& row = parameter_rows()[i];
         if (parameter_applies(parameter_specs()[i], name) && row.matters(c)) continue;
         const std::string v = another_value(row, c);
+        EXPECT_NE(v, "") << row.key << ": no other value to probe it with";
         if (v.empty()) continue;
         SCOPED_TRACE(name + " on " + method + ": " + row.key + "=" + v);
         RunConfig d = c;
@@ -128,7 +141,7 @@ TEST(ParameterContract, AKeyThatDoesNotMatterChangesNothingInTheRun) {
       }
     }
   }
-  EXPECT_GT(probed, 200);
+  EXPECT_GT(probed, 300);
 }
 
 TEST(RunIdentity, NamesOnlyWhatDiffersFromTheDefaultsAndMatters) {
@@ -181,10 +194,50 @@ TEST(ParameterContract, EveryBoundedRowRefusesAValueJustOutside) {
     const Domain& d = row.domain;
     if (!d.bounded()) continue;
     ++bounded;
-    if (std::isfinite(d.lo)) expect_refused(row.key, format_double(d.lo_open ? d.lo : d.lo - 1));
-    if (std::isfinite(d.hi)) expect_refused(row.key, format_double(d.hi_open ? d.hi : 2 * d.hi));
+    // Just outside: the bound itself when open, else the next number beyond it (the next whole
+    // number for a whole-number row).
+    const bool whole = row.get(RunConfig{}).find_first_of(".eE") == std::string::npos &&
+                       parse_number_list(row.get(RunConfig{})).size() == 1;
+    const auto beyond = [&](double b, double dir) {
+      return whole ? b + dir : std::nextafter(b, dir * INFINITY);
+    };
+    if (std::isfinite(d.lo))
+      expect_refused(row.key, format_double(d.lo_open ? d.lo : beyond(d.lo, -1)));
+    if (std::isfinite(d.hi))
+      expect_refused(row.key, format_double(d.hi_open ? d.hi : beyond(d.hi, 1)));
   }
   EXPECT_GT(bounded, 40);
+}
+
+TEST(ParameterContract, AChoiceRowAcceptsEachChoiceAndHoldsItsDefaultAmongThem) {
+  int rows = 0;
+  for (const ParameterRow<RunConfig>& row : parameter_rows()) {
+    if (row.choices.empty()) continue;
+    ++rows;
+    SCOPED_TRACE(row.key);
+    const RunConfig defaults;
+    EXPECT_NE(std::find(row.choices.begin(), row.choices.end(), row.get(defaults)),
+              row.choices.end());
+    for (const std::string& choice : row.choices) {
+      RunConfig c;
+      set_parameter(c, row.key, choice);
+      EXPECT_EQ(row.get(c), choice);
+    }
+  }
+  EXPECT_EQ(rows, 11);
+}
+
+// A value set in code (not parsed from text: Python, a test) is checked too: no row accepts NaN.
+TEST(ParameterContract, ValidateRefusesANonFiniteValueSetInCode) {
+  RunConfig c;
+  c.network.init_hidden = std::nan("");
+  EXPECT_THROW(validate(c), ConfigError);
+  c = RunConfig{};
+  c.task.centre_m[1] = INFINITY;
+  EXPECT_THROW(validate(c), ConfigError);
+  c = RunConfig{};
+  c.block<PidParams>().integral_limit_rad_s = std::nan("");
+  EXPECT_THROW(validate(c), ConfigError);
 }
 
 TEST(ParameterContract, SeedsAreWholeNumbersAndAtSeedMovesOnlyTheRunSeeds) {

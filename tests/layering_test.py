@@ -47,7 +47,9 @@ for f in long_files:
 
 # Comments cite documentation pages that exist (docs/*.md), not README sections.
 repo = root.parent.parent
-for path in sorted(list(root.rglob("*.[ch]pp")) + list((repo / "tests").rglob("*.[ch]pp"))):
+cited = list(root.rglob("*.[ch]pp")) + list((repo / "tests").rglob("*.[ch]pp"))
+cited += list((repo / "experiments").glob("*.toml")) + list((repo / "plots").glob("*.py"))
+for path in sorted(cited):
     text = path.read_text()
     for page in re.findall(r"docs/([a-z_]+\.md)", text):
         if not (repo / "docs" / page).exists():

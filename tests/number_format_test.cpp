@@ -2,6 +2,7 @@
 // every committed result file; run.json through a JSON library, control characters included.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -49,8 +50,16 @@ TEST(FormatDouble, EveryCommittedResultIsShortestAndRoundTrips) {
     ++files;
     const auto text = read_text_file(entry.path());
     ASSERT_TRUE(text) << entry.path();
-    for (const auto& row : parse_csv(*text, entry.path().string()))
-      for (const std::string& cell : row) {
+    const auto rows = parse_csv(*text, entry.path().string());
+    // Run ids are hex hashes, some of which read as numbers ("6475481739462e55"): not numbers.
+    const std::size_t id_column =
+        rows.empty()
+            ? std::string::npos
+            : std::size_t(std::find(rows[0].begin(), rows[0].end(), "id") - rows[0].begin());
+    for (const auto& row : rows)
+      for (std::size_t col = 0; col < row.size(); ++col) {
+        if (col == id_column) continue;
+        const std::string& cell = row[col];
         // A cell may hold "a,b,c" (a three-vector parameter).
         std::size_t start = 0;
         while (start <= cell.size()) {

@@ -60,7 +60,7 @@ std::vector<ParameterRow<C>> leading_rows() {
           [](const C& c) { return (c.gains.kd.array() > 0).all() ? "" : "must be positive"; },
           positive()),
       choice_row<C>("task.shape", "path of the end point: circle (the paper's) or figure8",
-                    RCT_FIELD(task.shape), parse_path_shape),
+                    RCT_FIELD(task.shape), parse_path_shape, {"circle", "figure8"}),
       triple_row<C>("task.centre_m", "circle centre in the base frame [m]",
                     RCT_FIELD(task.centre_m)),
       number_row<C>("task.diameter_m", "circle diameter [m]", RCT_FIELD(task.diameter_m),
@@ -73,9 +73,9 @@ std::vector<ParameterRow<C>> leading_rows() {
       number_row<C>("task.start_phase_deg", "phase of the start point [deg]",
                     RCT_FIELD(task.start_phase_deg)),
       choice_row<C>("task.shoulder", "IK branch: right or left", RCT_FIELD(task.branch.shoulder),
-                    parse_shoulder),
+                    parse_shoulder, {"right", "left"}),
       choice_row<C>("task.elbow", "IK branch: up or down", RCT_FIELD(task.branch.elbow),
-                    parse_elbow),
+                    parse_elbow, {"up", "down"}),
       bool_row<C>("model.friction", "the plant has viscous and Coulomb friction",
                   RCT_FIELD(plant_friction)),
       number_row<C>("model.friction_smoothing_rad_s",
@@ -89,7 +89,7 @@ std::vector<ParameterRow<C>> leading_rows() {
                     RCT_FIELD(viscous_scale), non_negative()),
       choice_row<C>("model.dynamics",
                     "how the plant and nominal model evaluate D, h: closed_form (generated) or rne",
-                    RCT_FIELD(dynamics), parse_dynamics_form),
+                    RCT_FIELD(dynamics), parse_dynamics_form, {"closed_form", "rne"}),
       triple_row<C>("model_error.mass_scale", "nominal/plant link mass",
                     RCT_FIELD(model_error.mass_scale), non_negative()),
       triple_row<C>("model_error.inertia_scale", "nominal/plant link inertia",
@@ -127,7 +127,8 @@ std::vector<ParameterRow<C>> leading_rows() {
           .seeds(SeedRole::kRun),
       choice_row<C>("sensing.velocity",
                     "qd the loop sees: exact, difference (of measured q) or filtered (low-pass)",
-                    RCT_FIELD(sensing.velocity), parse_velocity_estimate),
+                    RCT_FIELD(sensing.velocity), parse_velocity_estimate,
+                    {"exact", "difference", "filtered"}),
       number_row<C>("sensing.velocity_cutoff_hz", "cutoff of the filtered velocity estimate [Hz]",
                     RCT_FIELD(sensing.velocity_cutoff_hz), positive()),
       integer_row<C>("servo.delay_samples",
@@ -191,7 +192,8 @@ std::vector<ParameterRow<C>> trailing_rows() {
   return {
       choice_row<C>("integrator.method",
                     "adams, bdf (CVODE); dopri, verner (ARKODE ERKStep); rk4, euler (fixed step)",
-                    RCT_FIELD(integrator.method), parse_integrator_method),
+                    RCT_FIELD(integrator.method), parse_integrator_method,
+                    {"adams", "bdf", "dopri", "verner", "rk4", "euler"}),
       number_row<C>("integrator.rtol", "CVODE relative tolerance", RCT_FIELD(integrator.rtol),
                     interval(0, true, 1e-3, false, "must be in (0, 1e-3]"))
           .matters_when(adaptive_integrator),
@@ -230,7 +232,7 @@ std::vector<ParameterRow<C>> trailing_rows() {
       integer_row<C>("network.hidden", "hidden neurons", RCT_FIELD(network.hidden), at_least(1))
           .applies_to(network),
       choice_row<C>("network.activation", "hidden activation: tanh or logistic",
-                    RCT_FIELD(network.activation), parse_activation)
+                    RCT_FIELD(network.activation), parse_activation, {"tanh", "logistic"})
           .applies_to(network),
       integer_row<C>("network.seed", "seed of the weight initialisation", RCT_FIELD(network.seed),
                      non_negative())
@@ -244,10 +246,10 @@ std::vector<ParameterRow<C>> trailing_rows() {
           .applies_to(network),
       triple_row<C>("network.input_scale", "input scales for q_d, qd_d, qdd_d",
                     RCT_FIELD(input_scale))
-          .applies_to({Scope::kNetworkSchemes, {"lewis_nn"}}),
+          .applies_to(network),
       number_row<C>("network.input_gain", "factor on all three network.input_scale",
                     RCT_FIELD(input_gain), positive())
-          .applies_to({Scope::kNetworkSchemes, {"lewis_nn"}}),
+          .applies_to(network),
       number_row<C>("learning.eta", "learning rate eta", RCT_FIELD(eta), non_negative())
           .applies_to(network),
       number_row<C>("learning.alpha", "momentum alpha", RCT_FIELD(alpha),
@@ -255,11 +257,11 @@ std::vector<ParameterRow<C>> trailing_rows() {
           .applies_to(network),
       choice_row<C>("learning.output_error",
                     "error at the outputs: raw (s into every group) or gradient (eq. 17)",
-                    RCT_FIELD(output_error), parse_output_error)
+                    RCT_FIELD(output_error), parse_output_error, {"raw", "gradient"})
           .applies_to(network),
       choice_row<C>("metrics.reading",
                     "Ep/Ev/Ec as sums of squared norms (squared) or of norms (norm)",
-                    RCT_FIELD(reading), parse_metric_reading),
+                    RCT_FIELD(reading), parse_metric_reading, {"squared", "norm"}),
   };
 }
 
@@ -317,18 +319,25 @@ std::string get_parameter(const RunConfig& cfg, const std::string& key) {
   return find(key).get(cfg);
 }
 
-bool parameter_applies(const ParameterSpec& p, const std::string& scheme) {
+bool parameter_applies(const ParameterSpec& p, const std::string& name, const Scheme& scheme) {
   switch (p.scope.kind) {
     case Scope::kEveryRun:
       return true;
     case Scope::kNetworkSchemes:
-      if (scheme_has_network(scheme)) return true;
-      [[fallthrough]];
+      if (scheme.network()) return true;
+      break;
     case Scope::kSchemes:
       for (const std::string& s : p.scope.schemes)
-        if (s == scheme) return true;
+        if (s == name) return true;
+      break;
   }
+  for (const std::string& k : scheme.reads_keys())
+    if (k == p.key) return true;
   return false;
+}
+
+bool parameter_applies(const ParameterSpec& p, const std::string& scheme) {
+  return parameter_applies(p, scheme, *schemes().make(scheme));
 }
 
 void validate(const RunConfig& c) {

@@ -11,6 +11,7 @@
 
 #include "rct/config/run_config.hpp"
 #include "rct/params/parameter_row.hpp"
+#include "rct/schemes/scheme.hpp"
 
 namespace rct {
 
@@ -36,8 +37,10 @@ void set_parameter(RunConfig& cfg, const std::string& key, const std::string& va
 /// The text form of one parameter (round-trips through set_parameter).
 std::string get_parameter(const RunConfig& cfg, const std::string& key);
 
-/// Whether `key` changes a run of `scheme` (its row's Scope).
+/// Whether `key` can change a run of `scheme`: its row's Scope holds the scheme, or the scheme
+/// reads it (Scheme::reads_keys). Throws for an unknown scheme.
 bool parameter_applies(const ParameterSpec& p, const std::string& scheme);
+bool parameter_applies(const ParameterSpec& p, const std::string& name, const Scheme& scheme);
 
 /// Checks the values (positive gains and times, a known scheme and signal, ...): every row's
 /// check in table order, then every row's rule across fields. Throws ConfigError naming the first

@@ -5,6 +5,7 @@
 // overrides, result columns and sweep axes all speak.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -33,6 +34,12 @@ struct Domain {
 
   bool contains(double v) const {
     return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+  }
+  /// Why v is refused: "" when accepted; NaN and infinity are refused by every domain (a value
+  /// set in code, not parsed, reaches only this check).
+  std::string refuses(double v) const {
+    if (!std::isfinite(v)) return rule.empty() ? "must be finite" : rule;
+    return contains(v) ? "" : rule;
   }
   bool bounded() const { return !rule.empty(); }
 };
@@ -73,6 +80,7 @@ struct ParameterRow {
   /// that draws nothing, a tolerance the integrator does not use).
   std::function<bool(const T&)> matters = [](const T&) { return true; };
   Domain domain;  ///< the per-value interval check() applies (for docs and contract tests)
+  std::vector<std::string> choices;  ///< a choice row's names (each parses and round-trips)
   Scope scope;
   SeedRole seed = SeedRole::kNone;
 
@@ -120,6 +128,7 @@ ParameterRow<T> lift(const ParameterRow<S>& r, Get part) {
       [check = r.check, part](const T& c) { return check(part(c)); }, r.domain);
   t.rule = [rule = r.rule, part](const T& c) { return rule(part(c)); };
   t.matters = [matters = r.matters, part](const T& c) { return matters(part(c)); };
+  t.choices = r.choices;
   t.scope = r.scope;
   t.seed = r.seed;
   return t;
@@ -134,7 +143,7 @@ namespace row_detail {
 template <class V>
 std::string check_all(const V& v, const Domain& d) {
   for (int i = 0; i < int(v.size()); ++i)
-    if (!d.contains(double(v[i]))) return d.rule;
+    if (std::string why = d.refuses(double(v[i])); !why.empty()) return why;
   return "";
 }
 }  // namespace row_detail
@@ -145,7 +154,7 @@ ParameterRow<T> number_row(std::string key, std::string doc, F field, Domain d =
       std::move(key), std::move(doc),
       [field](T& c, const std::string& v) { field(c) = parse_finite(v); },
       [field](const T& c) { return format_double(field(c)); },
-      [field, d](const T& c) { return d.contains(field(c)) ? std::string() : d.rule; }, d);
+      [field, d](const T& c) { return d.refuses(field(c)); }, d);
 }
 
 /// A whole number, refused at set() when it does not fit the field's type (a negative seed in an
@@ -180,13 +189,20 @@ ParameterRow<T> triple_row(std::string key, std::string doc, F field, Domain d =
       [field, d](const T& c) { return row_detail::check_all(field(c), d); }, d);
 }
 
-/// A name parsed by `parse` and written by to_string (an enum).
+/// A name parsed by `parse` and written by to_string (an enum), one of `choices` (each is checked
+/// to parse and to read back as itself: std::logic_error otherwise).
 template <class T, class F, class Parse>
-ParameterRow<T> choice_row(std::string key, std::string doc, F field, Parse parse) {
-  return make_row<T>(
+ParameterRow<T> choice_row(std::string key, std::string doc, F field, Parse parse,
+                           std::vector<std::string> choices) {
+  for (const std::string& c : choices)
+    if (std::string(to_string(parse(c))) != c)
+      throw std::logic_error("parameter '" + key + "': choice '" + c + "' does not read back");
+  ParameterRow<T> r = make_row<T>(
       std::move(key), std::move(doc),
       [field, parse](T& c, const std::string& v) { field(c) = parse(trim(v)); },
       [field](const T& c) { return std::string(to_string(field(c))); });
+  r.choices = std::move(choices);
+  return r;
 }
 
 /// Free text (a registered name), checked by `check`.

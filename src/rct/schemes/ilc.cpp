@@ -118,7 +118,7 @@ std::vector<ParameterRow<IlcParams>> ilc_rows() {
       choice_row<P>("ilc.type",
                     "ilc scheme: p (gamma K_P e), pd (gamma (K_P e + K_D edot)) or model (gamma "
                     "(edd + K_D edot + K_P e): the nominal closed loop inverted)",
-                    RCT_FIELD(type), parse_ilc_type),
+                    RCT_FIELD(type), parse_ilc_type, {"p", "pd", "model"}),
       number_row<P>("ilc.q_cutoff_hz", "ilc scheme: zero-phase Q-filter cutoff [Hz]",
                     RCT_FIELD(q_cutoff_hz), positive()),
       bool_row<P>("ilc.q_wrap",

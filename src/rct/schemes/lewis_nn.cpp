@@ -97,6 +97,10 @@ struct LewisNn : Scheme {
     return LearningGain{"lewis.gain", "F", -1.0, 5.0};
   }
   bool random_start() const override { return true; }  // V's initial weights (lewis.seed)
+  // With lewis.scale_inputs, the paper's networks' input scales.
+  std::vector<std::string> reads_keys() const override {
+    return {"network.input_scale", "network.input_gain"};
+  }
 };
 
 std::vector<ParameterRow<LewisParams>> lewis_rows() {

@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "rct/control/computed_torque.hpp"
 #include "rct/registry.hpp"
@@ -20,7 +21,8 @@ class Compensator;
 class ParameterBlocks;
 
 /// What one run's compensator is made from (config/assembly.cpp fills it from the run's
-/// configuration; everything outlives the compensator).
+/// configuration). The references are valid while make_compensator runs: a compensator copies
+/// what it keeps. Only the scheme itself (a network's OutputMap) must outlive the compensator.
 struct SchemeContext {
   const ComputedTorque& controller;  ///< the run's gains and nominal model
   const CircleParams& task;          ///< the reference's path (for a law that scales from it)
@@ -73,6 +75,9 @@ class Scheme {
   /// Whether a run's start is drawn from a seed (a network's initial weights), so that reruns at
   /// other seeds tell the scheme from its draw. By default: the scheme has a network.
   virtual bool random_start() const { return network() != nullptr; }
+  /// Keys outside the scheme's own block and outside the network schemes' keys that its
+  /// compensator reads (lewis_nn: the input scales), so that they count in its run identity.
+  virtual std::vector<std::string> reads_keys() const { return {}; }
 };
 
 /// A scheme whose network's outputs it maps itself (the paper's schemes).

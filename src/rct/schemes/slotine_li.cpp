@@ -168,7 +168,7 @@ std::vector<ParameterRow<AdaptiveParams>> adaptive_rows() {
       choice_row<P>("adaptive.gamma_scaling",
                     "slotine_li scheme: identity (Gamma = gamma I) or regressor (per-parameter, "
                     "from the regressor's column norms on the reference)",
-                    RCT_FIELD(gamma_scaling), parse_gamma_scaling),
+                    RCT_FIELD(gamma_scaling), parse_gamma_scaling, {"identity", "regressor"}),
       number_row<P>("adaptive.composite_weight",
                     "slotine_li scheme: weight rho of the torque prediction error (composite "
                     "adaptation, 1989); 0: off",

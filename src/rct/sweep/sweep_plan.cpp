@@ -36,7 +36,7 @@ bool known_key(const std::string& key) {
 
 std::string value_text(const toml::node& n, const std::string& at) {
   if (auto s = toml_scalar_text(n)) return *s;  // the text experiment files give it too
-  if (auto a = n.as_array()) {  // a three-vector value
+  if (auto a = n.as_array()) {                  // a three-vector value
     std::string joined;
     for (const toml::node& e : *a) {
       if (!e.is_number()) throw ConfigError(at + ": vector elements must be numbers");
