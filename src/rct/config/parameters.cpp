@@ -16,6 +16,30 @@ std::string run_seconds_check(const C& c, double t, const std::string& why) {
   return t >= c.cycles * c.task.period_s ? why : "";
 }
 
+// gains.set: one of the paper's sets, which sets K_P and K_D.
+ParameterRow<C> paper_gain_set_row() {
+  ParameterRow<C> r = make_row<C>(
+      "gains.set", "paper gain set: high (K_D 50, K_P 625) or low (K_D 10, K_P 25)",
+      [](C& c, const std::string& v) {
+        c.gains = gain_set(trim(v));
+        c.gains_set = trim(v);
+      },
+      [](const C& c) { return c.gains_set; });
+  r.choices = {"high", "low"};
+  return r;
+}
+
+// K_P or K_D set by hand: the gain set becomes "custom".
+template <class F>
+ParameterRow<C> custom_gain_row(std::string key, std::string doc, F field) {
+  ParameterRow<C> r = triple_row<C>(std::move(key), std::move(doc), field, positive(), true);
+  r.set = [set = r.set](C& c, const std::string& v) {
+    set(c, v);
+    c.gains_set = "custom";
+  };
+  return r;
+}
+
 // The run's rows up to sim.* (before the declared blocks).
 std::vector<ParameterRow<C>> leading_rows() {
   return {
@@ -34,31 +58,9 @@ std::vector<ParameterRow<C>> leading_rows() {
                                      "'; valid: " + training_signals().names_joined();
                   })
           .applies_to({Scope::kNetworkSchemes, {}}),
-      make_row<C>(
-          "gains.set", "paper gain set: high (K_D 50, K_P 625) or low (K_D 10, K_P 25)",
-          [](C& c, const std::string& v) {
-            c.gains = gain_set(trim(v));
-            c.gains_set = trim(v);
-          },
-          [](const C& c) { return c.gains_set; }),
-      make_row<C>(
-          "gains.kp", "K_P, all joints (or kp1,kp2,kp3) [1/s^2]",
-          [](C& c, const std::string& v) {
-            assign_triple(c.gains.kp, parse_triple(v));
-            c.gains_set = "custom";
-          },
-          [](const C& c) { return triple_text(c.gains.kp, true); },
-          [](const C& c) { return (c.gains.kp.array() > 0).all() ? "" : "must be positive"; },
-          positive()),
-      make_row<C>(
-          "gains.kd", "K_D, all joints (or kd1,kd2,kd3) [1/s]",
-          [](C& c, const std::string& v) {
-            assign_triple(c.gains.kd, parse_triple(v));
-            c.gains_set = "custom";
-          },
-          [](const C& c) { return triple_text(c.gains.kd, true); },
-          [](const C& c) { return (c.gains.kd.array() > 0).all() ? "" : "must be positive"; },
-          positive()),
+      paper_gain_set_row(),
+      custom_gain_row("gains.kp", "K_P, all joints (or kp1,kp2,kp3) [1/s^2]", RCT_FIELD(gains.kp)),
+      custom_gain_row("gains.kd", "K_D, all joints (or kd1,kd2,kd3) [1/s]", RCT_FIELD(gains.kd)),
       choice_row<C>("task.shape", "path of the end point: circle (the paper's) or figure8",
                     RCT_FIELD(task.shape), parse_path_shape, {"circle", "figure8"}),
       triple_row<C>("task.centre_m", "circle centre in the base frame [m]",
