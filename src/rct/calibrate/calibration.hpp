@@ -8,6 +8,7 @@
 
 #include "rct/calibrate/calibration_file.hpp"
 #include "rct/calibrate/identifiability.hpp"
+#include "rct/metrics/measures.hpp"
 
 namespace rct {
 
@@ -53,17 +54,11 @@ struct Profile {
 };
 
 /// Measures of one row at one point, for the residual tables: medians over the row's seeds.
-struct CellMeasures {
-  double ep = 0, ev = 0, ec = 0;
-  bool diverged = false;
+struct CellMeasures : Measures {
   double ep_iqr = 0, ev_iqr = 0, ec_iqr = 0;  ///< log10 decades over seeds (0: one seed)
   int seeds = 1, diverged_seeds = 0;
 };
 
-/// The measure "Ep", "Ev" or "Ec" of a row's measures.
-inline double measure_value(const CellMeasures& m, const std::string& measure) {
-  return measure == "Ep" ? m.ep : measure == "Ev" ? m.ev : m.ec;
-}
 inline double measure_iqr(const CellMeasures& m, const std::string& measure) {
   return measure == "Ep" ? m.ep_iqr : measure == "Ev" ? m.ev_iqr : m.ec_iqr;
 }

@@ -10,17 +10,13 @@
 #include "rct/experiment/reproduce.hpp"
 #include "rct/experiment/run_output.hpp"
 #include "rct/io/atomic_file.hpp"
+#include "rct/metrics/measures.hpp"
 
 namespace rct::reproduce_detail {
 
 inline std::string fmt(double v) { return format_double(v); }
 
 inline double ratio(double ours, double paper) { return paper != 0 ? ours / paper : std::nan(""); }
-
-struct Measures {
-  double ep, ev, ec;
-  bool diverged;
-};
 
 inline Measures measures_of(const RunConfig& cfg, const RunResult& r) {
   return {measure(cfg, r, "Ep"), measure(cfg, r, "Ev"), measure(cfg, r, "Ec"), r.diverged};

@@ -7,6 +7,8 @@
 #include <optional>
 #include <string>
 
+#include "rct/metrics/measures.hpp"
+
 namespace rct {
 
 /// The paper's reported numbers for one configuration.
@@ -14,12 +16,6 @@ struct PaperValues {
   std::optional<double> eta, alpha;
   double ep = 0, ev = 0, ec = 0;
 };
-
-/// The value "Ep", "Ev" or "Ec" of a row.
-/// The value "Ep", "Ev" or "Ec" of a row.
-inline double measure_value(const PaperValues& p, const std::string& measure) {
-  return measure == "Ep" ? p.ep : measure == "Ev" ? p.ev : p.ec;
-}
 
 /// "table/gains/scheme/signal" (signal empty for a scheme without network).
 std::string paper_key(int table, const std::string& gains, const std::string& scheme,
