@@ -36,7 +36,7 @@ void calibrate_command(const CalibrateCommand& o) {
                                       : 0.0;
     std::fprintf(stderr,
                  "\rcalibrate: %ld/%ld evaluations (at most), best objective %.4g, %.1f s "
-                 "elapsed, ETA %.0f s   ",
+                 "elapsed, %.0f s left   ",
                  p.evaluations, p.budget, p.best_objective, p.elapsed_s, left);
   });
   if (!o.quiet) std::fprintf(stderr, "\n");

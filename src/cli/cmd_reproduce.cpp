@@ -36,17 +36,17 @@ void reproduce(const ReproduceCommand& o) {
     std::cout << o.experiment << ": " << plan.configs.size() << " configurations (" << tuned
               << " with the learning gain tuned, " << with_paper
               << " with paper values), claim seeds " << plan.claim_seeds << ", paper eta scale "
-              << plan.paper_eta_scale << "\n";
+              << plan.paper_left_scale << "\n";
     return;
   }
   o.plots.check();  // found out before the runs, not after them
   const auto start = std::chrono::steady_clock::now();
   const auto outcomes = run_plan(plan, o.jobs, [&o](const Progress& p) {
     if (o.quiet) return;
-    const double eta_s = p.done ? p.elapsed_s / p.done * (p.total - p.done) : 0.0;
+    const double left_s = p.done ? p.elapsed_s / p.done * (p.total - p.done) : 0.0;
     std::fprintf(stderr,
-                 "\rreproduce: %d/%d configurations, %ld evaluations, %.1f s elapsed, ETA %.0f s ",
-                 p.done, p.total, p.evaluations, p.elapsed_s, eta_s);
+                 "\rreproduce: %d/%d configurations, %ld evaluations, %.1f s elapsed, %.0f s left ",
+                 p.done, p.total, p.evaluations, p.elapsed_s, left_s);
     if (p.done == p.total) std::fprintf(stderr, "\n");
   });
   const double wall =

@@ -104,9 +104,9 @@ void sweep(const SweepCommand& o) {
       run_sweep(plan, o.out, shard, o.jobs, &g_stop, [&o](const SweepProgress& p) {
         if (o.quiet) return;
         const double rate = p.elapsed_s > 0 ? double(p.ran) / p.elapsed_s : 0.0;
-        const double eta_s = rate > 0 ? double(p.total - p.done) / rate : 0.0;
-        std::fprintf(stderr, "\rsweep: %ld/%ld runs, %ld diverged, %.1f runs/s, ETA %.0f s ",
-                     p.done, p.total, p.diverged, rate, eta_s);
+        const double left_s = rate > 0 ? double(p.total - p.done) / rate : 0.0;
+        std::fprintf(stderr, "\rsweep: %ld/%ld runs, %ld diverged, %.1f runs/s, %.0f s left ",
+                     p.done, p.total, p.diverged, rate, left_s);
         if (p.done == p.total) std::fprintf(stderr, "\n");
       });
   std::signal(SIGINT, SIG_DFL);
