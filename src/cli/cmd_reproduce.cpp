@@ -36,7 +36,7 @@ void reproduce(const ReproduceCommand& o) {
     std::cout << o.experiment << ": " << plan.configs.size() << " configurations (" << tuned
               << " with the learning gain tuned, " << with_paper
               << " with paper values), claim seeds " << plan.claim_seeds << ", paper eta scale "
-              << plan.paper_left_scale << "\n";
+              << plan.paper_eta_scale << "\n";
     return;
   }
   o.plots.check();  // found out before the runs, not after them
