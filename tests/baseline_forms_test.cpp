@@ -328,7 +328,8 @@ TEST(IlcForms, TheModelBasedUpdateAddsTheGainTimesTheLeadingV) {
   cfg.block<IlcParams>().type = IlcType::kModel;
   cfg.block<IlcParams>().q_cutoff_hz = 1e9;
   const auto comp = make_compensator(*schemes().make("ilc"), cfg, run_controller(cfg));
-  const JointReference ref{};
+  const JointReference ref{JointVec::Zero(), JointVec::Zero(),
+                           JointVec::Zero()};  // Eigen leaves {} unset
   const JointVec z = JointVec::Zero();
   const auto e_of = [](long k) { return JointVec(0.001 * k, -0.002, 0.0005 * k * k); };
   const auto ed_of = [](long k) { return JointVec(0.01, 0.003 * k, -0.02); };

@@ -152,7 +152,8 @@ TEST(LewisNn, ItsFirstTwoSamplesByHand) {
   cfg.block<LewisParams>().gain = 50.0;
   cfg.block<LewisParams>().hidden = 6;
   const auto comp = make_compensator(*schemes().make("lewis_nn"), cfg, run_controller(cfg));
-  const JointReference ref{};
+  const JointReference ref{JointVec::Zero(), JointVec::Zero(),
+                           JointVec::Zero()};  // Eigen leaves {} unset
   const JointVec q = JointVec::Zero(), qd = JointVec::Zero();
   const TrackingError err{JointVec(0.01, -0.02, 0.03), JointVec(0.1, 0.2, -0.1), JointVec::Zero()};
   const JointVec r1 = err.ed + cfg.gains.kp.cwiseQuotient(cfg.gains.kd).cwiseProduct(err.e);
@@ -174,7 +175,8 @@ TEST(Ilc, TheNextCycleAddsTheGainTimesTheLeadingError) {
   cfg.block<IlcParams>().gain = 0.5;
   cfg.block<IlcParams>().q_cutoff_hz = 1e9;
   const auto comp = make_compensator(*schemes().make("ilc"), cfg, run_controller(cfg));
-  const JointReference ref{};
+  const JointReference ref{JointVec::Zero(), JointVec::Zero(),
+                           JointVec::Zero()};  // Eigen leaves {} unset
   const JointVec z = JointVec::Zero();
   const auto e_of = [](long k) { return JointVec(0.001 * k, -0.002, 0.0005 * k * k); };
   const auto ed_of = [](long k) { return JointVec(0.01, 0.003 * k, -0.02); };

@@ -20,7 +20,8 @@ TEST(Pid, IntegratesTheErrorAndClampsIt) {
   const auto scheme = schemes().make("pid");
   EXPECT_EQ(scheme->network(), nullptr);
   const auto comp = make_compensator(*scheme, cfg, run_controller(cfg));
-  const JointReference ref{};
+  const JointReference ref{JointVec::Zero(), JointVec::Zero(),
+                           JointVec::Zero()};  // Eigen leaves {} unset
   const JointVec q = JointVec::Zero(), qd = JointVec::Zero();
   const TrackingError err{JointVec(0.5, -1.0, 0.25), JointVec::Zero(), JointVec::Zero()};
   const double T = 1e-3;
