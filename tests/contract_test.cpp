@@ -126,9 +126,9 @@ TEST(ParameterContract, AKeyThatDoesNotMatterChangesNothingInTheRun) {
       RunConfig c = short_run(name);
       set_parameter(c, "integrator.method", method);
       const std::vector<double> base = outcome(c);
-      for (std::size_t i = 0; i < parameter_rows().size(); ++i) {
-        const ParameterRow<RunConfig>& row = parameter_rows()[i];
-        if (parameter_applies(parameter_specs()[i], name) && row.matters(c)) continue;
+      for (const ParameterRow<RunConfig>& row : parameter_rows()) {
+        if (parameter_applies(row.key, row.scope, name, *schemes().make(name)) && row.matters(c))
+          continue;
         const std::string v = another_value(row, c);
         EXPECT_NE(v, "") << row.key << ": no other value to probe it with";
         if (v.empty()) continue;

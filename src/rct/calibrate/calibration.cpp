@@ -10,7 +10,6 @@
 #include <mutex>
 #include <nlopt.hpp>
 #include <set>
-#include <thread>
 #include <tuple>
 
 #include "rct/batch/job_pool.hpp"
@@ -24,12 +23,6 @@
 namespace rct {
 
 namespace {
-
-// Runs fn(0..n-1) on up to `jobs` threads; fn writes only its own slot, so the outcome does not
-// depend on the thread count.
-void parallel_for(std::size_t n, int jobs, const std::function<void(std::size_t)>& fn) {
-  run_jobs(n, jobs, fn);
-}
 
 // Median and IQR of a sample (+inf counts as the largest value).
 double median_of(const std::vector<double>& v) { return quantile(v, 0.5); }
@@ -107,7 +100,7 @@ struct Evaluator {
       runs[i].resize(std::size_t(seeds_of(cells[i])));
       for (int k = 0; k < seeds_of(cells[i]); ++k) work.emplace_back(i, k);
     }
-    parallel_for(work.size(), jobs, [&](std::size_t w) {
+    run_jobs(work.size(), jobs, [&](std::size_t w) {
       runs[work[w].first][std::size_t(work[w].second)] =
           run_row(cells[work[w].first], values, work[w].second);
     });
@@ -626,7 +619,7 @@ CalibrationResult calibrate(const CalibrationSpec& spec, int jobs,
   std::vector<std::vector<CalibrationPoint>> per_combo_points(combos.size());
   std::vector<std::size_t> per_combo_best(combos.size());
   result.combination_summaries.resize(combos.size());
-  parallel_for(combos.size(), outer, [&](std::size_t c) {
+  run_jobs(combos.size(), outer, [&](std::size_t c) {
     LocalSearch s{eval, spec, c, combos[c], continuous, cell_jobs, on_point, {}, {}, 0, {}, -1, {}};
     result.combination_summaries[c] = s.run_combination();
     per_combo_points[c] = std::move(s.points);
@@ -675,7 +668,7 @@ CalibrationResult calibrate(const CalibrationSpec& spec, int jobs,
       for (const std::size_t c : near) profile_jobs.push_back({i, c});
     job_best.assign(profile_jobs.size(), {});
     std::vector<std::vector<CalibrationPoint>> job_points(profile_jobs.size());
-    parallel_for(profile_jobs.size(), std::max(1, jobs), [&](std::size_t k) {
+    run_jobs(profile_jobs.size(), std::max(1, jobs), [&](std::size_t k) {
       const Job& j = profile_jobs[k];
       const FreeParameter& f = spec.free[j.parameter];
       const std::vector<std::string> origin =

@@ -321,25 +321,26 @@ std::string get_parameter(const RunConfig& cfg, const std::string& key) {
   return find(key).get(cfg);
 }
 
-bool parameter_applies(const ParameterSpec& p, const std::string& name, const Scheme& scheme) {
-  switch (p.scope.kind) {
+bool parameter_applies(const std::string& key, const Scope& scope, const std::string& name,
+                       const Scheme& scheme) {
+  switch (scope.kind) {
     case Scope::kEveryRun:
       return true;
     case Scope::kNetworkSchemes:
       if (scheme.network()) return true;
       break;
     case Scope::kSchemes:
-      for (const std::string& s : p.scope.schemes)
+      for (const std::string& s : scope.schemes)
         if (s == name) return true;
       break;
   }
   for (const std::string& k : scheme.reads_keys())
-    if (k == p.key) return true;
+    if (k == key) return true;
   return false;
 }
 
 bool parameter_applies(const ParameterSpec& p, const std::string& scheme) {
-  return parameter_applies(p, scheme, *schemes().make(scheme));
+  return parameter_applies(p.key, p.scope, scheme, *schemes().make(scheme));
 }
 
 void validate(const RunConfig& c) {

@@ -40,7 +40,9 @@ std::string get_parameter(const RunConfig& cfg, const std::string& key);
 /// Whether `key` can change a run of `scheme`: its row's Scope holds the scheme, or the scheme
 /// reads it (Scheme::reads_keys). Throws for an unknown scheme.
 bool parameter_applies(const ParameterSpec& p, const std::string& scheme);
-bool parameter_applies(const ParameterSpec& p, const std::string& name, const Scheme& scheme);
+/// The same for a key of scope `scope`, with the scheme already made.
+bool parameter_applies(const std::string& key, const Scope& scope, const std::string& name,
+                       const Scheme& scheme);
 
 /// Checks the values (positive gains and times, a known scheme and signal, ...): every row's
 /// check in table order, then every row's rule across fields. Throws ConfigError naming the first

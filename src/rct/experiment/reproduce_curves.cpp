@@ -11,7 +11,6 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
-#include <thread>
 
 #include "rct/batch/job_pool.hpp"
 #include "rct/build_info.hpp"

@@ -166,7 +166,7 @@ ParameterRow<T> integer_row(std::string key, std::string doc, F field, Domain d 
       std::move(key), std::move(doc),
       [field](T& c, const std::string& v) { field(c) = whole_number_as<I>(v); },
       [field](const T& c) { return std::to_string(field(c)); },
-      [field, d](const T& c) { return d.contains(double(field(c))) ? std::string() : d.rule; }, d);
+      [field, d](const T& c) { return d.refuses(double(field(c))); }, d);
 }
 
 template <class T, class F>

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <mutex>
 #include <stdexcept>
-#include <thread>
 
 #include "rct/batch/job_pool.hpp"
 #include "rct/config/assembly.hpp"
