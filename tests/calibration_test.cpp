@@ -358,6 +358,49 @@ scheme = "B"
 signal = "v"
 )";
 
+// A row without a network whose measurements are noisy draws from a seed: with `seeds = 2` it runs
+// at two, its noise seed moved with the others (as rct reproduce's claim seeds move it), so its
+// cells spread; the row's median is the two seeds' runs by hand.
+TEST(Calibration, ANoisyRowRunsAtEverySeedWithItsNoiseSeedMoved) {
+  const Files f("noisy");
+  const fs::path exp = f.write("experiment.toml", R"(paper_values = "values.csv"
+[base]
+"integrator.method" = "rk4"
+"integrator.substeps" = 2
+"sim.cycles" = 2
+"sensing.q_noise_rad" = 1e-5
+[[config]]
+table = 1
+gains = "high"
+scheme = "uncompensated"
+)");
+  f.write("values.csv",
+          "table,gains,KD,KP,scheme,signal,eta,alpha,Ep_rad,Ev_rad_s,Ec_m\n"
+          "1,high,,,uncompensated,,,,0.01,0.1,0.001\n");
+  const fs::path file = f.write("calibrate.toml", R"(experiment = "experiment.toml"
+seeds = 2
+[[target]]
+table = 1
+gains = "high"
+scheme = "uncompensated"
+measures = ["Ep"]
+[free]
+"model.coulomb_scale" = { values = [1.0] }
+)");
+  const CalibrationSpec spec = load_calibration(file, false);
+  const CalibrationResult r = calibrate(spec, 1, nullptr);
+  ASSERT_EQ(r.targets_after.size(), 1u);
+  EXPECT_EQ(r.targets_after[0].seeds, 2);
+  EXPECT_GT(r.targets_after[0].ep_iqr, 0.0);
+  const RunConfig cfg = load_plan(exp, {}).configs[0].config;
+  double lg = 0.0;
+  for (int k = 0; k < 2; ++k) {
+    const RunConfig c = at_seed(cfg, k);
+    lg += std::log10(measure(c, run_closed_loop(c), "Ep")) / 2;
+  }
+  EXPECT_NEAR(std::log10(r.targets_after[0].ep), lg, 1e-12);
+}
+
 // A network stage: the sensing choice (discrete) and the Coulomb scale free, network rows over two
 // seeds. The targets are the seeds' median (in log10, as the fit takes it) at a known truth, so
 // the objective there is 0; the fit must find the velocity estimate and the scale, measure a

@@ -15,7 +15,7 @@
 #include "rct/batch/job_pool.hpp"
 #include "rct/config/assembly.hpp"
 #include "rct/config/run_identity.hpp"
-#include "rct/experiment/tuning.hpp"
+#include "rct/experiment/row_run.hpp"
 #include "rct/io/atomic_file.hpp"
 #include "rct/io/number_text.hpp"
 #include "rct/metrics/quantile.hpp"
@@ -59,42 +59,44 @@ struct Evaluator {
     return spec.plan.paper_eta_scale;
   }
 
-  // A network row runs at `seeds` network seeds; a row without a network once.
+  // A row whose run draws from a seed runs at `seeds` of them (as reproduce's claim seeds); any
+  // other row once.
   int seeds_of(const TargetCell& cell) const {
-    return spec.plan.configs[cell.config].network ? spec.seeds : 1;
+    return spec.plan.configs[cell.config].seeded ? spec.seeds : 1;
   }
 
-  struct RowRun {
+  struct SeedRun {
     double ep = 0, ev = 0, ec = 0;
     bool diverged = false;
     double diverged_fraction = 1.0;  // t_div / run length
     double value(const std::string& m) const { return m == "Ep" ? ep : m == "Ev" ? ev : ec; }
   };
 
-  RowRun run_row(const TargetCell& cell, const std::vector<std::string>& values, int seed) const {
-    RunConfig cfg = config_at(cell, values);
-    cfg.network.seed += unsigned(seed);
+  // A row at seed offset `seed`: its gain tuned, or (a network row) at the target's eta at the
+  // free scale.
+  SeedRun run_seed(const TargetCell& cell, const std::vector<std::string>& values, int seed) const {
     const TableConfig& row = spec.plan.configs[cell.config];
-    if (spec.eta_tuned && row.gain) {
-      const TuneResult t = tune_config(cfg, spec.plan.tuner);
-      simulations += t.evaluations;
-      apply_tuned(cfg, t, spec.plan.tuner);
-    } else if (row.network) {
-      cfg.eta = eta_scale(values) * *cell.target.eta;  // as scaled_paper_eta, at the free scale
-      if (cell.target.alpha) cfg.alpha = *cell.target.alpha;
-    }
-    const RunResult r = run_closed_loop(cfg);
-    ++simulations;
-    RowRun out{measure(cfg, r, "Ep"), measure(cfg, r, "Ev"), measure(cfg, r, "Ec"), r.diverged};
+    RowJob job{at_seed(config_at(cell, values), seed), spec.eta_tuned && row.gain.has_value(),
+               std::nullopt};
+    if (!job.tuned && row.network)
+      job.config =
+          at_paper_gain(job.config, {eta_scale(values) * *cell.target.eta, cell.target.alpha});
+    const RowRun r = run_row(job, spec.plan.tuner);
+    simulations += r.simulations;
+    const RunConfig& cfg = r.config;
+    SeedRun out{measure(cfg, r.run, "Ep"), measure(cfg, r.run, "Ev"), measure(cfg, r.run, "Ec"),
+                r.run.diverged};
     const double length = cfg.task.period_s * cfg.cycles;
-    out.diverged_fraction = r.diverged ? std::clamp(r.diverged_at_s / length, 0.0, 1.0) : 1.0;
+    out.diverged_fraction =
+        r.run.diverged ? std::clamp(r.run.diverged_at_s / length, 0.0, 1.0) : 1.0;
     return out;
   }
 
   // Every (row, seed) of `cells` at `values`, on up to `jobs` threads: runs[row][seed].
-  std::vector<std::vector<RowRun>> run_all(const std::vector<TargetCell>& cells,
-                                           const std::vector<std::string>& values, int jobs) const {
-    std::vector<std::vector<RowRun>> runs(cells.size());
+  std::vector<std::vector<SeedRun>> run_all(const std::vector<TargetCell>& cells,
+                                            const std::vector<std::string>& values,
+                                            int jobs) const {
+    std::vector<std::vector<SeedRun>> runs(cells.size());
     std::vector<std::pair<std::size_t, int>> work;
     for (std::size_t i = 0; i < cells.size(); ++i) {
       runs[i].resize(std::size_t(seeds_of(cells[i])));
@@ -102,12 +104,12 @@ struct Evaluator {
     }
     run_jobs(work.size(), jobs, [&](std::size_t w) {
       runs[work[w].first][std::size_t(work[w].second)] =
-          run_row(cells[work[w].first], values, work[w].second);
+          run_seed(cells[work[w].first], values, work[w].second);
     });
     return runs;
   }
 
-  double log_ratio(const RowRun& r, const TargetCell& t, const std::string& m) const {
+  double log_ratio(const SeedRun& r, const TargetCell& t, const std::string& m) const {
     const double ours = r.value(m);
     if (r.diverged || !std::isfinite(ours) || !(ours > 0))
       // Finite, beyond any plausible miss, and larger the earlier the run diverged.
@@ -116,11 +118,11 @@ struct Evaluator {
   }
 
   // A row's measures over its seeds: the median in log10 (a diverged seed counts as +inf).
-  static CellMeasures aggregate(const std::vector<RowRun>& runs) {
+  static CellMeasures aggregate(const std::vector<SeedRun>& runs) {
     CellMeasures c;
     c.seeds = int(runs.size());
     std::vector<double> lg[3];
-    for (const RowRun& r : runs) {
+    for (const SeedRun& r : runs) {
       c.diverged_seeds += r.diverged ? 1 : 0;
       const double v[3] = {r.ep, r.ev, r.ec};
       for (int k = 0; k < 3; ++k)
@@ -174,7 +176,7 @@ struct Evaluator {
   // The point's objective; rows filled with every target row's measures.
   CalibrationPoint evaluate(const std::vector<std::string>& values, int cell_jobs,
                             std::vector<CellMeasures>* rows = nullptr) const {
-    const std::vector<std::vector<RowRun>> runs = run_all(spec.targets, values, cell_jobs);
+    const std::vector<std::vector<SeedRun>> runs = run_all(spec.targets, values, cell_jobs);
     CalibrationPoint p;
     p.values = values;
     std::vector<std::vector<double>> per_seed(std::size_t(spec.seeds));
@@ -186,7 +188,7 @@ struct Evaluator {
       if (agg.diverged) ++p.diverged;
       for (const std::string& m : t.measures) {
         std::vector<double> lr;
-        for (const RowRun& r : runs[i]) lr.push_back(log_ratio(r, t, m));
+        for (const SeedRun& r : runs[i]) lr.push_back(log_ratio(r, t, m));
         p.log_ratios.push_back(median_of(lr));
         p.log_ratio_iqr.push_back(iqr_of(lr));
         p.ours.push_back(agg.diverged ? std::nan("") : measure_value(agg, m));
@@ -199,7 +201,7 @@ struct Evaluator {
       for (const std::vector<double>& lr : per_seed) p.seed_objectives.push_back(objective_of(lr));
     if (rows) {
       rows->clear();
-      for (const std::vector<RowRun>& r : runs) rows->push_back(aggregate(r));
+      for (const std::vector<SeedRun>& r : runs) rows->push_back(aggregate(r));
     }
     return p;
   }
@@ -207,7 +209,7 @@ struct Evaluator {
   std::vector<CellMeasures> run_rows(const std::vector<TargetCell>& cells,
                                      const std::vector<std::string>& values, int jobs) const {
     std::vector<CellMeasures> out;
-    for (const std::vector<RowRun>& r : run_all(cells, values, jobs)) out.push_back(aggregate(r));
+    for (const std::vector<SeedRun>& r : run_all(cells, values, jobs)) out.push_back(aggregate(r));
     return out;
   }
 };

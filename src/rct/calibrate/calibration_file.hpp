@@ -80,8 +80,8 @@ struct CalibrationSpec {
   std::string targets_source;  ///< the values file the targets came from
   std::vector<TargetCell> targets;
   bool eta_tuned = false;  ///< false: network rows run at the target values' own eta and alpha
-  /// Network rows run at this many network seeds (the row's network.seed and the next ones); a
-  /// cell's log ratio is the median over them.
+  /// Rows whose run draws from a seed (TableConfig::seeded) run at this many seeds (at_seed: the
+  /// row's own and the next ones); a cell's log ratio is the median over them.
   int seeds = 1;
   std::vector<FreeParameter> free;
   CalibrationSearch search;

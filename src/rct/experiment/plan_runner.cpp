@@ -18,6 +18,7 @@
 #include "rct/config/run_identity.hpp"
 #include "rct/experiment/reproduce.hpp"
 #include "rct/experiment/reproduce_writers.hpp"
+#include "rct/experiment/row_run.hpp"
 #include "rct/experiment/run_output.hpp"
 #include "rct/io/atomic_file.hpp"
 #include "rct/io/csv_text.hpp"
@@ -52,42 +53,36 @@ void cycle_measures(const RunConfig& cfg, const RunResult& r, std::vector<double
 // One configuration at seed offset `seed` (0: the row's own seeds, with its time series).
 ConfigOutcome run_one(const TableConfig& tc, bool timeseries, const ExperimentPlan& plan, int seed,
                       std::atomic<long>& evals) {
+  RowJob job{at_seed(tc.config, seed), tc.tuned, std::nullopt};
+  if (tc.network && tc.paper && tc.paper->eta)
+    job.paper = PaperGain{scaled_paper_eta(plan, *tc.paper->eta), tc.paper->alpha};
+  std::optional<TimeseriesCsv> series;
+  if (timeseries)
+    series.emplace(network_outputs(*schemes().make(job.config.scheme)), kTimeseriesStride);
+  RowRun row = run_row(job, plan.tuner, series ? &*series : nullptr);
+  evals += row.simulations;
   ConfigOutcome o;
-  RunConfig cfg = at_seed(tc.config, seed);
-  if (tc.tuned) {
-    const TuneResult t = tune_config(cfg, plan.tuner);
-    evals += t.evaluations + t.guard_simulations;
-    o.tune_evaluations = t.evaluations;
-    o.tune_guard_simulations = t.guard_simulations;
-    o.tune_ev_limit = t.ev_limit_value;
-    o.tune_found = t.found;
-    o.tune_edge = t.edge_value;
-    o.tune_edge_reason = t.edge_reason;
-    o.tune_on_bound = t.on_bound;
-    o.tune_guard = t.found ? t.best.guard : "";
-    o.tune_rejected = t.rejected;
-    apply_tuned(cfg, t, plan.tuner);
+  if (const std::optional<TuneResult>& t = row.tune) {
+    o.tune_evaluations = t->evaluations;
+    o.tune_guard_simulations = t->guard_simulations;
+    o.tune_ev_limit = t->ev_limit_value;
+    o.tune_found = t->found;
+    o.tune_edge = t->edge_value;
+    o.tune_edge_reason = t->edge_reason;
+    o.tune_on_bound = t->on_bound;
+    o.tune_guard = t->found ? t->best.guard : "";
+    o.tune_rejected = t->rejected;
   }
-  if (tc.gain) o.gain = gain_value(cfg, *tc.gain);
-  if (timeseries) {
-    TimeseriesCsv series(network_outputs(*schemes().make(cfg.scheme)), kTimeseriesStride);
-    o.run = run_closed_loop(cfg, &series);
-    o.timeseries_csv = series.text();
-  } else {
-    o.run = run_closed_loop(cfg);
-  }
-  ++evals;
-  o.seed_ep = {measure(cfg, o.run, "Ep")};
+  if (tc.gain) o.gain = gain_value(row.config, *tc.gain);
+  if (series) o.timeseries_csv = series->text();
+  o.run = std::move(row.run);
+  o.seed_ep = {measure(row.config, o.run, "Ep")};
   o.seed_cycle_ep.resize(1);
   o.seed_cycle_ev.resize(1);
-  cycle_measures(cfg, o.run, o.seed_cycle_ep[0], o.seed_cycle_ev[0]);
-  if (tc.network && tc.paper && tc.paper->eta) {
-    RunConfig p = at_seed(tc.config, seed);
-    p.eta = scaled_paper_eta(plan, *tc.paper->eta);
-    if (tc.paper->alpha) p.alpha = *tc.paper->alpha;
-    o.paper_eta_run = run_closed_loop(p);
-    o.seed_ep_paper = {measure(p, *o.paper_eta_run, "Ep")};
-    ++evals;
+  cycle_measures(row.config, o.run, o.seed_cycle_ep[0], o.seed_cycle_ev[0]);
+  if (row.paper_run) {
+    o.seed_ep_paper = {measure(*row.paper_config, *row.paper_run, "Ep")};
+    o.paper_eta_run = std::move(row.paper_run);
   }
   return o;
 }

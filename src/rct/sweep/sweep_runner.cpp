@@ -7,8 +7,7 @@
 #include <stdexcept>
 
 #include "rct/batch/job_pool.hpp"
-#include "rct/config/assembly.hpp"
-#include "rct/experiment/tuning.hpp"
+#include "rct/experiment/row_run.hpp"
 #include "rct/io/atomic_file.hpp"
 #include "rct/sweep/sweep_store.hpp"
 
@@ -63,21 +62,14 @@ SweepSummary run_sweep(const SweepPlan& plan, const std::filesystem::path& dir, 
       longest_first(cost), jobs,
       [&](std::size_t i) {
         const SweepRun* run = todo[i];
-        RunConfig cfg = run->config;
-        int evals = 0;
-        if (run->tuned) {
-          const TuneResult t = tune_config(cfg, plan.tuner);
-          evals = t.evaluations;
-          // Every value diverged: the row is the (diverging) run at the lower bound, as in
-          // reproduce.
-          apply_tuned(cfg, t, plan.tuner);
-          write_file_atomically(dir / "traces" / (run->id + ".csv"), trace_csv(t));
-        }
-        const RunResult r = run_closed_loop(cfg);
-        out.append(sweep_csv_row(*run, cfg, r, evals));
+        // A tuned row whose every value diverged is its (diverging) run at the lower bound.
+        const RowRun row = run_row({run->config, run->tuned, std::nullopt}, plan.tuner);
+        if (row.tune)
+          write_file_atomically(dir / "traces" / (run->id + ".csv"), trace_csv(*row.tune));
+        out.append(sweep_csv_row(*run, row.config, row.run, row.tune ? row.tune->evaluations : 0));
         const std::lock_guard lock(m);
         ++s.ran;
-        if (r.diverged) ++s.diverged;
+        if (row.run.diverged) ++s.diverged;
         report();
       },
       stop);
