@@ -139,7 +139,7 @@ void BM_ControlSample(benchmark::State& state) {
   const rct::Chain3 plant_model = rct::puma560();
   const rct::ComputedTorque controller(
       rct::ArmDynamics(rct::nominal_model(plant_model, cfg.model_error)), cfg.gains);
-  const rct::CircleTask task(plant_model, cfg.task);
+  const rct::PathTask task(plant_model, cfg.task);
   rct::MlpParams p = cfg.network;
   p.inputs = 9;
   const rct::OutputMap& map = *scheme->network();

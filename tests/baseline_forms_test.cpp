@@ -146,7 +146,7 @@ TEST(SlotineLiForms, TheNormalisedGammaEqualisesEachParametersTorqueRate) {
   const RunConfig cfg = config("slotine_li");
   const ComputedTorque ct = run_controller(cfg);
   const ArmRegressor regressor(ct.model());
-  const CircleTask task(ct.model(), cfg.task);
+  const PathTask task(ct.model(), cfg.task);
   const double gamma = 7.0;
   const ArmParameters g = regressor_normalised_gamma(regressor, task, cfg.task.period_s, gamma);
   ArmParameters c = ArmParameters::Zero();

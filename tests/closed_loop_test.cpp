@@ -144,7 +144,7 @@ TEST(ClosedLoop, AgreesWithAnIndependentFixedStepRk4Loop) {
     nominal.links[i].inertia_kgm2 *= 0.8;
   }
   nominal.include_friction = false;
-  const CircleTask task(plant, c.task);
+  const PathTask task(plant, c.task);
   const double T = c.sample_time_s;
   const int sub = 20;
   const double h = T / sub;

@@ -87,7 +87,7 @@ TEST(RunJson, IsValidJsonWithTypedValuesWhateverTheStrings) {
   plan.configs[0].config.eta = 2e-4;
   plan.source = std::string("odd\x01name\t\"quoted\"\\.toml");
   std::vector<ConfigOutcome> out(1);
-  out[0].gain = 2e-4;
+  out[0].gain_used = 2e-4;
   const test::ScratchDir dir("run_json_test");
   write_reproduction(dir, plan, out, 1.5);
   const nlohmann::json j = nlohmann::json::parse(read_text_file(dir / "run.json").value());

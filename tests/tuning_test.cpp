@@ -520,7 +520,8 @@ TEST(Reproduce, JobCountDoesNotChangeResults) {
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) {
     EXPECT_EQ(a[i].run.metrics.position.sum_squared(), b[i].run.metrics.position.sum_squared());
-    EXPECT_TRUE(a[i].gain == b[i].gain || (std::isnan(a[i].gain) && std::isnan(b[i].gain)));
+    EXPECT_TRUE(a[i].gain_used == b[i].gain_used ||
+                (std::isnan(a[i].gain_used) && std::isnan(b[i].gain_used)));
   }
 }
 
@@ -615,7 +616,7 @@ TEST(Reproduce, ClaimSeedsRerunNetworkRowsAtTheNextSeeds) {
   // Seed 0 is the plain reproduction's outcome, time series and tuned eta included.
   const auto one = run_plan(load_plan(file, {}), 2, nullptr);
   EXPECT_EQ(a[0].run.metrics.position.sum_squared(), one[0].run.metrics.position.sum_squared());
-  EXPECT_EQ(a[0].gain, one[0].gain);
+  EXPECT_EQ(a[0].gain_used, one[0].gain_used);
   EXPECT_EQ(a[1].timeseries_csv, one[1].timeseries_csv);
   EXPECT_FALSE(a[1].timeseries_csv.empty());
   EXPECT_EQ(a[0].seed_ep[0], measure(plan.configs[0].config, one[0].run, "Ep"));
@@ -653,7 +654,7 @@ TEST(Reproduce, ClaimTalliesCountTheSeedsAtWhichAClaimHolds) {
       o.seed_ep = {1.0};
       continue;
     }
-    o.gain = 1e-3;
+    o.gain_used = 1e-3;
     o.seed_ep = {1e-3, 1e-3, 1e-3};
     o.seed_ep_paper = {1e-3, 1e-3, 1e-3};
     o.paper_eta_run = RunResult{};

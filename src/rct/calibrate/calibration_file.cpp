@@ -143,7 +143,7 @@ void check_value(const CalibrationSpec& spec, const std::vector<TargetCell>& cel
 // one the experiment's reproduction scales (its paper_values), or best.toml would apply the
 // fitted factor to another eta.
 void check_eta_scale_targets(const CalibrationSpec& spec, const std::string& at) {
-  if (spec.eta_tuned) throw ConfigError(at + ": scales the paper's eta, but eta = \"tuned\"");
+  if (spec.gain_tuned) throw ConfigError(at + ": scales the paper's eta, but eta = \"tuned\"");
   bool network = false;
   for (const TargetCell& t : spec.targets) {
     const TableConfig& c = spec.plan.configs[t.config];
@@ -199,7 +199,7 @@ CalibrationSpec load_calibration(const std::filesystem::path& file, bool quick) 
     const auto s = e->value<std::string>();
     if (!s || (*s != "paper" && *s != "tuned"))
       throw ConfigError(line_of(name, *e) + ": eta: expected \"paper\" or \"tuned\"");
-    spec.eta_tuned = *s == "tuned";
+    spec.gain_tuned = *s == "tuned";
   }
 
   if (const toml::node* n = doc.get("seeds")) spec.seeds = seeds_value(*n, name, "seeds");
@@ -270,7 +270,7 @@ CalibrationSpec load_calibration(const std::filesystem::path& file, bool quick) 
         throw ConfigError(at + ": target " + row_name + ": its " + m + " in " +
                           spec.targets_source + " is not a positive number");
     }
-    if (network && !spec.eta_tuned && !cell.target.eta)
+    if (network && !spec.gain_tuned && !cell.target.eta)
       throw ConfigError(at + ": target " + row_name + ": eta = \"paper\" but " +
                         spec.targets_source + " gives no eta for it");
     spec.targets.push_back(cell);
@@ -287,7 +287,7 @@ CalibrationSpec load_calibration(const std::filesystem::path& file, bool quick) 
       }
     if (duplicate) continue;
     const auto it = values.find(paper_key(c.table, c.gains, c.scheme, c.network ? c.signal : ""));
-    if (it == values.end() || (c.network && !spec.eta_tuned && !it->second.eta)) continue;
+    if (it == values.end() || (c.network && !spec.gain_tuned && !it->second.eta)) continue;
     spec.held_out.push_back(TargetCell{i, {"Ep", "Ev", "Ec"}, 1.0, it->second});
   }
 

@@ -79,7 +79,8 @@ struct CalibrationSpec {
   ExperimentPlan plan;
   std::string targets_source;  ///< the values file the targets came from
   std::vector<TargetCell> targets;
-  bool eta_tuned = false;  ///< false: network rows run at the target values' own eta and alpha
+  bool gain_tuned = false;  ///< eta = "tuned": every row's learning gain tuned; false: network rows
+                            ///< run at the target values' own eta and alpha
   /// Rows whose run draws from a seed (TableConfig::seeded) run at this many seeds (at_seed: the
   /// row's own and the next ones); a cell's log ratio is the median over them.
   int seeds = 1;

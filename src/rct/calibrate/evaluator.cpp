@@ -53,8 +53,8 @@ int Evaluator::seeds_of(const TargetCell& cell) const {
 Evaluator::SeedRun Evaluator::run_seed(const TargetCell& cell,
                                        const std::vector<std::string>& values, int seed) const {
   const TableConfig& row = spec.plan.configs[cell.config];
-  RowJob job{at_seed(config_at(cell, values), seed), spec.eta_tuned && row.gain.has_value(),
-             std::nullopt};
+  RowJob job{at_seed(config_at(cell, values), seed),
+             spec.gain_tuned && row.learning_gain.has_value(), std::nullopt};
   if (!job.tuned && row.network)
     job.config =
         at_paper_gain(job.config, {eta_scale(values) * *cell.target.eta, cell.target.alpha});

@@ -42,7 +42,8 @@ std::string residuals_md(const CalibrationSpec& spec, const CalibrationResult& r
   s << "# Calibration: `" << spec.source << "`\n\n"
     << "Experiment `" << spec.plan.source << "`, targets from `" << spec.targets_source
     << "`; network rows run "
-    << (spec.eta_tuned ? "with η tuned as in `rct reproduce`" : "at the target values' own η and α")
+    << (spec.gain_tuned ? "with η tuned as in `rct reproduce`"
+                        : "at the target values' own η and α")
     << ". Objective: the weighted RMS over " << r.cell_names.size()
     << " target measures of log10(ours / target); a diverged row scores "
     << short_number(spec.search.diverged_log_ratio) << "–"

@@ -62,7 +62,7 @@ std::unique_ptr<AssembledRun> assemble_run(const RunConfig& cfg) {
 
   const Chain3 base = plant_arm(cfg);
   const Chain3 plant_model = with_payload(base, cfg.model_error.payload_kg);
-  CircleTask task(base, cfg.task);
+  PathTask task(base, cfg.task);
   // A payload that appears later: the plant starts without it and switches at that sample.
   const ArmDynamics plant_dynamics(plant_model, cfg.dynamics);
   const bool payload_later = cfg.model_error.payload_kg > 0 && cfg.model_error.payload_at_s > 0;

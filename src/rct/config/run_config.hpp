@@ -16,7 +16,7 @@
 #include "rct/schemes/network_learning.hpp"
 #include "rct/servo/servo_params.hpp"
 #include "rct/sim/plant_integrator.hpp"
-#include "rct/task/circle_task.hpp"
+#include "rct/task/path_task.hpp"
 
 namespace rct {
 
@@ -26,7 +26,7 @@ struct RunConfig {
   std::string gains_set = "high";  ///< "high", "low", or "custom" once kp/kd are set by hand
   Gains gains = gain_set("high");
 
-  CircleParams task;
+  PathParams task;
   ModelError model_error;
   bool plant_friction = true;  ///< the plant has viscous + Coulomb friction
   double friction_smoothing_rad_s = 0.01;

@@ -204,8 +204,8 @@ ExperimentPlan load_plan(const std::filesystem::path& file,
       throw ConfigError(at + ": config needs table, gains and scheme");
     tc.network = scheme_has_network(tc.scheme);
     tc.seeded = scheme_random_start(tc.scheme);
-    tc.gain = scheme_learning_gain(tc.scheme);
-    tc.tuned = tc.tuned && tc.gain;
+    tc.learning_gain = scheme_learning_gain(tc.scheme);
+    tc.tuned = tc.tuned && tc.learning_gain;
     std::vector<Assignment> fixed = {{"gains.set", tc.gains, at + ": config.gains"},
                                      {"scheme", tc.scheme, at + ": config.scheme"}};
     if (!tc.signal.empty()) fixed.push_back({"signal", tc.signal, at + ": config.signal"});

@@ -30,7 +30,8 @@
 namespace rct {
 
 std::string config_identity(const TableConfig& c) {
-  return (c.tuned ? "tuned\n" : "fixed\n") + run_identity(c.config, c.tuned ? c.gain->key : "");
+  return (c.tuned ? "tuned\n" : "fixed\n") +
+         run_identity(c.config, c.tuned ? c.learning_gain->key : "");
 }
 
 namespace {
@@ -73,7 +74,7 @@ ConfigOutcome run_one(const TableConfig& tc, bool timeseries, const ExperimentPl
     o.tune_guard = t->found ? t->best.guard : "";
     o.tune_rejected = t->rejected;
   }
-  if (tc.gain) o.gain = gain_value(row.config, *tc.gain);
+  if (tc.learning_gain) o.gain_used = gain_value(row.config, *tc.learning_gain);
   if (series) o.timeseries_csv = series->text();
   o.run = std::move(row.run);
   o.seed_ep = {measure(row.config, o.run, "Ep")};

@@ -74,7 +74,7 @@ std::string run_json(const ExperimentPlan& plan, const std::vector<ConfigOutcome
   for (std::size_t i = 0; i < plan.configs.size(); ++i) {
     const TableConfig& c = plan.configs[i];
     RunConfig resolved = c.config;
-    if (c.gain) set_gain(resolved, *c.gain, out[i].gain);
+    if (c.learning_gain) set_gain(resolved, *c.learning_gain, out[i].gain_used);
     nlohmann::ordered_json params;
     for (const ParameterSpec& p : parameter_specs())
       params[p.key] = typed_value(get_parameter(resolved, p.key));

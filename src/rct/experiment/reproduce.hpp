@@ -24,7 +24,7 @@ struct TableConfig {
   /// measurements are noisy. Reruns at the claim seeds offset network.seed, lewis.seed and
   /// sensing.seed.
   bool seeded = false;
-  std::optional<LearningGain> gain;  ///< the scheme's learning gain (none: nothing learns)
+  std::optional<LearningGain> learning_gain;  ///< the scheme's (none: nothing learns)
   bool tuned = false;  ///< the learning gain tuned (eta = "tuned"); else eta = fixed_eta, if any
   double fixed_eta = 0.0;
   bool timeseries = false;  ///< write timeseries/<timeseries_name()>.csv for the figures
@@ -86,8 +86,8 @@ ExperimentPlan load_plan(const std::filesystem::path& file,
 
 /// The outcome of one configuration.
 struct ConfigOutcome {
-  double gain = std::nan("");  ///< the learning gain's value used (tuned or fixed); NaN: none
-  RunResult run;               ///< at eta
+  double gain_used = std::nan("");  ///< the learning gain's value (tuned or fixed); NaN: none
+  RunResult run;                    ///< at eta
   int tune_evaluations = 0;
   bool tune_found = true;
   /// The tuned gain against its stability edge (TuneResult): the smallest evaluated gain above it

@@ -31,9 +31,9 @@ namespace rct::reproduce_detail {
 
 // The learning gain a row ran at: eta as a number, another scheme's gain with its symbol.
 std::string gain_cell(const TableConfig& c, const ConfigOutcome& o) {
-  if (!c.gain) return "—";
-  if (c.gain->key == "learning.eta") return short_number(o.gain);
-  return c.gain->symbol + " = " + short_number(o.gain);
+  if (!c.learning_gain) return "—";
+  if (c.learning_gain->key == "learning.eta") return short_number(o.gain_used);
+  return c.learning_gain->symbol + " = " + short_number(o.gain_used);
 }
 
 std::string table_csv(const ExperimentPlan& plan, const std::vector<ConfigOutcome>& out, int table,
@@ -45,7 +45,7 @@ std::string table_csv(const ExperimentPlan& plan, const std::vector<ConfigOutcom
     const TableConfig& c = plan.configs[i];
     if (table && c.table != table) continue;
     const RunResult* r = &out[i].run;
-    double eta = out[i].gain, alpha = c.config.alpha;
+    double eta = out[i].gain_used, alpha = c.config.alpha;
     if (paper_eta) {
       if (!out[i].paper_eta_run) continue;
       r = &*out[i].paper_eta_run;
@@ -62,7 +62,10 @@ std::string table_csv(const ExperimentPlan& plan, const std::vector<ConfigOutcom
          "," + fmt(m.ev) + "," + fmt(m.ec) + "," + (m.diverged ? "diverged" : "ok") + "," +
          (p.eta ? fmt(*p.eta) : "") + "," + fmt(p.ep) + "," + fmt(p.ev) + "," + fmt(p.ec) + "," +
          fmt(ratio(m.ep, p.ep)) + "," + fmt(ratio(m.ev, p.ev)) + "," + fmt(ratio(m.ec, p.ec)) +
-         "," + (c.gain ? c.gain->key + "," + fmt(paper_eta ? eta : out[i].gain) : ",") + "\n";
+         "," +
+         (c.learning_gain ? c.learning_gain->key + "," + fmt(paper_eta ? eta : out[i].gain_used)
+                          : ",") +
+         "\n";
   }
   return s;
 }
@@ -165,7 +168,7 @@ bool has_paper_values(const ExperimentPlan& plan) {
 }
 
 // Decades from a tuned gain up to the smallest gain seen to diverge (or be rejected) above it.
-double decades_to_edge(const ConfigOutcome& o) { return std::log10(o.tune_edge / o.gain); }
+double decades_to_edge(const ConfigOutcome& o) { return std::log10(o.tune_edge / o.gain_used); }
 
 // Every tuned row's gain against its stability edge: the tuner's trace, read from above.
 std::string tuned_gains_csv(const ExperimentPlan& plan, const std::vector<ConfigOutcome>& out) {
@@ -177,7 +180,7 @@ std::string tuned_gains_csv(const ExperimentPlan& plan, const std::vector<Config
     const ConfigOutcome& o = out[i];
     if (!c.tuned) continue;
     s += std::to_string(c.table) + "," + c.gains + "," + c.scheme + "," +
-         (c.network ? c.signal : "") + "," + c.gain->key + "," + fmt(o.gain) + "," +
+         (c.network ? c.signal : "") + "," + c.learning_gain->key + "," + fmt(o.gain_used) + "," +
          fmt(o.tune_edge) + "," + o.tune_edge_reason + "," + fmt(decades_to_edge(o)) + "," +
          fmt(o.tune_ev_limit) + "," + (o.tune_on_bound ? "true" : "false") + "," + o.tune_guard +
          "," + std::to_string(o.tune_rejected) + "," + std::to_string(o.tune_evaluations) + "," +

@@ -13,7 +13,7 @@
 #include "rct/control/computed_torque.hpp"
 #include "rct/registry.hpp"
 #include "rct/schemes/network_learning.hpp"
-#include "rct/task/circle_task.hpp"
+#include "rct/task/path_task.hpp"
 
 namespace rct {
 
@@ -25,7 +25,7 @@ class ParameterBlocks;
 /// what it keeps. Only the scheme itself (a network's OutputMap) must outlive the compensator.
 struct SchemeContext {
   const ComputedTorque& controller;  ///< the run's gains and nominal model
-  const CircleParams& task;          ///< the reference's path (for a law that scales from it)
+  const PathParams& task;            ///< the reference's path (for a law that scales from it)
   double sample_time_s;
   const ParameterBlocks& parameters;  ///< every declared block; a scheme reads its own
   const NetworkLearning& network;     ///< the network schemes' learning, input scales applied

@@ -49,7 +49,7 @@ GammaScaling parse_gamma_scaling(const std::string& s) {
   throw std::invalid_argument("Gamma scaling '" + s + "' is not one of: identity, regressor");
 }
 
-ArmParameters regressor_normalised_gamma(const ArmRegressor& regressor, const CircleTask& task,
+ArmParameters regressor_normalised_gamma(const ArmRegressor& regressor, const PathTask& task,
                                          double period_s, double gamma, int points) {
   ArmParameters c = ArmParameters::Zero();
   ArmRegressorMatrix y;
@@ -149,8 +149,8 @@ struct SlotineLi : Scheme {
     ArmParameters scale = ArmParameters::Ones();
     if (p.gamma_scaling == GammaScaling::kRegressor)
       scale = regressor_normalised_gamma(ArmRegressor(controller.model()),
-                                         CircleTask(controller.model(), ctx.task),
-                                         ctx.task.period_s, 1.0);
+                                         PathTask(controller.model(), ctx.task), ctx.task.period_s,
+                                         1.0);
     const double a = 1.0 - std::exp(-2.0 * M_PI * p.composite_cutoff_hz * ctx.sample_time_s);
     return std::make_unique<SlotineLiAdaptation>(controller, p.gamma, scale, p.composite_weight, a);
   }

@@ -7,7 +7,7 @@
 #include "rct/control/compensator.hpp"
 #include "rct/control/computed_torque.hpp"
 #include "rct/robot/arm_regressor.hpp"
-#include "rct/task/circle_task.hpp"
+#include "rct/task/path_task.hpp"
 
 namespace rct {
 
@@ -33,7 +33,7 @@ struct AdaptiveParams {
 /// The diagonal of the regressor-normalised Gamma: gamma g / c_i with c_i the mean over `points`
 /// equally spaced times of one period of |Y_i(q_d, qd_d, qd_d, qdd_d)|^2 (column i, all joints)
 /// and g the geometric mean of the c_i at least 1e-8 of the largest; the others get 0.
-ArmParameters regressor_normalised_gamma(const ArmRegressor& regressor, const CircleTask& task,
+ArmParameters regressor_normalised_gamma(const ArmRegressor& regressor, const PathTask& task,
                                          double period_s, double gamma, int points = 400);
 
 class SlotineLiAdaptation final : public Compensator {

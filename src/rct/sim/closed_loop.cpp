@@ -29,7 +29,7 @@ RunResult run_loop(ClosedLoop& L, SampleObserver* observer) {
   const long window_end = n_cycle * cfg.measure_cycle;          // inclusive
   const Chain3& plant_model = L.arm;
   const ComputedTorque& controller = L.controller;
-  const CircleTask& task = L.task;
+  const PathTask& task = L.task;
   Compensator* const compensator = L.compensator.get();
   PlantIntegrator& plant = *L.plant;
   Sensor& sensor = L.sensor;

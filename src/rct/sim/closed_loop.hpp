@@ -15,7 +15,7 @@
 #include "rct/servo/actuator.hpp"
 #include "rct/servo/sensor.hpp"
 #include "rct/sim/plant_integrator.hpp"
-#include "rct/task/circle_task.hpp"
+#include "rct/task/path_task.hpp"
 
 namespace rct {
 
@@ -74,7 +74,7 @@ struct ClosedLoop {
   JointVec q0, qd0;  ///< the start state (a reset returns to it)
   Chain3 arm;        ///< the plant's arm (with its payload): the end point is measured on it
   ComputedTorque controller;
-  CircleTask task;
+  PathTask task;
   std::unique_ptr<PlantIntegrator> plant;
   /// The plant from sample later_plant_sample on (a payload that appears), if it changes.
   std::optional<ArmDynamics> later_plant;

@@ -1,5 +1,6 @@
-// The circle task: geometry, IK consistency, and derivatives by finite differences.
-#include "rct/task/circle_task.hpp"
+// The path task (the circle, and the figure eight where it differs): geometry, IK consistency, and
+// derivatives by finite differences.
+#include "rct/task/path_task.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,9 +11,9 @@
 namespace rct {
 namespace {
 
-TEST(CircleTask, HasTheStatedDiameterTiltAndPeriod) {
-  const CircleParams p;
-  const CircleTask task(puma560(), p);
+TEST(PathTask, HasTheStatedDiameterTiltAndPeriod) {
+  const PathParams p;
+  const PathTask task(puma560(), p);
   const Vec3 n = task.normal();
   // Tilted 45 deg out of the horizontal plane.
   EXPECT_NEAR(std::acos(std::abs(n.dot(Vec3::UnitZ()))) * 180 / std::numbers::pi, 45.0, 1e-12);
@@ -31,9 +32,9 @@ TEST(CircleTask, HasTheStatedDiameterTiltAndPeriod) {
   EXPECT_GT((task.cartesian(2.0).x - task.cartesian(0.0).x).norm(), 0.29);
 }
 
-TEST(CircleTask, ForwardKinematicsOfTheIkIsThePath) {
+TEST(PathTask, ForwardKinematicsOfTheIkIsThePath) {
   const Chain3 chain = puma560();
-  const CircleTask task(chain, {});
+  const PathTask task(chain, {});
   for (int k = 0; k <= 8000; ++k) {
     const double t = k * 1e-3;
     const JointReference r = task.joint(t);
@@ -41,9 +42,9 @@ TEST(CircleTask, ForwardKinematicsOfTheIkIsThePath) {
   }
 }
 
-TEST(CircleTask, JointPathIsContinuousThroughPlusMinusPi) {
+TEST(PathTask, JointPathIsContinuousThroughPlusMinusPi) {
   // On the default branch q3 passes -pi; the IK must not jump by 2 pi there.
-  const CircleTask task(puma560(), {});
+  const PathTask task(puma560(), {});
   JointVec prev = task.joint(0.0).q;
   for (int k = 1; k <= 8000; ++k) {
     const JointVec q = task.joint(k * 1e-3).q;
@@ -52,8 +53,8 @@ TEST(CircleTask, JointPathIsContinuousThroughPlusMinusPi) {
   }
 }
 
-TEST(CircleTask, JointVelocityAndAccelerationMatchFiniteDifferences) {
-  const CircleTask task(puma560(), {});
+TEST(PathTask, JointVelocityAndAccelerationMatchFiniteDifferences) {
+  const PathTask task(puma560(), {});
   constexpr double h = 1e-5;
   for (int k = 0; k < 200; ++k) {
     const double t = 0.02 * k;
@@ -65,16 +66,16 @@ TEST(CircleTask, JointVelocityAndAccelerationMatchFiniteDifferences) {
   }
 }
 
-TEST(CircleTask, RejectsBadParametersAndUnreachablePaths) {
-  CircleParams p;
+TEST(PathTask, RejectsBadParametersAndUnreachablePaths) {
+  PathParams p;
   p.diameter_m = -0.1;
-  EXPECT_THROW(CircleTask(puma560(), p), std::invalid_argument);
+  EXPECT_THROW(PathTask(puma560(), p), std::invalid_argument);
   p = {};
   p.period_s = 0.0;
-  EXPECT_THROW(CircleTask(puma560(), p), std::invalid_argument);
+  EXPECT_THROW(PathTask(puma560(), p), std::invalid_argument);
   p = {};
   p.centre_m = Vec3(1.5, 0.0, 0.0);
-  EXPECT_THROW(CircleTask(puma560(), p), UnreachableTarget);
+  EXPECT_THROW(PathTask(puma560(), p), UnreachableTarget);
 }
 
 }  // namespace
@@ -85,9 +86,9 @@ namespace {
 
 // The second task: Gerono's figure eight in the same tilted plane.
 TEST(FigureEightTask, IsTheLemniscateInThePlaneWithConsistentDerivatives) {
-  CircleParams p;
+  PathParams p;
   p.shape = PathShape::kFigureEight;
-  const CircleTask task(puma560(), p);
+  const PathTask task(puma560(), p);
   const Vec3 n = task.normal();
   const double r = 0.5 * p.diameter_m;
   double max_u = 0.0, max_v = 0.0;

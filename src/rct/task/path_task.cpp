@@ -1,4 +1,4 @@
-#include "rct/task/circle_task.hpp"
+#include "rct/task/path_task.hpp"
 
 #include <Eigen/Geometry>
 #include <Eigen/LU>
@@ -25,8 +25,7 @@ PathShape parse_path_shape(const std::string& s) {
   throw std::invalid_argument("path shape '" + s + "' is not one of: circle, figure8");
 }
 
-CircleTask::CircleTask(const Chain3& chain, const CircleParams& params)
-    : chain_(chain), params_(params) {
+PathTask::PathTask(const Chain3& chain, const PathParams& params) : chain_(chain), params_(params) {
   if (!(params.diameter_m > 0.0)) throw std::invalid_argument("circle diameter must be positive");
   if (!(params.period_s > 0.0)) throw std::invalid_argument("circle period must be positive");
   if (!(params.tilt_axis.norm() > 0.0))
@@ -55,7 +54,7 @@ CircleTask::CircleTask(const Chain3& chain, const CircleParams& params)
   }
 }
 
-CartesianReference CircleTask::cartesian(double t_s) const {
+CartesianReference PathTask::cartesian(double t_s) const {
   const double r = 0.5 * params_.diameter_m;
   const double ph = omega_rad_s_ * t_s + phase0_rad_;
   const double c = std::cos(ph), s = std::sin(ph);
@@ -74,7 +73,7 @@ CartesianReference CircleTask::cartesian(double t_s) const {
   return ref;
 }
 
-JointReference CircleTask::joint(const CartesianReference& x) const {
+JointReference PathTask::joint(const CartesianReference& x) const {
   JointReference ref;
   ref.q = puma_inverse_kinematics(chain_, x.x, params_.branch, &q_start_);
   ChainFrames<kJoints> f;

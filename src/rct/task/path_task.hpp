@@ -1,4 +1,5 @@
-// The paper's task: the end point follows a circle in 3-D, traversed at constant speed.
+// The task: the end point follows a closed path in 3-D (the paper's circle, or a figure eight),
+// traversed at constant speed.
 #pragma once
 
 #include <string>
@@ -22,39 +23,39 @@ PathShape parse_path_shape(const std::string& s);
 /// centre between about 0.37 and 0.67 m of planar reach (the arm reaches 0.864 m, and the shoulder
 /// offset d3 = 0.150 m), so the path stays clear of the elbow-stretched and the shoulder
 /// singularities, and no joint comes near +-pi on the right-shoulder, elbow-up branch.
-struct CircleParams {
+struct PathParams {
   PathShape shape = PathShape::kCircle;
   Vec3 centre_m{0.50, 0.15, 0.10};
   double diameter_m = 0.30;
-  Vec3 tilt_axis{1.0, 0.0, 0.0};  ///< the circle's plane is the x-y plane turned about this axis
+  Vec3 tilt_axis{1.0, 0.0, 0.0};  ///< the path's plane is the x-y plane turned about this axis
   double tilt_deg = 45.0;
   double period_s = 4.0;
   double start_phase_deg = 0.0;
   IkBranch branch{};
 };
 
-/// The circle as a joint-space reference for a PUMA-geometry chain: q_d by analytic IK,
+/// The path as a joint-space reference for a PUMA-geometry chain: q_d by analytic IK,
 /// qdot_d = J^{-1} xdot, qddot_d = J^{-1} (xddot - Jdot qdot_d).
-class CircleTask {
+class PathTask {
  public:
   /// Throws std::invalid_argument for a non-positive diameter or period or a zero tilt axis,
-  /// and UnreachableTarget when a point of the circle (sampled finely) is out of reach or near a
+  /// and UnreachableTarget when a point of the path (sampled finely) is out of reach or near a
   /// singularity (|det J| below a threshold).
-  CircleTask(const Chain3& chain, const CircleParams& params);
+  PathTask(const Chain3& chain, const PathParams& params);
 
   CartesianReference cartesian(double t_s) const;
   JointReference joint(double t_s) const { return joint(cartesian(t_s)); }
-  /// The joint reference of a Cartesian point of this circle (IK on this task's branch).
+  /// The joint reference of a Cartesian point of this path (IK on this task's branch).
   JointReference joint(const CartesianReference& x) const;
-  const CircleParams& params() const { return params_; }
-  /// Unit vectors spanning the circle's plane, and its normal.
+  const PathParams& params() const { return params_; }
+  /// Unit vectors spanning the path's plane, and its normal.
   const Vec3& u() const { return u_; }
   const Vec3& v() const { return v_; }
   Vec3 normal() const { return u_.cross(v_); }
 
  private:
   Chain3 chain_;
-  CircleParams params_;
+  PathParams params_;
   Vec3 u_, v_;
   JointVec q_start_;  ///< IK at t = 0; later solutions are wrapped within pi of it
   double omega_rad_s_;
