@@ -30,6 +30,12 @@ def read_columns(path):
     if len(rows) < 2:
         raise ValueError(path + ": no data rows")
     header, data = rows[0], rows[1:]
+    # Time series written before the desired columns were renamed (qd_1 for q_des_1, xd for x_des).
+    old = {"qd_": "q_des_", "qdotd_": "qdot_des_", "xd": "x_des", "yd": "y_des", "zd": "z_des"}
+    for i, name in enumerate(header):
+        for was, now in old.items():
+            if name == was or (was.endswith("_") and name.startswith(was) and name[len(was):].isdigit()):
+                header[i] = now + name[len(was):]
     return {name: [float(r[i]) for r in data] for i, name in enumerate(header)}
 
 
@@ -49,12 +55,12 @@ def endpoint_figure(directory, table, gains, number, out):
     panels = [
         ("(a) uncompensated", unc, "x", "y", "z", "tab:red"),
         ("(b) Scheme A", a, "x", "y", "z", "tab:blue"),
-        ("(c) reference", a, "xd", "yd", "zd", "black"),
+        ("(c) reference", a, "x_des", "y_des", "z_des", "black"),
     ]
     for k, (title, s, cx, cy, cz, colour) in enumerate(panels):
         ax = fig.add_subplot(1, 3, k + 1, projection="3d")
         if k < 2:
-            ax.plot(a["xd"], a["yd"], a["zd"], color="0.7", lw=0.8, ls="--", label="reference")
+            ax.plot(a["x_des"], a["y_des"], a["z_des"], color="0.7", lw=0.8, ls="--", label="reference")
         ax.plot(s[cx], s[cy], s[cz], color=colour, lw=1.0, label=title.split(") ")[1])
         ax.set_title(title)
         ax.set_xlabel("x [m]")
@@ -81,7 +87,7 @@ def joint_error_figure(directory, table, gains, number, out):
         for col, scale in enumerate(("linear", "log")):
             ax = axes[j][col]
             for s, name, colour in ((a, "Scheme A", "tab:blue"), (ff, "feedforward", "tab:orange")):
-                e = [d - q for d, q in zip(s["qd_%d" % (j + 1)], s["q_%d" % (j + 1)])]
+                e = [d - q for d, q in zip(s["q_des_%d" % (j + 1)], s["q_%d" % (j + 1)])]
                 if scale == "log":
                     e = [abs(v) if v != 0 else float("nan") for v in e]
                 ax.plot(s["t"], e, color=colour, lw=0.9, label=name)

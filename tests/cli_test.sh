@@ -104,7 +104,7 @@ assert [x["table"] for x in c] == [1, 1], c
 p = c[0]["parameters"]
 assert p["scheme"] == "B" and p["sim.cycles"] == 1 and p["sim.sample_time_s"] == 0.001, p
 assert p["task.centre_m"] == [0.5, 0.15, 0.1] and p["model.friction"] is True, p
-assert c[0]["eta_tuned"] is True and isinstance(p["learning.eta"], float), p
+assert c[0]["gain_tuned"] is True and isinstance(p["learning.eta"], float), p
 assert c[1]["parameters"]["scheme"] == "uncompensated"
 assert d["versions"]["sundials"].startswith("6.") and isinstance(d["wall_s"], float), d
 PY

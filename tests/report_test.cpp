@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <map>
 
+#include "rct/experiment/run_output.hpp"
 #include "rct/io/atomic_file.hpp"
 #include "rct/io/csv_text.hpp"
 #include "rct/paper/claims.hpp"
@@ -29,8 +30,8 @@ TEST(CsvText, ReadsQuotedCellsWithCommasAndQuotes) {
 TEST(StudyReport, MedianAndInterquartileRangeOverSeeds) {
   StudyData d;
   d.name = "s";
-  d.header = {"id",     "eta_tuned", "Ep",       "Ep_rms",   "status",      "scheme",
-              "signal", "gains.set", "gains.kp", "gains.kd", "network.seed"};
+  d.header = {"id",     "gain_tuned", "Ep",       "Ep_rms",   "status",      "scheme",
+              "signal", "gains.set",  "gains.kp", "gains.kd", "network.seed"};
   const double ep[] = {3, 1, 10, 2};
   for (int seed = 1; seed <= 4; ++seed)
     d.rows.push_back({"id" + std::to_string(seed), "false", std::to_string(ep[seed - 1]), "0.1",
@@ -51,6 +52,27 @@ TEST(StudyReport, MedianAndInterquartileRangeOverSeeds) {
   EXPECT_EQ(low.n, 2);
   EXPECT_EQ(low.diverged, 1);
   EXPECT_DOUBLE_EQ(low.median, 5.0);
+}
+
+// A study CSV written before the learning-gain column was renamed (eta_tuned) reads as this
+// version's (gain_tuned): the same summary.
+TEST(StudyReport, ReadsTheColumnSpellingsOfAnOlderRct) {
+  StudyData d;
+  d.name = "s";
+  d.header = {"id",     "gain_tuned", "Ep",       "Ep_rms",   "status",      "scheme",
+              "signal", "gains.set",  "gains.kp", "gains.kd", "network.seed"};
+  for (int seed = 1; seed <= 3; ++seed)
+    d.rows.push_back({"id" + std::to_string(seed), "true", std::to_string(seed), "0.1", "ok", "B",
+                      "v", "high", "625", "50", std::to_string(seed)});
+  StudyData old = d;
+  old.header[1] = "eta_tuned";
+  EXPECT_EQ(summary_csv(summarise(old)), summary_csv(summarise(d)));
+  EXPECT_EQ(current_column_name("eta_tuned"), "gain_tuned");
+  EXPECT_EQ(current_column_name("qd_3"), "q_des_3");
+  EXPECT_EQ(current_column_name("qdotd_1"), "qdot_des_1");
+  EXPECT_EQ(current_column_name("zd"), "z_des");
+  for (const char* same : {"qdot_1", "q_2", "x", "qd_", "qd_x", "learning.eta", "gain_tuned"})
+    EXPECT_EQ(current_column_name(same), same);
 }
 
 /// Runs a tiny sweep (every scheme at both gain sets, one cycle of a 0.5-s circle, plus `extra`
@@ -98,8 +120,8 @@ CellValues b_diverges_at_low_gains() {
 }
 
 const std::vector<std::string> kStudyHeader = {
-    "id",     "eta_tuned", "Ep",       "Ep_rms",   "status",       "scheme",
-    "signal", "gains.set", "gains.kp", "gains.kd", "network.seed", "sensing.velocity"};
+    "id",     "gain_tuned", "Ep",       "Ep_rms",   "status",       "scheme",
+    "signal", "gains.set",  "gains.kp", "gains.kd", "network.seed", "sensing.velocity"};
 
 std::vector<std::string> study_row(const std::string& cell, double ep, int seed,
                                    const std::string& condition) {
@@ -147,8 +169,8 @@ std::vector<int> passed(const std::vector<ClaimTally>& t) {
 TEST(StudyReport, EverySeedKeyIsAReplicateNotACondition) {
   StudyData d;
   d.name = "s";
-  d.header = {"id",     "eta_tuned", "Ep",       "Ep_rms",   "status",    "scheme",
-              "signal", "gains.set", "gains.kp", "gains.kd", "lewis.seed"};
+  d.header = {"id",     "gain_tuned", "Ep",       "Ep_rms",   "status",    "scheme",
+              "signal", "gains.set",  "gains.kp", "gains.kd", "lewis.seed"};
   for (int seed = 1; seed <= 3; ++seed)
     d.rows.push_back({"id" + std::to_string(seed), "false", std::to_string(seed), "0.1", "ok",
                       "lewis_nn", "v", "high", "625", "50", std::to_string(seed)});

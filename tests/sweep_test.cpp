@@ -272,6 +272,25 @@ TEST(SweepStore, AShardWrittenBeforeAKeyWasAddedResumesWithTheKeyAtItsDefault) {
   EXPECT_EQ(merge_shards(d).csv, whole);
 }
 
+// A shard whose header spells the learning-gain column as an older rct did (eta_tuned) resumes
+// and merges as this version's.
+TEST(SweepStore, AShardWithAnOlderColumnSpellingResumes) {
+  const SweepPlan p = parse(kTiny);
+  const auto d = fresh_dir("spelling");
+  run_sweep(p, d, {1, 1}, 1, nullptr, nullptr);
+  const std::string whole = merge_shards(d).csv;
+  const auto shard = shard_path(d, 1, 1);
+  std::string text = *read_text_file(shard);
+  ASSERT_EQ(text.rfind("id,gain_tuned,", 0), 0u);
+  text.replace(0, std::string("id,gain_tuned,").size(), "id,eta_tuned,");
+  write_file_atomically(shard, text);
+  EXPECT_EQ(merge_shards(d).csv, whole);
+  const SweepSummary s = run_sweep(p, d, {1, 1}, 1, nullptr, nullptr);
+  EXPECT_EQ(s.ran, 0);
+  EXPECT_EQ(s.skipped, 3);
+  EXPECT_EQ(merge_shards(d).csv, whole);
+}
+
 TEST(SweepStore, ADirectoryOfRunIdsV1IsRefusedWithAClearMessage) {
   const SweepPlan p = parse(kTiny);
   const auto d = fresh_dir("ids-v1");

@@ -79,7 +79,7 @@ std::string run_json(const ExperimentPlan& plan, const std::vector<ConfigOutcome
     for (const ParameterSpec& p : parameter_specs())
       params[p.key] = typed_value(get_parameter(resolved, p.key));
     nlohmann::ordered_json entry = {
-        {"table", c.table}, {"eta_tuned", c.tuned}, {"tune_evaluations", out[i].tune_evaluations}};
+        {"table", c.table}, {"gain_tuned", c.tuned}, {"tune_evaluations", out[i].tune_evaluations}};
     if (plan.tuner.guarded()) entry["guard_simulations"] = out[i].tune_guard_simulations;
     entry["parameters"] = params;
     configs.push_back(entry);

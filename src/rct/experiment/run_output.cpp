@@ -76,13 +76,27 @@ std::string summary_line(const RunConfig& cfg, const RunResult& r) {
   return s.str();
 }
 
+std::string current_column_name(const std::string& name) {
+  // The learning gain is not always eta; "qd" read as q-dot beside the code's qd for q-dot.
+  if (name == "eta_tuned") return "gain_tuned";
+  for (const char* axis : {"x", "y", "z"})
+    if (name == std::string(axis) + "d") return std::string(axis) + "_des";
+  for (const auto& [was, now] : {std::pair{"qd_", "q_des_"}, std::pair{"qdotd_", "qdot_des_"}}) {
+    const std::string w = was;
+    if (name.size() > w.size() && name.compare(0, w.size(), w) == 0 &&
+        name.find_first_not_of("0123456789", w.size()) == std::string::npos)
+      return now + name.substr(w.size());
+  }
+  return name;
+}
+
 TimeseriesCsv::TimeseriesCsv(int network_outputs, int stride)
     : outputs_(network_outputs), stride_(stride) {
   if (stride < 1) throw std::invalid_argument("time series stride must be at least 1");
   std::vector<std::string> h = {"t"};
-  for (const char* g : {"qd_", "q_", "qdotd_", "qdot_", "tau_", "tau_applied_"})
+  for (const char* g : {"q_des_", "q_", "qdot_des_", "qdot_", "tau_", "tau_applied_"})
     for (int i = 1; i <= kJoints; ++i) h.push_back(g + std::to_string(i));
-  for (const char* g : {"xd", "yd", "zd", "x", "y", "z"}) h.emplace_back(g);
+  for (const char* g : {"x_des", "y_des", "z_des", "x", "y", "z"}) h.emplace_back(g);
   for (int i = 1; i <= outputs_; ++i) h.push_back("nn_" + std::to_string(i));
   text_ = join(h) + "\n";
 }

@@ -15,6 +15,10 @@ std::vector<std::string> metrics_columns();
 std::vector<std::string> metrics_values(const RunConfig& cfg, const RunResult& r);
 std::string metrics_csv(const RunConfig& cfg, const RunResult& r);
 
+/// A column's name in this version for `name` as an older rct wrote it (eta_tuned: gain_tuned;
+/// the time series' qd_1, qdotd_1, xd: q_des_1, qdot_des_1, x_des); any other name unchanged.
+std::string current_column_name(const std::string& name);
+
 /// The measures in one line for a terminal.
 std::string summary_line(const RunConfig& cfg, const RunResult& r);
 

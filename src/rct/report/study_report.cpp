@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "rct/config/parameters.hpp"
+#include "rct/experiment/run_output.hpp"
 #include "rct/io/atomic_file.hpp"
 #include "rct/io/csv_text.hpp"
 #include "rct/io/number_text.hpp"
@@ -91,9 +92,9 @@ StudySummary summarise(const StudyData& d) {
   s.description = d.description;
   s.runs = int(d.rows.size());
   Columns c;
-  for (std::size_t i = 0; i < d.header.size(); ++i) c.at[d.header[i]] = i;
+  for (std::size_t i = 0; i < d.header.size(); ++i) c.at[current_column_name(d.header[i])] = i;
   const std::size_t ep_col = c.of("Ep", d.name), rms_col = c.of("Ep_rms", d.name),
-                    status_col = c.of("status", d.name), tuned_col = c.of("eta_tuned", d.name),
+                    status_col = c.of("status", d.name), tuned_col = c.of("gain_tuned", d.name),
                     scheme_col = c.of("scheme", d.name), signal_col = c.of("signal", d.name);
 
   // Whether a scheme has a network and the key of its learning gain, asked of the registry once

@@ -70,7 +70,7 @@ std::vector<std::filesystem::path> shard_files(const std::filesystem::path& dir)
 }  // namespace
 
 std::string sweep_csv_header() {
-  std::string h = "id,eta_tuned,tune_evaluations";
+  std::string h = "id,gain_tuned,tune_evaluations";
   const std::vector<std::string> c = metrics_columns();
   for (std::size_t i : kept_columns()) h += "," + c[i];
   return h + "\n";
@@ -130,20 +130,21 @@ struct ShardRow {
   std::string id, line;  ///< line with its newline
 };
 
-// A shard written before parameter keys were added: the same columns but for some parameter
-// keys, which ran at their defaults (so their run ids are those of this version). Its complete rows
-// in this version's columns, those keys at their defaults; nullopt when it is not such a file.
+// A shard written before parameter keys were added, or before a column was renamed: the same
+// columns but for some parameter keys, which ran at their defaults (so their run ids are those of
+// this version), and older spellings (current_column_name). Its complete rows in this version's
+// columns, those keys at their defaults; nullopt when it is not such a file.
 std::optional<std::string> upgraded_shard(const std::string& text, const std::string& origin) {
   const std::size_t eol = text.find('\n');
   if (eol == std::string::npos) return std::nullopt;
   const std::vector<std::vector<std::string>> head = parse_csv(text.substr(0, eol + 1), origin);
   if (head.size() != 1) return std::nullopt;
   const std::vector<std::string>& old = head[0];
-  std::vector<std::string> now = {"id", "eta_tuned", "tune_evaluations"};
+  std::vector<std::string> now = {"id", "gain_tuned", "tune_evaluations"};
   const std::vector<std::string> c = metrics_columns();
   for (std::size_t i : kept_columns()) now.push_back(c[i]);
   std::map<std::string, std::size_t> where;
-  for (std::size_t i = 0; i < old.size(); ++i) where[old[i]] = i;
+  for (std::size_t i = 0; i < old.size(); ++i) where[current_column_name(old[i])] = i;
   const RunConfig defaults;
   std::vector<std::string> fill(now.size());
   for (std::size_t i = 0; i < now.size(); ++i) {
@@ -156,7 +157,7 @@ std::optional<std::string> upgraded_shard(const std::string& text, const std::st
   }
   if (where.size() != old.size()) return std::nullopt;
   for (const std::string& o : old)
-    if (std::find(now.begin(), now.end(), o) == now.end()) return std::nullopt;
+    if (std::find(now.begin(), now.end(), current_column_name(o)) == now.end()) return std::nullopt;
   const std::size_t last = text.rfind('\n');
   std::string out = sweep_csv_header();
   for (const std::vector<std::string>& row : parse_csv(text.substr(eol + 1, last - eol), origin)) {

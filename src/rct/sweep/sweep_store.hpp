@@ -17,7 +17,7 @@
 
 namespace rct {
 
-/// Header of shard and merged CSVs: id, eta_tuned, tune_evaluations, then the measures and every
+/// Header of shard and merged CSVs: id, gain_tuned, tune_evaluations, then the measures and every
 /// parameter (as metrics.csv, without the wall time, so that reruns give identical bytes).
 std::string sweep_csv_header();
 
