@@ -497,7 +497,7 @@ identified_rise = 1e-4
     EXPECT_EQ(read_text_file(f.dir / "one" / name), read_text_file(f.dir / "six" / name)) << name;
   }
   const std::string md = read_text_file(f.dir / "two" / "residuals.md").value_or("");
-  EXPECT_NE(md.find("- Seeds: network rows run at 2 network seeds"), std::string::npos);
+  EXPECT_NE(md.find("- Seeds: rows that draw from a seed run at 2 seeds"), std::string::npos);
   EXPECT_NE(md.find("seed IQR after (decades)"), std::string::npos);
   const std::string cells = read_text_file(f.dir / "two" / "cells.csv").value_or("");
   EXPECT_NE(cells.find(",seeds,seed_iqr_before,seed_iqr_after,"), std::string::npos);

@@ -252,6 +252,7 @@ TEST(RowRun, TunesRunsAndRerunsAtThePapersGainAsItsPartsDo) {
   TunerParams p;
   p.global_evals = 5;
   p.local_evals = 3;
+  p.guard_cycles = 3;  // the guard's runs count among the simulations too
   struct Count : SampleObserver {
     long samples = 0;
     void on_sample(const SampleRecord&) override { ++samples; }
@@ -271,6 +272,7 @@ TEST(RowRun, TunesRunsAndRerunsAtThePapersGainAsItsPartsDo) {
   EXPECT_EQ(row.paper_config->eta, 3e-4);
   EXPECT_EQ(row.paper_config->alpha, 0.5);
   EXPECT_EQ(row.paper_run->metrics.position.sum(), run_closed_loop(paper).metrics.position.sum());
+  EXPECT_GT(t.guard_simulations, 0);
   EXPECT_EQ(row.simulations, t.evaluations + t.guard_simulations + 2);
   EXPECT_EQ(seen.samples, row.run.samples + 1);  // k = 0 .. N: one run's samples, no more
   // Untuned and without the paper's rerun: the configuration as given, once.

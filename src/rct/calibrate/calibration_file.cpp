@@ -55,7 +55,7 @@ const std::pair<const char*, double CalibrationSearch::*> kPositiveKeys[] = {
     {"diverged_log_ratio", &CalibrationSearch::diverged_log_ratio},
     {"identified_rise", &CalibrationSearch::identified_rise}};
 
-// A count of network seeds, 1 to 1000.
+// A count of seeds, 1 to 1000.
 int seeds_value(const toml::node& n, const std::string& name, const std::string& key) {
   const auto v = n.value<double>();
   if (!v || *v < 1 || *v != std::floor(*v) || *v > 1000)

@@ -44,8 +44,8 @@ double Evaluator::eta_scale(const std::vector<std::string>& values) const {
 
 // A row whose run draws from a seed runs at `seeds` of them (as reproduce's claim seeds); any
 // other row once.
-int Evaluator::seeds_of(const TargetCell& cell) const {
-  return spec.plan.configs[cell.config].seeded ? spec.seeds : 1;
+int Evaluator::seeds_of(const TargetCell& cell, const std::vector<std::string>& values) const {
+  return draws_from_seed(config_at(cell, values)) ? spec.seeds : 1;
 }
 
 // A row at seed offset `seed`: its gain tuned, or (a network row) at the target's eta at the
@@ -73,8 +73,9 @@ std::vector<std::vector<Evaluator::SeedRun>> Evaluator::run_all(
   std::vector<std::vector<SeedRun>> runs(cells.size());
   std::vector<std::pair<std::size_t, int>> work;
   for (std::size_t i = 0; i < cells.size(); ++i) {
-    runs[i].resize(std::size_t(seeds_of(cells[i])));
-    for (int k = 0; k < seeds_of(cells[i]); ++k) work.emplace_back(i, k);
+    const int seeds = seeds_of(cells[i], values);
+    runs[i].resize(std::size_t(seeds));
+    for (int k = 0; k < seeds; ++k) work.emplace_back(i, k);
   }
   run_jobs(work.size(), jobs, [&](std::size_t w) {
     runs[work[w].first][std::size_t(work[w].second)] =

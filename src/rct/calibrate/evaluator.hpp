@@ -31,8 +31,8 @@ struct Evaluator {
   RunConfig config_at(const TargetCell& cell, const std::vector<std::string>& values) const;
   /// The factor on the paper's eta at `values`: free, or the experiment's own.
   double eta_scale(const std::vector<std::string>& values) const;
-  /// How many seeds the cell's row runs at.
-  int seeds_of(const TargetCell& cell) const;
+  /// How many seeds the cell's row runs at, at `values` (a free noise level may make it draw).
+  int seeds_of(const TargetCell& cell, const std::vector<std::string>& values) const;
   SeedRun run_seed(const TargetCell& cell, const std::vector<std::string>& values, int seed) const;
   /// Every (row, seed) of `cells` at `values`, on up to `jobs` threads: runs[row][seed].
   std::vector<std::vector<SeedRun>> run_all(const std::vector<TargetCell>& cells,

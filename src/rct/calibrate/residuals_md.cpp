@@ -69,16 +69,18 @@ std::string residuals_md(const CalibrationSpec& spec, const CalibrationResult& r
     s << "- Local starts: " << converged << " of " << starts << " stopped on the tolerances"
       << (converged < starts ? " (**the others on the evaluation cap**: raise local_evals)" : "")
       << "\n";
-  const bool any_network =
+  const bool any_seeded =
       std::any_of(spec.targets.begin(), spec.targets.end(),
-                  [&](const TargetCell& t) { return spec.plan.configs[t.config].network; });
-  if (spec.seeds > 1 && !any_network)
-    s << "- Seeds: " << spec.seeds << " asked for, but no target row has a network: one run each\n";
-  if (spec.seeds > 1 && any_network)
-    s << "- Seeds: network rows run at " << spec.seeds
-      << " network seeds (each row's network.seed and the next ones); a cell's log ratio is the "
-         "median over them. The objective's seed noise at the optimum (the cells' seed IQRs "
-         "combined as the objective combines log ratios): "
+                  [&](const TargetCell& t) { return spec.plan.configs[t.config].seeded; });
+  if (spec.seeds > 1 && !any_seeded)
+    s << "- Seeds: " << spec.seeds
+      << " asked for, but no target row draws from a seed (a network, Lewis' weights, "
+         "measurement noise): one run each\n";
+  if (spec.seeds > 1 && any_seeded)
+    s << "- Seeds: rows that draw from a seed run at " << spec.seeds
+      << " seeds (each row's run seeds and the next ones: network.seed, lewis.seed, "
+         "sensing.seed); a cell's log ratio is the median over them. The objective's seed noise "
+         "at the optimum (the cells' seed IQRs combined as the objective combines log ratios): "
       << short_number(r.seed_noise, 3) << "\n";
   s << "- Pinned-down threshold: " << short_number(r.threshold, 3)
     << (r.threshold > spec.search.identified_rise

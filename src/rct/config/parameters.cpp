@@ -350,6 +350,10 @@ void validate(const RunConfig& c) {
     if (const std::string why = r.rule(c); !why.empty()) throw ConfigError(r.key + ": " + why);
 }
 
+bool draws_from_seed(const RunConfig& cfg) {
+  return scheme_random_start(cfg.scheme) || cfg.sensing.q_noise_rad > 0;
+}
+
 RunConfig at_seed(RunConfig cfg, int offset) {
   for (const ParameterRow<C>& r : parameter_rows())
     if (r.seed == SeedRole::kRun)

@@ -53,4 +53,8 @@ void validate(const RunConfig& cfg);
 /// moved by `offset`: a rerun of the same configuration at another draw.
 RunConfig at_seed(RunConfig cfg, int offset);
 
+/// Whether a run of cfg draws from a run seed (its scheme starts at random, or its measurements
+/// are noisy): reruns at other seeds differ only then.
+bool draws_from_seed(const RunConfig& cfg);
+
 }  // namespace rct

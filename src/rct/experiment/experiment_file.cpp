@@ -203,7 +203,6 @@ ExperimentPlan load_plan(const std::filesystem::path& file,
     if (tc.table == 0 || tc.gains.empty() || tc.scheme.empty())
       throw ConfigError(at + ": config needs table, gains and scheme");
     tc.network = scheme_has_network(tc.scheme);
-    tc.seeded = scheme_random_start(tc.scheme);
     tc.learning_gain = scheme_learning_gain(tc.scheme);
     tc.tuned = tc.tuned && tc.learning_gain;
     std::vector<Assignment> fixed = {{"gains.set", tc.gains, at + ": config.gains"},
@@ -220,7 +219,7 @@ ExperimentPlan load_plan(const std::filesystem::path& file,
     } catch (const ConfigError& e) {
       throw ConfigError(at + ": " + e.what());
     }
-    tc.seeded = tc.seeded || tc.config.sensing.q_noise_rad > 0;
+    tc.seeded = draws_from_seed(tc.config);
     // Without a network the training signal does not apply: the paper's row has none.
     if (const auto it =
             paper.find(paper_key(tc.table, tc.gains, tc.scheme, tc.network ? tc.signal : ""));
