@@ -8,6 +8,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(RCT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(RCT_BUILD_BENCHMARKS "Build the Google Benchmark suite (rct_bench)" ON)
+option(RCT_BUILD_PYTHON "Build the rct Python module (pybind11)" ON)
 option(RCT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -39,6 +40,21 @@ execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_
                 OUTPUT_VARIABLE RCT_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
 if(NOT RCT_GIT_COMMIT)
   set(RCT_GIT_COMMIT "unknown")
+endif()
+
+if(RCT_BUILD_PYTHON)
+  # Debian's interpreter, whose packages (numpy, pandas, pytest, nbclient) the module and its
+  # tests use, ahead of any other python3 on the PATH.
+  if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python 3 COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 2.10 CONFIG)
+  if(NOT Python_FOUND OR NOT pybind11_FOUND)
+    message(STATUS "pybind11 or Python headers not found: the Python module is not built "
+                   "(scripts/install-deps.sh installs pybind11-dev and python3-dev)")
+    set(RCT_BUILD_PYTHON OFF)
+  endif()
 endif()
 
 add_subdirectory(src)

@@ -16,6 +16,9 @@ packages=(
   libgtest-dev         # GoogleTest: the test suite
   libbenchmark-dev     # Google Benchmark: rct_bench
   python3 python3-matplotlib  # plots/*.py
+  pybind11-dev python3-dev python3-numpy  # the Python module (build/<preset>/python/rct)
+  python3-pytest python3-pandas  # its tests (tests/python), Result.to_pandas, read_sweep
+  python3-nbclient python3-nbformat python3-ipykernel  # runs examples/getting-started.ipynb
   python3-sympy        # tests/generated_dynamics_test.sh reruns the dynamics generator (the build does not)
   clang-format         # tests/format_test.sh: every C++ source is formatted (.clang-format)
 )

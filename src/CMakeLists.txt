@@ -1,5 +1,8 @@
 file(GLOB_RECURSE RCT_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/rct/*.cpp)
 add_library(rct STATIC ${RCT_LIB_SOURCES})
+# Position-independent so that the Python module can link it (it changes no result: the checks of
+# committed results pass on this build).
+set_target_properties(rct PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # Schemes and training signals register themselves from static initialisers: consumers link the
 # whole archive (RCT_LIB) so that no registration is dropped by the linker.
 set(RCT_LIB "$<LINK_LIBRARY:WHOLE_ARCHIVE,rct>" CACHE INTERNAL "")
@@ -19,3 +22,8 @@ set_target_properties(rct_cli PROPERTIES OUTPUT_NAME rct RUNTIME_OUTPUT_DIRECTOR
 target_link_libraries(rct_cli PRIVATE ${RCT_LIB} CLI11::CLI11 tomlplusplus::tomlplusplus)
 target_compile_definitions(rct_cli PRIVATE RCT_VERSION="${PROJECT_VERSION}"
                                            RCT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The rct Python package (pybind11): the same core, bound (src/python).
+if(RCT_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()

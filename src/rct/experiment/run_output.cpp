@@ -1,5 +1,6 @@
 #include "rct/experiment/run_output.hpp"
 
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
 
@@ -93,22 +94,23 @@ std::string current_column_name(const std::string& name) {
 TimeseriesCsv::TimeseriesCsv(int network_outputs, int stride)
     : outputs_(network_outputs), stride_(stride) {
   if (stride < 1) throw std::invalid_argument("time series stride must be at least 1");
+  text_ = join(timeseries_columns(outputs_)) + "\n";
+}
+
+std::vector<std::string> timeseries_columns(int network_outputs) {
   std::vector<std::string> h = {"t"};
   for (const char* g : {"q_des_", "q_", "qdot_des_", "qdot_", "tau_", "tau_applied_"})
     for (int i = 1; i <= kJoints; ++i) h.push_back(g + std::to_string(i));
   for (const char* g : {"x_des", "y_des", "z_des", "x", "y", "z"}) h.emplace_back(g);
-  for (int i = 1; i <= outputs_; ++i) h.push_back("nn_" + std::to_string(i));
-  text_ = join(h) + "\n";
+  for (int i = 1; i <= network_outputs; ++i) h.push_back("nn_" + std::to_string(i));
+  return h;
 }
 
-void TimeseriesCsv::on_sample(const SampleRecord& r) {
-  if (seen_++ % stride_ != 0) return;
-  std::string row = format_double(r.t_s);
-  const auto add = [&row](const auto& v) {
-    for (Eigen::Index i = 0; i < v.size(); ++i) {
-      row += ',';
-      row += format_double(v[i]);
-    }
+void append_timeseries_values(const SampleRecord& r, int network_outputs,
+                              std::vector<double>& out) {
+  out.push_back(r.t_s);
+  const auto add = [&out](const auto& v) {
+    for (Eigen::Index i = 0; i < v.size(); ++i) out.push_back(v[i]);
   };
   add(r.ref->q);
   add(r.q);
@@ -118,10 +120,20 @@ void TimeseriesCsv::on_sample(const SampleRecord& r) {
   add(r.tau_applied);
   add(*r.x_desired);
   add(r.x);
-  if (r.network_output) {
+  if (r.network_output)
     add(*r.network_output);
-  } else {
-    for (int i = 0; i < outputs_; ++i) row += ",nan";
+  else
+    out.insert(out.end(), std::size_t(network_outputs), std::nan(""));
+}
+
+void TimeseriesCsv::on_sample(const SampleRecord& r) {
+  if (seen_++ % stride_ != 0) return;
+  values_.clear();
+  append_timeseries_values(r, outputs_, values_);
+  std::string row;
+  for (std::size_t i = 0; i < values_.size(); ++i) {
+    if (i) row += ',';
+    row += format_double(values_[i]);
   }
   text_ += row + "\n";
 }

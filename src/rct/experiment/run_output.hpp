@@ -22,6 +22,13 @@ std::string current_column_name(const std::string& name);
 /// The measures in one line for a terminal.
 std::string summary_line(const RunConfig& cfg, const RunResult& r);
 
+/// The time series' columns: t, q_des_i, q_i, qdot_des_i, qdot_i, tau_i, tau_applied_i, x_des,
+/// y_des, z_des, x, y, z, then nn_1..nn_outputs.
+std::vector<std::string> timeseries_columns(int network_outputs);
+/// One sample's values in timeseries_columns' order (NaN for network outputs it lacks), appended
+/// to `out`.
+void append_timeseries_values(const SampleRecord& r, int network_outputs, std::vector<double>& out);
+
 /// Collects the time series in memory (written whole after the run): every `stride`-th sample,
 /// starting with the first.
 class TimeseriesCsv : public SampleObserver {
@@ -34,6 +41,7 @@ class TimeseriesCsv : public SampleObserver {
   int outputs_;
   int stride_;
   long seen_ = 0;
+  std::vector<double> values_;  // one sample's, reused
   std::string text_;
 };
 

@@ -81,6 +81,7 @@ struct ParameterRow {
   std::function<bool(const T&)> matters = [](const T&) { return true; };
   Domain domain;  ///< the per-value interval check() applies (for docs and contract tests)
   std::vector<std::string> choices;  ///< a choice row's names (each parses and round-trips)
+  int width = 1;  ///< numbers it holds: 3 for a triple ("a,b,c", one per joint or axis)
   Scope scope;
   SeedRole seed = SeedRole::kNone;
 
@@ -129,6 +130,7 @@ ParameterRow<T> lift(const ParameterRow<S>& r, Get part) {
   t.rule = [rule = r.rule, part](const T& c) { return rule(part(c)); };
   t.matters = [matters = r.matters, part](const T& c) { return matters(part(c)); };
   t.choices = r.choices;
+  t.width = r.width;
   t.scope = r.scope;
   t.seed = r.seed;
   return t;
@@ -182,11 +184,13 @@ ParameterRow<T> bool_row(std::string key, std::string doc, F field) {
 template <class T, class F>
 ParameterRow<T> triple_row(std::string key, std::string doc, F field, Domain d = {},
                            bool one_when_equal = false) {
-  return make_row<T>(
+  ParameterRow<T> r = make_row<T>(
       std::move(key), std::move(doc),
       [field](T& c, const std::string& v) { assign_triple(field(c), parse_triple(v)); },
       [field, one_when_equal](const T& c) { return triple_text(field(c), one_when_equal); },
       [field, d](const T& c) { return row_detail::check_all(field(c), d); }, d);
+  r.width = 3;
+  return r;
 }
 
 /// A name parsed by `parse` and written by to_string (an enum), one of `choices` (each is checked

@@ -19,6 +19,15 @@ std::string diverged_message(double t, const std::string& why) {
 
 }  // namespace
 
+namespace {
+thread_local const std::atomic<bool>* cancel_flag = nullptr;
+}  // namespace
+
+CancelScope::CancelScope(const std::atomic<bool>* flag) : previous_(cancel_flag) {
+  cancel_flag = flag;
+}
+CancelScope::~CancelScope() { cancel_flag = previous_; }
+
 RunResult run_loop(ClosedLoop& L, SampleObserver* observer) {
   const auto wall_start = std::chrono::steady_clock::now();
   const LoopTiming& cfg = L.timing;
@@ -41,7 +50,9 @@ RunResult run_loop(ClosedLoop& L, SampleObserver* observer) {
   result.cycle_position.resize(std::size_t(cfg.cycles));
   result.cycle_velocity.resize(std::size_t(cfg.cycles));
   JointVec qd_prev = plant.qd();  // the previous measured qd (the training signal's acceleration)
+  const std::atomic<bool>* const cancel = cancel_flag;
   for (long k = 0; k <= n_total; ++k) {
+    if (cancel && (k & 255) == 0 && cancel->load(std::memory_order_relaxed)) throw RunCancelled();
     const double t = double(k) * T;  // computed, never accumulated
     const CartesianReference cart = task.cartesian(t);
     const JointReference ref = task.joint(cart);

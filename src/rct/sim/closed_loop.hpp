@@ -4,8 +4,10 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <atomic>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -82,6 +84,25 @@ struct ClosedLoop {
   Sensor sensor;
   Actuator actuator;
   std::unique_ptr<Compensator> compensator;
+};
+
+/// Thrown by run_loop when the calling thread's cancel flag (CancelScope) is set: a run stopped
+/// from outside (Ctrl-C in the Python module), not a result.
+struct RunCancelled : std::runtime_error {
+  RunCancelled() : std::runtime_error("run cancelled") {}
+};
+
+/// While it lives, runs on this thread stop with RunCancelled soon after *flag is set (the loop
+/// looks every 256 samples). Scopes nest; the flag must outlive the scope.
+class CancelScope {
+ public:
+  explicit CancelScope(const std::atomic<bool>* flag);
+  ~CancelScope();
+  CancelScope(const CancelScope&) = delete;
+  CancelScope& operator=(const CancelScope&) = delete;
+
+ private:
+  const std::atomic<bool>* previous_;
 };
 
 /// Runs the loop once (it consumes the parts' state). A run that blows up is a result

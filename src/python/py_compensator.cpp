@@ -1,0 +1,68 @@
+#include "py_compensator.hpp"
+
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+
+#include <cmath>
+
+namespace py = pybind11;
+
+namespace rct::python {
+
+namespace {
+
+Sample sample_of(const SampleView& s) {
+  return Sample{s.k,  s.t_s,   s.T,      s.ref.q,   s.ref.qd,   s.ref.qdd, s.q,
+                s.qd, s.err.e, s.err.ed, s.err.edd, s.gains.kp, s.gains.kd};
+}
+
+}  // namespace
+
+JointVec joint_vector(const py::handle& v, const std::string& what) {
+  py::array_t<double> a;
+  try {
+    a = py::array_t<double, py::array::forcecast>::ensure(v);
+  } catch (const py::error_already_set&) {
+  }
+  if (!a || a.ndim() != 1 || a.shape(0) != kJoints) {
+    std::string shape = "not an array of numbers";
+    if (a) {
+      shape = "shape (";
+      for (py::ssize_t i = 0; i < a.ndim(); ++i)
+        shape += (i ? ", " : "") + std::to_string(a.shape(i));
+      shape += a.ndim() == 1 ? ",)" : ")";
+    }
+    throw py::value_error(what + ": expected 3 numbers (one per joint), got " + shape);
+  }
+  JointVec out;
+  for (int i = 0; i < kJoints; ++i) {
+    out[i] = a.at(i);
+    if (!std::isfinite(out[i]))
+      throw py::value_error(what + ": joint " + std::to_string(i + 1) + " is not finite");
+  }
+  return out;
+}
+
+void PyCompensator::learn(const SampleView& s) {
+  // Python code notices Ctrl-C itself; a method that returns at once would never run it.
+  if (++calls_ % 256 == 0 && PyErr_CheckSignals() != 0) throw py::error_already_set();
+  obj_.attr("learn")(sample_of(s));
+}
+
+void PyCompensator::compensate(const SampleView& s, Compensation& c) {
+  const py::object r = obj_.attr("compensate")(sample_of(s));
+  if (r.is_none()) return;
+  const auto field = [&r](const char* name, JointVec& out) {
+    const py::object v = r.attr(name);
+    if (!v.is_none()) out = joint_vector(v, std::string("Compensation.") + name);
+  };
+  if (!py::hasattr(r, "phi_a"))
+    throw py::type_error("compensate() must return rct.Compensation or None, not " +
+                         std::string(py::str(py::type::of(r).attr("__name__"))));
+  field("phi_a", c.phi_a);
+  field("phi_d", c.phi_d);
+  field("phi_q", c.phi_q);
+  field("phi_tau", c.phi_tau);
+}
+
+}  // namespace rct::python

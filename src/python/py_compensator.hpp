@@ -1,0 +1,37 @@
+// A compensator written in Python, run by the C++ loop: the loop's Compensator contract forwarded
+// to the object's learn(sample) and compensate(sample) methods, with the GIL held (the run that
+// uses one runs on the thread that holds it).
+#pragma once
+
+#include <pybind11/pybind11.h>
+
+#include "rct/control/compensator.hpp"
+
+namespace rct::python {
+
+/// What a Python compensator sees at one sample (copies: the object may keep them).
+struct Sample {
+  long k = 0;
+  double t = 0.0, T = 0.0;
+  JointVec q_des, qdot_des, qddot_des;  ///< the reference
+  JointVec q, qdot;                     ///< the measured state
+  JointVec e, edot, eddot;              ///< the tracking error of the measurements
+  JointVec kp, kd;                      ///< the gains
+};
+
+/// Wraps a Python object with learn(sample) and compensate(sample) -> Compensation (or None).
+class PyCompensator final : public Compensator {
+ public:
+  explicit PyCompensator(pybind11::object obj) : obj_(std::move(obj)) {}
+  void learn(const SampleView& s) override;
+  void compensate(const SampleView& s, Compensation& c) override;
+
+ private:
+  pybind11::object obj_;
+  long calls_ = 0;
+};
+
+/// A Python value as a joint vector: 3 finite numbers, or a ValueError naming `what`.
+JointVec joint_vector(const pybind11::handle& v, const std::string& what);
+
+}  // namespace rct::python

@@ -1,0 +1,375 @@
+"""rct-bench from Python: the harness's C++ core (plant, loop, schemes, tuner), bound.
+
+The C++ core is the one implementation: ``rct.run`` goes through the same parameter table as
+``rct run --set key=value`` and the same loop, so its measures are bit-identical to the command's.
+A compensator written in Python (a subclass of ``rct.Compensator``) runs in that loop too.
+
+    >>> import rct
+    >>> r = rct.run(scheme="B", gains="high")
+    >>> r.Ep, r.status
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from dataclasses import dataclass, field
+from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
+
+import numpy as np
+
+from . import _rct
+from ._rct import ConfigError, Sample
+
+__all__ = [
+    "Compensation",
+    "Compensator",
+    "ConfigError",
+    "Model",
+    "Parameter",
+    "Result",
+    "Sample",
+    "Tuned",
+    "model",
+    "params",
+    "read_sweep",
+    "read_table",
+    "run",
+    "run_many",
+    "schemes",
+    "signals",
+    "tune",
+    "version",
+]
+
+
+def version() -> str:
+    """The build: "rct 0.1.0 (commit ...; SUNDIALS ..., NLopt ..., Eigen ...)"."""
+    return _rct.version()
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """One key of the parameter table (``rct params``)."""
+
+    key: str
+    default: Any
+    description: str
+    choices: Tuple[str, ...]
+    width: int  # 3 for a per-joint (or x, y, z) triple
+
+
+def params() -> Dict[str, Parameter]:
+    """Every parameter key, in result-column order: its default, description and choices."""
+    return {
+        p["key"]: Parameter(p["key"], p["default"], p["description"], tuple(p["choices"]), p["width"])
+        for p in _rct.parameters()
+    }
+
+
+def schemes() -> Dict[str, str]:
+    """The registered schemes: name -> description."""
+    return dict(_rct.schemes())
+
+
+def signals() -> Dict[str, str]:
+    """The registered training signals: name -> description."""
+    return dict(_rct.signals())
+
+
+@dataclass(frozen=True)
+class Model:
+    """The plant's dynamics terms at one state: D(q) q'' + C(q, q') q' + G(q) + F(q') = tau."""
+
+    D: np.ndarray  # 3x3 inertia matrix
+    Cqd: np.ndarray  # Coriolis and centrifugal torque C(q, q') q'
+    G: np.ndarray  # gravity torque
+    friction: np.ndarray  # friction torque F(q')
+    x: np.ndarray  # end point in the base frame [m]
+
+
+def model(q: Sequence[float], qd: Sequence[float] = (0.0, 0.0, 0.0), *,
+          motor_inertia: bool = True, friction: bool = True) -> Model:
+    """The PUMA 560's first three links at joint angles q [rad] and rates qd [rad/s] (``rct model``)."""
+    d = _rct.model(q, qd, motor_inertia, friction)
+    return Model(d["D"], d["Cqd"], d["G"], d["F"], d["x"])
+
+
+class Compensation:
+    """What a compensator adds (RCT, eq. 6): to the reference's acceleration (phi_a), velocity
+    (phi_d) and position (phi_q), or to the torque (phi_tau). Each is 3 numbers; None is zero."""
+
+    __slots__ = ("phi_a", "phi_d", "phi_q", "phi_tau")
+
+    def __init__(self, phi_a=None, phi_d=None, phi_q=None, phi_tau=None):
+        self.phi_a = None if phi_a is None else _rct.validate_joint_vector(phi_a, "Compensation.phi_a")
+        self.phi_d = None if phi_d is None else _rct.validate_joint_vector(phi_d, "Compensation.phi_d")
+        self.phi_q = None if phi_q is None else _rct.validate_joint_vector(phi_q, "Compensation.phi_q")
+        self.phi_tau = (None if phi_tau is None
+                        else _rct.validate_joint_vector(phi_tau, "Compensation.phi_tau"))
+
+    def __repr__(self) -> str:
+        parts = ["%s=%s" % (n, getattr(self, n).tolist()) for n in self.__slots__
+                 if getattr(self, n) is not None]
+        return "Compensation(%s)" % ", ".join(parts)
+
+
+class Compensator:
+    """Base class of a compensator written in Python.
+
+    The loop calls, at every sample k: ``learn(sample)`` (from k = 1 on), then
+    ``compensate(sample)`` (up to the last sample but one), with the same sample: the reference
+    (q_des, qdot_des, qddot_des), the measured state (q, qdot), the tracking error of those
+    measurements (e, edot, eddot) and the gains (kp, kd), as numpy arrays, and k, t, T. A law that
+    learns from what its previous output produced does it in learn; a law whose update is part of
+    this sample's output does it in compensate. Pass a fresh instance to every run.
+    """
+
+    def learn(self, sample: Sample) -> None:
+        """Learns from what the previous sample's compensation produced (default: nothing)."""
+
+    def compensate(self, sample: Sample) -> Optional[Compensation]:
+        """The compensation applied over this sample; None adds nothing."""
+        return None
+
+
+@dataclass
+class Result:
+    """One run: the measures of its measured cycle (in the configuration's reading), its status,
+    every measure variant, the resolved parameters, and (when asked) its time series."""
+
+    Ep: float
+    Ev: float
+    Ec: float
+    status: str  # "ok" or "diverged"
+    diverged_at_s: Optional[float]  # None when it did not diverge
+    message: str  # why it diverged ("" otherwise)
+    measures: Dict[str, Any]  # every column of metrics.csv before the parameters
+    parameters: Dict[str, Any]  # every parameter key, typed
+    cycle_Ep: np.ndarray  # E_p of every cycle (NaN after a divergence)
+    cycle_Ev: np.ndarray
+    timeseries: Optional[Dict[str, np.ndarray]] = None  # timeseries.csv's columns, every sample
+
+    @property
+    def diverged(self) -> bool:
+        return self.status == "diverged"
+
+    def to_pandas(self):
+        """The time series as a DataFrame (one row per sample) when collected, else one row of
+        measures and parameters (metrics.csv). Needs pandas (Debian: python3-pandas)."""
+        import pandas as pd
+
+        if self.timeseries is not None:
+            return pd.DataFrame(self.timeseries)
+        row = dict(self.measures)
+        row.update({k: (",".join(map(repr, v)) if isinstance(v, tuple) else v)
+                    for k, v in self.parameters.items()})
+        return pd.DataFrame([row])
+
+    def __repr__(self) -> str:
+        return "Result(Ep=%.4g, Ev=%.4g, Ec=%.4g, status=%r, scheme=%r)" % (
+            self.Ep, self.Ev, self.Ec, self.status, self.parameters.get("scheme"))
+
+
+def _result(d: dict, scheme_name: Optional[str] = None) -> Result:
+    m = d["measures"]
+    parameters = d["parameters"]
+    if scheme_name is not None:
+        parameters = dict(parameters, scheme=scheme_name)
+    return Result(m["Ep"], m["Ev"], m["Ec"], m["status"], m["diverged_at_s"], d["message"], m,
+                  parameters, np.asarray(d["cycle_Ep"]), np.asarray(d["cycle_Ev"]),
+                  d["timeseries"])
+
+
+def _text(key: str, v: Any) -> str:
+    """A Python value as parameter text (what ``--set key=value`` takes)."""
+    if isinstance(v, (bool, np.bool_)):
+        return "true" if v else "false"
+    if isinstance(v, (int, np.integer)):
+        return str(int(v))
+    if isinstance(v, (float, np.floating)):
+        return repr(float(v))  # the shortest text that reads back to the same double
+    if isinstance(v, str):
+        return v
+    if isinstance(v, (list, tuple, np.ndarray)) and all(
+            isinstance(x, (int, float, np.integer, np.floating)) and not isinstance(x, bool)
+            for x in v):
+        return ",".join(repr(float(x)) for x in v)
+    raise ValueError("%s: expected a number, a bool, a string or a list of numbers, not %s"
+                     % (key, type(v).__name__))
+
+
+def _pairs(scheme, signal, gains, eta, params, keys) -> List[Tuple[str, str]]:
+    pairs: List[Tuple[str, str]] = []
+    if scheme is not None:
+        if scheme not in schemes():
+            raise KeyError("unknown scheme '%s'; valid: %s" % (scheme, ", ".join(schemes())))
+        pairs.append(("scheme", scheme))
+    if signal is not None:
+        if signal not in signals():
+            raise KeyError("unknown training signal '%s'; valid: %s"
+                           % (signal, ", ".join(signals())))
+        pairs.append(("signal", signal))
+    if gains is not None:
+        pairs.append(("gains.set", _text("gains", gains)))
+    if eta is not None:
+        pairs.append(("learning.eta", _text("eta", eta)))
+    for k, v in (params or {}).items():
+        if k == "scheme" and v not in schemes():
+            raise KeyError("unknown scheme '%s'; valid: %s" % (v, ", ".join(schemes())))
+        pairs.append((k, _text(k, v)))
+    for k, v in keys.items():  # sim__cycles=4 is "sim.cycles"
+        key = k.replace("__", ".")
+        pairs.append((key, _text(key, v)))
+    return pairs
+
+
+def _config(config) -> Optional[str]:
+    return None if config is None else str(config)
+
+
+def _python_scheme(compensator, pairs) -> str:
+    for k, v in pairs:
+        if k == "scheme" and v != "uncompensated":
+            raise ValueError("compensator= replaces the scheme: leave scheme unset (not %r)" % v)
+    pairs.append(("scheme", "uncompensated"))
+    return "python:" + type(compensator).__name__
+
+
+def run(scheme: Optional[str] = None, signal: Optional[str] = None,
+        gains: Optional[str] = None, eta: Optional[float] = None, *, config=None,
+        timeseries: bool = False, params: Optional[Mapping[str, Any]] = None,
+        compensator: Optional[Compensator] = None, **keys) -> Result:
+    """One closed-loop run (``rct run``).
+
+    scheme, signal, gains ("high"/"low"), eta: the common keys; ``params`` any others by their
+    dotted key (``{"sim.sample_time_s": 2e-3}``), or as keywords with ``__`` for the dot
+    (``sim__cycles=4``); ``config``: an experiment file whose keys come first. ``compensator``: a
+    Python ``rct.Compensator`` run in place of a scheme (a fresh instance). ``timeseries``: every
+    sample's state, reference and torque as numpy arrays in ``Result.timeseries``.
+
+    Raises ValueError for a bad key or value (the CLI's message), KeyError for an unknown scheme or
+    signal; a diverging run is a result (status "diverged"), not an error.
+    """
+    pairs = _pairs(scheme, signal, gains, eta, params, keys)
+    name = None if compensator is None else _python_scheme(compensator, pairs)
+    d = _rct.run(pairs, _config(config), bool(timeseries), compensator)
+    return _result(d, name)
+
+
+def run_many(runs: Iterable[Mapping[str, Any]], jobs: int = 1, *, config=None) -> List[Result]:
+    """Many runs on ``jobs`` C++ threads (the GIL released), each a dict of dotted keys
+    (``{"scheme": "B", "gains.set": "low"}``). Results come in input order and do not depend on
+    ``jobs``. Ctrl-C stops them all."""
+    pairs = [_pairs(None, None, None, None, r, {}) for r in runs]
+    return [_result(d) for d in _rct.run_many(pairs, _config(config), int(jobs))]
+
+
+@dataclass
+class Tuned:
+    """A tuned gain: its key (or attribute), its value (None when every value diverged), the run
+    at it, and the tuner's trace (every distinct evaluation, in order)."""
+
+    key: str
+    value: Optional[float]
+    found: bool
+    objective: float
+    evaluations: int
+    edge: float  # the smallest gain above the best that diverged (NaN: none)
+    on_bound: bool
+    result: Result
+    trace: List[Dict[str, Any]] = field(default_factory=list)
+
+
+def tune(scheme: Optional[str] = None, signal: Optional[str] = None,
+         gains: Optional[str] = None, *, config=None, params: Optional[Mapping[str, Any]] = None,
+         lo: Optional[float] = None, hi: Optional[float] = None,
+         tuner: Optional[Mapping[str, Any]] = None,
+         compensator: Optional[Callable[[], Compensator]] = None,
+         attribute: Optional[str] = None, **keys) -> Tuned:
+    """Tunes a learning gain by the harness's tuner (``rct tune``): a global pass on log10 of the
+    gain in [lo, hi], then a local polish.
+
+    Without ``compensator``: the scheme's own gain (eta for the network schemes; lo, hi default to
+    the scheme's interval). With ``compensator`` (a class or factory giving a fresh
+    ``rct.Compensator``) and ``attribute``: that attribute of it, set before each run; lo and hi
+    are then required. ``tuner``: global_evals, local_evals, global_algorithm, local_algorithm,
+    objective ("Ep", "Ev", "Ec"), guard_cycles, guard_margin, guard_ev_factor.
+    """
+    pairs = _pairs(scheme, None, gains, None, params, keys)
+    if signal is not None:
+        pairs.extend(_pairs(None, signal, None, None, None, {}))
+    t = dict(tuner or {})
+    if compensator is None:
+        if attribute is not None:
+            raise ValueError("attribute= tunes a Python compensator: pass compensator= too")
+        d = _rct.tune(pairs, _config(config), t, lo, hi)
+        name = None
+    else:
+        if attribute is None or lo is None or hi is None:
+            raise ValueError("tuning a Python compensator needs attribute=, lo= and hi= (log10)")
+        name = _python_scheme(compensator() if isinstance(compensator, type) else compensator,
+                              pairs)
+        d = _rct.tune_python(pairs, _config(config), t, compensator, attribute, lo, hi)
+    return Tuned(d["key"], d["value"], d["found"], d["objective"], d["evaluations"], d["edge"],
+                 d["on_bound"], _result(d["result"], name), list(d["trace"]))
+
+
+def _frame(path, triples: Mapping[str, int]):
+    import pandas as pd
+
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    if not rows:
+        raise ValueError("%s: empty file" % path)
+    header = [_rct_column_name(h) for h in rows[0]]
+    columns: Dict[str, list] = {}
+    for i, name in enumerate(header):
+        cells = [r[i] if i < len(r) else "" for r in rows[1:]]
+        if triples.get(name, 1) == 3:
+            parts = [(c.split(",") * 3)[:3] if "," not in c else c.split(",") for c in cells]
+            for j in range(3):
+                columns["%s_%d" % (name, j + 1)] = [_cell(p[j]) for p in parts]
+        else:
+            columns[name] = [_cell(c) for c in cells]
+    return pd.DataFrame(columns)
+
+
+def _cell(text: str) -> Any:
+    if text == "true":
+        return True
+    if text == "false":
+        return False
+    try:
+        v = float(text)
+    except ValueError:
+        return text
+    if math.isfinite(v) and v == int(v) and all(c not in text for c in ".eEni"):
+        return int(v)
+    return v
+
+
+def _rct_column_name(name: str) -> str:
+    # Columns as an older rct spelled them (eta_tuned, the time series' qd_1 and xd).
+    if name == "eta_tuned":
+        return "gain_tuned"
+    if name in ("xd", "yd", "zd"):
+        return name[0] + "_des"
+    for was, now in (("qd_", "q_des_"), ("qdotd_", "qdot_des_")):
+        if name.startswith(was) and name[len(was):].isdigit():
+            return now + name[len(was):]
+    return name
+
+
+def read_sweep(path) -> "pandas.DataFrame":  # noqa: F821
+    """A merged sweep or study CSV (``rct merge``) as a DataFrame: numbers as numbers, true/false
+    as bools, and every three-valued parameter (gains.kp, task.centre_m, ...) as three columns
+    key_1, key_2, key_3."""
+    widths = {k: p.width for k, p in params().items()}
+    return _frame(path, widths)
+
+
+def read_table(path) -> "pandas.DataFrame":  # noqa: F821
+    """A reproduction's table (table1.csv, tuned_gains.csv, cycles.csv, ...) or metrics.csv as a
+    DataFrame, typed as read_sweep types it."""
+    return read_sweep(path)

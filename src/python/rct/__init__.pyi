@@ -1,0 +1,105 @@
+# Type hints of the rct package (src/python/rct/__init__.py documents each name).
+from dataclasses import dataclass
+from os import PathLike
+from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
+
+import numpy as np
+import pandas
+
+_Path = Union[str, PathLike[str]]
+
+class ConfigError(ValueError): ...
+
+class Sample:
+    k: int
+    t: float
+    T: float
+    q_des: np.ndarray
+    qdot_des: np.ndarray
+    qddot_des: np.ndarray
+    q: np.ndarray
+    qdot: np.ndarray
+    e: np.ndarray
+    edot: np.ndarray
+    eddot: np.ndarray
+    kp: np.ndarray
+    kd: np.ndarray
+
+@dataclass(frozen=True)
+class Parameter:
+    key: str
+    default: Any
+    description: str
+    choices: Tuple[str, ...]
+    width: int
+
+@dataclass(frozen=True)
+class Model:
+    D: np.ndarray
+    Cqd: np.ndarray
+    G: np.ndarray
+    friction: np.ndarray
+    x: np.ndarray
+
+class Compensation:
+    phi_a: Optional[np.ndarray]
+    phi_d: Optional[np.ndarray]
+    phi_q: Optional[np.ndarray]
+    phi_tau: Optional[np.ndarray]
+    def __init__(self, phi_a: Optional[Sequence[float]] = ..., phi_d: Optional[Sequence[float]] = ...,
+                 phi_q: Optional[Sequence[float]] = ...,
+                 phi_tau: Optional[Sequence[float]] = ...) -> None: ...
+
+class Compensator:
+    def learn(self, sample: Sample) -> None: ...
+    def compensate(self, sample: Sample) -> Optional[Compensation]: ...
+
+@dataclass
+class Result:
+    Ep: float
+    Ev: float
+    Ec: float
+    status: str
+    diverged_at_s: Optional[float]
+    message: str
+    measures: Dict[str, Any]
+    parameters: Dict[str, Any]
+    cycle_Ep: np.ndarray
+    cycle_Ev: np.ndarray
+    timeseries: Optional[Dict[str, np.ndarray]] = ...
+    @property
+    def diverged(self) -> bool: ...
+    def to_pandas(self) -> pandas.DataFrame: ...
+
+@dataclass
+class Tuned:
+    key: str
+    value: Optional[float]
+    found: bool
+    objective: float
+    evaluations: int
+    edge: float
+    on_bound: bool
+    result: Result
+    trace: List[Dict[str, Any]] = ...
+
+def version() -> str: ...
+def params() -> Dict[str, Parameter]: ...
+def schemes() -> Dict[str, str]: ...
+def signals() -> Dict[str, str]: ...
+def model(q: Sequence[float], qd: Sequence[float] = ..., *, motor_inertia: bool = ...,
+          friction: bool = ...) -> Model: ...
+def run(scheme: Optional[str] = ..., signal: Optional[str] = ..., gains: Optional[str] = ...,
+        eta: Optional[float] = ..., *, config: Optional[_Path] = ..., timeseries: bool = ...,
+        params: Optional[Mapping[str, Any]] = ..., compensator: Optional[Compensator] = ...,
+        **keys: Any) -> Result: ...
+def run_many(runs: Iterable[Mapping[str, Any]], jobs: int = ...,
+             *, config: Optional[_Path] = ...) -> List[Result]: ...
+def tune(scheme: Optional[str] = ..., signal: Optional[str] = ..., gains: Optional[str] = ..., *,
+         config: Optional[_Path] = ..., params: Optional[Mapping[str, Any]] = ...,
+         lo: Optional[float] = ..., hi: Optional[float] = ...,
+         tuner: Optional[Mapping[str, Any]] = ...,
+         compensator: Optional[Callable[[], Compensator]] = ..., attribute: Optional[str] = ...,
+         **keys: Any) -> Tuned: ...
+def read_sweep(path: _Path) -> pandas.DataFrame: ...
+def read_table(path: _Path) -> pandas.DataFrame: ...

@@ -1,0 +1,403 @@
+// The `rct._rct` extension: the C++ core bound for Python. It parses nothing the core does not:
+// parameter text goes through the same table as `rct run --set`, runs through the same loop, and
+// the package `rct` (src/python/rct/__init__.py) shapes what comes back.
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <future>
+#include <optional>
+
+#include "py_compensator.hpp"
+#include "rct/batch/job_pool.hpp"
+#include "rct/build_info.hpp"
+#include "rct/config/assembly.hpp"
+#include "rct/config/parameters.hpp"
+#include "rct/experiment/config_file.hpp"
+#include "rct/experiment/run_output.hpp"
+#include "rct/experiment/tuning.hpp"
+#include "rct/io/atomic_file.hpp"
+#include "rct/params/parameter_text.hpp"
+#include "rct/robot/dynamics.hpp"
+#include "rct/robot/puma560.hpp"
+#include "rct/signals/training_signal.hpp"
+
+namespace py = pybind11;
+
+namespace rct::python {
+
+namespace {
+
+using Params = std::vector<std::pair<std::string, std::string>>;
+
+// A configuration from an optional config file, then (key, text) pairs in order, validated: the
+// same path as `rct run --config FILE --set key=value ...`.
+RunConfig make_config(const Params& params, const std::optional<std::string>& config_file) {
+  RunConfig cfg;
+  if (config_file) apply_assignments(cfg, read_toml_assignments(*config_file));
+  std::vector<Assignment> sets;
+  for (const auto& [key, value] : params) sets.push_back({key, value, key});
+  apply_assignments(cfg, sets);
+  validate(cfg);
+  return cfg;
+}
+
+py::object typed(const std::string& text) {
+  const TypedText t = typed_text(text);
+  switch (t.kind) {
+    case TypedText::kBool:
+      return py::bool_(text == "true");
+    case TypedText::kWhole:
+      return py::int_(static_cast<long long>(t.numbers[0]));
+    case TypedText::kNumber:
+      return py::float_(t.numbers[0]);
+    case TypedText::kNumbers:
+      return py::tuple(py::cast(t.numbers));
+    case TypedText::kText:
+      break;
+  }
+  return py::str(text);
+}
+
+// Collects every sample of a run in memory, in timeseries_columns' layout.
+class SeriesCollector final : public SampleObserver {
+ public:
+  explicit SeriesCollector(int outputs) : outputs_(outputs) {}
+  void on_sample(const SampleRecord& r) override {
+    append_timeseries_values(r, outputs_, values_);
+    ++rows_;
+  }
+  py::dict arrays() const {
+    const std::vector<std::string> names = timeseries_columns(outputs_);
+    const std::size_t width = names.size();
+    py::dict out;
+    for (std::size_t c = 0; c < width; ++c) {
+      py::array_t<double> a(static_cast<py::ssize_t>(rows_));
+      auto m = a.mutable_unchecked<1>();
+      for (long r = 0; r < rows_; ++r) m(r) = values_[std::size_t(r) * width + c];
+      out[py::str(names[c])] = a;
+    }
+    return out;
+  }
+
+ private:
+  int outputs_;
+  long rows_ = 0;
+  std::vector<double> values_;
+};
+
+// What Python gets back from one run: the row `rct run --out` writes, split into measures and
+// typed parameters, the per-cycle measures, and the time series when collected.
+py::dict result_dict(const RunConfig& cfg, const RunResult& r, const SeriesCollector* series) {
+  const std::vector<std::string> columns = metrics_columns();
+  const std::vector<std::string> values = metrics_values(cfg, r);
+  py::dict measures, parameters;
+  const std::size_t first_key = columns.size() - parameter_specs().size();
+  for (std::size_t i = 0; i < columns.size(); ++i) {
+    if (i >= first_key)
+      parameters[py::str(columns[i])] = typed(values[i]);
+    else if (columns[i] == "status")
+      measures[py::str(columns[i])] = values[i];
+    else if (values[i].empty())  // a measure that does not apply (diverged_at_s of a stable run)
+      measures[py::str(columns[i])] = py::none();
+    else
+      measures[py::str(columns[i])] = std::strtod(values[i].c_str(), nullptr);
+  }
+  std::vector<double> ep, ev;
+  for (std::size_t c = 0; c < r.cycle_position.size(); ++c) {
+    const bool empty = r.cycle_position[c].count() == 0;
+    ep.push_back(empty ? std::nan("") : r.cycle_position[c].reading(cfg.reading));
+    ev.push_back(empty ? std::nan("") : r.cycle_velocity[c].reading(cfg.reading));
+  }
+  py::dict out;
+  out["measures"] = measures;
+  out["parameters"] = parameters;
+  out["message"] = r.message;
+  out["cycle_Ep"] = ep;
+  out["cycle_Ev"] = ev;
+  out["timeseries"] = series ? py::object(series->arrays()) : py::object(py::none());
+  return out;
+}
+
+// Runs f(cancel) on a worker thread without the GIL while this thread watches for Ctrl-C: on a
+// signal the runs stop (CancelScope) and the signal's exception (KeyboardInterrupt) is raised.
+template <class F>
+auto interruptible(F&& f) -> decltype(f(std::declval<const std::atomic<bool>&>())) {
+  std::atomic<bool> cancel{false};
+  bool interrupted = false;
+  auto done = std::async(std::launch::async, [&] {
+    const CancelScope scope(&cancel);
+    return f(cancel);
+  });
+  {
+    const py::gil_scoped_release nogil;
+    while (done.wait_for(std::chrono::milliseconds(20)) != std::future_status::ready) {
+      if (interrupted) continue;
+      const py::gil_scoped_acquire gil;
+      if (PyErr_CheckSignals() != 0) {  // the handler's exception stays set until raised below
+        interrupted = true;
+        cancel = true;
+      }
+    }
+  }
+  if (interrupted) {
+    try {
+      (void)done.get();
+    } catch (...) {  // the cancelled run's own exception: the interrupt is the news
+    }
+    throw py::error_already_set();
+  }
+  return done.get();
+}
+
+// A run whose compensator is a Python object, on this thread with the GIL held.
+RunResult run_python(const RunConfig& cfg, const py::object& compensator, SampleObserver* obs) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::unique_ptr<AssembledRun> run = assemble_run(cfg);
+  run->loop.compensator = std::make_unique<PyCompensator>(compensator);
+  RunResult r = run_loop(run->loop, obs);
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+int outputs_of(const RunConfig& cfg, bool python) {
+  return python ? 0 : network_outputs(*schemes().make(cfg.scheme));
+}
+
+py::dict run(const Params& params, const std::optional<std::string>& config, bool timeseries,
+             const py::object& compensator) {
+  const RunConfig cfg = make_config(params, config);
+  const bool python = !compensator.is_none();
+  std::optional<SeriesCollector> series;
+  if (timeseries) series.emplace(outputs_of(cfg, python));
+  SampleObserver* obs = series ? &*series : nullptr;
+  const RunResult r =
+      python ? run_python(cfg, compensator, obs)
+             : interruptible([&](const std::atomic<bool>&) { return run_closed_loop(cfg, obs); });
+  return result_dict(cfg, r, series ? &*series : nullptr);
+}
+
+py::list run_many(const std::vector<Params>& runs, const std::optional<std::string>& config,
+                  int jobs) {
+  if (jobs < 1) throw py::value_error("jobs: must be at least 1");
+  std::vector<RunConfig> cfgs;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    try {
+      cfgs.push_back(make_config(runs[i], config));
+    } catch (const ConfigError& e) {
+      throw ConfigError("run " + std::to_string(i) + ": " + e.what());
+    }
+  }
+  std::vector<RunResult> results(cfgs.size());
+  interruptible([&](const std::atomic<bool>& cancel) {
+    run_jobs(
+        cfgs.size(), jobs,
+        [&](std::size_t i) {
+          const CancelScope scope(&cancel);  // the pool's threads are not the caller's
+          results[i] = run_closed_loop(cfgs[i]);
+        },
+        &cancel);
+    return 0;
+  });
+  py::list out;
+  for (std::size_t i = 0; i < cfgs.size(); ++i)
+    out.append(result_dict(cfgs[i], results[i], nullptr));
+  return out;
+}
+
+TunerParams tuner_of(const py::dict& d) {
+  TunerParams p;
+  for (const auto& [k, v] : d) {
+    const std::string key = py::str(k);
+    if (key == "global_evals")
+      p.global_evals = v.cast<int>();
+    else if (key == "local_evals")
+      p.local_evals = v.cast<int>();
+    else if (key == "global_algorithm")
+      p.global_algorithm = v.cast<std::string>();
+    else if (key == "local_algorithm")
+      p.local_algorithm = v.cast<std::string>();
+    else if (key == "objective")
+      p.objective = v.cast<std::string>();
+    else if (key == "guard_cycles")
+      p.guard_cycles = v.cast<int>();
+    else if (key == "guard_margin")
+      p.guard_margin = v.cast<double>();
+    else if (key == "guard_ev_factor")
+      p.guard_ev_factor = v.cast<double>();
+    else
+      throw py::value_error("tuner: unknown setting '" + key +
+                            "' (global_evals, local_evals, global_algorithm, local_algorithm, "
+                            "objective, guard_cycles, guard_margin, guard_ev_factor)");
+  }
+  return p;
+}
+
+py::list trace_list(const TuneResult& t) {
+  py::list out;
+  for (const TuneEvaluation& e : t.trace) {
+    py::dict d;
+    d["value"] = e.value;
+    d["objective"] = e.objective;
+    d["score"] = e.score;
+    d["diverged"] = e.diverged;
+    d["diverged_at_s"] = e.diverged_at_s;
+    d["guard"] = e.guard;
+    out.append(d);
+  }
+  return out;
+}
+
+py::dict tune_summary(const TuneResult& t, const std::string& key) {
+  py::dict d;
+  d["key"] = key;
+  d["found"] = t.found;
+  d["value"] = t.found ? py::object(py::float_(t.best.value)) : py::object(py::none());
+  d["objective"] = t.best.objective;
+  d["evaluations"] = t.evaluations;
+  d["edge"] = t.edge_value;
+  d["on_bound"] = t.on_bound;
+  d["trace"] = trace_list(t);
+  return d;
+}
+
+// Tunes the scheme's own learning gain, as `rct tune`; lo/hi bound log10 of it.
+py::dict tune(const Params& params, const std::optional<std::string>& config, const py::dict& tuner,
+              std::optional<double> lo, std::optional<double> hi) {
+  const RunConfig cfg = make_config(params, config);
+  const std::optional<LearningGain> gain = tuned_gain(cfg);
+  if (!gain)
+    throw py::value_error("scheme " + cfg.scheme + " has no learning gain: nothing to tune");
+  TunerParams p = tuner_of(tuner);
+  Log10Interval in = search_interval(p, *gain);
+  if (lo) in.lo = *lo;
+  if (hi) in.hi = *hi;
+  if (gain->key == "learning.eta")
+    p.log10_lo = in.lo, p.log10_hi = in.hi;
+  else
+    p.bounds[gain->key] = {in.lo, in.hi};
+  validate(p);
+  py::dict out;
+  const auto [t, best, r] = interruptible([&](const std::atomic<bool>&) {
+    const TuneResult t = tune_config(cfg, p);
+    RunConfig best = cfg;
+    apply_tuned(best, t, p);
+    return std::tuple{t, best, run_closed_loop(best)};
+  });
+  out = tune_summary(t, gain->key);
+  out["result"] = result_dict(best, r, nullptr);
+  return out;
+}
+
+// Tunes attribute `attribute` of the Python compensators `factory()` makes, on log10 in [lo, hi].
+py::dict tune_python(const Params& params, const std::optional<std::string>& config,
+                     const py::dict& tuner, const py::object& factory, const std::string& attribute,
+                     double lo, double hi) {
+  const RunConfig cfg = make_config(params, config);
+  TunerParams p = tuner_of(tuner);
+  p.log10_lo = lo, p.log10_hi = hi;
+  validate(p);
+  const auto at = [&](double value) {
+    py::object c = factory();
+    py::setattr(c, attribute.c_str(), py::float_(value));
+    return c;
+  };
+  const GainObjective f = [&](double value) {
+    const RunResult r = run_python(cfg, at(value), nullptr);
+    TuneEvaluation e;
+    e.value = value;
+    e.diverged = r.diverged;
+    e.diverged_at_s = r.diverged_at_s;
+    e.objective = measure(cfg, r, p.objective);
+    e.ev = measure(cfg, r, "Ev");
+    return e;
+  };
+  const TuneResult t = tune_gain(f, p, {lo, hi}, cfg.task.period_s * cfg.cycles);
+  py::dict out = tune_summary(t, attribute);
+  const double best = t.found ? t.best.value : std::pow(10.0, lo);
+  out["result"] = result_dict(cfg, run_python(cfg, at(best), nullptr), nullptr);
+  return out;
+}
+
+py::list parameters() {
+  const RunConfig defaults;
+  py::list out;
+  for (const ParameterRow<RunConfig>& r : parameter_rows()) {
+    py::dict d;
+    d["key"] = r.key;
+    d["description"] = r.description;
+    d["default"] = typed(r.get(defaults));
+    d["default_text"] = r.get(defaults);
+    d["choices"] = r.choices;
+    d["width"] = r.width;
+    out.append(d);
+  }
+  return out;
+}
+
+template <class R>
+py::list registry_list(const R& registry) {
+  py::list out;
+  for (const auto* e : registry.entries()) out.append(py::make_tuple(e->name, e->description));
+  return out;
+}
+
+py::dict model(const JointVec& q, const JointVec& qd, bool motor_inertia, bool friction) {
+  Chain3 chain = puma560();
+  chain.include_motor_inertia = motor_inertia;
+  chain.include_friction = friction;
+  ChainFrames<kJoints> f;
+  forward_kinematics(chain, q, f);
+  py::dict d;
+  d["D"] = JointMat(mass_matrix(chain, f));
+  d["Cqd"] = JointVec(coriolis_torque(chain, f, qd));
+  d["G"] = JointVec(gravity_torque(chain, f));
+  d["F"] = JointVec(friction_torque(chain, qd));
+  d["x"] = Vec3(end_point(chain, f));
+  return d;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_rct, m) {
+  m.doc() = "rct-bench's C++ core (use the `rct` package, not this module)";
+  py::register_exception<ConfigError>(m, "ConfigError", PyExc_ValueError);
+  py::register_exception<RunCancelled>(m, "RunCancelled", PyExc_RuntimeError);
+
+  py::class_<Sample>(m, "Sample", "What a compensator sees at sample k (t = k T): copies")
+      .def_readonly("k", &Sample::k)
+      .def_readonly("t", &Sample::t)
+      .def_readonly("T", &Sample::T)
+      .def_readonly("q_des", &Sample::q_des)
+      .def_readonly("qdot_des", &Sample::qdot_des)
+      .def_readonly("qddot_des", &Sample::qddot_des)
+      .def_readonly("q", &Sample::q)
+      .def_readonly("qdot", &Sample::qdot)
+      .def_readonly("e", &Sample::e)
+      .def_readonly("edot", &Sample::edot)
+      .def_readonly("eddot", &Sample::eddot)
+      .def_readonly("kp", &Sample::kp)
+      .def_readonly("kd", &Sample::kd)
+      .def("__repr__",
+           [](const Sample& s) { return "<rct.Sample k=" + std::to_string(s.k) + ">"; });
+
+  m.def("version", [] { return version_line(); });
+  m.def("parameters", &parameters);
+  m.def("schemes", [] { return registry_list(schemes()); });
+  m.def("signals", [] { return registry_list(training_signals()); });
+  m.def("model", [](const py::object& q, const py::object& qd, bool motor, bool friction) {
+    return model(joint_vector(q, "q"), joint_vector(qd, "qd"), motor, friction);
+  });
+  m.def("run", &run);
+  m.def("run_many", &run_many);
+  m.def("tune", &tune);
+  m.def("tune_python", &tune_python);
+  m.def("validate_joint_vector",
+        [](const py::object& v, const std::string& what) { return joint_vector(v, what); });
+}
+
+}  // namespace rct::python

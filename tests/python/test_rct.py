@@ -1,0 +1,252 @@
+# rct from Python against the command line (bit for bit), across job counts, with a compensator
+# written in Python against the C++ scheme it re-implements, and on bad input.
+import csv
+import math
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+
+import numpy as np
+import pytest
+
+import rct
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    return rows[0], rows[1:]
+
+
+def same(a, b):
+    """Equal as doubles, NaN equal to NaN."""
+    return a == b or (isinstance(a, float) and isinstance(b, float) and math.isnan(a) and math.isnan(b))
+
+
+def test_run_gives_the_command_lines_measures_and_time_series_bit_for_bit(cli, empty_cwd):
+    args = ["--scheme", "B", "--gains", "low", "--set", "sim.cycles=2", "--set",
+            "integrator.method=rk4"]
+    subprocess.run([cli, "run", *args, "--out", "out", "--timeseries"], check=True,
+                   capture_output=True)
+    r = rct.run(scheme="B", gains="low", timeseries=True,
+                params={"sim.cycles": 2, "integrator.method": "rk4"})
+    header, rows = read_csv("out/metrics.csv")
+    row = dict(zip(header, rows[0]))
+    for k, v in r.measures.items():
+        if k == "wall_s":
+            continue
+        want = row[k] if k == "status" else (None if row[k] == "" else float(row[k]))
+        assert same(v, want), k
+    assert r.Ep == float(row["Ep"]) and r.Ev == float(row["Ev"]) and r.Ec == float(row["Ec"])
+    assert r.parameters["scheme"] == "B" and r.parameters["gains.set"] == "low"
+    assert r.parameters["sim.cycles"] == 2
+    header, rows = read_csv("out/timeseries.csv")
+    assert list(r.timeseries) == header
+    for j, name in enumerate(header):
+        column = np.array([float(x[j]) for x in rows])
+        assert np.array_equal(r.timeseries[name], column, equal_nan=True), name
+    frame = r.to_pandas()
+    assert list(frame.columns) == header and len(frame) == len(rows)
+
+
+def test_run_many_is_in_input_order_and_the_same_for_any_job_count():
+    runs = [{"scheme": s, "gains.set": g, "sim.cycles": 2, "integrator.method": "rk4"}
+            for s in ("A", "uncompensated", "C", "pid") for g in ("high", "low")]
+    one = rct.run_many(runs, jobs=1)
+    two = rct.run_many(runs, jobs=2)
+    assert [r.parameters["scheme"] for r in one] == [r["scheme"] for r in runs]
+    assert [r.parameters["gains.set"] for r in two] == [r["gains.set"] for r in runs]
+    for a, b in zip(one, two):
+        assert {k: v for k, v in a.measures.items() if k != "wall_s"} == \
+            {k: v for k, v in b.measures.items() if k != "wall_s"}
+    single = rct.run(params=runs[2])
+    assert single.Ep == one[2].Ep
+
+
+class PythonPid(rct.Compensator):
+    """The pid scheme (src/rct/schemes/pid.cpp) in numpy: z_k = clip(z + T e_k), phi_a = K_I z."""
+
+    def __init__(self, ki=200.0, limit=1.0):
+        self.ki, self.limit = ki, limit
+        self.z = np.zeros(3)
+
+    def compensate(self, s):
+        self.z = np.clip(self.z + s.T * s.e, -self.limit, self.limit)
+        return rct.Compensation(phi_a=self.ki * self.z)
+
+
+def test_a_python_compensator_matches_the_cxx_scheme_it_re_implements():
+    keys = {"gains.set": "low", "sim.cycles": 2, "integrator.method": "rk4",
+            "pid.integral_limit_rad_s": 1.0}
+    cxx = rct.run(scheme="pid", params=dict(keys, **{"pid.ki": 200.0}))
+    py = rct.run(compensator=PythonPid(200.0, 1.0), params=keys)
+    assert py.status == "ok" and py.parameters["scheme"] == "python:PythonPid"
+    assert abs(py.Ep - cxx.Ep) <= 1e-9 * cxx.Ep
+    plain = rct.run(scheme="uncompensated", params=keys)
+    assert py.Ep < plain.Ep / 2  # the integral action does something
+
+
+def test_tune_finds_the_gain_the_cxx_tuner_finds_for_a_python_compensator():
+    keys = {"gains.set": "low", "sim.cycles": 2, "integrator.method": "rk4",
+            "pid.integral_limit_rad_s": 1.0}
+    tuner = {"global_evals": 6, "local_evals": 4}
+    cxx = rct.tune(scheme="pid", params=keys, lo=0.0, hi=2.3, tuner=tuner)
+    py = rct.tune(compensator=PythonPid, attribute="ki", params=keys, lo=0.0, hi=2.3, tuner=tuner)
+    assert cxx.key == "pid.ki" and py.key == "ki" and cxx.found and py.found
+    assert abs(py.value - cxx.value) <= 1e-9 * cxx.value
+    assert py.evaluations == cxx.evaluations == len(cxx.trace)
+    assert cxx.result.parameters["pid.ki"] == pytest.approx(cxx.value, rel=1e-15)
+    assert rct.run(scheme="pid", params=dict(keys, **{"pid.ki": cxx.value})).Ep == cxx.result.Ep
+
+
+def test_bad_input_is_the_right_exception_with_the_clis_message(empty_cwd):
+    with pytest.raises(ValueError, match="unknown parameter 'sim.cycle'"):
+        rct.run(params={"sim.cycle": 2})
+    with pytest.raises(ValueError, match="sim.cycles"):
+        rct.run(params={"sim.cycles": 0})
+    with pytest.raises(KeyError, match="unknown scheme 'Z'; valid: A, B, C"):
+        rct.run(scheme="Z")
+    with pytest.raises(KeyError, match="unknown training signal"):
+        rct.run(scheme="A", signal="w")
+    with pytest.raises(ValueError, match="gains.kp"):
+        rct.run(params={"gains.kp": -1.0})
+    with pytest.raises(ValueError, match="expected a number"):
+        rct.run(params={"sim.cycles": object()})
+    with pytest.raises(ValueError, match="has no learning gain"):
+        rct.tune(scheme="uncompensated")
+    with pytest.raises(ValueError, match="run 1: "):
+        rct.run_many([{"scheme": "A"}, {"sim.cycles": -3}])
+    assert os.listdir(empty_cwd) == []
+
+
+class Raises(rct.Compensator):
+    def compensate(self, s):
+        if s.k == 100:
+            raise ZeroDivisionError("compensator failed at sample 100")
+
+
+class WrongShape(rct.Compensator):
+    def compensate(self, s):
+        return rct.Compensation(phi_a=np.zeros(2))
+
+
+class WrongType(rct.Compensator):
+    def compensate(self, s):
+        return (0.0, 0.0, 0.0)
+
+
+def test_an_exception_in_a_python_compensator_stops_the_run_with_that_exception(empty_cwd):
+    keys = {"sim.cycles": 2, "integrator.method": "rk4"}
+    with pytest.raises(ZeroDivisionError, match="at sample 100") as e:
+        rct.run(compensator=Raises(), params=keys)
+    assert any(t.name == "compensate" for t in e.traceback)
+    with pytest.raises(ValueError, match=r"Compensation.phi_a: expected 3 numbers .*shape \(2,\)"):
+        rct.run(compensator=WrongShape(), params=keys)
+    with pytest.raises(TypeError, match="rct.Compensation or None, not tuple"):
+        rct.run(compensator=WrongType(), params=keys)
+    with pytest.raises(ValueError, match="compensator= replaces the scheme"):
+        rct.run(scheme="B", compensator=PythonPid())
+    assert rct.run(params=keys).status == "ok"  # the process is alive and well
+    assert os.listdir(empty_cwd) == []
+
+
+def test_a_diverging_run_is_a_result():
+    r = rct.run(scheme="A", gains="high", eta=0.5, params={"sim.cycles": 2})
+    assert r.diverged and r.status == "diverged" and 0 < r.diverged_at_s < 8
+    assert math.isnan(r.Ep) and r.message
+
+
+def test_ctrl_c_stops_run_many(source_dir):
+    script = textwrap.dedent("""
+        import sys, rct
+        print("ready", flush=True)
+        rct.run_many([{"scheme": "B", "sim.cycles": 400}] * 8, jobs=2)
+        print("finished", flush=True)
+    """)
+    env = dict(os.environ, PYTHONPATH=os.path.dirname(os.path.dirname(rct.__file__)))
+    p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True, env=env)
+    line = p.stdout.readline().strip()
+    assert line == "ready", p.stderr.read()
+    time.sleep(1.0)
+    start = time.monotonic()
+    p.send_signal(signal.SIGINT)
+    out, err = p.communicate(timeout=60)
+    assert time.monotonic() - start < 10
+    assert "KeyboardInterrupt" in err and "finished" not in out
+    assert p.returncode != 0
+
+
+def test_the_table_the_model_and_the_registries():
+    p = rct.params()
+    assert p["sim.sample_time_s"].default == 0.001 and p["gains.kp"].width == 3
+    assert "circle" in p["task.shape"].choices
+    assert set(rct.schemes()) >= {"A", "B", "C", "feedforward", "uncompensated", "pid"}
+    assert set(rct.signals()) == {"v", "vPD", "vP"}
+    assert rct.version().startswith("rct ")
+    m = rct.model([0.1, 0.7, -0.4], [0.3, -0.2, 0.5])
+    assert np.allclose(m.D, m.D.T) and np.all(np.linalg.eigvalsh(m.D) > 0)
+    with pytest.raises(ValueError, match="q: expected 3 numbers"):
+        rct.model([0.1, 0.2], [0, 0, 0])
+
+
+def test_model_is_the_command_lines(cli):
+    out = subprocess.run([cli, "model", "--q", "0.1,0.7,-0.4", "--qd", "0.3,-0.2,0.5"],
+                         check=True, capture_output=True, text=True).stdout.splitlines()
+    v = dict(zip(out[0].split(","), map(float, out[1].split(","))))
+    m = rct.model([0.1, 0.7, -0.4], [0.3, -0.2, 0.5])
+    assert m.D[0, 1] == v["D12"] and m.G[1] == v["G2"] and m.Cqd[2] == v["Cqd3"]
+    assert m.friction[0] == v["F1"] and m.x[2] == v["z"]
+
+
+def test_read_sweep_types_its_columns_and_expands_per_joint_keys(source_dir):
+    f = rct.read_sweep(os.path.join(source_dir, "results", "sweeps", "sweep-gains.csv"))
+    assert {"gains.kp_1", "gains.kp_2", "gains.kp_3"} <= set(f.columns)
+    assert "gains.kp" not in f.columns
+    assert f["gain_tuned"].dtype == bool and f["Ep"].dtype.kind == "f"
+    assert f["sim.cycles"].dtype.kind == "i"
+    _, rows = read_csv(os.path.join(source_dir, "results", "sweeps", "sweep-gains.csv"))
+    assert len(f) == len(rows)
+    t = rct.read_table(os.path.join(source_dir, "results", "table1.csv"))
+    assert "scheme" in t.columns and len(t) > 0
+
+
+def test_the_command_line_example_runs(source_dir):
+    out = subprocess.run([sys.executable, os.path.join(source_dir, "examples", "compare.py")],
+                         check=True, capture_output=True, text=True,
+                         env=dict(os.environ,
+                                  PYTHONPATH=os.path.dirname(os.path.dirname(rct.__file__))))
+    lines = out.stdout.splitlines()
+    assert lines[0].split()[:3] == ["run", "Ep", "Ev"] and len(lines) == 5
+    cxx, py = (float(next(l for l in lines if l.startswith(n)).split()[2]) for n in
+               ("pid (C++)", "pid (Python)"))
+    assert py == cxx  # as printed (4 digits); the exact comparison is the test above
+
+
+def test_a_config_file_reads_as_rct_run_config_reads_it(cli, empty_cwd):
+    with open("exp.toml", "w") as f:
+        f.write('scheme = "C"\nsignal = "v"\n[sim]\ncycles = 2\n[integrator]\nmethod = "rk4"\n')
+    subprocess.run([cli, "run", "--config", "exp.toml", "--gains", "low", "--out", "out"],
+                   check=True, capture_output=True)
+    header, rows = read_csv("out/metrics.csv")
+    r = rct.run(config="exp.toml", gains="low")
+    assert r.parameters["scheme"] == "C" and r.parameters["signal"] == "v" and r.status == "ok"
+    assert r.Ep == float(dict(zip(header, rows[0]))["Ep"])
+    with pytest.raises(ValueError, match="sim.cycles: must be at least 1"):  # as rct run says
+        with open("bad.toml", "w") as f:
+            f.write("[sim]\ncycles = -1\n")
+        rct.run(config="bad.toml")
+
+
+def test_cmake_install_puts_an_importable_package_under_the_prefix(empty_cwd):
+    build = os.environ["RCT_BUILD_DIR"]
+    subprocess.run(["cmake", "--install", build, "--prefix", str(empty_cwd / "prefix"),
+                    "--component", "python"], check=True, capture_output=True)
+    site = empty_cwd / "prefix" / "lib" / ("python%d.%d" % sys.version_info[:2]) / "dist-packages"
+    out = subprocess.run([sys.executable, "-c", "import rct; print(rct.__file__, rct.run().status)"],
+                         check=True, capture_output=True, text=True,
+                         env=dict(os.environ, PYTHONPATH=str(site))).stdout
+    assert out.startswith(str(site)) and out.split()[1] == "ok"
