@@ -301,20 +301,17 @@ py::dict tune_python(const Params& params, const std::optional<std::string>& con
   TunerParams p = tuner_of(tuner);
   p.log10_lo = lo, p.log10_hi = hi;
   validate(p);
+  if (p.guarded())
+    throw py::value_error(
+        "tuner: the stability guard (guard_cycles, guard_margin, "
+        "guard_ev_factor) tunes the C++ schemes only");
   const auto at = [&](double value) {
     py::object c = factory();
     py::setattr(c, attribute.c_str(), py::float_(value));
     return c;
   };
   const GainObjective f = [&](double value) {
-    const RunResult r = run_python(cfg, at(value), nullptr);
-    TuneEvaluation e;
-    e.value = value;
-    e.diverged = r.diverged;
-    e.diverged_at_s = r.diverged_at_s;
-    e.objective = measure(cfg, r, p.objective);
-    e.ev = measure(cfg, r, "Ev");
-    return e;
+    return evaluation_of(value, cfg, run_python(cfg, at(value), nullptr), p.objective);
   };
   const TuneResult t = tune_gain(f, p, {lo, hi}, cfg.task.period_s * cfg.cycles);
   py::dict out = tune_summary(t, attribute);

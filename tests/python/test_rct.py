@@ -96,6 +96,7 @@ def test_tune_finds_the_gain_the_cxx_tuner_finds_for_a_python_compensator():
     cxx = rct.tune(scheme="pid", params=keys, lo=0.0, hi=2.3, tuner=tuner)
     py = rct.tune(compensator=PythonPid, attribute="ki", params=keys, lo=0.0, hi=2.3, tuner=tuner)
     assert cxx.key == "pid.ki" and py.key == "ki" and cxx.found and py.found
+    assert py.result.parameters["scheme"] == "python:PythonPid"
     assert abs(py.value - cxx.value) <= 1e-9 * cxx.value
     assert py.evaluations == cxx.evaluations == len(cxx.trace)
     assert cxx.result.parameters["pid.ki"] == pytest.approx(cxx.value, rel=1e-15)
@@ -117,6 +118,11 @@ def test_bad_input_is_the_right_exception_with_the_clis_message(empty_cwd):
         rct.run(params={"sim.cycles": object()})
     with pytest.raises(ValueError, match="has no learning gain"):
         rct.tune(scheme="uncompensated")
+    with pytest.raises(ValueError, match="stability guard"):
+        rct.tune(compensator=PythonPid, attribute="ki", lo=0.0, hi=1.0,
+                 tuner={"guard_cycles": 5})
+    with pytest.raises(ValueError, match="needs attribute="):
+        rct.tune(compensator=PythonPid)
     with pytest.raises(ValueError, match="run 1: "):
         rct.run_many([{"scheme": "A"}, {"sim.cycles": -3}])
     assert os.listdir(empty_cwd) == []

@@ -228,12 +228,14 @@ def _config(config) -> Optional[str]:
     return None if config is None else str(config)
 
 
-def _python_scheme(compensator, pairs) -> str:
+def _python_scheme(name: str, pairs) -> str:
+    """The loop's scheme under a Python compensator (uncompensated: it adds nothing of its own),
+    and the name results report for it."""
     for k, v in pairs:
         if k == "scheme" and v != "uncompensated":
             raise ValueError("compensator= replaces the scheme: leave scheme unset (not %r)" % v)
     pairs.append(("scheme", "uncompensated"))
-    return "python:" + type(compensator).__name__
+    return "python:" + name
 
 
 def run(scheme: Optional[str] = None, signal: Optional[str] = None,
@@ -252,7 +254,8 @@ def run(scheme: Optional[str] = None, signal: Optional[str] = None,
     signal; a diverging run is a result (status "diverged"), not an error.
     """
     pairs = _pairs(scheme, signal, gains, eta, params, keys)
-    name = None if compensator is None else _python_scheme(compensator, pairs)
+    name = (None if compensator is None
+            else _python_scheme(type(compensator).__name__, pairs))
     d = _rct.run(pairs, _config(config), bool(timeseries), compensator)
     return _result(d, name)
 
@@ -296,9 +299,7 @@ def tune(scheme: Optional[str] = None, signal: Optional[str] = None,
     are then required. ``tuner``: global_evals, local_evals, global_algorithm, local_algorithm,
     objective ("Ep", "Ev", "Ec"), guard_cycles, guard_margin, guard_ev_factor.
     """
-    pairs = _pairs(scheme, None, gains, None, params, keys)
-    if signal is not None:
-        pairs.extend(_pairs(None, signal, None, None, None, {}))
+    pairs = _pairs(scheme, signal, gains, None, params, keys)
     t = dict(tuner or {})
     if compensator is None:
         if attribute is not None:
@@ -308,7 +309,7 @@ def tune(scheme: Optional[str] = None, signal: Optional[str] = None,
     else:
         if attribute is None or lo is None or hi is None:
             raise ValueError("tuning a Python compensator needs attribute=, lo= and hi= (log10)")
-        name = _python_scheme(compensator() if isinstance(compensator, type) else compensator,
+        name = _python_scheme(getattr(compensator, "__name__", type(compensator).__name__),
                               pairs)
         d = _rct.tune_python(pairs, _config(config), t, compensator, attribute, lo, hi)
     return Tuned(d["key"], d["value"], d["found"], d["objective"], d["evaluations"], d["edge"],

@@ -41,6 +41,17 @@ double gain_value(const RunConfig& cfg, const LearningGain& g) {
   return v;
 }
 
+TuneEvaluation evaluation_of(double value, const RunConfig& cfg, const RunResult& r,
+                             const std::string& objective) {
+  TuneEvaluation e;
+  e.value = value;
+  e.diverged = r.diverged;
+  e.diverged_at_s = r.diverged_at_s;
+  e.objective = measure(cfg, r, objective);
+  e.ev = measure(cfg, r, "Ev");
+  return e;
+}
+
 TuneResult tune_config(const RunConfig& cfg, const TunerParams& p) {
   measure(cfg, RunResult{}, p.objective);  // validates the objective's name up front
   const std::optional<LearningGain> g = tuned_gain(cfg);
@@ -97,13 +108,7 @@ TuneResult tune_config(const RunConfig& cfg, const TunerParams& p) {
   return tune_gain(
       [&](double value) {
         const auto [c, r] = run_at(value, cfg.cycles);
-        TuneEvaluation e;
-        e.value = value;
-        e.diverged = r.diverged;
-        e.diverged_at_s = r.diverged_at_s;
-        e.objective = measure(c, r, p.objective);
-        e.ev = measure(c, r, "Ev");
-        return e;
+        return evaluation_of(value, c, r, p.objective);
       },
       p, search_interval(p, *g), run_length, p.guarded() ? guard : GainGuard{});
 }

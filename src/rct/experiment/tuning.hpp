@@ -26,6 +26,10 @@ void set_gain(RunConfig& cfg, const LearningGain& g, double value);
 /// The gain's value in cfg (the first joint's of a three-vector key).
 double gain_value(const RunConfig& cfg, const LearningGain& g);
 
+/// The tuner's view of run r of cfg at gain `value`: the objective's measure, E_v, divergence.
+TuneEvaluation evaluation_of(double value, const RunConfig& cfg, const RunResult& r,
+                             const std::string& objective);
+
 /// Tunes cfg's learning gain; returns the result (cfg itself is not changed). Throws
 /// std::invalid_argument when the scheme has nothing to tune.
 TuneResult tune_config(const RunConfig& cfg, const TunerParams& p);
