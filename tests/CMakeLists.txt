@@ -41,13 +41,14 @@ add_test(NAME layering COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/layering_test
 add_test(NAME format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format_test.sh ${CMAKE_SOURCE_DIR})
 set_tests_properties(format PROPERTIES SKIP_RETURN_CODE 77)
 
-# Both shipped calibration stages' --quick variants through rct calibrate.
 # The Python module (tests/python: pytest and the getting-started notebook); skipped when the
 # module was not built, except under CI=true.
 add_test(NAME python COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python_test.sh ${CMAKE_BINARY_DIR}
-                             ${CMAKE_SOURCE_DIR} $<TARGET_FILE:rct_cli>)
+                             ${CMAKE_SOURCE_DIR} $<TARGET_FILE:rct_cli> "${RCT_BUILD_PYTHON}"
+                             "${Python_EXECUTABLE}")
 set_tests_properties(python PROPERTIES LABELS python SKIP_RETURN_CODE 77 TIMEOUT 900)
 
+# Both shipped calibration stages' --quick variants through rct calibrate.
 add_test(NAME calibrate_quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/calibrate_quick_test.sh
                                       $<TARGET_FILE:rct_cli> ${CMAKE_SOURCE_DIR})
 set_tests_properties(calibrate_quick PROPERTIES LABELS cli)

@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
 # The Python module's tests (pytest, tests/python) on the build tree's module.
-#   tests/python_test.sh BUILD_DIR SOURCE_DIR RCT_CLI
+#   tests/python_test.sh BUILD_DIR SOURCE_DIR RCT_CLI [RCT_BUILD_PYTHON [PYTHON]]
 set -euo pipefail
-build=$1 source=$2 cli=$3
+build=$1 source=$2 cli=$3 built=${4:-ON} python=${5:-/usr/bin/python3}
+[ -n "$python" ] || python=/usr/bin/python3
 . "$source/tests/requirements.sh"
-[ -d "$build/python/rct" ] ||
+[ "$built" = ON ] && [ -d "$build/python/rct" ] ||
   skip_test python "the module was not built (pybind11-dev, python3-dev: scripts/install-deps.sh)"
-/usr/bin/python3 -c 'import pytest, numpy, pandas, nbclient, ipykernel' 2>/dev/null ||
-  skip_test python "/usr/bin/python3 lacks pytest, numpy, pandas, nbclient or ipykernel"
+"$python" -c 'import pytest, numpy, pandas, nbclient, ipykernel' 2>/dev/null ||
+  skip_test python "$python lacks pytest, numpy, pandas, nbclient or ipykernel"
 export PYTHONDONTWRITEBYTECODE=1 PYDEVD_DISABLE_FILE_VALIDATION=1
 export PYTHONPATH="$build/python${PYTHONPATH:+:$PYTHONPATH}" RCT_CLI="$cli" RCT_SOURCE_DIR="$source" RCT_BUILD_DIR="$build"
-exec /usr/bin/python3 -m pytest -q -p no:cacheprovider "$source/tests/python"
+exec "$python" -m pytest -q -p no:cacheprovider "$source/tests/python"

@@ -40,7 +40,7 @@ RunConfig make_config(const Params& params, const std::optional<std::string>& co
   RunConfig cfg;
   if (config_file) apply_assignments(cfg, read_toml_assignments(*config_file));
   std::vector<Assignment> sets;
-  for (const auto& [key, value] : params) sets.push_back({key, value, key});
+  for (const auto& [key, value] : params) sets.push_back({key, value, "params"});
   apply_assignments(cfg, sets);
   validate(cfg);
   return cfg;
@@ -61,6 +61,16 @@ py::object typed(const std::string& text) {
       break;
   }
   return py::str(text);
+}
+
+// A parameter's value as Python holds it: a three-valued key always a 3-tuple of floats.
+py::object typed_parameter(const ParameterRow<RunConfig>& row, const RunConfig& cfg) {
+  const std::string text = row.get(cfg);
+  if (row.width == 3) {
+    const auto v = parse_triple(text);
+    return py::make_tuple(v[0], v[1], v[2]);
+  }
+  return typed(text);
 }
 
 // Collects every sample of a run in memory, in timeseries_columns' layout.
@@ -97,16 +107,19 @@ py::dict result_dict(const RunConfig& cfg, const RunResult& r, const SeriesColle
   const std::vector<std::string> values = metrics_values(cfg, r);
   py::dict measures, parameters;
   const std::size_t first_key = columns.size() - parameter_specs().size();
-  for (std::size_t i = 0; i < columns.size(); ++i) {
-    if (i >= first_key)
-      parameters[py::str(columns[i])] = typed(values[i]);
-    else if (columns[i] == "status")
-      measures[py::str(columns[i])] = values[i];
+  for (std::size_t i = 0; i < first_key; ++i) {
+    const std::string& c = columns[i];
+    if (c == "status")
+      measures[py::str(c)] = values[i];
     else if (values[i].empty())  // a measure that does not apply (diverged_at_s of a stable run)
-      measures[py::str(columns[i])] = py::none();
+      measures[py::str(c)] = py::none();
+    else if (c == "samples" || c == "rhs_evaluations")
+      measures[py::str(c)] = py::int_(std::stoll(values[i]));
     else
-      measures[py::str(columns[i])] = std::strtod(values[i].c_str(), nullptr);
+      measures[py::str(c)] = std::strtod(values[i].c_str(), nullptr);
   }
+  for (const ParameterRow<RunConfig>& row : parameter_rows())
+    parameters[py::str(row.key)] = typed_parameter(row, cfg);
   std::vector<double> ep, ev;
   for (std::size_t c = 0; c < r.cycle_position.size(); ++c) {
     const bool empty = r.cycle_position[c].count() == 0;
@@ -213,26 +226,33 @@ TunerParams tuner_of(const py::dict& d) {
   TunerParams p;
   for (const auto& [k, v] : d) {
     const std::string key = py::str(k);
-    if (key == "global_evals")
-      p.global_evals = v.cast<int>();
-    else if (key == "local_evals")
-      p.local_evals = v.cast<int>();
-    else if (key == "global_algorithm")
-      p.global_algorithm = v.cast<std::string>();
-    else if (key == "local_algorithm")
-      p.local_algorithm = v.cast<std::string>();
-    else if (key == "objective")
-      p.objective = v.cast<std::string>();
-    else if (key == "guard_cycles")
-      p.guard_cycles = v.cast<int>();
-    else if (key == "guard_margin")
-      p.guard_margin = v.cast<double>();
-    else if (key == "guard_ev_factor")
-      p.guard_ev_factor = v.cast<double>();
-    else
-      throw py::value_error("tuner: unknown setting '" + key +
-                            "' (global_evals, local_evals, global_algorithm, local_algorithm, "
-                            "objective, guard_cycles, guard_margin, guard_ev_factor)");
+    try {
+      if (key == "global_evals")
+        p.global_evals = v.cast<int>();
+      else if (key == "local_evals")
+        p.local_evals = v.cast<int>();
+      else if (key == "global_algorithm")
+        p.global_algorithm = v.cast<std::string>();
+      else if (key == "local_algorithm")
+        p.local_algorithm = v.cast<std::string>();
+      else if (key == "objective")
+        p.objective = v.cast<std::string>();
+      else if (key == "guard_cycles")
+        p.guard_cycles = v.cast<int>();
+      else if (key == "guard_margin")
+        p.guard_margin = v.cast<double>();
+      else if (key == "guard_ev_factor")
+        p.guard_ev_factor = v.cast<double>();
+      else
+        throw py::value_error("tuner: unknown setting '" + key +
+                              "' (global_evals, local_evals, global_algorithm, local_algorithm, "
+                              "objective, guard_cycles, guard_margin, guard_ev_factor)");
+    } catch (const py::cast_error&) {
+      throw py::value_error("tuner." + key + ": " + std::string(py::repr(v)) +
+                            " is not a value of the right kind (a whole number for *_evals and "
+                            "guard_cycles, a number for guard_margin and guard_ev_factor, a name "
+                            "otherwise)");
+    }
   }
   return p;
 }
@@ -305,6 +325,8 @@ py::dict tune_python(const Params& params, const std::optional<std::string>& con
     throw py::value_error(
         "tuner: the stability guard (guard_cycles, guard_margin, "
         "guard_ev_factor) tunes the C++ schemes only");
+  if (!py::hasattr(factory(), attribute.c_str()))
+    throw py::attribute_error("the compensator has no attribute '" + attribute + "' to tune");
   const auto at = [&](double value) {
     py::object c = factory();
     py::setattr(c, attribute.c_str(), py::float_(value));
@@ -327,7 +349,7 @@ py::list parameters() {
     py::dict d;
     d["key"] = r.key;
     d["description"] = r.description;
-    d["default"] = typed(r.get(defaults));
+    d["default"] = typed_parameter(r, defaults);
     d["default_text"] = r.get(defaults);
     d["choices"] = r.choices;
     d["width"] = r.width;

@@ -4,6 +4,10 @@ import os
 
 import pytest
 
+# Absolute, so that child processes and the notebook's kernel (run elsewhere) find the module.
+os.environ["PYTHONPATH"] = os.pathsep.join(
+    os.path.abspath(p) for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p)
+
 
 @pytest.fixture(autouse=True)
 def empty_cwd(tmp_path, monkeypatch):

@@ -26,13 +26,21 @@ def same(a, b):
     return a == b or (isinstance(a, float) and isinstance(b, float) and math.isnan(a) and math.isnan(b))
 
 
+def as_value(text):
+    """A metrics.csv parameter cell as rct.Result.parameters holds it."""
+    if text in ("true", "false"):
+        return text == "true"
+    try:
+        return tuple(float(x) for x in text.split(",")) if "," in text else float(text)
+    except ValueError:
+        return text
+
+
 def test_run_gives_the_command_lines_measures_and_time_series_bit_for_bit(cli, empty_cwd):
-    args = ["--scheme", "B", "--gains", "low", "--set", "sim.cycles=2", "--set",
-            "integrator.method=rk4"]
+    args = ["--scheme", "B", "--gains", "low", "--set", "task.centre_m=0.5,0.16,0.1"]
     subprocess.run([cli, "run", *args, "--out", "out", "--timeseries"], check=True,
                    capture_output=True)
-    r = rct.run(scheme="B", gains="low", timeseries=True,
-                params={"sim.cycles": 2, "integrator.method": "rk4"})
+    r = rct.run(scheme="B", gains="low", timeseries=True, params={"task.centre_m": [0.5, 0.16, 0.1]})
     header, rows = read_csv("out/metrics.csv")
     row = dict(zip(header, rows[0]))
     for k, v in r.measures.items():
@@ -42,7 +50,14 @@ def test_run_gives_the_command_lines_measures_and_time_series_bit_for_bit(cli, e
         assert same(v, want), k
     assert r.Ep == float(row["Ep"]) and r.Ev == float(row["Ev"]) and r.Ec == float(row["Ec"])
     assert r.parameters["scheme"] == "B" and r.parameters["gains.set"] == "low"
-    assert r.parameters["sim.cycles"] == 2
+    assert r.parameters["task.centre_m"] == (0.5, 0.16, 0.1)
+    assert r.parameters["gains.kp"] == (25.0, 25.0, 25.0)  # a triple is always three values
+    for k, v in r.parameters.items():
+        want = as_value(row[k])
+        if isinstance(v, tuple) and not isinstance(want, tuple):
+            want = (want,) * 3
+        assert v == want, k
+    assert isinstance(r.measures["samples"], int) and r.diverged_at_s is None
     header, rows = read_csv("out/timeseries.csv")
     assert list(r.timeseries) == header
     for j, name in enumerate(header):
@@ -99,7 +114,7 @@ def test_tune_finds_the_gain_the_cxx_tuner_finds_for_a_python_compensator():
     assert py.result.parameters["scheme"] == "python:PythonPid"
     assert abs(py.value - cxx.value) <= 1e-9 * cxx.value
     assert py.evaluations == cxx.evaluations == len(cxx.trace)
-    assert cxx.result.parameters["pid.ki"] == pytest.approx(cxx.value, rel=1e-15)
+    assert cxx.result.parameters["pid.ki"] == (cxx.value,) * 3
     assert rct.run(scheme="pid", params=dict(keys, **{"pid.ki": cxx.value})).Ep == cxx.result.Ep
 
 
@@ -112,6 +127,12 @@ def test_bad_input_is_the_right_exception_with_the_clis_message(empty_cwd):
         rct.run(scheme="Z")
     with pytest.raises(KeyError, match="unknown training signal"):
         rct.run(scheme="A", signal="w")
+    with pytest.raises(KeyError, match="unknown training signal 'w'; valid: v, vP, vPD"):
+        rct.run(params={"signal": "w"})
+    with pytest.raises(ValueError, match="tuner.global_evals"):
+        rct.tune(scheme="B", tuner={"global_evals": "ten"})
+    with pytest.raises(AttributeError, match="no attribute 'kii'"):
+        rct.tune(compensator=PythonPid, attribute="kii", lo=0.0, hi=1.0)
     with pytest.raises(ValueError, match="gains.kp"):
         rct.run(params={"gains.kp": -1.0})
     with pytest.raises(ValueError, match="expected a number"):
@@ -129,6 +150,8 @@ def test_bad_input_is_the_right_exception_with_the_clis_message(empty_cwd):
 
 
 class Raises(rct.Compensator):
+    gamma = 0.0
+
     def compensate(self, s):
         if s.k == 100:
             raise ZeroDivisionError("compensator failed at sample 100")
@@ -153,6 +176,9 @@ def test_an_exception_in_a_python_compensator_stops_the_run_with_that_exception(
         rct.run(compensator=WrongShape(), params=keys)
     with pytest.raises(TypeError, match="rct.Compensation or None, not tuple"):
         rct.run(compensator=WrongType(), params=keys)
+    with pytest.raises(ZeroDivisionError, match="at sample 100"):  # through the tuner, too
+        rct.tune(compensator=Raises, attribute="gamma", lo=0.0, hi=1.0, params=keys,
+                 tuner={"global_evals": 3, "local_evals": 0})
     with pytest.raises(ValueError, match="compensator= replaces the scheme"):
         rct.run(scheme="B", compensator=PythonPid())
     assert rct.run(params=keys).status == "ok"  # the process is alive and well
@@ -165,13 +191,27 @@ def test_a_diverging_run_is_a_result():
     assert math.isnan(r.Ep) and r.message
 
 
-def test_ctrl_c_stops_run_many(source_dir):
+LONG = {
+    "run_many": 'rct.run_many([{"scheme": "B", "sim.cycles": 400}] * 8, jobs=2)',
+    "run": 'rct.run(scheme="B", sim__cycles=1000)',
+    "tune": 'rct.tune(scheme="B", sim__cycles=100)',
+    "python": "rct.run(compensator=P(), sim__cycles=1000)",
+    "python_tune": 'rct.tune(compensator=P, attribute="gain", lo=0, hi=1, sim__cycles=100)',
+}
+
+
+@pytest.mark.parametrize("call", sorted(LONG))
+def test_ctrl_c_stops_a_long_call(call):
     script = textwrap.dedent("""
         import sys, rct
+        class P(rct.Compensator):
+            gain = 1.0
+            def compensate(self, s):
+                return rct.Compensation(phi_a=[0.0, 0.0, 0.0])
         print("ready", flush=True)
-        rct.run_many([{"scheme": "B", "sim.cycles": 400}] * 8, jobs=2)
+        %s
         print("finished", flush=True)
-    """)
+    """) % LONG[call]
     env = dict(os.environ, PYTHONPATH=os.path.dirname(os.path.dirname(rct.__file__)))
     p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE,
                          stderr=subprocess.PIPE, text=True, env=env)
@@ -181,7 +221,7 @@ def test_ctrl_c_stops_run_many(source_dir):
     start = time.monotonic()
     p.send_signal(signal.SIGINT)
     out, err = p.communicate(timeout=60)
-    assert time.monotonic() - start < 10
+    assert time.monotonic() - start < 5  # measured: 0.02 s
     assert "KeyboardInterrupt" in err and "finished" not in out
     assert p.returncode != 0
 
@@ -214,6 +254,7 @@ def test_read_sweep_types_its_columns_and_expands_per_joint_keys(source_dir):
     assert "gains.kp" not in f.columns
     assert f["gain_tuned"].dtype == bool and f["Ep"].dtype.kind == "f"
     assert f["sim.cycles"].dtype.kind == "i"
+    assert f["gains.kp_1"].dtype.kind in "if" and f["diverged_at_s"].dtype.kind == "f"
     _, rows = read_csv(os.path.join(source_dir, "results", "sweeps", "sweep-gains.csv"))
     assert len(f) == len(rows)
     t = rct.read_table(os.path.join(source_dir, "results", "table1.csv"))

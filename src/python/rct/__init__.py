@@ -14,7 +14,7 @@ from __future__ import annotations
 import csv
 import math
 from dataclasses import dataclass, field
-from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -217,6 +217,9 @@ def _pairs(scheme, signal, gains, eta, params, keys) -> List[Tuple[str, str]]:
     for k, v in (params or {}).items():
         if k == "scheme" and v not in schemes():
             raise KeyError("unknown scheme '%s'; valid: %s" % (v, ", ".join(schemes())))
+        if k == "signal" and v not in signals():
+            raise KeyError("unknown training signal '%s'; valid: %s"
+                           % (v, ", ".join(signals())))
         pairs.append((k, _text(k, v)))
     for k, v in keys.items():  # sim__cycles=4 is "sim.cycles"
         key = k.replace("__", ".")
@@ -330,10 +333,22 @@ def _frame(path, triples: Mapping[str, int]):
         if triples.get(name, 1) == 3:
             parts = [(c.split(",") * 3)[:3] if "," not in c else c.split(",") for c in cells]
             for j in range(3):
-                columns["%s_%d" % (name, j + 1)] = [_cell(p[j]) for p in parts]
+                columns["%s_%d" % (name, j + 1)] = _typed_column([p[j] for p in parts])
         else:
-            columns[name] = [_cell(c) for c in cells]
+            columns[name] = _typed_column(cells)
     return pd.DataFrame(columns)
+
+
+def _typed_column(cells: List[str]) -> list:
+    """Cells typed one by one; in a column of numbers an empty cell (a measure that does not
+    apply, a row without a learning gain) is NaN, so the column stays numeric, and a column of
+    empty cells is NaN throughout (as pandas.read_csv reads it)."""
+    values = [_cell(c) for c in cells]
+    filled = [v for v, c in zip(values, cells) if c != ""]
+    if all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in filled):
+        if any(c == "" for c in cells):
+            return [float("nan") if c == "" else float(v) for v, c in zip(values, cells)]
+    return values
 
 
 def _cell(text: str) -> Any:

@@ -4,6 +4,7 @@ from os import PathLike
 from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
+import numpy.typing as npt
 import pandas
 
 _Path = Union[str, PathLike[str]]
@@ -46,9 +47,9 @@ class Compensation:
     phi_d: Optional[np.ndarray]
     phi_q: Optional[np.ndarray]
     phi_tau: Optional[np.ndarray]
-    def __init__(self, phi_a: Optional[Sequence[float]] = ..., phi_d: Optional[Sequence[float]] = ...,
-                 phi_q: Optional[Sequence[float]] = ...,
-                 phi_tau: Optional[Sequence[float]] = ...) -> None: ...
+    def __init__(self, phi_a: Optional[npt.ArrayLike] = ..., phi_d: Optional[npt.ArrayLike] = ...,
+                 phi_q: Optional[npt.ArrayLike] = ...,
+                 phi_tau: Optional[npt.ArrayLike] = ...) -> None: ...
 
 class Compensator:
     def learn(self, sample: Sample) -> None: ...
@@ -87,7 +88,7 @@ def version() -> str: ...
 def params() -> Dict[str, Parameter]: ...
 def schemes() -> Dict[str, str]: ...
 def signals() -> Dict[str, str]: ...
-def model(q: Sequence[float], qd: Sequence[float] = ..., *, motor_inertia: bool = ...,
+def model(q: npt.ArrayLike, qd: npt.ArrayLike = ..., *, motor_inertia: bool = ...,
           friction: bool = ...) -> Model: ...
 def run(scheme: Optional[str] = ..., signal: Optional[str] = ..., gains: Optional[str] = ...,
         eta: Optional[float] = ..., *, config: Optional[_Path] = ..., timeseries: bool = ...,

@@ -169,6 +169,7 @@ bool LocalSearch::least_squares(int evals, std::vector<double> x, int* counted) 
 // lost: it is kept here, NLopt is stopped, and it is rethrown after the run.
 double LocalSearch::callback(const std::vector<double>& x, std::vector<double>&, void* data) {
   auto* self = static_cast<LocalSearch*>(data);
+  if (self->failure) throw nlopt::forced_stop();  // DIRECT would finish its batch of points
   try {
     const double rms = self->score(x);
     return rms * rms;

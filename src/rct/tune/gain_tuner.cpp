@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <map>
 #include <nlopt.hpp>
 #include <stdexcept>
@@ -47,8 +48,21 @@ struct Search {
     return e.score;
   }
 
+  // NLopt's C++ wrapper turns any exception of the objective into its own "nlopt failure": the
+  // objective's (a run cancelled, a Python compensator's error) is kept here, NLopt stopped, and
+  // it is rethrown after the run.
+  std::exception_ptr failure;
   static double callback(const std::vector<double>& x, std::vector<double>&, void* data) {
-    return static_cast<Search*>(data)->score(x[0]);
+    auto* self = static_cast<Search*>(data);
+    // A forced stop is not seen by every algorithm at once (DIRECT finishes its batch of points):
+    // once failed, no further simulation.
+    if (self->failure) throw nlopt::forced_stop();
+    try {
+      return self->score(x[0]);
+    } catch (...) {
+      self->failure = std::current_exception();
+      throw nlopt::forced_stop();
+    }
   }
 
   // initial_step > 0 (the local polish): the first move, in log10 gain; 0 leaves NLopt's.
@@ -69,6 +83,7 @@ struct Search {
       // The best point found so far is kept in the cache; nothing to add.
     } catch (const nlopt::forced_stop&) {
     }
+    if (failure) std::rethrow_exception(failure);
   }
 };
 
@@ -128,7 +143,7 @@ TuneResult tune_gain(const GainObjective& f, const TunerParams& p, Log10Interval
   if (!(std::isfinite(in.lo) && std::isfinite(in.hi) && in.lo < in.hi))
     throw std::invalid_argument("tuner bounds: the lower log10 bound must be below the upper");
   nlopt::srand(1);  // NLopt's random state is per thread: stochastic algorithms stay repeatable
-  Search s{f, guard, p, in, run_length_s, {}, {}};
+  Search s{f, guard, p, in, run_length_s, {}, {}, {}};
   s.optimise(algorithm_named(p.global_algorithm, "GN_", "global"), p.global_evals,
              0.5 * (in.lo + in.hi), 0.0);
   const double start = s.result.found ? std::log10(s.result.best.value) : 0.5 * (in.lo + in.hi);
