@@ -12,6 +12,11 @@ add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_
                           ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli PROPERTIES LABELS cli)
 
+# Progress lines: whole lines in logs, one rewritten line on a terminal.
+add_test(NAME progress COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/progress_test.sh
+                               $<TARGET_FILE:rct_cli> ${CMAKE_SOURCE_DIR})
+set_tests_properties(progress PROPERTIES LABELS cli)
+
 # Allocation counting replaces malloc and its kin for the whole process: a binary of its own.
 add_executable(rct_alloc_tests allocation/per_sample_allocation_test.cpp)
 target_link_libraries(rct_alloc_tests PRIVATE ${RCT_LIB} GTest::gtest_main)

@@ -7,6 +7,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/plots.hpp"
+#include "cli/progress_line.hpp"
 #include "rct/calibrate/calibration_output.hpp"
 
 namespace rct::cli {
@@ -28,18 +29,19 @@ void calibrate_command(const CalibrateCommand& o) {
   o.plots.check();  // found out before the runs, not after them
   const auto start = std::chrono::steady_clock::now();
   double last_shown = -1.0;
+  ProgressLine line;
   const CalibrationResult result = calibrate(spec, o.jobs, [&](const CalibrationProgress& p) {
     if (o.quiet || p.elapsed_s - last_shown < 0.5) return;  // a few lines a second at most
     last_shown = p.elapsed_s;
     const double left = p.evaluations ? p.elapsed_s / double(p.evaluations) *
                                             double(std::max(0L, p.budget - p.evaluations))
                                       : 0.0;
-    std::fprintf(stderr,
-                 "\rcalibrate: %ld/%ld evaluations (at most), best objective %.4g, %.1f s "
-                 "elapsed, %.0f s left   ",
-                 p.evaluations, p.budget, p.best_objective, p.elapsed_s, left);
+    line.show(progress_text("calibrate: %ld/%ld evaluations (at most), best objective %.4g, %.1f s "
+                            "elapsed, %.0f s left",
+                            p.evaluations, p.budget, p.best_objective, p.elapsed_s, left),
+              p.elapsed_s);
   });
-  if (!o.quiet) std::fprintf(stderr, "\n");
+  line.finish();
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::optional<std::filesystem::path> experiment_out;

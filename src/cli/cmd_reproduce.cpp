@@ -8,6 +8,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/plots.hpp"
+#include "cli/progress_line.hpp"
 #include "rct/experiment/reproduce.hpp"
 
 namespace rct::cli {
@@ -41,13 +42,14 @@ void reproduce(const ReproduceCommand& o) {
   }
   o.plots.check();  // found out before the runs, not after them
   const auto start = std::chrono::steady_clock::now();
-  const auto outcomes = run_plan(plan, o.jobs, [&o](const Progress& p) {
+  ProgressLine line;
+  const auto outcomes = run_plan(plan, o.jobs, [&o, &line](const Progress& p) {
     if (o.quiet) return;
     const double left_s = p.done ? p.elapsed_s / p.done * (p.total - p.done) : 0.0;
-    std::fprintf(stderr,
-                 "\rreproduce: %d/%d configurations, %ld evaluations, %.1f s elapsed, %.0f s left ",
-                 p.done, p.total, p.evaluations, p.elapsed_s, left_s);
-    if (p.done == p.total) std::fprintf(stderr, "\n");
+    line.show(progress_text("reproduce: %d/%d configurations, %ld evaluations, %.1f s elapsed, "
+                            "%.0f s left",
+                            p.done, p.total, p.evaluations, p.elapsed_s, left_s),
+              p.elapsed_s, p.done == p.total);
   });
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

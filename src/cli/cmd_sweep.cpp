@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "cli/commands.hpp"
+#include "cli/progress_line.hpp"
 #include "rct/io/atomic_file.hpp"
 #include "rct/sweep/slurm_script.hpp"
 #include "rct/sweep/sweep_runner.hpp"
@@ -100,20 +101,21 @@ void sweep(const SweepCommand& o) {
   g_stop = false;
   std::signal(SIGINT, on_sigint);
   std::signal(SIGTERM, on_sigint);
+  ProgressLine line;
   const SweepSummary s =
-      run_sweep(plan, o.out, shard, o.jobs, &g_stop, [&o](const SweepProgress& p) {
+      run_sweep(plan, o.out, shard, o.jobs, &g_stop, [&o, &line](const SweepProgress& p) {
         if (o.quiet) return;
         const double rate = p.elapsed_s > 0 ? double(p.ran) / p.elapsed_s : 0.0;
         const double left_s = rate > 0 ? double(p.total - p.done) / rate : 0.0;
-        std::fprintf(stderr, "\rsweep: %ld/%ld runs, %ld diverged, %.1f runs/s, %.0f s left ",
-                     p.done, p.total, p.diverged, rate, left_s);
-        if (p.done == p.total) std::fprintf(stderr, "\n");
+        line.show(progress_text("sweep: %ld/%ld runs, %ld diverged, %.1f runs/s, %.0f s left",
+                                p.done, p.total, p.diverged, rate, left_s),
+                  p.elapsed_s, p.done == p.total);
       });
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   const std::string where = shard_path(o.out, shard.k, shard.n).string();
   if (s.interrupted) {
-    if (!o.quiet) std::fprintf(stderr, "\n");
+    line.finish();
     throw ExitStatus(130, "interrupted: " + std::to_string(s.skipped + s.ran) + " of " +
                               std::to_string(s.total) + " runs of shard " + o.shard + " are in " +
                               where + "; run the same command to resume");
