@@ -84,7 +84,13 @@ for _ in $(seq 120); do
 done
 ((up)) || fail "the node did not come up"
 
-"$rct" sweep "$sweep" --out "$tmp/out" --emit slurm --shards 3 --jobs 1 >/dev/null || fail "emit"
+# With site options: the array throttled to 2 tasks at once, SIGTERM asked 60 s before the limit,
+# one more #SBATCH line as a site would add it.
+"$rct" sweep "$sweep" --out "$tmp/out" --emit slurm --shards 3 --jobs 1 --time 00:20:00 \
+  --array-parallelism 2 --signal-before 60 --sbatch=--comment=rct-slurm-test >/dev/null || fail "emit"
+for line in '#SBATCH --array=1-3%2' '#SBATCH --signal=B:TERM@60' '#SBATCH --comment=rct-slurm-test'; do
+  grep -qx -- "$line" "$tmp/out/slurm/sweep.sbatch" || fail "sweep.sbatch lacks '$line'"
+done
 sh "$tmp/out/slurm/submit.sh" >/dev/null || fail "submit"
 for _ in $(seq 600); do
   [ -e "$tmp/out/merged.csv" ] && break

@@ -11,6 +11,7 @@
 #include "rct/config/parameters.hpp"
 #include "rct/io/atomic_file.hpp"
 #include "rct/io/csv_text.hpp"
+#include "rct/sweep/slurm_script.hpp"
 #include "rct/sweep/sweep_plan.hpp"
 #include "rct/sweep/sweep_runner.hpp"
 #include "rct/sweep/sweep_store.hpp"
@@ -374,6 +375,62 @@ INSTANTIATE_TEST_SUITE_P(
         BadSweep{"nothing_to_sweep", "# only a comment\n", "t.toml: nothing to sweep"},
         BadSweep{"only_a_tuner", "[tuner]\nglobal_evals = 2\n", "t.toml: nothing to sweep"}),
     [](const ::testing::TestParamInfo<BadSweep>& i) { return std::string(i.param.name); });
+
+}  // namespace
+}  // namespace rct
+
+namespace rct {
+namespace {
+
+// The emitter's site options reach sweep.sbatch as #SBATCH lines (the array throttled with %M,
+// SIGTERM asked ahead of the limit for the batch shell rct replaces); values Slurm would misread
+// are refused, naming the option.
+TEST(SlurmScripts, CarryTheSiteOptionsAndRefuseWhatSlurmWouldMisread) {
+  SlurmOptions o;
+  o.rct = "/opt/rct";
+  o.sweep_file = "/s.toml";
+  o.out_dir = "/out";
+  o.shards = 8;
+  o.jobs_per_task = 4;
+  o.account = "proj42";
+  o.qos = "long";
+  o.mem = "2G";
+  o.array_parallelism = 3;
+  o.signal_before_s = 90;
+  o.sbatch_lines = {"--exclusive", "--constraint=avx2"};
+  const auto scripts = slurm_scripts(o);
+  const std::string& array = scripts[0].second;
+  for (const char* line :
+       {"#SBATCH --array=1-8%3\n", "#SBATCH --cpus-per-task=4\n", "#SBATCH --account=proj42\n",
+        "#SBATCH --qos=long\n", "#SBATCH --mem=2G\n", "#SBATCH --signal=B:TERM@90\n",
+        "#SBATCH --exclusive\n", "#SBATCH --constraint=avx2\n"})
+    EXPECT_NE(array.find(line), std::string::npos) << line;
+  EXPECT_NE(array.find("exec '/opt/rct' sweep"), std::string::npos);  // SIGTERM reaches rct
+  const std::string& merge = scripts[1].second;
+  EXPECT_NE(merge.find("#SBATCH --account=proj42\n"), std::string::npos);
+  EXPECT_EQ(merge.find("--signal"), std::string::npos);
+  o.array_parallelism = 0;
+  o.signal_before_s = 0;
+  EXPECT_NE(slurm_scripts(o)[0].second.find("#SBATCH --array=1-8\n"), std::string::npos);
+  EXPECT_EQ(slurm_scripts(o)[0].second.find("--signal"), std::string::npos);
+  const auto refused = [&o](auto change, const std::string& message) {
+    SlurmOptions bad = o;
+    change(bad);
+    try {
+      slurm_scripts(bad);
+      ADD_FAILURE() << "accepted: " << message;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  };
+  refused([](SlurmOptions& b) { b.mem = "2GB"; }, "--mem '2GB'");
+  refused([](SlurmOptions& b) { b.mem = "G"; }, "--mem 'G'");
+  refused([](SlurmOptions& b) { b.account = "a b"; }, "--account 'a b'");
+  refused([](SlurmOptions& b) { b.sbatch_lines = {"exclusive"}; }, "--sbatch 'exclusive'");
+  refused([](SlurmOptions& b) { b.sbatch_lines = {"--x\n#SBATCH --y"}; }, "--sbatch");
+  refused([](SlurmOptions& b) { b.array_parallelism = -1; }, "--array-parallelism");
+  refused([](SlurmOptions& b) { b.signal_before_s = -5; }, "--signal-before");
+}
 
 }  // namespace
 }  // namespace rct

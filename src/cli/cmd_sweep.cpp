@@ -22,7 +22,9 @@ std::atomic<bool> g_stop{false};
 extern "C" void on_sigint(int) { g_stop = true; }
 
 struct SweepCommand {
-  std::string file, out, shard = "1/1", emit, partition, time_limit;
+  std::string file, out, shard = "1/1", emit, partition, time_limit, account, qos, mem;
+  std::vector<std::string> sbatch_lines;
+  int array_parallelism = 0, signal_before_s = 120;
   int jobs = int(std::max(1u, std::thread::hardware_concurrency()));
   int shards = 0;
   std::vector<std::string> sets;
@@ -65,6 +67,12 @@ void emit_slurm(const SweepCommand& o, const SweepPlan& plan) {
   s.jobs_per_task = o.jobs;
   s.partition = o.partition;
   s.time_limit = o.time_limit;
+  s.account = o.account;
+  s.qos = o.qos;
+  s.mem = o.mem;
+  s.array_parallelism = o.array_parallelism;
+  s.signal_before_s = o.signal_before_s;
+  s.sbatch_lines = o.sbatch_lines;
   const std::filesystem::path dir = std::filesystem::path(s.out_dir) / "slurm";
   for (const auto& [name, text] : slurm_scripts(s)) write_file_atomically(dir / name, text);
   std::cout << "wrote " << dir.string()
@@ -150,6 +158,18 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_option("--partition", o->partition, "with --emit slurm: partition");
   cmd->add_option("--time", o->time_limit,
                   "with --emit slurm: time limit per task (e.g. 01:00:00)");
+  cmd->add_option("--account", o->account, "with --emit slurm: account to charge");
+  cmd->add_option("--qos", o->qos, "with --emit slurm: quality of service");
+  cmd->add_option("--mem", o->mem, "with --emit slurm: memory per task (e.g. 2G)");
+  cmd->add_option("--array-parallelism", o->array_parallelism,
+                  "with --emit slurm: at most M tasks at once (--array=1-N%M; 0: no limit)");
+  cmd->add_option("--signal-before", o->signal_before_s,
+                  "with --emit slurm: seconds before the time limit at which Slurm sends "
+                  "SIGTERM, so a task stops between runs, resumable (0: none)")
+      ->capture_default_str();
+  cmd->add_option("--sbatch", o->sbatch_lines,
+                  "with --emit slurm: one more #SBATCH option, as written (repeatable), e.g. "
+                  "--sbatch=--exclusive");
   cmd->callback([o] { sweep(*o); });
 }
 

@@ -10,13 +10,51 @@ std::string shell_quote(const std::string& s) {
   return q + "'";
 }
 
+namespace {
+
+// One word Slurm reads from an #SBATCH line: no whitespace (it would end the value there).
+void check_word(const std::string& option, const std::string& value) {
+  if (value.find_first_of(" \t\r\n") != std::string::npos)
+    throw std::invalid_argument(option + " '" + value + "': no spaces or line breaks");
+}
+
+}  // namespace
+
 std::vector<std::pair<std::string, std::string>> slurm_scripts(const SlurmOptions& o) {
   if (o.shards < 1) throw std::invalid_argument("--shards must be at least 1");
   if (o.jobs_per_task < 1) throw std::invalid_argument("--jobs must be at least 1");
+  if (o.array_parallelism < 0)
+    throw std::invalid_argument("--array-parallelism must be at least 1 (0: no limit)");
+  if (o.signal_before_s < 0) throw std::invalid_argument("--signal-before must be >= 0 seconds");
+  check_word("--partition", o.partition);
+  check_word("--time", o.time_limit);
+  check_word("--account", o.account);
+  check_word("--qos", o.qos);
+  check_word("--mem", o.mem);
+  if (!o.mem.empty()) {
+    const std::size_t digits = o.mem.find_first_not_of("0123456789");
+    if (digits == 0 || (digits != std::string::npos &&
+                        (digits + 1 != o.mem.size() ||
+                         std::string("KMGT").find(o.mem[digits]) == std::string::npos)))
+      throw std::invalid_argument("--mem '" + o.mem +
+                                  "': expected a whole number with an optional K, M, G or T");
+  }
+  for (const std::string& line : o.sbatch_lines)
+    if (line.empty() || line[0] != '-' || line.find_first_of("\r\n") != std::string::npos)
+      throw std::invalid_argument("--sbatch '" + line +
+                                  "': expected one sbatch option on one line, e.g. --exclusive");
   const std::string logs = o.out_dir + "/slurm";
   std::string common;
   if (!o.partition.empty()) common += "#SBATCH --partition=" + o.partition + "\n";
   if (!o.time_limit.empty()) common += "#SBATCH --time=" + o.time_limit + "\n";
+  if (!o.account.empty()) common += "#SBATCH --account=" + o.account + "\n";
+  if (!o.qos.empty()) common += "#SBATCH --qos=" + o.qos + "\n";
+  if (!o.mem.empty()) common += "#SBATCH --mem=" + o.mem + "\n";
+  for (const std::string& line : o.sbatch_lines) common += "#SBATCH " + line + "\n";
+  // The batch shell execs rct, so B: (the batch step) reaches rct's SIGTERM handler.
+  const std::string signal =
+      o.signal_before_s > 0 ? "#SBATCH --signal=B:TERM@" + std::to_string(o.signal_before_s) + "\n"
+                            : std::string();
   std::string sets;
   for (const std::string& s : o.sets) sets += " --set " + shell_quote(s);
   if (o.quick) sets += " --quick";
@@ -27,12 +65,13 @@ std::vector<std::pair<std::string, std::string>> slurm_scripts(const SlurmOption
       "#SBATCH --job-name=rct-sweep\n"
       "#SBATCH --array=1-" +
       std::to_string(o.shards) +
+      (o.array_parallelism > 0 ? "%" + std::to_string(o.array_parallelism) : std::string()) +
       "\n"
       "#SBATCH --cpus-per-task=" +
       std::to_string(o.jobs_per_task) +
       "\n"
       "#SBATCH --output=" +
-      logs + "/shard-%a.log\n" + common +
+      logs + "/shard-%a.log\n" + common + signal +
       "set -eu\n"
       "exec " +
       shell_quote(o.rct) + " sweep " + shell_quote(o.sweep_file) + " --out " +
