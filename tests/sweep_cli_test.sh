@@ -58,23 +58,27 @@ check resume_after_sigkill_completes $?
 cmp -s "$tmp/ref.csv" "$tmp/killed.csv"
 check sigkill_resume_identical $?
 
-# SIGINT once the first row has landed: stops after the runs in flight with status 130, keeps whole
-# rows, then resumes.
-"$rct" sweep "$sweep" --out "$tmp/int" --jobs 1 >/dev/null 2>"$tmp/int.err" &
-pid=$!
-wait_for "$pid" has_rows "$tmp/int/shard-1-of-1.csv" 1
-kill -INT "$pid"
-wait "$pid"
-rc=$?
-check sigint_status_130 $([ "$rc" -eq 130 ]; echo $?)
-grep -q "interrupted: .* run the same command to resume" "$tmp/int.err"
-check sigint_message $?
-rows=$(shard_rows "$tmp/int/shard-1-of-1.csv")
-check sigint_kept_whole_rows $([ "$rows" -ge 1 ] && [ "$rows" -lt 32 ] && [ "$(tail -c 1 "$tmp/int/shard-1-of-1.csv" | od -An -c | tr -d ' ')" = '\n' ]; echo $?)
-"$rct" sweep "$sweep" --out "$tmp/int" --jobs 2 --quiet >/dev/null 2>&1
-"$rct" merge "$tmp/int" -o "$tmp/int.csv" >/dev/null
-cmp -s "$tmp/ref.csv" "$tmp/int.csv"
-check sigint_resume_identical $?
+# SIGINT, and SIGTERM (what a cluster sends before its SIGKILL: Slurm at --signal-before or on
+# preemption), once the first row has landed: stops after the runs in flight with status 130,
+# keeps whole rows, then resumes to the same bytes.
+for sig in INT TERM; do
+  d=$tmp/sig$sig
+  "$rct" sweep "$sweep" --out "$d" --jobs 1 >/dev/null 2>"$d.err" &
+  pid=$!
+  wait_for "$pid" has_rows "$d/shard-1-of-1.csv" 1
+  kill -"$sig" "$pid"
+  wait "$pid"
+  rc=$?
+  check "sig${sig}_status_130" $([ "$rc" -eq 130 ]; echo $?)
+  grep -q "interrupted: .* run the same command to resume" "$d.err"
+  check "sig${sig}_message" $?
+  rows=$(shard_rows "$d/shard-1-of-1.csv")
+  check "sig${sig}_kept_whole_rows" $([ "$rows" -ge 1 ] && [ "$rows" -lt 32 ] && [ "$(tail -c 1 "$d/shard-1-of-1.csv" | od -An -c | tr -d ' ')" = '\n' ]; echo $?)
+  "$rct" sweep "$sweep" --out "$d" --jobs 2 --quiet >/dev/null 2>&1
+  "$rct" merge "$d" -o "$d.csv" >/dev/null
+  cmp -s "$tmp/ref.csv" "$d.csv"
+  check "sig${sig}_resume_identical" $?
+done
 
 # Shards, one process each, merge to the same bytes.
 for k in 1 2 3 4 5; do "$rct" sweep "$sweep" --out "$tmp/sh" --shard "$k/5" --jobs 1 --quiet >/dev/null 2>&1; done
