@@ -121,11 +121,7 @@ py::dict result_dict(const RunConfig& cfg, const RunResult& r, const SeriesColle
   for (const ParameterRow<RunConfig>& row : parameter_rows())
     parameters[py::str(row.key)] = typed_parameter(row, cfg);
   std::vector<double> ep, ev;
-  for (std::size_t c = 0; c < r.cycle_position.size(); ++c) {
-    const bool empty = r.cycle_position[c].count() == 0;
-    ep.push_back(empty ? std::nan("") : r.cycle_position[c].reading(cfg.reading));
-    ev.push_back(empty ? std::nan("") : r.cycle_velocity[c].reading(cfg.reading));
-  }
+  cycle_measures(cfg, r, ep, ev);
   py::dict out;
   out["measures"] = measures;
   out["parameters"] = parameters;
@@ -301,14 +297,13 @@ py::dict tune(const Params& params, const std::optional<std::string>& config, co
   else
     p.bounds[gain->key] = {in.lo, in.hi};
   validate(p);
-  py::dict out;
   const auto [t, best, r] = interruptible([&](const std::atomic<bool>&) {
     const TuneResult t = tune_config(cfg, p);
     RunConfig best = cfg;
     apply_tuned(best, t, p);
     return std::tuple{t, best, run_closed_loop(best)};
   });
-  out = tune_summary(t, gain->key);
+  py::dict out = tune_summary(t, gain->key);
   out["result"] = result_dict(best, r, nullptr);
   return out;
 }
@@ -415,6 +410,7 @@ PYBIND11_MODULE(_rct, m) {
   m.def("run_many", &run_many);
   m.def("tune", &tune);
   m.def("tune_python", &tune_python);
+  m.def("current_column_name", &current_column_name);
   m.def("validate_joint_vector",
         [](const py::object& v, const std::string& what) { return joint_vector(v, what); });
 }

@@ -201,29 +201,21 @@ def _text(key: str, v: Any) -> str:
 
 def _pairs(scheme, signal, gains, eta, params, keys) -> List[Tuple[str, str]]:
     pairs: List[Tuple[str, str]] = []
-    if scheme is not None:
-        if scheme not in schemes():
-            raise KeyError("unknown scheme '%s'; valid: %s" % (scheme, ", ".join(schemes())))
-        pairs.append(("scheme", scheme))
-    if signal is not None:
-        if signal not in signals():
-            raise KeyError("unknown training signal '%s'; valid: %s"
-                           % (signal, ", ".join(signals())))
-        pairs.append(("signal", signal))
-    if gains is not None:
-        pairs.append(("gains.set", _text("gains", gains)))
-    if eta is not None:
-        pairs.append(("learning.eta", _text("eta", eta)))
-    for k, v in (params or {}).items():
-        if k == "scheme" and v not in schemes():
-            raise KeyError("unknown scheme '%s'; valid: %s" % (v, ", ".join(schemes())))
-        if k == "signal" and v not in signals():
-            raise KeyError("unknown training signal '%s'; valid: %s"
-                           % (v, ", ".join(signals())))
-        pairs.append((k, _text(k, v)))
+    for key, v in (("scheme", scheme), ("signal", signal), ("gains.set", gains),
+                   ("learning.eta", eta)):
+        if v is not None:
+            pairs.append((key, _text(key, v)))
+    pairs += [(k, _text(k, v)) for k, v in (params or {}).items()]
     for k, v in keys.items():  # sim__cycles=4 is "sim.cycles"
         key = k.replace("__", ".")
         pairs.append((key, _text(key, v)))
+    # A registry name the table would refuse as a bad value is a KeyError here, naming the valid.
+    for key, registry, kind in (("scheme", schemes, "scheme"),
+                                ("signal", signals, "training signal")):
+        names = registry()
+        for k, v in pairs:
+            if k == key and v not in names:
+                raise KeyError("unknown %s '%s'; valid: %s" % (kind, v, ", ".join(names)))
     return pairs
 
 
@@ -326,7 +318,7 @@ def _frame(path, triples: Mapping[str, int]):
         rows = list(csv.reader(f))
     if not rows:
         raise ValueError("%s: empty file" % path)
-    header = [_rct_column_name(h) for h in rows[0]]
+    header = [_rct.current_column_name(h) for h in rows[0]]
     columns: Dict[str, list] = {}
     for i, name in enumerate(header):
         cells = [r[i] if i < len(r) else "" for r in rows[1:]]
@@ -363,18 +355,6 @@ def _cell(text: str) -> Any:
     if math.isfinite(v) and v == int(v) and all(c not in text for c in ".eEni"):
         return int(v)
     return v
-
-
-def _rct_column_name(name: str) -> str:
-    # Columns as an older rct spelled them (eta_tuned, the time series' qd_1 and xd).
-    if name == "eta_tuned":
-        return "gain_tuned"
-    if name in ("xd", "yd", "zd"):
-        return name[0] + "_des"
-    for was, now in (("qd_", "q_des_"), ("qdotd_", "qdot_des_")):
-        if name.startswith(was) and name[len(was):].isdigit():
-            return now + name[len(was):]
-    return name
 
 
 def read_sweep(path) -> "pandas.DataFrame":  # noqa: F821

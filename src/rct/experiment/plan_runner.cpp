@@ -36,21 +36,6 @@ std::string config_identity(const TableConfig& c) {
 
 namespace {
 
-// E_p and E_v of every cycle of a run in its reading (NaN where a divergence left it empty).
-void cycle_measures(const RunConfig& cfg, const RunResult& r, std::vector<double>& ep,
-                    std::vector<double>& ev) {
-  ep.clear();
-  ev.clear();
-  for (std::size_t k = 0; k < r.cycle_position.size(); ++k) {
-    // A diverged run's last cycle with samples is cut short: not a cycle's measure either.
-    const bool cut =
-        r.diverged && (k + 1 == r.cycle_position.size() || r.cycle_position[k + 1].count() == 0);
-    const bool empty = cut || r.cycle_position[k].count() == 0;
-    ep.push_back(empty ? std::nan("") : r.cycle_position[k].reading(cfg.reading));
-    ev.push_back(empty ? std::nan("") : r.cycle_velocity[k].reading(cfg.reading));
-  }
-}
-
 // One configuration at seed offset `seed` (0: the row's own seeds, with its time series).
 ConfigOutcome run_one(const TableConfig& tc, bool timeseries, const ExperimentPlan& plan, int seed,
                       std::atomic<long>& evals) {

@@ -77,6 +77,20 @@ std::string summary_line(const RunConfig& cfg, const RunResult& r) {
   return s.str();
 }
 
+void cycle_measures(const RunConfig& cfg, const RunResult& r, std::vector<double>& ep,
+                    std::vector<double>& ev) {
+  ep.clear();
+  ev.clear();
+  for (std::size_t k = 0; k < r.cycle_position.size(); ++k) {
+    // A diverged run's last cycle with samples is cut short: not a cycle's measure either.
+    const bool cut =
+        r.diverged && (k + 1 == r.cycle_position.size() || r.cycle_position[k + 1].count() == 0);
+    const bool empty = cut || r.cycle_position[k].count() == 0;
+    ep.push_back(empty ? std::nan("") : r.cycle_position[k].reading(cfg.reading));
+    ev.push_back(empty ? std::nan("") : r.cycle_velocity[k].reading(cfg.reading));
+  }
+}
+
 std::string current_column_name(const std::string& name) {
   // The learning gain is not always eta; "qd" read as q-dot beside the code's qd for q-dot.
   if (name == "eta_tuned") return "gain_tuned";

@@ -15,6 +15,11 @@ std::vector<std::string> metrics_columns();
 std::vector<std::string> metrics_values(const RunConfig& cfg, const RunResult& r);
 std::string metrics_csv(const RunConfig& cfg, const RunResult& r);
 
+/// E_p and E_v of every cycle of a run in the configuration's reading (NaN for a cycle a
+/// divergence left empty or cut short).
+void cycle_measures(const RunConfig& cfg, const RunResult& r, std::vector<double>& ep,
+                    std::vector<double>& ev);
+
 /// A column's name in this version for `name` as an older rct wrote it (eta_tuned: gain_tuned;
 /// the time series' qd_1, qdotd_1, xd: q_des_1, qdot_des_1, x_des); any other name unchanged.
 std::string current_column_name(const std::string& name);
