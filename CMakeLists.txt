@@ -10,6 +10,13 @@ option(RCT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(RCT_BUILD_BENCHMARKS "Build the Google Benchmark suite (rct_bench)" ON)
 option(RCT_BUILD_PYTHON "Build the rct Python module (pybind11)" ON)
 option(RCT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(RCT_FUZZ "Build the fuzz targets with libFuzzer (clang; implies RCT_SANITIZE)" OFF)
+if(RCT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "RCT_FUZZ needs clang (the fuzz preset uses clang++-14 from Debian's clang-14)")
+  endif()
+  set(RCT_SANITIZE ON)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(SUNDIALS 6 REQUIRED)
@@ -33,6 +40,10 @@ if(RCT_SANITIZE)
   target_compile_options(rct_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
                                                 -fno-sanitize-recover=undefined)
   target_link_options(rct_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+if(RCT_FUZZ)
+  # Coverage feedback from all of the project's code; the targets link libFuzzer's main.
+  target_compile_options(rct_warnings INTERFACE -fsanitize=fuzzer-no-link)
 endif()
 
 # Record the commit in results (run.json) without making the build depend on git.

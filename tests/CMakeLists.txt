@@ -68,3 +68,6 @@ set_tests_properties(generated_dynamics PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME check_results COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_results_test.sh
                                     ${CMAKE_SOURCE_DIR})
 set_tests_properties(check_results PROPERTIES LABELS cli)
+
+# One fuzz target per input format; every build replays the corpus (label fuzz).
+add_subdirectory(fuzz)

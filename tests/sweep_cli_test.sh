@@ -101,6 +101,9 @@ check bad_sweep $([ $? -ne 0 ] && [ ! -e "$tmp/bad" ] && [ "$(wc -l <"$tmp/err")
 check bad_shard $([ $? -ne 0 ] && [ ! -e "$tmp/bad2" ] && grep -q -- "--shard '3/2'" "$tmp/err"; echo $?)
 "$rct" sweep "$sweep" --out "$tmp/ref" --no-resume >/dev/null 2>"$tmp/err"
 check no_resume_refuses $([ $? -ne 0 ] && grep -q "already holds a sweep" "$tmp/err"; echo $?)
+cp "$tmp/ref/manifest.txt" "$tmp/manifest.before"
+"$rct" sweep "$src/experiments/sweep-smoke.toml" --out "$tmp/ref" --quiet >/dev/null 2>"$tmp/err"
+check another_sweeps_dir_refused $([ $? -ne 0 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -q "manifest.txt: the manifest of another sweep" "$tmp/err" && cmp -s "$tmp/ref/manifest.txt" "$tmp/manifest.before"; echo $?)
 "$rct" merge "$tmp/none" -o "$tmp/none.csv" >/dev/null 2>"$tmp/err"
 check merge_not_a_sweep $([ $? -ne 0 ] && grep -q "no sweep manifest" "$tmp/err"; echo $?)
 

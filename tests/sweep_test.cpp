@@ -231,6 +231,39 @@ TEST(SweepStore, MergeReportsMissingIdsAndRefusesAForeignShard) {
   }
 }
 
+// A directory holding another sweep is refused before anything is written, naming its manifest
+// and what to do; a sweep that extends the one in the directory resumes and reuses its runs.
+TEST(SweepStore, AnotherSweepsDirectoryIsRefusedAndAnExtensionResumes) {
+  const SweepPlan p = parse(kTiny);
+  const auto d = fresh_dir("another");
+  run_sweep(p, d, {1, 1}, 1, nullptr, nullptr);
+  const std::string manifest = *read_text_file(d / "manifest.txt");
+  const std::string shard = *read_text_file(shard_path(d, 1, 1));
+  const SweepPlan other = parse(
+      "[base]\n\"sim.cycles\" = 1\n\"sim.measure_cycle\" = 1\n\"task.period_s\" = 0.5\n"
+      "scheme = \"uncompensated\"\n\"gains.set\" = \"low\"\n");
+  try {
+    run_sweep(other, d, {1, 1}, 1, nullptr, nullptr);
+    FAIL() << "a sweep ran into another sweep's directory";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("manifest.txt: the manifest of another sweep"), std::string::npos) << m;
+    EXPECT_NE(m.find("3 of its 3 runs are not in"), std::string::npos) << m;
+    EXPECT_NE(m.find("sweep into a new directory"), std::string::npos) << m;
+  }
+  EXPECT_EQ(*read_text_file(d / "manifest.txt"), manifest);
+  EXPECT_EQ(*read_text_file(shard_path(d, 1, 1)), shard);
+
+  // One more seed: the three runs done are reused, the two new ones run.
+  const SweepPlan more = parse(
+      "[base]\n\"sim.cycles\" = 1\n\"sim.measure_cycle\" = 1\n\"task.period_s\" = 0.5\n"
+      "[axes]\nscheme = [\"B\", \"uncompensated\"]\n\"network.seed\" = [1, 2, 3]\n");
+  const SweepSummary s = run_sweep(more, d, {1, 1}, 1, nullptr, nullptr);
+  EXPECT_EQ(s.skipped, 3);
+  EXPECT_EQ(s.ran, 1);
+  EXPECT_TRUE(merge_shards(d).missing.empty());
+}
+
 TEST(SweepStore, ATornLastLineIsDroppedAndRerun) {
   const SweepPlan p = parse(kTiny);
   const auto d = fresh_dir("torn");

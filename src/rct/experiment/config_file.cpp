@@ -120,14 +120,15 @@ TunerParams tuner_from_toml(const toml::node& t, const std::string& name, TunerP
       // [tuner.bounds] "pid.ki" = [lo, hi]: the log10 interval of a non-network scheme's gain.
       if (!node.is_table()) throw ConfigError(at + ": expected a table of key = [lo, hi]");
       for (const auto& [gk, gv] : *node.as_table()) {
-        const std::string here = line_of(name, gv) + ": tuner.bounds." + std::string(gk.str());
+        const std::string bound_key(gk.str());  // a name of its own: lambdas take no binding
+        const std::string here = line_of(name, gv) + ": tuner.bounds." + bound_key;
         const toml::array* a = gv.as_array();
         if (!a || a->size() != 2 || !(*a)[0].value<double>() || !(*a)[1].value<double>())
           throw ConfigError(here + ": expected [log10 lower, log10 upper]");
         const bool known = std::any_of(parameter_specs().begin(), parameter_specs().end(),
-                                       [&](const ParameterSpec& s) { return s.key == gk.str(); });
+                                       [&](const ParameterSpec& s) { return s.key == bound_key; });
         if (!known) throw ConfigError(here + ": not a parameter key (`rct params`)");
-        p.bounds[std::string(gk.str())] = {*(*a)[0].value<double>(), *(*a)[1].value<double>()};
+        p.bounds[bound_key] = {*(*a)[0].value<double>(), *(*a)[1].value<double>()};
       }
     } else if (!num) {
       throw ConfigError(at + ": expected a number");

@@ -286,8 +286,11 @@ std::string experiment_toml(const ExperimentPlan& plan, const std::vector<Assign
     s << "\n[[config]]\ntable = " << c.table << "\ngains = " << toml_value(c.gains)
       << "\nscheme = " << toml_value(c.scheme) << "\n";
     if (!c.signal.empty()) s << "signal = " << toml_value(c.signal) << "\n";
-    if (c.network)
-      s << "eta = " << (c.tuned ? "\"tuned\"" : toml_value(format_double(c.fixed_eta))) << "\n";
+    // A baseline's learning gain is tuned too (eta = "tuned"); only a network's is ever fixed.
+    if (c.tuned)
+      s << "eta = \"tuned\"\n";
+    else if (c.network)
+      s << "eta = " << toml_value(format_double(c.fixed_eta)) << "\n";
     if (c.timeseries) s << "timeseries = true\n";
     if (!c.fitted.empty()) {
       s << "fitted = [";

@@ -54,7 +54,8 @@ std::vector<std::vector<std::string>> parse_csv(const std::string& text,
 }
 
 std::string csv_cell(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  // A carriage return too: the reader drops one outside quotes (CRLF files).
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
   std::string q = "\"";
   for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
   return q + "\"";

@@ -10,7 +10,8 @@ namespace rct {
 /// Rows of cells. Throws std::runtime_error naming `origin` and the line on an unterminated quote.
 std::vector<std::vector<std::string>> parse_csv(const std::string& text, const std::string& origin);
 
-/// One cell as written: quoted (quotes doubled) when it holds a comma, quote or newline.
+/// One cell as written: quoted (quotes doubled) when it holds a comma, quote, newline or carriage
+/// return.
 std::string csv_cell(const std::string& s);
 
 }  // namespace rct

@@ -28,7 +28,7 @@ SweepSummary run_sweep(const SweepPlan& plan, const std::filesystem::path& dir, 
                        const std::function<void(const SweepProgress&)>& progress) {
   const std::vector<const SweepRun*> mine = runs_of_shard(plan, shard);
   std::filesystem::create_directories(dir);
-  if (std::filesystem::exists(dir / "manifest.txt")) (void)read_manifest(dir);  // a v1 one: refused
+  check_resumable(dir, plan);
   write_manifest(dir, plan);
   const auto done_rows = read_shard_rows(dir);
   std::vector<const SweepRun*> todo;

@@ -124,6 +124,22 @@ Manifest read_manifest(const std::filesystem::path& dir) {
   return m;
 }
 
+void check_resumable(const std::filesystem::path& dir, const SweepPlan& plan) {
+  if (!std::filesystem::exists(dir / "manifest.txt")) return;
+  const Manifest m = read_manifest(dir);
+  if (m.hash == plan.hash) return;
+  std::set<std::string> ids;
+  for (const SweepRun& r : plan.runs) ids.insert(r.id);
+  long foreign = 0;
+  for (const std::string& id : m.ids) foreign += !ids.count(id);
+  if (foreign > 0)
+    throw std::runtime_error((dir / "manifest.txt").string() + ": the manifest of another sweep (" +
+                             (m.source.empty() ? "unnamed" : m.source) + ", " +
+                             std::to_string(foreign) + " of its " + std::to_string(m.ids.size()) +
+                             " runs are not in " + plan.source +
+                             "); sweep into a new directory, or remove this one to start over");
+}
+
 namespace {
 
 struct ShardRow {
@@ -180,8 +196,9 @@ std::vector<ShardRow> complete_rows(const std::filesystem::path& file) {
     if (std::optional<std::string> up = upgraded_shard(text, file.string())) text = std::move(*up);
   if (text.compare(0, header.size(), header) != 0) {
     if (text.size() < header.size() && header.compare(0, text.size(), text) == 0) return {};
-    throw std::runtime_error(file.string() + ": its header is not this version's (" +
-                             "written by another rct?)");
+    throw std::runtime_error(
+        file.string() + ": its header is not this version's (written by another rct?); merge " +
+        "it with the rct that wrote it, or sweep into a new directory");
   }
   std::vector<ShardRow> rows;
   for (std::size_t pos = header.size(), end; (end = text.find('\n', pos)) != std::string::npos;
@@ -228,7 +245,9 @@ ShardWriter::ShardWriter(const std::filesystem::path& path) : path_(path) {
   keep = keep == std::string::npos ? 0 : keep + 1;
   if (keep < header.size()) keep = 0;
   if (keep > 0 && text.compare(0, header.size(), header) != 0)
-    throw std::runtime_error(path.string() + ": its header is not this version's");
+    throw std::runtime_error(path.string() +
+                             ": its header is not this version's (written by another rct?); merge "
+                             "it with the rct that wrote it, or sweep into a new directory");
   fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0644);
   if (fd_ < 0)
     throw std::runtime_error("cannot open " + path.string() + ": " + std::strerror(errno));

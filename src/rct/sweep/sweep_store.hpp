@@ -37,6 +37,11 @@ struct Manifest {
 /// Throws std::runtime_error when DIR has no readable manifest.
 Manifest read_manifest(const std::filesystem::path& dir);
 
+/// Refuses to resume into DIR when its manifest is another sweep's: one with runs this plan does
+/// not hold (a plan that extends or reorders it resumes; its finished runs are reused). Throws
+/// std::runtime_error naming the file and what to do; nothing when DIR has no manifest.
+void check_resumable(const std::filesystem::path& dir, const SweepPlan& plan);
+
 /// Complete rows of every shard file in DIR, by id (a torn last line is ignored). Throws when
 /// two files hold different rows for one id.
 std::map<std::string, std::string> read_shard_rows(const std::filesystem::path& dir);
