@@ -3,6 +3,8 @@
 # Idempotent and quiet: it only calls apt-get when a package is missing.
 #   scripts/install-deps.sh               build, test, figures
 #   scripts/install-deps.sh --with-slurm  also a single-node Slurm (tests/slurm_test.sh uses it)
+#   scripts/install-deps.sh --with-fuzz   also clang 14 and libFuzzer (the fuzz preset)
+# The two options may be given together.
 set -euo pipefail
 
 packages=(
@@ -22,11 +24,13 @@ packages=(
   python3-sympy        # tests/generated_dynamics_test.sh reruns the dynamics generator (the build does not)
   clang-format         # tests/format_test.sh: every C++ source is formatted (.clang-format)
 )
-case "${1:-}" in
-  "") ;;
-  --with-slurm) packages+=(slurmctld slurmd slurm-client munge) ;;
-  *) echo "install-deps: unknown option '$1' (--with-slurm)" >&2; exit 2 ;;
-esac
+for option in "$@"; do
+  case "$option" in
+    --with-slurm) packages+=(slurmctld slurmd slurm-client munge) ;;
+    --with-fuzz) packages+=(clang-14 libclang-rt-14-dev libfuzzer-14-dev) ;;
+    *) echo "install-deps: unknown option '$option' (--with-slurm, --with-fuzz)" >&2; exit 2 ;;
+  esac
+done
 
 missing=()
 for p in "${packages[@]}"; do

@@ -151,11 +151,16 @@ TEST(RunIdentity, NamesOnlyWhatDiffersFromTheDefaultsAndMatters) {
   c.eta = 0.02;
   EXPECT_EQ(run_identity(c), "scheme=B\nlearning.eta=0.02\n");
   EXPECT_EQ(run_identity(c, "learning.eta"), "scheme=B\n");
-  c.scheme = "pid";  // no network: its learning rate is not part of the run
-  EXPECT_EQ(run_identity(c), "scheme=pid\n");
+  // No network: its learning rate is not part of the run. K_I's default moved from 100 to 200,
+  // and identities differ from the earlier one (a pid run at 100 keeps its id).
+  c.scheme = "pid";
+  EXPECT_EQ(run_identity(c), "scheme=pid\npid.ki=200\n");
   c.model_error.perturb_seed = 7;  // draws nothing without a perturbation
-  EXPECT_EQ(run_identity(c), "scheme=pid\n");
+  EXPECT_EQ(run_identity(c), "scheme=pid\npid.ki=200\n");
   c.model_error.perturb = 0.1;
+  EXPECT_EQ(run_identity(c),
+            "scheme=pid\nmodel_error.perturb=0.1\nmodel_error.perturb_seed=7\npid.ki=200\n");
+  set_parameter(c, "pid.ki", "100");
   EXPECT_EQ(run_identity(c), "scheme=pid\nmodel_error.perturb=0.1\nmodel_error.perturb_seed=7\n");
 }
 

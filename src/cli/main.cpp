@@ -5,6 +5,7 @@
 
 #include "cli/commands.hpp"
 #include "rct/build_info.hpp"
+#include "rct/io/one_line.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -34,7 +35,7 @@ int main(int argc, char** argv) {
     std::cerr << "rct: " << e.what() << "\n";
     return e.code;
   } catch (const std::exception& e) {
-    std::cerr << "rct: error: " << e.what() << "\n";
+    std::cerr << "rct: error: " << rct::one_line(e.what()) << "\n";
     return 1;
   }
   return 0;

@@ -10,7 +10,8 @@ namespace rct {
 
 /// "key=value" lines, in table order, for every key that can change cfg's run (its row's scope
 /// holds cfg.scheme and its condition holds: parameter_matters) and whose value differs from its
-/// default; `tuned_key`, the gain a tuner sets, left out. Equal identities give bit-identical
+/// default (for a key whose default changed, its earlier default: ids stay those of the same
+/// runs); `tuned_key`, the gain a tuner sets, left out. Equal identities give bit-identical
 /// runs (tests/contract_test.cpp checks that a key left out changes nothing), and a key added
 /// later at a default that changes nothing leaves every identity as it was.
 std::string run_identity(const RunConfig& cfg, const std::string& tuned_key = "");

@@ -2,6 +2,7 @@
 
 #include "rct/io/atomic_file.hpp"
 #include "rct/io/csv_text.hpp"
+#include "rct/io/number_text.hpp"
 #include "rct/params/parameter_row.hpp"
 
 namespace rct {
@@ -34,16 +35,31 @@ std::map<std::string, PaperValues> read_paper_values(const std::filesystem::path
     if (c.size() != expected.size()) throw ConfigError(at + ": expected 11 cells");
     PaperValues p;
     int table = 0;
+    // Strictly: whole cells, finite; the measures positive (a calibration takes their logs), eta
+    // and alpha not negative.
+    const auto number = [&](std::size_t i, bool positive) {
+      double v = 0;
+      try {
+        v = parse_finite(c[i]);
+      } catch (const std::invalid_argument&) {
+        throw ConfigError(at + ": " + expected[i] + ": malformed number");
+      }
+      if (positive ? !(v > 0) : v < 0)
+        throw ConfigError(at + ": " + expected[i] + ": must be " +
+                          (positive ? "positive" : "non-negative"));
+      return v;
+    };
     try {
-      table = std::stoi(c[0]);
-      if (!c[6].empty()) p.eta = std::stod(c[6]);
-      if (!c[7].empty()) p.alpha = std::stod(c[7]);
-      p.ep = std::stod(c[8]);
-      p.ev = std::stod(c[9]);
-      p.ec = std::stod(c[10]);
-    } catch (const std::exception&) {
-      throw ConfigError(at + ": malformed number");
+      table = whole_number_as<int>(c[0]);
+    } catch (const std::invalid_argument&) {
+      throw ConfigError(at + ": table: expected a whole number");
     }
+    if (table < 1) throw ConfigError(at + ": table: expected a table number >= 1");
+    if (!c[6].empty()) p.eta = number(6, false);
+    if (!c[7].empty()) p.alpha = number(7, false);
+    p.ep = number(8, true);
+    p.ev = number(9, true);
+    p.ec = number(10, true);
     m[paper_key(table, c[1], c[4], c[5])] = p;
   }
   return m;

@@ -15,13 +15,15 @@
 #include <utility>
 #include <vector>
 
+#include "rct/io/one_line.hpp"
 #include "rct/params/parameter_text.hpp"
 
 namespace rct {
 
-/// A bad key or value; what() names the key.
+/// A bad key or value; what() names the key, on one line (one_line: a newline inside a quoted
+/// value, or in a TOML parser's quote of the input, is written as an escape).
 struct ConfigError : std::invalid_argument {
-  using std::invalid_argument::invalid_argument;
+  explicit ConfigError(const std::string& what) : std::invalid_argument(one_line(what)) {}
 };
 
 /// The interval a number (or every component of a vector) must lie in, and the words that refuse

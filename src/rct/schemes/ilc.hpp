@@ -11,7 +11,9 @@ IlcType parse_ilc_type(const std::string& s);
 
 /// Its settings: the `ilc.*` keys.
 struct IlcParams {
-  double gain = 0.1;  ///< learning gain gamma
+  /// Learning gain gamma. 1: the tuned 0.99 at the high gains (0.75 at the low ones), as rct tune
+  /// with the stability guard finds it at the other defaults.
+  double gain = 1.0;
   /// p: gamma K_P e;  pd: gamma (K_P e + K_D edot);  model: gamma (edd + K_D edot + K_P e), the
   /// nominal closed loop inverted (plant-inversion ILC; the signal v RCT learns from).
   IlcType type = IlcType::kPD;

@@ -5,8 +5,10 @@ namespace rct {
 
 /// Its settings: the `lewis.*` keys.
 struct LewisParams {
-  int hidden = 10;       ///< hidden sigmoid neurons
-  double gain = 10.0;    ///< F = gain I, the second layer's update gain
+  int hidden = 10;  ///< hidden sigmoid neurons
+  /// F = gain I, the second layer's update gain. 1500: between the tuned 2460 (high gains) and
+  /// 1303 (low), as rct tune with the stability guard finds them at the other defaults.
+  double gain = 1500.0;
   double g_ratio = 1.0;  ///< G = g_ratio F (1: their F = G)
   double kappa = 0.01;   ///< e-modification
   /// The robustifying term v = -K_Z (|Z_hat|_F + Z_B) r of their Theorem 3.1 (K_Z = 0 leaves it

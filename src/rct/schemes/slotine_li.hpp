@@ -17,7 +17,10 @@ GammaScaling parse_gamma_scaling(const std::string& s);
 
 /// Its gains: the `adaptive.*` keys.
 struct AdaptiveParams {
-  double gamma = 1e-3;  ///< adaptation gain
+  /// Adaptation gain. 1e4: below the tuned 1.3e4 (high gains) and 1.7e4 (low), whose stability
+  /// edges are 1.9e4 and 2.2e4 (`rct tune --scheme slotine_li --guard-cycles 30 --guard-margin
+  /// 0.1 --guard-ev-factor 1` at the other defaults).
+  double gamma = 1e4;
   /// identity: Gamma = gamma I over the 42 parameters of the arm, whose units span kg to N m;
   /// regressor: Gamma_ii = gamma g / c_i, c_i the mean square of regressor column i along the
   /// reference cycle and g their geometric mean (so gamma keeps its interval); unexcited columns

@@ -188,6 +188,23 @@ std::optional<std::string> upgraded_shard(const std::string& text, const std::st
   return out;
 }
 
+// 16 lowercase hex digits (run_id).
+bool is_run_id(const std::string& s) {
+  return s.size() == 16 && std::all_of(s.begin(), s.end(), [](char c) {
+           return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f');
+         });
+}
+
+// One CSV row of exactly `columns` cells.
+bool one_row_of(const std::string& line, std::size_t columns) {
+  try {
+    const std::vector<std::vector<std::string>> r = parse_csv(line, "row");
+    return r.size() == 1 && r[0].size() == columns;
+  } catch (const std::runtime_error&) {
+    return false;
+  }
+}
+
 // The complete rows of one shard file (a torn last line, or a torn header, is not a row).
 std::vector<ShardRow> complete_rows(const std::filesystem::path& file) {
   const std::string header = sweep_csv_header();
@@ -200,11 +217,20 @@ std::vector<ShardRow> complete_rows(const std::filesystem::path& file) {
         file.string() + ": its header is not this version's (written by another rct?); merge " +
         "it with the rct that wrote it, or sweep into a new directory");
   }
+  // Every complete line must be a row as rct writes it: a run id and one cell per column. A
+  // garbled one (a disk error, an edit) is named rather than merged or taken for another sweep's.
+  const std::size_t columns = std::size_t(std::count(header.begin(), header.end(), ',')) + 1;
   std::vector<ShardRow> rows;
+  long line_number = 1;
   for (std::size_t pos = header.size(), end; (end = text.find('\n', pos)) != std::string::npos;
        pos = end + 1) {
+    ++line_number;
     std::string line = text.substr(pos, end + 1 - pos);
     std::string id = line.substr(0, line.find(','));
+    if (!is_run_id(id) || !one_row_of(line, columns))
+      throw std::runtime_error(file.string() + ":" + std::to_string(line_number) +
+                               ": not a row as rct writes them (garbled?); delete that line and "
+                               "rerun to redo its run");
     rows.push_back({std::move(id), std::move(line)});
   }
   return rows;

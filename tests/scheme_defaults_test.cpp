@@ -1,0 +1,91 @@
+// Every registered scheme at its defaults, on the default task (the paper's circle, two cycles,
+// measured over the second), against the uncompensated controller at both of the paper's gain
+// sets: a newcomer's first `rct run --scheme S --gains G` must show the scheme working. The
+// baselines' default gains are their tuned values (docs/baselines.md, "Defaults").
+#include <gtest/gtest.h>
+
+#include <set>
+#include <string>
+#include <utility>
+
+#include "rct/config/assembly.hpp"
+#include "rct/config/parameters.hpp"
+#include "rct/config/run_identity.hpp"
+#include "rct/schemes/scheme.hpp"
+
+namespace rct {
+namespace {
+
+double ep_at_defaults(const std::string& scheme, const std::string& gains, int cycles = 2) {
+  RunConfig cfg;
+  set_parameter(cfg, "scheme", scheme);
+  set_parameter(cfg, "gains.set", gains);
+  cfg.cycles = cycles;
+  cfg.measure_cycle = cycles;
+  const RunResult r = run_closed_loop(cfg);
+  EXPECT_FALSE(r.diverged) << scheme << " at " << gains << ": " << r.message;
+  return r.metrics.position.reading(cfg.reading);
+}
+
+// Where no gain gives ten times: pid at both gain sets (K_I must stay below K_D K_P = 250 at the
+// low gains, where its best, tuned, is 3.8x; the high gains want K_I near 8158: no one K_I serves
+// both), ILC at the low gains over two cycles (it has learnt from one cycle; tuned, 1.5x).
+const std::set<std::pair<std::string, std::string>> kBelowTenfold = {
+    {"pid", "high"}, {"pid", "low"}, {"ilc", "low"}};
+
+TEST(SchemeDefaults, EverySchemeBeatsUncompensatedTenfoldAtBothGainSets) {
+  int checked = 0;
+  for (const auto* e : schemes().entries()) {
+    if (e->name.rfind("test-", 0) == 0 || e->name == "uncompensated") continue;
+    for (const std::string gains : {"high", "low"}) {
+      const double ratio = ep_at_defaults("uncompensated", gains) / ep_at_defaults(e->name, gains);
+      if (kBelowTenfold.count({e->name, gains})) {
+        EXPECT_GT(ratio, 1.0) << e->name << " at " << gains << " gains: worse than uncompensated";
+      } else {
+        EXPECT_GE(ratio, 10.0) << e->name << " at " << gains << " gains: E_p only " << ratio
+                               << "x below uncompensated's";
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GE(checked, 2 * 8 - int(kBelowTenfold.size()));
+}
+
+// The exceptions hold for the reasons given, and the defaults are where tuning puts them.
+TEST(SchemeDefaults, TheExceptionsAreTheSchemesLimitsNotTheDefaults) {
+  // pid's K_I is stable at both gain sets (K_I < K_D K_P) and at the low gains within 1% of its
+  // tuned E_p (165.40 at K_I = 204.7: results/baselines/table2.csv, the same keys).
+  RunConfig cfg;
+  set_parameter(cfg, "scheme", "pid");
+  for (const std::string gains : {"high", "low"}) {
+    set_parameter(cfg, "gains.set", gains);
+    const double ki = std::stod(get_parameter(cfg, "pid.ki"));
+    EXPECT_LT(ki, cfg.gains.kd[0] * cfg.gains.kp[0]) << gains;
+  }
+  EXPECT_LT(ep_at_defaults("pid", "low"), 1.01 * 165.40108050981348);
+  // ILC learns across cycles: by the tenth, ten times below uncompensated at the low gains too.
+  EXPECT_GE(ep_at_defaults("uncompensated", "low", 10) / ep_at_defaults("ilc", "low", 10), 10.0);
+}
+
+// The defaults moved, the ids did not: a run at an earlier default keeps the id it had (its key is
+// not in its identity), a run at the new default carries the key.
+TEST(SchemeDefaults, RunsAtTheEarlierDefaultsKeepTheirIds) {
+  const std::pair<const char*, std::pair<const char*, const char*>> moved[] = {
+      {"pid", {"pid.ki", "100"}},
+      {"slotine_li", {"adaptive.gamma", "0.001"}},
+      {"lewis_nn", {"lewis.gain", "10"}},
+      {"ilc", {"ilc.gain", "0.1"}}};
+  for (const auto& [scheme, kv] : moved) {
+    RunConfig cfg;
+    set_parameter(cfg, "scheme", scheme);
+    const std::string at_new = run_identity(cfg);
+    EXPECT_NE(at_new.find(std::string(kv.first) + "=" + get_parameter(cfg, kv.first) + "\n"),
+              std::string::npos)
+        << at_new;
+    set_parameter(cfg, kv.first, kv.second);
+    EXPECT_EQ(run_identity(cfg).find(kv.first), std::string::npos) << run_identity(cfg);
+  }
+}
+
+}  // namespace
+}  // namespace rct
