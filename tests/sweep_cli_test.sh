@@ -104,6 +104,8 @@ check no_resume_refuses $([ $? -ne 0 ] && grep -q "already holds a sweep" "$tmp/
 cp "$tmp/ref/manifest.txt" "$tmp/manifest.before"
 "$rct" sweep "$src/experiments/sweep-smoke.toml" --out "$tmp/ref" --quiet >/dev/null 2>"$tmp/err"
 check another_sweeps_dir_refused $([ $? -ne 0 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -q "manifest.txt: the manifest of another sweep" "$tmp/err" && cmp -s "$tmp/ref/manifest.txt" "$tmp/manifest.before"; echo $?)
+"$rct" sweep "$sweep" --dry-run --shard 2/3 --jobs 2 >"$tmp/dry" 2>"$tmp/err"
+check dry_run_times $([ $? -eq 0 ] && [ "$(grep -c '^shard [123]/3: [0-9]* runs, about [0-9.]* \(s\|min\|h\) at --jobs 2 (' "$tmp/dry")" -eq 3 ] && grep -q "^cost per sample: " "$tmp/dry"; echo $?)
 "$rct" merge "$tmp/none" -o "$tmp/none.csv" >/dev/null 2>"$tmp/err"
 check merge_not_a_sweep $([ $? -ne 0 ] && grep -q "no sweep manifest" "$tmp/err"; echo $?)
 

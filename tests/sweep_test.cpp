@@ -11,6 +11,7 @@
 #include "rct/config/parameters.hpp"
 #include "rct/io/atomic_file.hpp"
 #include "rct/io/csv_text.hpp"
+#include "rct/sweep/shard_estimate.hpp"
 #include "rct/sweep/slurm_script.hpp"
 #include "rct/sweep/sweep_plan.hpp"
 #include "rct/sweep/sweep_runner.hpp"
@@ -463,6 +464,49 @@ TEST(SlurmScripts, CarryTheSiteOptionsAndRefuseWhatSlurmWouldMisread) {
   refused([](SlurmOptions& b) { b.sbatch_lines = {"--x\n#SBATCH --y"}; }, "--sbatch");
   refused([](SlurmOptions& b) { b.array_parallelism = -1; }, "--array-parallelism");
   refused([](SlurmOptions& b) { b.signal_before_s = -5; }, "--signal-before");
+}
+
+}  // namespace
+}  // namespace rct
+
+namespace rct {
+namespace {
+
+// --dry-run's estimate: each run's expected samples times its kind's cost per sample, asked once
+// per kind; the runs longest first onto `jobs` workers.
+TEST(SweepEstimate, SumsEachShardsRunsAndSchedulesThemLongestFirst) {
+  const SweepPlan p = parse(
+      "[base]\n\"sim.cycles\" = 1\n\"sim.measure_cycle\" = 1\n[axes]\nscheme = [\"B\", "
+      "\"uncompensated\"]\n\"network.seed\" = [1, 2, 3]\n\"sim.sample_time_s\" = [1e-3, 2e-3]\n");
+  ASSERT_EQ(p.runs.size(), 8u);  // B: 3 seeds x 2 T; uncompensated: 2 T
+  int asked = 0;
+  const auto cost = [&](const RunConfig& c) {
+    ++asked;
+    return c.scheme == "B" ? 2e-6 : 1e-6;
+  };
+  const SweepEstimate one = estimate_sweep(p, 1, 1, cost);
+  EXPECT_EQ(asked, 4);  // B and uncompensated, at two sample times
+  ASSERT_EQ(one.shards.size(), 1u);
+  // Samples: 4000 per cycle at T = 1 ms, 2000 at 2 ms.
+  const double b = 3 * (4000 + 2000) * 2e-6, u = (4000 + 2000) * 1e-6;
+  EXPECT_NEAR(one.shards[0].core_s, b + u, 1e-12);
+  EXPECT_DOUBLE_EQ(one.shards[0].wall_s, one.shards[0].core_s);  // one worker
+  // Eight workers: the longest run alone (a B run at 1 ms, 8 ms of cost).
+  EXPECT_NEAR(estimate_sweep(p, 1, 8, cost).shards[0].wall_s, 4000 * 2e-6, 1e-12);
+  // Two workers, longest first: 8, 8, 8 (B at 1 ms), 4, 4, 4 (B at 2 ms), 4 (u at 1 ms), 2 (u at
+  // 2 ms) onto the less loaded: 8+8+4+2 = 22 and 8+4+4+4 = 20.
+  EXPECT_NEAR(estimate_sweep(p, 1, 2, cost).shards[0].wall_s, 22e-3, 1e-12);
+  // Shards split the runs as run_sweep does.
+  const SweepEstimate three = estimate_sweep(p, 3, 1, cost);
+  long runs = 0;
+  double core = 0;
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(three.shards[std::size_t(k)].runs, long(runs_of_shard(p, {k + 1, 3}).size()));
+    runs += three.shards[std::size_t(k)].runs;
+    core += three.shards[std::size_t(k)].core_s;
+  }
+  EXPECT_EQ(runs, 8);
+  EXPECT_NEAR(core, b + u, 1e-12);
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include "cli/commands.hpp"
 #include "cli/progress_line.hpp"
 #include "rct/io/atomic_file.hpp"
+#include "rct/sweep/shard_estimate.hpp"
 #include "rct/sweep/slurm_script.hpp"
 #include "rct/sweep/sweep_runner.hpp"
 #include "rct/sweep/sweep_store.hpp"
@@ -42,6 +43,18 @@ ShardSpec parse_shard(const std::string& s) {
   } catch (const std::exception&) {
   }
   throw std::invalid_argument("--shard '" + s + "': expected K/N with 1 <= K <= N, e.g. 2/8");
+}
+
+// "40 s", "2.5 min", "3.1 h": the estimate's precision, no more.
+std::string duration_text(double s) {
+  char buf[32];
+  if (s < 90)
+    std::snprintf(buf, sizeof buf, "%.0f s", s);
+  else if (s < 5400)
+    std::snprintf(buf, sizeof buf, "%.1f min", s / 60);
+  else
+    std::snprintf(buf, sizeof buf, "%.1f h", s / 3600);
+  return buf;
 }
 
 std::string absolute(const std::string& p) {
@@ -98,9 +111,17 @@ void sweep(const SweepCommand& o) {
     for (const SweepRun& r : plan.runs) tuned += r.tuned;
     std::cout << plan.runs.size() << " runs (" << tuned << " with eta tuned), sweep " << plan.hash
               << "\n";
-    for (int k = 1; k <= shard.n; ++k)
-      std::cout << "shard " << k << "/" << shard.n << ": "
-                << runs_of_shard(plan, {k, shard.n}).size() << " runs\n";
+    const SweepEstimate e = estimate_sweep(plan, shard.n, o.jobs, measured_seconds_per_sample);
+    double lo = 1e300, hi = 0;
+    for (const auto& [kind, s] : e.seconds_per_sample) lo = std::min(lo, s), hi = std::max(hi, s);
+    std::printf(
+        "cost per sample: %.1f to %.1f us, measured here on one cycle of each of %zu kinds of "
+        "run (scheme, integrator, network size, T)\n",
+        lo * 1e6, hi * 1e6, e.seconds_per_sample.size());
+    for (const ShardEstimate& s : e.shards)
+      std::cout << "shard " << s.k << "/" << shard.n << ": " << s.runs << " runs, about "
+                << duration_text(s.wall_s) << " at --jobs " << o.jobs << " ("
+                << duration_text(s.core_s) << " on one core)\n";
     return;
   }
   if (!o.resume && std::filesystem::exists(std::filesystem::path(o.out) / "manifest.txt"))
@@ -151,7 +172,9 @@ void add_sweep_command(CLI::App& app) {
       "--resume,!--no-resume", o->resume,
       "skip runs already in DIR (default); --no-resume refuses an existing sweep directory");
   cmd->add_flag("--quick", o->quick, "the file's [quick] variant (a short version of the study)");
-  cmd->add_flag("--dry-run", o->dry_run, "print the number of runs per shard and stop");
+  cmd->add_flag("--dry-run", o->dry_run,
+                "print each shard's runs and expected time at --jobs (from one measured cycle of "
+                "each kind of run) and stop");
   cmd->add_flag("--quiet", o->quiet, "no progress line");
   cmd->add_option("--emit", o->emit, "write job scripts instead of running: slurm");
   cmd->add_option("--shards", o->shards, "with --emit slurm: array tasks (default: min(runs, 16))");
