@@ -55,5 +55,51 @@ check test ! -e "$tmp/badout"
 "$rct" calibrate "$tmp/none.toml" --out "$tmp/badout" >"$tmp/out" 2>"$tmp/err"
 check grep -q 'cannot read calibration file' "$tmp/err"
 
+# Preemption: SIGTERM (what Slurm's --signal and scancel send) and SIGKILL in the middle of the
+# plant stage, then the same command: the same files as the uninterrupted run above (the wall
+# time aside), from the runs kept in DIR/.runs-journal.csv and the rest run.
+f="$src/experiments/calibrate-plant.toml"
+journal_lines() { cat "$1/.runs-journal.csv" 2>/dev/null | wc -l; }
+same_outputs() { # same_outputs DIR: DIR's files are those of $tmp/plant
+  local file
+  for file in fit.csv combinations.csv profile.csv identifiability.csv cells.csv best.toml; do
+    cmp -s "$tmp/plant/$file" "$1/$file" || { echo "differs: $1/$file"; return 1; }
+  done
+  cmp -s <(sed 's/simulations, [0-9.]* s$/simulations/' "$tmp/plant/residuals.md") \
+    <(sed 's/simulations, [0-9.]* s$/simulations/' "$1/residuals.md")
+}
+for sig in TERM KILL; do
+  d="$tmp/plant-$sig"
+  "$rct" calibrate "$f" --quick --out "$d" --jobs 2 --quiet --no-plots >/dev/null 2>"$tmp/err" &
+  pid=$!
+  for _ in $(seq 600); do (($(journal_lines "$d") >= 40)) && break; sleep 0.05; done
+  kill -"$sig" "$pid"
+  wait "$pid"
+  rc=$?
+  check test ! -e "$d/fit.csv"  # stopped before its end: nothing but the journal written
+  if [ "$sig" = TERM ]; then
+    check test "$rc" -eq 130
+    check grep -q "^rct: interrupted: [0-9]* runs kept in $d/.runs-journal.csv; run the same command to resume$" "$tmp/err"
+  fi
+  kept=$(journal_lines "$d")
+  "$rct" calibrate "$f" --quick --out "$d" --jobs 2 --no-plots >/dev/null 2>"$tmp/err"
+  check test $? -eq 0
+  check grep -q "^calibrate: resuming with $((kept - 2)) runs kept in " "$tmp/err"
+  check same_outputs "$d"
+done
+# A journal of another build, and a garbled line: refused, naming the file and what to do.
+d="$tmp/plant-TERM"
+cp "$d/.runs-journal.csv" "$tmp/journal"
+sed -i '1s/commit .*/commit 0123456789ab/' "$d/.runs-journal.csv"
+"$rct" calibrate "$f" --quick --out "$d" --quiet --no-plots >/dev/null 2>"$tmp/err"
+check test $? -ne 0
+check test "$(wc -l <"$tmp/err")" -eq 1
+check grep -q "runs-journal.csv: the runs of another build of rct (rct-calibration-journal 1 rct .* commit 0123456789ab), which may compute them differently; delete it to rerun them" "$tmp/err"
+cp "$tmp/journal" "$d/.runs-journal.csv"
+sed -i '5s/,/;/' "$d/.runs-journal.csv"
+"$rct" calibrate "$f" --quick --out "$d" --quiet --no-plots >/dev/null 2>"$tmp/err"
+check test $? -ne 0
+check grep -q "runs-journal.csv:5: not a line as rct writes them (garbled?); delete that line to rerun its run" "$tmp/err"
+
 echo "calibrate_quick: $pass passed, $fail failed"
 ((fail == 0))

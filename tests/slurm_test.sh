@@ -102,4 +102,28 @@ for k in 1 2 3; do [ -e "$tmp/out/shard-$k-of-3.csv" ] || fail "shard $k of 3 di
 "$rct" sweep "$sweep" --out "$tmp/local" --jobs 2 --quiet >/dev/null || fail "local sweep"
 "$rct" merge "$tmp/local" -o "$tmp/local.csv" >/dev/null || fail "local merge"
 cmp -s "$tmp/out/merged.csv" "$tmp/local.csv" || fail "the Slurm result differs from the local one"
+# Preemption as a site does it: `scancel --batch --signal=TERM` reaches rct through the batch
+# shell's exec; the task stops after its run in flight with whole rows and "interrupted", and
+# submitting the same scripts again resumes to the merge of an uninterrupted sweep.
+pre=$src/tests/data/sweep-kill.toml
+"$rct" sweep "$pre" --out "$tmp/pre" --emit slurm --shards 1 --jobs 1 --time 00:20:00 >/dev/null ||
+  fail "emit (preemption)"
+job=$(sbatch --parsable "$tmp/pre/slurm/sweep.sbatch") || fail "submit (preemption)"
+job=${job%%;*}
+rows() { [ -e "$1" ] && echo $(($(grep -c '' "$1") - 1)) || echo 0; }
+for _ in $(seq 600); do (($(rows "$tmp/pre/shard-1-of-1.csv") >= 3)) && break; sleep 0.2; done
+scancel --batch --signal=TERM "$job" || fail "scancel --signal=TERM"
+for _ in $(seq 300); do squeue -h -j "$job" 2>/dev/null | grep -q . || break; sleep 0.2; done
+grep -q "interrupted: " "$tmp/pre/slurm/shard-1.log" || fail "the task was not interrupted by SIGTERM"
+done_rows=$(rows "$tmp/pre/shard-1-of-1.csv")
+((done_rows < 32)) || fail "the sweep ended before the signal ($done_rows rows)"
+[ "$(tail -c 1 "$tmp/pre/shard-1-of-1.csv" | od -An -c | tr -d ' ')" = '\n' ] ||
+  fail "the shard's last row is torn"
+sh "$tmp/pre/slurm/submit.sh" >/dev/null || fail "resubmit (preemption)"
+for _ in $(seq 600); do [ -e "$tmp/pre/merged.csv" ] && break; sleep 0.5; done
+[ -e "$tmp/pre/merged.csv" ] || fail "no merged.csv after the resubmission"
+"$rct" sweep "$pre" --out "$tmp/pre-local" --jobs 2 --quiet >/dev/null || fail "local sweep (preemption)"
+"$rct" merge "$tmp/pre-local" -o "$tmp/pre-local.csv" >/dev/null || fail "local merge (preemption)"
+cmp -s "$tmp/pre/merged.csv" "$tmp/pre-local.csv" || fail "the resumed Slurm sweep differs from the local one"
+echo "slurm test: preempted with scancel --signal=TERM after $done_rows of 32 runs; resubmitted, its merge equals the local sweep"
 echo "slurm test: 3 array tasks and the merge job ran; merged CSV ($(($(wc -l <"$tmp/local.csv") - 1)) runs) equals the local sweep"

@@ -1,5 +1,7 @@
 // `rct calibrate`: fit the paper's open choices to its tables (or to synthetic targets).
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -23,14 +25,26 @@ struct CalibrateCommand {
   PlotOptions plots{"calibration_figures.py"};
 };
 
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop = true; }
+
 void calibrate_command(const CalibrateCommand& o) {
   if (o.jobs < 1) throw std::invalid_argument("--jobs must be at least 1");
   const CalibrationSpec spec = load_calibration(o.file, o.quick);
   o.plots.check();  // found out before the runs, not after them
+  // Every finished run is kept in the output directory: a rerun after SIGINT, SIGTERM (a
+  // cluster's preemption) or SIGKILL finds them and resumes where this one stopped.
+  RunJournal journal(journal_path(o.out));
+  if (journal.size() > 0 && !o.quiet)
+    std::cerr << "calibrate: resuming with " << journal.size() << " runs kept in "
+              << journal.path().string() << "\n";
+  g_stop = false;
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
   const auto start = std::chrono::steady_clock::now();
   double last_shown = -1.0;
   ProgressLine line;
-  const CalibrationResult result = calibrate(spec, o.jobs, [&](const CalibrationProgress& p) {
+  const auto show = [&](const CalibrationProgress& p) {
     if (o.quiet || p.elapsed_s - last_shown < 0.5) return;  // a few lines a second at most
     last_shown = p.elapsed_s;
     const double left = p.evaluations ? p.elapsed_s / double(p.evaluations) *
@@ -40,7 +54,15 @@ void calibrate_command(const CalibrateCommand& o) {
                             "elapsed, %.0f s left",
                             p.evaluations, p.budget, p.best_objective, p.elapsed_s, left),
               p.elapsed_s);
-  });
+  };
+  CalibrationResult result;
+  try {
+    result = calibrate(spec, o.jobs, show, {&journal, &g_stop});
+  } catch (const RunCancelled&) {
+    line.finish();
+    throw ExitStatus(130, "interrupted: " + std::to_string(journal.size()) + " runs kept in " +
+                              journal.path().string() + "; run the same command to resume");
+  }
   line.finish();
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

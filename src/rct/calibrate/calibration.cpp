@@ -122,10 +122,11 @@ Identifiability identifiability_at_best(const SearchContext& ctx, CalibrationRes
 }  // namespace
 
 CalibrationResult calibrate(const CalibrationSpec& spec, int jobs,
-                            const std::function<void(const CalibrationProgress&)>& progress) {
+                            const std::function<void(const CalibrationProgress&)>& progress,
+                            CalibrationResume resume) {
   const auto clock_start = std::chrono::steady_clock::now();
   std::atomic<long> simulations{0};
-  const Evaluator eval{spec, simulations};
+  const Evaluator eval{spec, simulations, resume.journal, resume.stop};
   CalibrationResult result;
   for (const TargetCell& t : spec.targets) {
     const TableConfig& c = spec.plan.configs[t.config];

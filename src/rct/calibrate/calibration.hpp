@@ -2,12 +2,14 @@
 // given values (the paper's, or synthetic ones), by the RMS of log10(ours / target).
 #pragma once
 
+#include <atomic>
 #include <functional>
 #include <string>
 #include <vector>
 
 #include "rct/calibrate/calibration_file.hpp"
 #include "rct/calibrate/identifiability.hpp"
+#include "rct/calibrate/run_journal.hpp"
 #include "rct/metrics/measures.hpp"
 
 namespace rct {
@@ -94,10 +96,19 @@ struct CalibrationProgress {
   double best_objective, elapsed_s;
 };
 
+/// Where a calibration keeps its finished runs, and what stops it.
+struct CalibrationResume {
+  RunJournal* journal = nullptr;            ///< runs found there are not run again (none: all run)
+  const std::atomic<bool>* stop = nullptr;  ///< once set: RunCancelled, the journal kept whole
+};
+
 /// Runs the search (`jobs` threads: over combinations, or over a point's cells when there are
-/// fewer combinations than jobs). The result does not depend on `jobs`.
+/// fewer combinations than jobs). The result does not depend on `jobs`, nor on how much of it
+/// came from the journal (the search asks for the same runs whichever ran where). Throws
+/// RunCancelled once resume.stop is set.
 CalibrationResult calibrate(const CalibrationSpec& spec, int jobs,
-                            const std::function<void(const CalibrationProgress&)>& progress);
+                            const std::function<void(const CalibrationProgress&)>& progress,
+                            CalibrationResume resume = {});
 
 /// The fitted values as assignments (key, value text), in the order of spec.free (a free
 /// paper_eta_scale among them: an experiment key, not a run parameter).

@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "rct/batch/job_pool.hpp"
 #include "rct/config/parameters.hpp"
 #include "rct/experiment/row_run.hpp"
+#include "rct/experiment/run_id.hpp"
 #include "rct/io/number_text.hpp"
 #include "rct/metrics/quantile.hpp"
 
@@ -52,12 +54,21 @@ int Evaluator::seeds_of(const TargetCell& cell, const std::vector<std::string>& 
 // free scale.
 Evaluator::SeedRun Evaluator::run_seed(const TargetCell& cell,
                                        const std::vector<std::string>& values, int seed) const {
+  if (stop && stop->load()) throw RunCancelled();
+  std::optional<CancelScope> cancel;  // the runs in flight stop too, within 256 samples
+  if (stop) cancel.emplace(stop);
   const TableConfig& row = spec.plan.configs[cell.config];
   RowJob job{at_seed(config_at(cell, values), seed),
              spec.gain_tuned && row.learning_gain.has_value(), std::nullopt};
   if (!job.tuned && row.network)
     job.config =
         at_paper_gain(job.config, {eta_scale(values) * *cell.target.eta, cell.target.alpha});
+  const std::string id = journal ? run_id(job.config, job.tuned, spec.plan.tuner) : "";
+  if (journal)
+    if (const std::optional<JournalEntry> e = journal->find(id)) {
+      simulations += e->simulations;
+      return {e->ep, e->ev, e->ec, e->diverged, e->diverged_fraction};
+    }
   const RowRun r = run_row(job, spec.plan.tuner);
   simulations += r.simulations;
   const RunConfig& cfg = r.config;
@@ -65,6 +76,9 @@ Evaluator::SeedRun Evaluator::run_seed(const TargetCell& cell,
               r.run.diverged};
   const double length = cfg.task.period_s * cfg.cycles;
   out.diverged_fraction = r.run.diverged ? std::clamp(r.run.diverged_at_s / length, 0.0, 1.0) : 1.0;
+  if (journal)
+    journal->record(
+        id, {out.ep, out.ev, out.ec, out.diverged, out.diverged_fraction, long(r.simulations)});
   return out;
 }
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "rct/calibrate/calibration.hpp"
+#include "rct/calibrate/run_journal.hpp"
 
 namespace rct::calibrate_detail {
 
@@ -18,6 +19,10 @@ double iqr_of(const std::vector<double>& v);
 struct Evaluator {
   const CalibrationSpec& spec;
   std::atomic<long>& simulations;  ///< closed-loop runs so far, over every thread
+  /// Finished runs, looked up before running and recorded after (none: every run runs).
+  RunJournal* journal = nullptr;
+  /// Once set, no run starts and the runs in flight stop (RunCancelled): SIGINT, SIGTERM.
+  const std::atomic<bool>* stop = nullptr;
 
   /// The measures of one row at one seed.
   struct SeedRun {

@@ -9,6 +9,7 @@
 
 #include "rct/config/run_config.hpp"
 #include "rct/experiment/config_file.hpp"
+#include "rct/experiment/run_id.hpp"
 #include "rct/tune/gain_tuner.hpp"
 
 namespace rct {
@@ -38,14 +39,6 @@ SweepPlan load_sweep(const std::filesystem::path& file, const std::vector<Assign
 /// The same from text (for tests); `name` stands for the file in messages.
 SweepPlan parse_sweep(const std::string& text, const std::string& name,
                       const std::vector<Assignment>& overrides, bool quick = false);
-
-/// 64-bit FNV-1a.
-std::uint64_t fnv1a64(const std::string& text);
-
-/// The run's id. Keys that cannot change the run are reset to their defaults first: the network
-/// and learning keys of a scheme without network, the perturbation seed without perturbation.
-/// (The run itself still carries the values given; its row shows them.)
-std::string run_id(const RunConfig& cfg, bool tuned, const TunerParams& tuner);
 
 /// Shard (1..n) that runs `id`: the id's hash modulo n, so every id lands in exactly one shard
 /// whatever the grid's order.

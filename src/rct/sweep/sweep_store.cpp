@@ -1,11 +1,6 @@
 #include "rct/sweep/sweep_store.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <cerrno>
-#include <cstring>
 #include <fstream>
 #include <map>
 #include <optional>
@@ -16,6 +11,7 @@
 #include "rct/experiment/run_output.hpp"
 #include "rct/io/atomic_file.hpp"
 #include "rct/io/csv_text.hpp"
+#include "rct/io/line_log.hpp"
 
 namespace rct {
 
@@ -188,13 +184,6 @@ std::optional<std::string> upgraded_shard(const std::string& text, const std::st
   return out;
 }
 
-// 16 lowercase hex digits (run_id).
-bool is_run_id(const std::string& s) {
-  return s.size() == 16 && std::all_of(s.begin(), s.end(), [](char c) {
-           return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f');
-         });
-}
-
 // One CSV row of exactly `columns` cells.
 bool one_row_of(const std::string& line, std::size_t columns) {
   try {
@@ -256,51 +245,38 @@ std::map<std::string, std::string> read_shard_rows(const std::filesystem::path& 
   return rows;
 }
 
-ShardWriter::ShardWriter(const std::filesystem::path& path) : path_(path) {
-  std::filesystem::create_directories(path.parent_path());
+namespace {
+
+// The shard in this version's columns before rows are added (an older shard upgraded in place),
+// so that the log's header check sees this version's header.
+const std::filesystem::path& upgraded_in_place(const std::filesystem::path& path) {
   const std::string header = sweep_csv_header();
-  std::string text;
-  if (std::filesystem::exists(path)) text = read_whole(path);
+  if (!std::filesystem::exists(path)) return path;
+  const std::string text = read_whole(path);
   if (!text.empty() && text.compare(0, header.size(), header) != 0)
-    if (std::optional<std::string> up = upgraded_shard(text, path.string())) {
-      write_file_atomically(path, *up);  // in this version's columns before rows are added
-      text = std::move(*up);
-    }
-  // Keep the header and the complete lines; drop a torn tail (a process killed mid-write).
-  std::size_t keep = text.rfind('\n');
-  keep = keep == std::string::npos ? 0 : keep + 1;
-  if (keep < header.size()) keep = 0;
-  if (keep > 0 && text.compare(0, header.size(), header) != 0)
+    if (std::optional<std::string> up = upgraded_shard(text, path.string()))
+      write_file_atomically(path, *up);
+  return path;
+}
+
+std::unique_ptr<LineLog> open_shard(const std::filesystem::path& path) {
+  try {
+    return std::make_unique<LineLog>(upgraded_in_place(path), sweep_csv_header());
+  } catch (const std::runtime_error& e) {
+    if (std::string(e.what()).find(": not the expected header") == std::string::npos) throw;
     throw std::runtime_error(path.string() +
                              ": its header is not this version's (written by another rct?); merge "
                              "it with the rct that wrote it, or sweep into a new directory");
-  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0)
-    throw std::runtime_error("cannot open " + path.string() + ": " + std::strerror(errno));
-  if (::ftruncate(fd_, off_t(keep)) != 0 || ::lseek(fd_, 0, SEEK_END) < 0)
-    throw std::runtime_error("cannot repair " + path.string() + ": " + std::strerror(errno));
-  ::close(fd_);
-  fd_ = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
-  if (fd_ < 0)
-    throw std::runtime_error("cannot open " + path.string() + ": " + std::strerror(errno));
-  if (keep == 0) append(header);
-}
-
-ShardWriter::~ShardWriter() {
-  if (fd_ >= 0) ::close(fd_);
-}
-
-void ShardWriter::append(const std::string& row) {
-  const std::lock_guard lock(mutex_);
-  std::size_t done = 0;
-  while (done < row.size()) {
-    const ssize_t n = ::write(fd_, row.data() + done, row.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0)
-      throw std::runtime_error("cannot write " + path_.string() + ": " + std::strerror(errno));
-    done += std::size_t(n);
   }
 }
+
+}  // namespace
+
+ShardWriter::ShardWriter(const std::filesystem::path& path) : log_(open_shard(path)) {}
+
+ShardWriter::~ShardWriter() = default;
+
+void ShardWriter::append(const std::string& row) { log_->append(row); }
 
 MergeResult merge_shards(const std::filesystem::path& dir) {
   const Manifest m = read_manifest(dir);

@@ -8,10 +8,11 @@
 
 #include <filesystem>
 #include <map>
-#include <mutex>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "rct/io/line_log.hpp"
 #include "rct/sim/closed_loop.hpp"
 #include "rct/sweep/sweep_plan.hpp"
 
@@ -46,8 +47,9 @@ void check_resumable(const std::filesystem::path& dir, const SweepPlan& plan);
 /// two files hold different rows for one id.
 std::map<std::string, std::string> read_shard_rows(const std::filesystem::path& dir);
 
-/// Appends whole rows to one shard file. Opening it repairs a torn last line left by a killed
-/// process and writes the header to a new file; each append is one write(2) of a complete line.
+/// Appends whole rows to one shard file (a LineLog). Opening it upgrades an older version's shard
+/// in place, repairs a torn last line left by a killed process and writes the header to a new
+/// file; each append is one write(2) of a complete line.
 class ShardWriter {
  public:
   explicit ShardWriter(const std::filesystem::path& path);
@@ -57,9 +59,7 @@ class ShardWriter {
   void append(const std::string& row);  ///< thread-safe
 
  private:
-  std::filesystem::path path_;
-  int fd_ = -1;
-  std::mutex mutex_;
+  std::unique_ptr<LineLog> log_;
 };
 
 struct MergeResult {

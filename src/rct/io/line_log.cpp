@@ -1,0 +1,57 @@
+#include "rct/io/line_log.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <stdexcept>
+
+#include "rct/io/atomic_file.hpp"
+
+namespace rct {
+
+LineLog::LineLog(const std::filesystem::path& path, const std::string& header) : path_(path) {
+  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
+  std::string text;
+  if (std::filesystem::exists(path)) {
+    const auto t = read_text_file(path);
+    if (!t) throw std::runtime_error("cannot read " + path.string());
+    text = *t;
+  }
+  // Keep the header and the complete lines; drop a torn tail (a process killed mid-write).
+  std::size_t keep = text.rfind('\n');
+  keep = keep == std::string::npos ? 0 : keep + 1;
+  if (keep < header.size()) keep = 0;
+  if (keep > 0 && text.compare(0, header.size(), header) != 0)
+    throw std::runtime_error(path.string() + ": not the expected header");
+  if (keep > 0) kept_ = text.substr(header.size(), keep - header.size());
+  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0)
+    throw std::runtime_error("cannot open " + path.string() + ": " + std::strerror(errno));
+  if (::ftruncate(fd_, off_t(keep)) != 0 || ::lseek(fd_, 0, SEEK_END) < 0)
+    throw std::runtime_error("cannot repair " + path.string() + ": " + std::strerror(errno));
+  ::close(fd_);
+  fd_ = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+  if (fd_ < 0)
+    throw std::runtime_error("cannot open " + path.string() + ": " + std::strerror(errno));
+  if (keep == 0) append(header);
+}
+
+LineLog::~LineLog() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void LineLog::append(const std::string& line) {
+  const std::lock_guard lock(mutex_);
+  std::size_t done = 0;
+  while (done < line.size()) {
+    const ssize_t n = ::write(fd_, line.data() + done, line.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0)
+      throw std::runtime_error("cannot write " + path_.string() + ": " + std::strerror(errno));
+    done += std::size_t(n);
+  }
+}
+
+}  // namespace rct

@@ -1,0 +1,33 @@
+// A file that grows by whole lines, for records that must survive a killed process: a header,
+// then one line per record, each appended with one write(2). Opening it drops a torn last line
+// (a process killed mid-write) and writes the header to a new or empty file.
+#pragma once
+
+#include <filesystem>
+#include <mutex>
+#include <string>
+
+namespace rct {
+
+class LineLog {
+ public:
+  /// Opens (creating) `path`. `header` ends with a newline. Throws std::runtime_error naming the
+  /// file when what is there does not start with `header`, or it cannot be opened or repaired.
+  LineLog(const std::filesystem::path& path, const std::string& header);
+  ~LineLog();
+  LineLog(const LineLog&) = delete;
+  LineLog& operator=(const LineLog&) = delete;
+
+  /// The complete lines that were there when it was opened (header excluded).
+  const std::string& kept() const { return kept_; }
+  /// Appends one complete line (with its newline); thread-safe.
+  void append(const std::string& line);
+
+ private:
+  std::filesystem::path path_;
+  std::string kept_;
+  int fd_ = -1;
+  std::mutex mutex_;
+};
+
+}  // namespace rct
