@@ -90,11 +90,11 @@ done
 # A journal of another build, and a garbled line: refused, naming the file and what to do.
 d="$tmp/plant-TERM"
 cp "$d/.runs-journal.csv" "$tmp/journal"
-sed -i '1s/commit .*/commit 0123456789ab/' "$d/.runs-journal.csv"
+sed -i '1s/ build [0-9a-f]*$/ build 0123456789abcdef/' "$d/.runs-journal.csv"  # a rebuild
 "$rct" calibrate "$f" --quick --out "$d" --quiet --no-plots >/dev/null 2>"$tmp/err"
 check test $? -ne 0
 check test "$(wc -l <"$tmp/err")" -eq 1
-check grep -q "runs-journal.csv: the runs of another build of rct (rct-calibration-journal 1 rct .* commit 0123456789ab), which may compute them differently; delete it to rerun them" "$tmp/err"
+check grep -q "runs-journal.csv: the runs of another build of rct (rct-calibration-journal 1 rct .* build 0123456789abcdef), which may compute them differently; delete it to rerun them" "$tmp/err"
 cp "$tmp/journal" "$d/.runs-journal.csv"
 sed -i '5s/,/;/' "$d/.runs-journal.csv"
 "$rct" calibrate "$f" --quick --out "$d" --quiet --no-plots >/dev/null 2>"$tmp/err"

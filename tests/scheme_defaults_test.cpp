@@ -27,9 +27,10 @@ double ep_at_defaults(const std::string& scheme, const std::string& gains, int c
   return r.metrics.position.reading(cfg.reading);
 }
 
-// Where no gain gives ten times: pid at both gain sets (K_I must stay below K_D K_P = 250 at the
-// low gains, where its best, tuned, is 3.8x; the high gains want K_I near 8158: no one K_I serves
-// both), ILC at the low gains over two cycles (it has learnt from one cycle; tuned, 1.5x).
+// Below ten times: pid at the low gains (K_I must stay below K_D K_P = 250, where its best, tuned,
+// is 3.8x) and ILC there over two cycles (it has learnt from one cycle; tuned, 1.6x): limits of
+// the schemes. pid at the high gains: a limit of one default, since the K_I they want (8158)
+// is unstable at the low gains.
 const std::set<std::pair<std::string, std::string>> kBelowTenfold = {
     {"pid", "high"}, {"pid", "low"}, {"ilc", "low"}};
 
@@ -51,10 +52,10 @@ TEST(SchemeDefaults, EverySchemeBeatsUncompensatedTenfoldAtBothGainSets) {
   EXPECT_GE(checked, 2 * 8 - int(kBelowTenfold.size()));
 }
 
-// The exceptions hold for the reasons given, and the defaults are where tuning puts them.
-TEST(SchemeDefaults, TheExceptionsAreTheSchemesLimitsNotTheDefaults) {
-  // pid's K_I is stable at both gain sets (K_I < K_D K_P) and at the low gains within 1% of its
-  // tuned E_p (165.40 at K_I = 204.7: results/baselines/table2.csv, the same keys).
+// The exceptions hold for the reasons given.
+TEST(SchemeDefaults, TheExceptionsHoldForTheirReasons) {
+  // pid's default K_I is stable at both gain sets (K_I < K_D K_P) and at the low gains within 1%
+  // of its tuned E_p (165.40 at K_I = 204.7: results/baselines/table2.csv, the same pid keys).
   RunConfig cfg;
   set_parameter(cfg, "scheme", "pid");
   for (const std::string gains : {"high", "low"}) {

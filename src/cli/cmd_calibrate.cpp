@@ -10,7 +10,10 @@
 #include "cli/commands.hpp"
 #include "cli/plots.hpp"
 #include "cli/progress_line.hpp"
+#include "rct/build_info.hpp"
 #include "rct/calibrate/calibration_output.hpp"
+#include "rct/experiment/run_id.hpp"
+#include "rct/io/atomic_file.hpp"
 
 namespace rct::cli {
 
@@ -25,6 +28,14 @@ struct CalibrateCommand {
   PlotOptions plots{"calibration_figures.py"};
 };
 
+// This executable: its version line and a hash of its bytes, so that a journal is reused only by
+// the same build (a rebuild of changed code, or other libraries, has other bytes).
+std::string build_identity() {
+  const auto bytes = read_text_file("/proc/self/exe");
+  if (!bytes) throw std::runtime_error("cannot read this executable (/proc/self/exe)");
+  return version_line() + " build " + hex16(fnv1a64(*bytes));
+}
+
 std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) { g_stop = true; }
 
@@ -34,7 +45,7 @@ void calibrate_command(const CalibrateCommand& o) {
   o.plots.check();  // found out before the runs, not after them
   // Every finished run is kept in the output directory: a rerun after SIGINT, SIGTERM (a
   // cluster's preemption) or SIGKILL finds them and resumes where this one stopped.
-  RunJournal journal(journal_path(o.out));
+  RunJournal journal(journal_path(o.out), build_identity());
   if (journal.size() > 0 && !o.quiet)
     std::cerr << "calibrate: resuming with " << journal.size() << " runs kept in "
               << journal.path().string() << "\n";
@@ -59,10 +70,15 @@ void calibrate_command(const CalibrateCommand& o) {
   try {
     result = calibrate(spec, o.jobs, show, {&journal, &g_stop});
   } catch (const RunCancelled&) {
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
     line.finish();
     throw ExitStatus(130, "interrupted: " + std::to_string(journal.size()) + " runs kept in " +
                               journal.path().string() + "; run the same command to resume");
   }
+  // The search is done: a signal now stops the process as it would any other.
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
   line.finish();
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

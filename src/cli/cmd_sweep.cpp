@@ -104,6 +104,7 @@ void sweep(const SweepCommand& o) {
   if (!o.emit.empty()) {
     if (o.emit != "slurm")
       throw std::invalid_argument("--emit '" + o.emit + "': only slurm is supported");
+    check_resumable(o.out, plan);  // the array's tasks would each refuse it on the cluster
     return emit_slurm(o, plan);
   }
   if (o.dry_run) {

@@ -3,8 +3,8 @@
 # kept there, and the shipped experiments/. The fuzz preset (RCT_FUZZ: clang, ASan + UBSan +
 # libFuzzer) links libFuzzer instead and adds fuzz_run_<target>, which fuzzes each target for
 # RCT_FUZZ_SECONDS.
-set(RCT_FUZZ_TARGETS experiment_file sweep_file calibration_file values_csv run_config set_option
-                     csv_text sweep_shard sweep_manifest)
+set(RCT_FUZZ_TARGETS experiment_file sweep_file calibration_file calibration_journal values_csv
+                     run_config set_option csv_text sweep_shard sweep_manifest)
 set(RCT_FUZZ_SECONDS 60 CACHE STRING "Seconds each fuzz_run_<target> test fuzzes (fuzz preset)")
 
 add_library(rct_fuzz_input STATIC fuzz_input.cpp)

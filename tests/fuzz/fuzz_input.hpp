@@ -6,8 +6,11 @@
 // A reader may refuse an input only with the project's documented errors (ConfigError, or
 // std::runtime_error for files) carrying one non-empty line. Anything else is a finding: a
 // sanitizer report, a crash, a hang, or another exception (std::out_of_range from a bare stoi,
-// std::bad_alloc, a library's own parse error), which would reach the user as an unclear message.
+// std::bad_alloc, toml++'s or std::filesystem's own errors, runtime_errors though they are),
+// which would reach the user as an unclear message.
 #pragma once
+
+#include <toml++/toml.h>
 
 #include <cstddef>
 #include <cstdint>
@@ -51,6 +54,10 @@ bool accepted(Body&& body) {
   try {
     body();
     return true;
+  } catch (const toml::parse_error& e) {  // a std::runtime_error, but the library's own words
+    finding(std::string("a TOML parse error escaped without file and line: ") + e.what());
+  } catch (const std::filesystem::filesystem_error& e) {  // likewise, std::filesystem's
+    finding(std::string("a filesystem error escaped: ") + e.what());
   } catch (const ConfigError& e) {
     expect_clear_message(e);
   } catch (const std::runtime_error& e) {

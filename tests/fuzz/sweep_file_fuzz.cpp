@@ -1,8 +1,10 @@
-// Sweep files (rct sweep, experiments/sweep-*.toml, with and without [quick]): an accepted plan's
-// runs are distinct, sorted, and named by their own run id.
+// Sweep files (rct sweep, experiments/sweep-*.toml, with and without [quick]): every run of an
+// accepted plan validates and reads back through its parameters' text, and the same text gives
+// the same runs again (no state or uninitialised value leaks into a plan).
 #include <optional>
 
 #include "fuzz_input.hpp"
+#include "rct/config/parameters.hpp"
 #include "rct/sweep/sweep_plan.hpp"
 
 using namespace rct;
@@ -12,13 +14,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   for (const bool quick : {false, true}) {
     std::optional<SweepPlan> plan;
     if (!fuzz::accepted([&] { plan = parse_sweep(text, "fuzz-sweep.toml", {}, quick); })) continue;
-    for (std::size_t i = 0; i < plan->runs.size(); ++i) {
-      const SweepRun& r = plan->runs[i];
-      if (i > 0 && !(plan->runs[i - 1].id < r.id)) fuzz::finding("runs not sorted and distinct");
-      if (run_id(r.config, r.tuned, plan->tuner) != r.id)
-        fuzz::finding("a run's id is not its own");
+    constexpr std::size_t kChecked = 64;  // a sweep may expand to a million runs
+    for (std::size_t i = 0; i < plan->runs.size() && i < kChecked; ++i) {
+      try {
+        validate(plan->runs[i].config);
+      } catch (const ConfigError& e) {
+        fuzz::finding(std::string("an accepted sweep holds an invalid run: ") + e.what());
+      }
+      fuzz::expect_parameters_round_trip(plan->runs[i].config);
     }
-    if (!plan->runs.empty()) fuzz::expect_parameters_round_trip(plan->runs.front().config);
+    const SweepPlan again = parse_sweep(text, "fuzz-sweep.toml", {}, quick);
+    if (again.hash != plan->hash || again.runs.size() != plan->runs.size())
+      fuzz::finding("the same sweep text gave other runs");
   }
   return 0;
 }

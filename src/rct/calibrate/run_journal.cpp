@@ -4,7 +4,6 @@
 #include <stdexcept>
 #include <vector>
 
-#include "rct/build_info.hpp"
 #include "rct/experiment/run_id.hpp"
 #include "rct/io/atomic_file.hpp"
 #include "rct/io/csv_text.hpp"
@@ -13,9 +12,8 @@ namespace rct {
 
 namespace {
 
-std::string journal_header() {
-  const BuildInfo b = build_info();
-  return "rct-calibration-journal 1 rct " + b.version + " commit " + b.git_commit +
+std::string journal_header(const std::string& build) {
+  return "rct-calibration-journal 1 " + build +
          "\nid,Ep,Ev,Ec,diverged,diverged_fraction,simulations\n";
 }
 
@@ -28,9 +26,9 @@ bool read_number(const std::string& s, double& v) {
 }
 
 // The log, or the reason it cannot be this build's journal.
-LineLog open_log(const std::filesystem::path& path) {
+LineLog open_log(const std::filesystem::path& path, const std::string& build) {
   try {
-    return LineLog(path, journal_header());
+    return LineLog(path, journal_header(build));
   } catch (const std::runtime_error& e) {
     if (std::string(e.what()).find(": not the expected header") == std::string::npos) throw;
     std::string first;
@@ -46,7 +44,8 @@ std::filesystem::path journal_path(const std::filesystem::path& out) {
   return out / ".runs-journal.csv";
 }
 
-RunJournal::RunJournal(const std::filesystem::path& path) : path_(path), log_(open_log(path)) {
+RunJournal::RunJournal(const std::filesystem::path& path, const std::string& build)
+    : path_(path), log_(open_log(path, build)) {
   long line = 2;  // the header's two lines
   for (const std::vector<std::string>& c : parse_csv(log_.kept(), path.string())) {
     ++line;

@@ -2,8 +2,8 @@
 // `rct calibrate` resumes: the search is deterministic, so a rerun asks for the same runs in the
 // same order and finds each one here up to where it stopped, then goes on. Keyed by run id
 // (run_id: the run's identity, and the tuner when its gain is tuned), so a run found is the same
-// run whatever else in the calibration file changed; written by one build of rct only, since
-// another build may compute a run differently.
+// run whatever else in the calibration file changed; kept for one build of rct only (the caller
+// names it: the CLI hashes its own executable), since another build may compute a run differently.
 #pragma once
 
 #include <filesystem>
@@ -26,9 +26,10 @@ struct JournalEntry {
 
 class RunJournal {
  public:
-  /// Opens (creating) the journal at `path`. Throws std::runtime_error naming the file when
-  /// another build of rct wrote it, or a line of it is garbled, with what to do.
-  explicit RunJournal(const std::filesystem::path& path);
+  /// Opens (creating) the journal at `path` for the build `build` (one line, no newline). Throws
+  /// std::runtime_error naming the file when another build wrote it, or a line of it is garbled,
+  /// with what to do.
+  RunJournal(const std::filesystem::path& path, const std::string& build);
 
   std::optional<JournalEntry> find(const std::string& id) const;  ///< thread-safe
   void record(const std::string& id, const JournalEntry& e);      ///< thread-safe

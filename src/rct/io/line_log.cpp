@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
@@ -22,7 +23,13 @@ LineLog::LineLog(const std::filesystem::path& path, const std::string& header) :
   // Keep the header and the complete lines; drop a torn tail (a process killed mid-write).
   std::size_t keep = text.rfind('\n');
   keep = keep == std::string::npos ? 0 : keep + 1;
-  if (keep < header.size()) keep = 0;
+  // Shorter than the header: a torn header (a prefix of it) is rewritten; anything else is
+  // another file, not to be wiped.
+  if (keep < header.size()) {
+    if (header.compare(0, std::min(text.size(), header.size()), text, 0, header.size()) != 0)
+      throw std::runtime_error(path.string() + ": not the expected header");
+    keep = 0;
+  }
   if (keep > 0 && text.compare(0, header.size(), header) != 0)
     throw std::runtime_error(path.string() + ": not the expected header");
   if (keep > 0) kept_ = text.substr(header.size(), keep - header.size());

@@ -60,7 +60,12 @@ std::map<std::string, PaperValues> read_paper_values(const std::filesystem::path
     p.ep = number(8, true);
     p.ev = number(9, true);
     p.ec = number(10, true);
-    m[paper_key(table, c[1], c[4], c[5])] = p;
+    // K_D and K_P: not read, and may be empty; a garbled one is a garbled row.
+    if (!c[2].empty()) (void)number(2, true);
+    if (!c[3].empty()) (void)number(3, true);
+    const std::string key = paper_key(table, c[1], c[4], c[5]);
+    if (!m.emplace(key, p).second)  // two values for one cell: which is meant?
+      throw ConfigError(at + ": a second row for " + key);
   }
   return m;
 }
