@@ -226,6 +226,9 @@ CalibrationSpec load_calibration(const std::filesystem::path& file, bool quick) 
         const auto s = v.value<std::string>();
         if (!s) throw ConfigError(here + ": expected a string");
         (key == "gains" ? gains : key == "scheme" ? scheme : signal) = *s;
+        if (key == "scheme" && !schemes().contains(*s))  // found by fuzzing (tests/fuzz)
+          throw ConfigError(here + ": unknown scheme '" + *s +
+                            "'; valid: " + schemes().names_joined());
       } else if (key == "measures") {
         const toml::array* a = v.as_array();
         if (!a || a->empty()) throw ConfigError(here + ": expected a non-empty list");
