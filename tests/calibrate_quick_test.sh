@@ -87,6 +87,16 @@ for sig in TERM KILL; do
   check grep -q "^calibrate: resuming with $((kept - 2)) runs kept in " "$tmp/err"
   check same_outputs "$d"
 done
+# Two processes on one directory: the second is refused while the first holds the journal.
+d="$tmp/plant-two"
+"$rct" calibrate "$f" --quick --out "$d" --jobs 1 --quiet --no-plots >/dev/null 2>&1 &
+pid=$!
+for _ in $(seq 600); do (($(journal_lines "$d") >= 3)) && break; sleep 0.05; done
+"$rct" calibrate "$f" --quick --out "$d" --jobs 1 --quiet --no-plots >/dev/null 2>"$tmp/err"
+check test $? -ne 0
+check grep -q "runs-journal.csv: in use by another rct process; wait for it to end, or stop it" "$tmp/err"
+kill -KILL "$pid"
+wait "$pid" 2>/dev/null
 # A journal of another build, and a garbled line: refused, naming the file and what to do.
 d="$tmp/plant-TERM"
 cp "$d/.runs-journal.csv" "$tmp/journal"

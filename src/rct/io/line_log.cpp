@@ -1,6 +1,7 @@
 #include "rct/io/line_log.hpp"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -14,12 +15,28 @@ namespace rct {
 
 LineLog::LineLog(const std::filesystem::path& path, const std::string& header) : path_(path) {
   if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
-  std::string text;
-  if (std::filesystem::exists(path)) {
-    const auto t = read_text_file(path);
-    if (!t) throw std::runtime_error("cannot read " + path.string());
-    text = *t;
+  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0)
+    throw std::runtime_error("cannot open " + path.string() + ": " + std::strerror(errno));
+  try {
+    open_locked(header);
+  } catch (...) {
+    ::close(fd_);  // and with it the lock
+    fd_ = -1;
+    throw;
   }
+}
+
+void LineLog::open_locked(const std::string& header) {
+  const std::filesystem::path& path = path_;
+  // One writer at a time: a second process would append between this one's lines, or cut them
+  // off below. Where the file system has no locks (some NFS), go on without.
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0 && errno == EWOULDBLOCK)
+    throw std::runtime_error(path.string() +
+                             ": in use by another rct process; wait for it to end, or stop it");
+  const auto t = read_text_file(path);
+  if (!t) throw std::runtime_error("cannot read " + path.string());
+  const std::string& text = *t;
   // Keep the header and the complete lines; drop a torn tail (a process killed mid-write).
   std::size_t keep = text.rfind('\n');
   keep = keep == std::string::npos ? 0 : keep + 1;
@@ -33,15 +50,8 @@ LineLog::LineLog(const std::filesystem::path& path, const std::string& header) :
   if (keep > 0 && text.compare(0, header.size(), header) != 0)
     throw std::runtime_error(path.string() + ": not the expected header");
   if (keep > 0) kept_ = text.substr(header.size(), keep - header.size());
-  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0)
-    throw std::runtime_error("cannot open " + path.string() + ": " + std::strerror(errno));
-  if (::ftruncate(fd_, off_t(keep)) != 0 || ::lseek(fd_, 0, SEEK_END) < 0)
+  if (::ftruncate(fd_, off_t(keep)) != 0 || ::fcntl(fd_, F_SETFL, O_APPEND) != 0)
     throw std::runtime_error("cannot repair " + path.string() + ": " + std::strerror(errno));
-  ::close(fd_);
-  fd_ = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
-  if (fd_ < 0)
-    throw std::runtime_error("cannot open " + path.string() + ": " + std::strerror(errno));
   if (keep == 0) append(header);
 }
 

@@ -11,8 +11,9 @@ namespace rct {
 
 class LineLog {
  public:
-  /// Opens (creating) `path`. `header` ends with a newline. Throws std::runtime_error naming the
-  /// file when what is there does not start with `header`, or it cannot be opened or repaired.
+  /// Opens (creating) `path` and locks it (flock) for this writer. `header` ends with a newline.
+  /// Throws std::runtime_error naming the file when another process holds it, when what is there
+  /// does not start with `header`, or when it cannot be opened or repaired.
   LineLog(const std::filesystem::path& path, const std::string& header);
   ~LineLog();
   LineLog(const LineLog&) = delete;
@@ -24,6 +25,8 @@ class LineLog {
   void append(const std::string& line);
 
  private:
+  void open_locked(const std::string& header);
+
   std::filesystem::path path_;
   std::string kept_;
   int fd_ = -1;
