@@ -7,6 +7,7 @@
 #include "rct/experiment/run_id.hpp"
 #include "rct/io/atomic_file.hpp"
 #include "rct/io/csv_text.hpp"
+#include "rct/params/parameter_text.hpp"
 
 namespace rct {
 
@@ -23,6 +24,17 @@ bool read_number(const std::string& s, double& v) {
   char* end = nullptr;
   v = std::strtod(s.c_str(), &end);
   return end == s.c_str() + s.size();
+}
+
+// A count as std::to_string wrote it: a whole number >= 0 (a double out of long's range once
+// reached a conversion here: found by fuzzing).
+bool read_count(const std::string& s, long& v) {
+  try {
+    v = parse_whole_number(s);
+  } catch (const std::invalid_argument&) {
+    return false;
+  }
+  return v >= 0;
 }
 
 // The log, or the reason it cannot be this build's journal.
@@ -50,17 +62,17 @@ RunJournal::RunJournal(const std::filesystem::path& path, const std::string& bui
   for (const std::vector<std::string>& c : parse_csv(log_.kept(), path.string())) {
     ++line;
     JournalEntry e;
-    double simulations = 0;
+    long simulations = -1;
     const bool ok = c.size() == 7 && is_run_id(c[0]) && read_number(c[1], e.ep) &&
                     read_number(c[2], e.ev) && read_number(c[3], e.ec) &&
                     (c[4] == "true" || c[4] == "false") && read_number(c[5], e.diverged_fraction) &&
-                    read_number(c[6], simulations);
+                    read_count(c[6], simulations);
     if (!ok)
       throw std::runtime_error(path.string() + ":" + std::to_string(line) +
                                ": not a line as rct writes them (garbled?); delete that line to "
                                "rerun its run");
     e.diverged = c[4] == "true";
-    e.simulations = long(simulations);
+    e.simulations = simulations;
     runs_[c[0]] = e;
   }
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "rct/io/atomic_file.hpp"
 #include "rct/io/number_text.hpp"
@@ -187,10 +188,21 @@ std::string toml_value(const std::string& text) {
     case TypedText::kText:
       break;
   }
+  // A basic string: quotes and backslashes escaped, and control characters too (TOML forbids them
+  // bare; a title may hold one, written in its file as an escape: found by fuzzing).
   std::string s = "\"";
   for (const char c : text) {
-    if (c == '"' || c == '\\') s += '\\';
-    s += c;
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '"' || c == '\\') {
+      s += '\\';
+      s += c;
+    } else if (u < 0x20 || u == 0x7f) {
+      char esc[8];
+      std::snprintf(esc, sizeof esc, "\\u%04x", u);
+      s += esc;
+    } else {
+      s += c;
+    }
   }
   return s + "\"";
 }
