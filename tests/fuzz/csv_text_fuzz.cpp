@@ -38,7 +38,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const StudyData d = study_from_csv("fuzz", text, "fuzz.csv");
     const StudySummary s = summarise(d);
     (void)summary_csv(s);
-    (void)report_markdown({s}, {});
+    (void)report_markdown({s}, {{}});  // no figures: one empty list for the one study
   });
   return 0;
 }
