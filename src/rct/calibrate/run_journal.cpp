@@ -41,8 +41,7 @@ bool read_count(const std::string& s, long& v) {
 LineLog open_log(const std::filesystem::path& path, const std::string& build) {
   try {
     return LineLog(path, journal_header(build));
-  } catch (const std::runtime_error& e) {
-    if (std::string(e.what()).find(": not the expected header") == std::string::npos) throw;
+  } catch (const ForeignLogFile&) {
     std::string first;
     if (const auto t = read_text_file(path)) first = t->substr(0, t->find('\n'));
     throw std::runtime_error(path.string() + ": the runs of another build of rct (" + first +

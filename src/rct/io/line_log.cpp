@@ -44,11 +44,11 @@ void LineLog::open_locked(const std::string& header) {
   // another file, not to be wiped.
   if (keep < header.size()) {
     if (header.compare(0, std::min(text.size(), header.size()), text, 0, header.size()) != 0)
-      throw std::runtime_error(path.string() + ": not the expected header");
+      throw ForeignLogFile(path.string() + ": not the expected header");
     keep = 0;
   }
   if (keep > 0 && text.compare(0, header.size(), header) != 0)
-    throw std::runtime_error(path.string() + ": not the expected header");
+    throw ForeignLogFile(path.string() + ": not the expected header");
   if (keep > 0) kept_ = text.substr(header.size(), keep - header.size());
   if (::ftruncate(fd_, off_t(keep)) != 0 || ::fcntl(fd_, F_SETFL, O_APPEND) != 0)
     throw std::runtime_error("cannot repair " + path.string() + ": " + std::strerror(errno));

@@ -5,9 +5,16 @@
 
 #include <filesystem>
 #include <mutex>
+#include <stdexcept>
 #include <string>
 
 namespace rct {
+
+/// What is in the file does not start with the expected header: another file (or another
+/// version's); callers say which and what to do.
+struct ForeignLogFile : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 class LineLog {
  public:

@@ -262,8 +262,7 @@ const std::filesystem::path& upgraded_in_place(const std::filesystem::path& path
 std::unique_ptr<LineLog> open_shard(const std::filesystem::path& path) {
   try {
     return std::make_unique<LineLog>(upgraded_in_place(path), sweep_csv_header());
-  } catch (const std::runtime_error& e) {
-    if (std::string(e.what()).find(": not the expected header") == std::string::npos) throw;
+  } catch (const ForeignLogFile&) {
     throw std::runtime_error(path.string() +
                              ": its header is not this version's (written by another rct?); merge "
                              "it with the rct that wrote it, or sweep into a new directory");
