@@ -5,8 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <mutex>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 namespace rct {
@@ -44,15 +46,19 @@ TEST(JobPool, TheFirstFailureIsRethrownAndNoJobStartsAfterIt) {
     EXPECT_STREQ(e.what(), "job 3 failed");
   }
   EXPECT_EQ(started.load(), 4);
-  // On several threads the running ones finish, and far fewer than all start.
+  // On several threads the running ones finish, and far fewer than all start. The other jobs
+  // take 100 us each, so that starting all of them would take half a second: with trivial jobs
+  // a loaded machine can deschedule the failing thread between its throw and the pool's record
+  // of it for as long as the others need to start every job (CI saw exactly that).
   started = 0;
-  EXPECT_THROW(run_jobs(100000, 4,
+  EXPECT_THROW(run_jobs(20000, 4,
                         [&](std::size_t i) {
                           ++started;
                           if (i == 10) throw std::logic_error("x");
+                          std::this_thread::sleep_for(std::chrono::microseconds(100));
                         }),
                std::logic_error);
-  EXPECT_LT(started.load(), 100000);
+  EXPECT_LT(started.load(), 20000);
 }
 
 TEST(JobPool, AStopRequestStartsNoNewJob) {
