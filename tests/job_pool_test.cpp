@@ -64,9 +64,11 @@ TEST(JobPool, TheFirstFailureIsRethrownAndNoJobStartsAfterIt) {
 TEST(JobPool, AStopRequestStartsNoNewJob) {
   std::atomic<bool> stop{false};
   std::atomic<int> ran{0};
+  std::mutex m;  // the count and the stop move together, so no job counts past 5 unseen
   const std::size_t started = run_jobs(
       50, 2,
       [&](std::size_t) {
+        const std::lock_guard lock(m);
         if (++ran == 5) stop = true;
       },
       &stop);
