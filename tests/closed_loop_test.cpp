@@ -199,3 +199,32 @@ TEST(ClosedLoop, RejectsAPeriodThatIsNotAWholeNumberOfSamples) {
 
 }  // namespace
 }  // namespace rct
+
+namespace rct {
+namespace {
+
+// The shared reference table changes no bit: a run that computes its reference sample by sample
+// (no table, as a run too long for memory does) has the very same measures and time series.
+TEST(ClosedLoop, TheSharedReferenceGivesTheBitsOfTheComputedOne) {
+  RunConfig c;
+  c.scheme = "B";
+  c.cycles = 3;
+  c.task.shape = PathShape::kFigureEight;
+  Recorder tabled, computed;
+  const RunResult a = run_closed_loop(c, &tabled);
+  const std::unique_ptr<AssembledRun> run = assemble_run(c);
+  ASSERT_NE(run->loop.reference, nullptr);
+  run->loop.reference.reset();
+  const RunResult b = run_loop(run->loop, &computed);
+  EXPECT_EQ(a.metrics.position.sum_squared(), b.metrics.position.sum_squared());
+  EXPECT_EQ(a.metrics.velocity.sum_squared(), b.metrics.velocity.sum_squared());
+  EXPECT_EQ(a.metrics.cartesian.sum_squared(), b.metrics.cartesian.sum_squared());
+  ASSERT_EQ(tabled.q.size(), computed.q.size());
+  for (std::size_t i = 0; i < tabled.q.size(); ++i) {
+    ASSERT_EQ(tabled.q[i], computed.q[i]) << i;
+    ASSERT_EQ(tabled.e[i], computed.e[i]) << i;
+  }
+}
+
+}  // namespace
+}  // namespace rct

@@ -66,17 +66,19 @@ std::unique_ptr<AssembledRun> assemble_run(const RunConfig& cfg) {
   // A payload that appears later: the plant starts without it and switches at that sample.
   const ArmDynamics plant_dynamics(plant_model, cfg.dynamics);
   const bool payload_later = cfg.model_error.payload_kg > 0 && cfg.model_error.payload_at_s > 0;
+  std::shared_ptr<const SampledReference> reference =
+      shared_reference(task, T, n_cycle * long(cfg.cycles));
   const JointReference ref0 = task.joint(0.0);
   const JointVec q0 = ref0.q + cfg.q0_offset_rad, qd0 = ref0.qd + cfg.qd0_offset_rad_s;
   std::unique_ptr<PlantIntegrator> plant =
       make_plant_integrator(payload_later ? ArmDynamics(base, cfg.dynamics) : plant_dynamics,
                             cfg.integrator, q0, qd0, 0.0);
 
-  auto run = std::unique_ptr<AssembledRun>(
-      new AssembledRun{std::move(scheme),
-                       ClosedLoop{timing, q0, qd0, plant_model, run_controller(cfg),
-                                  std::move(task), std::move(plant), std::nullopt, 0,
-                                  Sensor(cfg.sensing, base, T), Actuator(cfg.actuation), nullptr}});
+  auto run = std::unique_ptr<AssembledRun>(new AssembledRun{
+      std::move(scheme),
+      ClosedLoop{timing, q0, qd0, plant_model, run_controller(cfg), std::move(task),
+                 std::move(reference), std::move(plant), std::nullopt, 0,
+                 Sensor(cfg.sensing, base, T), Actuator(cfg.actuation), nullptr}});
   if (payload_later) {
     run->loop.later_plant = plant_dynamics;
     run->loop.later_plant_sample = long(std::ceil(cfg.model_error.payload_at_s / T - 1e-9));

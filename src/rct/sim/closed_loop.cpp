@@ -39,6 +39,10 @@ RunResult run_loop(ClosedLoop& L, SampleObserver* observer) {
   const Chain3& plant_model = L.arm;
   const ComputedTorque& controller = L.controller;
   const PathTask& task = L.task;
+  const SampledReference* const table = L.reference.get();
+  const long table_size = table ? table->size() : 0;
+  CartesianReference computed_cart;
+  JointReference computed_ref;
   Compensator* const compensator = L.compensator.get();
   PlantIntegrator& plant = *L.plant;
   Sensor& sensor = L.sensor;
@@ -54,9 +58,13 @@ RunResult run_loop(ClosedLoop& L, SampleObserver* observer) {
   for (long k = 0; k <= n_total; ++k) {
     if (cancel && (k & 255) == 0 && cancel->load(std::memory_order_relaxed)) throw RunCancelled();
     const double t = double(k) * T;  // computed, never accumulated
-    const CartesianReference cart = task.cartesian(t);
-    const JointReference ref = task.joint(cart);
-    const Vec3& x_d = cart.x;
+    const bool tabled = k < table_size;
+    if (!tabled) {
+      computed_cart = task.cartesian(t);
+      computed_ref = task.joint(computed_cart);
+    }
+    const JointReference& ref = tabled ? table->joint(k) : computed_ref;
+    const Vec3& x_d = tabled ? table->x(k) : computed_cart.x;
     const JointVec q = plant.q(), qd = plant.qd();
     // The controller and the training signal see the measurements; the measures the true state.
     JointVec q_m, qd_m;

@@ -18,6 +18,7 @@
 #include "rct/servo/sensor.hpp"
 #include "rct/sim/plant_integrator.hpp"
 #include "rct/task/path_task.hpp"
+#include "rct/task/sampled_reference.hpp"
 
 namespace rct {
 
@@ -77,6 +78,9 @@ struct ClosedLoop {
   Chain3 arm;        ///< the plant's arm (with its payload): the end point is measured on it
   ComputedTorque controller;
   PathTask task;
+  /// task's reference at the samples, shared with the configuration's other runs; null (or
+  /// shorter than the run) where the loop computes it from task, to the same bits.
+  std::shared_ptr<const SampledReference> reference;
   std::unique_ptr<PlantIntegrator> plant;
   /// The plant from sample later_plant_sample on (a payload that appears), if it changes.
   std::optional<ArmDynamics> later_plant;

@@ -48,6 +48,8 @@ class PathTask {
   /// The joint reference of a Cartesian point of this path (IK on this task's branch).
   JointReference joint(const CartesianReference& x) const;
   const PathParams& params() const { return params_; }
+  /// The arm whose kinematics turn the path into joint motion.
+  const Chain3& chain() const { return chain_; }
   /// Unit vectors spanning the path's plane, and its normal.
   const Vec3& u() const { return u_; }
   const Vec3& v() const { return v_; }

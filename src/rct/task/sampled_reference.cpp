@@ -1,0 +1,70 @@
+#include "rct/task/sampled_reference.hpp"
+
+#include <algorithm>
+#include <mutex>
+
+namespace rct {
+
+SampledReference::SampledReference(const PathTask& task, double T, long last_sample) {
+  joint_.reserve(std::size_t(last_sample + 1));
+  x_.reserve(std::size_t(last_sample + 1));
+  for (long k = 0; k <= last_sample; ++k) {
+    const CartesianReference cart = task.cartesian(double(k) * T);  // as the loop computes t
+    joint_.push_back(task.joint(cart));
+    x_.push_back(cart.x);
+  }
+}
+
+namespace {
+
+// What the reference depends on: the path, the arm's kinematics (not its masses or friction, so
+// runs that calibrate those share one table) and T. Compared exactly.
+bool same_kinematics(const Chain3& a, const Chain3& b) {
+  for (int i = 0; i < kJoints; ++i) {
+    const LinkParams &x = a.links[std::size_t(i)], &y = b.links[std::size_t(i)];
+    if (x.a_m != y.a_m || x.alpha_rad != y.alpha_rad || x.d_m != y.d_m ||
+        x.theta_offset_rad != y.theta_offset_rad)
+      return false;
+  }
+  return a.end_point_m == b.end_point_m;
+}
+
+bool same_path(const PathParams& a, const PathParams& b) {
+  return a.shape == b.shape && a.centre_m == b.centre_m && a.diameter_m == b.diameter_m &&
+         a.tilt_axis == b.tilt_axis && a.tilt_deg == b.tilt_deg && a.period_s == b.period_s &&
+         a.start_phase_deg == b.start_phase_deg && a.branch.shoulder == b.branch.shoulder &&
+         a.branch.elbow == b.branch.elbow;
+}
+
+struct Entry {
+  PathParams path;
+  Chain3 arm;
+  double T;
+  std::shared_ptr<const SampledReference> table;
+};
+
+// A handful covers a sweep's configurations on every thread (each uses one path and T at a time);
+// the oldest goes first.
+constexpr std::size_t kMemoEntries = 8;
+
+}  // namespace
+
+std::shared_ptr<const SampledReference> shared_reference(const PathTask& task, double T,
+                                                         long last_sample) {
+  if (last_sample + 1 > kMaxSharedSamples) return nullptr;
+  static std::mutex m;
+  static std::vector<Entry> memo;  // most recent last
+  const std::lock_guard lock(m);   // a table is built once, while the others wait for it
+  const auto hit = std::find_if(memo.begin(), memo.end(), [&](const Entry& e) {
+    return e.T == T && same_path(e.path, task.params()) && same_kinematics(e.arm, task.chain());
+  });
+  Entry entry = hit == memo.end() ? Entry{task.params(), task.chain(), T, nullptr} : *hit;
+  if (hit != memo.end()) memo.erase(hit);
+  if (!entry.table || entry.table->size() <= last_sample)
+    entry.table = std::make_shared<const SampledReference>(task, T, last_sample);
+  if (memo.size() == kMemoEntries) memo.erase(memo.begin());
+  memo.push_back(entry);
+  return entry.table;
+}
+
+}  // namespace rct
