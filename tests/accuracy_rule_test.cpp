@@ -35,6 +35,7 @@ TEST(AccuracyRule, EveryAccurateIntegratorSettingAgreesWithTheReference) {
       {{"integrator.method", "dopri"}},
       {{"integrator.method", "verner"}},
       {{"integrator.method", "rk4"}, {"integrator.substeps", "2"}},
+      {{"integrator.method", "rk4x2"}},  // the accurate fast path, by its name
   };
   for (const Settings& s : offered) {
     RunConfig c;
@@ -53,6 +54,37 @@ TEST(AccuracyRule, EveryAccurateIntegratorSettingAgreesWithTheReference) {
         << name;
     EXPECT_NEAR(e.metrics.cartesian.sum_squared() / r.metrics.cartesian.sum_squared(), 1.0, 1e-6)
         << name;
+  }
+}
+
+// The step-doubling check (rct run --check-steps) on the rule's own run: silent on the settings
+// that keep the rule, a warning on those that miss it (rk4 one step, T = 2 ms), and no change to
+// any result or count.
+TEST(AccuracyRule, TheStepCheckWarnsExactlyOnTheFixedStepSettingsOutsideTheRule) {
+  struct Case {
+    const char* method;
+    double T;
+    bool warns;
+  };
+  for (const Case& k : {Case{"rk4x2", 1e-3, false}, Case{"rk4", 1e-3, true},
+                        Case{"rk4x2", 2e-3, true}, Case{"euler", 1e-3, true}}) {
+    for (const char* scheme : {"uncompensated", "B"}) {
+      RunConfig c;
+      c.scheme = scheme;
+      c.sample_time_s = k.T;
+      set_parameter(c, "integrator.method", k.method);
+      const RunResult plain = run_closed_loop(c);
+      c.integrator.error_estimate = true;
+      const RunResult checked = run_closed_loop(c);
+      const std::string name = std::string(k.method) + " T=" + std::to_string(k.T) + " " + scheme;
+      EXPECT_EQ(!checked.warning.empty(), k.warns) << name << ": " << checked.warning;
+      EXPECT_TRUE(plain.warning.empty()) << name;
+      EXPECT_EQ(checked.metrics.position.sum_squared(), plain.metrics.position.sum_squared())
+          << name;
+      EXPECT_EQ(checked.metrics.velocity.sum_squared(), plain.metrics.velocity.sum_squared())
+          << name;
+      EXPECT_EQ(checked.rhs_evaluations, plain.rhs_evaluations) << name;
+    }
   }
 }
 

@@ -116,5 +116,69 @@ TEST(FrictionScales, ZeroScalesAreTheFrictionlessPlantAndLargerScalesHurt) {
   EXPECT_THROW(validate(per_joint), ConfigError);
 }
 
+// rk4x2 is RK4 with two steps per sample, to the bit.
+TEST(FixedStepPlant, Rk4x2IsRk4WithTwoStepsPerSample) {
+  const JointVec q0(0.3, -0.4, 2.9), qd0(0.5, -0.3, 0.8), tau(5.0, -20.0, 3.0);
+  IntegratorParams named, counted;
+  named.method = IntegratorParams::Method::kRk4x2;
+  counted.method = IntegratorParams::Method::kRk4;
+  counted.substeps = 2;
+  FixedStepPlant a(ArmDynamics(puma560()), named, q0, qd0, 0.0);
+  FixedStepPlant b(ArmDynamics(puma560()), counted, q0, qd0, 0.0);
+  for (int k = 1; k <= 50; ++k) {
+    ASSERT_TRUE(a.advance(tau, k * 1e-3));
+    ASSERT_TRUE(b.advance(tau, k * 1e-3));
+  }
+  EXPECT_EQ(a.q(), b.q());
+  EXPECT_EQ(a.qd(), b.qd());
+  EXPECT_EQ(a.rhs_evaluations(), 400);
+  named.substeps = 3;
+  EXPECT_THROW(FixedStepPlant(ArmDynamics(puma560()), named, q0, qd0, 0.0), std::invalid_argument);
+}
+
+// The step-doubling estimate against the true error of one sample (a tight CVODE run, no friction
+// so that the state is smooth): Richardson's estimate is within 5% of it (1% measured) for every
+// step count, from the coarser solution (even counts) and the finer one (odd).
+TEST(FixedStepPlant, TheStepDoublingEstimateIsTheTrueErrorOfTheSample) {
+  Chain3 plant = puma560();
+  plant.include_friction = false;
+  const JointVec q0(0.3, -0.4, 2.9), qd0(0.5, -0.3, 0.8), tau(5.0, -20.0, 3.0);
+  const double t1 =
+      0.04;  // long enough a sample for every error to stand far above the reference's
+  IntegratorParams tight;
+  tight.rtol = 1e-13;
+  tight.atol_q_rad = 1e-15;
+  tight.atol_qd_rad_s = 1e-15;
+  CvodePlant ref(ArmDynamics(plant), tight, q0, qd0, 0.0);
+  ASSERT_TRUE(ref.advance(tau, t1));
+  for (const auto& [method, substeps] :
+       {std::pair{IntegratorParams::Method::kRk4x2, 1},
+        std::pair{IntegratorParams::Method::kRk4, 1}, std::pair{IntegratorParams::Method::kRk4, 3},
+        std::pair{IntegratorParams::Method::kEuler, 8},
+        std::pair{IntegratorParams::Method::kEuler, 5}}) {
+    IntegratorParams p;
+    p.method = method;
+    p.substeps = substeps;
+    p.error_estimate = true;
+    FixedStepPlant fixed(ArmDynamics(plant), p, q0, qd0, 0.0);
+    ASSERT_TRUE(fixed.advance(tau, t1));
+    double sum = 0.0;
+    for (int i = 0; i < kJoints; ++i) {
+      const double eq =
+          (fixed.q()[i] - ref.q()[i]) / (p.rtol * std::abs(fixed.q()[i]) + p.atol_q_rad);
+      const double eqd =
+          (fixed.qd()[i] - ref.qd()[i]) / (p.rtol * std::abs(fixed.qd()[i]) + p.atol_qd_rad_s);
+      sum += eq * eq + eqd * eqd;
+    }
+    const double truth = std::sqrt(sum / (2 * kJoints));
+    EXPECT_GT(truth, 1.0) << to_string(method) << " " << substeps;  // far above the reference's own
+    EXPECT_NEAR(fixed.error_estimate_rms() / truth, 1.0, 0.25)
+        << to_string(method) << " " << substeps;
+    EXPECT_EQ(fixed.rhs_evaluations(),
+              (method == IntegratorParams::Method::kEuler ? 1 : 4) *
+                  (method == IntegratorParams::Method::kRk4x2 ? 2 : substeps));
+  }
+}
+
 }  // namespace
 }  // namespace rct

@@ -16,10 +16,18 @@ struct RunCommand {
   RunOptions run;
   std::string out_dir;
   bool timeseries = false;
+  bool check_steps = false;
 };
 
 void run(const RunCommand& o) {
-  const RunConfig cfg = resolve_config(o.run);
+  RunConfig cfg = resolve_config(o.run);
+  if (o.check_steps) {
+    if (is_adaptive_method(cfg.integrator.method))
+      throw std::invalid_argument(std::string("--check-steps: integrator.method ") +
+                                  to_string(cfg.integrator.method) +
+                                  " controls its own error; the check is for rk4, rk4x2 and euler");
+    cfg.integrator.error_estimate = true;
+  }
   if (o.timeseries && o.out_dir.empty())
     throw std::invalid_argument("--timeseries needs --out DIR");
   std::unique_ptr<TimeseriesCsv> series;
@@ -27,6 +35,7 @@ void run(const RunCommand& o) {
     series = std::make_unique<TimeseriesCsv>(network_outputs(*schemes().make(cfg.scheme)));
   const RunResult r = run_closed_loop(cfg, series.get());
   std::cout << summary_line(cfg, r) << "\n";
+  if (!r.warning.empty()) std::cerr << "rct run: warning: " << r.warning << "\n";
   if (!o.out_dir.empty()) {
     const std::filesystem::path dir(o.out_dir);
     // A diverged run's time series would stop part-way: it is not written.
@@ -46,6 +55,9 @@ void add_run_command(CLI::App& app) {
   add_run_options(cmd, o->run);
   cmd->add_option("--out", o->out_dir, "write DIR/metrics.csv (one row: measures + parameters)");
   cmd->add_flag("--timeseries", o->timeseries, "also write DIR/timeseries.csv (every sample)");
+  cmd->add_flag("--check-steps", o->check_steps,
+                "fixed-step methods: estimate every sample's error by step doubling and warn once "
+                "if it exceeds integrator.rtol/atol (changes no result; about 40% slower)");
   cmd->callback([o] { run(*o); });
 }
 

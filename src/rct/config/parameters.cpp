@@ -187,15 +187,19 @@ std::vector<ParameterRow<C>> leading_rows() {
 // to them.
 bool adaptive_integrator(const C& c) { return is_adaptive_method(c.integrator.method); }
 bool fixed_step_integrator(const C& c) { return !is_adaptive_method(c.integrator.method); }
+bool counted_steps(const C& c) {
+  return fixed_step_integrator(c) && c.integrator.method != IntegratorParams::Method::kRk4x2;
+}
 
 // The run's rows after the declared blocks.
 std::vector<ParameterRow<C>> trailing_rows() {
   const Scope network{Scope::kNetworkSchemes, {}};
   return {
       choice_row<C>("integrator.method",
-                    "adams, bdf (CVODE); dopri, verner (ARKODE ERKStep); rk4, euler (fixed step)",
+                    "adams, bdf (CVODE); dopri, verner (ARKODE ERKStep); rk4, euler (fixed "
+                    "step); rk4x2 (RK4, two steps per sample: the accurate fast path)",
                     RCT_FIELD(integrator.method), parse_integrator_method,
-                    {"adams", "bdf", "dopri", "verner", "rk4", "euler"}),
+                    {"adams", "bdf", "dopri", "verner", "rk4", "rk4x2", "euler"}),
       number_row<C>("integrator.rtol", "CVODE relative tolerance", RCT_FIELD(integrator.rtol),
                     interval(0, true, 1e-3, false, "must be in (0, 1e-3]"))
           .matters_when(adaptive_integrator),
@@ -230,7 +234,14 @@ std::vector<ParameterRow<C>> trailing_rows() {
       integer_row<C>("integrator.substeps",
                      "rk4/euler: fixed steps per sample (the torque held over the sample)",
                      RCT_FIELD(integrator.substeps), at_least(1))
-          .matters_when(fixed_step_integrator),
+          .also([](const C& c) {
+            return c.integrator.method == IntegratorParams::Method::kRk4x2 &&
+                           c.integrator.substeps != 1
+                       ? "rk4x2 takes two steps per sample; use integrator.method = rk4 for "
+                         "another count"
+                       : "";
+          })
+          .matters_when(counted_steps),
       integer_row<C>("network.hidden", "hidden neurons", RCT_FIELD(network.hidden), at_least(1))
           .applies_to(network),
       choice_row<C>("network.activation", "hidden activation: tanh or logistic",

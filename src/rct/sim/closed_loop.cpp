@@ -140,6 +140,7 @@ RunResult run_loop(ClosedLoop& L, SampleObserver* observer) {
   }
   result.rhs_evaluations = plant.rhs_evaluations();
   result.integrator_steps = plant.steps();
+  result.warning = plant.warning();
   result.wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;

@@ -46,6 +46,7 @@ struct RunResult {
   bool diverged = false;
   double diverged_at_s = 0.0;
   std::string message;  ///< why it diverged
+  std::string warning;  ///< the integrator's first warning (IntegratorParams::error_estimate)
   TrackingMetrics metrics;
   /// E_p of every cycle c = 1..cycles (samples (c-1)N+1 .. cN, the measured window's shape):
   /// the learning curve of schemes that converge over cycles. Cycles after a divergence are empty.

@@ -1,5 +1,6 @@
 // Fixed-step explicit integration of the plant: classic fourth-order Runge–Kutta or forward
-// Euler, `substeps` equal steps per sample, the torque held over the sample.
+// Euler, a fixed number of equal steps per sample, the torque held over the sample; optionally
+// with a step-doubling estimate of every sample's error.
 #pragma once
 
 #include "rct/robot/arm_dynamics.hpp"
@@ -7,9 +8,10 @@
 
 namespace rct {
 
-/// x' = (qd, D^{-1}(tau - h - f)) stepped with h = (t_next - t) / substeps. RK4: the classic
-/// four-stage tableau (Butcher 1/2, 1/2, 1; weights 1/6, 1/3, 1/3, 1/6); Euler: x += h f(x).
-/// Constructor throws std::invalid_argument for a CVODE method or substeps < 1.
+/// x' = (qd, D^{-1}(tau - h - f)) stepped with h = (t_next - t) / steps, steps = substeps (rk4,
+/// euler) or 2 (rk4x2). RK4: the classic four-stage tableau (Butcher 1/2, 1/2, 1; weights 1/6,
+/// 1/3, 1/3, 1/6); Euler: x += h f(x). Constructor throws std::invalid_argument for an adaptive
+/// method, substeps < 1, or substeps other than 1 with rk4x2.
 class FixedStepPlant final : public PlantIntegrator {
  public:
   FixedStepPlant(const ArmDynamics& plant, const IntegratorParams& params, const JointVec& q0,
@@ -17,11 +19,27 @@ class FixedStepPlant final : public PlantIntegrator {
   bool advance(const JointVec& tau, double t_next_s) override;
   void set_plant(const ArmDynamics& plant) override;
   void reset_state(const JointVec& q, const JointVec& qd) override;
+  std::string warning() const override;
+  /// The RMS over the samples so far of the per-sample error estimate, in units of the
+  /// tolerances (0 without IntegratorParams::error_estimate).
+  double error_estimate_rms() const;
 
  private:
+  /// One step of h from (q, qd); a1, when given, is qdd at (q, qd) already known.
+  void step(JointVec& q, JointVec& qd, const JointVec& tau, double h, const JointVec* a1,
+            JointVec* a1_out);
+  /// The step-doubling estimate of the sample just taken from (q0, qd0) to (q_, qd_).
+  void estimate_error(const JointVec& q0, const JointVec& qd0, const JointVec& a1,
+                      const JointVec& tau, double h);
+
   ArmDynamics plant_;
   bool rk4_;
-  int substeps_;
+  int steps_per_sample_;
+  bool estimate_;
+  double rtol_, atol_q_, atol_qd_;
+  bool counting_ = true;  ///< the estimate's right-hand sides are not the run's
+  double estimate_sum_sq_ = 0.0, estimate_max_ = 0.0, estimate_max_t_ = 0.0;
+  long estimated_ = 0;
 };
 
 }  // namespace rct

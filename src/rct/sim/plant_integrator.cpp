@@ -16,6 +16,8 @@ const char* to_string(IntegratorParams::Method m) {
       return "bdf";
     case IntegratorParams::Method::kRk4:
       return "rk4";
+    case IntegratorParams::Method::kRk4x2:
+      return "rk4x2";
     case IntegratorParams::Method::kEuler:
       return "euler";
     case IntegratorParams::Method::kDormandPrince:
@@ -28,11 +30,12 @@ const char* to_string(IntegratorParams::Method m) {
 
 IntegratorParams::Method parse_integrator_method(const std::string& s) {
   using M = IntegratorParams::Method;
-  for (const auto m : {M::kAdams, M::kBdf, M::kDormandPrince, M::kVerner, M::kRk4, M::kEuler})
+  for (const auto m :
+       {M::kAdams, M::kBdf, M::kDormandPrince, M::kVerner, M::kRk4, M::kRk4x2, M::kEuler})
     if (s == to_string(m)) return m;
   throw std::invalid_argument("integrator method '" + s +
                               "' is not one of: adams, bdf (CVODE), dopri, verner (ARKODE "
-                              "ERKStep), rk4, euler (fixed step)");
+                              "ERKStep), rk4, rk4x2, euler (fixed step)");
 }
 
 bool is_cvode_method(IntegratorParams::Method m) {

@@ -22,8 +22,19 @@ namespace rct {
 /// rk4 and euler take `substeps` equal steps of T / substeps per sample. The paper gives no
 /// integrator; a simulation of its era most likely used such a fixed-step scheme, and the
 /// compensated errors depend on it (docs/reproduction.md), so it is a parameter.
+/// rk4x2 is the accurate fast path: RK4 with two steps per sample, the fewest fixed steps that
+/// pass the accuracy rule at the paper's T (docs/performance.md), the same bits as rk4 with
+/// substeps = 2, about a tenth of the default's cost.
 struct IntegratorParams {
-  enum class Method { kAdams, kBdf, kRk4, kEuler, kDormandPrince, kVerner } method = Method::kAdams;
+  enum class Method {
+    kAdams,
+    kBdf,
+    kRk4,
+    kEuler,
+    kDormandPrince,
+    kVerner,
+    kRk4x2
+  } method = Method::kAdams;
   double rtol = 2e-9;
   double atol_q_rad = 2e-11;
   double atol_qd_rad_s = 2e-9;
@@ -40,17 +51,32 @@ struct IntegratorParams {
   double first_step_s = 3e-6;
   /// After a restart, start with the step CVODE last used (overrides first_step_s).
   bool reuse_step = false;
-  int substeps = 1;  ///< fixed-step methods: steps per sample
+  int substeps = 1;  ///< rk4, euler: steps per sample
+  /// Fixed-step methods: estimate every sample's error by step doubling (the sample again with
+  /// half as many steps, or twice as many when the count is odd: Richardson's estimate of the
+  /// kept solution's error), in the weighted RMS norm of rtol, atol_q_rad and atol_qd_rad_s, and
+  /// warn once, through PlantIntegrator::warning(), when its RMS over the run exceeds
+  /// kStepErrorBound. A check of how a run is integrated, not part of what is run: it changes no
+  /// result and no count, so it is not a run parameter (rct run --check-steps). Costs 3
+  /// right-hand sides per pair of RK4 steps.
+  bool error_estimate = false;
 };
 
+/// The bound of IntegratorParams::error_estimate, in units of the tolerances: at the default
+/// tolerances, where the uncompensated measures' deviation from the reference run reaches the
+/// accuracy rule's 1e-6 (interpolated between rk4x2, RMS 4.8 and deviation 1.5e-7, and rk4, RMS 78
+/// and 6.8e-6: docs/performance.md).
+inline constexpr double kStepErrorBound = 15.0;
+
 const char* to_string(IntegratorParams::Method m);
-/// "adams", "bdf" (CVODE), "dopri", "verner" (ARKODE ERKStep), "rk4", "euler" (fixed step);
+/// "adams", "bdf" (CVODE), "dopri", "verner" (ARKODE ERKStep), "rk4", "rk4x2", "euler" (fixed
+/// step);
 /// throws std::invalid_argument otherwise.
 IntegratorParams::Method parse_integrator_method(const std::string& s);
 /// Whether the method is one of CVODE's.
 bool is_cvode_method(IntegratorParams::Method m);
-/// Whether the method adapts its steps to the tolerances (CVODE, ERKStep) or takes `substeps` fixed
-/// steps per sample.
+/// Whether the method adapts its steps to the tolerances (CVODE, ERKStep) or takes fixed steps
+/// (`substeps` per sample, two for rk4x2).
 bool is_adaptive_method(IntegratorParams::Method m);
 
 /// Plant state x = (q, qd), advanced sample by sample with the torque held.
@@ -75,6 +101,9 @@ class PlantIntegrator {
   const JointVec& qd() const { return qd_; }
   double time() const { return t_; }
   const std::string& error() const { return error_; }
+  /// What the run so far should know about its integration (IntegratorParams::error_estimate),
+  /// empty if nothing.
+  virtual std::string warning() const { return {}; }
   /// Right-hand-side evaluations and internal steps so far.
   long rhs_evaluations() const { return rhs_evals_; }
   long steps() const { return steps_; }
