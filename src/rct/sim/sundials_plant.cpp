@@ -1,13 +1,24 @@
 #include "rct/sim/sundials_plant.hpp"
 
+#include "rct/sim/fixed_nvector.hpp"
+
 namespace rct {
 
 SundialsPlant::SundialsPlant(const ArmDynamics& chain, const IntegratorParams& p,
                              const JointVec& q0, const JointVec& qd0, const char* solver_name)
     : plant(chain), solver(solver_name) {
   check(SUNContext_Create(nullptr, &ctx), "SUNContext_Create");
-  y = check_ptr(N_VNew_Serial(2 * kJoints, ctx), "N_VNew_Serial");
-  abstol = check_ptr(N_VNew_Serial(2 * kJoints, ctx), "N_VNew_Serial");
+  // The fixed-size vector wherever SUNDIALS takes any N_Vector; BDF's dense linear solver takes
+  // SUNDIALS' own vectors only, so it keeps the serial one (the same bits either way).
+  if (p.method == IntegratorParams::Method::kBdf) {
+    y = check_ptr(N_VNew_Serial(2 * kJoints, ctx), "N_VNew_Serial");
+    abstol = check_ptr(N_VNew_Serial(2 * kJoints, ctx), "N_VNew_Serial");
+    // Fused vector operations: fewer calls through the N_Vector table per step.
+    check(N_VEnableFusedOps_Serial(y, SUNTRUE), "N_VEnableFusedOps_Serial");
+  } else {
+    y = check_ptr(new_fixed_vector(ctx), "new_fixed_vector");
+    abstol = check_ptr(new_fixed_vector(ctx), "new_fixed_vector");
+  }
   double* yv = N_VGetArrayPointer(y);
   double* at = N_VGetArrayPointer(abstol);
   for (int i = 0; i < kJoints; ++i) {
@@ -16,8 +27,6 @@ SundialsPlant::SundialsPlant(const ArmDynamics& chain, const IntegratorParams& p
     at[i] = p.atol_q_rad;
     at[kJoints + i] = p.atol_qd_rad_s;
   }
-  // Fused vector operations: fewer calls through the N_Vector table per step (N = 6 is tiny).
-  check(N_VEnableFusedOps_Serial(y, SUNTRUE), "N_VEnableFusedOps_Serial");
 }
 
 SundialsPlant::~SundialsPlant() {

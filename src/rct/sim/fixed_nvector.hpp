@@ -1,0 +1,23 @@
+// The plant's state as an N_Vector of six doubles held inline: SUNDIALS lets a program supply its
+// own vector, and the serial one spends most of a default sample's solver time in generic loops
+// over six numbers (a weighted norm cost 157 instructions). Internal to src/rct/sim.
+//
+// Every operation does the serial N_Vector's arithmetic (SUNDIALS 6.4, with its fused operations
+// enabled) element by element in the same order, special cases included (a linear sum with a == b
+// is a (x + y), not a x + b y), so a solver sees the same bits: tests/fixed_nvector_test.cpp
+// compares every operation with the serial vector's, and whole runs to the bit.
+#pragma once
+
+#include <sundials/sundials_context.h>
+#include <sundials/sundials_nvector.h>
+
+namespace rct {
+
+/// Doubles in the plant's state x = (q, qd).
+inline constexpr int kStateSize = 6;
+
+/// A new vector of kStateSize doubles (uninitialised); N_VClone and N_VDestroy work on it as on
+/// any N_Vector. Returns null when out of memory.
+N_Vector new_fixed_vector(SUNContext ctx);
+
+}  // namespace rct
