@@ -245,7 +245,8 @@ TEST(PerSampleLoopServo, AllocatesNothingWithEveryServoOption) {
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryMethod, PerSampleLoopIntegrator,
-                         ::testing::Values("adams", "bdf", "dopri", "verner", "rk4", "rk4x2", "euler"),
+                         ::testing::Values("adams", "bdf", "dopri", "verner", "rk4", "rk4x2",
+                                           "euler"),
                          [](const auto& i) { return std::string(i.param); });
 
 INSTANTIATE_TEST_SUITE_P(EveryScheme, PerSampleLoop,
