@@ -1,8 +1,11 @@
 #include "rct/nn/mlp.hpp"
 
+#include <array>
 #include <cmath>
 #include <random>
 #include <stdexcept>
+
+#include "rct/nn/mlp_kernels.hpp"
 
 namespace rct {
 
@@ -14,7 +17,48 @@ Activation parse_activation(const std::string& s) {
   throw std::invalid_argument("activation '" + s + "' is not one of: tanh, logistic");
 }
 
-Mlp::Mlp(const MlpParams& p) : p_(p) {
+namespace {
+
+struct Kernels {
+  int inputs, hidden, outputs;
+  Activation activation;
+  void (*forward)(const double* w, const double* x, double* h, double* y);
+  void (*learn)(double* w, double* dw, const double* x, const double* h, const double* e,
+                double eta, double alpha);
+};
+
+template <int H, int Out, Activation A>
+constexpr Kernels kernels() {
+  constexpr bool tanh = A == Activation::kTanh;
+  return {9, H, Out, A, mlp_kernels::forward<9, H, Out, tanh>, mlp_kernels::learn<9, H, Out, tanh>};
+}
+
+// The shipped layouts: 9 inputs (q_d, qd_d, qdd_d), the hidden sizes the experiments use, and the
+// output counts of the schemes (3, 6, 9).
+template <Activation A>
+constexpr std::array<Kernels, 9> layouts() {
+  return {kernels<10, 3, A>(), kernels<10, 6, A>(), kernels<10, 9, A>(),
+          kernels<20, 3, A>(), kernels<20, 6, A>(), kernels<20, 9, A>(),
+          kernels<40, 3, A>(), kernels<40, 6, A>(), kernels<40, 9, A>()};
+}
+constexpr std::array<Kernels, 9> kTanhKernels = layouts<Activation::kTanh>();
+constexpr std::array<Kernels, 9> kLogisticKernels = layouts<Activation::kLogistic>();
+
+const Kernels& kernel(Activation a, int k) {
+  return (a == Activation::kTanh ? kTanhKernels : kLogisticKernels)[std::size_t(k)];
+}
+
+int find_kernel(const MlpParams& p) {
+  const auto& table = p.activation == Activation::kTanh ? kTanhKernels : kLogisticKernels;
+  for (std::size_t k = 0; k < table.size(); ++k)
+    if (table[k].inputs == p.inputs && table[k].hidden == p.hidden && table[k].outputs == p.outputs)
+      return int(k);
+  return -1;
+}
+
+}  // namespace
+
+Mlp::Mlp(const MlpParams& p) : p_(p), kernel_(find_kernel(p)) {
   if (p.inputs < 1 || p.hidden < 1 || p.outputs < 1)
     throw std::invalid_argument("network sizes must be positive");
   n1_ = Eigen::Index(p.hidden) * (p.inputs + 1);
@@ -49,6 +93,10 @@ double Mlp::act_derivative_from_output(double h) const {
 
 const Eigen::VectorXd& Mlp::forward(const Eigen::Ref<const Eigen::VectorXd>& x) {
   x_.head(p_.inputs) = x;
+  if (kernel_ >= 0) {
+    kernel(p_.activation, kernel_).forward(w_.data(), x_.data(), h_.data(), y_.data());
+    return y_;
+  }
   h_.head(p_.hidden).noalias() = w1() * x_;
   for (int j = 0; j < p_.hidden; ++j) h_[j] = act(h_[j]);
   y_.noalias() = w2() * h_;
@@ -56,6 +104,11 @@ const Eigen::VectorXd& Mlp::forward(const Eigen::Ref<const Eigen::VectorXd>& x) 
 }
 
 void Mlp::learn(const Eigen::Ref<const Eigen::VectorXd>& e, double eta, double alpha) {
+  if (kernel_ >= 0) {
+    kernel(p_.activation, kernel_)
+        .learn(w_.data(), dw_.data(), x_.data(), h_.data(), e.data(), eta, alpha);
+    return;
+  }
   // Hidden error with the output weights as they were in forward().
   delta_.noalias() = w2().leftCols(p_.hidden).transpose() * e;
   for (int j = 0; j < p_.hidden; ++j) delta_[j] *= act_derivative_from_output(h_[j]);

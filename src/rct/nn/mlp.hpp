@@ -28,6 +28,10 @@ struct MlpParams {
 
 /// y = W2 [sigma(W1 [x; 1]); 1]. Weights live in one contiguous vector (W1 then W2, column
 /// major) with a momentum vector of the same layout. forward() and learn() allocate nothing.
+///
+/// The shipped sizes (9 inputs; 10, 20 or 40 hidden; 3, 6 or 9 outputs) run as fixed-size Eigen
+/// products (nn/mlp_kernels.hpp) that sum in the order of Eigen's dynamic matrix-vector kernel,
+/// so they give its bits (tests/mlp_test.cpp compares them); other sizes run the dynamic ones.
 class Mlp {
  public:
   explicit Mlp(const MlpParams& p);
@@ -46,6 +50,10 @@ class Mlp {
   void set_weights(const Eigen::VectorXd& w);
   const Eigen::VectorXd& output() const { return y_; }
   const MlpParams& params() const { return p_; }
+  /// Whether this layout runs on fixed-size kernels.
+  bool fixed_size() const { return kernel_ >= 0; }
+  /// The same network on the dynamic-size products (for the tests that compare the two).
+  void use_dynamic_products() { kernel_ = -1; }
 
  private:
   using MatMap = Eigen::Map<Eigen::MatrixXd>;
@@ -56,6 +64,7 @@ class Mlp {
   double act_derivative_from_output(double h) const;
 
   MlpParams p_;
+  int kernel_ = -1;  ///< the fixed-size kernels for this layout (mlp_kernels.hpp), or -1
   Eigen::Index n1_;
   Eigen::VectorXd w_, dw_;
   Eigen::VectorXd x_;  // [x; 1]
