@@ -1,7 +1,8 @@
 #!/bin/sh
 # Measures tuner budgets and algorithms on the real job: runs `rct reproduce` once per variant of
 # experiments/paper.toml's [tuner] and summarises, per variant, the simulations spent and how far
-# each configuration's tuned E_p is from the best any variant found.
+# each configuration's tuned E_p is from the best any variant found. Claims are judged at one seed
+# (claim_seeds = 1): the other seeds' runs are not the tuner's.
 #   experiments/compare-tuners.sh [RCT] [OUT_DIR]     (default build/release/rct, build/tuners)
 set -eu
 rct=${1:-build/release/rct}
@@ -16,9 +17,13 @@ direct GN_DIRECT 18 LN_BOBYQA 10 -6 -1
 crs2 GN_CRS2_LM 18 LN_BOBYQA 10 -6 -1
 cobyla GN_DIRECT_L 18 LN_COBYLA 10 -6 -1
 neldermead GN_DIRECT_L 18 LN_NELDERMEAD 10 -6 -1
-wide-bounds GN_DIRECT_L 18 LN_BOBYQA 10 -7 0'
+wide-bounds GN_DIRECT_L 18 LN_BOBYQA 10 -7 0
+grid11-golden10 GRID 11 GOLDEN 10 -6 -1
+grid11-golden14 GRID 11 GOLDEN 14 -6 -1
+grid21-golden8 GRID 21 GOLDEN 8 -6 -1'
 echo "$variants" | while read -r name ga ge la le lo hi; do
   sed -e "s/^log10_lo = .*/log10_lo = $lo/" -e "s/^log10_hi = .*/log10_hi = $hi/" \
+      -e "s/^claim_seeds = .*/claim_seeds = 1/" \
       -e "s/^global_evals = .*/global_evals = $ge\nglobal_algorithm = \"$ga\"/" \
       -e "s/^local_evals = .*/local_evals = $le\nlocal_algorithm = \"$la\"/" \
       experiments/paper.toml >"experiments/.tuner-$name.toml"

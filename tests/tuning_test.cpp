@@ -75,6 +75,40 @@ TEST(EtaTuner, OtherAlgorithmsAreSelectableByName) {
   EXPECT_LE(r.evaluations, 24 + 10);
 }
 
+// The edge-aware search: the grid walks up from the smallest gain and stops two diverging points
+// past its best; golden section then closes on the minimum inside one spacing either side.
+TEST(EtaTuner, GridThenGoldenSectionClosesOnASmoothMinimumAndStopsAtTheEdge) {
+  const auto smooth =
+      [](double eta) {  // a valley with its minimum at 10^-3.4, diverging above -2.3
+        TuneEvaluation e = synthetic(eta);
+        const double x = std::log10(eta);
+        if (!e.diverged) e.objective = std::pow(10.0, (x + 3.4) * (x + 3.4)) * 1e-6;
+        return e;
+      };
+  TunerParams p;
+  p.global_algorithm = "GRID";
+  p.local_algorithm = "GOLDEN";
+  p.global_evals = 11;  // every half decade: -6, -5.5, ..., -1
+  p.local_evals = 12;
+  const TuneResult r = tune_gain(smooth, p, Log10Interval{-6, -1}, 8.0);
+  ASSERT_TRUE(r.found);
+  EXPECT_NEAR(std::log10(r.best.value), -3.4, 0.01);
+  // Grid points -6 ... -2.5 finite, -2 and -1.5 diverging: the grid stops there (10 of 11).
+  int diverged = 0;
+  for (std::size_t i = 0; i < 10; ++i) {
+    EXPECT_NEAR(std::log10(r.trace[i].value), -6 + 0.5 * double(i), 1e-12) << i;
+    diverged += r.trace[i].diverged;
+  }
+  EXPECT_EQ(diverged, 2);
+  EXPECT_EQ(r.evaluations, 10 + 12);
+  EXPECT_NEAR(std::log10(r.edge_value), -2.0, 1e-12);  // the smallest diverging gain seen
+  // Golden section stayed inside the bracket [-4, -3] around the grid's best (-3.5).
+  for (std::size_t i = 10; i < r.trace.size(); ++i) {
+    EXPECT_GE(std::log10(r.trace[i].value), -4.0 - 1e-12);
+    EXPECT_LE(std::log10(r.trace[i].value), -3.0 + 1e-12);
+  }
+}
+
 TEST(EtaTuner, RejectsUnknownOrGradientAlgorithmsAndEmptyBudgets) {
   const auto message = [](TunerParams p) {
     try {

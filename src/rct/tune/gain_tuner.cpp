@@ -65,6 +65,43 @@ struct Search {
     }
   }
 
+  // The coarse pass that knows the divergence edge: `evals` points evenly spaced in log10 over the
+  // interval, from the smallest gain up; past a finite best, two diverging points in a row end it
+  // (a larger gain only diverges sooner). Returns the grid's spacing.
+  double grid(int evals) {
+    if (evals <= 0) return 0.0;
+    const double spacing = evals > 1 ? (in.hi - in.lo) / (evals - 1) : in.hi - in.lo;
+    int diverging = 0;
+    for (int i = 0; i < evals && diverging < 2; ++i) {
+      const double x = evals > 1 ? in.lo + spacing * i : 0.5 * (in.lo + in.hi);
+      score(x);
+      diverging = result.found && cache.at(x).diverged ? diverging + 1 : 0;
+    }
+    return spacing;
+  }
+
+  // Golden-section search of the score over one grid spacing either side of the best point, with
+  // `evals` evaluations (the bracket's end points are grid points, already scored).
+  void golden(int evals, double spacing) {
+    if (evals <= 0 || !result.found) return;
+    const double x0 = std::log10(result.best.value);
+    double a = std::max(in.lo, x0 - spacing), b = std::min(in.hi, x0 + spacing);
+    constexpr double kInvPhi = 0.6180339887498949;  // (sqrt(5) - 1) / 2
+    double c = b - kInvPhi * (b - a), d = a + kInvPhi * (b - a);
+    double fc = score(c), fd = score(d);
+    for (int used = 2; used < evals; ++used) {
+      if (fc <= fd) {
+        b = d, d = c, fd = fc;
+        c = b - kInvPhi * (b - a);
+        fc = score(c);
+      } else {
+        a = c, c = d, fc = fd;
+        d = a + kInvPhi * (b - a);
+        fd = score(d);
+      }
+    }
+  }
+
   // initial_step > 0 (the local polish): the first move, in log10 gain; 0 leaves NLopt's.
   void optimise(nlopt::algorithm alg, int evals, double start, double initial_step) {
     if (evals <= 0) return;
@@ -87,13 +124,18 @@ struct Search {
   }
 };
 
+// The tuner's own one-dimensional passes beside NLopt's: a coarse grid and golden section.
+constexpr const char* kGrid = "GRID";
+constexpr const char* kGolden = "GOLDEN";
+
 nlopt::algorithm algorithm_named(const std::string& name, const char* prefix, const char* role) {
   const int a = nlopt_algorithm_from_string(name.c_str());
   if (a < 0 || name.rfind(prefix, 0) != 0)
     throw std::invalid_argument(std::string(role) + " algorithm '" + name +
                                 "': expected an NLopt " + prefix +
                                 "* name (derivative-free), e.g. " +
-                                (std::string(prefix) == "GN_" ? "GN_DIRECT_L" : "LN_BOBYQA"));
+                                (std::string(prefix) == "GN_" ? "GN_DIRECT_L, or GRID"
+                                                              : "LN_BOBYQA, or GOLDEN"));
   return static_cast<nlopt::algorithm>(a);
 }
 
@@ -105,8 +147,8 @@ void validate_search(const std::string& global_algorithm, const std::string& loc
     throw std::invalid_argument("budget: evaluation counts must be >= 0");
   if (global_evals + local_evals == 0)
     throw std::invalid_argument("budget: global_evals + local_evals must be at least 1");
-  algorithm_named(global_algorithm, "GN_", "global");
-  algorithm_named(local_algorithm, "LN_", "local");
+  if (global_algorithm != kGrid) algorithm_named(global_algorithm, "GN_", "global");
+  if (local_algorithm != kGolden) algorithm_named(local_algorithm, "LN_", "local");
 }
 
 void validate(const TunerParams& p) {
@@ -144,12 +186,19 @@ TuneResult tune_gain(const GainObjective& f, const TunerParams& p, Log10Interval
     throw std::invalid_argument("tuner bounds: the lower log10 bound must be below the upper");
   nlopt::srand(1);  // NLopt's random state is per thread: stochastic algorithms stay repeatable
   Search s{f, guard, p, in, run_length_s, {}, {}, {}};
-  s.optimise(algorithm_named(p.global_algorithm, "GN_", "global"), p.global_evals,
-             0.5 * (in.lo + in.hi), 0.0);
+  // The grid's spacing sets golden section's bracket; after an NLopt pass it is a quarter decade.
+  double spacing = 0.25;
+  if (p.global_algorithm == kGrid)
+    spacing = s.grid(p.global_evals);
+  else
+    s.optimise(algorithm_named(p.global_algorithm, "GN_", "global"), p.global_evals,
+               0.5 * (in.lo + in.hi), 0.0);
   const double start = s.result.found ? std::log10(s.result.best.value) : 0.5 * (in.lo + in.hi);
-  // Keep the local algorithm's first step (a quarter decade) and trust region inside the bounds.
-  s.optimise(algorithm_named(p.local_algorithm, "LN_", "local"), p.local_evals,
-             std::clamp(start, in.lo + 1e-6, in.hi - 1e-6), 0.25);
+  if (p.local_algorithm == kGolden)
+    s.golden(p.local_evals, spacing);
+  else  // the local algorithm's first step (a quarter decade) and trust region inside the bounds
+    s.optimise(algorithm_named(p.local_algorithm, "LN_", "local"), p.local_evals,
+               std::clamp(start, in.lo + 1e-6, in.hi - 1e-6), 0.25);
   TuneResult& r = s.result;
   if (r.found) {
     for (const TuneEvaluation& e : r.trace) {

@@ -13,8 +13,10 @@ namespace rct {
 
 /// The search: log10(gain) in an interval, a global pass of global_evals evaluations, then a
 /// local polish of local_evals from the best point. Algorithms are NLopt names: a derivative-free
-/// global one (GN_*) and a derivative-free local one (LN_*). The defaults are deterministic and
-/// were chosen by a measured comparison (docs/tuning.md).
+/// global one (GN_*) and a derivative-free local one (LN_*); or the tuner's own GRID (global_evals
+/// points evenly spaced in log10, from the smallest gain up, ending after two diverging points past
+/// a finite best) and GOLDEN (golden section over one grid spacing either side of the best). The
+/// defaults are deterministic and were chosen by a measured comparison (docs/tuning.md).
 struct TunerParams {
   double log10_lo = -6.0;  ///< the interval of log10(eta), the network schemes' gain
   double log10_hi = -1.0;
