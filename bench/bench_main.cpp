@@ -212,7 +212,8 @@ BENCHMARK_CAPTURE(BM_FullRun, feedforward, "feedforward")->Unit(benchmark::kMill
 BENCHMARK_CAPTURE(BM_FullRun, uncompensated, "uncompensated")->Unit(benchmark::kMillisecond);
 
 // The same 8-s Scheme B run with another integrator.method (default tolerances; rk4 and euler one
-// step per sample).
+// step per sample, rk4x2 two: the accurate fast path). Every iteration after the first reads the
+// reference table the first one built, as the runs of a sweep or a tuning do.
 void BM_FullRunIntegrator(benchmark::State& state, const char* method) {
   rct::RunConfig cfg;
   cfg.scheme = "B";
@@ -222,6 +223,7 @@ void BM_FullRunIntegrator(benchmark::State& state, const char* method) {
 BENCHMARK_CAPTURE(BM_FullRunIntegrator, dopri, "dopri")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_FullRunIntegrator, verner, "verner")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_FullRunIntegrator, rk4, "rk4")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_FullRunIntegrator, rk4x2, "rk4x2")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_FullRunIntegrator, euler, "euler")->Unit(benchmark::kMillisecond);
 
 // Issue 12's steps one at a time on the 8-s Scheme B run (README, "Performance"): 0 the state
@@ -278,11 +280,13 @@ void BM_Tune(benchmark::State& state) {
 BENCHMARK(BM_Tune)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
 // `rct reproduce` without writing files: every configuration of experiments/paper.toml with the
-// default budget, on all cores (Arg = jobs). Peak RSS is the process's, so run this benchmark
-// alone (--benchmark_filter=BM_Reproduce) for a figure that is the reproduction's own.
+// default budget, on all cores (first Arg = jobs). The second Arg sets claim_seeds (0: the file's,
+// 10; 1: the figure issues 12 and 25 measure against). Peak RSS is the process's, so run this
+// benchmark alone (--benchmark_filter=BM_Reproduce) for a figure that is the reproduction's own.
 void BM_Reproduce(benchmark::State& state) {
-  const rct::ExperimentPlan plan =
+  rct::ExperimentPlan plan =
       rct::load_plan(std::filesystem::path(RCT_SOURCE_DIR) / "experiments" / "paper.toml", {});
+  if (state.range(1) > 0) plan.claim_seeds = int(state.range(1));
   long evals = 0;
   for (auto _ : state) {
     rct::Progress last{};
@@ -292,7 +296,12 @@ void BM_Reproduce(benchmark::State& state) {
   state.counters["simulations"] = double(evals);
   state.counters["peak_rss_MiB"] = peak_rss_mib();
 }
-BENCHMARK(BM_Reproduce)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+BENCHMARK(BM_Reproduce)
+    ->Args({2, 1})
+    ->Args({2, 0})
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->UseRealTime();
 
 }  // namespace
 
