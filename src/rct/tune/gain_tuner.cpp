@@ -131,11 +131,10 @@ constexpr const char* kGolden = "GOLDEN";
 nlopt::algorithm algorithm_named(const std::string& name, const char* prefix, const char* role) {
   const int a = nlopt_algorithm_from_string(name.c_str());
   if (a < 0 || name.rfind(prefix, 0) != 0)
-    throw std::invalid_argument(std::string(role) + " algorithm '" + name +
-                                "': expected an NLopt " + prefix +
-                                "* name (derivative-free), e.g. " +
-                                (std::string(prefix) == "GN_" ? "GN_DIRECT_L, or GRID"
-                                                              : "LN_BOBYQA, or GOLDEN"));
+    throw std::invalid_argument(
+        std::string(role) + " algorithm '" + name + "': expected an NLopt " + prefix +
+        "* name (derivative-free), e.g. " +
+        (std::string(prefix) == "GN_" ? "GN_DIRECT_L, or GRID" : "LN_BOBYQA, or GOLDEN"));
   return static_cast<nlopt::algorithm>(a);
 }
 
