@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 
 #include "rct/config/assembly.hpp"
 #include "rct/config/parameters.hpp"
@@ -14,18 +15,33 @@ namespace rct {
 namespace {
 
 // The plant alone (no friction, so the state is smooth) from a moving state with a constant
-// torque over one 20 ms interval: the error of a method against a tight CVODE reference.
+// torque, and a tight CVODE run of it to t1: the reference the fixed steps are measured against.
+struct SmoothInterval {
+  Chain3 plant = [] {
+    Chain3 c = puma560();
+    c.include_friction = false;
+    return c;
+  }();
+  JointVec q0{0.3, -0.4, 2.9}, qd0{0.5, -0.3, 0.8}, tau{5.0, -20.0, 3.0};
+  std::unique_ptr<CvodePlant> reference(double t1, double rtol, double atol) const {
+    IntegratorParams tight;
+    tight.rtol = rtol;
+    tight.atol_q_rad = atol;
+    tight.atol_qd_rad_s = atol;
+    auto ref = std::make_unique<CvodePlant>(ArmDynamics(plant), tight, q0, qd0, 0.0);
+    EXPECT_TRUE(ref->advance(tau, t1));
+    return ref;
+  }
+};
+
+// The error of a method over one 20 ms interval.
 double plant_error(IntegratorParams::Method m, int substeps) {
-  Chain3 plant = puma560();
-  plant.include_friction = false;
-  const JointVec q0(0.3, -0.4, 2.9), qd0(0.5, -0.3, 0.8), tau(5.0, -20.0, 3.0);
+  const SmoothInterval s;
+  const Chain3& plant = s.plant;
+  const JointVec &q0 = s.q0, &qd0 = s.qd0, &tau = s.tau;
   const double t1 = 0.02;
-  IntegratorParams tight;
-  tight.rtol = 1e-12;
-  tight.atol_q_rad = 1e-14;
-  tight.atol_qd_rad_s = 1e-14;
-  CvodePlant ref(ArmDynamics(plant), tight, q0, qd0, 0.0);
-  EXPECT_TRUE(ref.advance(tau, t1));
+  const std::unique_ptr<CvodePlant> r = s.reference(t1, 1e-12, 1e-14);
+  const CvodePlant& ref = *r;
   IntegratorParams p;
   p.method = m;
   p.substeps = substeps;
@@ -140,17 +156,12 @@ TEST(FixedStepPlant, Rk4x2IsRk4WithTwoStepsPerSample) {
 // so that the state is smooth): Richardson's estimate is within 5% of it (1% measured) for every
 // step count, from the coarser solution (even counts) and the finer one (odd).
 TEST(FixedStepPlant, TheStepDoublingEstimateIsTheTrueErrorOfTheSample) {
-  Chain3 plant = puma560();
-  plant.include_friction = false;
-  const JointVec q0(0.3, -0.4, 2.9), qd0(0.5, -0.3, 0.8), tau(5.0, -20.0, 3.0);
-  const double t1 =
-      0.04;  // long enough a sample for every error to stand far above the reference's
-  IntegratorParams tight;
-  tight.rtol = 1e-13;
-  tight.atol_q_rad = 1e-15;
-  tight.atol_qd_rad_s = 1e-15;
-  CvodePlant ref(ArmDynamics(plant), tight, q0, qd0, 0.0);
-  ASSERT_TRUE(ref.advance(tau, t1));
+  const SmoothInterval s;
+  const Chain3& plant = s.plant;
+  const JointVec &q0 = s.q0, &qd0 = s.qd0, &tau = s.tau;
+  const double t1 = 0.04;  // long enough for every error to stand far above the reference's
+  const std::unique_ptr<CvodePlant> r = s.reference(t1, 1e-13, 1e-15);
+  const CvodePlant& ref = *r;
   for (const auto& [method, substeps] :
        {std::pair{IntegratorParams::Method::kRk4x2, 1},
         std::pair{IntegratorParams::Method::kRk4, 1}, std::pair{IntegratorParams::Method::kRk4, 3},
