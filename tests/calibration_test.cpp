@@ -704,6 +704,16 @@ INSTANTIATE_TEST_SUITE_P(
                 "[free]\n\"model.coulomb_scale\" = { lo = 1, hi = 2 }\n[search]\n"
                 "global_algorithm = \"LN_BOBYQA\"\n",
                 "search: global algorithm 'LN_BOBYQA'"},
+        // The tuner's own one-dimensional passes are not the calibration's (it searches several
+        // parameters with NLopt).
+        BadCase{"tuner_grid",
+                "[free]\n\"model.coulomb_scale\" = { lo = 1, hi = 2 }\n[search]\n"
+                "global_algorithm = \"GRID\"\n",
+                "search: global algorithm 'GRID': expected an NLopt GN_* name"},
+        BadCase{"tuner_golden",
+                "[free]\n\"model.coulomb_scale\" = { lo = 1, hi = 2 }\n[search]\n"
+                "local_algorithm = \"GOLDEN\"\n",
+                "search: local algorithm 'GOLDEN': expected an NLopt LN_* name"},
         BadCase{"seeds_zero",
                 "experiment = \"experiment.toml\"\nseeds = 0\n[[target]]\ntable = 1\n"
                 "gains = \"high\"\nscheme = \"uncompensated\"\n[free]\n"

@@ -131,6 +131,18 @@ TEST(EtaTuner, RejectsUnknownOrGradientAlgorithmsAndEmptyBudgets) {
   p.global_evals = p.local_evals = 0;
   EXPECT_NE(message(p).find("at least 1"), std::string::npos) << message(p);
   EXPECT_EQ(message(TunerParams{}), "accepted");
+  p = {};
+  p.global_algorithm = "GRID";
+  p.local_algorithm = "GOLDEN";
+  EXPECT_EQ(message(p), "accepted");
+  p.global_algorithm = "GOLDEN";  // the local pass in the global slot
+  EXPECT_NE(message(p).find("global algorithm 'GOLDEN': expected an NLopt GN_* name"),
+            std::string::npos)
+      << message(p);
+  p = {};
+  p.local_algorithm = "GOLDEN";
+  p.global_evals = 0;  // nothing to bracket
+  EXPECT_NE(message(p).find("GOLDEN: needs a global pass"), std::string::npos) << message(p);
 }
 
 TEST(EtaTuner, ReportsWhenEveryEtaDiverges) {

@@ -74,10 +74,12 @@ void add_tune_command(CLI::App& app) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->add_option("--global-algorithm", o->tuner.global_algorithm,
-                  "NLopt global algorithm (GN_*, derivative-free)")
+                  "NLopt global algorithm (GN_*, derivative-free), or GRID (a log grid from the "
+                  "smallest gain up, ending at the divergence edge)")
       ->capture_default_str();
   cmd->add_option("--local-algorithm", o->tuner.local_algorithm,
-                  "NLopt local algorithm (LN_*, derivative-free)")
+                  "NLopt local algorithm (LN_*, derivative-free), or GOLDEN (golden section "
+                  "around the global pass's best)")
       ->capture_default_str();
   cmd->add_option("--guard-cycles", o->tuner.guard_cycles,
                   "stability guard: the best must also run this many cycles without diverging "

@@ -80,15 +80,18 @@ struct Search {
     return spacing;
   }
 
-  // Golden-section search of the score over one grid spacing either side of the best point, with
-  // `evals` evaluations (the bracket's end points are grid points, already scored).
+  // Golden-section search of the score over `spacing` either side of the best point (the whole
+  // interval when the global pass found none), with `evals` evaluations inside the bracket.
   void golden(int evals, double spacing) {
-    if (evals <= 0 || !result.found) return;
-    const double x0 = std::log10(result.best.value);
-    double a = std::max(in.lo, x0 - spacing), b = std::min(in.hi, x0 + spacing);
+    if (evals <= 0) return;
+    const double x0 = result.found ? std::log10(result.best.value) : 0.5 * (in.lo + in.hi);
+    double a = result.found ? std::max(in.lo, x0 - spacing) : in.lo;
+    double b = result.found ? std::min(in.hi, x0 + spacing) : in.hi;
     constexpr double kInvPhi = 0.6180339887498949;  // (sqrt(5) - 1) / 2
     double c = b - kInvPhi * (b - a), d = a + kInvPhi * (b - a);
-    double fc = score(c), fd = score(d);
+    double fc = score(c);
+    if (evals == 1) return;
+    double fd = score(d);
     for (int used = 2; used < evals; ++used) {
       if (fc <= fd) {
         b = d, d = c, fd = fc;
@@ -128,26 +131,45 @@ struct Search {
 constexpr const char* kGrid = "GRID";
 constexpr const char* kGolden = "GOLDEN";
 
-nlopt::algorithm algorithm_named(const std::string& name, const char* prefix, const char* role) {
+// `own` names the tuner's own pass for this role (GRID, GOLDEN), or is null where only NLopt's
+// apply (the calibration's search).
+nlopt::algorithm algorithm_named(const std::string& name, const char* prefix, const char* role,
+                                 const char* own = nullptr) {
   const int a = nlopt_algorithm_from_string(name.c_str());
   if (a < 0 || name.rfind(prefix, 0) != 0)
-    throw std::invalid_argument(
-        std::string(role) + " algorithm '" + name + "': expected an NLopt " + prefix +
-        "* name (derivative-free), e.g. " +
-        (std::string(prefix) == "GN_" ? "GN_DIRECT_L, or GRID" : "LN_BOBYQA, or GOLDEN"));
+    throw std::invalid_argument(std::string(role) + " algorithm '" + name +
+                                "': expected an NLopt " + prefix +
+                                "* name (derivative-free), e.g. " +
+                                (std::string(prefix) == "GN_" ? "GN_DIRECT_L" : "LN_BOBYQA") +
+                                (own ? std::string(", or ") + own : std::string()));
   return static_cast<nlopt::algorithm>(a);
+}
+
+void validate_budget(int global_evals, int local_evals) {
+  if (global_evals < 0 || local_evals < 0)
+    throw std::invalid_argument("budget: evaluation counts must be >= 0");
+  if (global_evals + local_evals == 0)
+    throw std::invalid_argument("budget: global_evals + local_evals must be at least 1");
+}
+
+// The tuner's search: NLopt's algorithms or its own one-dimensional passes.
+void validate_tuner_search(const TunerParams& p) {
+  validate_budget(p.global_evals, p.local_evals);
+  if (p.global_algorithm != kGrid) algorithm_named(p.global_algorithm, "GN_", "global", kGrid);
+  if (p.local_algorithm != kGolden) algorithm_named(p.local_algorithm, "LN_", "local", kGolden);
+  if (p.local_algorithm == kGolden && p.local_evals > 0 && p.global_evals == 0)
+    throw std::invalid_argument(
+        "local algorithm GOLDEN: needs a global pass to bracket it "
+        "(global_evals >= 1)");
 }
 
 }  // namespace
 
 void validate_search(const std::string& global_algorithm, const std::string& local_algorithm,
                      int global_evals, int local_evals) {
-  if (global_evals < 0 || local_evals < 0)
-    throw std::invalid_argument("budget: evaluation counts must be >= 0");
-  if (global_evals + local_evals == 0)
-    throw std::invalid_argument("budget: global_evals + local_evals must be at least 1");
-  if (global_algorithm != kGrid) algorithm_named(global_algorithm, "GN_", "global");
-  if (local_algorithm != kGolden) algorithm_named(local_algorithm, "LN_", "local");
+  validate_budget(global_evals, local_evals);
+  algorithm_named(global_algorithm, "GN_", "global");
+  algorithm_named(local_algorithm, "LN_", "local");
 }
 
 void validate(const TunerParams& p) {
@@ -160,7 +182,7 @@ void validate(const TunerParams& p) {
   // The search's algorithms and budget first, as before the guard's settings existed.
   try {
     if (p.global_evals < 0 || p.local_evals < 0 || p.global_evals + p.local_evals == 0)
-      validate_search(p.global_algorithm, p.local_algorithm, p.global_evals, p.local_evals);
+      validate_tuner_search(p);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(std::string("tuner ") + e.what());
   }
@@ -172,7 +194,7 @@ void validate(const TunerParams& p) {
   if (p.objective != "Ep" && p.objective != "Ev" && p.objective != "Ec")
     throw std::invalid_argument("tuner objective '" + p.objective + "': expected Ep, Ev or Ec");
   try {
-    validate_search(p.global_algorithm, p.local_algorithm, p.global_evals, p.local_evals);
+    validate_tuner_search(p);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(std::string("tuner ") + e.what());
   }

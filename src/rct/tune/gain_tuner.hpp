@@ -15,8 +15,9 @@ namespace rct {
 /// local polish of local_evals from the best point. Algorithms are NLopt names: a derivative-free
 /// global one (GN_*) and a derivative-free local one (LN_*); or the tuner's own GRID (global_evals
 /// points evenly spaced in log10, from the smallest gain up, ending after two diverging points past
-/// a finite best) and GOLDEN (golden section over one grid spacing either side of the best). The
-/// defaults are deterministic and were chosen by a measured comparison (docs/tuning.md).
+/// a finite best) and GOLDEN (golden section over one grid spacing, or a quarter decade after an
+/// NLopt pass, either side of the best; it needs a global pass). The defaults are deterministic
+/// and were chosen by a measured comparison (docs/tuning.md).
 struct TunerParams {
   double log10_lo = -6.0;  ///< the interval of log10(eta), the network schemes' gain
   double log10_hi = -1.0;
@@ -96,8 +97,9 @@ struct Log10Interval {
 /// ("tuner budget: ...", "tuner local algorithm 'X': ...").
 void validate(const TunerParams& p);
 
-/// The part of validate() any NLopt search shares (the calibration's too): algorithm names and
-/// the budget, in words without the "tuner " prefix ("budget: ...", "global algorithm 'X': ...").
+/// The part of validate() any NLopt search shares (the calibration's too): NLopt algorithm names
+/// (not the tuner's own GRID and GOLDEN) and the budget, in words without the "tuner " prefix
+/// ("budget: ...", "global algorithm 'X': ...").
 void validate_search(const std::string& global_algorithm, const std::string& local_algorithm,
                      int global_evals, int local_evals);
 
