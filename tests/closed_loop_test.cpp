@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "rct/config/assembly.hpp"
+#include "rct/config/parameters.hpp"
 #include "rct/robot/dynamics.hpp"
 #include "test_util.hpp"
 
@@ -224,6 +226,33 @@ TEST(ClosedLoop, TheSharedReferenceGivesTheBitsOfTheComputedOne) {
     ASSERT_EQ(tabled.q[i], computed.q[i]) << i;
     ASSERT_EQ(tabled.e[i], computed.e[i]) << i;
   }
+}
+
+// The fixed-size N_Vector changes no bit: CVODE Adams and ERKStep on it and on SUNDIALS' serial
+// vector give the same measures, the same counts and the same time series.
+TEST(ClosedLoop, TheFixedSizeVectorGivesTheSerialVectorsBits) {
+  for (const char* method : {"adams", "dopri", "verner"})
+    for (const char* gains : {"high", "low"}) {
+      RunConfig c;
+      c.scheme = "B";
+      c.gains_set = gains;
+      c.gains = gain_set(gains);
+      set_parameter(c, "integrator.method", method);
+      Recorder fixed, serial;
+      const RunResult a = run_closed_loop(c, &fixed);
+      c.integrator.serial_vector = true;
+      const RunResult b = run_closed_loop(c, &serial);
+      const std::string name = std::string(method) + " " + gains;
+      EXPECT_EQ(a.metrics.position.sum_squared(), b.metrics.position.sum_squared()) << name;
+      EXPECT_EQ(a.metrics.velocity.sum_squared(), b.metrics.velocity.sum_squared()) << name;
+      EXPECT_EQ(a.rhs_evaluations, b.rhs_evaluations) << name;
+      EXPECT_EQ(a.integrator_steps, b.integrator_steps) << name;
+      ASSERT_EQ(fixed.q.size(), serial.q.size()) << name;
+      for (std::size_t i = 0; i < fixed.q.size(); ++i) {
+        ASSERT_EQ(fixed.q[i], serial.q[i]) << name << " sample " << i;
+        ASSERT_EQ(fixed.qd[i], serial.qd[i]) << name << " sample " << i;
+      }
+    }
 }
 
 }  // namespace

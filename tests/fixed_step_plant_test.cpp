@@ -148,8 +148,10 @@ TEST(FixedStepPlant, Rk4x2IsRk4WithTwoStepsPerSample) {
   EXPECT_EQ(a.q(), b.q());
   EXPECT_EQ(a.qd(), b.qd());
   EXPECT_EQ(a.rhs_evaluations(), 400);
-  named.substeps = 3;
-  EXPECT_THROW(FixedStepPlant(ArmDynamics(puma560()), named, q0, qd0, 0.0), std::invalid_argument);
+  named.substeps = 3;  // does not apply to rk4x2 (so a grid over both keys runs rk4x2 once)
+  FixedStepPlant c(ArmDynamics(puma560()), named, q0, qd0, 0.0);
+  ASSERT_TRUE(c.advance(tau, 1e-3));
+  EXPECT_EQ(c.rhs_evaluations(), 8);
 }
 
 // The step-doubling estimate against the true error of one sample (a tight CVODE run, no friction
@@ -183,7 +185,7 @@ TEST(FixedStepPlant, TheStepDoublingEstimateIsTheTrueErrorOfTheSample) {
     }
     const double truth = std::sqrt(sum / (2 * kJoints));
     EXPECT_GT(truth, 1.0) << to_string(method) << " " << substeps;  // far above the reference's own
-    EXPECT_NEAR(fixed.error_estimate_rms() / truth, 1.0, 0.25)
+    EXPECT_NEAR(fixed.error_estimate_rms() / truth, 1.0, 0.05)
         << to_string(method) << " " << substeps;
     EXPECT_EQ(fixed.rhs_evaluations(),
               (method == IntegratorParams::Method::kEuler ? 1 : 4) *

@@ -231,16 +231,10 @@ std::vector<ParameterRow<C>> trailing_rows() {
                   "after a restart, first try the step CVODE last used (overrides first_step_s)",
                   RCT_FIELD(integrator.reuse_step))
           .matters_when(adaptive_integrator),
-      integer_row<C>("integrator.substeps",
-                     "rk4/euler: fixed steps per sample (the torque held over the sample)",
-                     RCT_FIELD(integrator.substeps), at_least(1))
-          .also([](const C& c) {
-            return c.integrator.method == IntegratorParams::Method::kRk4x2 &&
-                           c.integrator.substeps != 1
-                       ? "rk4x2 takes two steps per sample; use integrator.method = rk4 for "
-                         "another count"
-                       : "";
-          })
+      integer_row<C>(
+          "integrator.substeps",
+          "rk4/euler: fixed steps per sample (the torque held over the sample; rk4x2 takes 2)",
+          RCT_FIELD(integrator.substeps), at_least(1))
           .matters_when(counted_steps),
       integer_row<C>("network.hidden", "hidden neurons", RCT_FIELD(network.hidden), at_least(1))
           .applies_to(network),

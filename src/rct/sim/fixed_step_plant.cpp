@@ -1,6 +1,7 @@
 #include "rct/sim/fixed_step_plant.hpp"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -18,11 +19,7 @@ FixedStepPlant::FixedStepPlant(const ArmDynamics& plant, const IntegratorParams&
       atol_qd_(params.atol_qd_rad_s) {
   if (is_adaptive_method(params.method))
     throw std::invalid_argument("FixedStepPlant: integrator method is an adaptive one");
-  if (params.substeps < 1) throw std::invalid_argument("integrator.substeps must be at least 1");
-  if (params.method == IntegratorParams::Method::kRk4x2 && params.substeps != 1)
-    throw std::invalid_argument(
-        "integrator.substeps: rk4x2 takes two steps per sample; use integrator.method = rk4 for "
-        "another count");
+  if (steps_per_sample_ < 1) throw std::invalid_argument("integrator.substeps must be at least 1");
 }
 
 void FixedStepPlant::set_plant(const ArmDynamics& plant) { plant_ = plant; }
@@ -70,13 +67,13 @@ bool FixedStepPlant::advance(const JointVec& tau, double t_next_s) {
   const JointVec q0 = q_, qd0 = qd_;
   q_ = q;
   qd_ = qd;
-  if (estimate_) estimate_error(q0, qd0, a1, tau, h);
+  if (estimate_) estimate_error(q0, qd0, a1, tau, h, t_next_s);
   t_ = t_next_s;
   return true;
 }
 
 void FixedStepPlant::estimate_error(const JointVec& q0, const JointVec& qd0, const JointVec& a1,
-                                    const JointVec& tau, double h) {
+                                    const JointVec& tau, double h, double t_next) {
   // Richardson: with error C h^p per sample, the kept solution y_h against y_2h (half as many
   // steps) errs by (y_h - y_2h) / (2^p - 1); against y_{h/2} (twice as many, when the count is
   // odd) by (y_h - y_{h/2}) 2^p / (2^p - 1). The first stage is the sample's own.
@@ -96,12 +93,14 @@ void FixedStepPlant::estimate_error(const JointVec& q0, const JointVec& qd0, con
     const double eqd = factor * (qd_[i] - qd[i]) / (rtol_ * std::abs(qd_[i]) + atol_qd_);
     sum += eq * eq + eqd * eqd;
   }
-  const double wrms = std::sqrt(sum / (2 * kJoints));
+  // A non-finite estimate (a trial solution that blew up) counts as an infinite error.
+  const double wrms =
+      std::isfinite(sum) ? std::sqrt(sum / (2 * kJoints)) : std::numeric_limits<double>::infinity();
   estimate_sum_sq_ += wrms * wrms;
   ++estimated_;
-  if (!(wrms <= estimate_max_)) {
+  if (wrms > estimate_max_) {
     estimate_max_ = wrms;
-    estimate_max_t_ = t_;
+    estimate_max_t_ = t_next;
   }
 }
 
@@ -114,9 +113,9 @@ std::string FixedStepPlant::warning() const {
   if (!estimated_ || rms <= kStepErrorBound) return {};
   std::ostringstream s;
   s << "the step-doubling error estimate is " << rms << " times the tolerances (RMS over "
-    << estimated_ << " samples; largest " << estimate_max_ << " at t = " << estimate_max_t_
-    << " s) against the accuracy rule's " << kStepErrorBound
-    << ": take more steps per sample, a smaller T or an adaptive integrator";
+    << estimated_ << " samples; largest " << estimate_max_
+    << ", of the sample ending at t = " << estimate_max_t_ << " s) against the accuracy rule's "
+    << kStepErrorBound << ": take more steps per sample, a smaller T or an adaptive integrator";
   return s.str();
 }
 

@@ -30,7 +30,7 @@ class FixedStepPlant final : public PlantIntegrator {
             JointVec* a1_out);
   /// The step-doubling estimate of the sample just taken from (q0, qd0) to (q_, qd_).
   void estimate_error(const JointVec& q0, const JointVec& qd0, const JointVec& a1,
-                      const JointVec& tau, double h);
+                      const JointVec& tau, double h, double t_next);
 
   ArmDynamics plant_;
   bool rk4_;

@@ -60,6 +60,9 @@ struct IntegratorParams {
   /// result and no count, so it is not a run parameter (rct run --check-steps). Costs 3
   /// right-hand sides per pair of RK4 steps.
   bool error_estimate = false;
+  /// CVODE and ERKStep on SUNDIALS' serial N_Vector rather than the fixed-size one (BDF always):
+  /// the same bits, for the tests that compare the two; not a run parameter.
+  bool serial_vector = false;
 };
 
 /// The bound of IntegratorParams::error_estimate, in units of the tolerances: at the default

@@ -10,7 +10,8 @@ SundialsPlant::SundialsPlant(const ArmDynamics& chain, const IntegratorParams& p
   check(SUNContext_Create(nullptr, &ctx), "SUNContext_Create");
   // The fixed-size vector wherever SUNDIALS takes any N_Vector; BDF's dense linear solver takes
   // SUNDIALS' own vectors only, so it keeps the serial one (the same bits either way).
-  if (p.method == IntegratorParams::Method::kBdf) {
+  static_assert(kStateSize == 2 * kJoints);
+  if (p.method == IntegratorParams::Method::kBdf || p.serial_vector) {
     y = check_ptr(N_VNew_Serial(2 * kJoints, ctx), "N_VNew_Serial");
     abstol = check_ptr(N_VNew_Serial(2 * kJoints, ctx), "N_VNew_Serial");
     // Fused vector operations: fewer calls through the N_Vector table per step.
