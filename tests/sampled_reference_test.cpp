@@ -33,8 +33,17 @@ TEST(SampledReference, EverySampleIsTheTasksOwnComputationToTheBit) {
   }
 }
 
+// Each test uses a path of its own (a start phase no other test or run uses), so that the
+// process-wide memo holds nothing for it whatever ran before in the same process.
+PathParams own_path(double start_phase_deg) {
+  PathParams p;
+  p.start_phase_deg = start_phase_deg;
+  return p;
+}
+
 TEST(SampledReference, OneTablePerPathArmAndSampleTime) {
-  const PathTask task(puma560(), PathParams{});
+  const PathParams path = own_path(11.0);
+  const PathTask task(puma560(), path);
   const auto a = shared_reference(task, 1e-3, 8000);
   ASSERT_NE(a, nullptr);
   EXPECT_EQ(a->size(), 8001);
@@ -44,28 +53,37 @@ TEST(SampledReference, OneTablePerPathArmAndSampleTime) {
   Chain3 heavier = puma560();
   heavier.links[1].mass_kg *= 1.5;
   heavier.links[2].viscous_motor *= 2.0;
-  EXPECT_EQ(shared_reference(PathTask(heavier, PathParams{}), 1e-3, 8000), a);
+  EXPECT_EQ(shared_reference(PathTask(heavier, path), 1e-3, 8000), a);
 
   // Another T, another path or another geometry is another table.
   EXPECT_NE(shared_reference(task, 2e-3, 4000), a);
-  PathParams tilted;
+  PathParams tilted = path;
   tilted.tilt_deg = 30.0;
   EXPECT_NE(shared_reference(PathTask(puma560(), tilted), 1e-3, 8000), a);
   Chain3 longer = puma560();
   longer.end_point_m.z() += 0.01;
-  EXPECT_NE(shared_reference(PathTask(longer, PathParams{}), 1e-3, 8000), a);
+  EXPECT_NE(shared_reference(PathTask(longer, path), 1e-3, 8000), a);
 
   // A longer run gets a longer table, and the one in use stays whole for its runs.
   const auto b = shared_reference(task, 1e-3, 16000);
   EXPECT_EQ(b->size(), 16001);
   EXPECT_EQ(a->size(), 8001);
   EXPECT_TRUE(same_bits(a->joint(8000).q, b->joint(8000).q));
+  EXPECT_EQ(shared_reference(task, 1e-3, 8000), b);
+}
+
+TEST(SampledReference, SignedZerosAreTwoKeys) {
+  PathParams plus = own_path(0.0), minus = own_path(-0.0);
+  plus.tilt_deg = minus.tilt_deg = 17.0;  // a path of this test's own
+  EXPECT_NE(shared_reference(PathTask(puma560(), plus), 1e-3, 100),
+            shared_reference(PathTask(puma560(), minus), 1e-3, 100));
 }
 
 TEST(SampledReference, ARunTooLongForMemoryComputesItsOwn) {
-  const PathTask task(puma560(), PathParams{});
-  EXPECT_EQ(shared_reference(task, 1e-3, kMaxSharedSamples), nullptr);
-  EXPECT_NE(shared_reference(task, 1e-3, kMaxSharedSamples - 1), nullptr);
+  const PathTask task(puma560(), own_path(13.0));
+  EXPECT_EQ(shared_reference(task, 1e-3, 1000, 1000), nullptr);  // 1001 samples, limit 1000
+  EXPECT_NE(shared_reference(task, 1e-3, 999, 1000), nullptr);
+  EXPECT_EQ(kMaxSharedSamples, 1L << 20);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "rct/task/sampled_reference.hpp"
 
 #include <algorithm>
+#include <cstring>
 #include <mutex>
 
 namespace rct {
@@ -17,23 +18,32 @@ SampledReference::SampledReference(const PathTask& task, double T, long last_sam
 
 namespace {
 
+// Exactly the same number, to the bit (so +0 and -0, which the inverse kinematics' atan2 tells
+// apart, are two keys).
+bool same(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool same(const Vec3& a, const Vec3& b) {
+  return same(a.x(), b.x()) && same(a.y(), b.y()) && same(a.z(), b.z());
+}
+
 // What the reference depends on: the path, the arm's kinematics (not its masses or friction, so
-// runs that calibrate those share one table) and T. Compared exactly.
+// runs that calibrate those share one table) and T.
 bool same_kinematics(const Chain3& a, const Chain3& b) {
   for (int i = 0; i < kJoints; ++i) {
     const LinkParams &x = a.links[std::size_t(i)], &y = b.links[std::size_t(i)];
-    if (x.a_m != y.a_m || x.alpha_rad != y.alpha_rad || x.d_m != y.d_m ||
-        x.theta_offset_rad != y.theta_offset_rad)
+    if (!same(x.a_m, y.a_m) || !same(x.alpha_rad, y.alpha_rad) || !same(x.d_m, y.d_m) ||
+        !same(x.theta_offset_rad, y.theta_offset_rad))
       return false;
   }
-  return a.end_point_m == b.end_point_m;
+  return same(a.end_point_m, b.end_point_m);
 }
 
+// Every field of PathParams is compared: one added to it (the size moves) must be added here.
+static_assert(sizeof(PathParams) == 96, "PathParams changed: compare its new field in same_path");
 bool same_path(const PathParams& a, const PathParams& b) {
-  return a.shape == b.shape && a.centre_m == b.centre_m && a.diameter_m == b.diameter_m &&
-         a.tilt_axis == b.tilt_axis && a.tilt_deg == b.tilt_deg && a.period_s == b.period_s &&
-         a.start_phase_deg == b.start_phase_deg && a.branch.shoulder == b.branch.shoulder &&
-         a.branch.elbow == b.branch.elbow;
+  return a.shape == b.shape && same(a.centre_m, b.centre_m) && same(a.diameter_m, b.diameter_m) &&
+         same(a.tilt_axis, b.tilt_axis) && same(a.tilt_deg, b.tilt_deg) &&
+         same(a.period_s, b.period_s) && same(a.start_phase_deg, b.start_phase_deg) &&
+         a.branch.shoulder == b.branch.shoulder && a.branch.elbow == b.branch.elbow;
 }
 
 struct Entry {
@@ -50,8 +60,8 @@ constexpr std::size_t kMemoEntries = 8;
 }  // namespace
 
 std::shared_ptr<const SampledReference> shared_reference(const PathTask& task, double T,
-                                                         long last_sample) {
-  if (last_sample + 1 > kMaxSharedSamples) return nullptr;
+                                                         long last_sample, long max_samples) {
+  if (last_sample + 1 > max_samples) return nullptr;
   static std::mutex m;
   static std::vector<Entry> memo;  // most recent last
   const std::lock_guard lock(m);   // a table is built once, while the others wait for it

@@ -31,12 +31,13 @@ class SampledReference {
 /// The table of task's reference at sample time T up to last_sample, shared read-only between
 /// runs and threads: a process-wide memo keyed by the path's parameters, the task arm's kinematics
 /// (DH parameters and end point) and T, holding the few most recent tables. A run longer than the
-/// memo's table gets a longer one. Returns null for a run too long to keep in memory (over
-/// kMaxSharedSamples), which then computes its reference sample by sample.
+/// memo's table gets a longer one (and replaces it; the shorter stays whole for the runs holding
+/// it). A table is built under the memo's lock: other threads wait for it (about 4 ms for an 8-s
+/// run). Returns null for a run of more than max_samples samples, which then computes its
+/// reference sample by sample: the memo holds up to 8 tables, 8 x 96 MiB at the limit.
+inline constexpr long kMaxSharedSamples = 1L << 20;  ///< 96 MiB at 96 bytes; 17 min at T = 1 ms
 std::shared_ptr<const SampledReference> shared_reference(const PathTask& task, double sample_time_s,
-                                                         long last_sample);
-
-/// 2^20 samples (96 MiB at 96 bytes a sample): 17 min at T = 1 ms.
-inline constexpr long kMaxSharedSamples = 1L << 20;
+                                                         long last_sample,
+                                                         long max_samples = kMaxSharedSamples);
 
 }  // namespace rct
