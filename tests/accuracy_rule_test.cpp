@@ -57,34 +57,52 @@ TEST(AccuracyRule, EveryAccurateIntegratorSettingAgreesWithTheReference) {
   }
 }
 
-// The step-doubling check (rct run --check-steps) on the rule's own run: silent on the settings
-// that keep the rule, a warning on those that miss it (rk4 one step, T = 2 ms), and no change to
-// any result or count.
-TEST(AccuracyRule, TheStepCheckWarnsExactlyOnTheFixedStepSettingsOutsideTheRule) {
+// The step-doubling check (rct run --check-steps) against the rule it stands for, on the
+// uncompensated run the rule is defined on (one cycle, high gains): the bound (15) was set between
+// rk4x2 (estimate 4.3, deviation 1.5e-7) and rk4 with one step (70, 6.8e-6); every other case is
+// held out, its deviation from the rule's reference measured beside it (docs/performance.md).
+// The check changes no result and no count, with or without a network learning.
+TEST(AccuracyRule, TheStepCheckWarnsOnTheFixedStepSettingsOutsideTheRule) {
   struct Case {
     const char* method;
+    int substeps;
     double T;
-    bool warns;
+    bool warns;  // deviation from the rule's reference at that T
   };
-  for (const Case& k : {Case{"rk4x2", 1e-3, false}, Case{"rk4", 1e-3, true},
-                        Case{"rk4x2", 2e-3, true}, Case{"euler", 1e-3, true}}) {
-    for (const char* scheme : {"uncompensated", "B"}) {
-      RunConfig c;
-      c.scheme = scheme;
-      c.sample_time_s = k.T;
-      set_parameter(c, "integrator.method", k.method);
-      const RunResult plain = run_closed_loop(c);
-      c.integrator.error_estimate = true;
-      const RunResult checked = run_closed_loop(c);
-      const std::string name = std::string(k.method) + " T=" + std::to_string(k.T) + " " + scheme;
-      EXPECT_EQ(!checked.warning.empty(), k.warns) << name << ": " << checked.warning;
-      EXPECT_TRUE(plain.warning.empty()) << name;
-      EXPECT_EQ(checked.metrics.position.sum_squared(), plain.metrics.position.sum_squared())
-          << name;
-      EXPECT_EQ(checked.metrics.velocity.sum_squared(), plain.metrics.velocity.sum_squared())
-          << name;
-      EXPECT_EQ(checked.rhs_evaluations, plain.rhs_evaluations) << name;
-    }
+  for (const Case& k : {Case{"rk4x2", 1, 1e-3, false},     // 1.5e-7 (the bound's lower point)
+                        Case{"rk4", 1, 1e-3, true},        // 6.8e-6 (its upper point)
+                        Case{"rk4x2", 1, 2e-3, true},      // 5.6e-6
+                        Case{"rk4", 3, 2e-3, false},       // 8.0e-7 (estimate 11)
+                        Case{"rk4", 6, 4e-3, false},       // 4.0e-7 (estimate 11)
+                        Case{"rk4", 4, 4e-3, true},        // 2.8e-6 (estimate 162)
+                        Case{"euler", 50, 1e-3, true}}) {  // 1.0e-4 (estimate 67)
+    RunConfig c;
+    c.scheme = "uncompensated";
+    c.cycles = 1;
+    c.measure_cycle = 1;
+    c.sample_time_s = k.T;
+    set_parameter(c, "integrator.method", k.method);
+    set_parameter(c, "integrator.substeps", std::to_string(k.substeps));
+    c.integrator.error_estimate = true;
+    const RunResult checked = run_closed_loop(c);
+    EXPECT_EQ(!checked.warning.empty(), k.warns)
+        << k.method << " x" << k.substeps << " T=" << k.T << ": " << checked.warning;
+  }
+  for (const char* scheme : {"uncompensated", "B"}) {
+    RunConfig c;
+    c.scheme = scheme;
+    set_parameter(c, "integrator.method", "rk4");
+    const RunResult plain = run_closed_loop(c);
+    c.integrator.error_estimate = true;
+    const RunResult checked = run_closed_loop(c);
+    EXPECT_TRUE(plain.warning.empty()) << scheme;
+    EXPECT_FALSE(checked.warning.empty()) << scheme;
+    EXPECT_EQ(checked.metrics.position.sum_squared(), plain.metrics.position.sum_squared())
+        << scheme;
+    EXPECT_EQ(checked.metrics.velocity.sum_squared(), plain.metrics.velocity.sum_squared())
+        << scheme;
+    EXPECT_EQ(checked.rhs_evaluations, plain.rhs_evaluations) << scheme;
+    EXPECT_EQ(checked.integrator_steps, plain.integrator_steps) << scheme;
   }
 }
 

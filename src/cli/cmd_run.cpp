@@ -57,7 +57,8 @@ void add_run_command(CLI::App& app) {
   cmd->add_flag("--timeseries", o->timeseries, "also write DIR/timeseries.csv (every sample)");
   cmd->add_flag("--check-steps", o->check_steps,
                 "fixed-step methods: estimate every sample's error by step doubling and warn once "
-                "if it exceeds integrator.rtol/atol (changes no result; about 40% slower)");
+                "if its RMS over the run exceeds 15x integrator.rtol/atol, the accuracy rule's "
+                "bound (changes no result; rk4x2 takes 3 more right-hand sides a sample)");
   cmd->callback([o] { run(*o); });
 }
 

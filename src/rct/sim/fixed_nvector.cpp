@@ -199,7 +199,7 @@ double min_quotient(N_Vector num, N_Vector denom) {
       first = false;
     } else {
       const double q = nd[i] / dd[i];
-      m = m < q ? m : q;  // SUNMIN, which keeps m on a tie or a NaN
+      m = m < q ? m : q;  // SUNMIN(m, q): q on a tie or when either is NaN
     }
   }
   return m;

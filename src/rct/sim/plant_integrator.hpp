@@ -22,9 +22,9 @@ namespace rct {
 /// rk4 and euler take `substeps` equal steps of T / substeps per sample. The paper gives no
 /// integrator; a simulation of its era most likely used such a fixed-step scheme, and the
 /// compensated errors depend on it (docs/reproduction.md), so it is a parameter.
-/// rk4x2 is the accurate fast path: RK4 with two steps per sample, the fewest fixed steps that
-/// pass the accuracy rule at the paper's T (docs/performance.md), the same bits as rk4 with
-/// substeps = 2, about a tenth of the default's cost.
+/// rk4x2 is the accurate fast path: RK4 with two steps per sample, the cheapest fixed-step setting
+/// that passes the accuracy rule at the paper's T (docs/performance.md), the same bits as rk4 with
+/// substeps = 2 (it ignores substeps), under a third of the default's cost.
 struct IntegratorParams {
   enum class Method {
     kAdams,
@@ -58,7 +58,8 @@ struct IntegratorParams {
   /// warn once, through PlantIntegrator::warning(), when its RMS over the run exceeds
   /// kStepErrorBound. A check of how a run is integrated, not part of what is run: it changes no
   /// result and no count, so it is not a run parameter (rct run --check-steps). Costs 3
-  /// right-hand sides per pair of RK4 steps.
+  /// right-hand sides per pair of RK4 steps for an even count (rk4x2: 3 on its 8), 8n - 1 for an
+  /// odd count n.
   bool error_estimate = false;
   /// CVODE and ERKStep on SUNDIALS' serial N_Vector rather than the fixed-size one (BDF always):
   /// the same bits, for the tests that compare the two; not a run parameter.
@@ -67,8 +68,9 @@ struct IntegratorParams {
 
 /// The bound of IntegratorParams::error_estimate, in units of the tolerances: at the default
 /// tolerances, where the uncompensated measures' deviation from the reference run reaches the
-/// accuracy rule's 1e-6 (interpolated between rk4x2, RMS 4.8 and deviation 1.5e-7, and rk4, RMS 78
-/// and 6.8e-6: docs/performance.md).
+/// accuracy rule's 1e-6. Log-log interpolation between rk4x2 (estimate 4.3, deviation 1.5e-7) and
+/// rk4 with one step (70, 6.8e-6) puts it at 17, rounded down; settings held out of that fit
+/// agree (docs/performance.md, tests/accuracy_rule_test.cpp).
 inline constexpr double kStepErrorBound = 15.0;
 
 const char* to_string(IntegratorParams::Method m);
