@@ -4,6 +4,8 @@
 # each configuration's tuned E_p is from the best any variant found. Claims are judged at one seed
 # (claim_seeds = 1): the other seeds' runs are not the tuner's.
 #   experiments/compare-tuners.sh [RCT] [OUT_DIR]     (default build/release/rct, build/tuners)
+# Prints the summary (results/tuner-comparison.csv) and writes OUT_DIR/rows.csv, every row's E_p
+# per variant and its ratio to the default's (results/tuner-comparison-rows.csv).
 set -eu
 rct=${1:-build/release/rct}
 out=${2:-build/tuners}
@@ -54,10 +56,22 @@ for n in names:
             k = (t, r["gains"], r["scheme"], r["signal"])
             ep.setdefault(k, {})[n] = float(r["Ep"]) if r["status"] == "ok" else math.inf
 best = {k: min(v.values()) for k, v in ep.items()}
-print("variant,tuning_simulations,wall_s,configs_within_10pct_of_best,worst_ratio_to_best,geomean_ratio_to_best")
+# Adoption asks for a variant equal to or better than the default on every row.
+print("variant,tuning_simulations,wall_s,configs_within_10pct_of_best,worst_ratio_to_best,"
+      "geomean_ratio_to_best,rows_equal_or_better_than_default,worst_ratio_to_default")
 for n in names:
     ratios = [ep[k][n] / best[k] for k in ep]
     within = sum(r <= 1.1 for r in ratios)
     geo = math.exp(sum(math.log(r) for r in ratios) / len(ratios))
-    print("%s,%d,%.3g,%d/%d,%.3g,%.3g" % (n, sims[n], wall[n], within, len(ratios), max(ratios), geo))
+    to_default = [ep[k][n] / ep[k]["default"] for k in ep]
+    print("%s,%d,%.3g,%d/%d,%.3g,%.3g,%d/%d,%.3g" % (
+        n, sims[n], wall[n], within, len(ratios), max(ratios), geo,
+        sum(r <= 1.0 for r in to_default), len(to_default), max(to_default)))
+with open(os.path.join(out, "rows.csv"), "w") as f:
+    w = csv.writer(f, lineterminator="\n")
+    w.writerow(["table", "gains", "scheme", "signal"] + ["Ep_" + n for n in names] +
+               ["ratio_to_default_" + n for n in names if n != "default"])
+    for k in sorted(ep):
+        w.writerow(list(k) + ["%.6g" % ep[k][n] for n in names] +
+                   ["%.4g" % (ep[k][n] / ep[k]["default"]) for n in names if n != "default"])
 PY

@@ -31,7 +31,7 @@
 #                             the tests: the synthetic recoveries and every stage's --quick variant
 #                             (ctest calibrate_quick)
 #   results/readings.md       regenerated from the committed readings by the tests (ctest cli)
-#   results/tuner-comparison.csv  (nine reproductions) not checked
+#   results/tuner-comparison.csv, -rows.csv  (twelve reproductions) not checked
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build/release}
@@ -70,6 +70,7 @@ experiment_copy() { # experiment_copy FILE OUT SED-EXPRESSION
 part_default() {
   timed reproduce reproduce experiments/paper.toml "$tmp/default"
   compare results "$tmp/default" --not-regenerated readings.md --not-regenerated tuner-comparison.csv \
+    --not-regenerated tuner-comparison-rows.csv \
     --other baselines --other baselines-sensing --other calibrated --other calibration \
     --other sensing --other studies \
     --other sweeps
