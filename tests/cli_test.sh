@@ -67,6 +67,16 @@ ok run_diverges "$rct" run --kp 1e7 --kd 1e4 --cycles 1 --set sim.measure_cycle=
 grep -q 'status=diverged: diverged at t = ' "$tmp/out" && grep -q ',diverged,' "$tmp/r2/metrics.csv" &&
   [ ! -e "$tmp/r2/timeseries.csv" ] || { echo "FAIL divergence result"; fail=$((fail + 1)); }
 ls "$tmp/r2" | grep -q tmp && { echo "FAIL temporary file left"; fail=$((fail + 1)); }
+# rct run --check-steps: silent on rk4x2, one warning on stderr for one RK4 step a sample, the same
+# time series either way, and refused for an adaptive integrator.
+ok check_steps_quiet "$rct" run --set integrator.method=rk4x2 --cycles 1 --set sim.measure_cycle=1 --check-steps
+[ ! -s "$tmp/err" ] || { echo "FAIL check_steps_quiet warned: $(cat "$tmp/err")"; fail=$((fail + 1)); }
+ok check_steps_plain "$rct" run --set integrator.method=rk4 --cycles 1 --set sim.measure_cycle=1 --out "$tmp/cs1" --timeseries
+ok check_steps_warns "$rct" run --set integrator.method=rk4 --cycles 1 --set sim.measure_cycle=1 --out "$tmp/cs2" --timeseries --check-steps
+[ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -q '^rct run: warning: the step-doubling error estimate is .* against the accuracy rule.s 15' "$tmp/err" &&
+  cmp -s "$tmp/cs1/timeseries.csv" "$tmp/cs2/timeseries.csv" ||
+  { echo "FAIL check_steps_warns: $(cat "$tmp/err")"; fail=$((fail + 1)); }
+bad check_steps_adaptive "--check-steps: integrator.method adams controls its own error" "$rct" run --check-steps
 bad run_unknown_scheme "unknown scheme 'D'; valid: A, B, C, feedforward" "$rct" run --scheme D --out "$tmp/r3"
 [ ! -e "$tmp/r3" ] || { echo "FAIL unknown scheme wrote files"; fail=$((fail + 1)); }
 bad run_unknown_signal "unknown training signal 'vQ'" "$rct" run --scheme B --signal vQ
