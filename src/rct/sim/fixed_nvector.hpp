@@ -6,8 +6,9 @@
 // enabled) element by element in the same order, special cases included (a linear sum with a == b
 // is a (x + y), not a x + b y), so a solver sees the same bits: tests/fixed_nvector_test.cpp
 // compares every operation with the serial vector's, and ClosedLoop.TheFixedSizeVectorGives-
-// TheSerialVectorsBits whole runs. The vector-array operations only CVODES and MRIStep call are
-// left to SUNDIALS' generic fallbacks, which round as the serial ones do.
+// TheSerialVectorsBits whole runs. The vector-array operations that neither CVODE nor ERKStep
+// nor the fixed-point solver calls are left to SUNDIALS' generic fallbacks, which round as the
+// serial ones do.
 #pragma once
 
 #include <sundials/sundials_context.h>
