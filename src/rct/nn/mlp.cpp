@@ -17,48 +17,41 @@ Activation parse_activation(const std::string& s) {
   throw std::invalid_argument("activation '" + s + "' is not one of: tanh, logistic");
 }
 
-namespace {
-
-struct Kernels {
+struct MlpKernels {
   int inputs, hidden, outputs;
-  Activation activation;
   void (*forward)(const double* w, const double* x, double* h, double* y);
   void (*learn)(double* w, double* dw, const double* x, const double* h, const double* e,
                 double eta, double alpha);
 };
 
+namespace {
+
 template <int H, int Out, Activation A>
-constexpr Kernels kernels() {
+constexpr MlpKernels kernels() {
   constexpr bool tanh = A == Activation::kTanh;
-  return {9, H, Out, A, mlp_kernels::forward<9, H, Out, tanh>, mlp_kernels::learn<9, H, Out, tanh>};
+  return {9, H, Out, mlp_kernels::forward<9, H, Out, tanh>, mlp_kernels::learn<9, H, Out, tanh>};
 }
 
 // The shipped layouts: 9 inputs (q_d, qd_d, qdd_d), the hidden sizes the experiments use, and the
 // output counts of the schemes (3, 6, 9).
 template <Activation A>
-constexpr std::array<Kernels, 9> layouts() {
+constexpr std::array<MlpKernels, 9> layouts() {
   return {kernels<10, 3, A>(), kernels<10, 6, A>(), kernels<10, 9, A>(),
           kernels<20, 3, A>(), kernels<20, 6, A>(), kernels<20, 9, A>(),
           kernels<40, 3, A>(), kernels<40, 6, A>(), kernels<40, 9, A>()};
 }
-constexpr std::array<Kernels, 9> kTanhKernels = layouts<Activation::kTanh>();
-constexpr std::array<Kernels, 9> kLogisticKernels = layouts<Activation::kLogistic>();
+constexpr std::array<MlpKernels, 9> kTanhKernels = layouts<Activation::kTanh>();
+constexpr std::array<MlpKernels, 9> kLogisticKernels = layouts<Activation::kLogistic>();
 
-const Kernels& kernel(Activation a, int k) {
-  return (a == Activation::kTanh ? kTanhKernels : kLogisticKernels)[std::size_t(k)];
-}
-
-int find_kernel(const MlpParams& p) {
-  const auto& table = p.activation == Activation::kTanh ? kTanhKernels : kLogisticKernels;
-  for (std::size_t k = 0; k < table.size(); ++k)
-    if (table[k].inputs == p.inputs && table[k].hidden == p.hidden && table[k].outputs == p.outputs)
-      return int(k);
-  return -1;
+const MlpKernels* find_kernels(const MlpParams& p) {
+  for (const MlpKernels& k : p.activation == Activation::kTanh ? kTanhKernels : kLogisticKernels)
+    if (k.inputs == p.inputs && k.hidden == p.hidden && k.outputs == p.outputs) return &k;
+  return nullptr;
 }
 
 }  // namespace
 
-Mlp::Mlp(const MlpParams& p) : p_(p), kernel_(find_kernel(p)) {
+Mlp::Mlp(const MlpParams& p) : p_(p), kernels_(find_kernels(p)) {
   if (p.inputs < 1 || p.hidden < 1 || p.outputs < 1)
     throw std::invalid_argument("network sizes must be positive");
   n1_ = Eigen::Index(p.hidden) * (p.inputs + 1);
@@ -93,8 +86,8 @@ double Mlp::act_derivative_from_output(double h) const {
 
 const Eigen::VectorXd& Mlp::forward(const Eigen::Ref<const Eigen::VectorXd>& x) {
   x_.head(p_.inputs) = x;
-  if (kernel_ >= 0) {
-    kernel(p_.activation, kernel_).forward(w_.data(), x_.data(), h_.data(), y_.data());
+  if (kernels_) {
+    kernels_->forward(w_.data(), x_.data(), h_.data(), y_.data());
     return y_;
   }
   h_.head(p_.hidden).noalias() = w1() * x_;
@@ -104,9 +97,8 @@ const Eigen::VectorXd& Mlp::forward(const Eigen::Ref<const Eigen::VectorXd>& x) 
 }
 
 void Mlp::learn(const Eigen::Ref<const Eigen::VectorXd>& e, double eta, double alpha) {
-  if (kernel_ >= 0) {
-    kernel(p_.activation, kernel_)
-        .learn(w_.data(), dw_.data(), x_.data(), h_.data(), e.data(), eta, alpha);
+  if (kernels_) {
+    kernels_->learn(w_.data(), dw_.data(), x_.data(), h_.data(), e.data(), eta, alpha);
     return;
   }
   // Hidden error with the output weights as they were in forward().

@@ -8,6 +8,7 @@
 namespace rct {
 
 enum class Activation { kTanh, kLogistic };
+struct MlpKernels;  ///< a fixed-size layout's forward and learn (mlp.cpp)
 const char* to_string(Activation a);
 Activation parse_activation(const std::string& s);
 
@@ -51,9 +52,9 @@ class Mlp {
   const Eigen::VectorXd& output() const { return y_; }
   const MlpParams& params() const { return p_; }
   /// Whether this layout runs on fixed-size kernels.
-  bool fixed_size() const { return kernel_ >= 0; }
+  bool fixed_size() const { return kernels_ != nullptr; }
   /// The same network on the dynamic-size products (for the tests that compare the two).
-  void use_dynamic_products() { kernel_ = -1; }
+  void use_dynamic_products() { kernels_ = nullptr; }
 
  private:
   using MatMap = Eigen::Map<Eigen::MatrixXd>;
@@ -64,7 +65,7 @@ class Mlp {
   double act_derivative_from_output(double h) const;
 
   MlpParams p_;
-  int kernel_ = -1;  ///< the fixed-size kernels for this layout (mlp_kernels.hpp), or -1
+  const MlpKernels* kernels_;  ///< this layout's fixed-size kernels (mlp_kernels.hpp), or null
   Eigen::Index n1_;
   Eigen::VectorXd w_, dw_;
   Eigen::VectorXd x_;  // [x; 1]

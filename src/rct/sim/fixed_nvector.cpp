@@ -34,13 +34,9 @@ void destroy(N_Vector v) {
   N_VFreeEmpty(v);
 }
 
-N_Vector clone_with(N_Vector w, bool with_data) {
-  N_Vector v = N_VNewEmpty(w->sunctx);
-  if (!v) return nullptr;
-  if (N_VCopyOps(w, v) != 0) {
-    N_VFreeEmpty(v);
-    return nullptr;
-  }
+// Gives the empty vector v its content (its own six doubles, or none); frees v and returns null
+// when out of memory.
+N_Vector attach_content(N_Vector v, bool with_data) {
   Content* c = new (std::nothrow) Content;
   if (!c) {
     N_VFreeEmpty(v);
@@ -49,6 +45,16 @@ N_Vector clone_with(N_Vector w, bool with_data) {
   c->data = with_data ? c->storage : nullptr;
   v->content = c;
   return v;
+}
+
+N_Vector clone_with(N_Vector w, bool with_data) {
+  N_Vector v = N_VNewEmpty(w->sunctx);
+  if (!v) return nullptr;
+  if (N_VCopyOps(w, v) != 0) {
+    N_VFreeEmpty(v);
+    return nullptr;
+  }
+  return attach_content(v, with_data);
 }
 N_Vector clone(N_Vector w) { return clone_with(w, true); }
 N_Vector clone_empty(N_Vector w) { return clone_with(w, false); }
@@ -337,14 +343,7 @@ N_Vector new_fixed_vector(SUNContext ctx) {
   o->nvwsqrsumlocal = weighted_square_sum;
   o->nvwsqrsummasklocal = weighted_square_sum_mask;
   o->nvdotprodmultilocal = dot_prod_multi;
-  Content* c = new (std::nothrow) Content;
-  if (!c) {
-    N_VFreeEmpty(v);
-    return nullptr;
-  }
-  c->data = c->storage;
-  v->content = c;
-  return v;
+  return attach_content(v, true);
 }
 
 }  // namespace rct

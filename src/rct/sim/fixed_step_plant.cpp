@@ -64,15 +64,14 @@ bool FixedStepPlant::advance(const JointVec& tau, double t_next_s) {
       return false;
     }
   }
-  const JointVec q0 = q_, qd0 = qd_;
+  if (estimate_) estimate_error(q, qd, a1, tau, h, t_next_s);
   q_ = q;
   qd_ = qd;
-  if (estimate_) estimate_error(q0, qd0, a1, tau, h, t_next_s);
   t_ = t_next_s;
   return true;
 }
 
-void FixedStepPlant::estimate_error(const JointVec& q0, const JointVec& qd0, const JointVec& a1,
+void FixedStepPlant::estimate_error(const JointVec& q1, const JointVec& qd1, const JointVec& a1,
                                     const JointVec& tau, double h, double t_next) {
   // Richardson: with error C h^p per sample, the kept solution y_h against y_2h (half as many
   // steps) errs by (y_h - y_2h) / (2^p - 1); against y_{h/2} (twice as many, when the count is
@@ -82,15 +81,14 @@ void FixedStepPlant::estimate_error(const JointVec& q0, const JointVec& qd0, con
   const int steps = coarser ? steps_per_sample_ / 2 : 2 * steps_per_sample_;
   const double h_other = coarser ? 2.0 * h : 0.5 * h;
   const double factor = coarser ? 1.0 / (two_p - 1.0) : two_p / (two_p - 1.0);
-  JointVec q = q0, qd = qd0;
+  JointVec q = q_, qd = qd_;  // the sample's start
   counting_ = false;
-  JointVec a1_other = a1;
-  for (int i = 0; i < steps; ++i) step(q, qd, tau, h_other, i == 0 ? &a1_other : nullptr, nullptr);
+  for (int i = 0; i < steps; ++i) step(q, qd, tau, h_other, i == 0 ? &a1 : nullptr, nullptr);
   counting_ = true;
   double sum = 0.0;
   for (int i = 0; i < kJoints; ++i) {
-    const double eq = factor * (q_[i] - q[i]) / (rtol_ * std::abs(q_[i]) + atol_q_);
-    const double eqd = factor * (qd_[i] - qd[i]) / (rtol_ * std::abs(qd_[i]) + atol_qd_);
+    const double eq = factor * (q1[i] - q[i]) / (rtol_ * std::abs(q1[i]) + atol_q_);
+    const double eqd = factor * (qd1[i] - qd[i]) / (rtol_ * std::abs(qd1[i]) + atol_qd_);
     sum += eq * eq + eqd * eqd;
   }
   // A non-finite estimate (a trial solution that blew up) counts as an infinite error.

@@ -28,8 +28,8 @@ class FixedStepPlant final : public PlantIntegrator {
   /// One step of h from (q, qd); a1, when given, is qdd at (q, qd) already known.
   void step(JointVec& q, JointVec& qd, const JointVec& tau, double h, const JointVec* a1,
             JointVec* a1_out);
-  /// The step-doubling estimate of the sample just taken from (q0, qd0) to (q_, qd_).
-  void estimate_error(const JointVec& q0, const JointVec& qd0, const JointVec& a1,
+  /// The step-doubling estimate of the sample from (q_, qd_) to (q1, qd1), a1 its first stage.
+  void estimate_error(const JointVec& q1, const JointVec& qd1, const JointVec& a1,
                       const JointVec& tau, double h, double t_next);
 
   ArmDynamics plant_;

@@ -66,7 +66,7 @@ std::shared_ptr<const SampledReference> shared_reference(const PathTask& task, d
   static std::vector<Entry> memo;  // most recent last
   const std::lock_guard lock(m);   // a table is built once, while the others wait for it
   const auto hit = std::find_if(memo.begin(), memo.end(), [&](const Entry& e) {
-    return e.T == T && same_path(e.path, task.params()) && same_kinematics(e.arm, task.chain());
+    return same(e.T, T) && same_path(e.path, task.params()) && same_kinematics(e.arm, task.chain());
   });
   Entry entry = hit == memo.end() ? Entry{task.params(), task.chain(), T, nullptr} : *hit;
   if (hit != memo.end()) memo.erase(hit);
