@@ -46,12 +46,14 @@ if(RCT_FUZZ)
   target_compile_options(rct_warnings INTERFACE -fsanitize=fuzzer-no-link)
 endif()
 
-# Record the commit in results (run.json) without making the build depend on git.
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE RCT_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT RCT_GIT_COMMIT)
-  set(RCT_GIT_COMMIT "unknown")
-endif()
+# The commit the binary is built from, and whether the work tree differed from it, stamped at every
+# build (cmake/build_stamp.cmake; "unknown" without git), for run.json and --version.
+set(RCT_BUILD_STAMP ${CMAKE_BINARY_DIR}/generated/build_stamp.cpp)
+add_custom_target(rct_build_stamp
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUT=${RCT_BUILD_STAMP}
+          -P ${CMAKE_SOURCE_DIR}/cmake/build_stamp.cmake
+  BYPRODUCTS ${RCT_BUILD_STAMP}
+  COMMENT "Stamping the build with its commit" VERBATIM)
 
 if(RCT_BUILD_PYTHON)
   # Debian's interpreter, whose packages (numpy, pandas, pytest, nbclient) the module and its

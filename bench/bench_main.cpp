@@ -226,10 +226,10 @@ BENCHMARK_CAPTURE(BM_FullRunIntegrator, rk4, "rk4")->Unit(benchmark::kMillisecon
 BENCHMARK_CAPTURE(BM_FullRunIntegrator, rk4x2, "rk4x2")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_FullRunIntegrator, euler, "euler")->Unit(benchmark::kMillisecond);
 
-// Issue 12's steps one at a time on the 8-s Scheme B run (README, "Performance"): 0 the state
-// before it (generic RNE, CVODE's own first step, rtol 1e-8), 1 the closed-form dynamics,
-// 2 a fixed first step after each restart, 3 today's defaults (tolerances 5x tighter, which the
-// accuracy rule needs).
+// The first performance step's changes one at a time on the 8-s Scheme B run
+// (docs/performance.md): 0 the state before them (generic RNE, CVODE's own first step, rtol 1e-8),
+// 1 the closed-form dynamics, 2 a fixed first step after each restart, 3 today's defaults
+// (tolerances 5x tighter, which the accuracy rule needs).
 void BM_FullRunStep(benchmark::State& state) {
   rct::RunConfig cfg;
   cfg.scheme = "B";
@@ -281,7 +281,7 @@ BENCHMARK(BM_Tune)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
 // `rct reproduce` without writing files: every configuration of experiments/paper.toml with the
 // default budget, on all cores (first Arg = jobs). The second Arg sets claim_seeds (0: the file's,
-// 10; 1: the figure issues 12 and 25 measure against). Peak RSS is the process's, so run this
+// 10; 1: the figure docs/performance.md measures against). Peak RSS is the process's, so run this
 // benchmark alone (--benchmark_filter=BM_Reproduce) for a figure that is the reproduction's own.
 void BM_Reproduce(benchmark::State& state) {
   rct::ExperimentPlan plan =

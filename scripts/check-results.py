@@ -7,7 +7,7 @@ Every file under REGENERATED must exist under COMMITTED and hold the same result
   - CSV: the same header and rows, each cell equal as text or, where both parse as numbers, equal
     as numbers (NaN equals NaN);
   - JSON (run.json): equal after parsing, with the run's wall time ("wall_s") and the commit it was
-    built from ("git_commit") masked, since those change with every run;
+    built from ("git_commit", "git_dirty") masked, since those change with every run;
   - anything else (Markdown): equal byte for byte.
 Every file under COMMITTED that the regeneration did not write is an error too (a result the code
 no longer produces), except the paths given with --not-regenerated (files other commands write)
@@ -25,7 +25,7 @@ import math
 import sys
 from pathlib import Path
 
-MASKED_JSON_KEYS = {"wall_s", "git_commit"}
+MASKED_JSON_KEYS = {"wall_s", "git_commit", "git_dirty"}
 MAX_REPORTED = 5  # differences listed per file
 
 

@@ -1,5 +1,6 @@
 file(GLOB_RECURSE RCT_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/rct/*.cpp)
-add_library(rct STATIC ${RCT_LIB_SOURCES})
+add_library(rct STATIC ${RCT_LIB_SOURCES} ${RCT_BUILD_STAMP})
+add_dependencies(rct rct_build_stamp)
 # Position-independent so that the Python module can link it (it changes no result: the checks of
 # committed results pass on this build).
 set_target_properties(rct PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -13,8 +14,7 @@ target_link_libraries(rct
           SUNDIALS::sunlinsoldense_shared SUNDIALS::sunnonlinsolfixedpoint_shared
           SUNDIALS::arkode_shared
           NLopt::nlopt tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Threads::Threads)
-target_compile_definitions(rct PRIVATE RCT_GIT_COMMIT="${RCT_GIT_COMMIT}"
-                                       RCT_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(rct PRIVATE RCT_VERSION="${PROJECT_VERSION}")
 
 file(GLOB RCT_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(rct_cli ${RCT_CLI_SOURCES})

@@ -1,8 +1,12 @@
 include(GoogleTest)
 
-file(GLOB RCT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+# Every suite but the allocation counter (a binary of its own) and the fuzz targets; a suite lives
+# at the path of what it tests (tests/<folder>/ mirrors src/rct/<folder>/).
+file(GLOB_RECURSE RCT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+list(FILTER RCT_TEST_SOURCES EXCLUDE REGEX "^${CMAKE_CURRENT_SOURCE_DIR}/(allocation|fuzz)/")
 add_executable(rct_tests ${RCT_TEST_SOURCES})
 target_link_libraries(rct_tests PRIVATE ${RCT_LIB} GTest::gtest_main nlohmann_json::nlohmann_json)
+target_include_directories(rct_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(rct_tests PRIVATE RCT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
                                              RCT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(rct_tests DISCOVERY_TIMEOUT 60)

@@ -64,8 +64,11 @@ ok run_uncompensated "$rct" run --scheme uncompensated --gains high --cycles 1 -
 grep -q '^Ep,Ev,Ec,' "$tmp/r1/metrics.csv" && [ "$(wc -l <"$tmp/r1/metrics.csv")" -eq 2 ] &&
   [ "$(wc -l <"$tmp/r1/timeseries.csv")" -eq 4002 ] || { echo "FAIL run files"; fail=$((fail + 1)); }
 ok run_diverges "$rct" run --kp 1e7 --kd 1e4 --cycles 1 --set sim.measure_cycle=1 --out "$tmp/r2" --timeseries
+# The time series of a diverged run ends at the divergence: a header and fewer than the 4001
+# samples of the whole cycle.
 grep -q 'status=diverged: diverged at t = ' "$tmp/out" && grep -q ',diverged,' "$tmp/r2/metrics.csv" &&
-  [ ! -e "$tmp/r2/timeseries.csv" ] || { echo "FAIL divergence result"; fail=$((fail + 1)); }
+  [ "$(wc -l <"$tmp/r2/timeseries.csv")" -gt 1 ] && [ "$(wc -l <"$tmp/r2/timeseries.csv")" -lt 4002 ] ||
+  { echo "FAIL divergence result"; fail=$((fail + 1)); }
 ls "$tmp/r2" | grep -q tmp && { echo "FAIL temporary file left"; fail=$((fail + 1)); }
 # rct run --check-steps: silent on rk4x2, one warning on stderr for one RK4 step a sample, the same
 # time series either way, and refused for an adaptive integrator.

@@ -10,14 +10,15 @@
 #include "rct/io/csv_text.hpp"
 #include "rct/schemes/scheme.hpp"
 #include "rct/signals/training_signal.hpp"
+#include "rct/sim/integrator_method.hpp"
 
 namespace rct::cli {
 
 void add_list_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "list",
-      "List the registered schemes (with the learning gain eta = \"tuned\" tunes) and training "
-      "signals");
+      "List the registered schemes (with the learning gain eta = \"tuned\" tunes), training "
+      "signals and integration methods (integrator.method)");
   cmd->callback([] {
     for (const auto* e : schemes().entries()) {
       const std::optional<LearningGain> g = schemes().make(e->name)->learning_gain();
@@ -26,6 +27,9 @@ void add_list_command(CLI::App& app) {
     }
     for (const auto* e : training_signals().entries())
       std::cout << "signal  " << std::left << std::setw(14) << e->name << e->description << "\n";
+    for (const auto* e : integrator_methods().entries())
+      std::cout << "integrator  " << std::left << std::setw(10) << e->name << e->description
+                << "\n";
   });
 }
 

@@ -6,6 +6,7 @@
 #include "cli/commands.hpp"
 #include "cli/parse.hpp"
 #include "rct/io/atomic_file.hpp"
+#include "rct/io/number_text.hpp"
 #include "rct/robot/dynamics.hpp"
 #include "rct/robot/puma560.hpp"
 

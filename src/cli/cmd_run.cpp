@@ -7,6 +7,7 @@
 #include "rct/config/assembly.hpp"
 #include "rct/experiment/run_output.hpp"
 #include "rct/io/atomic_file.hpp"
+#include "rct/sim/integrator_method.hpp"
 
 namespace rct::cli {
 
@@ -22,10 +23,15 @@ struct RunCommand {
 void run(const RunCommand& o) {
   RunConfig cfg = resolve_config(o.run);
   if (o.check_steps) {
-    if (is_adaptive_method(cfg.integrator.method))
-      throw std::invalid_argument(std::string("--check-steps: integrator.method ") +
-                                  to_string(cfg.integrator.method) +
-                                  " controls its own error; the check is for rk4, rk4x2 and euler");
+    if (integrator_method(cfg.integrator.method)->adaptive()) {
+      std::string fixed;
+      for (const auto* e : integrator_methods().entries())
+        if (!e->make()->adaptive()) fixed += (fixed.empty() ? "" : ", ") + e->name;
+      throw std::invalid_argument("--check-steps: integrator.method " + cfg.integrator.method +
+                                  " controls its own error; the check is for the fixed-step "
+                                  "methods: " +
+                                  fixed);
+    }
     cfg.integrator.error_estimate = true;
   }
   if (o.timeseries && o.out_dir.empty())
@@ -38,8 +44,9 @@ void run(const RunCommand& o) {
   if (!r.warning.empty()) std::cerr << "rct run: warning: " << r.warning << "\n";
   if (!o.out_dir.empty()) {
     const std::filesystem::path dir(o.out_dir);
-    // A diverged run's time series would stop part-way: it is not written.
-    if (series && !r.diverged) write_file_atomically(dir / "timeseries.csv", series->text());
+    // A diverged run's time series ends at the divergence (as rct reproduce writes it): the
+    // samples that show how it came about.
+    if (series) write_file_atomically(dir / "timeseries.csv", series->text());
     write_file_atomically(dir / "metrics.csv", metrics_csv(cfg, r));
   }
 }

@@ -9,6 +9,7 @@
 #include "rct/experiment/run_output.hpp"
 #include "rct/experiment/tuning.hpp"
 #include "rct/io/atomic_file.hpp"
+#include "rct/io/number_text.hpp"
 
 namespace rct::cli {
 

@@ -2,6 +2,7 @@
 
 #include "rct/experiment/config_file.hpp"
 #include "rct/io/atomic_file.hpp"
+#include "rct/io/number_text.hpp"
 
 namespace rct::cli {
 

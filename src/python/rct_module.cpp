@@ -25,6 +25,7 @@
 #include "rct/robot/dynamics.hpp"
 #include "rct/robot/puma560.hpp"
 #include "rct/signals/training_signal.hpp"
+#include "rct/sim/integrator_method.hpp"
 
 namespace py = pybind11;
 
@@ -403,6 +404,7 @@ PYBIND11_MODULE(_rct, m) {
   m.def("parameters", &parameters);
   m.def("schemes", [] { return registry_list(schemes()); });
   m.def("signals", [] { return registry_list(training_signals()); });
+  m.def("integrators", [] { return registry_list(integrator_methods()); });
   m.def("model", [](const py::object& q, const py::object& qd, bool motor, bool friction) {
     return model(joint_vector(q, "q"), joint_vector(qd, "qd"), motor, friction);
   });

@@ -5,19 +5,24 @@
 #include <Eigen/Core>
 #include <nlopt.hpp>
 
-#ifndef RCT_GIT_COMMIT
-#define RCT_GIT_COMMIT "unknown"
-#endif
 #ifndef RCT_VERSION
 #define RCT_VERSION "unknown"
 #endif
 
 namespace rct {
 
+namespace build_stamp {  // the build directory's generated/build_stamp.cpp
+extern const char* const kCommit;
+extern const bool kDirty;
+}  // namespace build_stamp
+
 BuildInfo build_info() {
   int major = 0, minor = 0, bugfix = 0;
   nlopt::version(major, minor, bugfix);
-  return {RCT_VERSION, RCT_GIT_COMMIT, SUNDIALS_VERSION,
+  return {RCT_VERSION,
+          build_stamp::kCommit,
+          build_stamp::kDirty,
+          SUNDIALS_VERSION,
           std::to_string(major) + "." + std::to_string(minor) + "." + std::to_string(bugfix),
           std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) + "." +
               std::to_string(EIGEN_MINOR_VERSION)};
@@ -25,8 +30,8 @@ BuildInfo build_info() {
 
 std::string version_line() {
   const BuildInfo b = build_info();
-  return "rct " + b.version + " (commit " + b.git_commit + "; SUNDIALS " + b.sundials + ", NLopt " +
-         b.nlopt + ", Eigen " + b.eigen + ")";
+  return "rct " + b.version + " (commit " + b.git_commit + (b.git_dirty ? ", modified" : "") +
+         "; SUNDIALS " + b.sundials + ", NLopt " + b.nlopt + ", Eigen " + b.eigen + ")";
 }
 
 }  // namespace rct

@@ -16,8 +16,12 @@
 #include <cerrno>
 #include <cstdlib>
 #include <new>
+#include <string>
+#include <vector>
 
 #include "rct/config/assembly.hpp"
+#include "rct/schemes/scheme.hpp"
+#include "rct/sim/integrator_method.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};
@@ -182,7 +186,7 @@ TEST(AllocationCounter, SeesAVectorXdMadeEverySample) {
   EXPECT_GE(w.at_last_ - w.at_first_, AllocationWindow::kSamples);
 }
 
-class PerSampleLoop : public ::testing::TestWithParam<const char*> {};
+class PerSampleLoop : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(PerSampleLoop, AllocatesNothingOverAThousandSamples) {
   RunConfig cfg;
@@ -207,14 +211,14 @@ TEST_P(PerSampleLoop, AllocatesNothingOverAThousandSamples) {
 }
 
 // Every integrator behind the PlantIntegrator contract, with Scheme B.
-class PerSampleLoopIntegrator : public ::testing::TestWithParam<const char*> {};
+class PerSampleLoopIntegrator : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(PerSampleLoopIntegrator, AllocatesNothingOverAThousandSamples) {
   RunConfig cfg;
   cfg.scheme = "B";
   cfg.cycles = 1;
   cfg.measure_cycle = 1;
-  cfg.integrator.method = parse_integrator_method(GetParam());
+  cfg.integrator.method = GetParam();
   AllocationWindow w;
   const RunResult r = run_closed_loop(cfg, &w);
   ASSERT_FALSE(r.diverged) << r.message;
@@ -222,7 +226,7 @@ TEST_P(PerSampleLoopIntegrator, AllocatesNothingOverAThousandSamples) {
   EXPECT_EQ(w.at_last_ - w.at_first_, 0) << GetParam();
 }
 
-// Every servo option at once (issue 13): quantized, noisy, differenced and filtered measurements,
+// Every servo option at once: quantized, noisy, differenced and filtered measurements,
 // a delay, saturation and a payload picked up inside the counted window (at sample 500).
 TEST(PerSampleLoopServo, AllocatesNothingWithEveryServoOption) {
   RunConfig cfg;
@@ -244,15 +248,21 @@ TEST(PerSampleLoopServo, AllocatesNothingWithEveryServoOption) {
   EXPECT_EQ(w.at_last_ - w.at_first_, 0);
 }
 
-INSTANTIATE_TEST_SUITE_P(EveryMethod, PerSampleLoopIntegrator,
-                         ::testing::Values("adams", "bdf", "dopri", "verner", "rk4", "rk4x2",
-                                           "euler"),
-                         [](const auto& i) { return std::string(i.param); });
+// Every registered member of each family (gtest reads the registries when main starts, after
+// every registration).
+template <class Registry>
+std::vector<std::string> names(const Registry& r) {
+  std::vector<std::string> v;
+  for (const auto* e : r.entries()) v.push_back(e->name);
+  return v;
+}
 
-INSTANTIATE_TEST_SUITE_P(EveryScheme, PerSampleLoop,
-                         ::testing::Values("A", "B", "C", "feedforward", "uncompensated", "pid",
-                                           "slotine_li", "lewis_nn", "ilc"),
-                         [](const auto& i) { return std::string(i.param); });
+INSTANTIATE_TEST_SUITE_P(EveryMethod, PerSampleLoopIntegrator,
+                         ::testing::ValuesIn(names(integrator_methods())),
+                         [](const auto& i) { return i.param; });
+
+INSTANTIATE_TEST_SUITE_P(EveryScheme, PerSampleLoop, ::testing::ValuesIn(names(schemes())),
+                         [](const auto& i) { return i.param; });
 
 }  // namespace
 }  // namespace rct

@@ -232,6 +232,8 @@ def test_the_table_the_model_and_the_registries():
     assert "circle" in p["task.shape"].choices
     assert set(rct.schemes()) >= {"A", "B", "C", "feedforward", "uncompensated", "pid"}
     assert set(rct.signals()) == {"v", "vPD", "vP"}
+    assert set(rct.integrators()) == set(rct.params()["integrator.method"].choices)
+    assert {"adams", "rk4x2", "dopri"} <= set(rct.integrators())
     assert rct.version().startswith("rct ")
     m = rct.model([0.1, 0.7, -0.4], [0.3, -0.2, 0.5])
     assert np.allclose(m.D, m.D.T) and np.all(np.linalg.eigvalsh(m.D) > 0)

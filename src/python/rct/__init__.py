@@ -30,6 +30,7 @@ __all__ = [
     "Result",
     "Sample",
     "Tuned",
+    "integrators",
     "model",
     "params",
     "read_sweep",
@@ -75,6 +76,11 @@ def schemes() -> Dict[str, str]:
 def signals() -> Dict[str, str]:
     """The registered training signals: name -> description."""
     return dict(_rct.signals())
+
+
+def integrators() -> Dict[str, str]:
+    """The registered integration methods (the values of integrator.method): name -> description."""
+    return dict(_rct.integrators())
 
 
 @dataclass(frozen=True)

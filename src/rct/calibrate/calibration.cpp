@@ -64,19 +64,13 @@ void search_combinations(const SearchContext& ctx, const Combinations& combos, i
   std::vector<std::size_t> per_combo_best(n);
   result.combination_summaries.resize(n);
   run_jobs(n, outer, [&](std::size_t c) {
-    LocalSearch s{ctx.eval,
-                  ctx.spec,
-                  c,
-                  combos.distinct[c],
-                  ctx.continuous,
-                  cell_jobs,
-                  ctx.on_point,
-                  {},
-                  {},
-                  0,
-                  {},
-                  -1,
-                  {}};
+    LocalSearch s{.eval = ctx.eval,
+                  .spec = ctx.spec,
+                  .combination = c,
+                  .values = combos.distinct[c],
+                  .dims = ctx.continuous,
+                  .cell_jobs = cell_jobs,
+                  .on_point = ctx.on_point};
     result.combination_summaries[c] = s.run_combination();
     per_combo_points[c] = std::move(s.points);
     per_combo_best[c] = s.best;

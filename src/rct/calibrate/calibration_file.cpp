@@ -317,12 +317,13 @@ CalibrationSpec load_calibration(const std::filesystem::path& file, bool quick) 
     throw ConfigError(name + ": expected a [free] table (the parameters to fit)");
   std::vector<TargetCell> all = spec.targets;
   all.insert(all.end(), spec.held_out.begin(), spec.held_out.end());
+  const RunConfig defaults;
   for (const auto& [k, node] : *free->as_table()) {
     const std::string key(k.str());
     const std::string at = line_of(name, node) + ": free." + key;
     const bool experiment_key = key == kPaperEtaScaleKey;
     if (!experiment_key) try {
-        get_parameter(RunConfig{}, key);
+        get_parameter(defaults, key);
       } catch (const ConfigError&) {
         throw ConfigError(at + ": unknown parameter (see `rct params` or " +
                           std::string(kPaperEtaScaleKey) + ")");

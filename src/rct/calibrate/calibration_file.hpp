@@ -42,7 +42,7 @@ struct FreeParameter {
 /// `ftol`, with `local_evals` as a cap per start. Then a profile along each free
 /// parameter that re-optimises the others at every point, and the residuals' Jacobian there.
 /// The local algorithm name for Levenberg-Marquardt on the residuals (not an NLopt algorithm).
-extern const char* const kLeastSquares;
+inline constexpr const char* kLeastSquares = "levenberg_marquardt";
 
 struct CalibrationSearch {
   std::string global_algorithm = "GN_DIRECT_L";

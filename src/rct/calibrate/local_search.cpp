@@ -7,12 +7,6 @@
 
 #include "rct/io/number_text.hpp"
 
-namespace rct {
-
-const char* const kLeastSquares = "levenberg_marquardt";
-
-}  // namespace rct
-
 namespace rct::calibrate_detail {
 
 namespace {

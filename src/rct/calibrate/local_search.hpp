@@ -25,12 +25,12 @@ struct LocalSearch {
   int cell_jobs;
   const std::function<void(const CalibrationPoint&)>& on_point;
 
-  std::map<std::string, std::size_t> cache;  ///< DIRECT and BOBYQA revisit points
-  std::vector<CalibrationPoint> points;
+  std::map<std::string, std::size_t> cache{};  ///< DIRECT and BOBYQA revisit points
+  std::vector<CalibrationPoint> points{};
   std::size_t best = 0;
-  std::string phase;
+  std::string phase{};
   int start = -1;
-  std::exception_ptr failure;  ///< an exception inside NLopt's callback, rethrown after it
+  std::exception_ptr failure{};  ///< an exception inside NLopt's callback, rethrown after it
 
   /// The search axis' bounds of dimension j.
   double lo(std::size_t j) const;

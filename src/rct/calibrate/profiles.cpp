@@ -77,8 +77,14 @@ ProfileGrid draw_profiles(const SearchContext& ctx, CalibrationResult& result) {
         if (g == split - 1) from = origin;  // the downward walk starts at the optimum again
         std::vector<std::string> v = from;
         v[j.parameter] = format_double(f.from_axis(grid(f, g)));
-        LocalSearch s{eval, spec, j.combination, v,  others, 1, ctx.on_point, {},
-                      {},   0,    "profile",     -1, {}};
+        LocalSearch s{.eval = eval,
+                      .spec = spec,
+                      .combination = j.combination,
+                      .values = v,
+                      .dims = others,
+                      .cell_jobs = 1,
+                      .on_point = ctx.on_point,
+                      .phase = "profile"};
         nlopt::srand(1);
         s.refine(others.empty() ? 1 : S.profile_evals, s.axes_of(v));
         job_best[k][std::size_t(g)] = s.points[s.best];
@@ -103,19 +109,14 @@ ProfileGrid draw_profiles(const SearchContext& ctx, CalibrationResult& result) {
     // from it before the profiles are drawn again through it.
     {
       const CalibrationPoint from = *lowest;
-      LocalSearch s{eval,
-                    spec,
-                    from.combination,
-                    from.values,
-                    ctx.continuous,
-                    std::max(1, ctx.jobs),
-                    ctx.on_point,
-                    {},
-                    {},
-                    0,
-                    "polish",
-                    -1,
-                    {}};
+      LocalSearch s{.eval = eval,
+                    .spec = spec,
+                    .combination = from.combination,
+                    .values = from.values,
+                    .dims = ctx.continuous,
+                    .cell_jobs = std::max(1, ctx.jobs),
+                    .on_point = ctx.on_point,
+                    .phase = "polish"};
       nlopt::srand(1);
       s.refine(S.local_evals, s.axes_of(from.values));
       result.best = s.points[s.best].objective < from.objective ? s.points[s.best] : from;

@@ -7,6 +7,7 @@
 #include "rct/experiment/run_id.hpp"
 #include "rct/io/atomic_file.hpp"
 #include "rct/io/csv_text.hpp"
+#include "rct/io/number_text.hpp"
 #include "rct/params/parameter_text.hpp"
 
 namespace rct {

@@ -5,6 +5,7 @@
 
 #include "rct/schemes/scheme.hpp"
 #include "rct/signals/training_signal.hpp"
+#include "rct/sim/integrator_method.hpp"
 
 namespace rct {
 
@@ -185,21 +186,23 @@ std::vector<ParameterRow<C>> leading_rows() {
 
 // CVODE's and ERKStep's settings do nothing to a fixed-step integrator, and its substeps nothing
 // to them.
-bool adaptive_integrator(const C& c) { return is_adaptive_method(c.integrator.method); }
-bool fixed_step_integrator(const C& c) { return !is_adaptive_method(c.integrator.method); }
-bool counted_steps(const C& c) {
-  return fixed_step_integrator(c) && c.integrator.method != IntegratorParams::Method::kRk4x2;
+bool adaptive_integrator(const C& c) { return integrator_method(c.integrator.method)->adaptive(); }
+bool counted_steps(const C& c) { return integrator_method(c.integrator.method)->reads_substeps(); }
+std::vector<std::string> integrator_names() {
+  std::vector<std::string> names;
+  for (const auto* e : integrator_methods().entries()) names.push_back(e->name);
+  return names;
 }
 
 // The run's rows after the declared blocks.
 std::vector<ParameterRow<C>> trailing_rows() {
   const Scope network{Scope::kNetworkSchemes, {}};
   return {
-      choice_row<C>("integrator.method",
-                    "adams, bdf (CVODE); dopri, verner (ARKODE ERKStep); rk4, euler (fixed "
-                    "step); rk4x2 (RK4, two steps per sample: the accurate fast path)",
-                    RCT_FIELD(integrator.method), parse_integrator_method,
-                    {"adams", "bdf", "dopri", "verner", "rk4", "rk4x2", "euler"}),
+      registered_row<C>("integrator.method",
+                        "adams, bdf (CVODE); dopri, verner (ARKODE ERKStep); rk4, euler (fixed "
+                        "step); rk4x2 (RK4, two steps per sample: the accurate fast path); see "
+                        "`rct list`",
+                        RCT_FIELD(integrator.method), integrator_names(), "integrator method"),
       number_row<C>("integrator.rtol", "CVODE relative tolerance", RCT_FIELD(integrator.rtol),
                     interval(0, true, 1e-3, false, "must be in (0, 1e-3]"))
           .matters_when(adaptive_integrator),

@@ -1,32 +1,24 @@
 #include "rct/config/run_identity.hpp"
 
-#include <map>
-
 #include "rct/config/parameters.hpp"
 
 namespace rct {
 
-namespace {
-
-// Defaults that changed, at their values before: an identity is the difference from these, so
-// that the id of every run ever written still names the same run (a run at the new default
-// carries the key; one at the old value keeps its id) and no finished row is reused for a run
-// it is not. The baselines' gains moved to their tuned values (issue 24).
-const std::map<std::string, std::string>& earlier_defaults() {
+// A run at the new default carries the key; one at the old value keeps its id, and no finished
+// row is reused for a run it is not. The baselines' gains moved to their tuned values.
+const std::map<std::string, std::string>& moved_defaults() {
   static const std::map<std::string, std::string> m = {
       {"pid.ki", "100"}, {"adaptive.gamma", "0.001"}, {"lewis.gain", "10"}, {"ilc.gain", "0.1"}};
   return m;
 }
-
-}  // namespace
 
 std::string run_identity(const RunConfig& cfg, const std::string& tuned_key) {
   static const std::vector<std::string> defaults = [] {
     const RunConfig d;
     std::vector<std::string> v;
     for (const ParameterRow<RunConfig>& r : parameter_rows()) {
-      const auto earlier = earlier_defaults().find(r.key);
-      v.push_back(earlier == earlier_defaults().end() ? r.get(d) : earlier->second);
+      const auto earlier = moved_defaults().find(r.key);
+      v.push_back(earlier == moved_defaults().end() ? r.get(d) : earlier->second);
     }
     return v;
   }();

@@ -26,9 +26,12 @@ struct SampleView {
   const Gains& gains;
 };
 
-/// The loop calls, at every sample k: learn(view) (from k = 1 on), then compensate(view) (up to
-/// the last sample but one), with the same view. Where a law updates is its own choice, and both
-/// are used:
+/// The loop calls, at every sample k: learn(learn_view) (from k = 1 on), then
+/// compensate(control_view) (up to the last sample but one). The two views are one measurement
+/// except at a sample that closes a cycle after which the arm is reset (LoopTiming::
+/// reset_each_cycle): learn_view then measures the state the last output produced, control_view
+/// the start state the arm was put back at, with err.edd zero (sim/loop_stages.hpp). Where a law
+/// updates is its own choice, and both are used:
 ///  - learn: a law that learns from the error its previous output produced, at that output's
 ///    activations (the paper's networks, ILC's stored trial);
 ///  - compensate: a law whose update is part of this sample's output (integral action, Slotine–Li

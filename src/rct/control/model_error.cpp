@@ -1,6 +1,6 @@
 #include "rct/control/model_error.hpp"
 
-#include <random>
+#include "rct/random/random_stream.hpp"
 
 namespace rct {
 
@@ -21,13 +21,8 @@ Chain3 with_payload(const Chain3& chain, double payload_kg) {
 
 Chain3 nominal_model(const Chain3& plant, const ModelError& error) {
   Chain3 c = plant;
-  std::mt19937_64 rng(error.perturb_seed);
-  // Drawn by hand from the raw 64-bit stream (not std::uniform_real_distribution, whose output is
-  // implementation-defined), so that a seed gives the same model with any standard library.
-  const auto factor = [&rng, p = error.perturb] {
-    const double u = double(rng() >> 11) * 0x1.0p-53;  // [0, 1)
-    return 1.0 + p * (2.0 * u - 1.0);
-  };
+  RandomStream draws(error.perturb_seed);
+  const auto factor = [&draws, p = error.perturb] { return 1.0 + draws.symmetric(p); };
   for (int i = 0; i < kJoints; ++i) {  // p = 0 gives factors of exactly 1
     const double fm = factor(), fi = factor();
     c.links[i].mass_kg *= error.mass_scale[i] * fm;

@@ -26,7 +26,7 @@ struct ModelError {
   double payload_at_s = 0.0;
   /// Random perturbation on top of the scales, as Corke's SerialLink.perturb(p): every link's
   /// mass and inertia are multiplied by independent factors drawn uniformly from [1-p, 1+p]
-  /// (std::mt19937_64 seeded with perturb_seed; mass then inertia, link by link).
+  /// (RandomStream::symmetric seeded with perturb_seed; mass then inertia, link by link).
   double perturb = 0.0;
   std::uint64_t perturb_seed = 1;
 };

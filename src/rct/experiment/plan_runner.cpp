@@ -1,31 +1,15 @@
 // `rct reproduce`'s plan run: each distinct configuration once, at each of its claim seeds, tuned
 // and rerun at the paper's eta, on the job pool.
-#include <algorithm>
-#include <array>
 #include <atomic>
-#include <charconv>
 #include <chrono>
-#include <cmath>
 #include <map>
 #include <mutex>
-#include <nlohmann/json.hpp>
-#include <set>
-#include <sstream>
 
 #include "rct/batch/job_pool.hpp"
-#include "rct/build_info.hpp"
-#include "rct/config/assembly.hpp"
 #include "rct/config/run_identity.hpp"
 #include "rct/experiment/reproduce.hpp"
-#include "rct/experiment/reproduce_writers.hpp"
 #include "rct/experiment/row_run.hpp"
 #include "rct/experiment/run_output.hpp"
-#include "rct/io/atomic_file.hpp"
-#include "rct/io/csv_text.hpp"
-#include "rct/io/number_text.hpp"
-#include "rct/metrics/converged_level.hpp"
-#include "rct/metrics/quantile.hpp"
-#include "rct/paper/claims.hpp"
 
 namespace rct {
 
@@ -48,17 +32,7 @@ ConfigOutcome run_one(const TableConfig& tc, bool timeseries, const ExperimentPl
   RowRun row = run_row(job, plan.tuner, series ? &*series : nullptr);
   evals += row.simulations;
   ConfigOutcome o;
-  if (const std::optional<TuneResult>& t = row.tune) {
-    o.tune_evaluations = t->evaluations;
-    o.tune_guard_simulations = t->guard_simulations;
-    o.tune_ev_limit = t->ev_limit_value;
-    o.tune_found = t->found;
-    o.tune_edge = t->edge_value;
-    o.tune_edge_reason = t->edge_reason;
-    o.tune_on_bound = t->on_bound;
-    o.tune_guard = t->found ? t->best.guard : "";
-    o.tune_rejected = t->rejected;
-  }
+  o.tune = std::move(row.tune);
   if (tc.learning_gain) o.gain_used = gain_value(row.config, *tc.learning_gain);
   if (series) o.timeseries_csv = series->text();
   o.run = std::move(row.run);

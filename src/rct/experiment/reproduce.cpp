@@ -1,29 +1,15 @@
 #include "rct/experiment/reproduce.hpp"
 
 #include <algorithm>
-#include <array>
-#include <atomic>
-#include <charconv>
-#include <chrono>
 #include <cmath>
-#include <map>
-#include <mutex>
 #include <nlohmann/json.hpp>
 #include <set>
-#include <sstream>
 
 #include "rct/batch/job_pool.hpp"
 #include "rct/build_info.hpp"
-#include "rct/config/assembly.hpp"
-#include "rct/config/run_identity.hpp"
 #include "rct/experiment/reproduce_writers.hpp"
 #include "rct/experiment/run_output.hpp"
 #include "rct/io/atomic_file.hpp"
-#include "rct/io/csv_text.hpp"
-#include "rct/io/number_text.hpp"
-#include "rct/metrics/converged_level.hpp"
-#include "rct/metrics/quantile.hpp"
-#include "rct/paper/claims.hpp"
 
 namespace rct {
 
@@ -54,6 +40,7 @@ std::string run_json(const ExperimentPlan& plan, const std::vector<ConfigOutcome
   nlohmann::ordered_json j;
   j["experiment"] = plan.source;
   j["git_commit"] = b.git_commit;
+  j["git_dirty"] = b.git_dirty;
   j["versions"] = {
       {"rct", b.version}, {"sundials", b.sundials}, {"nlopt", b.nlopt}, {"eigen", b.eigen}};
   j["wall_s"] = wall_s;
@@ -79,8 +66,11 @@ std::string run_json(const ExperimentPlan& plan, const std::vector<ConfigOutcome
     for (const ParameterSpec& p : parameter_specs())
       params[p.key] = typed_value(get_parameter(resolved, p.key));
     nlohmann::ordered_json entry = {
-        {"table", c.table}, {"gain_tuned", c.tuned}, {"tune_evaluations", out[i].tune_evaluations}};
-    if (plan.tuner.guarded()) entry["guard_simulations"] = out[i].tune_guard_simulations;
+        {"table", c.table},
+        {"gain_tuned", c.tuned},
+        {"tune_evaluations", out[i].tune ? out[i].tune->evaluations : 0}};
+    if (plan.tuner.guarded())
+      entry["guard_simulations"] = out[i].tune ? out[i].tune->guard_simulations : 0;
     entry["parameters"] = params;
     configs.push_back(entry);
   }

@@ -88,18 +88,9 @@ ExperimentPlan load_plan(const std::filesystem::path& file,
 struct ConfigOutcome {
   double gain_used = std::nan("");  ///< the learning gain's value (tuned or fixed); NaN: none
   RunResult run;                    ///< at eta
-  int tune_evaluations = 0;
-  bool tune_found = true;
-  /// The tuned gain against its stability edge (TuneResult): the smallest evaluated gain above it
-  /// that diverged or that the guard rejected (NaN: none), whether it sits on a bound of the
-  /// search, the guard's verdict on it ("" without guard) and how many candidates it rejected.
-  double tune_edge = std::nan("");
-  std::string tune_edge_reason;         ///< TuneResult::edge_reason
-  double tune_ev_limit = std::nan("");  ///< TuneResult::ev_limit_value
-  int tune_guard_simulations = 0;
-  bool tune_on_bound = false;
-  std::string tune_guard;
-  int tune_rejected = 0;
+  /// The tuner's result for a tuned row (its budget, and the tuned gain against its stability
+  /// edge: tuned_gains.csv), none for a row at a fixed gain.
+  std::optional<TuneResult> tune;
   std::optional<RunResult> paper_eta_run;  ///< at the paper's own eta (scaled) and alpha
   std::string timeseries_csv;              ///< the run at eta, every kTimeseriesStride samples
   /// E_p at each of the plan's claim seeds (index 0: the row's own seed, as `run`), at eta and at

@@ -1,28 +1,10 @@
 // `rct reproduce`'s claims: claims.md and claim_seeds.csv.
-#include <algorithm>
-#include <array>
-#include <atomic>
-#include <charconv>
-#include <chrono>
 #include <cmath>
-#include <map>
-#include <mutex>
-#include <nlohmann/json.hpp>
-#include <set>
 #include <sstream>
 
-#include "rct/batch/job_pool.hpp"
-#include "rct/build_info.hpp"
-#include "rct/config/assembly.hpp"
-#include "rct/config/run_identity.hpp"
 #include "rct/experiment/reproduce.hpp"
 #include "rct/experiment/reproduce_writers.hpp"
-#include "rct/experiment/run_output.hpp"
-#include "rct/io/atomic_file.hpp"
-#include "rct/io/csv_text.hpp"
 #include "rct/io/number_text.hpp"
-#include "rct/metrics/converged_level.hpp"
-#include "rct/metrics/quantile.hpp"
 #include "rct/paper/claims.hpp"
 
 namespace rct::reproduce_detail {

@@ -2,29 +2,17 @@
 // closeness to the paper.
 #include <algorithm>
 #include <array>
-#include <atomic>
-#include <charconv>
-#include <chrono>
 #include <cmath>
 #include <map>
-#include <mutex>
-#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 
-#include "rct/batch/job_pool.hpp"
-#include "rct/build_info.hpp"
-#include "rct/config/assembly.hpp"
-#include "rct/config/run_identity.hpp"
 #include "rct/experiment/reproduce.hpp"
 #include "rct/experiment/reproduce_writers.hpp"
 #include "rct/experiment/run_output.hpp"
-#include "rct/io/atomic_file.hpp"
 #include "rct/io/csv_text.hpp"
 #include "rct/io/number_text.hpp"
-#include "rct/metrics/converged_level.hpp"
 #include "rct/metrics/quantile.hpp"
-#include "rct/paper/claims.hpp"
 #include "rct/paper/paper_tables.hpp"
 
 namespace rct::reproduce_detail {
@@ -56,16 +44,27 @@ std::string table_csv(const ExperimentPlan& plan, const std::vector<ConfigOutcom
     const Measures m = measures_of(c.config, *r);
     const PaperValues p = c.paper.value_or(
         PaperValues{std::nullopt, std::nullopt, std::nan(""), std::nan(""), std::nan("")});
-    s += std::to_string(c.table) + "," + c.gains + "," + get_parameter(c.config, "gains.kd") + "," +
-         get_parameter(c.config, "gains.kp") + "," + c.scheme + "," + (network ? c.signal : "") +
-         "," + (network ? fmt(eta) : "") + "," + (network ? fmt(alpha) : "") + "," + fmt(m.ep) +
-         "," + fmt(m.ev) + "," + fmt(m.ec) + "," + (m.diverged ? "diverged" : "ok") + "," +
-         (p.eta ? fmt(*p.eta) : "") + "," + fmt(p.ep) + "," + fmt(p.ev) + "," + fmt(p.ec) + "," +
-         fmt(ratio(m.ep, p.ep)) + "," + fmt(ratio(m.ev, p.ev)) + "," + fmt(ratio(m.ec, p.ec)) +
-         "," +
-         (c.learning_gain ? c.learning_gain->key + "," + fmt(paper_eta ? eta : out[i].gain_used)
-                          : ",") +
-         "\n";
+    s += csv_line({std::to_string(c.table),
+                   c.gains,
+                   get_parameter(c.config, "gains.kd"),
+                   get_parameter(c.config, "gains.kp"),
+                   c.scheme,
+                   network ? c.signal : "",
+                   network ? fmt(eta) : "",
+                   network ? fmt(alpha) : "",
+                   fmt(m.ep),
+                   fmt(m.ev),
+                   fmt(m.ec),
+                   m.diverged ? "diverged" : "ok",
+                   p.eta ? fmt(*p.eta) : "",
+                   fmt(p.ep),
+                   fmt(p.ev),
+                   fmt(p.ec),
+                   fmt(ratio(m.ep, p.ep)),
+                   fmt(ratio(m.ev, p.ev)),
+                   fmt(ratio(m.ec, p.ec)),
+                   c.learning_gain ? c.learning_gain->key : "",
+                   c.learning_gain ? fmt(paper_eta ? eta : out[i].gain_used) : ""});
   }
   return s;
 }
@@ -168,7 +167,9 @@ bool has_paper_values(const ExperimentPlan& plan) {
 }
 
 // Decades from a tuned gain up to the smallest gain seen to diverge (or be rejected) above it.
-double decades_to_edge(const ConfigOutcome& o) { return std::log10(o.tune_edge / o.gain_used); }
+double decades_to_edge(const ConfigOutcome& o) {
+  return std::log10(o.tune->edge_value / o.gain_used);
+}
 
 // Every tuned row's gain against its stability edge: the tuner's trace, read from above.
 std::string tuned_gains_csv(const ExperimentPlan& plan, const std::vector<ConfigOutcome>& out) {
@@ -179,12 +180,12 @@ std::string tuned_gains_csv(const ExperimentPlan& plan, const std::vector<Config
     const TableConfig& c = plan.configs[i];
     const ConfigOutcome& o = out[i];
     if (!c.tuned) continue;
-    s += std::to_string(c.table) + "," + c.gains + "," + c.scheme + "," +
-         (c.network ? c.signal : "") + "," + c.learning_gain->key + "," + fmt(o.gain_used) + "," +
-         fmt(o.tune_edge) + "," + o.tune_edge_reason + "," + fmt(decades_to_edge(o)) + "," +
-         fmt(o.tune_ev_limit) + "," + (o.tune_on_bound ? "true" : "false") + "," + o.tune_guard +
-         "," + std::to_string(o.tune_rejected) + "," + std::to_string(o.tune_evaluations) + "," +
-         std::to_string(o.tune_guard_simulations) + "\n";
+    const TuneResult& t = *o.tune;
+    s += csv_line({std::to_string(c.table), c.gains, c.scheme, c.network ? c.signal : "",
+                   c.learning_gain->key, fmt(o.gain_used), fmt(t.edge_value), t.edge_reason,
+                   fmt(decades_to_edge(o)), fmt(t.ev_limit_value), t.on_bound ? "true" : "false",
+                   t.found ? t.best.guard : "", std::to_string(t.rejected),
+                   std::to_string(t.evaluations), std::to_string(t.guard_simulations)});
   }
   return s;
 }
@@ -226,16 +227,17 @@ std::string tuned_gains_md(const ExperimentPlan& plan, const std::vector<ConfigO
     const TableConfig& c = plan.configs[i];
     const ConfigOutcome& o = out[i];
     if (!c.tuned) continue;
-    const bool edge = std::isfinite(o.tune_edge);
+    const TuneResult& r = *o.tune;
+    const bool edge = std::isfinite(r.edge_value);
     s << "| " << c.table << " | " << c.gains << " | " << c.scheme << " | "
       << (c.network ? c.signal : "—") << " | " << gain_cell(c, o) << " | "
-      << (edge ? short_number(o.tune_edge) : "—") << " | "
-      << (edge ? (o.tune_edge_reason == "diverged" ? "in the run" : "later") : "—") << " | "
+      << (edge ? short_number(r.edge_value) : "—") << " | "
+      << (edge ? (r.edge_reason == "diverged" ? "in the run" : "later") : "—") << " | "
       << (edge ? short_number(decades_to_edge(o), 2) : "—") << " |";
     if (t.guard_ev_factor > 0)
-      s << " " << (std::isfinite(o.tune_ev_limit) ? short_number(o.tune_ev_limit) : "—") << " |";
-    s << " " << (o.tune_on_bound ? "**yes**" : "no") << " |";
-    if (t.guarded()) s << " " << o.tune_rejected << " | " << o.tune_guard_simulations << " |";
+      s << " " << (std::isfinite(r.ev_limit_value) ? short_number(r.ev_limit_value) : "—") << " |";
+    s << " " << (r.on_bound ? "**yes**" : "no") << " |";
+    if (t.guarded()) s << " " << r.rejected << " | " << r.guard_simulations << " |";
     s << "\n";
   }
   return s.str();

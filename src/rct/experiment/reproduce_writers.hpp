@@ -10,6 +10,7 @@
 #include "rct/experiment/reproduce.hpp"
 #include "rct/experiment/run_output.hpp"
 #include "rct/io/atomic_file.hpp"
+#include "rct/io/number_text.hpp"
 #include "rct/metrics/measures.hpp"
 
 namespace rct::reproduce_detail {

@@ -6,7 +6,7 @@
 
 #include "rct/config/run_identity.hpp"
 #include "rct/experiment/tuning.hpp"
-#include "rct/io/atomic_file.hpp"
+#include "rct/io/number_text.hpp"
 #include "rct/schemes/scheme.hpp"
 
 namespace rct {

@@ -5,8 +5,8 @@
 #include <stdexcept>
 
 #include "rct/config/parameters.hpp"
-#include "rct/io/atomic_file.hpp"
 #include "rct/io/csv_text.hpp"
+#include "rct/io/number_text.hpp"
 #include "rct/schemes/scheme.hpp"
 
 namespace rct {

@@ -7,7 +7,7 @@
 #include <utility>
 
 #include "rct/config/parameters.hpp"
-#include "rct/io/atomic_file.hpp"
+#include "rct/io/number_text.hpp"
 
 namespace rct {
 

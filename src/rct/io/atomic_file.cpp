@@ -2,8 +2,6 @@
 
 #include <unistd.h>
 
-#include <charconv>
-#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -35,15 +33,6 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
     fs::remove(tmp, ec);
     throw std::runtime_error("cannot rename into " + path.string());
   }
-}
-
-std::string format_double(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[32];
-  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);  // shortest exact form
-  if (ec != std::errc()) throw std::runtime_error("format_double: no room for the number");
-  return std::string(buf, end);
 }
 
 std::optional<std::string> read_text_file(const std::filesystem::path& path) {

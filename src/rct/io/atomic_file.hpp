@@ -15,8 +15,4 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
 /// The whole file, or nothing when it cannot be read (callers say which file it was meant to be).
 std::optional<std::string> read_text_file(const std::filesystem::path& path);
 
-/// The shortest text that reads back to the same double (std::to_chars: 0.15, not
-/// 0.14999999999999999); "nan", "inf", "-inf" spelled that way.
-std::string format_double(double v);
-
 }  // namespace rct

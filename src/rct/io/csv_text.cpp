@@ -61,4 +61,10 @@ std::string csv_cell(const std::string& s) {
   return q + "\"";
 }
 
+std::string csv_line(const std::vector<std::string>& cells) {
+  std::string s;
+  for (std::size_t i = 0; i < cells.size(); ++i) s += (i ? "," : "") + csv_cell(cells[i]);
+  return s + "\n";
+}
+
 }  // namespace rct

@@ -14,4 +14,7 @@ std::vector<std::vector<std::string>> parse_csv(const std::string& text, const s
 /// return.
 std::string csv_cell(const std::string& s);
 
+/// One line: the cells as csv_cell writes them, joined by commas, then a newline.
+std::string csv_line(const std::vector<std::string>& cells);
+
 }  // namespace rct

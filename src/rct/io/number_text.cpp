@@ -41,4 +41,13 @@ std::string short_number(double v, int digits) {
   return b;
 }
 
+std::string format_double(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[32];
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);  // shortest exact form
+  if (ec != std::errc()) throw std::runtime_error("format_double: no room for the number");
+  return std::string(buf, end);
+}
+
 }  // namespace rct

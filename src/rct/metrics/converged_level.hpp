@@ -1,5 +1,5 @@
 // The level a learning scheme settles at over repeated cycles, and whether one scheme's level is
-// ahead of another's by more than their spread: the comparison of issue 27, where one cycle of
+// ahead of another's by more than their spread: the baselines' comparison, where one cycle of
 // one seed showed ties as wins.
 #pragma once
 

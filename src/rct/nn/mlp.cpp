@@ -2,10 +2,10 @@
 
 #include <array>
 #include <cmath>
-#include <random>
 #include <stdexcept>
 
 #include "rct/nn/mlp_kernels.hpp"
+#include "rct/random/random_stream.hpp"
 
 namespace rct {
 
@@ -58,16 +58,11 @@ Mlp::Mlp(const MlpParams& p) : p_(p), kernels_(find_kernels(p)) {
   const Eigen::Index n2 = Eigen::Index(p.outputs) * (p.hidden + 1);
   w_.resize(n1_ + n2);
   dw_ = Eigen::VectorXd::Zero(n1_ + n2);
-  std::mt19937_64 rng(p.seed);
-  // Uniform draws by hand from the raw 64-bit stream: std::uniform_real_distribution's output is
-  // implementation-defined, and results must be bit-identical across standard libraries.
-  const auto uniform = [&rng](double scale) {
-    return scale * (2.0 * (double(rng() >> 11) * 0x1.0p-53) - 1.0);
-  };
+  RandomStream draws(p.seed);
   const double s1 = p.init_hidden / std::sqrt(double(p.inputs + 1));
   const double s2 = p.init_output / std::sqrt(double(p.hidden + 1));
-  for (Eigen::Index i = 0; i < n1_; ++i) w_[i] = uniform(s1);
-  for (Eigen::Index i = n1_; i < n1_ + n2; ++i) w_[i] = uniform(s2);
+  for (Eigen::Index i = 0; i < n1_; ++i) w_[i] = draws.symmetric(s1);
+  for (Eigen::Index i = n1_; i < n1_ + n2; ++i) w_[i] = draws.symmetric(s2);
   x_ = Eigen::VectorXd::Zero(p.inputs + 1);
   x_[p.inputs] = 1.0;
   h_ = Eigen::VectorXd::Zero(p.hidden + 1);

@@ -14,7 +14,7 @@ Activation parse_activation(const std::string& s);
 
 /// Layout and initialisation. Weights of the hidden layer are drawn uniformly from
 /// +-init_hidden/sqrt(inputs + 1) and those of the (linear) output layer from
-/// +-init_output/sqrt(hidden + 1), from a std::mt19937_64 seeded with `seed`. The default
+/// +-init_output/sqrt(hidden + 1), by a RandomStream seeded with `seed`. The default
 /// init_output = 0 starts every scheme as the uncompensated controller, so that learning, not
 /// the initial draw, makes the difference between schemes.
 struct MlpParams {
@@ -32,7 +32,7 @@ struct MlpParams {
 ///
 /// The shipped sizes (9 inputs; 10, 20 or 40 hidden; 3, 6 or 9 outputs) run as fixed-size Eigen
 /// products (nn/mlp_kernels.hpp) that sum in the order of Eigen's dynamic matrix-vector kernel,
-/// so they give its bits (tests/mlp_test.cpp compares them); other sizes run the dynamic ones.
+/// so they give its bits (tests/nn/mlp_test.cpp compares them); other sizes run the dynamic ones.
 class Mlp {
  public:
   explicit Mlp(const MlpParams& p);
@@ -53,8 +53,6 @@ class Mlp {
   const MlpParams& params() const { return p_; }
   /// Whether this layout runs on fixed-size kernels.
   bool fixed_size() const { return kernels_ != nullptr; }
-  /// The same network on the dynamic-size products (for the tests that compare the two).
-  void use_dynamic_products() { kernels_ = nullptr; }
 
  private:
   using MatMap = Eigen::Map<Eigen::MatrixXd>;

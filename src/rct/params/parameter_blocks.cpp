@@ -5,14 +5,6 @@
 
 namespace rct {
 
-std::string Scope::describe() const {
-  if (kind == kEveryRun) return "";
-  if (kind == kNetworkSchemes) return "network schemes";
-  std::string s;
-  for (const std::string& n : schemes) s += (s.empty() ? "" : ", ") + n;
-  return s;
-}
-
 namespace {
 
 struct BlockList {

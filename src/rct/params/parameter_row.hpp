@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "rct/io/number_text.hpp"
 #include "rct/io/one_line.hpp"
 #include "rct/params/parameter_text.hpp"
 
@@ -59,7 +60,6 @@ inline Domain interval(double lo, bool lo_open, double hi, bool hi_open, std::st
 struct Scope {
   enum Kind { kEveryRun, kNetworkSchemes, kSchemes } kind = kEveryRun;
   std::vector<std::string> schemes;  ///< for kSchemes
-  std::string describe() const;      ///< "", "network schemes", "pid", "a, b"
 };
 
 /// Whether a seed's draw is the run's (moved by reruns at other seeds: a network's initial
@@ -182,7 +182,7 @@ ParameterRow<T> bool_row(std::string key, std::string doc, F field) {
 }
 
 /// Three numbers ("a,b,c"; one number sets all three) in a Vec3, JointVec or std::array<double,3>.
-/// `per_joint_text`: written as one number when all three are equal (the paper's gains).
+/// `one_when_equal`: written as one number when all three are equal (the paper's gains).
 template <class T, class F>
 ParameterRow<T> triple_row(std::string key, std::string doc, F field, Domain d = {},
                            bool one_when_equal = false) {
@@ -207,6 +207,29 @@ ParameterRow<T> choice_row(std::string key, std::string doc, F field, Parse pars
       std::move(key), std::move(doc),
       [field, parse](T& c, const std::string& v) { field(c) = parse(trim(v)); },
       [field](const T& c) { return std::string(to_string(field(c))); });
+  r.choices = std::move(choices);
+  return r;
+}
+
+/// A string naming a member of a registry, one of `choices` (its names): set() refuses any other
+/// name with "<kind> 'x' is not one of: a, b, ...".
+template <class T, class F>
+ParameterRow<T> registered_row(std::string key, std::string doc, F field,
+                               std::vector<std::string> choices, std::string kind) {
+  ParameterRow<T> r = make_row<T>(
+      std::move(key), std::move(doc),
+      [field, choices, kind](T& c, const std::string& v) {
+        const std::string name = trim(v);
+        for (const std::string& n : choices)
+          if (n == name) {
+            field(c) = name;
+            return;
+          }
+        std::string all;
+        for (const std::string& n : choices) all += (all.empty() ? "" : ", ") + n;
+        throw std::invalid_argument(kind + " '" + name + "' is not one of: " + all);
+      },
+      [field](const T& c) { return std::string(field(c)); });
   r.choices = std::move(choices);
   return r;
 }

@@ -2,6 +2,8 @@
 
 #include <vector>
 
+#include "rct/io/number_text.hpp"
+
 namespace rct {
 
 long parse_whole_number(const std::string& text) {

@@ -3,7 +3,7 @@
 // where the chain has the PUMA 560's twists and gravity along its first axis, or the prepared
 // recursive Newton–Euler chain (chain_dynamics.hpp), the generic formulation and the reference.
 // Both include rotor inertia and friction as the chain says; they agree to rounding
-// (tests/puma3_closed_form_test.cpp: 1e-12).
+// (tests/robot/puma3_closed_form_test.cpp: 1e-12).
 #pragma once
 
 #include <string>

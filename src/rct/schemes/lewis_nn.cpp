@@ -20,10 +20,10 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <random>
 
 #include "rct/control/compensator.hpp"
 #include "rct/params/parameter_blocks.hpp"
+#include "rct/random/random_stream.hpp"
 #include "rct/schemes/scheme.hpp"
 
 namespace rct {
@@ -43,10 +43,8 @@ class LewisNetwork final : public Compensator {
         slope_(p.hidden),
         a_(p.hidden + 1),
         b_(p.hidden) {
-    std::mt19937_64 rng(p.seed);
-    // Uniform draws from the raw 64-bit stream (as the MLP's): the same on every standard library.
-    for (Eigen::Index i = 0; i < v_.size(); ++i)
-      v_.data()[i] = p.init_scale * (2.0 * double(rng() >> 11) * 0x1.0p-53 - 1.0);
+    RandomStream draws(p.seed);
+    for (Eigen::Index i = 0; i < v_.size(); ++i) v_.data()[i] = draws.symmetric(p.init_scale);
     w_.setZero();
   }
 

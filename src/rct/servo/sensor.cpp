@@ -28,7 +28,7 @@ VelocityEstimate parse_velocity_estimate(const std::string& s) {
 }
 
 Sensor::Sensor(const SensingParams& p, const Chain3& chain, double sample_time_s)
-    : p_(p), T_(sample_time_s), rng_(std::uint64_t(p.seed)) {
+    : p_(p), T_(sample_time_s), noise_(std::uint64_t(p.seed)) {
   for (int i = 0; i < kJoints; ++i) {
     const double counts = p.encoder_counts[i];
     resolution_[i] =
@@ -54,7 +54,7 @@ void Sensor::measure(const JointVec& q, const JointVec& qd, JointVec& q_m, Joint
   }
   q_m = quantize(q);
   if (p_.q_noise_rad > 0)
-    for (int i = 0; i < kJoints; ++i) q_m[i] += p_.q_noise_rad * normal_(rng_);
+    for (int i = 0; i < kJoints; ++i) q_m[i] += p_.q_noise_rad * noise_.normal();
   if (p_.velocity == VelocityEstimate::kExact) {
     qd_m = qd;
     return;

@@ -3,8 +3,7 @@
 // the true state; only the loop sees these.
 #pragma once
 
-#include <random>
-
+#include "rct/random/random_stream.hpp"
 #include "rct/robot/puma560.hpp"
 #include "rct/servo/servo_params.hpp"
 
@@ -37,8 +36,7 @@ class Sensor {
   bool ideal_;
   JointVec resolution_;
   double alpha_;  // filter gain 1 - exp(-2 pi f_c T)
-  std::mt19937_64 rng_;
-  std::normal_distribution<double> normal_{0.0, 1.0};
+  RandomStream noise_;
   bool first_ = true;
   JointVec q_prev_ = JointVec::Zero(), qd_est_ = JointVec::Zero();
 };

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "rct/robot/kinematics.hpp"
+#include "rct/sim/loop_stages.hpp"
 
 namespace rct {
 
@@ -28,119 +29,102 @@ CancelScope::CancelScope(const std::atomic<bool>* flag) : previous_(cancel_flag)
 }
 CancelScope::~CancelScope() { cancel_flag = previous_; }
 
-RunResult run_loop(ClosedLoop& L, SampleObserver* observer) {
-  const auto wall_start = std::chrono::steady_clock::now();
-  const LoopTiming& cfg = L.timing;
-  const double T = cfg.sample_time_s;
-  const long n_cycle = cfg.samples_per_cycle;
-  const long n_total = n_cycle * cfg.cycles;
-  const long window_begin = n_cycle * (cfg.measure_cycle - 1);  // exclusive
-  const long window_end = n_cycle * cfg.measure_cycle;          // inclusive
-  const Chain3& plant_model = L.arm;
-  const ComputedTorque& controller = L.controller;
-  const PathTask& task = L.task;
-  const SampledReference* const table = L.reference.get();
-  const long table_size = table ? table->size() : 0;
-  CartesianReference computed_cart;
-  JointReference computed_ref;
-  Compensator* const compensator = L.compensator.get();
-  PlantIntegrator& plant = *L.plant;
-  Sensor& sensor = L.sensor;
-  Actuator& actuator = L.actuator;
-  const bool payload_later = L.later_plant.has_value();
-  const long payload_sample = L.later_plant_sample;
+namespace {
 
-  RunResult result;
-  result.cycle_position.resize(std::size_t(cfg.cycles));
-  result.cycle_velocity.resize(std::size_t(cfg.cycles));
-  JointVec qd_prev = plant.qd();  // the previous measured qd (the training signal's acceleration)
-  const std::atomic<bool>* const cancel = cancel_flag;
-  for (long k = 0; k <= n_total; ++k) {
-    if (cancel && (k & 255) == 0 && cancel->load(std::memory_order_relaxed)) throw RunCancelled();
-    const double t = double(k) * T;  // computed, never accumulated
-    const bool tabled = k < table_size;
-    if (!tabled) {
-      computed_cart = task.cartesian(t);
-      computed_ref = task.joint(computed_cart);
-    }
-    const JointReference& ref = tabled ? table->joint(k) : computed_ref;
-    const Vec3& x_d = tabled ? table->x(k) : computed_cart.x;
+bool stop_diverged(RunResult& result, double t, const std::string& why) {
+  result.diverged = true;
+  result.diverged_at_s = t;
+  result.message = diverged_message(t, why);
+  return false;
+}
+
+// One sample k of the loop through its stages (loop_stages.hpp); false when the run ends here
+// (the last sample, or a divergence).
+class SampleStep {
+ public:
+  SampleStep(ClosedLoop& L, SampleObserver* observer, RunResult& result)
+      : L_(L),
+        observer_(observer),
+        result_(result),
+        T_(L.timing.sample_time_s),
+        n_total_(L.timing.samples_per_cycle * L.timing.cycles),
+        qd_prev_(L.plant->qd()) {}
+
+  bool run(long k) {
+    PlantIntegrator& plant = *L_.plant;
+    const double t = double(k) * T_;  // computed, never accumulated
+    const SampleTarget target = reference_stage(L_.task, L_.reference.get(), k, t, scratch_);
+    const JointReference& ref = *target.ref;
     const JointVec q = plant.q(), qd = plant.qd();
-    // The controller and the training signal see the measurements; the measures the true state.
-    JointVec q_m, qd_m;
-    sensor.measure(q, qd, q_m, qd_m);
+    // The controller and the compensator see the measurements; the measures the true state.
+    const Measurement measured =
+        measure_stage(L_.sensor, q, qd, ref, k > 0 ? &qd_prev_ : nullptr, T_);
     const JointVec e_true = ref.q - q, ed_true = ref.qd - qd;
-    TrackingError err{ref.q - q_m, ref.qd - qd_m, JointVec::Zero()};
-    if (k > 0) err.edd = ref.qdd - (qd_m - qd_prev) / T;
-
-    if (!(e_true.cwiseAbs().maxCoeff() <= cfg.max_error_rad) ||
-        !(qd.cwiseAbs().maxCoeff() <= cfg.max_speed_rad_s)) {
-      result.diverged = true;
-      result.diverged_at_s = t;
-      result.message = diverged_message(t, "state beyond the divergence bound");
-      break;
-    }
-    // The end point (forward kinematics) only where it is measured or observed.
-    const bool measured = k > window_begin && k <= window_end;
-    const Vec3 x = measured || observer ? end_point(plant_model, q)
-                                        : Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
-    const double e_norm = e_true.norm();
-    if (k > 0) {
-      result.cycle_position[std::size_t((k - 1) / n_cycle)].add(e_norm);
-      result.cycle_velocity[std::size_t((k - 1) / n_cycle)].add(ed_true.norm());
-    }
-    if (measured) {
-      result.metrics.position.add(e_norm);
-      result.metrics.velocity.add(ed_true.norm());
-      result.metrics.cartesian.add((x_d - x).norm());
-    }
+    if (const char* why = divergence_stage(L_.timing, e_true, qd))
+      return stop_diverged(result_, t, why);
+    const Vec3 x = in_measured_window(L_.timing, k) || observer_
+                       ? end_point(L_.arm, q)
+                       : Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+    measures_stage(L_.timing, k, e_true, ed_true, *target.x_desired, x, result_);
 
     // Learn from the error that the last output produced, at that output's activations.
-    const SampleView view{k, t, T, ref, q_m, qd_m, err, controller.gains()};
-    if (k > 0) compensator->learn(view);
-
-    // A reset: this sample closed the cycle (measured and learnt from as it was); the next one
-    // starts from the start state, controlled from a fresh measurement of it.
-    if (cfg.reset_each_cycle && k > 0 && k < n_total && k % n_cycle == 0) {
-      plant.reset_state(L.q0, L.qd0);
-      sensor.restart();
-      sensor.measure(plant.q(), plant.qd(), q_m, qd_m);
-      err = TrackingError{ref.q - q_m, ref.qd - qd_m, JointVec::Zero()};
-    }
+    const Gains& gains = L_.controller.gains();
+    const SampleView learn_view{k, t, T_, ref, measured.q, measured.qd, measured.err, gains};
+    if (k > 0) L_.compensator->learn(learn_view);
 
     const JointVec nan = JointVec::Constant(std::numeric_limits<double>::quiet_NaN());
-    SampleRecord rec{t, &ref, &x_d, q, qd, x, nan, nan, nullptr};
-    if (k == n_total) {
-      if (observer) observer->on_sample(rec);
-      break;
+    SampleRecord rec{t, &ref, target.x_desired, q, qd, x, nan, nan, nullptr};
+    if (k == n_total_) {
+      if (observer_) observer_->on_sample(rec);
+      return false;
     }
+    // A reset: this sample closed the cycle (measured and learnt from as it was); its control
+    // acts on a fresh measurement of the start state.
+    const bool reset = reset_due(L_.timing, k);
+    if (reset) after_reset_ = reset_stage(plant, L_.sensor, L_.q0, L_.qd0, ref, T_);
+    const Measurement& seen = reset ? after_reset_ : measured;
+    const SampleView control_view{k, t, T_, ref, seen.q, seen.qd, seen.err, gains};
 
-    Compensation comp;
-    compensator->compensate(view, comp);
-    rec.network_output = compensator->recorded();
-    rec.tau = controller.torque(q_m, qd_m, ref, comp);
-    rec.tau_applied = actuator.apply(rec.tau);
-    if (observer) observer->on_sample(rec);
-    if (!rec.tau.allFinite()) {
-      result.diverged = true;
-      result.diverged_at_s = t;
-      result.message = diverged_message(t, "the control torque is not finite");
-      break;
-    }
-    if (payload_later && k == payload_sample) plant.set_plant(*L.later_plant);
-    if (!plant.advance(rec.tau_applied, double(k + 1) * T)) {
-      result.diverged = true;
-      result.diverged_at_s = t;
-      result.message =
-          diverged_message(t, plant.error().empty() ? "non-finite state" : plant.error());
-      break;
-    }
-    qd_prev = qd_m;
-    result.samples = k + 1;
+    rec.tau = control_stage(*L_.compensator, L_.controller, control_view);
+    rec.network_output = L_.compensator->recorded();
+    rec.tau_applied = L_.actuator.apply(rec.tau);
+    if (observer_) observer_->on_sample(rec);
+    if (!rec.tau.allFinite()) return stop_diverged(result_, t, "the control torque is not finite");
+    if (L_.later_plant && k == L_.later_plant_sample) plant.set_plant(*L_.later_plant);
+    if (!plant.advance(rec.tau_applied, double(k + 1) * T_))
+      return stop_diverged(result_, t, plant.error().empty() ? "non-finite state" : plant.error());
+    qd_prev_ = seen.qd;
+    result_.samples = k + 1;
+    return true;
   }
-  result.rhs_evaluations = plant.rhs_evaluations();
-  result.integrator_steps = plant.steps();
-  result.warning = plant.warning();
+
+ private:
+  ClosedLoop& L_;
+  SampleObserver* observer_;
+  RunResult& result_;
+  double T_;
+  long n_total_;
+  JointVec qd_prev_;  // the previous measured qd (the backward difference's)
+  ComputedTarget scratch_;
+  Measurement after_reset_;
+};
+
+}  // namespace
+
+RunResult run_loop(ClosedLoop& L, SampleObserver* observer) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  RunResult result;
+  result.cycle_position.resize(std::size_t(L.timing.cycles));
+  result.cycle_velocity.resize(std::size_t(L.timing.cycles));
+  SampleStep step(L, observer, result);
+  const std::atomic<bool>* const cancel = cancel_flag;
+  for (long k = 0;; ++k) {
+    if (cancel && (k & 255) == 0 && cancel->load(std::memory_order_relaxed)) throw RunCancelled();
+    if (!step.run(k)) break;
+  }
+  result.rhs_evaluations = L.plant->rhs_evaluations();
+  result.integrator_steps = L.plant->steps();
+  result.warning = L.plant->warning();
   result.wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;

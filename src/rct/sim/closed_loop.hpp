@@ -16,7 +16,9 @@
 #include "rct/metrics/tracking_metrics.hpp"
 #include "rct/servo/actuator.hpp"
 #include "rct/servo/sensor.hpp"
+#include "rct/sim/loop_timing.hpp"
 #include "rct/sim/plant_integrator.hpp"
+#include "rct/sim/run_result.hpp"
 #include "rct/task/path_task.hpp"
 #include "rct/task/sampled_reference.hpp"
 
@@ -40,35 +42,6 @@ class SampleObserver {
  public:
   virtual ~SampleObserver() = default;
   virtual void on_sample(const SampleRecord& r) = 0;
-};
-
-struct RunResult {
-  bool diverged = false;
-  double diverged_at_s = 0.0;
-  std::string message;  ///< why it diverged
-  std::string warning;  ///< the integrator's first warning (IntegratorParams::error_estimate)
-  TrackingMetrics metrics;
-  /// E_p of every cycle c = 1..cycles (samples (c-1)N+1 .. cN, the measured window's shape):
-  /// the learning curve of schemes that converge over cycles. Cycles after a divergence are empty.
-  std::vector<NormAccumulator> cycle_position;
-  std::vector<NormAccumulator> cycle_velocity;  ///< E_v of every cycle, likewise
-  long samples = 0;
-  long rhs_evaluations = 0;
-  long integrator_steps = 0;
-  double wall_s = 0.0;
-};
-
-/// How long a run lasts, what it measures and when it has diverged.
-struct LoopTiming {
-  double sample_time_s = 1e-3;
-  long samples_per_cycle = 1;
-  int cycles = 1;
-  int measure_cycle = 1;  ///< the measures are taken over samples ((c-1)N, cN]
-  /// At the end of every cycle but the last the arm is put back at the start state and the
-  /// velocity estimate starts afresh (RunConfig::reset_each_cycle).
-  bool reset_each_cycle = false;
-  double max_error_rad = 3.0;  ///< diverged when any |q_d - q| exceeds this
-  double max_speed_rad_s = 50.0;
 };
 
 /// One run's parts, assembled. The compensator may refer to the controller; the object stays

@@ -45,18 +45,17 @@ struct CvodePlant::Impl : SundialsPlant {
 };
 
 CvodePlant::CvodePlant(const ArmDynamics& plant, const IntegratorParams& p, const JointVec& q0,
-                       const JointVec& qd0, double t0_s)
+                       const JointVec& qd0, double t0_s, Multistep method, StateVector vector)
     : PlantIntegrator(q0, qd0, t0_s),
-      impl_(std::make_unique<Impl>(plant, p, q0, qd0, "CVODE")),
+      impl_(std::make_unique<Impl>(plant, p, q0, qd0, "CVODE",
+                                   method == Multistep::kBdf ? StateVector::kSerial : vector)),
       t0_(t0_s),
       params_restart_(p.restart_each_sample),
       reuse_step_(p.reuse_step) {
-  if (!is_cvode_method(p.method))
-    throw std::invalid_argument("CvodePlant: integrator method is not one of CVODE's");
   Impl& s = *impl_;
   const auto check = [&s](int flag, const char* what) { s.check(flag, what); };
   const auto check_ptr = [&s](auto* ptr, const char* what) { return s.check_ptr(ptr, what); };
-  const bool adams = p.method == IntegratorParams::Method::kAdams;
+  const bool adams = method == Multistep::kAdams;
   s.mem = check_ptr(CVodeCreate(adams ? CV_ADAMS : CV_BDF, s.ctx), "CVodeCreate");
   check(CVodeInit(s.mem, SundialsPlant::rhs, t0_s, s.y), "CVodeInit");
   check(CVodeSetUserData(s.mem, static_cast<SundialsPlant*>(&s)), "CVodeSetUserData");

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "rct/sim/plant_integrator.hpp"
+#include "rct/sim/state_vector.hpp"
 
 namespace rct {
 
@@ -13,11 +14,15 @@ namespace rct {
 /// Per sample (docs/model.md, Simulation): the torque changes at every sample, so the
 /// solver restarts there (CVodeReInit) and may not step past the next sample (CVodeSetStopTime):
 /// the integrated input is exactly the held one. Owns every SUNDIALS object (RAII); one instance
-/// per concurrent simulation.
+/// per concurrent simulation. Adams–Moulton runs with fixed-point iteration; BDF with Newton's
+/// method on a difference-quotient Jacobian (dq_jacobian.hpp) and a dense solver, which takes
+/// SUNDIALS' serial vector only, so BDF always uses it.
 class CvodePlant final : public PlantIntegrator {
  public:
+  enum class Multistep { kAdams, kBdf };
   CvodePlant(const ArmDynamics& plant, const IntegratorParams& params, const JointVec& q0,
-             const JointVec& qd0, double t0_s);
+             const JointVec& qd0, double t0_s, Multistep method = Multistep::kAdams,
+             StateVector vector = StateVector::kFixedSize);
   ~CvodePlant();
   CvodePlant(const CvodePlant&) = delete;
   CvodePlant& operator=(const CvodePlant&) = delete;

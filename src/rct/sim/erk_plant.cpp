@@ -16,21 +16,14 @@ struct ErkPlant::Impl : SundialsPlant {
   }
 };
 
-namespace {
-ARKODE_ERKTableID erk_table(IntegratorParams::Method m) {
-  if (m == IntegratorParams::Method::kDormandPrince) return ARKODE_DORMAND_PRINCE_7_4_5;
-  if (m == IntegratorParams::Method::kVerner) return ARKODE_VERNER_8_5_6;
-  throw std::invalid_argument("ErkPlant: integrator method is not an ERK one");
-}
-}  // namespace
-
 ErkPlant::ErkPlant(const ArmDynamics& plant, const IntegratorParams& p, const JointVec& q0,
-                   const JointVec& qd0, double t0_s)
+                   const JointVec& qd0, double t0_s, Table table_name, StateVector vector)
     : PlantIntegrator(q0, qd0, t0_s),
-      impl_(std::make_unique<Impl>(plant, p, q0, qd0, "ARKODE")),
+      impl_(std::make_unique<Impl>(plant, p, q0, qd0, "ARKODE", vector)),
       t0_(t0_s),
       reset_each_sample_(p.restart_each_sample) {
-  const ARKODE_ERKTableID table = erk_table(p.method);  // throws for a method that is not ERK
+  const ARKODE_ERKTableID table =
+      table_name == Table::kDormandPrince ? ARKODE_DORMAND_PRINCE_7_4_5 : ARKODE_VERNER_8_5_6;
   Impl& s = *impl_;
   const auto check = [&s](int flag, const char* what) { s.check(flag, what); };
   const auto check_ptr = [&s](auto* ptr, const char* what) { return s.check_ptr(ptr, what); };

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "rct/sim/plant_integrator.hpp"
+#include "rct/sim/state_vector.hpp"
 
 namespace rct {
 
@@ -13,12 +14,15 @@ namespace rct {
 /// first-same-as-last table such as Dormand–Prince kept from the last stage is stale and must be
 /// re-evaluated), with the step it used last as its first step (no new initial-step estimate), a
 /// stop time at t_{k+1}, and tolerances as for CVODE. integrator.restart_each_sample = false skips
-/// the reset: the stale derivative is then reused, which tests/erk_plant_test shows is wrong.
-/// Constructor throws std::invalid_argument for a method that is not an ERK one.
+/// the reset: the stale derivative is then reused, which tests/sim/erk_plant_test shows is wrong.
 class ErkPlant final : public PlantIntegrator {
  public:
+  /// ARKODE's Dormand–Prince 5(4) (ARKODE_DORMAND_PRINCE_7_4_5) or Verner 6(5)
+  /// (ARKODE_VERNER_8_5_6) table.
+  enum class Table { kDormandPrince, kVerner };
   ErkPlant(const ArmDynamics& plant, const IntegratorParams& params, const JointVec& q0,
-           const JointVec& qd0, double t0_s);
+           const JointVec& qd0, double t0_s, Table table,
+           StateVector vector = StateVector::kFixedSize);
   ~ErkPlant() override;
   ErkPlant(const ErkPlant&) = delete;
   ErkPlant& operator=(const ErkPlant&) = delete;

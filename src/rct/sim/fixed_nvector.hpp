@@ -4,7 +4,7 @@
 //
 // Every operation does the serial N_Vector's arithmetic (SUNDIALS 6.4, with its fused operations
 // enabled) element by element in the same order, special cases included (a linear sum with a == b
-// is a (x + y), not a x + b y), so a solver sees the same bits: tests/fixed_nvector_test.cpp
+// is a (x + y), not a x + b y), so a solver sees the same bits: tests/sim/fixed_nvector_test.cpp
 // compares every operation with the serial vector's, and ClosedLoop.TheFixedSizeVectorGives-
 // TheSerialVectorsBits whole runs. The vector-array operations that neither CVODE nor ERKStep
 // nor the fixed-point solver calls are left to SUNDIALS' generic fallbacks, which round as the

@@ -8,17 +8,16 @@
 namespace rct {
 
 FixedStepPlant::FixedStepPlant(const ArmDynamics& plant, const IntegratorParams& params,
-                               const JointVec& q0, const JointVec& qd0, double t0_s)
+                               const JointVec& q0, const JointVec& qd0, double t0_s, Rule rule,
+                               int steps_per_sample)
     : PlantIntegrator(q0, qd0, t0_s),
       plant_(plant),
-      rk4_(params.method != IntegratorParams::Method::kEuler),
-      steps_per_sample_(params.method == IntegratorParams::Method::kRk4x2 ? 2 : params.substeps),
+      rk4_(rule == Rule::kRk4),
+      steps_per_sample_(steps_per_sample),
       estimate_(params.error_estimate),
       rtol_(params.rtol),
       atol_q_(params.atol_q_rad),
       atol_qd_(params.atol_qd_rad_s) {
-  if (is_adaptive_method(params.method))
-    throw std::invalid_argument("FixedStepPlant: integrator method is an adaptive one");
   if (steps_per_sample_ < 1) throw std::invalid_argument("integrator.substeps must be at least 1");
 }
 

@@ -8,14 +8,16 @@
 
 namespace rct {
 
-/// x' = (qd, D^{-1}(tau - h - f)) stepped with h = (t_next - t) / steps, steps = substeps (rk4,
-/// euler) or 2 (rk4x2). RK4: the classic four-stage tableau (Butcher 1/2, 1/2, 1; weights 1/6,
-/// 1/3, 1/3, 1/6); Euler: x += h f(x). Constructor throws std::invalid_argument for an adaptive
-/// method, substeps < 1, or substeps other than 1 with rk4x2.
+/// x' = (qd, D^{-1}(tau - h - f)) stepped with h = (t_next - t) / steps. RK4: the classic
+/// four-stage tableau (Butcher 1/2, 1/2, 1; weights 1/6, 1/3, 1/3, 1/6); Euler: x += h f(x).
+/// The step-doubling estimate reads params.error_estimate and the tolerances. Constructor throws
+/// std::invalid_argument for steps_per_sample < 1 (naming integrator.substeps, the setting that
+/// gives it for rk4 and euler).
 class FixedStepPlant final : public PlantIntegrator {
  public:
+  enum class Rule { kRk4, kEuler };
   FixedStepPlant(const ArmDynamics& plant, const IntegratorParams& params, const JointVec& q0,
-                 const JointVec& qd0, double t0_s);
+                 const JointVec& qd0, double t0_s, Rule rule, int steps_per_sample);
   bool advance(const JointVec& tau, double t_next_s) override;
   void set_plant(const ArmDynamics& plant) override;
   void reset_state(const JointVec& q, const JointVec& qd) override;

@@ -1,7 +1,8 @@
 // The plant's state and its advance from one controller sample to the next with the torque held
-// (zero-order hold). One contract for every integration method: CVODE (cvode_plant.hpp), the
-// default and the reference, and the fixed-step Runge–Kutta and Euler schemes of the paper's era
-// (fixed_step_plant.hpp).
+// (zero-order hold). One contract for every integration method of the registered family
+// (integrator_method.hpp): CVODE (cvode_plant.hpp), the default and the reference, ARKODE's
+// explicit Runge–Kutta pairs (erk_plant.hpp), and the fixed-step Runge–Kutta and Euler schemes of
+// the paper's era (fixed_step_plant.hpp).
 #pragma once
 
 #include <memory>
@@ -11,30 +12,17 @@
 
 namespace rct {
 
-/// Integration settings. Defaults: CVODE Adams–Moulton with fixed-point iteration (the closed loop
-/// is not stiff at the paper's gains, so no Jacobian is needed), rtol 2e-9 and absolute
-/// tolerances of 2e-11 rad and 2e-9 rad/s: the loosest that keep the uncompensated E_p, E_v and
-/// E_c within 1e-6 of a reference run at rtol 1e-10 (tests/accuracy_rule_test; at rtol 1e-8
-/// E_v was 4e-6 off), far below the smallest errors the paper reports.
-///
-/// dopri (Dormand–Prince 5(4)) and verner (Verner 6(5)) are ARKODE's explicit Runge–Kutta stepper
-/// with an embedded error estimate, under the same tolerances (erk_plant.hpp).
-/// rk4 and euler take `substeps` equal steps of T / substeps per sample. The paper gives no
-/// integrator; a simulation of its era most likely used such a fixed-step scheme, and the
-/// compensated errors depend on it (docs/reproduction.md), so it is a parameter.
-/// rk4x2 is the accurate fast path: RK4 with two steps per sample, the cheapest fixed-step setting
-/// that passes the accuracy rule at the paper's T (docs/performance.md), the same bits as rk4 with
-/// substeps = 2 (it ignores substeps), under a third of the default's cost.
+/// Integration settings. `method` names a registered IntegratorMethod (integrator_method.hpp;
+/// one file each under sim/integrators/, which documents it). Defaults: CVODE Adams–Moulton with
+/// fixed-point iteration (the closed loop is not stiff at the paper's gains, so no Jacobian is
+/// needed), rtol 2e-9 and absolute tolerances of 2e-11 rad and 2e-9 rad/s: the loosest that keep
+/// the uncompensated E_p, E_v and E_c within 1e-6 of a reference run at rtol 1e-10
+/// (tests/sim/accuracy_rule_test; at rtol 1e-8 E_v was 4e-6 off), far below the smallest errors the
+/// paper reports. The paper gives no integrator; a simulation of its era most likely used a
+/// fixed-step scheme, and the compensated errors depend on it (docs/reproduction.md), so it is a
+/// parameter.
 struct IntegratorParams {
-  enum class Method {
-    kAdams,
-    kBdf,
-    kRk4,
-    kEuler,
-    kDormandPrince,
-    kVerner,
-    kRk4x2
-  } method = Method::kAdams;
+  std::string method = "adams";
   double rtol = 2e-9;
   double atol_q_rad = 2e-11;
   double atol_qd_rad_s = 2e-9;
@@ -51,7 +39,7 @@ struct IntegratorParams {
   double first_step_s = 3e-6;
   /// After a restart, start with the step CVODE last used (overrides first_step_s).
   bool reuse_step = false;
-  int substeps = 1;  ///< rk4, euler: steps per sample
+  int substeps = 1;  ///< steps per sample of a method that reads it (rk4, euler)
   /// Fixed-step methods: estimate every sample's error by step doubling (the sample again with
   /// half as many steps, or twice as many when the count is odd: Richardson's estimate of the
   /// kept solution's error), in the weighted RMS norm of rtol, atol_q_rad and atol_qd_rad_s, and
@@ -61,28 +49,14 @@ struct IntegratorParams {
   /// right-hand sides per pair of RK4 steps for an even count (rk4x2: 3 on its 8), 8n - 1 for an
   /// odd count n.
   bool error_estimate = false;
-  /// CVODE and ERKStep on SUNDIALS' serial N_Vector rather than the fixed-size one (BDF always):
-  /// the same bits, for the tests that compare the two; not a run parameter.
-  bool serial_vector = false;
 };
 
 /// The bound of IntegratorParams::error_estimate, in units of the tolerances: at the default
 /// tolerances, where the uncompensated measures' deviation from the reference run reaches the
 /// accuracy rule's 1e-6. Log-log interpolation between rk4x2 (estimate 4.3, deviation 1.5e-7) and
 /// rk4 with one step (70, 6.8e-6) puts it at 17, rounded down; settings held out of that fit
-/// agree (docs/performance.md, tests/accuracy_rule_test.cpp).
+/// agree (docs/performance.md, tests/sim/accuracy_rule_test.cpp).
 inline constexpr double kStepErrorBound = 15.0;
-
-const char* to_string(IntegratorParams::Method m);
-/// "adams", "bdf" (CVODE), "dopri", "verner" (ARKODE ERKStep), "rk4", "rk4x2", "euler" (fixed
-/// step);
-/// throws std::invalid_argument otherwise.
-IntegratorParams::Method parse_integrator_method(const std::string& s);
-/// Whether the method is one of CVODE's.
-bool is_cvode_method(IntegratorParams::Method m);
-/// Whether the method adapts its steps to the tolerances (CVODE, ERKStep) or takes fixed steps
-/// (`substeps` per sample, two for rk4x2).
-bool is_adaptive_method(IntegratorParams::Method m);
 
 /// Plant state x = (q, qd), advanced sample by sample with the torque held.
 class PlantIntegrator {
@@ -122,7 +96,8 @@ class PlantIntegrator {
   long rhs_evals_ = 0, steps_ = 0;
 };
 
-/// The integrator `params.method` names, starting from (q0, qd0) at t0_s.
+/// The integrator `params.method` names, starting from (q0, qd0) at t0_s; throws
+/// std::invalid_argument for an unregistered name (integrator_method.cpp).
 std::unique_ptr<PlantIntegrator> make_plant_integrator(const ArmDynamics& plant,
                                                        const IntegratorParams& params,
                                                        const JointVec& q0, const JointVec& qd0,

@@ -5,13 +5,14 @@
 namespace rct {
 
 SundialsPlant::SundialsPlant(const ArmDynamics& chain, const IntegratorParams& p,
-                             const JointVec& q0, const JointVec& qd0, const char* solver_name)
+                             const JointVec& q0, const JointVec& qd0, const char* solver_name,
+                             StateVector vector)
     : plant(chain), solver(solver_name) {
   check(SUNContext_Create(nullptr, &ctx), "SUNContext_Create");
-  // The fixed-size vector wherever SUNDIALS takes any N_Vector; BDF's dense linear solver takes
-  // SUNDIALS' own vectors only, so it keeps the serial one (the same bits either way).
+  // The fixed-size vector wherever SUNDIALS takes any N_Vector (the same bits as the serial one);
+  // the caller asks for the serial one where a solver needs it (BDF's dense linear solver).
   static_assert(kStateSize == 2 * kJoints);
-  if (p.method == IntegratorParams::Method::kBdf || p.serial_vector) {
+  if (vector == StateVector::kSerial) {
     y = check_ptr(N_VNew_Serial(2 * kJoints, ctx), "N_VNew_Serial");
     abstol = check_ptr(N_VNew_Serial(2 * kJoints, ctx), "N_VNew_Serial");
     // Fused vector operations: fewer calls through the N_Vector table per step.

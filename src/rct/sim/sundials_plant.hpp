@@ -11,6 +11,7 @@
 
 #include "rct/robot/arm_dynamics.hpp"
 #include "rct/sim/plant_integrator.hpp"
+#include "rct/sim/state_vector.hpp"
 
 namespace rct {
 
@@ -18,7 +19,7 @@ namespace rct {
 /// current sample; the vectors hold x = (q, qd) and its absolute tolerances.
 struct SundialsPlant {
   SundialsPlant(const ArmDynamics& chain, const IntegratorParams& p, const JointVec& q0,
-                const JointVec& qd0, const char* solver_name);
+                const JointVec& qd0, const char* solver_name, StateVector vector);
   ~SundialsPlant();
   SundialsPlant(const SundialsPlant&) = delete;
   SundialsPlant& operator=(const SundialsPlant&) = delete;

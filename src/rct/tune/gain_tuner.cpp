@@ -179,7 +179,7 @@ void validate(const TunerParams& p) {
     if (!(std::isfinite(b.first) && std::isfinite(b.second) && b.first < b.second))
       throw std::invalid_argument("tuner bounds of '" + key +
                                   "': the lower log10 bound must be below the upper");
-  // The search's algorithms and budget first, as before the guard's settings existed.
+  // The search's algorithms and budget first, so that a file wrong in both is named by its search.
   try {
     if (p.global_evals < 0 || p.local_evals < 0 || p.global_evals + p.local_evals == 0)
       validate_tuner_search(p);

@@ -1,0 +1,192 @@
+// The loop's stages one by one (sim/loop_stages.hpp), and what the compensator sees around a
+// reset: two views by name, pinned on a whole run.
+#include "rct/sim/loop_stages.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include "rct/config/assembly.hpp"
+#include "rct/robot/puma560.hpp"
+
+namespace rct {
+namespace {
+
+constexpr double kT = 1e-3;
+
+TEST(LoopStages, TheReferenceComesFromTheTableWhereItHoldsTheSampleAndIsComputedBeyond) {
+  const PathTask task(puma560(), PathParams{});
+  const SampledReference table(task, kT, 10);
+  ComputedTarget scratch;
+  const SampleTarget held = reference_stage(task, &table, 7, 7 * kT, scratch);
+  EXPECT_EQ(held.ref, &table.joint(7));
+  EXPECT_EQ(held.x_desired, &table.x(7));
+  const SampleTarget beyond = reference_stage(task, &table, 11, 11 * kT, scratch);
+  EXPECT_EQ(beyond.ref, &scratch.joint);
+  const JointReference direct = task.joint(task.cartesian(11 * kT));
+  EXPECT_EQ(beyond.ref->q, direct.q);
+  EXPECT_EQ(beyond.ref->qdd, direct.qdd);
+  EXPECT_EQ(*beyond.x_desired, task.cartesian(11 * kT).x);
+  const SampleTarget none = reference_stage(task, nullptr, 3, 3 * kT, scratch);
+  EXPECT_EQ(none.ref->q, table.joint(3).q);
+}
+
+TEST(LoopStages, TheMeasurementsErrorTakesItsAccelerationFromThePreviousVelocity) {
+  Sensor ideal(SensingParams{}, puma560(), kT);
+  JointReference ref;
+  ref.q = JointVec(1.0, 2.0, 3.0);
+  ref.qd = JointVec(0.1, 0.2, 0.3);
+  ref.qdd = JointVec(-1.0, 0.5, 2.0);
+  const JointVec q(0.9, 2.1, 3.0), qd(0.0, 0.3, 0.3), qd_prev(0.01, 0.29, 0.31);
+  const Measurement start = measure_stage(ideal, q, qd, ref, nullptr, kT);
+  EXPECT_EQ(start.q, q);
+  EXPECT_EQ(start.err.e, ref.q - q);
+  EXPECT_EQ(start.err.ed, ref.qd - qd);
+  EXPECT_EQ(start.err.edd, JointVec::Zero());
+  const Measurement later = measure_stage(ideal, q, qd, ref, &qd_prev, kT);
+  EXPECT_EQ(later.err.edd, JointVec(ref.qdd - (qd - qd_prev) / kT));
+}
+
+TEST(LoopStages, DivergenceIsBeyondEitherBoundOrNotANumber) {
+  LoopTiming t;
+  t.max_error_rad = 1.0;
+  t.max_speed_rad_s = 5.0;
+  EXPECT_EQ(divergence_stage(t, JointVec(1.0, -1.0, 0.0), JointVec(5.0, -5.0, 0.0)), nullptr);
+  EXPECT_NE(divergence_stage(t, JointVec(1.0, -1.0001, 0.0), JointVec::Zero()), nullptr);
+  EXPECT_NE(divergence_stage(t, JointVec::Zero(), JointVec(0.0, 5.0001, 0.0)), nullptr);
+  // A NaN in any joint, the first or a later one (where Eigen's plain maxCoeff would skip it).
+  for (int i = 0; i < kJoints; ++i) {
+    JointVec nan = JointVec::Zero();
+    nan[i] = std::nan("");
+    EXPECT_NE(divergence_stage(t, nan, JointVec::Zero()), nullptr) << "e, joint " << i;
+    EXPECT_NE(divergence_stage(t, JointVec::Zero(), nan), nullptr) << "qd, joint " << i;
+  }
+}
+
+TEST(LoopStages, TheWindowResetsAndMeasuresFollowTheCycles) {
+  LoopTiming t;
+  t.samples_per_cycle = 4;
+  t.cycles = 3;
+  t.measure_cycle = 2;
+  std::vector<long> window, resets;
+  for (long k = 0; k <= 12; ++k) {
+    if (in_measured_window(t, k)) window.push_back(k);
+    if (reset_due(t, k)) resets.push_back(k);
+  }
+  EXPECT_EQ(window, (std::vector<long>{5, 6, 7, 8}));
+  EXPECT_TRUE(resets.empty());  // reset_each_cycle off
+  t.reset_each_cycle = true;
+  for (long k = 0; k <= 12; ++k)
+    if (reset_due(t, k)) resets.push_back(k);
+  EXPECT_EQ(resets, (std::vector<long>{4, 8}));  // not after the last cycle
+
+  RunResult r;
+  r.cycle_position.resize(3);
+  r.cycle_velocity.resize(3);
+  const Vec3 x_d(1.0, 0.0, 0.0), x(1.0, 0.0, 0.5);
+  for (long k = 0; k <= 12; ++k)
+    measures_stage(t, k, JointVec(double(k), 0.0, 0.0), JointVec(0.0, 2.0, 0.0), x_d, x, r);
+  EXPECT_EQ(r.cycle_position[0].count(), 4);  // k = 1..4 (k = 0 is in no cycle)
+  EXPECT_EQ(r.cycle_position[1].sum_squared(), 25.0 + 36.0 + 49.0 + 64.0);
+  EXPECT_EQ(r.metrics.position.sum_squared(), r.cycle_position[1].sum_squared());
+  EXPECT_EQ(r.metrics.velocity.sum_squared(), 4 * 4.0);
+  EXPECT_EQ(r.metrics.cartesian.sum_squared(), 4 * 0.25);
+}
+
+TEST(LoopStages, AResetPutsThePlantBackAndMeasuresTheStartAfresh) {
+  SensingParams filtered;
+  filtered.velocity = VelocityEstimate::kFiltered;
+  Sensor sensor(filtered, puma560(), kT);
+  const JointVec q0(0.3, -0.4, 2.9), qd0(0.2, -0.1, 0.3);
+  const auto plant = make_plant_integrator(ArmDynamics(puma560()), IntegratorParams{}, q0, qd0, 0);
+  JointVec q_m, qd_m;
+  for (int k = 1; k <= 5; ++k) {
+    sensor.measure(plant->q(), plant->qd(), q_m, qd_m);
+    ASSERT_TRUE(plant->advance(JointVec(5.0, -20.0, 3.0), k * kT));
+  }
+  JointReference ref;
+  ref.q = q0;
+  ref.qd = qd0;
+  ref.qdd = JointVec(1.0, 1.0, 1.0);
+  const Measurement m = reset_stage(*plant, sensor, q0, qd0, ref, kT);
+  EXPECT_EQ(plant->q(), q0);
+  EXPECT_EQ(plant->qd(), qd0);
+  EXPECT_EQ(m.q, q0);
+  EXPECT_EQ(m.qd, qd0);  // the filter restarted: its first estimate is the true velocity
+  EXPECT_EQ(m.err.e, JointVec::Zero());
+  EXPECT_EQ(m.err.edd, JointVec::Zero());
+}
+
+TEST(LoopStages, ControlIsTheComputedTorqueOfTheCompensationOnTheViewsState) {
+  const ComputedTorque controller(ArmDynamics(puma560()), Gains{});
+  NoCompensation none;
+  JointReference ref;
+  ref.q = JointVec(1.0, 2.0, 3.0);
+  ref.qd = JointVec(0.1, 0.2, 0.3);
+  ref.qdd = JointVec(-1.0, 0.5, 2.0);
+  const JointVec q(0.9, 2.1, 3.0), qd(0.0, 0.3, 0.3);
+  const TrackingError err{ref.q - q, ref.qd - qd, JointVec::Zero()};
+  const SampleView view{3, 3 * kT, kT, ref, q, qd, err, controller.gains()};
+  EXPECT_EQ(control_stage(none, controller, view), controller.torque(q, qd, ref, Compensation{}));
+}
+
+// What a compensator sees, sample by sample: the state of every view it was handed.
+struct Seen {
+  long k;
+  JointVec q, qd, edd;
+};
+struct ViewRecorder final : Compensator {
+  std::vector<Seen> learnt, compensated;
+  void learn(const SampleView& s) override { learnt.push_back({s.k, s.q, s.qd, s.err.edd}); }
+  void compensate(const SampleView& s, Compensation&) override {
+    compensated.push_back({s.k, s.q, s.qd, s.err.edd});
+  }
+};
+
+// Around a reset at k = N the compensator sees two measurements: learn the end of the cycle
+// (the state its output produced), compensate the start state the arm was put back at, with a
+// zero acceleration error; the next sample's backward difference starts from the latter.
+TEST(LoopStages, AroundAResetLearnSeesTheCyclesEndAndCompensateTheFreshStart) {
+  RunConfig c;
+  c.scheme = "uncompensated";
+  c.task.period_s = 1.0;
+  c.cycles = 2;
+  c.measure_cycle = 2;
+  c.reset_each_cycle = true;
+  c.q0_offset_rad = JointVec(0.01, 0.0, 0.0);  // so that the cycle's end is not the start
+  const std::unique_ptr<AssembledRun> run = assemble_run(c);
+  auto recorder = std::make_unique<ViewRecorder>();
+  ViewRecorder& seen = *recorder;
+  run->loop.compensator = std::move(recorder);
+  const RunResult r = run_loop(run->loop);
+  ASSERT_FALSE(r.diverged) << r.message;
+  const long N = run->loop.timing.samples_per_cycle;
+  ASSERT_EQ(N, 1000);
+  ASSERT_EQ(long(seen.learnt.size()), 2 * N);       // k = 1..2N
+  ASSERT_EQ(long(seen.compensated.size()), 2 * N);  // k = 0..2N-1
+  const Seen& learnt = seen.learnt[std::size_t(N - 1)];
+  const Seen& compensated = seen.compensated[std::size_t(N)];
+  ASSERT_EQ(learnt.k, N);
+  ASSERT_EQ(compensated.k, N);
+  EXPECT_GT((learnt.q - run->loop.q0).norm(), 1e-3) << "the cycle's end is far from the start";
+  EXPECT_EQ(compensated.q, run->loop.q0);
+  EXPECT_EQ(compensated.qd, run->loop.qd0);
+  EXPECT_EQ(compensated.edd, JointVec::Zero());
+  EXPECT_NE(learnt.edd, JointVec::Zero());
+  // Without a reset the two views are one measurement.
+  for (long k = 1; k < 2 * N; ++k) {
+    if (k == N) continue;
+    EXPECT_EQ(seen.learnt[std::size_t(k - 1)].q, seen.compensated[std::size_t(k)].q) << k;
+  }
+  // The sample after the reset differences its velocity against the fresh start's.
+  const Seen& next = seen.learnt[std::size_t(N)];
+  ASSERT_EQ(next.k, N + 1);
+  const JointReference ref = run->loop.task.joint(double(N + 1) * c.sample_time_s);
+  EXPECT_EQ(next.edd, JointVec(ref.qdd - (next.qd - run->loop.qd0) / c.sample_time_s));
+}
+
+}  // namespace
+}  // namespace rct
