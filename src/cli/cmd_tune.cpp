@@ -1,4 +1,5 @@
 // `rct tune`: tune one configuration's learning gain (eta, or the scheme's own) with NLopt.
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <optional>
@@ -7,6 +8,7 @@
 #include "cli/run_options.hpp"
 #include "rct/config/assembly.hpp"
 #include "rct/experiment/run_output.hpp"
+#include "rct/experiment/tuner_settings.hpp"
 #include "rct/experiment/tuning.hpp"
 #include "rct/io/atomic_file.hpp"
 #include "rct/io/number_text.hpp"
@@ -68,37 +70,28 @@ void add_tune_command(CLI::App& app) {
   add_run_options(cmd, o->run);
   cmd->add_option("--lo", o->lo, "lower bound of log10(gain) (default: the scheme's own; eta: -6)");
   cmd->add_option("--hi", o->hi, "upper bound of log10(gain) (default: the scheme's own; eta: -1)");
-  cmd->add_option("--global-evals", o->tuner.global_evals, "evaluations of the global pass")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  cmd->add_option("--local-evals", o->tuner.local_evals, "evaluations of the local polish")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  cmd->add_option("--global-algorithm", o->tuner.global_algorithm,
-                  "NLopt global algorithm (GN_*, derivative-free), or GRID (a log grid from the "
-                  "smallest gain up, ending at the divergence edge)")
-      ->capture_default_str();
-  cmd->add_option("--local-algorithm", o->tuner.local_algorithm,
-                  "NLopt local algorithm (LN_*, derivative-free), or GOLDEN (golden section "
-                  "around the global pass's best)")
-      ->capture_default_str();
-  cmd->add_option("--guard-cycles", o->tuner.guard_cycles,
-                  "stability guard: the best must also run this many cycles without diverging "
-                  "(0: off)")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  cmd->add_option("--guard-margin", o->tuner.guard_margin,
-                  "stability guard: the gain this many decades above the best must be stable too "
-                  "(0: off)")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  cmd->add_option("--guard-ev-factor", o->tuner.guard_ev_factor,
-                  "stability guard: the best's E_v at most this times uncompensated's (0: off)")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  cmd->add_option("--objective", o->tuner.objective, "measure minimised")
-      ->check(CLI::IsMember({"Ep", "Ev", "Ec"}))
-      ->capture_default_str();
+  // Every [tuner] setting but the interval (--lo, --hi) as an option: --global-evals for
+  // global_evals, its text read as a file's value is (tuner_settings.hpp).
+  for (const TunerSetting& s : tuner_settings()) {
+    if (s.role == TunerSetting::Role::kInterval) continue;
+    std::string flag = "--" + s.row.key;
+    std::replace(flag.begin(), flag.end(), '_', '-');
+    const std::string key = s.row.key;
+    cmd->add_option_function<std::string>(
+           flag,
+           [o, key, flag](const std::string& text) {
+             try {
+               set_tuner_setting(o->tuner, key, text);
+             } catch (const std::invalid_argument& e) {
+               throw CLI::ValidationError(flag, e.what());
+             }
+           },
+           s.row.description)
+        ->type_name(s.kind == TunerSetting::Kind::kCount    ? "INT"
+                    : s.kind == TunerSetting::Kind::kNumber ? "FLOAT"
+                                                            : "TEXT")
+        ->default_str(s.row.get(TunerParams{}));
+  }
   cmd->add_option("--trace", o->trace, "write every evaluation to FILE (CSV)");
   cmd->add_option("--out", o->out_dir, "write DIR/metrics.csv for the best value");
   cmd->callback([o] { tune(*o); });

@@ -19,8 +19,10 @@
 #include "rct/config/parameters.hpp"
 #include "rct/experiment/config_file.hpp"
 #include "rct/experiment/run_output.hpp"
+#include "rct/experiment/tuner_settings.hpp"
 #include "rct/experiment/tuning.hpp"
 #include "rct/io/atomic_file.hpp"
+#include "rct/io/number_text.hpp"
 #include "rct/params/parameter_text.hpp"
 #include "rct/robot/dynamics.hpp"
 #include "rct/robot/puma560.hpp"
@@ -219,36 +221,34 @@ py::list run_many(const std::vector<Params>& runs, const std::optional<std::stri
   return out;
 }
 
+// The settings a `tuner=` dict takes: the [tuner] table's (tuner_settings.hpp) but its interval,
+// which lo and hi give.
 TunerParams tuner_of(const py::dict& d) {
   TunerParams p;
+  std::string names;
+  for (const TunerSetting& s : tuner_settings())
+    if (s.role != TunerSetting::Role::kInterval) names += (names.empty() ? "" : ", ") + s.row.key;
   for (const auto& [k, v] : d) {
     const std::string key = py::str(k);
-    try {
-      if (key == "global_evals")
-        p.global_evals = v.cast<int>();
-      else if (key == "local_evals")
-        p.local_evals = v.cast<int>();
-      else if (key == "global_algorithm")
-        p.global_algorithm = v.cast<std::string>();
-      else if (key == "local_algorithm")
-        p.local_algorithm = v.cast<std::string>();
-      else if (key == "objective")
-        p.objective = v.cast<std::string>();
-      else if (key == "guard_cycles")
-        p.guard_cycles = v.cast<int>();
-      else if (key == "guard_margin")
-        p.guard_margin = v.cast<double>();
-      else if (key == "guard_ev_factor")
-        p.guard_ev_factor = v.cast<double>();
-      else
-        throw py::value_error("tuner: unknown setting '" + key +
-                              "' (global_evals, local_evals, global_algorithm, local_algorithm, "
-                              "objective, guard_cycles, guard_margin, guard_ev_factor)");
-    } catch (const py::cast_error&) {
+    const TunerSetting* s = find_tuner_setting(key);
+    if (!s || s->role == TunerSetting::Role::kInterval)
+      throw py::value_error("tuner: unknown setting '" + key + "' (" + names + ")");
+    // A value of the setting's kind, as its text: bool is no count, a string no number.
+    const bool kind_ok =
+        s->kind == TunerSetting::Kind::kName
+            ? py::isinstance<py::str>(v)
+            : !py::isinstance<py::bool_>(v) &&
+                  (py::isinstance<py::int_>(v) ||
+                   (s->kind == TunerSetting::Kind::kNumber && py::isinstance<py::float_>(v)));
+    if (!kind_ok)
       throw py::value_error("tuner." + key + ": " + std::string(py::repr(v)) +
-                            " is not a value of the right kind (a whole number for *_evals and "
-                            "guard_cycles, a number for guard_margin and guard_ev_factor, a name "
-                            "otherwise)");
+                            " is not a value of the right kind: " + s->expected);
+    const std::string text =
+        py::isinstance<py::float_>(v) ? format_double(v.cast<double>()) : std::string(py::str(v));
+    try {
+      set_tuner_setting(p, key, text);
+    } catch (const std::invalid_argument& e) {
+      throw py::value_error("tuner." + key + ": " + std::string(py::repr(v)) + ": " + e.what());
     }
   }
   return p;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "rct/experiment/tuner_settings.hpp"
 #include "rct/io/atomic_file.hpp"
 #include "rct/io/number_text.hpp"
 
@@ -107,17 +108,7 @@ TunerParams tuner_from_toml(const toml::node& t, const std::string& name, TunerP
   for (const auto& [k, node] : *t.as_table()) {
     const std::string key(k.str());
     const std::string at = line_of(name, node) + ": tuner." + key;
-    const auto num = node.value<double>();
-    if (key == "objective") {
-      const auto s = node.value<std::string>();
-      if (!s || (*s != "Ep" && *s != "Ev" && *s != "Ec"))
-        throw ConfigError(at + ": expected \"Ep\", \"Ev\" or \"Ec\"");
-      p.objective = *s;
-    } else if (key == "global_algorithm" || key == "local_algorithm") {
-      const auto s = node.value<std::string>();
-      if (!s) throw ConfigError(at + ": expected an NLopt algorithm name");
-      (key == "global_algorithm" ? p.global_algorithm : p.local_algorithm) = *s;
-    } else if (key == "bounds") {
+    if (key == "bounds") {
       // [tuner.bounds] "pid.ki" = [lo, hi]: the log10 interval of a non-network scheme's gain.
       if (!node.is_table()) throw ConfigError(at + ": expected a table of key = [lo, hi]");
       for (const auto& [gk, gv] : *node.as_table()) {
@@ -131,28 +122,24 @@ TunerParams tuner_from_toml(const toml::node& t, const std::string& name, TunerP
         if (!known) throw ConfigError(here + ": not a parameter key (`rct params`)");
         p.bounds[bound_key] = {*(*a)[0].value<double>(), *(*a)[1].value<double>()};
       }
-    } else if (!num) {
-      throw ConfigError(at + ": expected a number");
-    } else if (key == "log10_lo") {
-      p.log10_lo = *num;
-    } else if (key == "log10_hi") {
-      p.log10_hi = *num;
-    } else if (key == "global_evals" || key == "local_evals" || key == "guard_cycles") {
-      if (!(*num >= 0 && *num <= 1e6) || *num != std::floor(*num))
-        throw ConfigError(at + ": expected a count >= 0 (at most 1000000)");
-      (key == "global_evals"  ? p.global_evals
-       : key == "local_evals" ? p.local_evals
-                              : p.guard_cycles) = int(*num);
-    } else if (key == "guard_margin") {
-      if (!(*num >= 0) || !std::isfinite(*num))
-        throw ConfigError(at + ": expected decades >= 0 (0: no margin)");
-      p.guard_margin = *num;
-    } else if (key == "guard_ev_factor") {
-      if (!(*num >= 0) || !std::isfinite(*num))
-        throw ConfigError(at + ": expected a number >= 0 (0: no E_v bound)");
-      p.guard_ev_factor = *num;
+      continue;
+    }
+    const TunerSetting* s = find_tuner_setting(key);
+    if (!s) throw ConfigError(line_of(name, node) + ": unknown key 'tuner." + key + "'");
+    // The file's value as the setting's text: a name from a string, a number as written back.
+    std::optional<std::string> text;
+    if (s->kind == TunerSetting::Kind::kName) {
+      text = node.value<std::string>();
+      if (!text) throw ConfigError(at + ": " + s->expected);
     } else {
-      throw ConfigError(line_of(name, node) + ": unknown key 'tuner." + key + "'");
+      const auto num = node.value<double>();
+      if (!num) throw ConfigError(at + ": expected a number");
+      text = format_double(*num);
+    }
+    try {
+      set_tuner_setting(p, key, *text);
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(at + ": " + e.what());
     }
   }
   try {

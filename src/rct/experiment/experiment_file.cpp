@@ -8,6 +8,7 @@
 
 #include "rct/experiment/reproduce.hpp"
 #include "rct/experiment/run_output.hpp"
+#include "rct/experiment/tuner_settings.hpp"
 #include "rct/io/atomic_file.hpp"
 #include "rct/io/number_text.hpp"
 
@@ -252,16 +253,11 @@ std::string experiment_toml(const ExperimentPlan& plan, const std::vector<Assign
   for (const Assignment& a : extra)
     s << toml_quoted_key(a.key) << " = " << toml_value(a.value) << "\n";
   const TunerParams& t = plan.tuner;
-  s << "\n[tuner]\nlog10_lo = " << toml_value(format_double(t.log10_lo))
-    << "\nlog10_hi = " << toml_value(format_double(t.log10_hi))
-    << "\nglobal_evals = " << t.global_evals << "\nlocal_evals = " << t.local_evals
-    << "\nglobal_algorithm = " << toml_value(t.global_algorithm)
-    << "\nlocal_algorithm = " << toml_value(t.local_algorithm)
-    << "\nobjective = " << toml_value(t.objective) << "\n";
-  if (t.guarded())  // only where set: experiment files written before the guard stay as they were
-    s << "guard_cycles = " << t.guard_cycles
-      << "\nguard_margin = " << toml_value(format_double(t.guard_margin))
-      << "\nguard_ev_factor = " << toml_value(format_double(t.guard_ev_factor)) << "\n";
+  s << "\n[tuner]\n";
+  // The guard's keys only where set: experiment files written before the guard stay as they were.
+  for (const TunerSetting& setting : tuner_settings())
+    if (setting.role != TunerSetting::Role::kGuard || t.guarded())
+      s << setting.row.key << " = " << toml_value(setting.row.get(t)) << "\n";
   if (!t.bounds.empty()) {
     s << "\n[tuner.bounds]\n";
     for (const auto& [key, b] : t.bounds)

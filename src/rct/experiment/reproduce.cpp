@@ -9,6 +9,7 @@
 #include "rct/build_info.hpp"
 #include "rct/experiment/reproduce_writers.hpp"
 #include "rct/experiment/run_output.hpp"
+#include "rct/experiment/tuner_settings.hpp"
 #include "rct/io/atomic_file.hpp"
 
 namespace rct {
@@ -48,15 +49,12 @@ std::string run_json(const ExperimentPlan& plan, const std::vector<ConfigOutcome
   j["claim_seeds"] = plan.claim_seeds;
   if (plan.converged_cycles > 0)
     j["converged"] = {{"cycles", plan.converged_cycles}, {"reference", plan.converged_reference}};
-  j["tuner"] = {{"log10_lo", plan.tuner.log10_lo},       {"log10_hi", plan.tuner.log10_hi},
-                {"global", plan.tuner.global_algorithm}, {"global_evals", plan.tuner.global_evals},
-                {"local", plan.tuner.local_algorithm},   {"local_evals", plan.tuner.local_evals},
-                {"objective", plan.tuner.objective}};
+  // The [tuner] table as the file spells it (tuner_settings.hpp), the guard's keys where set.
+  j["tuner"] = nlohmann::ordered_json::object();
+  for (const TunerSetting& s : tuner_settings())
+    if (s.role != TunerSetting::Role::kGuard || plan.tuner.guarded())
+      j["tuner"][s.row.key] = typed_value(s.row.get(plan.tuner));
   for (const auto& [key, b] : plan.tuner.bounds) j["tuner"]["bounds"][key] = {b.first, b.second};
-  if (plan.tuner.guarded())
-    j["tuner"]["guard"] = {{"cycles", plan.tuner.guard_cycles},
-                           {"margin_decades", plan.tuner.guard_margin},
-                           {"ev_factor", plan.tuner.guard_ev_factor}};
   nlohmann::ordered_json configs = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < plan.configs.size(); ++i) {
     const TableConfig& c = plan.configs[i];

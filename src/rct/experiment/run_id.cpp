@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "rct/config/run_identity.hpp"
+#include "rct/experiment/tuner_settings.hpp"
 #include "rct/experiment/tuning.hpp"
 #include "rct/io/number_text.hpp"
 #include "rct/schemes/scheme.hpp"
@@ -34,13 +35,17 @@ std::string run_id(const RunConfig& cfg, bool tuned, const TunerParams& tuner) {
   std::string text = "rct-run-id 2\n" + run_identity(cfg, tuned ? gain->key : "");
   if (tuned) {
     const Log10Interval in = search_interval(tuner, *gain);
-    text += "tuned:" + format_double(in.lo) + "," + format_double(in.hi) + "," +
-            std::to_string(tuner.global_evals) + "," + std::to_string(tuner.local_evals) + "," +
-            tuner.global_algorithm + "," + tuner.local_algorithm + "," + tuner.objective + "\n";
-    // Only a guarded search adds its guard: the ids of unguarded sweeps stay what they were.
-    if (tuner.guarded())
-      text += "guard:" + std::to_string(tuner.guard_cycles) + "," +
-              format_double(tuner.guard_margin) + "," + format_double(tuner.guard_ev_factor) + "\n";
+    // The tuned gain's own interval, then the search's settings in declared order; only a guarded
+    // search adds its guard, so that the ids of unguarded sweeps stay what they were.
+    text += "tuned:" + format_double(in.lo) + "," + format_double(in.hi);
+    std::string guard;
+    for (const TunerSetting& s : tuner_settings()) {
+      if (s.role == TunerSetting::Role::kSearch) text += "," + s.row.get(tuner);
+      if (s.role == TunerSetting::Role::kGuard)
+        guard += (guard.empty() ? "" : ",") + s.row.get(tuner);
+    }
+    text += "\n";
+    if (tuner.guarded()) text += "guard:" + guard + "\n";
   }
   return hex16(fnv1a64(text));
 }
