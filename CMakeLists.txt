@@ -48,10 +48,10 @@ endif()
 
 # The commit the binary is built from, and whether the work tree differed from it, stamped at every
 # build (cmake/build_stamp.cmake; "unknown" without git), for run.json and --version.
-set(RCT_BUILD_STAMP ${CMAKE_BINARY_DIR}/generated/build_stamp.cpp)
+set(RCT_BUILD_STAMP ${PROJECT_BINARY_DIR}/generated/build_stamp.cpp)
 add_custom_target(rct_build_stamp
-  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUT=${RCT_BUILD_STAMP}
-          -P ${CMAKE_SOURCE_DIR}/cmake/build_stamp.cmake
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${RCT_BUILD_STAMP}
+          -P ${PROJECT_SOURCE_DIR}/cmake/build_stamp.cmake
   BYPRODUCTS ${RCT_BUILD_STAMP}
   COMMENT "Stamping the build with its commit" VERBATIM)
 

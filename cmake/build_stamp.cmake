@@ -12,10 +12,11 @@ if(GIT)
                   RESULT_VARIABLE rc)
   if(rc EQUAL 0 AND head)
     set(commit "${head}")
-    # Tracked changes and untracked files alike (a new source file is picked up by the build).
+    # Tracked changes and untracked files alike (a new source file is picked up by the build); a
+    # status that cannot be read is not a clean tree either.
     execute_process(COMMAND ${GIT} status --porcelain WORKING_DIRECTORY ${SOURCE_DIR}
-                    OUTPUT_VARIABLE status ERROR_QUIET)
-    if(NOT status STREQUAL "")
+                    OUTPUT_VARIABLE status ERROR_QUIET RESULT_VARIABLE status_rc)
+    if(NOT status_rc EQUAL 0 OR NOT status STREQUAL "")
       set(dirty "true")
     endif()
   endif()

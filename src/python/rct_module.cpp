@@ -233,20 +233,26 @@ TunerParams tuner_of(const py::dict& d) {
     const TunerSetting* s = find_tuner_setting(key);
     if (!s || s->role == TunerSetting::Role::kInterval)
       throw py::value_error("tuner: unknown setting '" + key + "' (" + names + ")");
-    // A value of the setting's kind, as its text: bool is no count, a string no number.
-    const bool kind_ok =
-        s->kind == TunerSetting::Kind::kName
-            ? py::isinstance<py::str>(v)
-            : !py::isinstance<py::bool_>(v) &&
-                  (py::isinstance<py::int_>(v) ||
-                   (s->kind == TunerSetting::Kind::kNumber && py::isinstance<py::float_>(v)));
-    if (!kind_ok)
+    // A value of the setting's kind, as its text: a name from a str; a count from any integer
+    // (numpy's too, through __index__), never a bool, float or str; a number from either.
+    std::optional<std::string> text;
+    try {
+      if (s->kind == TunerSetting::Kind::kName) {
+        if (py::isinstance<py::str>(v)) text = v.cast<std::string>();
+      } else if (!py::isinstance<py::bool_>(v) && !py::isinstance<py::str>(v)) {
+        if (!py::isinstance<py::float_>(v) && py::hasattr(v, "__index__"))
+          text = std::to_string(v.attr("__index__")().cast<long long>());
+        else if (s->kind == TunerSetting::Kind::kNumber)
+          text = format_double(v.cast<double>());
+      }
+    } catch (const py::error_already_set&) {
+    } catch (const py::cast_error&) {
+    }
+    if (!text)
       throw py::value_error("tuner." + key + ": " + std::string(py::repr(v)) +
                             " is not a value of the right kind: " + s->expected);
-    const std::string text =
-        py::isinstance<py::float_>(v) ? format_double(v.cast<double>()) : std::string(py::str(v));
     try {
-      set_tuner_setting(p, key, text);
+      set_tuner_setting(p, key, *text);
     } catch (const std::invalid_argument& e) {
       throw py::value_error("tuner." + key + ": " + std::string(py::repr(v)) + ": " + e.what());
     }

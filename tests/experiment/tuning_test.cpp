@@ -21,7 +21,7 @@ namespace {
 // Unguarded, the tuner picks a K_I above 250, whose E_v is worse than uncompensated's; guarded (30
 // cycles, a margin of 0.1 decade, E_v no worse than uncompensated), the tuned K_I is below it, and
 // it and 10^0.1 K_I are both stable over 30 cycles.
-TEST(StabilityGuard, KeepsPidsIntegralGainStableOverThirtyCycles) {
+TEST(TuneConfig, TheGuardKeepsPidsIntegralGainStableOverThirtyCycles) {
   RunConfig cfg;
   cfg.scheme = "pid";
   cfg.gains = gain_set("low");

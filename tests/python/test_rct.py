@@ -104,6 +104,12 @@ def test_a_python_compensator_matches_the_cxx_scheme_it_re_implements():
     assert py.Ep < plain.Ep / 2  # the integral action does something
 
 
+def test_tune_takes_numpy_integers_as_counts():
+    t = rct.tune(scheme="B", params={"sim.cycles": 1, "sim.measure_cycle": 1},
+                 tuner={"global_evals": np.int64(3), "local_evals": np.int32(0)})
+    assert 1 <= t.evaluations <= 3
+
+
 def test_tune_finds_the_gain_the_cxx_tuner_finds_for_a_python_compensator():
     keys = {"gains.set": "low", "sim.cycles": 2, "integrator.method": "rk4",
             "pid.integral_limit_rad_s": 1.0}
@@ -131,6 +137,15 @@ def test_bad_input_is_the_right_exception_with_the_clis_message(empty_cwd):
         rct.run(params={"signal": "w"})
     with pytest.raises(ValueError, match="tuner.global_evals"):
         rct.tune(scheme="B", tuner={"global_evals": "ten"})
+    # The tuner's settings are read by the one table: its rules and words.
+    with pytest.raises(ValueError, match=r"tuner.global_evals: -1: expected a count >= 0"):
+        rct.tune(scheme="B", tuner={"global_evals": -1})
+    with pytest.raises(ValueError, match=r"tuner.local_evals: True is not a value of the right kind"):
+        rct.tune(scheme="B", tuner={"local_evals": True})
+    with pytest.raises(ValueError, match=r"tuner.objective: 'Eq': expected \"Ep\", \"Ev\" or \"Ec\""):
+        rct.tune(scheme="B", tuner={"objective": "Eq"})
+    with pytest.raises(ValueError, match=r"tuner: unknown setting 'log10_lo' \(global_evals, "):
+        rct.tune(scheme="B", tuner={"log10_lo": -5})
     with pytest.raises(AttributeError, match="no attribute 'kii'"):
         rct.tune(compensator=PythonPid, attribute="kii", lo=0.0, hi=1.0)
     with pytest.raises(ValueError, match="gains.kp"):

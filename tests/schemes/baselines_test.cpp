@@ -7,20 +7,15 @@
 #include "rct/config/assembly.hpp"
 #include "rct/config/parameters.hpp"
 #include "rct/schemes/scheme.hpp"
+#include "schemes/scheme_config.hpp"
 
 namespace rct {
 namespace {
 
-RunConfig config(const std::string& scheme) {
-  RunConfig c;
-  c.scheme = scheme;
-  return c;
-}
-
 // Every baseline learns: far below the uncompensated E_p at the high gains over the fifth cycle, at
 // a gain inside its tuner's interval; and the same configuration gives the same bits.
 TEST(Baselines, EachLearnsAndIsDeterministic) {
-  RunConfig unc_cfg = config("uncompensated");
+  RunConfig unc_cfg = test::scheme_config("uncompensated");
   unc_cfg.cycles = unc_cfg.measure_cycle = 5;
   const double unc = run_closed_loop(unc_cfg).metrics.position.sum_squared();
   for (const auto& [scheme, key, value] :
@@ -28,7 +23,7 @@ TEST(Baselines, EachLearnsAndIsDeterministic) {
            {"slotine_li", "adaptive.gamma", "1e4"},
            {"lewis_nn", "lewis.gain", "1000"},
            {"ilc", "ilc.gain", "1"}}) {
-    RunConfig cfg = config(scheme);
+    RunConfig cfg = test::scheme_config(scheme);
     cfg.cycles = cfg.measure_cycle = 5;
     set_parameter(cfg, key, value);
     validate(cfg);
@@ -63,7 +58,7 @@ TEST(Baselines, BadGainsAreOneLineErrorsNamingTheKey) {
 
 // Each new form learns in the loop at a gain inside its tuner's interval, deterministically.
 TEST(BaselineForms, EachLearnsAndIsDeterministic) {
-  RunConfig unc_cfg = config("uncompensated");
+  RunConfig unc_cfg = test::scheme_config("uncompensated");
   unc_cfg.cycles = unc_cfg.measure_cycle = 5;
   const double unc = run_closed_loop(unc_cfg).metrics.position.sum_squared();
   const std::vector<std::pair<std::string, std::vector<std::pair<std::string, std::string>>>>
@@ -82,7 +77,7 @@ TEST(BaselineForms, EachLearnsAndIsDeterministic) {
           {"ilc", {{"ilc.gain", "0.5"}, {"ilc.type", "model"}, {"ilc.q_wrap", "true"}}},
       };
   for (const auto& [scheme, keys] : forms) {
-    RunConfig cfg = config(scheme);
+    RunConfig cfg = test::scheme_config(scheme);
     cfg.cycles = cfg.measure_cycle = 5;
     std::string name = scheme;
     for (const auto& [k, v] : keys) {

@@ -10,21 +10,16 @@
 #include "rct/control/compensator.hpp"
 #include "rct/schemes/ilc_q_filter.hpp"
 #include "rct/schemes/scheme.hpp"
+#include "schemes/scheme_config.hpp"
 
 namespace rct {
 namespace {
-
-RunConfig config(const std::string& scheme) {
-  RunConfig c;
-  c.scheme = scheme;
-  return c;
-}
 
 // ILC with the Q-filter open (cutoff far above the sample rate) and a one-sample lead: cycle 2's
 // phi_a at sample i is gamma (K_P e + K_D edot) of sample i + 1 (for the last sample, the first
 // of cycle 2, seen before the cycle closes).
 TEST(Ilc, TheNextCycleAddsTheGainTimesTheLeadingError) {
-  RunConfig cfg = config("ilc");
+  RunConfig cfg = test::scheme_config("ilc");
   cfg.task.period_s = 0.01;  // ten samples per cycle
   cfg.block<IlcParams>().gain = 0.5;
   cfg.block<IlcParams>().q_cutoff_hz = 1e9;
@@ -56,7 +51,7 @@ TEST(Ilc, TheNextCycleAddsTheGainTimesTheLeadingError) {
 }
 
 TEST(Ilc, ItsErrorFallsCycleToCycleOnTheCircle) {
-  RunConfig cfg = config("ilc");
+  RunConfig cfg = test::scheme_config("ilc");
   cfg.block<IlcParams>().gain = 0.3;
   cfg.cycles = 6;
   cfg.measure_cycle = 6;
@@ -71,7 +66,7 @@ TEST(Ilc, ItsErrorFallsCycleToCycleOnTheCircle) {
 // The model-based ILC: cycle 2's phi_a at sample i is gamma (edd + K_D edot + K_P e) of sample
 // i + 1 (Q-filter open, one-sample lead).
 TEST(IlcForms, TheModelBasedUpdateAddsTheGainTimesTheLeadingV) {
-  RunConfig cfg = config("ilc");
+  RunConfig cfg = test::scheme_config("ilc");
   cfg.task.period_s = 0.01;  // ten samples per cycle
   cfg.block<IlcParams>().gain = 0.7;
   cfg.block<IlcParams>().type = IlcType::kModel;

@@ -11,21 +11,16 @@
 #include "rct/config/parameters.hpp"
 #include "rct/control/compensator.hpp"
 #include "rct/schemes/scheme.hpp"
+#include "schemes/scheme_config.hpp"
 
 namespace rct {
 namespace {
-
-RunConfig config(const std::string& scheme) {
-  RunConfig c;
-  c.scheme = scheme;
-  return c;
-}
 
 // Lewis' network with V = 0 (init_scale 0): every hidden unit gives 1/2 with slope 1/4, so the
 // first sample's output is 0 (W = 0) and the update sets W = T F a r' with a = (1/2, ..., 1/2, 1);
 // the second sample's output is W' sigma = T F r1 (hidden/4 + 1) and V stays 0 for one sample.
 TEST(LewisNn, ItsFirstTwoSamplesByHand) {
-  RunConfig cfg = config("lewis_nn");
+  RunConfig cfg = test::scheme_config("lewis_nn");
   cfg.block<LewisParams>().init_scale = 0.0;
   cfg.block<LewisParams>().gain = 50.0;
   cfg.block<LewisParams>().hidden = 6;
@@ -116,7 +111,7 @@ struct LewisState {
 };
 
 TEST(LewisNnForms, ThePlainLawOverThreeSamplesByHand) {
-  const RunConfig cfg = config("lewis_nn");
+  const RunConfig cfg = test::scheme_config("lewis_nn");
   const LewisState st;
   LewisByHand want;
   want.r = st.r(cfg.gains);
@@ -125,7 +120,7 @@ TEST(LewisNnForms, ThePlainLawOverThreeSamplesByHand) {
 }
 
 TEST(LewisNnForms, TheRobustifyingTermAtAStateWithNonzeroR) {
-  const RunConfig cfg = config("lewis_nn");
+  const RunConfig cfg = test::scheme_config("lewis_nn");
   const LewisState st;
   LewisByHand want;
   want.kz = 2.0;
@@ -139,7 +134,7 @@ TEST(LewisNnForms, TheRobustifyingTermAtAStateWithNonzeroR) {
 }
 
 TEST(LewisNnForms, SeparateFAndGAndScaledInputs) {
-  RunConfig cfg = config("lewis_nn");
+  RunConfig cfg = test::scheme_config("lewis_nn");
   cfg.block<LewisParams>().scale_inputs = true;
   const LewisState st;
   LewisByHand want;

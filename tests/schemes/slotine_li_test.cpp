@@ -14,21 +14,16 @@
 #include "rct/robot/arm_regressor.hpp"
 #include "rct/robot/dynamics.hpp"
 #include "rct/schemes/scheme.hpp"
+#include "schemes/scheme_config.hpp"
 
 namespace rct {
 namespace {
-
-RunConfig config(const std::string& scheme) {
-  RunConfig c;
-  c.scheme = scheme;
-  return c;
-}
 
 // Slotine–Li at gamma = 0 on a state with s = edot + Lambda e = 0: qd_r = qd, so its torque is the
 // nominal model's D qdd_r + h + f, by the Newton–Euler model, and phi_tau is that minus the plain
 // computed-torque law's.
 TEST(SlotineLi, ItsLawAtASampleIsTheNominalInverseDynamicsAtTheReferenceAcceleration) {
-  RunConfig cfg = config("slotine_li");
+  RunConfig cfg = test::scheme_config("slotine_li");
   cfg.block<AdaptiveParams>().gamma = 0.0;
   const ComputedTorque ct = run_controller(cfg);
   const auto comp = make_compensator(*schemes().make("slotine_li"), cfg, ct);
@@ -55,7 +50,7 @@ TEST(SlotineLi, ItsLawAtASampleIsTheNominalInverseDynamicsAtTheReferenceAccelera
 // matrix, the polarised velocity terms and the gravity and friction torques (not the regressor),
 // plus Dhat K_D s; and the update theta_hat += T gamma Y' s by hand between the two samples.
 TEST(SlotineLi, ItsLawAndUpdateAtAStateWithSlidingError) {
-  RunConfig cfg = config("slotine_li");
+  RunConfig cfg = test::scheme_config("slotine_li");
   cfg.block<AdaptiveParams>().gamma = 50.0;
   const ComputedTorque ct = run_controller(cfg);
   const auto probe = std::make_unique<SlotineLiAdaptation>(ct, cfg.block<AdaptiveParams>().gamma);
@@ -133,7 +128,7 @@ struct ProbeSlotineLi : Scheme {
 RCT_REGISTER_SCHEME(ProbeSlotineLi, "test-slotine-probe", "test: Slotine-Li, estimate readable");
 
 TEST(SlotineLi, ItsEstimateMovesTowardThePlantsParameters) {
-  RunConfig cfg = config("test-slotine-probe");
+  RunConfig cfg = test::scheme_config("test-slotine-probe");
   cfg.block<AdaptiveParams>().gamma = 100.0;
   cfg.cycles = 3;
   cfg.measure_cycle = 3;
@@ -150,7 +145,7 @@ TEST(SlotineLi, ItsEstimateMovesTowardThePlantsParameters) {
 // over the excited columns, their Gamma's geometric mean is gamma, and the columns the circle does
 // not excite (link 1's mass and first moments: joint 1's axis is vertical) are not adapted.
 TEST(SlotineLiForms, TheNormalisedGammaEqualisesEachParametersTorqueRate) {
-  const RunConfig cfg = config("slotine_li");
+  const RunConfig cfg = test::scheme_config("slotine_li");
   const ComputedTorque ct = run_controller(cfg);
   const ArmRegressor regressor(ct.model());
   const PathTask task(ct.model(), cfg.task);
@@ -187,7 +182,7 @@ TEST(SlotineLiForms, TheNormalisedGammaEqualisesEachParametersTorqueRate) {
 
 // One sample of the update with a diagonal Gamma: theta_hat += T Gamma (Y' s), element by element.
 TEST(SlotineLiForms, TheUpdateWithADiagonalGamma) {
-  const RunConfig cfg = config("slotine_li");
+  const RunConfig cfg = test::scheme_config("slotine_li");
   const ComputedTorque ct = run_controller(cfg);
   ArmParameters gamma;
   for (int i = 0; i < kArmParameters; ++i) gamma[i] = 0.5 + 3.0 * i;
@@ -220,7 +215,7 @@ TEST(SlotineLiForms, TheUpdateWithADiagonalGamma) {
 // - edd) at the interval's midpoint state, W_f = W and tau_f = tau0 (the filters start at their
 // first inputs), eps = W theta_a - tau0, theta_b = theta_a + T S (gamma Y1' s1 - rho W' eps).
 TEST(SlotineLiForms, TheCompositeUpdateOverTwoSamplesByHand) {
-  const RunConfig cfg = config("slotine_li");
+  const RunConfig cfg = test::scheme_config("slotine_li");
   const ComputedTorque ct = run_controller(cfg);
   const double T = 1e-3, rho = 0.02, gamma = 30.0;
   ArmParameters scale;
@@ -301,7 +296,7 @@ struct ProbeComposite : Scheme {
 RCT_REGISTER_SCHEME(ProbeComposite, "test-composite-probe", "test: composite prediction error");
 
 TEST(SlotineLiForms, ThePredictionErrorIsTheTorqueModelsError) {
-  RunConfig exact = config("test-composite-probe");
+  RunConfig exact = test::scheme_config("test-composite-probe");
   exact.cycles = exact.measure_cycle = 1;
   exact.model_error.mass_scale = {1.0, 1.0, 1.0};
   exact.model_error.inertia_scale = {1.0, 1.0, 1.0};

@@ -8,7 +8,8 @@
 //    the reference run to the accuracy rule's 1e-6.
 //  - Reset: reset_state puts the plant where a fresh integrator would start (to the bit for the
 //    fixed-step methods and CVODE, to its tolerances for ERKStep, which keeps its last step).
-//  - Time, counts, the plant swap, a failed advance and cancellation behave as the contract says.
+//  - Time, counts, the plant swap, a failed advance and a cancellation mid-run behave as the
+//    contract says.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -183,10 +184,23 @@ TEST_P(IntegratorContract, ANonFiniteTorqueFailsTheAdvanceWithoutThrowing) {
   EXPECT_FALSE(ok);
 }
 
-TEST_P(IntegratorContract, ACancelledRunStopsWithRunCancelled) {
-  std::atomic<bool> flag{true};
+// Cancelled mid-run (the flag set at sample 300, as Ctrl-C would): the run stops at the loop's
+// next look (every 256 samples, so at 512), having advanced the plant that far.
+struct CancelAt final : SampleObserver {
+  std::atomic<bool>* flag;
+  long seen = 0;
+  explicit CancelAt(std::atomic<bool>* f) : flag(f) {}
+  void on_sample(const SampleRecord&) override {
+    if (++seen == 300) flag->store(true);
+  }
+};
+
+TEST_P(IntegratorContract, ARunCancelledMidWayStopsWithRunCancelled) {
+  std::atomic<bool> flag{false};
   const CancelScope scope(&flag);
-  EXPECT_THROW(run_closed_loop(short_run(GetParam(), "B")), RunCancelled);
+  CancelAt observer(&flag);
+  EXPECT_THROW(run_closed_loop(short_run(GetParam(), "B"), &observer), RunCancelled);
+  EXPECT_EQ(observer.seen, 512);
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryMethod, IntegratorContract, ::testing::ValuesIn(method_names()),

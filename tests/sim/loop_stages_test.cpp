@@ -131,6 +131,21 @@ TEST(LoopStages, ControlIsTheComputedTorqueOfTheCompensationOnTheViewsState) {
   const TrackingError err{ref.q - q, ref.qd - qd, JointVec::Zero()};
   const SampleView view{3, 3 * kT, kT, ref, q, qd, err, controller.gains()};
   EXPECT_EQ(control_stage(none, controller, view), controller.torque(q, qd, ref, Compensation{}));
+  // A compensator's every field reaches the law, on the state the view holds.
+  struct Fixed final : Compensator {
+    void learn(const SampleView&) override {}
+    void compensate(const SampleView&, Compensation& c) override {
+      c.phi_a = JointVec(0.1, -0.2, 0.3);
+      c.phi_d = JointVec(-0.01, 0.02, 0.0);
+      c.phi_q = JointVec(0.001, 0.0, -0.002);
+      c.phi_tau = JointVec(1.0, -2.0, 0.5);
+    }
+  } fixed;
+  Compensation expected;
+  fixed.compensate(view, expected);
+  const JointVec tau = control_stage(fixed, controller, view);
+  EXPECT_EQ(tau, controller.torque(q, qd, ref, expected));
+  EXPECT_GT((tau - controller.torque(q, qd, ref, Compensation{})).norm(), 1.0);
 }
 
 // What a compensator sees, sample by sample: the state of every view it was handed.

@@ -126,7 +126,8 @@ TunerParams tuner_from_toml(const toml::node& t, const std::string& name, TunerP
     }
     const TunerSetting* s = find_tuner_setting(key);
     if (!s) throw ConfigError(line_of(name, node) + ": unknown key 'tuner." + key + "'");
-    // The file's value as the setting's text: a name from a string, a number as written back.
+    // The file's value as the setting's text: a name from a string, a number as written back, a
+    // whole number in digits (the shortest form of 1000000 is "1e+06", which no count reads).
     std::optional<std::string> text;
     if (s->kind == TunerSetting::Kind::kName) {
       text = node.value<std::string>();
@@ -134,7 +135,9 @@ TunerParams tuner_from_toml(const toml::node& t, const std::string& name, TunerP
     } else {
       const auto num = node.value<double>();
       if (!num) throw ConfigError(at + ": expected a number");
-      text = format_double(*num);
+      const bool whole = s->kind == TunerSetting::Kind::kCount && *num == std::floor(*num) &&
+                         std::abs(*num) <= 1e15;
+      text = whole ? std::to_string(static_cast<long long>(*num)) : format_double(*num);
     }
     try {
       set_tuner_setting(p, key, *text);

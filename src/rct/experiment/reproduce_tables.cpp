@@ -179,7 +179,7 @@ std::string tuned_gains_csv(const ExperimentPlan& plan, const std::vector<Config
   for (std::size_t i = 0; i < plan.configs.size(); ++i) {
     const TableConfig& c = plan.configs[i];
     const ConfigOutcome& o = out[i];
-    if (!c.tuned) continue;
+    if (!c.tuned || !o.tune) continue;
     const TuneResult& t = *o.tune;
     s += csv_line({std::to_string(c.table), c.gains, c.scheme, c.network ? c.signal : "",
                    c.learning_gain->key, fmt(o.gain_used), fmt(t.edge_value), t.edge_reason,
@@ -226,7 +226,7 @@ std::string tuned_gains_md(const ExperimentPlan& plan, const std::vector<ConfigO
   for (std::size_t i = 0; i < plan.configs.size(); ++i) {
     const TableConfig& c = plan.configs[i];
     const ConfigOutcome& o = out[i];
-    if (!c.tuned) continue;
+    if (!c.tuned || !o.tune) continue;
     const TuneResult& r = *o.tune;
     const bool edge = std::isfinite(r.edge_value);
     s << "| " << c.table << " | " << c.gains << " | " << c.scheme << " | "

@@ -1,6 +1,8 @@
 // The stages of one controller sample, in the order run_loop (closed_loop.cpp) calls them:
-// reference, measure, (divergence,) measures, learn, reset, compensate and control, actuate,
-// advance, record. Each is a function of what it reads, so that each can be tested alone
+// reference, measure, divergence, measures, learn, reset, compensate and control; then the parts'
+// own calls, actuate (Actuator::apply), record (SampleObserver::on_sample) and advance
+// (PlantIntegrator::advance), each tested with its part (tests/servo, tests/sim). Each stage here
+// is a function of what it reads, so that each can be tested alone
 // (tests/sim/loop_stages_test.cpp).
 //
 // Around a reset (LoopTiming::reset_each_cycle, at the sample k = cN that closes cycle c) a
