@@ -40,6 +40,14 @@ head -1 "$tmp/out" | grep -qx 'key,default,description' && grep -q '^task.centre
 ok params_toml_runs "$rct" run --config "$tmp/params.toml" --cycles 1 --set sim.measure_cycle=1
 grep -q 'scheme=uncompensated gains=high' "$tmp/out" || { echo "FAIL params toml run: $(cat "$tmp/out")"; fail=$((fail + 1)); }
 bad params_bad_format "format" "$rct" params --format yaml
+# rct formats: docs/formats.md is its output, so the docs list exactly the keys the readers take.
+ok formats "$rct" formats
+diff -q "$tmp/out" "$src/docs/formats.md" >/dev/null ||
+  { echo "FAIL formats: docs/formats.md differs from \`rct formats\` (regenerate it)"; fail=$((fail + 1)); }
+ok formats_one "$rct" formats sweep
+grep -q '^## \[quick\]' "$tmp/out" && ! grep -q '^## \[\[config\]\]' "$tmp/out" ||
+  { echo "FAIL formats sweep"; fail=$((fail + 1)); }
+bad formats_unknown "yaml" "$rct" formats yaml
 ok model_csv "$rct" model --q 0,0.5,-0.3 --qd 0.1,0.2,0.3
 grep -q '^D11,D12,D13,D22,D23,D33,Cqd1,Cqd2,Cqd3,G1,G2,G3,F1,F2,F3,x,y,z$' "$tmp/out" ||
   { echo "FAIL model_header"; fail=$((fail + 1)); }

@@ -11,6 +11,7 @@ void add_model_command(CLI::App& app);
 void add_run_command(CLI::App& app);
 void add_list_command(CLI::App& app);
 void add_params_command(CLI::App& app);
+void add_formats_command(CLI::App& app);
 void add_tune_command(CLI::App& app);
 void add_reproduce_command(CLI::App& app);
 void add_sweep_command(CLI::App& app);

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   rct::cli::add_run_command(app);
   rct::cli::add_list_command(app);
   rct::cli::add_params_command(app);
+  rct::cli::add_formats_command(app);
   rct::cli::add_tune_command(app);
   rct::cli::add_reproduce_command(app);
   rct::cli::add_sweep_command(app);

@@ -83,7 +83,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadPlan{"converged_bad_reference", "[converged]\ncycles = 5\nreference = \"Z\"\n",
                 ".toml:3: converged.reference: expected a scheme name; valid:"},
         BadPlan{"converged_unknown_key", "[converged]\ncycles = 5\nlast = 3\n",
-                ".toml:3: converged.last: unknown key (cycles, reference)"},
+                ".toml:3: unknown key 'converged.last' (cycles, reference)"},
         BadPlan{"converged_reference_absent",
                 "[converged]\ncycles = 5\nreference = \"C\"\n[[config]]\ntable = 1\n"
                 "gains = \"high\"\nscheme = \"A\"\n",
@@ -119,7 +119,8 @@ INSTANTIATE_TEST_SUITE_P(
                 ".toml:5: config.eta: expected \"tuned\" or a number >= 0"},
         BadPlan{"unknown_row_key",
                 "[[config]]\ntable = 1\ngains = \"high\"\nscheme = \"A\"\nspeed = 3\n",
-                ".toml:5: config.speed: unknown key"},
+                ".toml:5: unknown key 'config.speed' (table, gains, scheme, signal, eta, timeseries, "
+                "fitted, set)"},
         BadPlan{"bad_bounds",
                 "[tuner]\nlog10_lo = -1\nlog10_hi = "
                 "-3\n[[config]]\ntable=1\ngains=\"high\"\nscheme=\"A\"\n",

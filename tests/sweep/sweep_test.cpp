@@ -174,9 +174,20 @@ TEST(SweepPlan, TheQuickVariantReplacesAxesBaseAndTuner) {
   EXPECT_EQ(quick.tuner.local_evals, TunerParams{}.local_evals);
   EXPECT_EQ(values_of(quick, "gains.set"), (std::set<std::string>{"high", "low"}));
   EXPECT_THROW(parse_sweep("[axes]\nscheme = [\"A\"]\n", "t.toml", {}, true), ConfigError);
-  EXPECT_THROW(parse_sweep("[axes]\nscheme = [\"A\"]\n[quick]\naxes = { \"gains.kp\" = [1] }\n",
-                           "t.toml", {}, true),
-               ConfigError);
+  // A quick axis that replaces nothing is refused with or without --quick (the variant CI runs
+  // must stay valid), and so is one when the file has no [axes] at all.
+  for (const bool q : {true, false})
+    for (const char* axes : {"[axes]\nscheme = [\"A\"]\n", "[base]\n"}) {
+      try {
+        parse_sweep(std::string(axes) + "[quick]\naxes = { \"gains.kp\" = [1] }\n", "t.toml", {},
+                    q);
+        ADD_FAILURE() << "accepted: " << axes;
+      } catch (const ConfigError& e) {
+        EXPECT_NE(std::string(e.what()).find(": quick.axes.gains.kp: not an axis of [axes]"),
+                  std::string::npos)
+            << e.what();
+      }
+    }
 }
 
 // --- the store -------------------------------------------------------------------------------
@@ -398,12 +409,13 @@ INSTANTIATE_TEST_SUITE_P(
                  "[axes]\n\"learning.eta\" = { from = 0, to = 1, count = 3, scale = \"log\" }\n",
                  "t.toml:2: axes.learning.eta: a log range needs from, to > 0"},
         BadSweep{"range_unknown_key", "[axes]\n\"learning.eta\" = { from = 1, to = 2, by = 3 }\n",
-                 "unknown range key 'by'"},
+                 "t.toml:2: unknown key 'axes.learning.eta.by' (from, to, count, step, scale)"},
         BadSweep{"range_count_and_step",
                  "[axes]\n\"network.seed\" = { from = 1, to = 5, count = 2, step = 1 }\n",
                  "give count or step, not both"},
         BadSweep{"bad_tuner", "[tuner]\nglobal_evals = -2\n", "t.toml:2: tuner.global_evals"},
-        BadSweep{"bad_sweep_table", "[sweep]\nname = 3\n", "t.toml:2: sweep.name"},
+        BadSweep{"bad_sweep_table", "[sweep]\nname = 3\n",
+                 "t.toml:2: unknown key 'sweep.name' (description)"},
         BadSweep{"bad_base_value", "[base]\n\"sim.cycles\" = \"many\"\n", "t.toml:2: sim.cycles"},
         BadSweep{"syntax", "[axes\n", "t.toml:1: "},
         BadSweep{"nothing_to_sweep", "# only a comment\n", "t.toml: nothing to sweep"},

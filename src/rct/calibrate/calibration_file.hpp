@@ -98,4 +98,7 @@ struct CalibrationSpec {
 /// raised before anything runs.
 CalibrationSpec load_calibration(const std::filesystem::path& file, bool quick);
 
+/// The calibration file's tables and keys as declared (`rct formats calibration`).
+std::vector<TomlFormatDoc> calibration_file_docs();
+
 }  // namespace rct

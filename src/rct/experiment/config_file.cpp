@@ -103,54 +103,82 @@ std::string line_of(const std::string& origin_name, const toml::node& n) {
   return where(origin_name, n.source());
 }
 
-TunerParams tuner_from_toml(const toml::node& t, const std::string& name, TunerParams p) {
-  if (!t.is_table()) throw ConfigError(line_of(name, t) + ": tuner: expected a table");
-  for (const auto& [k, node] : *t.as_table()) {
-    const std::string key(k.str());
-    const std::string at = line_of(name, node) + ": tuner." + key;
-    if (key == "bounds") {
-      // [tuner.bounds] "pid.ki" = [lo, hi]: the log10 interval of a non-network scheme's gain.
-      if (!node.is_table()) throw ConfigError(at + ": expected a table of key = [lo, hi]");
-      for (const auto& [gk, gv] : *node.as_table()) {
-        const std::string bound_key(gk.str());  // a name of its own: lambdas take no binding
-        const std::string here = line_of(name, gv) + ": tuner.bounds." + bound_key;
-        const toml::array* a = gv.as_array();
-        if (!a || a->size() != 2 || !(*a)[0].value<double>() || !(*a)[1].value<double>())
-          throw ConfigError(here + ": expected [log10 lower, log10 upper]");
-        const bool known = std::any_of(parameter_specs().begin(), parameter_specs().end(),
-                                       [&](const ParameterSpec& s) { return s.key == bound_key; });
-        if (!known) throw ConfigError(here + ": not a parameter key (`rct params`)");
-        p.bounds[bound_key] = {*(*a)[0].value<double>(), *(*a)[1].value<double>()};
-      }
-      continue;
-    }
-    const TunerSetting* s = find_tuner_setting(key);
-    if (!s) throw ConfigError(line_of(name, node) + ": unknown key 'tuner." + key + "'");
-    // The file's value as the setting's text: a name from a string, a number as written back, a
-    // whole number in digits (the shortest form of 1000000 is "1e+06", which no count reads).
-    std::optional<std::string> text;
-    if (s->kind == TunerSetting::Kind::kName) {
-      text = node.value<std::string>();
-      if (!text) throw ConfigError(at + ": " + s->expected);
-    } else {
-      const auto num = node.value<double>();
-      if (!num) throw ConfigError(at + ": expected a number");
-      const bool whole = s->kind == TunerSetting::Kind::kCount && *num == std::floor(*num) &&
-                         std::abs(*num) <= 1e15;
-      text = whole ? std::to_string(static_cast<long long>(*num)) : format_double(*num);
-    }
-    try {
-      set_tuner_setting(p, key, *text);
-    } catch (const std::invalid_argument& e) {
-      throw ConfigError(at + ": " + e.what());
-    }
+namespace {
+
+// [tuner.bounds] "pid.ki" = [lo, hi]: the log10 interval of a non-network scheme's gain.
+void read_bounds(TunerParams& p, const toml::node& node, const TomlSite& site) {
+  const std::string takes = "expected a table of key = [lo, hi]";
+  if (!node.is_table()) site.fail(takes);
+  for (const auto& [k, v] : *node.as_table()) {
+    const TomlSite here = site.at(v, k.str());
+    const toml::array* a = v.as_array();
+    if (!a || a->size() != 2 || !(*a)[0].value<double>() || !(*a)[1].value<double>())
+      here.fail("expected [log10 lower, log10 upper]");
+    const bool known = std::any_of(parameter_specs().begin(), parameter_specs().end(),
+                                   [&](const ParameterSpec& s) { return s.key == k.str(); });
+    if (!known) here.fail("not a parameter key (`rct params`)");
+    p.bounds[std::string(k.str())] = {*(*a)[0].value<double>(), *(*a)[1].value<double>()};
   }
+}
+
+// A setting's file value as its text: a name from a string, a number as written back, a whole
+// number in digits (the shortest form of 1000000 is "1e+06", which no count reads).
+void read_setting(const TunerSetting& s, TunerParams& p, const toml::node& node,
+                  const TomlSite& site) {
+  std::string text;
+  if (s.kind == TunerSetting::Kind::kName) {
+    const auto v = node.value<std::string>();
+    if (!v) site.fail(s.expected);
+    text = *v;
+  } else {
+    const auto num = node.value<double>();
+    if (!num) site.fail("expected a number");
+    const bool whole =
+        s.kind == TunerSetting::Kind::kCount && *num == std::floor(*num) && std::abs(*num) <= 1e15;
+    text = whole ? std::to_string(static_cast<long long>(*num)) : format_double(*num);
+  }
+  try {
+    set_tuner_setting(p, s.row.key, text);
+  } catch (const std::invalid_argument& e) {
+    site.fail(e.what());
+  }
+}
+
+TomlFormat<TunerParams> declare_tuner_format() {
+  TomlFormat<TunerParams> f{"[tuner]", {}};
+  for (const TunerSetting& s : tuner_settings())
+    f.fields.push_back({s.row.key,
+                        // The refusal's words, as the docs' "takes".
+                        s.expected.substr(s.expected.rfind("expected ", 0) == 0 ? 9 : 0),
+                        s.row.description,
+                        [&s](TunerParams& p, const toml::node& n, const TomlSite& site) {
+                          read_setting(s, p, n, site);
+                        }});
+  f.fields.push_back({"bounds", "a table of \"key\" = [log10 lo, log10 hi]",
+                      "the log10 interval of a non-network scheme's tuned gain, by its key",
+                      read_bounds});
+  return f;
+}
+
+}  // namespace
+
+const TomlFormat<TunerParams>& tuner_format() {
+  static const TomlFormat<TunerParams> format = declare_tuner_format();
+  return format;
+}
+
+TunerParams tuner_from_toml(const toml::node& t, const TomlSite& site, TunerParams p) {
+  tuner_format().read(table_value(t, site), p, site);
   try {
     validate(p);
   } catch (const std::invalid_argument& e) {
-    throw ConfigError(line_of(name, t) + ": " + e.what());
+    throw ConfigError(site.line + ": " + e.what());
   }
   return p;
+}
+
+TunerParams tuner_from_toml(const toml::node& t, const std::string& name, TunerParams start) {
+  return tuner_from_toml(t, document_site(name).at(t, "tuner"), std::move(start));
 }
 
 Assignment parse_set_option(const std::string& text) {

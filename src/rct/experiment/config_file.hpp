@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "rct/config/parameters.hpp"
+#include "rct/params/toml_format.hpp"
 #include "rct/tune/gain_tuner.hpp"
 
 namespace rct {
@@ -46,6 +47,11 @@ void apply_assignments(RunConfig& cfg, const std::vector<Assignment>& assignment
 /// and key.
 TunerParams tuner_from_toml(const toml::node& table, const std::string& origin_name,
                             TunerParams start = {});
+/// The same at a site of its own (a [quick] table's [tuner]).
+TunerParams tuner_from_toml(const toml::node& table, const TomlSite& site, TunerParams start);
+
+/// The [tuner] table's keys, declared once (tuner_settings and [tuner.bounds]).
+const TomlFormat<TunerParams>& tuner_format();
 
 /// "file:line" of a node.
 std::string line_of(const std::string& origin_name, const toml::node& n);

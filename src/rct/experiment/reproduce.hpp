@@ -84,6 +84,9 @@ std::string config_identity(const TableConfig& c);
 ExperimentPlan load_plan(const std::filesystem::path& file,
                          const std::vector<Assignment>& overrides);
 
+/// The experiment file's tables and keys as declared (`rct formats experiment`).
+std::vector<TomlFormatDoc> experiment_file_docs();
+
 /// The outcome of one configuration.
 struct ConfigOutcome {
   double gain_used = std::nan("");  ///< the learning gain's value (tuned or fixed); NaN: none

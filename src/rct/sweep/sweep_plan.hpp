@@ -40,6 +40,9 @@ SweepPlan load_sweep(const std::filesystem::path& file, const std::vector<Assign
 SweepPlan parse_sweep(const std::string& text, const std::string& name,
                       const std::vector<Assignment>& overrides, bool quick = false);
 
+/// The sweep file's tables and keys as declared (`rct formats sweep`).
+std::vector<TomlFormatDoc> sweep_file_docs();
+
 /// Shard (1..n) that runs `id`: the id's hash modulo n, so every id lands in exactly one shard
 /// whatever the grid's order.
 int shard_of(const std::string& id, int n);
