@@ -21,6 +21,7 @@
 #include "rct/experiment/run_output.hpp"
 #include "rct/experiment/tuner_settings.hpp"
 #include "rct/experiment/tuning.hpp"
+#include "rct/file_formats.hpp"
 #include "rct/io/atomic_file.hpp"
 #include "rct/io/number_text.hpp"
 #include "rct/params/parameter_text.hpp"
@@ -411,6 +412,20 @@ PYBIND11_MODULE(_rct, m) {
   m.def("schemes", [] { return registry_list(schemes()); });
   m.def("signals", [] { return registry_list(training_signals()); });
   m.def("integrators", [] { return registry_list(integrator_methods()); });
+  m.def("file_formats", [] {
+    py::list out;
+    for (const FileFormat& f : file_formats()) {
+      py::list tables;
+      for (const TomlFormatDoc& t : f.tables) {
+        py::list keys;
+        for (const TomlFieldDoc& k : t.fields)
+          keys.append(py::make_tuple(k.key, k.takes, k.meaning, k.required));
+        tables.append(py::make_tuple(t.table, t.about, keys));
+      }
+      out.append(py::make_tuple(f.name, tables));
+    }
+    return out;
+  });
   m.def("model", [](const py::object& q, const py::object& qd, bool motor, bool friction) {
     return model(joint_vector(q, "q"), joint_vector(qd, "qd"), motor, friction);
   });

@@ -117,10 +117,11 @@ INSTANTIATE_TEST_SUITE_P(
                 "gain set 'medium' is not one of: high, low"},
         BadPlan{"bad_eta", "[[config]]\ntable = 1\ngains = \"high\"\nscheme = \"A\"\neta = -1\n",
                 ".toml:5: config.eta: expected \"tuned\" or a number >= 0"},
-        BadPlan{"unknown_row_key",
-                "[[config]]\ntable = 1\ngains = \"high\"\nscheme = \"A\"\nspeed = 3\n",
-                ".toml:5: unknown key 'config.speed' (table, gains, scheme, signal, eta, timeseries, "
-                "fitted, set)"},
+        BadPlan{
+            "unknown_row_key",
+            "[[config]]\ntable = 1\ngains = \"high\"\nscheme = \"A\"\nspeed = 3\n",
+            ".toml:5: unknown key 'config.speed' (table, gains, scheme, signal, eta, timeseries, "
+            "fitted, set)"},
         BadPlan{"bad_bounds",
                 "[tuner]\nlog10_lo = -1\nlog10_hi = "
                 "-3\n[[config]]\ntable=1\ngains=\"high\"\nscheme=\"A\"\n",

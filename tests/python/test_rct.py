@@ -241,6 +241,22 @@ def test_ctrl_c_stops_a_long_call(call):
     assert p.returncode != 0
 
 
+def test_file_formats_are_the_readers_declarations(tmp_path, cli):
+    f = rct.file_formats()
+    assert list(f) == ["experiment", "sweep", "calibration"]
+    rows = {t.table: t for t in f["experiment"]}
+    assert rows["[[config]]"].keys["scheme"].required
+    assert not rows["[[config]]"].keys["eta"].required
+    assert "tuned" in rows["[[config]]"].keys["eta"].takes
+    # The keys listed are the keys the reader takes: an unlisted one is refused, naming them all.
+    listed = ", ".join(rows["[[config]]"].keys)
+    bad = tmp_path / "e.toml"
+    bad.write_text('[[config]]\ntable = 1\ngains = "high"\nscheme = "A"\nspeed = 2\n')
+    p = subprocess.run([cli, "reproduce", "--experiment", str(bad), "--out", str(tmp_path / "o")],
+                       capture_output=True, text=True)
+    assert p.returncode != 0 and f"unknown key 'config.speed' ({listed})" in p.stderr, p.stderr
+
+
 def test_the_table_the_model_and_the_registries():
     p = rct.params()
     assert p["sim.sample_time_s"].default == 0.001 and p["gains.kp"].width == 3

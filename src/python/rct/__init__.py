@@ -31,6 +31,9 @@ __all__ = [
     "Sample",
     "Tuned",
     "integrators",
+    "file_formats",
+    "FileTable",
+    "FileKey",
     "model",
     "params",
     "read_sweep",
@@ -81,6 +84,36 @@ def signals() -> Dict[str, str]:
 def integrators() -> Dict[str, str]:
     """The registered integration methods (the values of integrator.method): name -> description."""
     return dict(_rct.integrators())
+
+
+@dataclass(frozen=True)
+class FileKey:
+    """One key of a file's table: the value it takes, what it means, whether it must be given."""
+
+    takes: str
+    meaning: str
+    required: bool
+
+
+@dataclass(frozen=True)
+class FileTable:
+    """One table of a file format ("experiment file", "[[config]]") and its keys, in order."""
+
+    table: str
+    about: str
+    keys: Dict[str, FileKey]
+
+
+def file_formats() -> Dict[str, List[FileTable]]:
+    """Every file format rct reads ("experiment", "sweep", "calibration") -> its tables, each with
+    its keys, from the declarations the readers read through (`rct formats`)."""
+    return {
+        name: [
+            FileTable(table, about, {k: FileKey(t, m, r) for k, t, m, r in keys})
+            for table, about, keys in tables
+        ]
+        for name, tables in _rct.file_formats()
+    }
 
 
 @dataclass(frozen=True)

@@ -89,6 +89,20 @@ def params() -> Dict[str, Parameter]: ...
 def schemes() -> Dict[str, str]: ...
 def signals() -> Dict[str, str]: ...
 def integrators() -> Dict[str, str]: ...
+
+@dataclass(frozen=True)
+class FileKey:
+    takes: str
+    meaning: str
+    required: bool
+
+@dataclass(frozen=True)
+class FileTable:
+    table: str
+    about: str
+    keys: Dict[str, FileKey]
+
+def file_formats() -> Dict[str, List[FileTable]]: ...
 def model(q: npt.ArrayLike, qd: npt.ArrayLike = ..., *, motor_inertia: bool = ...,
           friction: bool = ...) -> Model: ...
 def run(scheme: Optional[str] = ..., signal: Optional[str] = ..., gains: Optional[str] = ...,

@@ -1,0 +1,21 @@
+// The file formats rct reads (experiment, sweep, calibration), each as its reader declares its
+// keys: the one list `rct formats` and the Python module's file_formats() print. It sits above
+// every layer (it names readers of layers 8 and 9), as src/cli does.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "rct/params/toml_format.hpp"
+
+namespace rct {
+
+struct FileFormat {
+  std::string name;  ///< "experiment", "sweep", "calibration"
+  std::vector<TomlFormatDoc> tables;
+};
+
+/// Every format, in the order the docs list them.
+std::vector<FileFormat> file_formats();
+
+}  // namespace rct
