@@ -5,8 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <set>
+#include <sstream>
 
 #include "rct/experiment/reproduce.hpp"
+#include "rct/io/atomic_file.hpp"
 #include "test_util.hpp"
 
 namespace rct {
@@ -35,6 +38,56 @@ TEST(ExperimentFile, EveryShippedPlanReadsBackFromItsOwnFile) {
       EXPECT_GT(tuned_baselines, 0);
     }
   }
+}
+
+// The writer against files the code before it wrote: every committed best.toml (a calibration's
+// output, written by experiment_toml) is written again from its own plan, its header and its
+// fitted keys, to the byte.
+TEST(ExperimentFile, EveryCommittedBestTomlIsWrittenAgainToTheByte) {
+  const std::filesystem::path root(RCT_SOURCE_DIR);
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(root / "results" / "calibration")) {
+    const std::filesystem::path file = e.path() / "best.toml";
+    if (!std::filesystem::exists(file)) continue;
+    SCOPED_TRACE(file.string());
+    ++files;
+    const std::string text = read_text_file(file).value();
+    // The header is the leading comment block; the fitted keys are those after the mark.
+    std::string header, line;
+    std::istringstream in(text);
+    std::set<std::string> fitted_keys;
+    bool in_header = true, fitted = false;
+    while (std::getline(in, line)) {
+      if (in_header && line.rfind("#", 0) == 0) {
+        header += line + "\n";
+        continue;
+      }
+      in_header = false;
+      if (line == "# fitted by rct calibrate")
+        fitted = true;
+      else if (line.empty() || line[0] == '[')
+        fitted = false;
+      else if (fitted)
+        fitted_keys.insert(line.substr(1, line.find('"', 1) - 1));
+    }
+    ASSERT_FALSE(fitted_keys.empty());
+    ExperimentPlan plan = load_plan(file, {});
+    std::vector<Assignment> base, extra;
+    for (const Assignment& a : plan.base) (fitted_keys.count(a.key) ? extra : base).push_back(a);
+    // In the order the file lists them (the calibration's order, not the keys' sorted order).
+    std::vector<Assignment> extra_in_order;
+    for (std::size_t at = text.find("# fitted by rct calibrate\n"); at != std::string::npos;) {
+      at = text.find('\n', at) + 1;
+      if (at >= text.size() || text[at] != '"') break;
+      const std::string key = text.substr(at + 1, text.find('"', at + 1) - at - 1);
+      for (const Assignment& a : extra)
+        if (a.key == key) extra_in_order.push_back(a);
+    }
+    ASSERT_EQ(extra_in_order.size(), extra.size());
+    plan.base = base;
+    EXPECT_EQ(experiment_toml(plan, extra_in_order, file.parent_path(), header), text);
+  }
+  EXPECT_GE(files, 5);
 }
 
 // Malformed experiment files, each with the message it must give (file, line, key).
