@@ -6,9 +6,9 @@
 
 #include "cli/commands.hpp"
 #include "cli/plots.hpp"
-#include "rct/experiment/config_file.hpp"
 #include "rct/io/atomic_file.hpp"
 #include "rct/report/study_report.hpp"
+#include "rct/sweep/sweep_format.hpp"
 #include "rct/sweep/sweep_store.hpp"
 
 namespace rct::cli {
@@ -23,13 +23,7 @@ struct ReportCommand {
 // The [sweep] description of the sweep file a directory was run from, if it can still be read.
 std::string description_of(const std::string& sweep_file) {
   const auto text = read_text_file(sweep_file);
-  if (!text) return "";
-  try {
-    const toml::table t = parse_toml(*text, sweep_file);
-    if (const auto d = t["sweep"]["description"].value<std::string>()) return *d;
-  } catch (const ConfigError&) {
-  }
-  return "";
+  return text ? sweep_file_description(*text, sweep_file) : "";
 }
 
 void report(const ReportCommand& o) {

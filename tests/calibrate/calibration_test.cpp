@@ -742,6 +742,26 @@ INSTANTIATE_TEST_SUITE_P(
                 "[free]\n\"model.coulomb_scale\" = { lo = 1, hi = 2 }\n[search]\n"
                 "local_algorithm = \"levenberg\"\n",
                 ":16: search: local algorithm 'levenberg'"},
+        // The declaration's own refusals: an unknown key names the table's keys, a missing
+        // required one says what it is for.
+        BadCase{"target_unknown_key",
+                "experiment = \"experiment.toml\"\n[[target]]\ntable = 1\ngains = \"high\"\n"
+                "scheme = \"uncompensated\"\nspeed = 2\n[free]\n"
+                "\"model.coulomb_scale\" = { lo = 1, hi = 2 }\n",
+                ":6: unknown key 'target.speed' (table, gains, scheme, signal, measures, weight)"},
+        BadCase{"free_unknown_key",
+                "[free]\n\"model.coulomb_scale\" = { lo = 1, hi = 2, step = 1 }\n",
+                ":14: unknown key 'free.model.coulomb_scale.step' (lo, hi, scale, values)"},
+        BadCase{
+            "no_experiment",
+            "# the experiment is not named\n[[target]]\ntable = 1\ngains = \"high\"\n"
+            "scheme = \"uncompensated\"\n[free]\n\"model.coulomb_scale\" = { lo = 1, hi = 2 }\n",
+            "c.toml: experiment: missing (the experiment file to calibrate)"},
+        BadCase{
+            "empty_gains",
+            "experiment = \"experiment.toml\"\n[[target]]\ntable = 1\ngains = \"\"\n"
+            "scheme = \"uncompensated\"\n[free]\n\"model.coulomb_scale\" = { lo = 1, hi = 2 }\n",
+            ":4: target.gains: expected a gain set (high or low)"},
         BadCase{"quick_free",
                 "[free]\n\"model.coulomb_scale\" = { lo = 1, hi = 2 }\n[quick]\nfree = [\"x\"]\n",
                 ":16: quick.free: 'x' is not a [free] key"}),

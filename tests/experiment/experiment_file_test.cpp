@@ -168,6 +168,11 @@ INSTANTIATE_TEST_SUITE_P(
                 ".toml:4: config.scheme: unknown scheme 'D'"},
         BadPlan{"bad_gains", "[[config]]\ntable = 1\ngains = \"medium\"\nscheme = \"A\"\n",
                 "gain set 'medium' is not one of: high, low"},
+        BadPlan{"empty_gains", "[[config]]\ntable = 1\ngains = \"\"\nscheme = \"A\"\n",
+                ".toml:3: config.gains: expected a gain set (high or low)"},
+        BadPlan{"row_without_scheme", "[[config]]\ntable = 1\ngains = \"high\"\n",
+                ".toml:1: config: needs table, gains and scheme"},
+        BadPlan{"config_not_rows", "config = 3\n", ".toml:1: config: expected [[config]] entries"},
         BadPlan{"bad_eta", "[[config]]\ntable = 1\ngains = \"high\"\nscheme = \"A\"\neta = -1\n",
                 ".toml:5: config.eta: expected \"tuned\" or a number >= 0"},
         BadPlan{

@@ -43,7 +43,8 @@ const TomlFormat<Outer>& outer_format() {
        {"gain", "a number", "how much | how fast",
         [](Outer& o, const toml::node& n, const TomlSite& s) {
           o.gain = number_value(n, s, "a number");
-        }},
+        },
+        false, [](const Outer& o) { return "gain = " + std::to_string(int(o.gain)) + "\n"; }},
        {"inner", "a table", "nested", [](Outer& o, const toml::node& n, const TomlSite& s) {
           inner_format().read(table_value(n, s), o.inner, s);
           o.saw_inner = true;
@@ -105,10 +106,13 @@ TEST(TomlFormat, ValuesRefuseWhatTheyDoNotTake) {
   EXPECT_TRUE(strings_value(*t.get("e"), s, {}, false, "names").empty());
 }
 
+// "name" is declared before "gain": the declared order, not the keys' sorted order (the order a
+// parsed table iterates in); "inner", which does not write, is left out.
 TEST(TomlFormat, WritesTheFieldsThatWriteInDeclaredOrder) {
   Outer o;
   o.name = "arm";
-  EXPECT_EQ(outer_format().write(o), "name = \"arm\"\n");
+  o.gain = 3;
+  EXPECT_EQ(outer_format().write(o), "name = \"arm\"\ngain = 3\n");
 }
 
 TEST(TomlFormat, DocsListEveryDeclaredKeyWithItsWords) {
@@ -116,7 +120,10 @@ TEST(TomlFormat, DocsListEveryDeclaredKeyWithItsWords) {
       formats_markdown("Formats", {{"outer file", "About it.", outer_format().docs()},
                                    {"[inner]", "Nested.", inner_format().docs()}});
   EXPECT_NE(md.find("## outer file\n\nAbout it.\n"), std::string::npos) << md;
-  EXPECT_NE(md.find("| `gain` | a number | how much \\| how fast |\n"), std::string::npos) << md;
+  EXPECT_NE(md.find("| `name` | a string | what it is called |\n| `gain` | a number | how much "
+                    "\\| how fast |\n"),
+            std::string::npos)
+      << md;
   EXPECT_NE(md.find("| `count` (required) | a whole number in 1..9 | how many |\n"),
             std::string::npos)
       << md;

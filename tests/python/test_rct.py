@@ -247,12 +247,14 @@ def test_file_formats_are_the_readers_declarations(tmp_path, cli):
     rows = {t.table: t for t in f["experiment"]}
     assert rows["[[config]]"].keys["scheme"].required
     assert not rows["[[config]]"].keys["eta"].required
+    assert rows["experiment file"].keys["config"].required
     assert "tuned" in rows["[[config]]"].keys["eta"].takes
     # The keys listed are the keys the reader takes: an unlisted one is refused, naming them all.
     listed = ", ".join(rows["[[config]]"].keys)
     bad = tmp_path / "e.toml"
     bad.write_text('[[config]]\ntable = 1\ngains = "high"\nscheme = "A"\nspeed = 2\n')
-    p = subprocess.run([cli, "reproduce", "--experiment", str(bad), "--out", str(tmp_path / "o")],
+    p = subprocess.run([cli, "reproduce", "--dry-run", "--experiment", str(bad), "--out",
+                        str(tmp_path / "o")],
                        capture_output=True, text=True)
     assert p.returncode != 0 and f"unknown key 'config.speed' ({listed})" in p.stderr, p.stderr
 

@@ -21,7 +21,7 @@ SearchField algorithm_field(const char* key, std::string CalibrationSearch::*fie
 
 SearchField count_field(const char* key, int CalibrationSearch::*field, int least,
                         const char* meaning) {
-  return {key, "a whole number >= " + std::to_string(least), meaning,
+  return {key, "a count >= " + std::to_string(least) + " (at most 1000000)", meaning,
           [field, least](SearchPart& p, const toml::node& n, const TomlSite& site) {
             const int v = int(whole_value(n, site, 0, 1000000, "a count >= 0"));
             if (v < least) site.fail("expected at least " + std::to_string(least));
@@ -88,8 +88,8 @@ const TomlFormat<SearchPart>& quick_format() {
     TomlFormat<SearchPart> f{"[quick]", search_fields()};
     f.fields.push_back({"free", "a list of [free] keys", "only these are fitted (--quick)",
                         [](SearchPart& p, const toml::node& n, const TomlSite& site) {
-                          p.free =
-                              strings_value(n, site, {}, true, "a non-empty list of free keys");
+                          p.free = strings_value(n, site, {}, true,
+                                                 "a non-empty list of free keys (names)");
                           p.free_at = site.line;
                         }});
     f.fields.push_back({"seeds", "a whole number in 1..1000", "network seeds (--quick)",
@@ -117,10 +117,15 @@ const TomlFormat<TargetRow>& target_format() {
       "[[target]]",
       {{"table", "a table number >= 1", "the row's table",
         [](TargetRow& r, const toml::node& n, const TomlSite& site) {
-          r.table = int(whole_value(n, site, 1, 1000000, "a table number >= 1"));
+          r.table = int(whole_value(n, site, 1, 1 << 30, "a table number >= 1"));
         },
         true},
-       target_text("gains", &TargetRow::gains, "the row's gain set", true),
+       {"gains", "a string", "the row's gain set",
+        [](TargetRow& r, const toml::node& n, const TomlSite& site) {
+          r.gains = string_value(n, site, "a string");
+          if (r.gains.empty()) site.fail("expected a gain set (high or low)");
+        },
+        true},
        {"scheme", "a scheme name (`rct list`)", "the row's scheme",
         [](TargetRow& r, const toml::node& n, const TomlSite& site) {
           r.scheme = string_value(n, site, "a string");
@@ -177,13 +182,19 @@ const TomlFormat<FreeRow>& free_format() {
 using FileField = TomlField<CalibrationFile>;
 
 FileField file_name_field(const char* key, std::optional<std::string> CalibrationFile::*field,
-                          const char* meaning) {
-  return {key, "a file name", meaning,
+                          const char* meaning, bool required = false,
+                          const char* missing = nullptr) {
+  return {key,
+          "a file name",
+          meaning,
           [field](CalibrationFile& f, const toml::node& n, const TomlSite& site) {
             const std::string s = string_value(n, site, "a file name");
             if (s.empty()) site.fail("expected a file name");
             f.*field = s;
-          }};
+          },
+          required,
+          nullptr,
+          missing};
 }
 
 void read_targets(CalibrationFile& f, const toml::node& n, const TomlSite& site) {
@@ -213,7 +224,8 @@ void read_free(CalibrationFile& f, const toml::node& n, const TomlSite& site) {
 TomlFormat<CalibrationFile> declare_calibration_format() {
   return {"calibration file",
           {file_name_field("experiment", &CalibrationFile::experiment,
-                           "the experiment file to calibrate (required)"),
+                           "the experiment file to calibrate", true,
+                           "experiment: missing (the experiment file to calibrate)"),
            file_name_field("targets", &CalibrationFile::targets,
                            "the values fitted to (default: the experiment's paper_values)"),
            {"eta", "\"paper\" or \"tuned\"",
@@ -226,9 +238,11 @@ TomlFormat<CalibrationFile> declare_calibration_format() {
             [](CalibrationFile& f, const toml::node& n, const TomlSite& site) {
               f.seeds = seeds_value(n, site);
             }},
-           {"target", "[[target]] tables", "the cells fitted (required)", read_targets},
+           {"target", "[[target]] tables", "the cells fitted", read_targets, true, nullptr,
+            "expected [[target]] entries (the cells to fit)"},
            {"free", "a table of key = { lo, hi, scale } or { values }",
-            "the parameters fitted (required): `rct params` keys or paper_eta_scale", read_free},
+            "the parameters fitted: `rct params` keys or paper_eta_scale", read_free, true, nullptr,
+            "expected a [free] table (the parameters to fit)"},
            {"search", "a table ([search])", "the search's budget and stops",
             [](CalibrationFile& f, const toml::node& n, const TomlSite& site) {
               f.search = &n;
@@ -248,7 +262,6 @@ const TomlFormat<CalibrationFile>& calibration_format() {
   return format;
 }
 
-// Applies `value` of `key` to every configuration the calibration runs and validates it there.
 // The search read over `start` from its table at `site`, validated: the algorithm names and
 // budgets as the tuner's (shared), each refusal at its algorithm's line.
 SearchPart read_search(const toml::node& n, const TomlSite& site, const CalibrationSearch& start,
@@ -283,7 +296,7 @@ std::vector<TomlFormatDoc> calibration_file_docs() {
        "`{ values = [...] }`.",
        free_format().docs()},
       {"[search]", "The search's budget and stops.", search_format().docs()},
-      {"[quick]",
+      {"[quick] (calibration)",
        "A smaller budget for --quick: [search]'s keys over [search], and `free`, "
        "`seeds`.",
        quick_format().docs()}};

@@ -12,8 +12,8 @@
 
 namespace rct {
 
-/// [search], or [quick] (which also takes `free` and `seeds`), as its file gives it; `line` and
-/// the algorithms' lines are for the refusals of the search's validation.
+/// [search], or [quick] (which also takes `free` and `seeds`), as its file gives it; the
+/// algorithms' lines and free_at are for the refusals of the search's validation.
 struct SearchPart {
   CalibrationSearch search;
   std::string global_at, local_at;
@@ -46,6 +46,8 @@ struct CalibrationFile {
   std::optional<int> seeds;
   std::optional<std::vector<TargetRow>> target;
   std::optional<std::vector<FreeRow>> free;
+  /// Read after the file, [search] over the defaults and [quick] over [search]: they point into
+  /// the document read, so are valid only while it lives.
   const toml::node* search = nullptr;
   const toml::node* quick = nullptr;
   TomlSite search_site, quick_site;

@@ -1,11 +1,6 @@
 // `rct reproduce`'s experiment file: parsed into a plan (with `extends`), and written back.
 #include <algorithm>
-#include <charconv>
-#include <cmath>
 #include <map>
-#include <optional>
-#include <set>
-#include <sstream>
 
 #include "rct/experiment/experiment_format.hpp"
 #include "rct/experiment/run_output.hpp"

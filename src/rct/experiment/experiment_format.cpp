@@ -9,9 +9,6 @@ namespace rct {
 
 namespace {
 
-using Row = TomlField<ConfigRow>;
-using Top = TomlField<ExperimentFile>;
-
 std::string scheme_value(const toml::node& n, const TomlSite& site) {
   const std::string s = string_value(n, site, "a string");
   if (!schemes().contains(s))
@@ -43,12 +40,13 @@ TomlFormat<ConfigRow> declare_row_format() {
       "[[config]]",
       {{"table", "a table number >= 1", "the paper's table the row belongs to",
         [](ConfigRow& r, const toml::node& n, const TomlSite& site) {
-          r.tc.table = int(whole_value(n, site, 1, 1000000, "a table number >= 1"));
+          r.tc.table = int(whole_value(n, site, 1, 1 << 30, "a table number >= 1"));
         },
         true, [](const ConfigRow& r) { return "table = " + std::to_string(r.tc.table) + "\n"; }},
-       {"gains", "a string", "the gain set (`rct list`: high, low)",
+       {"gains", "a string", "the paper's gain set (as gains.set: high or low)",
         [](ConfigRow& r, const toml::node& n, const TomlSite& site) {
           r.tc.gains = string_value(n, site, "a string");
+          if (r.tc.gains.empty()) site.fail("expected a gain set (high or low)");
         },
         true, [](const ConfigRow& r) { return "gains = " + toml_value(r.tc.gains) + "\n"; }},
        {"scheme", "a scheme name (`rct list`)", "the compensation scheme",
@@ -56,7 +54,7 @@ TomlFormat<ConfigRow> declare_row_format() {
           r.tc.scheme = scheme_value(n, site);
         },
         true, [](const ConfigRow& r) { return "scheme = " + toml_value(r.tc.scheme) + "\n"; }},
-       {"signal", "a string", "the training signal of a network scheme (v, vPD, vP)",
+       {"signal", "a string", "the training signal of a network scheme (`rct list`)",
         [](ConfigRow& r, const toml::node& n, const TomlSite& site) {
           r.tc.signal = string_value(n, site, "a string");
         },
@@ -276,7 +274,6 @@ TomlFormat<ExperimentFile> declare_experiment_format() {
           converged_format().read(table_value(n, site), c, site);
           f.plan.converged_cycles = c.cycles;
           f.plan.converged_reference = c.reference;
-          f.converged = site;
         },
         false, write_converged},
        {"titles", "a table of \"N\" = \"heading\"", "a heading per table (default: the paper's)",
@@ -291,7 +288,8 @@ TomlFormat<ExperimentFile> declare_experiment_format() {
           f.plan.tuner = tuner_from_toml(n, site, {});
         },
         false, write_tuner},
-       {"config", "[[config]] tables", "the rows, at least one", read_rows, false, write_rows}}};
+       {"config", "[[config]] tables", "the rows, at least one", read_rows, true, write_rows,
+        "expected [[config]] entries"}}};
 }
 
 }  // namespace

@@ -24,7 +24,6 @@ struct ConfigRow {
 struct ExperimentFile {
   ExperimentPlan plan;
   std::vector<ConfigRow> rows;
-  std::optional<TomlSite> converged;
   std::vector<Assignment> extra;
   std::filesystem::path dir;
 };

@@ -50,6 +50,9 @@ struct TomlField {
   std::function<void(T&, const toml::node&, const TomlSite&)> read;
   bool required = false;
   std::string (*write)(const T&) = nullptr;  // a pointer: gcc 12 fails on a std::function here
+  /// What a missing required key is refused with ("expected [[config]] entries"); none: the
+  /// table's required keys are listed ("config: needs table, gains and scheme").
+  const char* missing = nullptr;
 };
 
 /// A key and its words as the docs list them (the fields of every format, whatever its T).
@@ -81,6 +84,7 @@ struct TomlFormat {
     bool missing = false;
     for (const TomlField<T>& f : fields)
       if (f.required) {
+        if (f.missing && !t.contains(f.key)) throw ConfigError(site.line + ": " + f.missing);
         required.push_back(f.key);
         missing = missing || !t.contains(f.key);
       }

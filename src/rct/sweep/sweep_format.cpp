@@ -46,7 +46,8 @@ const TomlFormat<Range>& range_format() {
        {"to", "a number", "the last value", number(&Range::to), true},
        {"count", "a whole number >= 1", "values from `from` to `to`, evenly on the scale",
         [](Range& r, const toml::node& n, const TomlSite& site) {
-          r.count = long(whole_value(n, site, 1, long(kMaxRuns), "an integer >= 1"));
+          // Any count is read; one longer than a sweep may be is refused by its length.
+          r.count = long(whole_value(n, site, 1, 1000000000000LL, "an integer >= 1"));
         }},
        {"step", "a number > 0", "the spacing of a linear range (default 1; not with count)",
         [](Range& r, const toml::node& n, const TomlSite& site) {
@@ -108,7 +109,7 @@ std::vector<std::string> axis_values(const toml::node& n, const TomlSite& site) 
 }
 
 Axis read_axis(const std::string& key, const toml::node& n, const TomlSite& site) {
-  return {key, site.line + ": " + site.key, axis_values(n, site)};
+  return {key, site.key, site.line + ": " + site.key, axis_values(n, site)};
 }
 
 void read_base(SweepPart& p, const toml::node& n, const TomlSite& site) {
@@ -134,7 +135,7 @@ void read_zip(SweepPart& p, const toml::node& n, const TomlSite& site) {
     std::vector<Axis> group;
     for (const auto& [k, v] : *g.as_table())
       group.push_back(read_axis(std::string(k.str()), v, group_site.at(v, k.str())));
-    if (group.empty()) throw ConfigError(group_site.line + ": zip: empty zip group");
+    if (group.empty()) group_site.fail("empty zip group");
     p.zip->push_back(std::move(group));
   }
 }
@@ -153,44 +154,54 @@ TomlField<T> part_field(const char* key, const char* takes, const char* meaning,
 SweepPart& main_part(SweepFile& f) { return f.main; }
 SweepPart& same_part(SweepPart& p) { return p; }
 
+// The words of [base], [tuner], [axes] and [[zip]] at the top, and in [quick].
+struct PartWords {
+  const char *base, *tuner, *axes, *zip;
+};
+
 template <class T>
-std::vector<TomlField<T>> part_fields(SweepPart& (*part)(T&)) {
-  return {part_field<T>("base", "a table of parameter keys (`rct params`)",
-                        "every run's parameters (\"learning.eta\" = \"tuned\" tunes the gain)",
-                        read_base, part),
-          part_field<T>("tuner", "a table ([tuner])", "the search of a tuned run's gain",
-                        read_tuner, part),
-          part_field<T>("axes", "a table of key = values",
-                        "each key's values: a list, one value, or a range table; the runs are "
-                        "the Cartesian product",
-                        read_axes, part),
-          part_field<T>("zip", "[[zip]] tables of key = values",
-                        "keys whose values vary together (equal lengths), one axis per group",
-                        read_zip, part)};
+std::vector<TomlField<T>> part_fields(SweepPart& (*part)(T&), const PartWords& w) {
+  return {
+      part_field<T>("base", "a table of parameter keys (`rct params`)", w.base, read_base, part),
+      part_field<T>("tuner", "a table ([tuner])", w.tuner, read_tuner, part),
+      part_field<T>("axes", "a table of key = values", w.axes, read_axes, part),
+      part_field<T>("zip", "[[zip]] tables of key = values", w.zip, read_zip, part)};
 }
 
 const TomlFormat<SweepPart>& quick_format() {
-  static const TomlFormat<SweepPart> format{"[quick]", part_fields<SweepPart>(same_part)};
+  static const TomlFormat<SweepPart> format{
+      "[quick]",
+      part_fields<SweepPart>(same_part,
+                             {"parameters applied after [base]'s", "settings read over [tuner]'s",
+                              "axes in place of their namesakes in [axes] (each must have one)",
+                              "[[quick.zip]] groups in place of every [[zip]] group"})};
+  return format;
+}
+
+const TomlFormat<SweepFile>& about_format() {
+  static const TomlFormat<SweepFile> format{
+      "[sweep]",
+      {{"description", "a string", "what the sweep is for (the study report's heading text)",
+        [](SweepFile& f, const toml::node& n, const TomlSite& site) {
+          f.description = string_value(n, site, "a string");
+        }}}};
   return format;
 }
 
 TomlFormat<SweepFile> declare_sweep_format() {
-  static const TomlFormat<std::string> about{
-      "[sweep]",
-      {{"description", "a string", "what the sweep is for",
-        [](std::string& d, const toml::node& n, const TomlSite& site) {
-          d = string_value(n, site, "a string");
-        }}}};
   TomlFormat<SweepFile> f{"sweep file", {}};
   f.fields.push_back({"sweep", "a table ([sweep])", "the sweep's description",
-                      [](SweepFile&, const toml::node& n, const TomlSite& site) {
-                        std::string d;
-                        about.read(table_value(n, site), d, site);
+                      [](SweepFile& s, const toml::node& n, const TomlSite& site) {
+                        about_format().read(table_value(n, site), s, site);
                       }});
-  for (TomlField<SweepFile>& p : part_fields<SweepFile>(main_part)) f.fields.push_back(p);
-  f.fields.push_back({"quick", "a table ([quick])",
-                      "a short variant (--quick): base keys after [base], tuner keys over "
-                      "[tuner], axes in place of their namesakes, [[quick.zip]] for every [[zip]]",
+  for (TomlField<SweepFile>& p : part_fields<SweepFile>(
+           main_part, {"every run's parameters (\"learning.eta\" = \"tuned\" tunes the run's gain)",
+                       "the search of a tuned run's gain",
+                       "each key's values (a list, one value, or a range table); the runs are the "
+                       "Cartesian product of the axes and zip groups",
+                       "keys whose values vary together (equal lengths): one axis per group"}))
+    f.fields.push_back(p);
+  f.fields.push_back({"quick", "a table ([quick])", "a short variant of the sweep (--quick)",
                       [](SweepFile& s, const toml::node& n, const TomlSite& site) {
                         s.quick.emplace();
                         quick_format().read(table_value(n, site), *s.quick, site);
@@ -205,16 +216,34 @@ const TomlFormat<SweepFile>& sweep_format() {
   return format;
 }
 
-// Applies a run's assignments; "learning.eta" = "tuned" marks the run's learning gain as tuned
+std::string sweep_file_description(const std::string& text, const std::string& name) {
+  // Lenient: a sweep file an older rct wrote may not read as a whole; its [sweep] table still does.
+  try {
+    const toml::table doc = parse_toml(text, name);
+    SweepFile f;
+    if (const toml::node* about = doc.get("sweep"))
+      about_format().read(table_value(*about, document_site(name).at(*about, "sweep")), f,
+                          document_site(name).at(*about, "sweep"));
+    return f.description;
+  } catch (const ConfigError&) {
+    return "";
+  }
+}
+
 std::vector<TomlFormatDoc> sweep_file_docs() {
-  return {
+  std::vector<TomlFormatDoc> docs = {
       {"sweep file",
        "`rct sweep FILE`: a base run and the keys swept over it; every run is identified by "
-       "a hash of its resolved parameters.",
+       "a hash of its resolved parameters. [quick] is checked whether or not --quick is given.",
        sweep_format().docs()},
-      {"[quick]", "A short variant of the same sweep, for CI (`--quick`).", quick_format().docs()},
+      {"[sweep]", "About the sweep.", about_format().docs()},
+      {"[quick] (sweep)", "A short variant of the same sweep, for CI (`--quick`).",
+       quick_format().docs()},
       {"range", "An axis given as a range: { from, to, count } or { from, to, step }.",
        range_format().docs()}};
+  docs.push_back({"[tuner]", "The search of each tuned run's gain (as an experiment's [tuner]).",
+                  tuner_format().docs()});
+  return docs;
 }
 
 }  // namespace rct

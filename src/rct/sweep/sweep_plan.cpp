@@ -1,10 +1,7 @@
 #include "rct/sweep/sweep_plan.hpp"
 
 #include <algorithm>
-#include <cmath>
-#include <cstdio>
 #include <map>
-#include <optional>
 #include <set>
 #include <tuple>
 
@@ -37,6 +34,7 @@ bool known_key(const std::string& key) {
   return false;
 }
 
+// Applies a run's assignments; "learning.eta" = "tuned" marks the run's learning gain as tuned
 // (eta for the network schemes, the scheme's own gain for the others).
 void apply_run(RunConfig& cfg, bool& tuned, const std::vector<Assignment>& as) {
   std::vector<Assignment> rest;
@@ -87,8 +85,8 @@ std::vector<Dimension> dimensions(const SweepPart& main, const SweepPart* q,
     for (const Axis& a : group) {
       claim(a);
       if (a.values.size() != d.choices.size())
-        throw ConfigError(a.at + ": " + std::to_string(a.values.size()) + " values, but " + "zip." +
-                          group.front().key + " has " + std::to_string(d.choices.size()) +
+        throw ConfigError(a.at + ": " + std::to_string(a.values.size()) + " values, but " +
+                          group.front().label + " has " + std::to_string(d.choices.size()) +
                           " (a zip group varies together)");
       for (std::size_t i = 0; i < a.values.size(); ++i)
         d.choices[i].push_back({a.key, a.values[i], a.at});
