@@ -86,7 +86,7 @@ TEST(SchemeContract, RandomStartSaysWhetherTheSeedsMoveTheRun) {
 
 // Another value of `key` that its row accepts, or "" when none is (a registered name with one
 // entry). Every kind of row has one: the other choices, the other signals, the other truth value,
-// a number or triple moved.
+// a number or triple moved, a number for a key whose default is a word (pid.ki's auto).
 std::string another_value(const ParameterRow<RunConfig>& row, const RunConfig& c) {
   const std::string now = row.get(c);
   std::vector<std::string> tries = row.choices;
@@ -104,6 +104,7 @@ std::string another_value(const ParameterRow<RunConfig>& row, const RunConfig& c
       tries.push_back(t);
     }
   } catch (const std::invalid_argument&) {
+    tries.push_back("1");
   }
   for (const std::string& t : tries) {
     RunConfig d = c;
@@ -153,12 +154,16 @@ TEST(RunIdentity, NamesOnlyWhatDiffersFromTheDefaultsAndMatters) {
   EXPECT_EQ(run_identity(c), "scheme=B\nlearning.eta=0.02\n");
   EXPECT_EQ(run_identity(c, "learning.eta"), "scheme=B\n");
   // No network: its learning rate is not part of the run. K_I's default moved from 100 to 200,
-  // and identities differ from the earlier one (a pid run at 100 keeps its id).
+  // then to auto, and identities differ from the earliest (a pid run at 100, or at 200, keeps its
+  // id).
   c.scheme = "pid";
-  EXPECT_EQ(run_identity(c), "scheme=pid\npid.ki=200\n");
+  EXPECT_EQ(run_identity(c), "scheme=pid\npid.ki=auto\n");
   c.model_error.perturb_seed = 7;  // draws nothing without a perturbation
-  EXPECT_EQ(run_identity(c), "scheme=pid\npid.ki=200\n");
+  EXPECT_EQ(run_identity(c), "scheme=pid\npid.ki=auto\n");
   c.model_error.perturb = 0.1;
+  EXPECT_EQ(run_identity(c),
+            "scheme=pid\nmodel_error.perturb=0.1\nmodel_error.perturb_seed=7\npid.ki=auto\n");
+  set_parameter(c, "pid.ki", "200");
   EXPECT_EQ(run_identity(c),
             "scheme=pid\nmodel_error.perturb=0.1\nmodel_error.perturb_seed=7\npid.ki=200\n");
   set_parameter(c, "pid.ki", "100");
@@ -202,8 +207,13 @@ TEST(ParameterContract, EveryBoundedRowRefusesAValueJustOutside) {
     ++bounded;
     // Just outside: the bound itself when open, else the next number beyond it (the next whole
     // number for a whole-number row).
-    const bool whole = row.get(RunConfig{}).find_first_of(".eE") == std::string::npos &&
-                       parse_number_list(row.get(RunConfig{})).size() == 1;
+    // (a row whose default is a word, pid.ki's auto, takes any number)
+    const std::string def = row.get(RunConfig{});
+    bool whole = false;
+    try {
+      whole = def.find_first_of(".eE") == std::string::npos && parse_number_list(def).size() == 1;
+    } catch (const std::invalid_argument&) {
+    }
     const auto beyond = [&](double b, double dir) {
       return whole ? b + dir : std::nextafter(b, dir * INFINITY);
     };

@@ -43,6 +43,44 @@ TEST(Pid, IntegratesTheErrorAndClampsIt) {
   EXPECT_EQ(c.phi_tau, JointVec::Zero());
 }
 
+// K_I's default is a quarter of each joint's Routh–Hurwitz bound K_D K_P of the run's own gains
+// (here unequal per joint), read from the compensation; "auto" reads back as itself, a number
+// replaces it, and a word that is neither is refused naming both.
+TEST(Pid, ItsDefaultKiIsAQuarterOfEachJointsBound) {
+  RunConfig cfg;
+  set_parameter(cfg, "scheme", "pid");
+  EXPECT_EQ(get_parameter(cfg, "pid.ki"), "auto");
+  set_parameter(cfg, "gains.kp", "100,400,900");
+  set_parameter(cfg, "gains.kd", "20,40,60");
+  const auto comp = make_compensator(*schemes().make("pid"), cfg, run_controller(cfg));
+  const JointReference ref{JointVec::Zero(), JointVec::Zero(), JointVec::Zero()};
+  const JointVec zero = JointVec::Zero();
+  const TrackingError err{JointVec(1e-3, 1e-3, 1e-3), zero, zero};
+  Compensation c;
+  comp->compensate(SampleView{0, 0.0, 1e-3, ref, zero, zero, err, cfg.gains}, c);
+  // z = T e = 1e-6 on every joint; K_I = K_D K_P / 4 = (500, 4000, 13500).
+  EXPECT_DOUBLE_EQ(c.phi_a[0], 500.0 * 1e-6);
+  EXPECT_DOUBLE_EQ(c.phi_a[1], 4000.0 * 1e-6);
+  EXPECT_DOUBLE_EQ(c.phi_a[2], 13500.0 * 1e-6);
+  set_parameter(cfg, "pid.ki", "70");
+  EXPECT_EQ(get_parameter(cfg, "pid.ki"), "70");
+  set_parameter(cfg, "pid.ki", " auto ");
+  EXPECT_FALSE(cfg.block<PidParams>().ki);
+  try {
+    set_parameter(cfg, "pid.ki", "automatic");
+    FAIL() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("pid.ki: "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("(or auto)"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(
+      {
+        set_parameter(cfg, "pid.ki", "-1");
+        validate(cfg);
+      },
+      ConfigError);
+}
+
 TEST(Pid, IntegralActionCutsTheUncompensatedError) {
   RunConfig unc;
   unc.scheme = "uncompensated";

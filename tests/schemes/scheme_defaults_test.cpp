@@ -34,10 +34,9 @@ double ep_at_defaults(const std::string& scheme, const std::string& gains, int c
 
 // Below ten times: pid at the low gains (K_I must stay below K_D K_P = 250, where its best, tuned,
 // is 3.8x) and ILC there over two cycles (it has learnt from one cycle; tuned, 1.6x): limits of
-// the schemes. pid at the high gains: a limit of one default, since the K_I they want (8158)
-// is unstable at the low gains.
-const std::set<std::pair<std::string, std::string>> kBelowTenfold = {
-    {"pid", "high"}, {"pid", "low"}, {"ilc", "low"}};
+// the schemes.
+const std::set<std::pair<std::string, std::string>> kBelowTenfold = {{"pid", "low"},
+                                                                     {"ilc", "low"}};
 
 TEST(SchemeDefaults, EverySchemeBeatsUncompensatedTenfoldAtBothGainSets) {
   int checked = 0;
@@ -59,16 +58,13 @@ TEST(SchemeDefaults, EverySchemeBeatsUncompensatedTenfoldAtBothGainSets) {
 
 // The exceptions hold for the reasons given.
 TEST(SchemeDefaults, TheExceptionsHoldForTheirReasons) {
-  // pid's default K_I is stable at both gain sets (K_I < K_D K_P) and at the low gains within 1%
-  // of its tuned E_p (165.40 at K_I = 204.7: results/baselines/table2.csv, the same pid keys).
-  RunConfig cfg;
-  set_parameter(cfg, "scheme", "pid");
-  for (const std::string gains : {"high", "low"}) {
-    set_parameter(cfg, "gains.set", gains);
-    const double ki = std::stod(get_parameter(cfg, "pid.ki"));
-    EXPECT_LT(ki, cfg.gains.kd[0] * cfg.gains.kp[0]) << gains;
-  }
-  EXPECT_LT(ep_at_defaults("pid", "low"), 1.01 * 165.40108050981348);
+  // pid cannot: its best K_I at the low gains, tuned under the stability guard, is 3.8x below
+  // uncompensated (results/baselines/table2.csv: E_p 165.40 at K_I = 204.7, the same pid keys).
+  EXPECT_LT(ep_at_defaults("uncompensated", "low") / 165.40108050981348, 10.0);
+  // Its default (auto) is stable at both gain sets and, at the high gains, within 5% of the tuned
+  // E_p there (0.2041 at K_I = 8158, docs/baselines.md "Defaults").
+  EXPECT_GT(ep_at_defaults("uncompensated", "low") / ep_at_defaults("pid", "low"), 1.0);
+  EXPECT_LT(ep_at_defaults("pid", "high"), 1.05 * 0.2041);
   // ILC learns across cycles: by the tenth, ten times below uncompensated at the low gains too.
   EXPECT_GE(ep_at_defaults("uncompensated", "low", 10) / ep_at_defaults("ilc", "low", 10), 10.0);
 }

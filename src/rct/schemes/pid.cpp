@@ -36,7 +36,10 @@ class IntegralAction final : public Compensator {
 struct Pid : Scheme {
   std::unique_ptr<Compensator> make_compensator(const SchemeContext& ctx) const override {
     const PidParams& p = ctx.parameters.get<PidParams>();
-    return std::make_unique<IntegralAction>(p.ki, p.integral_limit_rad_s);
+    const Gains& g = ctx.controller.gains();
+    return std::make_unique<IntegralAction>(
+        p.ki.value_or(JointVec(kPidKiBoundFraction * g.kd.cwiseProduct(g.kp))),
+        p.integral_limit_rad_s);
   }
   // K_I from 1 to 10^4.5: the error dynamics e''' + K_D e'' + K_P e' + K_I e = 0 are stable only
   // for K_I < K_D K_P (31250 at the paper's high gains, 250 at its low ones); the tuner finds the
@@ -46,11 +49,37 @@ struct Pid : Scheme {
   }
 };
 
+// pid.ki: numbers as any three-vector key, or "auto" (its default): a fraction of the bound.
+ParameterRow<PidParams> ki_row() {
+  using P = PidParams;
+  const Domain d = non_negative();
+  ParameterRow<P> r = make_row<P>(
+      "pid.ki",
+      "pid scheme: integral gain K_I, all joints (or ki1,ki2,ki3) [1/s^3]; auto: a quarter of "
+      "each joint's stability bound K_D K_P",
+      [](P& p, const std::string& v) {
+        if (trim(v) == "auto") {
+          p.ki.reset();
+          return;
+        }
+        JointVec k = p.ki.value_or(JointVec::Zero());
+        try {
+          assign_triple(k, parse_triple(v));
+        } catch (const std::invalid_argument& e) {
+          throw std::invalid_argument(std::string(e.what()) + " (or auto)");
+        }
+        p.ki = k;
+      },
+      [](const P& p) { return p.ki ? triple_text(*p.ki, true) : std::string("auto"); },
+      [d](const P& p) { return p.ki ? row_detail::check_all(*p.ki, d) : std::string(); }, d);
+  r.width = 3;
+  return r;
+}
+
 std::vector<ParameterRow<PidParams>> pid_rows() {
   using P = PidParams;
   return {
-      triple_row<P>("pid.ki", "pid scheme: integral gain K_I, all joints (or ki1,ki2,ki3) [1/s^3]",
-                    RCT_FIELD(ki), non_negative(), true),
+      ki_row(),
       number_row<P>("pid.integral_limit_rad_s",
                     "pid scheme: anti-windup clamp on each integral of e [rad s]",
                     RCT_FIELD(integral_limit_rad_s), positive()),
