@@ -67,10 +67,11 @@ py::object typed(const std::string& text) {
   return py::str(text);
 }
 
-// A parameter's value as Python holds it: a three-valued key always a 3-tuple of floats.
+// A parameter's value as Python holds it: a three-valued key always a 3-tuple of floats, or the
+// word its row takes instead of numbers (pid.ki's "auto").
 py::object typed_parameter(const ParameterRow<RunConfig>& row, const RunConfig& cfg) {
   const std::string text = row.get(cfg);
-  if (row.width == 3) {
+  if (row.width == 3 && typed_text(text).kind != TypedText::kText) {
     const auto v = parse_triple(text);
     return py::make_tuple(v[0], v[1], v[2]);
   }

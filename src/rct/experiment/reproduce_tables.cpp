@@ -69,30 +69,100 @@ std::string table_csv(const ExperimentPlan& plan, const std::vector<ConfigOutcom
   return s;
 }
 
+namespace {
+
+// A distance as closeness_md writes it: "diverged" when infinitely far.
+std::string distance_text(double v) {
+  return std::isinf(v) ? std::string("diverged") : short_number(v, 2);
+}
+
+// |log10(ours / paper)| of row i's E_p, E_v and E_c, at tuned [0] and at the paper's eta [1] (its
+// tuned run where it has none); a diverged or non-positive measure is infinitely far.
+std::array<std::array<double, 3>, 2> row_distances(const ExperimentPlan& plan,
+                                                   const std::vector<ConfigOutcome>& out,
+                                                   std::size_t i) {
+  const auto far = [](const Measures& m, double ours, double paper) {
+    return m.diverged || !(ours > 0) ? INFINITY : std::abs(std::log10(ours / paper));
+  };
+  const TableConfig& c = plan.configs[i];
+  const Measures t = measures_of(c.config, out[i].run);
+  const Measures p = out[i].paper_eta_run ? measures_of(c.config, *out[i].paper_eta_run) : t;
+  std::array<std::array<double, 3>, 2> d{};
+  for (int k = 0; k < 2; ++k) {
+    const Measures& m = k == 0 ? t : p;
+    d[k] = {far(m, m.ep, c.paper->ep), far(m, m.ev, c.paper->ev), far(m, m.ec, c.paper->ec)};
+  }
+  return d;
+}
+
+// The row groups' table: the median distance per group, measure and eta (fitted and held-out
+// rows apart in a calibrated reading).
+void group_rows_md(std::ostringstream& s, const ExperimentPlan& plan,
+                   const std::vector<ConfigOutcome>& out, bool calibrated) {
+  for (const PaperRowGroup& g : paper_row_groups()) {
+    for (const bool fitted_part : {true, false}) {
+      if (!calibrated && fitted_part) continue;
+      std::array<std::array<std::vector<double>, 3>, 2> d;
+      std::size_t rows = 0;
+      for (std::size_t i = 0; i < plan.configs.size(); ++i) {
+        const TableConfig& c = plan.configs[i];
+        if (!g.has(c.table, c.scheme) || !c.paper) continue;
+        if (calibrated && c.fitted.empty() == fitted_part) continue;
+        const auto di = row_distances(plan, out, i);
+        for (int k = 0; k < 2; ++k)
+          for (int m = 0; m < 3; ++m) d[std::size_t(k)][std::size_t(m)].push_back(di[k][m]);
+        ++rows;
+      }
+      if (rows == 0) continue;
+      s << "| " << g.name << " | " << (calibrated ? (fitted_part ? "fitted" : "held out") : "all")
+        << " | " << rows << " |";
+      for (int m = 0; m < 3; ++m)
+        for (int k = 0; k < 2; ++k)
+          s << " " << distance_text(quantile(d[std::size_t(k)][std::size_t(m)], 0.5)) << " |";
+      s << "\n";
+    }
+  }
+}
+
+// One figure per part: every measure of every distinct network row (Table 3 repeats B/v of
+// Tables 1-2: counted once), and how many of those rows diverged. The paper-eta figures leave
+// out a row without a paper eta.
+void pooled_rows_md(std::ostringstream& s, const ExperimentPlan& plan,
+                    const std::vector<ConfigOutcome>& out, bool calibrated) {
+  for (const bool fitted_part : {true, false}) {
+    if (!calibrated && fitted_part) continue;
+    std::array<std::vector<double>, 2> pooled;
+    std::array<int, 2> diverged{0, 0}, rows{0, 0};
+    std::set<std::string> seen;
+    for (std::size_t i = 0; i < plan.configs.size(); ++i) {
+      const TableConfig& c = plan.configs[i];
+      if (!c.network || !c.paper) continue;
+      if (calibrated && c.fitted.empty() == fitted_part) continue;
+      if (!seen.insert(config_identity(c)).second) continue;
+      const auto di = row_distances(plan, out, i);
+      for (std::size_t k = 0; k < 2; ++k) {
+        if (k == 1 && !out[i].paper_eta_run) continue;
+        const RunResult& r = k == 0 ? out[i].run : *out[i].paper_eta_run;
+        ++rows[k];
+        diverged[k] += r.diverged ? 1 : 0;
+        pooled[k].insert(pooled[k].end(), di[k].begin(), di[k].end());
+      }
+    }
+    if (rows[0] == 0) continue;
+    s << "| " << (calibrated ? (fitted_part ? "fitted" : "held out") : "all") << " | " << rows[0]
+      << " | " << distance_text(quantile(pooled[0], 0.5)) << " | " << diverged[0] << " | "
+      << rows[1] << " | " << (rows[1] ? distance_text(quantile(pooled[1], 0.5)) : std::string("—"))
+      << " | " << diverged[1] << " |\n";
+  }
+}
+
+}  // namespace
+
 // Median |log10(ours / paper)| per row group and measure, at tuned and at the paper's eta; then
 // one median over every network cell (all three measures) of the fitted and of the predicted rows,
 // with the count of diverged rows: a diverged or missing cell counts as infinitely far.
 std::string closeness_md(const ExperimentPlan& plan, const std::vector<ConfigOutcome>& out,
                          bool calibrated) {
-  const auto median = [](const std::vector<double>& v) { return quantile(v, 0.5); };
-  const auto text = [](double v) {
-    return std::isinf(v) ? std::string("diverged") : short_number(v, 2);
-  };
-  const auto far = [](const Measures& m, double ours, double paper) {
-    return m.diverged || !(ours > 0) ? INFINITY : std::abs(std::log10(ours / paper));
-  };
-  // [tuned/paper][Ep/Ev/Ec] distances of one row.
-  const auto distances = [&](std::size_t i) {
-    const TableConfig& c = plan.configs[i];
-    const Measures t = measures_of(c.config, out[i].run);
-    const Measures p = out[i].paper_eta_run ? measures_of(c.config, *out[i].paper_eta_run) : t;
-    std::array<std::array<double, 3>, 2> d{};
-    for (int k = 0; k < 2; ++k) {
-      const Measures& m = k == 0 ? t : p;
-      d[k] = {far(m, m.ep, c.paper->ep), far(m, m.ev, c.paper->ev), far(m, m.ec, c.paper->ec)};
-    }
-    return d;
-  };
   std::ostringstream s;
   s << "\n## How close to the paper\n\n"
     << "Median over the rows of each group of |log10(ours / paper)| (0 = the paper's value; 1 = "
@@ -105,59 +175,11 @@ std::string closeness_md(const ExperimentPlan& plan, const std::vector<ConfigOut
          "calibration's η setting) apart from the held-out rows it never saw.";
   s << "\n\n| row group | cells | rows | E_p tuned η | E_p paper η | E_v tuned η | E_v paper η | "
        "E_c tuned η | E_c paper η |\n|---|---|---|---|---|---|---|---|---|\n";
-  for (const PaperRowGroup& g : paper_row_groups()) {
-    for (const bool fitted_part : {true, false}) {
-      if (!calibrated && fitted_part) continue;
-      std::array<std::array<std::vector<double>, 3>, 2> d;
-      std::size_t rows = 0;
-      for (std::size_t i = 0; i < plan.configs.size(); ++i) {
-        const TableConfig& c = plan.configs[i];
-        if (!g.has(c.table, c.scheme) || !c.paper) continue;
-        if (calibrated && c.fitted.empty() == fitted_part) continue;
-        const auto di = distances(i);
-        for (int k = 0; k < 2; ++k)
-          for (int m = 0; m < 3; ++m) d[std::size_t(k)][std::size_t(m)].push_back(di[k][m]);
-        ++rows;
-      }
-      if (rows == 0) continue;
-      s << "| " << g.name << " | " << (calibrated ? (fitted_part ? "fitted" : "held out") : "all")
-        << " | " << rows << " |";
-      for (int m = 0; m < 3; ++m)
-        for (int k = 0; k < 2; ++k)
-          s << " " << text(median(d[std::size_t(k)][std::size_t(m)])) << " |";
-      s << "\n";
-    }
-  }
-  // One figure per part: every measure of every distinct network row (Table 3 repeats B/v of
-  // Tables 1-2: counted once), and how many of those rows diverged. The paper-eta figures leave
-  // out a row without a paper eta.
+  group_rows_md(s, plan, out, calibrated);
   s << "\nEvery distinct network row, all three measures pooled:\n\n"
     << "| network rows | rows | median tuned η | diverged rows tuned η | rows at paper η | "
        "median paper η | diverged rows paper η |\n|---|---|---|---|---|---|---|\n";
-  for (const bool fitted_part : {true, false}) {
-    if (!calibrated && fitted_part) continue;
-    std::array<std::vector<double>, 2> pooled;
-    std::array<int, 2> diverged{0, 0}, rows{0, 0};
-    std::set<std::string> seen;
-    for (std::size_t i = 0; i < plan.configs.size(); ++i) {
-      const TableConfig& c = plan.configs[i];
-      if (!c.network || !c.paper) continue;
-      if (calibrated && c.fitted.empty() == fitted_part) continue;
-      if (!seen.insert(config_identity(c)).second) continue;
-      const auto di = distances(i);
-      for (std::size_t k = 0; k < 2; ++k) {
-        if (k == 1 && !out[i].paper_eta_run) continue;
-        const RunResult& r = k == 0 ? out[i].run : *out[i].paper_eta_run;
-        ++rows[k];
-        diverged[k] += r.diverged ? 1 : 0;
-        pooled[k].insert(pooled[k].end(), di[k].begin(), di[k].end());
-      }
-    }
-    if (rows[0] == 0) continue;
-    s << "| " << (calibrated ? (fitted_part ? "fitted" : "held out") : "all") << " | " << rows[0]
-      << " | " << text(median(pooled[0])) << " | " << diverged[0] << " | " << rows[1] << " | "
-      << (rows[1] ? text(median(pooled[1])) : std::string("—")) << " | " << diverged[1] << " |\n";
-  }
+  pooled_rows_md(s, plan, out, calibrated);
   return s.str();
 }
 

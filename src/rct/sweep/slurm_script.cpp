@@ -18,9 +18,8 @@ void check_word(const std::string& option, const std::string& value) {
     throw std::invalid_argument(option + " '" + value + "': no spaces or line breaks");
 }
 
-}  // namespace
-
-std::vector<std::pair<std::string, std::string>> slurm_scripts(const SlurmOptions& o) {
+// Refuses options Slurm would misread, naming the option.
+void check_options(const SlurmOptions& o) {
   if (o.shards < 1) throw std::invalid_argument("--shards must be at least 1");
   if (o.jobs_per_task < 1) throw std::invalid_argument("--jobs must be at least 1");
   if (o.array_parallelism < 0)
@@ -43,6 +42,12 @@ std::vector<std::pair<std::string, std::string>> slurm_scripts(const SlurmOption
     if (line.empty() || line[0] != '-' || line.find_first_of("\r\n") != std::string::npos)
       throw std::invalid_argument("--sbatch '" + line +
                                   "': expected one sbatch option on one line, e.g. --exclusive");
+}
+
+}  // namespace
+
+std::vector<std::pair<std::string, std::string>> slurm_scripts(const SlurmOptions& o) {
+  check_options(o);
   const std::string logs = o.out_dir + "/slurm";
   std::string common;
   if (!o.partition.empty()) common += "#SBATCH --partition=" + o.partition + "\n";
