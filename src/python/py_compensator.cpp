@@ -21,8 +21,11 @@ Sample sample_of(const SampleView& s) {
 JointVec joint_vector(const py::handle& v, const std::string& what) {
   py::array_t<double> a;
   try {
-    a = py::array_t<double, py::array::forcecast>::ensure(v);
-  } catch (const py::error_already_set&) {
+    // Not array_t::ensure: it clears any error, a KeyboardInterrupt raised while converting (a
+    // Ctrl-C that lands here) among them, which then came out as this function's ValueError.
+    a = py::array_t<double, py::array::forcecast>(py::reinterpret_borrow<py::object>(v));
+  } catch (py::error_already_set& e) {
+    if (!e.matches(PyExc_Exception)) throw;  // KeyboardInterrupt, SystemExit: not a bad value
   }
   if (!a || a.ndim() != 1 || a.shape(0) != kJoints) {
     std::string shape = "not an array of numbers";
