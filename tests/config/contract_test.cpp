@@ -158,6 +158,8 @@ TEST(RunIdentity, NamesOnlyWhatDiffersFromTheDefaultsAndMatters) {
   // id).
   c.scheme = "pid";
   EXPECT_EQ(run_identity(c), "scheme=pid\npid.ki=auto\n");
+  // The word names a fraction of the bound; another fraction needs another word (pid.hpp).
+  EXPECT_EQ(kPidKiBoundFraction, 0.25);
   c.model_error.perturb_seed = 7;  // draws nothing without a perturbation
   EXPECT_EQ(run_identity(c), "scheme=pid\npid.ki=auto\n");
   c.model_error.perturb = 0.1;
@@ -200,6 +202,7 @@ TEST(ParameterContract, EveryRowRoundTripsItsDefaultAndRefusesNonNumbers) {
 }
 
 TEST(ParameterContract, EveryBoundedRowRefusesAValueJustOutside) {
+  const RunConfig defaults;
   int bounded = 0;
   for (const ParameterRow<RunConfig>& row : parameter_rows()) {
     const Domain& d = row.domain;
@@ -208,7 +211,7 @@ TEST(ParameterContract, EveryBoundedRowRefusesAValueJustOutside) {
     // Just outside: the bound itself when open, else the next number beyond it (the next whole
     // number for a whole-number row).
     // (a row whose default is a word, pid.ki's auto, takes any number)
-    const std::string def = row.get(RunConfig{});
+    const std::string def = row.get(defaults);
     bool whole = false;
     try {
       whole = def.find_first_of(".eE") == std::string::npos && parse_number_list(def).size() == 1;

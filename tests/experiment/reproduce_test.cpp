@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "rct/experiment/tuning.hpp"
 #include "rct/io/atomic_file.hpp"
 #include "rct/io/number_text.hpp"
 #include "test_util.hpp"
@@ -262,6 +263,29 @@ TEST(RunJson, IsValidJsonWithTypedValuesWhateverTheStrings) {
   EXPECT_EQ(p["task.centre_m"], nlohmann::json::array({0.5, 0.15, 0.1}));
   EXPECT_EQ(p["integrator.method"], "adams");
   std::filesystem::remove_all(dir);
+}
+
+// A row at a gain given as a word (pid.ki = auto, not tuned) writes that word where the gain goes
+// (run.json, the table's gain column, tables.md): a failed read of it once wrote K_I = 0, a run
+// that run.json would then have rerun as another.
+TEST(RunJson, AGainGivenAsAWordIsWrittenAsThatWord) {
+  const test::ScratchDir dir("run_json_word_gain");
+  std::ofstream(dir / "plan.toml") << "[[config]]\ntable = 1\ngains = \"high\"\nscheme = \"pid\"\n";
+  const ExperimentPlan plan = load_plan(dir / "plan.toml", {});
+  ASSERT_TRUE(plan.configs[0].learning_gain);
+  ASSERT_FALSE(plan.configs[0].tuned);
+  std::vector<ConfigOutcome> out(1);
+  out[0].gain_used = gain_value(plan.configs[0].config, *plan.configs[0].learning_gain);
+  EXPECT_TRUE(std::isnan(out[0].gain_used));
+  write_reproduction(dir / "out", plan, out, 1.0);
+  const nlohmann::json j = nlohmann::json::parse(read_text_file(dir / "out" / "run.json").value());
+  EXPECT_EQ(j["configurations"][0]["parameters"]["pid.ki"], "auto");
+  const auto rows = read_csv(dir / "out" / "table1.csv");
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[1].back(), "auto");
+  EXPECT_EQ(rows[1][rows[1].size() - 2], "pid.ki");
+  EXPECT_NE(read_text_file(dir / "out" / "tables.md").value().find("K_I = auto"),
+            std::string::npos);
 }
 
 }  // namespace

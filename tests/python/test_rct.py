@@ -182,6 +182,30 @@ class WrongType(rct.Compensator):
         return (0.0, 0.0, 0.0)
 
 
+class InterruptingArray:
+    """A value whose conversion to an array is where a Ctrl-C lands."""
+
+    def __array__(self, dtype=None, copy=None):
+        raise KeyboardInterrupt
+
+
+class InterruptedWhileConverting(rct.Compensator):
+    def compensate(self, s):
+        if s.k == 50:
+            return rct.Compensation(phi_a=InterruptingArray())
+
+
+ONE_CYCLE = {"sim.cycles": 1, "sim.measure_cycle": 1}
+
+
+def test_a_ctrl_c_while_a_compensation_is_converted_is_a_keyboard_interrupt():
+    # It once came out as the field's ValueError (the conversion cleared it): seen as a failure of
+    # test_ctrl_c_stops_a_long_call under load.
+    with pytest.raises(KeyboardInterrupt):
+        rct.run(compensator=InterruptedWhileConverting(), params=ONE_CYCLE)
+    assert rct.run(params=ONE_CYCLE).status == "ok"
+
+
 def test_an_exception_in_a_python_compensator_stops_the_run_with_that_exception(empty_cwd):
     keys = {"sim.cycles": 2, "integrator.method": "rk4"}
     with pytest.raises(ZeroDivisionError, match="at sample 100") as e:

@@ -71,7 +71,9 @@ TEST(Pid, ItsDefaultKiIsAQuarterOfEachJointsBound) {
     FAIL() << "accepted";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("pid.ki: "), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("(or auto)"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'automatic': expected auto, or 1 or 3 numbers >= 0"),
+              std::string::npos)
+        << e.what();
   }
   EXPECT_THROW(
       {

@@ -59,12 +59,21 @@ TEST(SchemeDefaults, EverySchemeBeatsUncompensatedTenfoldAtBothGainSets) {
 // The exceptions hold for the reasons given.
 TEST(SchemeDefaults, TheExceptionsHoldForTheirReasons) {
   // pid cannot: its best K_I at the low gains, tuned under the stability guard, is 3.8x below
-  // uncompensated (results/baselines/table2.csv: E_p 165.40 at K_I = 204.7, the same pid keys).
-  EXPECT_LT(ep_at_defaults("uncompensated", "low") / 165.40108050981348, 10.0);
-  // Its default (auto) is stable at both gain sets and, at the high gains, within 5% of the tuned
-  // E_p there (0.2041 at K_I = 8158, docs/baselines.md "Defaults").
+  // uncompensated (results/baselines/table2.csv: K_I = 204.69 at E_p 165.40, rerun here).
+  const auto pid_at = [](const std::string& gains, const std::string& ki) {
+    RunConfig cfg;
+    set_parameter(cfg, "scheme", "pid");
+    set_parameter(cfg, "gains.set", gains);
+    set_parameter(cfg, "pid.ki", ki);
+    return run_closed_loop(cfg).metrics.position.reading(cfg.reading);
+  };
+  const double tuned_low = pid_at("low", "204.69046236234487");
+  EXPECT_NEAR(tuned_low, 165.40108050981348, 1e-6 * 165.4);
+  EXPECT_LT(ep_at_defaults("uncompensated", "low") / tuned_low, 10.0);
+  // Its default (auto) is stable at both gain sets and, at the high gains, within 5% of the E_p
+  // at the K_I tuned there (results/baselines/run.json: 8157.8).
   EXPECT_GT(ep_at_defaults("uncompensated", "low") / ep_at_defaults("pid", "low"), 1.0);
-  EXPECT_LT(ep_at_defaults("pid", "high"), 1.05 * 0.2041);
+  EXPECT_LT(ep_at_defaults("pid", "high"), 1.05 * pid_at("high", "8157.819165473768"));
   // ILC learns across cycles: by the tenth, ten times below uncompensated at the low gains too.
   EXPECT_GE(ep_at_defaults("uncompensated", "low", 10) / ep_at_defaults("ilc", "low", 10), 10.0);
 }

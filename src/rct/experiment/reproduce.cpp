@@ -59,7 +59,9 @@ std::string run_json(const ExperimentPlan& plan, const std::vector<ConfigOutcome
   for (std::size_t i = 0; i < plan.configs.size(); ++i) {
     const TableConfig& c = plan.configs[i];
     RunConfig resolved = c.config;
-    if (c.learning_gain) set_gain(resolved, *c.learning_gain, out[i].gain_used);
+    // A gain given as a word (pid.ki = auto) stays that word: it reruns as the same run.
+    if (c.learning_gain && std::isfinite(out[i].gain_used))
+      set_gain(resolved, *c.learning_gain, out[i].gain_used);
     nlohmann::ordered_json params;
     for (const ParameterSpec& p : parameter_specs())
       params[p.key] = typed_value(get_parameter(resolved, p.key));

@@ -17,11 +17,21 @@
 
 namespace rct::reproduce_detail {
 
+namespace {
+
+// The gain's number, or its key's word where it has one (pid.ki = auto).
+std::string gain_text(const TableConfig& c, double gain, bool shortest) {
+  if (std::isfinite(gain) || !c.learning_gain) return shortest ? fmt(gain) : short_number(gain);
+  return get_parameter(c.config, c.learning_gain->key);
+}
+
+}  // namespace
+
 // The learning gain a row ran at: eta as a number, another scheme's gain with its symbol.
 std::string gain_cell(const TableConfig& c, const ConfigOutcome& o) {
   if (!c.learning_gain) return "—";
-  if (c.learning_gain->key == "learning.eta") return short_number(o.gain_used);
-  return c.learning_gain->symbol + " = " + short_number(o.gain_used);
+  if (c.learning_gain->key == "learning.eta") return gain_text(c, o.gain_used, false);
+  return c.learning_gain->symbol + " = " + gain_text(c, o.gain_used, false);
 }
 
 std::string table_csv(const ExperimentPlan& plan, const std::vector<ConfigOutcome>& out, int table,
@@ -64,7 +74,7 @@ std::string table_csv(const ExperimentPlan& plan, const std::vector<ConfigOutcom
                    fmt(ratio(m.ev, p.ev)),
                    fmt(ratio(m.ec, p.ec)),
                    c.learning_gain ? c.learning_gain->key : "",
-                   c.learning_gain ? fmt(paper_eta ? eta : out[i].gain_used) : ""});
+                   c.learning_gain ? gain_text(c, paper_eta ? eta : out[i].gain_used, true) : ""});
   }
   return s;
 }

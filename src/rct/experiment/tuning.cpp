@@ -37,7 +37,8 @@ void set_gain(RunConfig& cfg, const LearningGain& g, double value) {
 double gain_value(const RunConfig& cfg, const LearningGain& g) {
   std::istringstream in(get_parameter(cfg, g.key));  // "a" or "a,b,c": the first joint's
   double v = std::nan("");
-  in >> v;
+  // A word (pid.ki's auto) is no value: NaN, not the 0 a failed read leaves.
+  if (!(in >> v)) return std::nan("");
   return v;
 }
 

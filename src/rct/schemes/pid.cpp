@@ -62,11 +62,11 @@ ParameterRow<PidParams> ki_row() {
           p.ki.reset();
           return;
         }
-        JointVec k = p.ki.value_or(JointVec::Zero());
+        JointVec k;
         try {
           assign_triple(k, parse_triple(v));
-        } catch (const std::invalid_argument& e) {
-          throw std::invalid_argument(std::string(e.what()) + " (or auto)");
+        } catch (const std::invalid_argument&) {
+          throw std::invalid_argument("'" + trim(v) + "': expected auto, or 1 or 3 numbers >= 0");
         }
         p.ki = k;
       },

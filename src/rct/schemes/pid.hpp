@@ -8,11 +8,14 @@
 namespace rct {
 
 /// K_I's default, "auto": this fraction of each joint's Routh–Hurwitz bound K_D K_P (the error
-/// dynamics s^3 + K_D s^2 + K_P s + K_I are stable for K_I < K_D K_P). A quarter is, at the
-/// paper's high gains, within 5% of the K_I tuned under the stability guard (8158 of 31250) with
-/// E_v no worse than uncompensated's, and stable with margin at any gains; no one fraction is best
-/// at every gain set (at the low gains the tuned K_I sits at 0.82 of the bound, which at the high
-/// gains nearly triples E_v): docs/baselines.md, "Defaults".
+/// dynamics s^3 + K_D s^2 + K_P s + K_I of the ideal, continuous, perfect-model loop are stable
+/// for K_I < K_D K_P). A quarter is the high gains' guard-tuned fraction (0.26: 8158 of 31250)
+/// rounded, as the earlier default 200 was the low gains' tuned 205 rounded; it costs the low
+/// gains (E_p 166 -> 505, 3.8x -> 1.25x below uncompensated) what it gives the high ones (3.35 ->
+/// 0.213, 1.02x -> 16x). No one fraction is best at both (the low gains' tuned K_I sits at 0.82 of
+/// the bound, which at the high gains nearly triples E_v): docs/baselines.md, "Defaults".
+/// Run ids name this default by its word: a change of the fraction needs a new word (or a moved
+/// default), else one id would name two runs (tests/config/contract_test.cpp pins it).
 inline constexpr double kPidKiBoundFraction = 0.25;
 
 /// Its gains: the `pid.*` keys.
