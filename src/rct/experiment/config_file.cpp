@@ -20,11 +20,6 @@ std::optional<std::string> toml_scalar_text(const toml::node& n) {
 
 namespace {
 
-// A node read from another file (an experiment's `extends`) names that file.
-std::string where(const std::string& origin, const toml::source_region& r) {
-  return (r.path && !r.path->empty() ? *r.path : origin) + ":" + std::to_string(r.begin.line);
-}
-
 std::string scalar_text(const toml::node& n, const std::string& key, const std::string& at) {
   if (auto s = toml_scalar_text(n)) return *s;
   throw ConfigError(at + ": " + key + ": expected a number, boolean or string");
@@ -35,7 +30,8 @@ void flatten(const toml::table& t, const std::string& prefix, const std::string&
   for (const auto& [k, node] : t) {
     const std::string key =
         prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
-    const std::string at = where(origin, node.source());
+    // A node read from another file (an experiment's `extends`) names that file.
+    const std::string at = document_site(origin).at(node, "").line;
     if (const toml::table* sub = node.as_table()) {
       flatten(*sub, key, origin, out);
     } else if (const toml::array* arr = node.as_array()) {
@@ -97,10 +93,6 @@ void apply_assignments(RunConfig& cfg, const std::vector<Assignment>& assignment
     if (a.key == "gains.set") apply(a);
   for (const Assignment& a : assignments)
     if (a.key != "gains.set") apply(a);
-}
-
-std::string line_of(const std::string& origin_name, const toml::node& n) {
-  return where(origin_name, n.source());
 }
 
 namespace {

@@ -53,9 +53,6 @@ TunerParams tuner_from_toml(const toml::node& table, const TomlSite& site, Tuner
 /// The [tuner] table's keys, declared once (tuner_settings and [tuner.bounds]).
 const TomlFormat<TunerParams>& tuner_format();
 
-/// "file:line" of a node.
-std::string line_of(const std::string& origin_name, const toml::node& n);
-
 /// A parameter's text form (as get_parameter gives it) as a TOML value that reads back to the same
 /// text: true/false and numbers bare, "a,b,c" as an array [a, b, c], anything else a quoted string.
 std::string toml_value(const std::string& parameter_text);

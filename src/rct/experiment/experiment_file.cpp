@@ -25,9 +25,9 @@ toml::table experiment_document(const std::filesystem::path& file, int depth = 0
   const toml::node* extends = doc.get("extends");
   if (!extends) return doc;
   const auto parent = extends->value<std::string>();
-  if (!parent) throw ConfigError(line_of(name, *extends) + ": extends: expected a file name");
+  if (!parent) document_site(name).at(*extends, "extends").fail("expected a file name");
   if (depth >= 8)
-    throw ConfigError(line_of(name, *extends) + ": extends: more than 8 files deep (a cycle?)");
+    document_site(name).at(*extends, "extends").fail("more than 8 files deep (a cycle?)");
   toml::table merged = experiment_document(file.parent_path() / *parent, depth + 1);
   for (auto&& [k, node] : doc) {
     const std::string key(k.str());
