@@ -148,6 +148,26 @@ fi
 bad reproduce_bad_plots_dir "plot script .* not found" "$rct" reproduce --experiment "$src/tests/data/short_reproduce.toml" --out "$tmp/rr" --quiet --plots-dir "$tmp"
 [ ! -e "$tmp/rr" ] || { echo "FAIL missing plot script still ran"; fail=$((fail + 1)); }
 
+# Robot files: the shipped PUMA file runs to the built-in arm's numbers; a refused file is one line
+# naming file, line and key, with nothing written.
+ok robot_builtin "$rct" run --scheme A
+cp "$tmp/out" "$tmp/robot_builtin.out"
+ok robot_file "$rct" run --scheme A --robot "$src/robots/puma560-3.toml"
+cmp -s "$tmp/out" "$tmp/robot_builtin.out" ||
+  { echo "FAIL robot file: $(cat "$tmp/out") against $(cat "$tmp/robot_builtin.out")"; fail=$((fail + 1)); }
+ok model_robot "$rct" model --q 0,0.5,-0.3 --robot "$src/robots/puma560-3.toml"
+cp "$tmp/out" "$tmp/model_robot.out"
+ok model_builtin "$rct" model --q 0,0.5,-0.3
+cmp -s "$tmp/out" "$tmp/model_robot.out" || { echo "FAIL model --robot"; fail=$((fail + 1)); }
+sed 's/mass_kg = 17.4/mass_kg = -17.4/' "$src/robots/puma560-3.toml" >"$tmp/arm.toml"
+bad robot_bad_mass "robot: .*arm\.toml:[0-9]+: joint\[2\]\.mass_kg: must be >= 0" \
+  "$rct" run --set robot="$tmp/arm.toml" --out "$tmp/rb"
+[ ! -e "$tmp/rb" ] || { echo "FAIL a refused robot file wrote files"; fail=$((fail + 1)); }
+bad robot_missing "cannot read robot file '$tmp/none.toml'" "$rct" run --set robot="$tmp/none.toml"
+bad model_robot_bad "arm\.toml:[0-9]+: joint\[2\]\.mass_kg" "$rct" model --q 0,0,0 --robot "$tmp/arm.toml"
+ok formats_robot "$rct" formats robot
+grep -q '^## \[\[joint\]\]' "$tmp/out" || { echo "FAIL formats robot"; fail=$((fail + 1)); }
+
 # results/readings.md is what plots/compare_readings.py makes of the committed readings.
 ok compare_readings python3 "$src/plots/compare_readings.py" "$tmp/readings.md" \
   default="$src/results" calibrated="$src/results/calibrated" sensing="$src/results/sensing"

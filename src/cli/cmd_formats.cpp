@@ -13,10 +13,10 @@ void add_formats_command(CLI::App& app) {
   auto names = std::make_shared<std::vector<std::string>>();
   std::vector<std::string> choices;
   for (const FileFormat& f : file_formats()) choices.push_back(f.name);
-  CLI::App* cmd = app.add_subcommand(
-      "formats",
-      "Print the keys of the experiment, sweep and calibration files (Markdown), as declared");
-  cmd->add_option("format", *names, "experiment, sweep or calibration (default: all)")
+  CLI::App* cmd = app.add_subcommand("formats",
+                                     "Print the keys of the experiment, sweep, calibration and "
+                                     "robot files (Markdown), as declared");
+  cmd->add_option("format", *names, "experiment, sweep, calibration or robot (default: all)")
       ->check(CLI::IsMember(choices));
   cmd->callback([names] {
     std::vector<TomlFormatDoc> tables;

@@ -9,19 +9,20 @@
 #include "rct/io/number_text.hpp"
 #include "rct/robot/dynamics.hpp"
 #include "rct/robot/puma560.hpp"
+#include "rct/robot_file/robot_file.hpp"
 
 namespace rct::cli {
 
 namespace {
 
 struct ModelOptions {
-  std::string q, qd = "0,0,0", format = "csv";
+  std::string q, qd = "0,0,0", format = "csv", robot = kBuiltinRobot;
   bool no_motor = false;
   bool no_friction = false;
 };
 
 void run_model(const ModelOptions& o) {
-  Chain3 chain = puma560();
+  Chain3 chain = robot_arm(o.robot);
   chain.include_motor_inertia = !o.no_motor;
   chain.include_friction = !o.no_friction;
   const JointVec q = parse_joint_vector(o.q, "--q");
@@ -59,10 +60,14 @@ void add_model_command(CLI::App& app) {
   auto opts = std::make_shared<ModelOptions>();
   CLI::App* cmd = app.add_subcommand(
       "model",
-      "Print the plant's D(q), C(q,qd)qd, G(q), friction f(qd) and wrist-centre position (one "
-      "row; columns D11,D12,D13,D22,D23,D33,Cqd1,Cqd2,Cqd3,G1,G2,G3,F1,F2,F3,x,y,z; SI units)");
+      "Print the plant's D(q), C(q,qd)qd, G(q), friction f(qd) and end point (the PUMA's wrist "
+      "centre) position (one row; columns "
+      "D11,D12,D13,D22,D23,D33,Cqd1,Cqd2,Cqd3,G1,G2,G3,F1,F2,F3,x,y,z; SI units)");
   cmd->add_option("--q", opts->q, "joint angles q1,q2,q3 [rad]")->required();
   cmd->add_option("--qd", opts->qd, "joint velocities qd1,qd2,qd3 [rad/s]")->capture_default_str();
+  cmd->add_option("--robot", opts->robot,
+                  std::string("the arm: ") + kBuiltinRobot + " (built in) or a robot file")
+      ->capture_default_str();
   cmd->add_option("--format", opts->format, "output format")
       ->check(CLI::IsMember({"csv", "json"}))
       ->capture_default_str();

@@ -13,13 +13,13 @@ namespace rct::cli {
 struct RunOptions {
   std::string config_file;
   std::vector<std::string> sets;
-  std::optional<std::string> scheme, signal, gains;
+  std::optional<std::string> scheme, signal, gains, robot;
   std::optional<double> kp, kd, sample_time, eta, alpha;
   std::optional<int> cycles, hidden;
   std::optional<long> seed;
 };
 
-/// Adds --config, --scheme, --signal, --gains, --kp, --kd, --T, --cycles, --eta, --alpha,
+/// Adds --config, --scheme, --signal, --gains, --robot, --kp, --kd, --T, --cycles, --eta, --alpha,
 /// --hidden, --seed and --set to `cmd`.
 void add_run_options(CLI::App* cmd, RunOptions& o);
 

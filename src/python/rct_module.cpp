@@ -27,6 +27,7 @@
 #include "rct/params/parameter_text.hpp"
 #include "rct/robot/dynamics.hpp"
 #include "rct/robot/puma560.hpp"
+#include "rct/robot_file/robot_file.hpp"
 #include "rct/signals/training_signal.hpp"
 #include "rct/sim/integrator_method.hpp"
 
@@ -369,8 +370,9 @@ py::list registry_list(const R& registry) {
   return out;
 }
 
-py::dict model(const JointVec& q, const JointVec& qd, bool motor_inertia, bool friction) {
-  Chain3 chain = puma560();
+py::dict model(const JointVec& q, const JointVec& qd, bool motor_inertia, bool friction,
+               const std::string& robot) {
+  Chain3 chain = robot_arm(robot);
   chain.include_motor_inertia = motor_inertia;
   chain.include_friction = friction;
   ChainFrames<kJoints> f;
@@ -427,8 +429,9 @@ PYBIND11_MODULE(_rct, m) {
     }
     return out;
   });
-  m.def("model", [](const py::object& q, const py::object& qd, bool motor, bool friction) {
-    return model(joint_vector(q, "q"), joint_vector(qd, "qd"), motor, friction);
+  m.def("model", [](const py::object& q, const py::object& qd, bool motor, bool friction,
+                    const std::string& robot) {
+    return model(joint_vector(q, "q"), joint_vector(qd, "qd"), motor, friction, robot);
   });
   m.def("run", &run);
   m.def("run_many", &run_many);

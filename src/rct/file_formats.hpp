@@ -1,5 +1,5 @@
-// The file formats rct reads (experiment, sweep, calibration), each as its reader declares its
-// keys: the one list `rct formats` and the Python module's file_formats() print. It sits above
+// The file formats rct reads (experiment, sweep, calibration, robot), each as its reader declares
+// its keys: the one list `rct formats` and the Python module's file_formats() print. It sits above
 // every layer (it names readers of layers 8 and 9), as src/cli does.
 #pragma once
 
@@ -11,7 +11,7 @@
 namespace rct {
 
 struct FileFormat {
-  std::string name;  ///< "experiment", "sweep", "calibration"
+  std::string name;  ///< "experiment", "sweep", "calibration", "robot"
   std::vector<TomlFormatDoc> tables;
 };
 

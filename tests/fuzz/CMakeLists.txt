@@ -4,7 +4,8 @@
 # libFuzzer) links libFuzzer instead and adds fuzz_run_<target>, which fuzzes each target for
 # RCT_FUZZ_SECONDS.
 set(RCT_FUZZ_TARGETS experiment_file sweep_file calibration_file calibration_journal values_csv
-                     run_config set_option csv_text sweep_shard sweep_manifest)
+                     run_config set_option csv_text sweep_shard sweep_manifest
+                     robot_file)
 set(RCT_FUZZ_SECONDS 60 CACHE STRING "Seconds each fuzz_run_<target> test fuzzes (fuzz preset)")
 
 add_library(rct_fuzz_input STATIC fuzz_input.cpp)
@@ -17,7 +18,7 @@ if(NOT RCT_FUZZ)
 endif()
 
 math(EXPR fuzz_timeout "${RCT_FUZZ_SECONDS} + 600")
-set(seeds ${CMAKE_SOURCE_DIR}/experiments ${CMAKE_SOURCE_DIR}/tests/data)
+set(seeds ${CMAKE_SOURCE_DIR}/experiments ${CMAKE_SOURCE_DIR}/tests/data ${CMAKE_SOURCE_DIR}/robots)
 foreach(t IN LISTS RCT_FUZZ_TARGETS)
   add_executable(fuzz_${t} ${t}_fuzz.cpp)
   target_link_libraries(fuzz_${t} PRIVATE rct_fuzz_input)

@@ -307,6 +307,22 @@ def test_model_is_the_command_lines(cli):
     assert m.friction[0] == v["F1"] and m.x[2] == v["z"]
 
 
+def test_a_robot_file_is_a_keyword_and_gives_the_built_in_arms_numbers(source_dir, tmp_path):
+    import pathlib
+    shipped = pathlib.Path(source_dir) / "robots" / "puma560-3.toml"
+    a, b = rct.run(scheme="A"), rct.run(scheme="A", robot=shipped)
+    assert (a.Ep, a.Ev, a.Ec) == (b.Ep, b.Ev, b.Ec)
+    assert b.parameters["robot"] == str(shipped) and a.parameters["robot"] == "puma560-3"
+    q = [0.1, 0.7, -0.4]
+    assert (rct.model(q, robot=shipped).D == rct.model(q).D).all()
+    bad = tmp_path / "arm.toml"
+    bad.write_text(shipped.read_text().replace("mass_kg = 17.4", "mass_kg = -1"))
+    with pytest.raises(ValueError, match=r"arm\.toml:\d+: joint\[2\]\.mass_kg: must be >= 0"):
+        rct.run(robot=bad)
+    with pytest.raises(ValueError, match="cannot read robot file"):
+        rct.model(q, robot=tmp_path / "none.toml")
+
+
 def test_read_sweep_types_its_columns_and_expands_per_joint_keys(source_dir):
     f = rct.read_sweep(os.path.join(source_dir, "results", "sweeps", "sweep-gains.csv"))
     assert {"gains.kp_1", "gains.kp_2", "gains.kp_3"} <= set(f.columns)

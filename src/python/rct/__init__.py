@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import csv
 import math
+import os
 from dataclasses import dataclass, field
 from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple
 
@@ -128,9 +129,12 @@ class Model:
 
 
 def model(q: Sequence[float], qd: Sequence[float] = (0.0, 0.0, 0.0), *,
-          motor_inertia: bool = True, friction: bool = True) -> Model:
-    """The PUMA 560's first three links at joint angles q [rad] and rates qd [rad/s] (``rct model``)."""
-    d = _rct.model(q, qd, motor_inertia, friction)
+          motor_inertia: bool = True, friction: bool = True,
+          robot: "str | os.PathLike[str]" = "puma560-3") -> Model:
+    """An arm's dynamics terms at joint angles q [rad] and rates qd [rad/s] (``rct model``):
+    ``robot`` is the built-in "puma560-3" (the PUMA 560's first three links) or a robot file's
+    path. Raises ValueError for a robot file it refuses (the CLI's message)."""
+    d = _rct.model(q, qd, motor_inertia, friction, _text("robot", robot))
     return Model(d["D"], d["Cqd"], d["G"], d["F"], d["x"])
 
 
@@ -230,6 +234,8 @@ def _text(key: str, v: Any) -> str:
         return repr(float(v))  # the shortest text that reads back to the same double
     if isinstance(v, str):
         return v
+    if isinstance(v, os.PathLike):  # robot=pathlib.Path("robots/puma560-3.toml")
+        return os.fspath(v)
     if isinstance(v, (list, tuple, np.ndarray)) and all(
             isinstance(x, (int, float, np.integer, np.floating)) and not isinstance(x, bool)
             for x in v):

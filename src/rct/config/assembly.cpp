@@ -9,7 +9,7 @@
 namespace rct {
 
 Chain3 plant_arm(const RunConfig& cfg) {
-  Chain3 base = puma560();
+  Chain3 base = cfg.arm;
   base.friction_smoothing_rad_s = cfg.friction_smoothing_rad_s;
   base.include_friction = cfg.plant_friction;
   for (int i = 0; i < kJoints; ++i) {  // scales of exactly 1 leave the values' bits unchanged

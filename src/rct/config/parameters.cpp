@@ -62,6 +62,21 @@ std::vector<ParameterRow<C>> leading_rows() {
       paper_gain_set_row(),
       custom_gain_row("gains.kp", "K_P, all joints (or kp1,kp2,kp3) [1/s^2]", RCT_FIELD(gains.kp)),
       custom_gain_row("gains.kd", "K_D, all joints (or kd1,kd2,kd3) [1/s]", RCT_FIELD(gains.kd)),
+      make_row<C>(
+          "robot",
+          std::string("the arm: ") + kBuiltinRobot +
+              " (built in: links 1-3 of the PUMA 560) or a robot file's path (docs/model.md)",
+          [](C& c, const std::string& v) {
+            c.arm = robot_arm(trim(v));
+            c.robot = trim(v);
+          },
+          [](const C& c) { return c.robot; })
+          .also([](const C& c) {
+            const std::string why = puma_geometry_mismatch(c.arm);
+            return why.empty() ? why
+                               : "the paths need the PUMA's analytic inverse kinematics, and " +
+                                     c.robot + " is not of its geometry: " + why;
+          }),
       choice_row<C>("task.shape", "path of the end point: circle (the paper's) or figure8",
                     RCT_FIELD(task.shape), parse_path_shape, {"circle", "figure8"}),
       triple_row<C>("task.centre_m", "circle centre in the base frame [m]",
@@ -92,7 +107,14 @@ std::vector<ParameterRow<C>> leading_rows() {
                     RCT_FIELD(viscous_scale), non_negative()),
       choice_row<C>("model.dynamics",
                     "how the plant and nominal model evaluate D, h: closed_form (generated) or rne",
-                    RCT_FIELD(dynamics), parse_dynamics_form, {"closed_form", "rne"}),
+                    RCT_FIELD(dynamics), parse_dynamics_form, {"closed_form", "rne"})
+          .also([](const C& c) {
+            const std::string why = closed_form_mismatch(c.arm);
+            return c.dynamics != DynamicsForm::kClosedForm || why.empty()
+                       ? std::string()
+                       : "the closed form does not describe " + c.robot + ": " + why +
+                             " (model.dynamics = rne handles any chain)";
+          }),
       triple_row<C>("model_error.mass_scale", "nominal/plant link mass",
                     RCT_FIELD(model_error.mass_scale), non_negative()),
       triple_row<C>("model_error.inertia_scale", "nominal/plant link inertia",

@@ -13,6 +13,7 @@
 #include "rct/nn/mlp.hpp"
 #include "rct/paper/gain_sets.hpp"
 #include "rct/params/parameter_blocks.hpp"
+#include "rct/robot_file/robot_file.hpp"
 #include "rct/schemes/network_learning.hpp"
 #include "rct/servo/servo_params.hpp"
 #include "rct/sim/plant_integrator.hpp"
@@ -25,6 +26,11 @@ struct RunConfig {
   std::string signal = "v";
   std::string gains_set = "high";  ///< "high", "low", or "custom" once kp/kd are set by hand
   Gains gains = gain_set("high");
+
+  /// The arm: kBuiltinRobot or a robot file's path, and the chain it names (read when the key is
+  /// set, so that a run never reads a file). model.* and model_error.* act on this chain.
+  std::string robot = kBuiltinRobot;
+  Chain3 arm = puma560();
 
   PathParams task;
   ModelError model_error;

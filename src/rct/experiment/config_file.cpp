@@ -51,15 +51,6 @@ void flatten(const toml::table& t, const std::string& prefix, const std::string&
 
 }  // namespace
 
-toml::table parse_toml(const std::string& text, const std::string& origin_name) {
-  try {
-    return toml::parse(text, origin_name);
-  } catch (const toml::parse_error& e) {
-    throw ConfigError(origin_name + ":" + std::to_string(e.source().begin.line) + ": " +
-                      std::string(e.description()));
-  }
-}
-
 std::vector<Assignment> parse_toml_assignments(const std::string& text,
                                                const std::string& origin_name) {
   const toml::table t = parse_toml(text, origin_name);

@@ -24,9 +24,6 @@ struct Assignment {
 /// nothing for any other node.
 std::optional<std::string> toml_scalar_text(const toml::node& n);
 
-/// Parses TOML text; a syntax error becomes a ConfigError "origin:line: description".
-toml::table parse_toml(const std::string& text, const std::string& origin_name);
-
 /// Flattens the TOML table `text` (read from `origin_name`) into dotted-key assignments. Arrays
 /// of numbers become "a,b,c". Throws ConfigError with file, line and key on a syntax error or a
 /// value that is neither a number, a boolean, a string nor an array of numbers.

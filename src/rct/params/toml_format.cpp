@@ -25,6 +25,15 @@ std::string cell(const std::string& text) {
 
 TomlSite document_site(const std::string& origin) { return {origin, origin, ""}; }
 
+toml::table parse_toml(const std::string& text, const std::string& origin_name) {
+  try {
+    return toml::parse(text, origin_name);
+  } catch (const toml::parse_error& e) {
+    throw ConfigError(origin_name + ":" + std::to_string(e.source().begin.line) + ": " +
+                      std::string(e.description()));
+  }
+}
+
 TomlSite TomlSite::at(const toml::node& node, std::string_view child) const {
   const toml::source_region& r = node.source();
   const std::string file = r.path && !r.path->empty() ? *r.path : origin;
@@ -72,6 +81,19 @@ long long whole_value(const toml::node& n, const TomlSite& site, long long lo, l
 bool bool_value(const toml::node& n, const TomlSite& site, const std::string& takes) {
   if (const auto b = n.value_exact<bool>()) return *b;
   site.fail("expected " + takes);
+}
+
+std::vector<double> numbers_value(const toml::node& n, const TomlSite& site, std::size_t count,
+                                  const std::string& takes) {
+  const toml::array* a = n.as_array();
+  if (!a || a->size() != count) site.fail("expected " + takes);
+  std::vector<double> out;
+  for (const toml::node& e : *a) {
+    const auto v = e.is_number() ? e.value<double>() : std::nullopt;
+    if (!v || !std::isfinite(*v)) site.fail("expected " + takes);
+    out.push_back(*v);
+  }
+  return out;
 }
 
 std::string choice_value(const toml::node& n, const TomlSite& site,

@@ -34,6 +34,9 @@ struct TomlSite {
 /// The site of a document read from `origin` (its line: the file's name alone).
 TomlSite document_site(const std::string& origin);
 
+/// Parses TOML text; a syntax error becomes a ConfigError "origin:line: description".
+toml::table parse_toml(const std::string& text, const std::string& origin_name);
+
 /// "file:line: unknown key 'k' (a, b, c)".
 [[noreturn]] void fail_unknown_key(const TomlSite& site, const std::vector<std::string>& keys);
 /// "file:line: key: needs a, b and c".
@@ -120,6 +123,9 @@ double number_value(const toml::node& n, const TomlSite& site, const std::string
 long long whole_value(const toml::node& n, const TomlSite& site, long long lo, long long hi,
                       const std::string& takes);
 bool bool_value(const toml::node& n, const TomlSite& site, const std::string& takes);
+/// A list of exactly `count` finite numbers.
+std::vector<double> numbers_value(const toml::node& n, const TomlSite& site, std::size_t count,
+                                  const std::string& takes);
 /// One of `choices`, as a string.
 std::string choice_value(const toml::node& n, const TomlSite& site,
                          std::initializer_list<const char*> choices, const std::string& takes);

@@ -81,6 +81,23 @@ std::string describe(const Vec3& p) {
 }
 }  // namespace
 
+std::string puma_geometry_mismatch(const Chain3& chain) {
+  const LinkParams& l1 = chain.links[0];
+  const LinkParams& l2 = chain.links[1];
+  const LinkParams& l3 = chain.links[2];
+  constexpr double pi = std::numbers::pi;
+  constexpr double tol = 1e-12;
+  if (std::abs(l1.alpha_rad - pi / 2) > tol || std::abs(l2.alpha_rad) > tol ||
+      std::abs(l3.alpha_rad + pi / 2) > tol)
+    return "the twists are not +90, 0, -90 deg";
+  if (l1.a_m != 0.0 || l1.d_m != 0.0 || l2.d_m != 0.0) return "a1, d1 or d2 is not 0";
+  if (l1.theta_offset_rad != 0.0 || l2.theta_offset_rad != 0.0 || l3.theta_offset_rad != 0.0)
+    return "a joint has a theta offset";
+  if (chain.end_point_m.head<2>().norm() != 0.0)
+    return "the end point is off the last frame's z axis";
+  return "";
+}
+
 // Derivation (standard DH, see kinematics.hpp). In frame 1 the wrist centre is
 //   (X, Y, d3) with X = a2 c2 + a3 c23 - d4 s23,  Y = a2 s2 + a3 s23 + d4 c23,
 // and in the base frame px = c1 X + s1 d3, py = s1 X - c1 d3, pz = Y.
@@ -88,17 +105,11 @@ std::string describe(const Vec3& p) {
 // atan2(-d3, X), and (X, Y) is a planar two-link problem with lengths a2 and L = |(a3, d4)|.
 JointVec puma_inverse_kinematics(const Chain3& chain, const Vec3& p, IkBranch branch,
                                  const JointVec* near) {
-  const LinkParams& l1 = chain.links[0];
+  if (const std::string why = puma_geometry_mismatch(chain); !why.empty())
+    throw std::invalid_argument("puma_inverse_kinematics: the chain is not of PUMA geometry: " +
+                                why);
   const LinkParams& l2 = chain.links[1];
   const LinkParams& l3 = chain.links[2];
-  constexpr double pi = std::numbers::pi;
-  constexpr double tol = 1e-12;
-  if (std::abs(l1.alpha_rad - pi / 2) > tol || std::abs(l2.alpha_rad) > tol ||
-      std::abs(l3.alpha_rad + pi / 2) > tol || l1.a_m != 0.0 || l1.d_m != 0.0 || l2.d_m != 0.0 ||
-      l1.theta_offset_rad != 0.0 || l2.theta_offset_rad != 0.0 || l3.theta_offset_rad != 0.0 ||
-      chain.end_point_m.head<2>().norm() != 0.0) {
-    throw std::invalid_argument("puma_inverse_kinematics: the chain is not of PUMA geometry");
-  }
   const double a2 = l2.a_m, a3 = l3.a_m, d3 = l3.d_m, d4 = chain.end_point_m.z();
 
   const double r2 = p.x() * p.x() + p.y() * p.y() - d3 * d3;

@@ -42,6 +42,10 @@ struct UnreachableTarget : std::domain_error {
   using std::domain_error::domain_error;
 };
 
+/// Why puma_inverse_kinematics does not apply to `chain` (its twists, offsets or end point), or ""
+/// when it does.
+std::string puma_geometry_mismatch(const Chain3& chain);
+
 /// Analytic inverse kinematics of the wrist centre of a PUMA-like arm (alpha = +pi/2, 0, -pi/2;
 /// a1 = d1 = d2 = 0, joint offsets zero). Throws UnreachableTarget for points out of reach and
 /// std::invalid_argument for a chain of another geometry. Angles are wrapped into (-pi, pi], or,

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 
 #include "rct/types.hpp"
 
@@ -19,6 +20,9 @@ struct LinkParams {
   double alpha_rad = 0.0;
   double d_m = 0.0;
   double theta_offset_rad = 0.0;
+  /// The joint's range; a task whose path leaves it is refused (unlimited by default).
+  double q_min_rad = -std::numeric_limits<double>::infinity();
+  double q_max_rad = std::numeric_limits<double>::infinity();
 
   double mass_kg = 0.0;
   Vec3 com_m = Vec3::Zero();         ///< centre of mass in frame i

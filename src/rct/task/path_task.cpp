@@ -37,11 +37,30 @@ PathTask::PathTask(const Chain3& chain, const PathParams& params) : chain_(chain
   phase0_rad_ = params.start_phase_deg * kDeg;
 
   q_start_ = puma_inverse_kinematics(chain_, cartesian(0.0).x, params.branch);
+  // IK wraps angles into (-pi, pi]; a joint whose range lies elsewhere (the PUMA's elbow, -225
+  // to 45 deg) starts at the turn of the angle inside it, and the path follows from there.
+  for (int i = 0; i < kJoints; ++i) {
+    const LinkParams& l = chain_.links[i];
+    for (const double turn : {-2.0 * std::numbers::pi, 2.0 * std::numbers::pi})
+      if ((q_start_[i] < l.q_min_rad || q_start_[i] > l.q_max_rad) &&
+          q_start_[i] + turn >= l.q_min_rad && q_start_[i] + turn <= l.q_max_rad)
+        q_start_[i] += turn;
+  }
   // Check the whole path once, here, so that a run never meets an unreachable point.
   constexpr int kChecks = 720;
   for (int k = 0; k < kChecks; ++k) {
     const double t = params.period_s * k / kChecks;
     const JointVec q = puma_inverse_kinematics(chain_, cartesian(t).x, params.branch, &q_start_);
+    for (int i = 0; i < kJoints; ++i) {
+      const LinkParams& l = chain_.links[i];
+      if (q[i] < l.q_min_rad || q[i] > l.q_max_rad) {
+        std::ostringstream s;
+        s << to_string(params.shape) << " leaves joint " << i + 1 << "'s range ["
+          << l.q_min_rad / kDeg << ", " << l.q_max_rad / kDeg << "] deg at t = " << t << " s (q"
+          << i + 1 << " = " << q[i] / kDeg << " deg)";
+        throw UnreachableTarget(s.str());
+      }
+    }
     ChainFrames<kJoints> f;
     forward_kinematics(chain_, q, f);
     const double det = position_jacobian(chain_, f).determinant();

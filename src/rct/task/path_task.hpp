@@ -39,8 +39,8 @@ struct PathParams {
 class PathTask {
  public:
   /// Throws std::invalid_argument for a non-positive diameter or period or a zero tilt axis,
-  /// and UnreachableTarget when a point of the path (sampled finely) is out of reach or near a
-  /// singularity (|det J| below a threshold).
+  /// and UnreachableTarget when a point of the path (sampled finely) is out of reach, near a
+  /// singularity (|det J| below a threshold) or outside a joint's range (LinkParams limits).
   PathTask(const Chain3& chain, const PathParams& params);
 
   CartesianReference cartesian(double t_s) const;

@@ -1,0 +1,29 @@
+// The arm a run simulates, as the `robot` parameter names it: the built-in PUMA 560 links, or a
+// robot file (robot_format.hpp) read and checked as a whole.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "rct/params/toml_format.hpp"
+#include "rct/robot/puma560.hpp"
+
+namespace rct {
+
+/// The built-in arm, the default of `robot`: links 1–3 of the PUMA 560 (puma560()).
+inline constexpr const char* kBuiltinRobot = "puma560-3";
+
+/// The arm a `robot` value names: kBuiltinRobot, or the path of a robot file (relative to the
+/// current directory). Throws ConfigError "file:line: key: why" for a file it refuses.
+Chain3 robot_arm(const std::string& robot);
+
+/// The chain a robot file's text (read from `origin`) describes. Beyond each key's own check:
+/// each joint gives its twist once (alpha_rad or alpha_deg) and its offset and limits at most
+/// once; the file has as many joints as the simulation (three, for now); and the joint-space
+/// inertia D(q) is positive definite (every joint moves some inertia).
+Chain3 parse_robot(const std::string& text, const std::string& origin);
+
+/// The robot file's tables as `rct formats robot` prints them.
+std::vector<TomlFormatDoc> robot_file_docs();
+
+}  // namespace rct

@@ -1,0 +1,39 @@
+// Robot files (TOML): a serial arm of revolute joints as standard Denavit–Hartenberg rows, each
+// with its link's inertial parameters and its joint's drive, declared once
+// (params/toml_format.hpp) for the reader, its refusals and `rct formats robot`. What the keys
+// mean together (the joint count, whether the arm has any inertia to move) is checked by
+// robot_file.hpp.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "rct/params/toml_format.hpp"
+#include "rct/robot/serial_chain.hpp"
+
+namespace rct {
+
+/// One [[joint]] as read: its link and drive, where it sits, and which of the keys that come in
+/// two units it gave (each angle is given once, in radians or in degrees).
+struct RobotJoint {
+  LinkParams link;
+  TomlSite site;
+  std::vector<std::string> given;  ///< the keys read, in file order
+};
+
+/// A robot file as read, before its joints are counted and checked as a whole.
+struct RobotDescription {
+  std::string name, source;
+  Vec3 gravity_mps2{0.0, 0.0, -9.81};
+  Vec3 end_point_m = Vec3::Zero();
+  std::vector<RobotJoint> joints;
+};
+
+const TomlFormat<RobotDescription>& robot_format();
+const TomlFormat<RobotJoint>& robot_joint_format();
+
+/// Degrees to radians, exact at multiples of 90 (90 gives the double nearest pi/2, as pi / 2
+/// does), so that a DH table written in degrees gives the same bits as one written in radians.
+double degrees_to_radians(double deg);
+
+}  // namespace rct

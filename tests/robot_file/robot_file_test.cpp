@@ -1,0 +1,241 @@
+// Robot files: the shipped PUMA file is the built-in arm (and a run on it gives the built-in's
+// bits), every refusal names its file, line and key, and an arm that is not the PUMA either runs
+// (the generic dynamics) or is refused before the run with the reason.
+#include "rct/robot_file/robot_file.hpp"
+
+#include <gtest/gtest.h>
+
+#include <numbers>
+#include <regex>
+
+#include "rct/config/assembly.hpp"
+#include "rct/config/parameters.hpp"
+#include "rct/io/atomic_file.hpp"
+#include "rct/robot/kinematics.hpp"
+#include "rct/robot_file/robot_format.hpp"
+#include "rct/task/path_task.hpp"
+#include "test_util.hpp"
+
+namespace rct {
+namespace {
+
+const std::string kShipped = std::string(RCT_SOURCE_DIR) + "/robots/puma560-3.toml";
+
+std::string shipped_text() {
+  const auto text = read_text_file(kShipped);
+  if (!text) throw std::runtime_error("cannot read " + kShipped);
+  return *text;
+}
+
+// The shipped file with `from` replaced by `to` (once; the test fails if `from` is absent).
+std::string edited(const std::string& from, const std::string& to) {
+  std::string s = shipped_text();
+  const std::size_t at = s.find(from);
+  if (at == std::string::npos) throw std::logic_error("no '" + from + "' in the shipped file");
+  return s.replace(at, from.size(), to);
+}
+
+std::string refusal(const std::string& text) {
+  try {
+    parse_robot(text, "arm.toml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
+
+TEST(RobotFile, ShippedPumaIsTheBuiltInArmPlusCorkesLimits) {
+  const Chain3 file = robot_arm(kShipped);
+  const Chain3 built_in = puma560();
+  constexpr double deg = std::numbers::pi / 180;
+  const double limits[3][2] = {{-160, 160}, {-45, 225}, {-225, 45}};
+  for (int i = 0; i < kJoints; ++i) {
+    const LinkParams& f = file.links[i];
+    const LinkParams& b = built_in.links[i];
+    SCOPED_TRACE("joint " + std::to_string(i + 1));
+    // Bit for bit: alpha_deg = +-90 must give pi / 2 exactly, as the built-in writes it.
+    EXPECT_EQ(f.a_m, b.a_m);
+    EXPECT_EQ(f.alpha_rad, b.alpha_rad);
+    EXPECT_EQ(f.d_m, b.d_m);
+    EXPECT_EQ(f.theta_offset_rad, b.theta_offset_rad);
+    EXPECT_EQ(f.mass_kg, b.mass_kg);
+    EXPECT_EQ(f.com_m, b.com_m);
+    EXPECT_EQ(f.inertia_kgm2, b.inertia_kgm2);
+    EXPECT_EQ(f.motor_inertia_kgm2, b.motor_inertia_kgm2);
+    EXPECT_EQ(f.gear_ratio, b.gear_ratio);
+    EXPECT_EQ(f.viscous_motor, b.viscous_motor);
+    EXPECT_EQ(f.coulomb_pos_motor, b.coulomb_pos_motor);
+    EXPECT_EQ(f.coulomb_neg_motor, b.coulomb_neg_motor);
+    EXPECT_NEAR(f.q_min_rad, limits[i][0] * deg, 1e-15);
+    EXPECT_NEAR(f.q_max_rad, limits[i][1] * deg, 1e-15);
+    EXPECT_TRUE(std::isinf(b.q_min_rad) && std::isinf(b.q_max_rad));
+  }
+  EXPECT_EQ(file.gravity_mps2, built_in.gravity_mps2);
+  EXPECT_EQ(file.end_point_m, built_in.end_point_m);
+  EXPECT_EQ(robot_arm(kBuiltinRobot).links[1].mass_kg, built_in.links[1].mass_kg);
+}
+
+TEST(RobotFile, DegreesAreExactAtRightAngles) {
+  constexpr double pi = std::numbers::pi;
+  EXPECT_EQ(degrees_to_radians(90), pi / 2);
+  EXPECT_EQ(degrees_to_radians(-90), -pi / 2);
+  EXPECT_EQ(degrees_to_radians(180), pi);
+  EXPECT_EQ(degrees_to_radians(0), 0.0);
+  EXPECT_NEAR(degrees_to_radians(45), pi / 4, 1e-16);
+  EXPECT_NEAR(degrees_to_radians(-225), -1.25 * pi, 1e-15);
+}
+
+TEST(RobotFile, ARunOnTheShippedFileGivesTheBuiltInBits) {
+  for (const char* scheme : {"uncompensated", "A"}) {
+    SCOPED_TRACE(scheme);
+    RunConfig built_in;
+    set_parameter(built_in, "scheme", scheme);
+    RunConfig file = built_in;
+    set_parameter(file, "robot", kShipped);
+    validate(file);
+    const RunResult a = run_closed_loop(built_in), b = run_closed_loop(file);
+    EXPECT_EQ(a.metrics.position.sum_squared(), b.metrics.position.sum_squared());
+    EXPECT_EQ(a.metrics.velocity.sum_squared(), b.metrics.velocity.sum_squared());
+    EXPECT_EQ(a.metrics.cartesian.sum_squared(), b.metrics.cartesian.sum_squared());
+    EXPECT_EQ(a.rhs_evaluations, b.rhs_evaluations);
+    EXPECT_EQ(get_parameter(file, "robot"), kShipped);
+  }
+}
+
+TEST(RobotFile, RefusalsNameFileLineAndKey) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {edited("mass_kg = 17.4", "mass_kg = -17.4"),
+       R"(^arm\.toml:\d+: joint\[2\]\.mass_kg: must be >= 0$)"},
+      {edited("[0.13, 0.524, 0.539, 0.0, 0.0, 0.0]", "[0.13, 0.524, 0.539, 0.9, 0.0, 0.0]"),
+       R"(^arm\.toml:\d+: joint\[2\]\.inertia_kgm2: is not positive semi-definite .*)"},
+      {edited("[0.13, 0.524, 0.539, 0.0, 0.0, 0.0]", "[0.13, 0.524, 0.539]"),
+       R"(^arm\.toml:\d+: joint\[2\]\.inertia_kgm2: expected six numbers .*)"},
+      {edited("inertia_kgm2 = [0.066, 0.086, 0.0125, 0.0, 0.0, 0.0]", ""),
+       R"(^arm\.toml:\d+: joint\[3\]: needs a_m and d_m and mass_kg and com_m and inertia_kgm2$|^arm\.toml:\d+: joint\[3\]: needs .*inertia_kgm2$)"},
+      {edited("mass_kg = 4.8", "mass = 4.8"),
+       R"(^arm\.toml:\d+: unknown key 'joint\[3\]\.mass' .*)"},
+      {edited("alpha_deg = 0\n", "alpha_deg = 0\nalpha_rad = 0\n"),
+       R"(^arm\.toml:\d+: joint\[2\]: gives both alpha_rad and alpha_deg; give one$)"},
+      {edited("alpha_deg = 0\n", ""),
+       R"(^arm\.toml:\d+: joint\[2\]: needs alpha_rad or alpha_deg$)"},
+      {edited("limits_deg = [-45, 225]", "limits_deg = [225, -45]"),
+       R"(^arm\.toml:\d+: joint\[2\]\.limits_deg: the lowest angle must be below the highest$)"},
+      {edited("gear_ratio = 107.815", "gear_ratio = 0"),
+       R"(^arm\.toml:\d+: joint\[2\]\.gear_ratio: must not be 0$)"},
+      {edited("coulomb_motor = [0.126, -0.071]", "coulomb_motor = [-0.126, 0.071]"),
+       R"(^arm\.toml:\d+: joint\[2\]\.coulomb_motor: expected Tc\+ >= 0 and Tc- <= 0$)"},
+      {edited("gravity_mps2 = [0.0, 0.0, -9.81]", "gravity_mps2 = [0.0, -9.81]"),
+       R"(^arm\.toml:\d+: gravity_mps2: expected three numbers .*)"},
+      {edited("name = \"PUMA 560, links 1-3\"", "name = 3"),
+       R"(^arm\.toml:\d+: name: expected a string$)"},
+      {edited("name = \"PUMA 560, links 1-3\"\n", ""), R"(^arm\.toml: needs name and joint$)"},
+      {"name = \"x\"\njoint = 3\n", R"(^arm\.toml:2: joint: expected \[\[joint\]\] tables$)"},
+      {"name = \"x\"\n[[joint]\n", R"(^arm\.toml:2: .*)"},
+  };
+  for (const auto& [text, pattern] : cases) {
+    const std::string why = refusal(text);
+    EXPECT_TRUE(std::regex_match(why, std::regex(pattern))) << why << "\n  expected " << pattern;
+  }
+}
+
+// The three-joint limit of this version is a refusal, not a silent truncation.
+TEST(RobotFile, RefusesAnotherJointCount) {
+  const std::string two = shipped_text().substr(0, shipped_text().rfind("[[joint]]"));
+  EXPECT_TRUE(std::regex_match(
+      refusal(two),
+      std::regex(R"(^arm\.toml:\d+: joint: 2 joints; rct simulates arms of three joints so far$)")))
+      << refusal(two);
+}
+
+TEST(RobotFile, RefusesAnArmWithAJointThatMovesNothing) {
+  // Joint 3 moves a massless, inertia-free link and no rotor: D is singular.
+  std::string text = edited("mass_kg = 4.8", "mass_kg = 0.0");
+  text.replace(text.find("[0.066, 0.086, 0.0125, 0.0, 0.0, 0.0]"), 37,
+               "[0.0, 0.0, 0.0, 0.0, 0.0, 0.0]");
+  const std::size_t rotor = text.rfind("motor_inertia_kgm2 = 200e-6");
+  text.replace(rotor, 27, "motor_inertia_kgm2 = 0.0");
+  EXPECT_TRUE(std::regex_search(
+      refusal(text), std::regex("^arm\\.toml: the joint-space inertia D\\(q\\) is singular")))
+      << refusal(text);
+}
+
+TEST(RobotFile, ARobotParameterThatNamesNoFileIsOneLine) {
+  RunConfig c;
+  try {
+    set_parameter(c, "robot", "no/such/arm.toml");
+    FAIL() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(),
+                 "robot: cannot read robot file 'no/such/arm.toml' (a path, or the built-in "
+                 "puma560-3)");
+  }
+}
+
+// The generic formulation takes what the closed form cannot: gravity along x0 (a wall-mounted
+// PUMA). The closed form is refused before the run, naming the setting that fixes it.
+TEST(RobotFile, AnArmOutsideTheClosedFormRunsOnTheGenericDynamics) {
+  test::ScratchDir dir("robot-file");
+  const std::string path = (dir / "wall.toml").string();
+  write_file_atomically(
+      path, edited("gravity_mps2 = [0.0, 0.0, -9.81]", "gravity_mps2 = [-9.81, 0.0, 0.0]"));
+  RunConfig c;
+  set_parameter(c, "robot", path);
+  try {
+    validate(c);
+    FAIL() << "the closed form was accepted for gravity along x0";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("model.dynamics = rne"), std::string::npos) << e.what();
+  }
+  set_parameter(c, "model.dynamics", "rne");
+  validate(c);
+  const RunResult r = run_closed_loop(c);
+  EXPECT_FALSE(r.diverged) << r.message;
+  EXPECT_GT(r.metrics.position.sum_squared(), 0.0);
+}
+
+TEST(RobotFile, AnArmOfAnotherGeometryIsRefusedBeforeItsPathIsSolved) {
+  test::ScratchDir dir("robot-file");
+  const std::string path = (dir / "planar.toml").string();
+  write_file_atomically(path, edited("alpha_deg = 90", "alpha_deg = 0"));
+  RunConfig c;
+  set_parameter(c, "robot", path);
+  set_parameter(c, "model.dynamics", "rne");
+  try {
+    validate(c);
+    FAIL() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("analytic inverse kinematics"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(RobotFile, APathLeavingAJointsRangeIsRefusedAndOneInsideStartsInsideIt) {
+  const Chain3 arm = robot_arm(kShipped);
+  PathParams figure8;
+  figure8.shape = PathShape::kFigureEight;
+  // The built-in arm solves the figure eight with q3 in (140, 193) deg; the file's elbow range is
+  // -225..45 deg, so its path starts a turn lower and stays inside.
+  const PathTask inside(arm, figure8);
+  for (int k = 0; k <= 400; ++k) {
+    const JointVec q = inside.joint(figure8.period_s * k / 400).q;
+    for (int i = 0; i < kJoints; ++i) {
+      EXPECT_GE(q[i], arm.links[i].q_min_rad);
+      EXPECT_LE(q[i], arm.links[i].q_max_rad);
+    }
+  }
+  Chain3 narrow = arm;
+  narrow.links[0].q_max_rad = 30 * std::numbers::pi / 180;  // the circle's q1 reaches 49.6 deg
+  try {
+    PathTask task(narrow, PathParams{});
+    FAIL() << "accepted";
+  } catch (const UnreachableTarget& e) {
+    EXPECT_TRUE(std::regex_match(
+        std::string(e.what()),
+        std::regex(
+            R"(^circle leaves joint 1's range \[-160, 30\] deg at t = .* s \(q1 = .* deg\)$)")))
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace rct
