@@ -162,7 +162,7 @@ void BM_ControlSample(benchmark::State& state) {
       state.ResumeTiming();
     }
     const double t = double(k) * T;
-    const rct::JointReference ref = task.joint(task.cartesian(t));
+    const rct::JointReference ref = task.joint(t);
     const rct::JointVec q = plant->q(), qd = plant->qd();
     rct::TrackingError err{ref.q - q, ref.qd - qd, rct::JointVec::Zero()};
     if (k > 0) {

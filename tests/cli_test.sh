@@ -165,6 +165,25 @@ bad robot_bad_mass "robot: .*arm\.toml:[0-9]+: joint\[2\]\.mass_kg: must be >= 0
 [ ! -e "$tmp/rb" ] || { echo "FAIL a refused robot file wrote files"; fail=$((fail + 1)); }
 bad robot_missing "cannot read robot file '$tmp/none.toml'" "$rct" run --set robot="$tmp/none.toml"
 bad model_robot_bad "arm\.toml:[0-9]+: joint\[2\]\.mass_kg" "$rct" model --q 0,0,0 --robot "$tmp/arm.toml"
+# A sweep over arms: the file is one more value of the robot axis, its run its own id and row.
+cat >"$tmp/arms.toml" <<EOF
+[sweep]
+description = "Scheme A on the built-in arm and on its file"
+[base]
+"sim.cycles" = 1
+"sim.measure_cycle" = 1
+scheme = "A"
+[axes]
+robot = ["puma560-3", "$src/robots/puma560-3.toml"]
+EOF
+ok sweep_robot "$rct" sweep "$tmp/arms.toml" --out "$tmp/arms"
+ok merge_robot "$rct" merge "$tmp/arms" -o "$tmp/arms.csv"
+python3 - "$tmp/arms.csv" "$src/robots/puma560-3.toml" <<'PY' || { echo "FAIL sweep over robots"; fail=$((fail + 1)); }
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert sorted(r["robot"] for r in rows) == sorted(["puma560-3", sys.argv[2]]), rows
+assert len({r["id"] for r in rows}) == 2 and len({r["Ep"] for r in rows}) == 1, rows
+PY
 ok formats_robot "$rct" formats robot
 grep -q '^## \[\[joint\]\]' "$tmp/out" || { echo "FAIL formats robot"; fail=$((fail + 1)); }
 

@@ -267,7 +267,8 @@ def test_ctrl_c_stops_a_long_call(call):
 
 def test_file_formats_are_the_readers_declarations(tmp_path, cli):
     f = rct.file_formats()
-    assert list(f) == ["experiment", "sweep", "calibration"]
+    assert list(f) == ["experiment", "sweep", "calibration", "robot"]
+    assert "inertia_kgm2" in {t.table: t for t in f["robot"]}["[[joint]]"].keys
     rows = {t.table: t for t in f["experiment"]}
     assert rows["[[config]]"].keys["scheme"].required
     assert not rows["[[config]]"].keys["eta"].required

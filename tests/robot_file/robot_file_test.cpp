@@ -193,19 +193,42 @@ TEST(RobotFile, AnArmOutsideTheClosedFormRunsOnTheGenericDynamics) {
   EXPECT_GT(r.metrics.position.sum_squared(), 0.0);
 }
 
-TEST(RobotFile, AnArmOfAnotherGeometryIsRefusedBeforeItsPathIsSolved) {
+// An arm the closed form and the analytic IK do not describe (a shoulder offset a1, the last
+// twist at -80 deg) runs on the generic dynamics and the numerical IK; asking for the analytic
+// solution is refused before the run, naming the arm and why.
+TEST(RobotFile, AnArmOfAnotherGeometryRunsOnTheNumericalInverseKinematics) {
   test::ScratchDir dir("robot-file");
-  const std::string path = (dir / "planar.toml").string();
-  write_file_atomically(path, edited("alpha_deg = 90", "alpha_deg = 0"));
+  const std::string path = (dir / "skewed.toml").string();
+  std::string text =
+      edited("a_m = 0.0\nd_m = 0.0\nalpha_deg = 90", "a_m = 0.05\nd_m = 0.0\nalpha_deg = 90");
+  text.replace(text.find("alpha_deg = -90"), 15, "alpha_deg = -80");
+  // On this branch the elbow passes -225.1 deg, just beyond the PUMA's range: the path is refused
+  // with the range (rct run says so), so the skewed arm has none.
+  text.replace(text.find("limits_deg = [-225, 45]"), 23, "");
+  write_file_atomically(path, text);
   RunConfig c;
   set_parameter(c, "robot", path);
   set_parameter(c, "model.dynamics", "rne");
+  set_parameter(c, "task.ik_start_rad", "0.5,1.0,-2.5");
+  set_parameter(c, "task.ik", "analytic");
   try {
     validate(c);
     FAIL() << "accepted";
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("analytic inverse kinematics"), std::string::npos)
+    EXPECT_TRUE(std::regex_match(
+        std::string(e.what()),
+        std::regex(
+            "^task\\.ik: the analytic solution needs the PUMA's geometry, and .*skewed\\.toml "
+            "is not of it: .*")))
         << e.what();
+  }
+  set_parameter(c, "task.ik", "auto");
+  validate(c);
+  for (const char* scheme : {"uncompensated", "B"}) {
+    set_parameter(c, "scheme", scheme);
+    const RunResult r = run_closed_loop(c);
+    EXPECT_FALSE(r.diverged) << scheme << ": " << r.message;
+    EXPECT_GT(r.metrics.position.sum_squared(), 0.0);
   }
 }
 

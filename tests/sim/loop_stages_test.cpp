@@ -26,7 +26,7 @@ TEST(LoopStages, TheReferenceComesFromTheTableWhereItHoldsTheSampleAndIsComputed
   EXPECT_EQ(held.x_desired, &table.x(7));
   const SampleTarget beyond = reference_stage(task, &table, 11, 11 * kT, scratch);
   EXPECT_EQ(beyond.ref, &scratch.joint);
-  const JointReference direct = task.joint(task.cartesian(11 * kT));
+  const JointReference direct = task.joint(11 * kT);
   EXPECT_EQ(beyond.ref->q, direct.q);
   EXPECT_EQ(beyond.ref->qdd, direct.qdd);
   EXPECT_EQ(*beyond.x_desired, task.cartesian(11 * kT).x);

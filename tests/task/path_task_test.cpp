@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "rct/robot/kinematics.hpp"
+#include "rct/robot/numerical_ik.hpp"
 
 namespace rct {
 namespace {
@@ -113,6 +114,67 @@ TEST(FigureEightTask, IsTheLemniscateInThePlaneWithConsistentDerivatives) {
   EXPECT_LT((task.cartesian(2.0).x - p.centre_m).norm(), 1e-12);  // and crosses it at P/2
   EXPECT_EQ(parse_path_shape("figure8"), PathShape::kFigureEight);
   EXPECT_THROW(parse_path_shape("square"), std::invalid_argument);
+}
+
+// The PUMA with a shoulder offset a1 and its last twist at -80 deg: no analytic solution.
+Chain3 skewed_arm() {
+  Chain3 c = puma560();
+  c.links[0].a_m = 0.05;
+  c.links[2].alpha_rad = -80 * std::numbers::pi / 180;
+  return c;
+}
+
+TEST(NumericalIkTask, OnThePumaItIsTheAnalyticReference) {
+  const Chain3 arm = puma560();
+  const PathTask analytic(arm, {});
+  PathParams p;
+  p.ik = IkMethod::kNumerical;
+  p.ik_start_rad = analytic.joint(0.0).q + JointVec(0.2, -0.2, 0.2);
+  const PathTask numerical(arm, p);
+  for (int k = 0; k <= 2000; ++k) {
+    const double t = k * 4e-3;  // two cycles
+    const JointReference a = analytic.joint(t), n = numerical.joint(t);
+    ASSERT_LT((a.q - n.q).cwiseAbs().maxCoeff(), 1e-10) << t;
+    ASSERT_LT((a.qd - n.qd).cwiseAbs().maxCoeff(), 1e-9) << t;
+    ASSERT_LT((a.qdd - n.qdd).cwiseAbs().maxCoeff(), 1e-8) << t;
+  }
+}
+
+TEST(NumericalIkTask, AnArmWithoutAClosedFormFollowsThePathSmoothly) {
+  const Chain3 arm = skewed_arm();
+  ASSERT_FALSE(puma_geometry_mismatch(arm).empty());
+  for (const PathShape shape : {PathShape::kCircle, PathShape::kFigureEight}) {
+    PathParams p;
+    p.shape = shape;
+    p.ik_start_rad = JointVec(0.5, 1.0, -2.5);
+    ASSERT_TRUE(solves_numerically(arm, p));
+    const PathTask task(arm, p);
+    constexpr double h = 1e-5;
+    for (int k = 0; k <= 1600; ++k) {
+      const double t = k * 5e-3;  // two cycles, across the seeds and the cycle boundary
+      SCOPED_TRACE(std::string(to_string(shape)) + " at t = " + std::to_string(t));
+      const JointReference r = task.joint(t);
+      ASSERT_LE((end_point(arm, r.q) - task.cartesian(t).x).norm(), kIkTolerance_m);
+      const JointReference before = task.joint(t - h), after = task.joint(t + h);
+      EXPECT_LT(((after.q - before.q) / (2 * h) - r.qd).cwiseAbs().maxCoeff(), 1e-5);
+      EXPECT_LT(((after.qd - before.qd) / (2 * h) - r.qdd).cwiseAbs().maxCoeff(), 1e-4);
+    }
+  }
+}
+
+TEST(NumericalIkTask, RefusesTheAnalyticSolutionOnAnotherGeometryAndAnUnreachableStart) {
+  PathParams analytic;
+  analytic.ik = IkMethod::kAnalytic;
+  EXPECT_THROW(PathTask(skewed_arm(), analytic), std::invalid_argument);
+  PathParams far;
+  far.centre_m = Vec3(1.5, 0.0, 0.0);  // beyond the arm's 0.864 m
+  try {
+    PathTask task(skewed_arm(), far);
+    FAIL() << "accepted";
+  } catch (const UnreachableTarget& e) {
+    EXPECT_NE(std::string(e.what()).find("does not reach the path's start"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

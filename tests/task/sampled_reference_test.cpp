@@ -25,7 +25,7 @@ TEST(SampledReference, EverySampleIsTheTasksOwnComputationToTheBit) {
   ASSERT_EQ(table.size(), 12001);
   for (long k = 0; k <= 12000; k += 7) {
     const CartesianReference cart = task.cartesian(double(k) * T);
-    const JointReference ref = task.joint(cart);
+    const JointReference ref = task.joint(double(k) * T, cart);
     ASSERT_TRUE(same_bits(table.joint(k).q, ref.q)) << k;
     ASSERT_TRUE(same_bits(table.joint(k).qd, ref.qd)) << k;
     ASSERT_TRUE(same_bits(table.joint(k).qdd, ref.qdd)) << k;
@@ -63,6 +63,11 @@ TEST(SampledReference, OneTablePerPathArmAndSampleTime) {
   Chain3 longer = puma560();
   longer.end_point_m.z() += 0.01;
   EXPECT_NE(shared_reference(PathTask(longer, path), 1e-3, 8000), a);
+  // A joint range chooses the turn the path starts on (PathTask), so it is part of the key.
+  Chain3 limited = puma560();
+  limited.links[2].q_min_rad = -4.0;
+  limited.links[2].q_max_rad = 1.0;
+  EXPECT_NE(shared_reference(PathTask(limited, path), 1e-3, 8000), a);
 
   // A longer run gets a longer table, and the one in use stays whole for its runs.
   const auto b = shared_reference(task, 1e-3, 16000);

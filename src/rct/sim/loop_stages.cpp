@@ -6,7 +6,7 @@ SampleTarget reference_stage(const PathTask& task, const SampledReference* table
                              ComputedTarget& scratch) {
   if (table && k < table->size()) return {&table->joint(k), &table->x(k)};
   scratch.cartesian = task.cartesian(t);
-  scratch.joint = task.joint(scratch.cartesian);
+  scratch.joint = task.joint(t, scratch.cartesian);
   return {&scratch.joint, &scratch.cartesian.x};
 }
 

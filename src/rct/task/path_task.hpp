@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "rct/robot/puma560.hpp"
 #include "rct/task/reference.hpp"
@@ -15,6 +16,14 @@ namespace rct {
 enum class PathShape { kCircle, kFigureEight };
 const char* to_string(PathShape s);
 PathShape parse_path_shape(const std::string& s);
+
+/// How q_d is solved from the path: the PUMA's analytic solution on a named branch, or damped
+/// least squares (robot/numerical_ik.hpp) continued along the path from a stated start
+/// configuration. kAuto: the analytic solution where the arm has the PUMA's geometry, else the
+/// numerical one.
+enum class IkMethod { kAuto, kAnalytic, kNumerical };
+const char* to_string(IkMethod m);
+IkMethod parse_ik_method(const std::string& s);
 
 /// A circle (or figure eight) of the end point, tilted out of the horizontal plane.
 ///
@@ -32,21 +41,31 @@ struct PathParams {
   double period_s = 4.0;
   double start_phase_deg = 0.0;
   IkBranch branch{};
+  IkMethod ik = IkMethod::kAuto;
+  /// Where the numerical solution starts: the path's first point is solved from here, and every
+  /// later point from the one before, so q_d is the solution continuous with this configuration.
+  JointVec ik_start_rad = JointVec::Zero();
 };
 
-/// The path as a joint-space reference for a PUMA-geometry chain: q_d by analytic IK,
-/// qdot_d = J^{-1} xdot, qddot_d = J^{-1} (xddot - Jdot qdot_d).
+/// Whether `params` solves q_d numerically on `chain` (kAuto resolved).
+bool solves_numerically(const Chain3& chain, const PathParams& params);
+
+/// The path as a joint-space reference: q_d by inverse kinematics (analytic on a PUMA-geometry
+/// chain, or numerical), qdot_d = J^{-1} xdot, qddot_d = J^{-1} (xddot - Jdot qdot_d).
 class PathTask {
  public:
   /// Throws std::invalid_argument for a non-positive diameter or period or a zero tilt axis,
   /// and UnreachableTarget when a point of the path (sampled finely) is out of reach, near a
-  /// singularity (|det J| below a threshold) or outside a joint's range (LinkParams limits).
+  /// singularity (|det J| below a threshold) or outside a joint's range (LinkParams limits), and
+  /// std::invalid_argument when the analytic solution is asked of an arm it does not describe.
   PathTask(const Chain3& chain, const PathParams& params);
 
   CartesianReference cartesian(double t_s) const;
-  JointReference joint(double t_s) const { return joint(cartesian(t_s)); }
-  /// The joint reference of a Cartesian point of this path (IK on this task's branch).
-  JointReference joint(const CartesianReference& x) const;
+  JointReference joint(double t_s) const { return joint(t_s, cartesian(t_s)); }
+  /// The joint reference at t of the path's point x = cartesian(t) (the numerical solution starts
+  /// from the solution the constructor found nearest t in the cycle; the analytic one needs no
+  /// start). Throws UnreachableTarget if the numerical solution fails there.
+  JointReference joint(double t_s, const CartesianReference& x) const;
   const PathParams& params() const { return params_; }
   /// The arm whose kinematics turn the path into joint motion.
   const Chain3& chain() const { return chain_; }
@@ -59,7 +78,9 @@ class PathTask {
   Chain3 chain_;
   PathParams params_;
   Vec3 u_, v_;
-  JointVec q_start_;  ///< IK at t = 0; later solutions are wrapped within pi of it
+  JointVec q_start_;  ///< IK at t = 0; later analytic solutions are wrapped within pi of it
+  bool numerical_ = false;
+  std::vector<JointVec> seeds_;  ///< numerical: the solution at kSeeds points of one cycle
   double omega_rad_s_;
   double phase0_rad_;
 };

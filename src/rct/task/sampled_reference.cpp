@@ -11,7 +11,7 @@ SampledReference::SampledReference(const PathTask& task, double T, long last_sam
   x_.reserve(std::size_t(last_sample + 1));
   for (long k = 0; k <= last_sample; ++k) {
     const CartesianReference cart = task.cartesian(double(k) * T);  // as the loop computes t
-    joint_.push_back(task.joint(cart));
+    joint_.push_back(task.joint(double(k) * T, cart));
     x_.push_back(cart.x);
   }
 }
@@ -25,25 +25,27 @@ bool same(const Vec3& a, const Vec3& b) {
   return same(a.x(), b.x()) && same(a.y(), b.y()) && same(a.z(), b.z());
 }
 
-// What the reference depends on: the path, the arm's kinematics (not its masses or friction, so
-// runs that calibrate those share one table) and T.
+// What the reference depends on: the path, the arm's kinematics and joint ranges (not its masses
+// or friction, so runs that calibrate those share one table) and T.
 bool same_kinematics(const Chain3& a, const Chain3& b) {
   for (int i = 0; i < kJoints; ++i) {
     const LinkParams &x = a.links[std::size_t(i)], &y = b.links[std::size_t(i)];
     if (!same(x.a_m, y.a_m) || !same(x.alpha_rad, y.alpha_rad) || !same(x.d_m, y.d_m) ||
-        !same(x.theta_offset_rad, y.theta_offset_rad))
+        !same(x.theta_offset_rad, y.theta_offset_rad) || !same(x.q_min_rad, y.q_min_rad) ||
+        !same(x.q_max_rad, y.q_max_rad))  // the limits choose the turn the path starts on
       return false;
   }
   return same(a.end_point_m, b.end_point_m);
 }
 
 // Every field of PathParams is compared: one added to it (the size moves) must be added here.
-static_assert(sizeof(PathParams) == 96, "PathParams changed: compare its new field in same_path");
+static_assert(sizeof(PathParams) == 128, "PathParams changed: compare its new field in same_path");
 bool same_path(const PathParams& a, const PathParams& b) {
   return a.shape == b.shape && same(a.centre_m, b.centre_m) && same(a.diameter_m, b.diameter_m) &&
          same(a.tilt_axis, b.tilt_axis) && same(a.tilt_deg, b.tilt_deg) &&
          same(a.period_s, b.period_s) && same(a.start_phase_deg, b.start_phase_deg) &&
-         a.branch.shoulder == b.branch.shoulder && a.branch.elbow == b.branch.elbow;
+         a.branch.shoulder == b.branch.shoulder && a.branch.elbow == b.branch.elbow &&
+         a.ik == b.ik && same(a.ik_start_rad, b.ik_start_rad);
 }
 
 struct Entry {

@@ -11,8 +11,8 @@
 
 namespace rct {
 
-/// The reference at t_k = k T for k = 0..last, each exactly what task.joint(task.cartesian(k T))
-/// returns (the same expression, so a run reads the same bits it would compute).
+/// The reference at t_k = k T for k = 0..last, each exactly what task.joint(k T, task.cartesian(k
+/// T)) returns (the same expression, so a run reads the same bits it would compute).
 class SampledReference {
  public:
   SampledReference(const PathTask& task, double sample_time_s, long last_sample);

@@ -1,0 +1,49 @@
+// Position inverse kinematics by damped least squares, for the arms the PUMA's analytic solution
+// does not describe (task.ik = numerical; task/path_task.hpp follows a path with it).
+#pragma once
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+
+#include "rct/robot/kinematics.hpp"
+
+namespace rct {
+
+/// How a solve ended: whether the end point reached the target, in how many steps, how far off.
+struct IkSolve {
+  bool converged = false;
+  int iterations = 0;
+  double residual_m = 0.0;
+};
+
+/// The end point reached to this distance counts as on the target [m]: a few ulps of a metre.
+inline constexpr double kIkTolerance_m = 1e-12;
+
+/// Moves q, the start guess, until the end point reaches `target`: damped least squares
+/// (Wampler 1986; Nakamura & Hanafusa 1986), dq = J^T (J J^T + lambda^2 I)^{-1} e. The damping
+/// lambda^2 = min(|e|^2, 1e-4 m^2) keeps a step short far from the target and near a singular
+/// configuration, and fades as the error does, so that the last steps are Newton's and converge
+/// quadratically. A step moves no joint more than 0.2 rad, so the solution is the one continuous
+/// with the guess (the branch it starts on). No allocation.
+template <int N>
+IkSolve solve_position_ik(const SerialChain<N>& chain, const Vec3& target, VecN<N>& q,
+                          int max_iterations = 200) {
+  constexpr double kMaxDamping_m2 = 1e-4, kMaxStep_rad = 0.2;
+  IkSolve s;
+  for (s.iterations = 0;; ++s.iterations) {
+    ChainFrames<N> f;
+    forward_kinematics(chain, q, f);
+    const Vec3 e = target - end_point(chain, f);
+    s.residual_m = e.norm();
+    s.converged = s.residual_m <= kIkTolerance_m;
+    if (s.converged || s.iterations == max_iterations) return s;
+    const Eigen::Matrix<double, 3, N> j = position_jacobian(chain, f);
+    const Mat3 a = j * j.transpose() + std::min(e.squaredNorm(), kMaxDamping_m2) * Mat3::Identity();
+    VecN<N> dq = j.transpose() * a.llt().solve(e);
+    const double largest = dq.cwiseAbs().maxCoeff();
+    if (largest > kMaxStep_rad) dq *= kMaxStep_rad / largest;
+    q += dq;
+  }
+}
+
+}  // namespace rct
