@@ -5,12 +5,16 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <numbers>
+#include <random>
 #include <regex>
+#include <sstream>
 
 #include "rct/config/assembly.hpp"
 #include "rct/config/parameters.hpp"
 #include "rct/io/atomic_file.hpp"
+#include "rct/robot/chain_dynamics.hpp"
 #include "rct/robot/kinematics.hpp"
 #include "rct/robot_file/robot_format.hpp"
 #include "rct/task/path_task.hpp"
@@ -73,6 +77,95 @@ TEST(RobotFile, ShippedPumaIsTheBuiltInArmPlusCorkesLimits) {
   EXPECT_EQ(file.gravity_mps2, built_in.gravity_mps2);
   EXPECT_EQ(file.end_point_m, built_in.end_point_m);
   EXPECT_EQ(robot_arm(kBuiltinRobot).links[1].mass_kg, built_in.links[1].mass_kg);
+}
+
+Mat3 rot_x(double a) {
+  Mat3 r;
+  r << 1, 0, 0, 0, std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a);
+  return r;
+}
+
+// The built-in arm as Craig's modified DH table. Row i takes (a, alpha) of standard row i - 1, the
+// modified frame i is the standard one moved back by Rx(alpha_i)^-1 Tx(a_i)^-1, so each link's
+// centre of mass and inertia, and the end point, are written in it.
+std::string modified_dh_text() {
+  const Chain3 arm = puma560();
+  std::ostringstream t;
+  t.precision(17);
+  const auto triple = [&t](const Vec3& v) {
+    t << "[" << v.x() << ", " << v.y() << ", " << v.z() << "]";
+  };
+  const LinkParams& last = arm.links[2];
+  t << "name = \"PUMA 560 links 1-3, modified DH\"\nconvention = \"modified\"\nend_point_m = ";
+  triple(rot_x(last.alpha_rad) * arm.end_point_m + Vec3(last.a_m, 0, 0));
+  t << "\n";
+  for (int i = 0; i < kJoints; ++i) {
+    const LinkParams& l = arm.links[i];
+    const Mat3 r = rot_x(l.alpha_rad);
+    const Vec3 com = r * l.com_m + Vec3(l.a_m, 0, 0);
+    const Mat3 in = r * l.inertia_kgm2 * r.transpose();
+    t << "[[joint]]\na_m = " << (i ? arm.links[i - 1].a_m : 0.0)
+      << "\nalpha_rad = " << (i ? arm.links[i - 1].alpha_rad : 0.0) << "\nd_m = " << l.d_m
+      << "\nmass_kg = " << l.mass_kg << "\ncom_m = ";
+    triple(com);
+    t << "\ninertia_kgm2 = [" << in(0, 0) << ", " << in(1, 1) << ", " << in(2, 2) << ", "
+      << in(0, 1) << ", " << in(1, 2) << ", " << in(0, 2)
+      << "]\nmotor_inertia_kgm2 = " << l.motor_inertia_kgm2 << "\ngear_ratio = " << l.gear_ratio
+      << "\nviscous_motor = " << l.viscous_motor << "\ncoulomb_motor = [" << l.coulomb_pos_motor
+      << ", " << l.coulomb_neg_motor << "]\n";
+  }
+  return t.str();
+}
+
+// The end point by the modified table's own transforms, composed here (the independent truth).
+Vec3 modified_dh_end_point(const std::string& text, const JointVec& q) {
+  const toml::table doc = toml::parse(text);
+  Eigen::Affine3d t = Eigen::Affine3d::Identity();
+  int i = 0;
+  for (const toml::node& n : *doc["joint"].as_array()) {
+    const toml::table& j = *n.as_table();
+    t = t * Eigen::AngleAxisd(j["alpha_rad"].value<double>().value(), Vec3::UnitX()) *
+        Eigen::Translation3d(j["a_m"].value<double>().value(), 0, 0) *
+        Eigen::AngleAxisd(q[i++], Vec3::UnitZ()) *
+        Eigen::Translation3d(0, 0, j["d_m"].value<double>().value());
+  }
+  const toml::array& e = *doc["end_point_m"].as_array();
+  return t * Vec3(e[0].value<double>().value(), e[1].value<double>().value(),
+                  e[2].value<double>().value());
+}
+
+TEST(RobotFile, AModifiedDhTableIsTheSameArm) {
+  const std::string text = modified_dh_text();
+  const Chain3 read = parse_robot(text, "mdh.toml");
+  const Chain3 built_in = puma560();
+  const ChainDynamics<kJoints> a(read), b(built_in);
+  std::mt19937_64 rng(3);
+  for (int k = 0; k < 50; ++k) {
+    const JointVec q = test::random_vec(rng, 3.0), qd = test::random_vec(rng, 2.0);
+    EXPECT_LT((end_point(read, q) - modified_dh_end_point(text, q)).norm(), 1e-14);
+    EXPECT_LT((end_point(read, q) - end_point(built_in, q)).norm(), 1e-14);
+    const auto sa = a.state(q), sb = b.state(q);
+    EXPECT_LT((a.mass_matrix(sa) - b.mass_matrix(sb)).norm(), 1e-12 * b.mass_matrix(sb).norm());
+    EXPECT_LT((a.bias(sa, qd) - b.bias(sb, qd)).norm(), 1e-12 * b.bias(sb, qd).norm());
+    EXPECT_EQ(a.friction(qd), b.friction(qd));
+  }
+  // Read as the standard table it is not, it is another arm: the test can tell them apart.
+  std::string as_standard = text;
+  as_standard.replace(as_standard.find("convention = \"modified\""), 23,
+                      "convention = \"standard\"");
+  const JointVec q(0.3, 0.8, -2.0);
+  EXPECT_GT((end_point(parse_robot(as_standard, "sdh.toml"), q) - end_point(built_in, q)).norm(),
+            0.01);
+}
+
+TEST(RobotFile, AModifiedTableWithABaseTransformIsRefused) {
+  std::string text = modified_dh_text();
+  text.replace(text.find("alpha_rad = 0\n"), 13, "alpha_rad = 0.5");
+  EXPECT_TRUE(std::regex_match(
+      refusal(text),
+      std::regex(
+          R"(^arm\.toml:\d+: joint\[1\]: modified DH: a_m and alpha of the first joint .*)")))
+      << refusal(text);
 }
 
 TEST(RobotFile, DegreesAreExactAtRightAngles) {

@@ -1,6 +1,7 @@
 #include "rct/robot_file/robot_file.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 
 #include "rct/io/atomic_file.hpp"
@@ -25,6 +26,32 @@ void check_units(const RobotJoint& j) {
         std::pair{"limits_rad", "limits_deg"}})
     if (count_given(j, {rad, deg}) > 1)
       j.site.fail(std::string("gives both ") + rad + " and " + deg + "; give one");
+}
+
+// Craig's modified DH: row i holds a_{i-1} and alpha_{i-1} (from z_{i-1} to z_i, along and about
+// x_{i-1}), d_i and theta_i, and link i's frame sits at joint i. The chain's transform
+//   Rx(alpha_0) Tx(a_0) Rz(theta_1) Tz(d_1) Rx(alpha_1) Tx(a_1) Rz(theta_2) ... Rz(theta_N) Tz(d_N)
+// regrouped is the standard chain whose row i takes (a, alpha) from row i + 1 (the last (0, 0)),
+// after a base transform Rx(alpha_0) Tx(a_0), which must be the identity here (the simulation has
+// no base transform). Since Tx and Rx commute, the standard frame i is the modified frame i moved
+// by Tx(a_i) Rx(alpha_i): each link's centre of mass and inertia are expressed in it.
+void to_standard(std::vector<RobotJoint>& joints) {
+  const LinkParams& first = joints.front().link;
+  if (first.a_m != 0.0 || first.alpha_rad != 0.0)
+    joints.front().site.fail(
+        "modified DH: a_m and alpha of the first joint place the base frame away from joint 1, "
+        "which this version does not take; put the base frame on joint 1's axis (a = alpha = 0)");
+  for (std::size_t i = 0; i < joints.size(); ++i) {
+    LinkParams& l = joints[i].link;
+    const bool last = i + 1 == joints.size();
+    l.a_m = last ? 0.0 : joints[i + 1].link.a_m;
+    l.alpha_rad = last ? 0.0 : joints[i + 1].link.alpha_rad;
+    const double c = std::cos(l.alpha_rad), s = std::sin(l.alpha_rad);
+    Mat3 r;  // Rx(alpha): the standard frame's axes in the modified frame
+    r << 1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c;
+    l.com_m = r.transpose() * (l.com_m - Vec3(l.a_m, 0.0, 0.0));
+    l.inertia_kgm2 = r.transpose() * l.inertia_kgm2 * r;
+  }
 }
 
 // D(q) at a few configurations: a joint that moves no inertia (the links beyond it massless and
@@ -55,6 +82,7 @@ Chain3 parse_robot(const std::string& text, const std::string& origin) {
         .at(*doc.get("joint"), "joint")
         .fail(std::to_string(robot.joints.size()) +
               " joints; rct simulates arms of three joints so far");
+  if (robot.convention == "modified") to_standard(robot.joints);
   Chain3 chain;
   for (int i = 0; i < kJoints; ++i) chain.links[i] = robot.joints[i].link;
   chain.gravity_mps2 = robot.gravity_mps2;
@@ -77,9 +105,10 @@ std::vector<TomlFormatDoc> robot_file_docs() {
            "A serial arm of revolute joints (docs/model.md, Robot files): `robot = \"FILE\"`.",
            robot_format().docs()},
           {robot_joint_format().table,
-           "One per joint, from the base: the joint's standard DH row (Corke's convention: joint i "
-           "turns about z_{i-1}, A_i = Rz(theta) Tz(d) Tx(a) Rx(alpha)), the link it moves and its "
-           "drive.",
+           "One per joint, from the base: the joint's DH row, the link it moves and its drive. "
+           "Standard DH (Corke): joint i turns about z_{i-1}, A_i = Rz(theta) Tz(d) Tx(a) "
+           "Rx(alpha). Modified DH (Craig): joint i turns about z_i, A_i = Rx(alpha_{i-1}) "
+           "Tx(a_{i-1}) Rz(theta) Tz(d), the first joint's a and alpha 0.",
            robot_joint_format().docs()}};
 }
 

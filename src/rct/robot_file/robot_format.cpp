@@ -101,11 +101,16 @@ Mat3 inertia_value(const toml::node& n, const TomlSite& site) {
 std::vector<JointField> joint_fields() {
   using L = LinkParams;
   std::vector<JointField> f;
-  f.push_back(number_field("a_m", &L::a_m, "a number [m]",
-                           "DH link length a: from z_{i-1} to z_i along x_i", true, any_number));
+  f.push_back(
+      number_field("a_m", &L::a_m, "a number [m]",
+                   "DH link length a: z_{i-1} to z_i along x_i (modified: a_{i-1}, along x_{i-1})",
+                   true, any_number));
   f.push_back(number_field("d_m", &L::d_m, "a number [m]",
-                           "DH link offset d: along z_{i-1}, the joint's axis", true, any_number));
-  for (JointField& a : angle_fields("alpha", &L::alpha_rad, "DH twist alpha about x_i (required)"))
+                           "DH link offset d along the joint's axis (z_{i-1}; modified: z_i)", true,
+                           any_number));
+  for (JointField& a :
+       angle_fields("alpha", &L::alpha_rad,
+                    "DH twist alpha about x_i (modified: alpha_{i-1} about x_{i-1}; required)"))
     f.push_back(std::move(a));
   for (JointField& a :
        angle_fields("theta_offset", &L::theta_offset_rad, "DH joint angle at q = 0 (default 0)"))
@@ -113,13 +118,15 @@ std::vector<JointField> joint_fields() {
   for (JointField& a : limit_fields()) f.push_back(std::move(a));
   f.push_back(number_field("mass_kg", &L::mass_kg, "a number >= 0 [kg]", "the link's mass", true,
                            non_negative));
-  f.push_back({"com_m", "three numbers [x, y, z] [m]", "the link's centre of mass in frame i",
+  f.push_back({"com_m", "three numbers [x, y, z] [m]",
+               "the link's centre of mass in frame i (standard: at the link's distal end; "
+               "modified: at joint i)",
                [](RobotJoint& j, const toml::node& n, const TomlSite& site) {
                  j.link.com_m = vec3_value(n, site, "three numbers [x, y, z] [m]");
                },
                true});
   f.push_back({"inertia_kgm2", "six numbers [Ixx, Iyy, Izz, Ixy, Iyz, Ixz] [kg m^2]",
-               "the link's inertia tensor about its centre of mass, in frame i; positive "
+               "the link's inertia tensor about its centre of mass, in frame i, positive "
                "semi-definite",
                [](RobotJoint& j, const toml::node& n, const TomlSite& site) {
                  j.link.inertia_kgm2 = inertia_value(n, site);
@@ -156,6 +163,13 @@ std::vector<RobotField> robot_fields() {
           {"source", "a string", "where the numbers come from (a citation)",
            [](RobotDescription& r, const toml::node& n, const TomlSite& site) {
              r.source = string_value(n, site, "a string");
+           }},
+          {"convention", "\"standard\" or \"modified\"",
+           "how the DH rows and link frames are read: standard (Corke, frame i at link i's distal "
+           "end, the default) or modified (Craig, frame i at joint i)",
+           [](RobotDescription& r, const toml::node& n, const TomlSite& site) {
+             r.convention =
+                 choice_value(n, site, {"standard", "modified"}, "\"standard\" or \"modified\"");
            }},
           {"gravity_mps2", "three numbers [m/s^2]",
            "gravitational acceleration in the base frame (default [0, 0, -9.81])",

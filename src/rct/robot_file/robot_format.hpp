@@ -24,6 +24,10 @@ struct RobotJoint {
 /// A robot file as read, before its joints are counted and checked as a whole.
 struct RobotDescription {
   std::string name, source;
+  /// "standard" (Corke's distal frames) or "modified" (Craig's proximal frames): how each
+  /// [[joint]]'s DH row and inertial frame are read (robot_file.hpp turns a modified table into
+  /// the standard one the simulation uses).
+  std::string convention = "standard";
   Vec3 gravity_mps2{0.0, 0.0, -9.81};
   Vec3 end_point_m = Vec3::Zero();
   std::vector<RobotJoint> joints;
