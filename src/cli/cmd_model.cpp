@@ -60,8 +60,8 @@ void add_model_command(CLI::App& app) {
   auto opts = std::make_shared<ModelOptions>();
   CLI::App* cmd = app.add_subcommand(
       "model",
-      "Print the plant's D(q), C(q,qd)qd, G(q), friction f(qd) and end point (the PUMA's wrist "
-      "centre) position (one row; columns "
+      "Print the arm's D(q), C(q,qd)qd, G(q), friction f(qd) and end point position (the built-in "
+      "PUMA's: its wrist centre) (one row; columns "
       "D11,D12,D13,D22,D23,D33,Cqd1,Cqd2,Cqd3,G1,G2,G3,F1,F2,F3,x,y,z; SI units)");
   cmd->add_option("--q", opts->q, "joint angles q1,q2,q3 [rad]")->required();
   cmd->add_option("--qd", opts->qd, "joint velocities qd1,qd2,qd3 [rad/s]")->capture_default_str();

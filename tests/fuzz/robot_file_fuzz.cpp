@@ -1,6 +1,6 @@
-// Robot files (robots/*.toml, `robot = "FILE"`): an accepted file is a chain the simulation can
-// integrate (finite parameters, positive-definite D at a random state, a finite forward dynamics)
-// that reads the same the second time, and a run configuration takes it by path.
+// Robot files (robots/*.toml, `robot = "FILE"`): an accepted file is a chain whose forward
+// dynamics is finite at a fixed state, that reads the same the second time, and that the `robot`
+// parameter takes by its path, to the same arm.
 #include <cmath>
 
 #include "fuzz_input.hpp"
@@ -25,8 +25,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       fuzz::finding("the same robot file read twice gave two arms");
   RunConfig cfg;
   const std::string path = fuzz::write_input("fuzz-robot.toml", text).string();
-  if (!fuzz::accepted([&] { set_parameter(cfg, "robot", path); })) return 0;
-  if (cfg.arm.links[1].mass_kg != chain.links[1].mass_kg)
-    fuzz::finding("the robot parameter read another arm than the file's");
+  try {
+    set_parameter(cfg, "robot", path);
+  } catch (const ConfigError& e) {
+    fuzz::finding(std::string("the robot parameter refused a file the reader took: ") + e.what());
+  }
+  for (int i = 0; i < kJoints; ++i) {
+    const LinkParams &a = cfg.arm.links[i], &b = chain.links[i];
+    if (a.a_m != b.a_m || a.alpha_rad != b.alpha_rad || a.d_m != b.d_m || a.mass_kg != b.mass_kg ||
+        a.com_m != b.com_m || a.inertia_kgm2 != b.inertia_kgm2 || a.gear_ratio != b.gear_ratio ||
+        a.q_min_rad != b.q_min_rad || a.q_max_rad != b.q_max_rad)
+      fuzz::finding("the robot parameter read another arm than the file's");
+  }
   return 0;
 }

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <numbers>
+
 #include "rct/robot/puma560.hpp"
 #include "test_util.hpp"
 
@@ -29,6 +31,27 @@ TEST(NumericalIk, FindsTheAnalyticSolutionOfTheBranchItStartsOn) {
     ++solved;
   }
   EXPECT_GT(solved, 150);  // 171 of the 300 draws are clear of a singularity
+}
+
+// An arm with no closed form (a shoulder offset, the last twist at -80 deg): a configuration's
+// end point, solved from 0.15 rad off, gives the configuration back.
+TEST(NumericalIk, RecoversAConfigurationOfAnArmWithoutAClosedForm) {
+  Chain3 arm = puma560();
+  arm.links[0].a_m = 0.05;
+  arm.links[2].alpha_rad = -80 * std::numbers::pi / 180;
+  std::mt19937_64 rng(8);
+  int solved = 0;
+  for (int k = 0; k < 300; ++k) {
+    const JointVec q_true = test::random_vec(rng, 2.5);
+    ChainFrames<kJoints> f;
+    forward_kinematics(arm, q_true, f);
+    if (std::abs(position_jacobian(arm, f).determinant()) < 0.02) continue;
+    JointVec q = q_true + test::random_vec(rng, 0.15);
+    ASSERT_TRUE(solve_position_ik(arm, end_point(arm, f), q).converged) << k;
+    EXPECT_LT((q - q_true).cwiseAbs().maxCoeff(), 1e-10) << k;
+    ++solved;
+  }
+  EXPECT_GT(solved, 150);
 }
 
 TEST(NumericalIk, AgreesWithTheClosedFormOnEveryBranch) {

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <numbers>
 #include <random>
 #include <regex>
@@ -14,6 +15,7 @@
 #include "rct/config/assembly.hpp"
 #include "rct/config/parameters.hpp"
 #include "rct/io/atomic_file.hpp"
+#include "rct/io/number_text.hpp"
 #include "rct/robot/chain_dynamics.hpp"
 #include "rct/robot/kinematics.hpp"
 #include "rct/robot_file/robot_format.hpp"
@@ -48,11 +50,9 @@ std::string refusal(const std::string& text) {
   return "(accepted)";
 }
 
-TEST(RobotFile, ShippedPumaIsTheBuiltInArmPlusCorkesLimits) {
+TEST(RobotFile, ShippedPumaIsTheBuiltInArmFieldByField) {
   const Chain3 file = robot_arm(kShipped);
   const Chain3 built_in = puma560();
-  constexpr double deg = std::numbers::pi / 180;
-  const double limits[3][2] = {{-160, 160}, {-45, 225}, {-225, 45}};
   for (int i = 0; i < kJoints; ++i) {
     const LinkParams& f = file.links[i];
     const LinkParams& b = built_in.links[i];
@@ -62,6 +62,8 @@ TEST(RobotFile, ShippedPumaIsTheBuiltInArmPlusCorkesLimits) {
     EXPECT_EQ(f.alpha_rad, b.alpha_rad);
     EXPECT_EQ(f.d_m, b.d_m);
     EXPECT_EQ(f.theta_offset_rad, b.theta_offset_rad);
+    EXPECT_EQ(f.q_min_rad, b.q_min_rad);  // both unlimited: the file's qlim lines are comments
+    EXPECT_EQ(f.q_max_rad, b.q_max_rad);
     EXPECT_EQ(f.mass_kg, b.mass_kg);
     EXPECT_EQ(f.com_m, b.com_m);
     EXPECT_EQ(f.inertia_kgm2, b.inertia_kgm2);
@@ -70,13 +72,9 @@ TEST(RobotFile, ShippedPumaIsTheBuiltInArmPlusCorkesLimits) {
     EXPECT_EQ(f.viscous_motor, b.viscous_motor);
     EXPECT_EQ(f.coulomb_pos_motor, b.coulomb_pos_motor);
     EXPECT_EQ(f.coulomb_neg_motor, b.coulomb_neg_motor);
-    EXPECT_NEAR(f.q_min_rad, limits[i][0] * deg, 1e-15);
-    EXPECT_NEAR(f.q_max_rad, limits[i][1] * deg, 1e-15);
-    EXPECT_TRUE(std::isinf(b.q_min_rad) && std::isinf(b.q_max_rad));
   }
   EXPECT_EQ(file.gravity_mps2, built_in.gravity_mps2);
   EXPECT_EQ(file.end_point_m, built_in.end_point_m);
-  EXPECT_EQ(robot_arm(kBuiltinRobot).links[1].mass_kg, built_in.links[1].mass_kg);
 }
 
 Mat3 rot_x(double a) {
@@ -179,48 +177,61 @@ TEST(RobotFile, DegreesAreExactAtRightAngles) {
 }
 
 TEST(RobotFile, ARunOnTheShippedFileGivesTheBuiltInBits) {
-  for (const char* scheme : {"uncompensated", "A"}) {
-    SCOPED_TRACE(scheme);
-    RunConfig built_in;
-    set_parameter(built_in, "scheme", scheme);
-    RunConfig file = built_in;
-    set_parameter(file, "robot", kShipped);
-    validate(file);
-    const RunResult a = run_closed_loop(built_in), b = run_closed_loop(file);
-    EXPECT_EQ(a.metrics.position.sum_squared(), b.metrics.position.sum_squared());
-    EXPECT_EQ(a.metrics.velocity.sum_squared(), b.metrics.velocity.sum_squared());
-    EXPECT_EQ(a.metrics.cartesian.sum_squared(), b.metrics.cartesian.sum_squared());
-    EXPECT_EQ(a.rhs_evaluations, b.rhs_evaluations);
-    EXPECT_EQ(get_parameter(file, "robot"), kShipped);
-  }
+  for (const char* shape : {"circle", "figure8"})
+    for (const char* scheme : {"uncompensated", "A"}) {
+      SCOPED_TRACE(std::string(scheme) + " on the " + shape);
+      RunConfig built_in;
+      set_parameter(built_in, "scheme", scheme);
+      set_parameter(built_in, "task.shape", shape);
+      RunConfig file = built_in;
+      set_parameter(file, "robot", kShipped);
+      validate(file);
+      const RunResult a = run_closed_loop(built_in), b = run_closed_loop(file);
+      EXPECT_EQ(a.metrics.position.sum_squared(), b.metrics.position.sum_squared());
+      EXPECT_EQ(a.metrics.velocity.sum_squared(), b.metrics.velocity.sum_squared());
+      EXPECT_EQ(a.metrics.cartesian.sum_squared(), b.metrics.cartesian.sum_squared());
+      EXPECT_EQ(a.rhs_evaluations, b.rhs_evaluations);
+      EXPECT_EQ(get_parameter(file, "robot"), kShipped);
+    }
+}
+
+// The line of the first `needle` in the shipped file (1-based), where an edit below lands.
+std::string line_of(const std::string& needle) {
+  const std::string text = shipped_text();
+  const std::size_t at = text.find(needle);
+  if (at == std::string::npos) throw std::logic_error("no '" + needle + "' in the shipped file");
+  return std::to_string(1 + std::count(text.begin(), text.begin() + long(at), '\n'));
 }
 
 TEST(RobotFile, RefusalsNameFileLineAndKey) {
+  const auto at = [](const std::string& needle) { return "^arm\\.toml:" + line_of(needle) + ": "; };
   const std::vector<std::pair<std::string, std::string>> cases = {
       {edited("mass_kg = 17.4", "mass_kg = -17.4"),
-       R"(^arm\.toml:\d+: joint\[2\]\.mass_kg: must be >= 0$)"},
+       at("mass_kg = 17.4") + R"(joint\[2\]\.mass_kg: must be >= 0$)"},
       {edited("[0.13, 0.524, 0.539, 0.0, 0.0, 0.0]", "[0.13, 0.524, 0.539, 0.9, 0.0, 0.0]"),
-       R"(^arm\.toml:\d+: joint\[2\]\.inertia_kgm2: is not positive semi-definite .*)"},
+       at("[0.13, 0.524") + R"(joint\[2\]\.inertia_kgm2: is not positive semi-definite .*)"},
       {edited("[0.13, 0.524, 0.539, 0.0, 0.0, 0.0]", "[0.13, 0.524, 0.539]"),
-       R"(^arm\.toml:\d+: joint\[2\]\.inertia_kgm2: expected six numbers .*)"},
+       at("[0.13, 0.524") + R"(joint\[2\]\.inertia_kgm2: expected six numbers .*)"},
       {edited("inertia_kgm2 = [0.066, 0.086, 0.0125, 0.0, 0.0, 0.0]", ""),
-       R"(^arm\.toml:\d+: joint\[3\]: needs a_m and d_m and mass_kg and com_m and inertia_kgm2$|^arm\.toml:\d+: joint\[3\]: needs .*inertia_kgm2$)"},
+       R"(^arm\.toml:\d+: joint\[3\]: needs a_m, d_m, mass_kg, com_m and inertia_kgm2$)"},
       {edited("mass_kg = 4.8", "mass = 4.8"),
-       R"(^arm\.toml:\d+: unknown key 'joint\[3\]\.mass' .*)"},
+       at("mass_kg = 4.8") + R"(unknown key 'joint\[3\]\.mass' .*)"},
       {edited("alpha_deg = 0\n", "alpha_deg = 0\nalpha_rad = 0\n"),
        R"(^arm\.toml:\d+: joint\[2\]: gives both alpha_rad and alpha_deg; give one$)"},
       {edited("alpha_deg = 0\n", ""),
        R"(^arm\.toml:\d+: joint\[2\]: needs alpha_rad or alpha_deg$)"},
-      {edited("limits_deg = [-45, 225]", "limits_deg = [225, -45]"),
-       R"(^arm\.toml:\d+: joint\[2\]\.limits_deg: the lowest angle must be below the highest$)"},
+      {edited("# limits_deg = [-45, 225]", "limits_deg = [225, -45]"),
+       at("# limits_deg = [-45, 225]") +
+           R"(joint\[2\]\.limits_deg: the lowest angle must be below the highest$)"},
       {edited("gear_ratio = 107.815", "gear_ratio = 0"),
-       R"(^arm\.toml:\d+: joint\[2\]\.gear_ratio: must not be 0$)"},
+       at("gear_ratio = 107.815") + R"(joint\[2\]\.gear_ratio: must not be 0$)"},
       {edited("coulomb_motor = [0.126, -0.071]", "coulomb_motor = [-0.126, 0.071]"),
-       R"(^arm\.toml:\d+: joint\[2\]\.coulomb_motor: expected Tc\+ >= 0 and Tc- <= 0$)"},
+       at("coulomb_motor = [0.126") +
+           R"(joint\[2\]\.coulomb_motor: expected Tc\+ >= 0 and Tc- <= 0$)"},
       {edited("gravity_mps2 = [0.0, 0.0, -9.81]", "gravity_mps2 = [0.0, -9.81]"),
-       R"(^arm\.toml:\d+: gravity_mps2: expected three numbers .*)"},
+       at("gravity_mps2") + R"(gravity_mps2: expected three numbers .*)"},
       {edited("name = \"PUMA 560, links 1-3\"", "name = 3"),
-       R"(^arm\.toml:\d+: name: expected a string$)"},
+       at("name = ") + R"(name: expected a string$)"},
       {edited("name = \"PUMA 560, links 1-3\"\n", ""), R"(^arm\.toml: needs name and joint$)"},
       {"name = \"x\"\njoint = 3\n", R"(^arm\.toml:2: joint: expected \[\[joint\]\] tables$)"},
       {"name = \"x\"\n[[joint]\n", R"(^arm\.toml:2: .*)"},
@@ -247,9 +258,47 @@ TEST(RobotFile, RefusesAnArmWithAJointThatMovesNothing) {
                "[0.0, 0.0, 0.0, 0.0, 0.0, 0.0]");
   const std::size_t rotor = text.rfind("motor_inertia_kgm2 = 200e-6");
   text.replace(rotor, 27, "motor_inertia_kgm2 = 0.0");
-  EXPECT_TRUE(std::regex_search(
-      refusal(text), std::regex("^arm\\.toml: the joint-space inertia D\\(q\\) is singular")))
+  EXPECT_TRUE(std::regex_match(
+      refusal(text),
+      std::regex(R"(^arm\.toml: joint\[3\] moves almost no inertia at q = \(0, 0, 0\) rad: .*)")))
       << refusal(text);
+}
+
+// Singular only somewhere on the path: joint 1 moves nothing but link 2, a point mass, and that
+// mass lies on joint 1's axis at t = 100/720 of the cycle. The file passes its own check (D is
+// regular at the reader's two configurations); the run's assembly refuses it, naming joint and t.
+TEST(RobotFile, AJointThatMovesNoInertiaOnThePathIsRefusedBeforeTheRun) {
+  const double t = 4.0 * 100 / 720;
+  const JointVec q = PathTask(puma560(), PathParams{}).joint(t).q;
+  ChainFrames<kJoints> f;
+  forward_kinematics(puma560(), q, f);
+  const Vec3 com = f.rotation[2].transpose() * (Vec3(0, 0, 0.1) - f.origin[2]);
+  std::ostringstream c;
+  c.precision(17);
+  c << "com_m = [" << com.x() << ", " << com.y() << ", " << com.z() << "]";
+  std::string text = edited("inertia_kgm2 = [0.0, 0.35, 0.0, 0.0, 0.0, 0.0]",
+                            "inertia_kgm2 = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]");
+  text.replace(text.find("motor_inertia_kgm2 = 200e-6"), 27, "motor_inertia_kgm2 = 0.0");
+  text.replace(text.find("com_m = [-0.3638, 0.006, 0.2275]"), 32, c.str());
+  text.replace(text.find("[0.13, 0.524, 0.539, 0.0, 0.0, 0.0]"), 35,
+               "[0.0, 0.0, 0.0, 0.0, 0.0, 0.0]");
+  text.replace(text.find("mass_kg = 4.8"), 13, "mass_kg = 0.0");
+  text.replace(text.find("[0.066, 0.086, 0.0125, 0.0, 0.0, 0.0]"), 37,
+               "[0.0, 0.0, 0.0, 0.0, 0.0, 0.0]");
+  test::ScratchDir dir("robot-file");
+  const std::string path = (dir / "on-axis.toml").string();
+  write_file_atomically(path, text);
+  RunConfig cfg;
+  set_parameter(cfg, "robot", path);
+  validate(cfg);
+  try {
+    run_closed_loop(cfg);
+    FAIL() << "ran";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "robot " + path + ": joint 1 moves almost no inertia at t = " + format_double(t) +
+                  " s on the path (D(q) is singular there)");
+  }
 }
 
 TEST(RobotFile, ARobotParameterThatNamesNoFileIsOneLine) {
@@ -262,6 +311,18 @@ TEST(RobotFile, ARobotParameterThatNamesNoFileIsOneLine) {
                  "robot: cannot read robot file 'no/such/arm.toml' (a path, or the built-in "
                  "puma560-3)");
   }
+  test::ScratchDir dir("robot-file");
+  EXPECT_THROW(
+      {
+        try {
+          set_parameter(c, "robot", dir.path().string());
+        } catch (const ConfigError& e) {
+          EXPECT_EQ(std::string(e.what()),
+                    "robot: robot file '" + dir.path().string() + "' is a directory");
+          throw;
+        }
+      },
+      ConfigError);
 }
 
 // The generic formulation takes what the closed form cannot: gravity along x0 (a wall-mounted
@@ -295,9 +356,6 @@ TEST(RobotFile, AnArmOfAnotherGeometryRunsOnTheNumericalInverseKinematics) {
   std::string text =
       edited("a_m = 0.0\nd_m = 0.0\nalpha_deg = 90", "a_m = 0.05\nd_m = 0.0\nalpha_deg = 90");
   text.replace(text.find("alpha_deg = -90"), 15, "alpha_deg = -80");
-  // On this branch the elbow passes -225.1 deg, just beyond the PUMA's range: the path is refused
-  // with the range (rct run says so), so the skewed arm has none.
-  text.replace(text.find("limits_deg = [-225, 45]"), 23, "");
   write_file_atomically(path, text);
   RunConfig c;
   set_parameter(c, "robot", path);
@@ -326,11 +384,16 @@ TEST(RobotFile, AnArmOfAnotherGeometryRunsOnTheNumericalInverseKinematics) {
 }
 
 TEST(RobotFile, APathLeavingAJointsRangeIsRefusedAndOneInsideStartsInsideIt) {
-  const Chain3 arm = robot_arm(kShipped);
+  Chain3 arm = puma560();  // with Corke's qlim, which the shipped file has as comments
+  const double deg = std::numbers::pi / 180, qlim[3][2] = {{-160, 160}, {-45, 225}, {-225, 45}};
+  for (int i = 0; i < kJoints; ++i) {
+    arm.links[i].q_min_rad = qlim[i][0] * deg;
+    arm.links[i].q_max_rad = qlim[i][1] * deg;
+  }
   PathParams figure8;
   figure8.shape = PathShape::kFigureEight;
-  // The built-in arm solves the figure eight with q3 in (140, 193) deg; the file's elbow range is
-  // -225..45 deg, so its path starts a turn lower and stays inside.
+  // The unlimited arm solves the figure eight with q3 in (140, 193) deg; Corke's elbow range is
+  // -225..45 deg, so the limited arm's path starts a turn lower and stays inside.
   const PathTask inside(arm, figure8);
   for (int k = 0; k <= 400; ++k) {
     const JointVec q = inside.joint(figure8.period_s * k / 400).q;

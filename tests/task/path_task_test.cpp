@@ -177,5 +177,46 @@ TEST(NumericalIkTask, RefusesTheAnalyticSolutionOnAnotherGeometryAndAnUnreachabl
   }
 }
 
+// A horizontal circle about the base axis winds joint 1 once a cycle: q_d cannot repeat. The
+// analytic solution jumps a turn half way (within pi of its start), the numerical one would at
+// the cycle's end; both are refused before a run, where they diverged before.
+TEST(PathTask, APathThatWindsAJointAroundIsRefused) {
+  PathParams around;
+  around.centre_m = Vec3(0.0, 0.0, 0.2);
+  around.diameter_m = 0.9;
+  around.tilt_deg = 0.0;
+  for (const IkMethod ik : {IkMethod::kAnalytic, IkMethod::kNumerical}) {
+    SCOPED_TRACE(to_string(ik));
+    around.ik = ik;
+    around.ik_start_rad = JointVec(0.0, 0.8, -2.8);
+    try {
+      PathTask task(puma560(), around);
+      FAIL() << "accepted";
+    } catch (const UnreachableTarget& e) {
+      EXPECT_NE(std::string(e.what()).find("joint 1"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("q_d"), std::string::npos) << e.what();
+    }
+  }
+}
+
+// The singularity margin is relative to the arm's size: the PUMA scaled by 0.3, on its task scaled
+// by 0.3, is the same geometry and is accepted (|det J| is 0.027 of the PUMA's).
+TEST(PathTask, TheSingularityMarginScalesWithTheArm) {
+  Chain3 small = puma560();
+  for (LinkParams& l : small.links) {
+    l.a_m *= 0.3;
+    l.d_m *= 0.3;
+  }
+  small.end_point_m *= 0.3;
+  PathParams p;
+  p.centre_m *= 0.3;
+  p.diameter_m *= 0.3;
+  const PathTask big(puma560(), PathParams{}), scaled(small, p);
+  for (int k = 0; k < 100; ++k) {
+    const double t = 0.04 * k;
+    EXPECT_LT((scaled.joint(t).q - big.joint(t).q).cwiseAbs().maxCoeff(), 1e-9);
+  }
+}
+
 }  // namespace
 }  // namespace rct

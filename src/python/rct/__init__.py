@@ -234,8 +234,8 @@ def _text(key: str, v: Any) -> str:
         return repr(float(v))  # the shortest text that reads back to the same double
     if isinstance(v, str):
         return v
-    if isinstance(v, os.PathLike):  # robot=pathlib.Path("robots/puma560-3.toml")
-        return os.fspath(v)
+    if isinstance(v, os.PathLike) and key == "robot":  # robot=pathlib.Path("robots/x.toml")
+        return os.fsdecode(v)
     if isinstance(v, (list, tuple, np.ndarray)) and all(
             isinstance(x, (int, float, np.integer, np.floating)) and not isinstance(x, bool)
             for x in v):

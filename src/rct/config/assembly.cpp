@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "rct/io/number_text.hpp"
+#include "rct/robot/weak_joint.hpp"
 #include "rct/signals/training_signal.hpp"
 
 namespace rct {
@@ -43,6 +45,30 @@ std::unique_ptr<Compensator> make_compensator(const Scheme& scheme, const RunCon
       SchemeContext{controller, cfg.task, cfg.sample_time_s, cfg.blocks, learning, cfg.signal});
 }
 
+namespace {
+
+// A robot file can describe a joint that moves (almost) no inertia somewhere on the path (a
+// massless link with no rotor, and the mass beyond it on the joint's axis): D(q) is singular
+// there and the plant's acceleration undefined. Checked at the task's 720 points of a cycle
+// (robot/weak_joint.hpp), so that such an arm is an error naming the joint and the time, not a run
+// that "diverges".
+void check_inertia_along(const PathTask& task, const ArmDynamics& plant, const std::string& robot) {
+  constexpr int kPoints = 720;
+  for (int k = 0; k < kPoints; ++k) {
+    const double t = task.params().period_s * k / kPoints;
+    const JointVec q = task.joint(t).q;
+    JointMat d;
+    JointVec h;
+    plant.mass_and_bias(q, JointVec::Zero(), d, h);
+    if (const int j = weak_joint(d); j >= 0)
+      throw std::invalid_argument("robot " + robot + ": joint " + std::to_string(j + 1) +
+                                  " moves almost no inertia at t = " + format_double(t) +
+                                  " s on the path (D(q) is singular there)");
+  }
+}
+
+}  // namespace
+
 std::unique_ptr<AssembledRun> assemble_run(const RunConfig& cfg) {
   std::unique_ptr<Scheme> scheme = schemes().make(cfg.scheme);
   (void)training_signals().at(cfg.signal);  // an unknown signal is an error for every scheme
@@ -65,6 +91,7 @@ std::unique_ptr<AssembledRun> assemble_run(const RunConfig& cfg) {
   PathTask task(base, cfg.task);
   // A payload that appears later: the plant starts without it and switches at that sample.
   const ArmDynamics plant_dynamics(plant_model, cfg.dynamics);
+  if (cfg.robot != kBuiltinRobot) check_inertia_along(task, plant_dynamics, cfg.robot);
   const bool payload_later = cfg.model_error.payload_kg > 0 && cfg.model_error.payload_at_s > 0;
   std::shared_ptr<const SampledReference> reference =
       shared_reference(task, T, n_cycle * long(cfg.cycles));

@@ -21,10 +21,11 @@ inline constexpr double kIkTolerance_m = 1e-12;
 
 /// Moves q, the start guess, until the end point reaches `target`: damped least squares
 /// (Wampler 1986; Nakamura & Hanafusa 1986), dq = J^T (J J^T + lambda^2 I)^{-1} e. The damping
-/// lambda^2 = min(|e|^2, 1e-4 m^2) keeps a step short far from the target and near a singular
-/// configuration, and fades as the error does, so that the last steps are Newton's and converge
-/// quadratically. A step moves no joint more than 0.2 rad, so the solution is the one continuous
-/// with the guess (the branch it starts on). No allocation.
+/// lambda^2 = min(|e|^2, 1e-4 m^2) bounds a step near a singular configuration, where J J^T is
+/// small, and fades as the error does, so that the last steps are Newton's and converge
+/// quadratically. Far from the target only the cap of 0.2 rad on every joint's step keeps a step
+/// short. The solution is the one in whose basin the guess lies: the branch of the guess when it
+/// starts near one (task/path_task.cpp continues a path 1/720 of a cycle at a time). No allocation.
 template <int N>
 IkSolve solve_position_ik(const SerialChain<N>& chain, const Vec3& target, VecN<N>& q,
                           int max_iterations = 200) {

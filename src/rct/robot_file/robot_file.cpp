@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 
 #include "rct/io/atomic_file.hpp"
 #include "rct/robot/chain_dynamics.hpp"
+#include "rct/robot/weak_joint.hpp"
 #include "rct/robot_file/robot_format.hpp"
 
 namespace rct {
@@ -54,17 +56,16 @@ void to_standard(std::vector<RobotJoint>& joints) {
   }
 }
 
-// D(q) at a few configurations: a joint that moves no inertia (the links beyond it massless and
-// no rotor) makes it singular, and forward dynamics undefined.
+// D(q) at two configurations: a joint that moves no inertia anywhere (the links beyond it massless
+// and no rotor) makes it singular, and forward dynamics undefined. Where it is singular only at
+// some configurations, the run's assembly finds it on the path (config/assembly.cpp).
 void check_inertia(const Chain3& chain, const std::string& origin) {
   const ChainDynamics<kJoints> dynamics(chain);
   for (const JointVec& q : {JointVec(JointVec::Zero()), JointVec(0.7, -1.1, 1.9)}) {
-    const Eigen::LLT<JointMat> llt(dynamics.mass_matrix(dynamics.state(q)));
-    if (llt.info() != Eigen::Success ||
-        llt.matrixL().toDenseMatrix().diagonal().minCoeff() <= 1e-9) {
+    if (const int j = weak_joint(dynamics.mass_matrix(dynamics.state(q))); j >= 0) {
       std::ostringstream s;
-      s << origin << ": the joint-space inertia D(q) is singular at q = (" << q[0] << ", " << q[1]
-        << ", " << q[2] << ") rad: some joint moves no mass and no rotor inertia";
+      s << origin << ": joint[" << j + 1 << "] moves almost no inertia at q = (" << q[0] << ", "
+        << q[1] << ", " << q[2] << ") rad: D(q) is singular (a massless link and no rotor?)";
       throw ConfigError(s.str());
     }
   }
@@ -93,6 +94,9 @@ Chain3 parse_robot(const std::string& text, const std::string& origin) {
 
 Chain3 robot_arm(const std::string& robot) {
   if (robot == kBuiltinRobot) return puma560();
+  std::error_code ec;
+  if (std::filesystem::is_directory(robot, ec))
+    throw ConfigError("robot file '" + robot + "' is a directory");
   const auto text = read_text_file(robot);
   if (!text)
     throw ConfigError("cannot read robot file '" + robot + "' (a path, or the built-in " +

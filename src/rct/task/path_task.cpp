@@ -13,9 +13,17 @@ namespace rct {
 
 namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
-// Below this |det J| (m^3) the path counts as too close to a singularity: the smallest det on the
-// default circle is about 0.048 m^3.
-constexpr double kMinJacobianDet = 5e-3;
+// Below this |det J| / reach^3 the path counts as too close to a singularity, reach being the sum
+// of the arm's lengths (|a|, |d| and the end point's offset), so that an arm scaled down keeps the
+// PUMA's margin: 5e-3 m^3 on the PUMA (reach 1.034 m), where the smallest det on the default
+// circle is about 0.048 m^3.
+constexpr double kMinRelativeJacobianDet = 5e-3 / (1.03395 * 1.03395 * 1.03395);
+
+double reach_m(const Chain3& chain) {
+  double r = chain.end_point_m.norm();
+  for (const LinkParams& l : chain.links) r += std::abs(l.a_m) + std::abs(l.d_m);
+  return r;
+}
 // Points of one cycle at which the constructor solves and checks the path; the numerical
 // solution at any t starts from the nearest of them (1/720 of a cycle away at most).
 constexpr int kChecks = 720;
@@ -25,6 +33,68 @@ std::string describe(const Vec3& p) {
   s << "(" << p.x() << ", " << p.y() << ", " << p.z() << ") m";
   return s.str();
 }
+// The solution at the path's start: analytic on its branch, or numerical from the stated start.
+// IK wraps angles into (-pi, pi]; a joint whose range lies elsewhere (the PUMA's elbow, -225 to
+// 45 deg) starts at the turn of the angle inside it, and the path follows from there.
+JointVec start_solution(const Chain3& chain, const PathParams& params, const Vec3& x0,
+                        bool numerical) {
+  JointVec q = params.ik_start_rad;
+  if (numerical) {
+    const IkSolve s = solve_position_ik(chain, x0, q);
+    if (!s.converged)
+      throw UnreachableTarget("the numerical inverse kinematics does not reach the path's start " +
+                              describe(x0) + " from task.ik_start_rad (" +
+                              std::to_string(s.residual_m) + " m off after " +
+                              std::to_string(s.iterations) + " steps)");
+  } else {
+    q = puma_inverse_kinematics(chain, x0, params.branch);
+  }
+  for (int i = 0; i < kJoints; ++i) {
+    const LinkParams& l = chain.links[i];
+    for (const double turn : {-2.0 * std::numbers::pi, 2.0 * std::numbers::pi})
+      if ((q[i] < l.q_min_rad || q[i] > l.q_max_rad) && q[i] + turn >= l.q_min_rad &&
+          q[i] + turn <= l.q_max_rad)
+        q[i] += turn;
+  }
+  return q;
+}
+
+// One checked point of the path: q_d at t, after `previous` 1/720 of a cycle before (none at the
+// start). The analytic solution is wrapped within pi of the start, so a path that winds a joint
+// around jumps a turn half way; no smooth path moves a joint a quarter turn in 1/720 of a cycle.
+void check_point(const Chain3& chain, PathShape shape, double t, const JointVec& q,
+                 const JointVec* previous) {
+  for (int i = 0; previous && i < kJoints; ++i)
+    if (std::abs(q[i] - (*previous)[i]) > 0.5 * std::numbers::pi) {
+      std::ostringstream s;
+      s << to_string(shape) << " makes joint " << i + 1 << " jump by "
+        << (q[i] - (*previous)[i]) / kDeg << " deg at t = " << t
+        << " s: it winds the joint around, and q_d cannot repeat";
+      throw UnreachableTarget(s.str());
+    }
+  for (int i = 0; i < kJoints; ++i) {
+    const LinkParams& l = chain.links[i];
+    if (q[i] < l.q_min_rad || q[i] > l.q_max_rad) {
+      std::ostringstream s;
+      s << to_string(shape) << " leaves joint " << i + 1 << "'s range [" << l.q_min_rad / kDeg
+        << ", " << l.q_max_rad / kDeg << "] deg at t = " << t << " s (q" << i + 1 << " = "
+        << q[i] / kDeg << " deg)";
+      throw UnreachableTarget(s.str());
+    }
+  }
+  const double reach = reach_m(chain);
+  const double min_det = kMinRelativeJacobianDet * reach * reach * reach;
+  ChainFrames<kJoints> f;
+  forward_kinematics(chain, q, f);
+  const double det = position_jacobian(chain, f).determinant();
+  if (std::abs(det) < min_det) {
+    std::ostringstream s;
+    s << to_string(shape) << " passes too close to a singularity at t = " << t
+      << " s (|det J| = " << std::abs(det) << " m^3, below " << min_det << ")";
+    throw UnreachableTarget(s.str());
+  }
+}
+
 }  // namespace
 
 const char* to_string(PathShape s) { return s == PathShape::kCircle ? "circle" : "figure8"; }
@@ -76,30 +146,11 @@ PathTask::PathTask(const Chain3& chain, const PathParams& params) : chain_(chain
     if (const std::string why = puma_geometry_mismatch(chain_); !why.empty())
       throw std::invalid_argument("the analytic inverse kinematics needs the PUMA's geometry: " +
                                   why);
-  if (numerical_) {
-    q_start_ = params.ik_start_rad;
-    const IkSolve s = solve_position_ik(chain_, cartesian(0.0).x, q_start_);
-    if (!s.converged)
-      throw UnreachableTarget("the numerical inverse kinematics does not reach the path's start " +
-                              describe(cartesian(0.0).x) + " from task.ik_start_rad (" +
-                              std::to_string(s.residual_m) + " m off after " +
-                              std::to_string(s.iterations) + " steps)");
-  } else {
-    q_start_ = puma_inverse_kinematics(chain_, cartesian(0.0).x, params.branch);
-  }
-  // IK wraps angles into (-pi, pi]; a joint whose range lies elsewhere (the PUMA's elbow, -225
-  // to 45 deg) starts at the turn of the angle inside it, and the path follows from there.
-  for (int i = 0; i < kJoints; ++i) {
-    const LinkParams& l = chain_.links[i];
-    for (const double turn : {-2.0 * std::numbers::pi, 2.0 * std::numbers::pi})
-      if ((q_start_[i] < l.q_min_rad || q_start_[i] > l.q_max_rad) &&
-          q_start_[i] + turn >= l.q_min_rad && q_start_[i] + turn <= l.q_max_rad)
-        q_start_[i] += turn;
-  }
+  q_start_ = start_solution(chain_, params, cartesian(0.0).x, numerical_);
   // Check the whole path once, here, so that a run never meets an unreachable point; the
   // numerical solution is continued point by point and kept as the seeds of joint().
   if (numerical_) seeds_.reserve(kChecks);
-  JointVec q = q_start_;
+  JointVec q = q_start_, previous = q_start_;
   for (int k = 0; k < kChecks; ++k) {
     const double t = params.period_s * k / kChecks;
     if (numerical_) {
@@ -113,26 +164,22 @@ PathTask::PathTask(const Chain3& chain, const PathParams& params) : chain_(chain
     } else {
       q = puma_inverse_kinematics(chain_, cartesian(t).x, params.branch, &q_start_);
     }
-    for (int i = 0; i < kJoints; ++i) {
-      const LinkParams& l = chain_.links[i];
-      if (q[i] < l.q_min_rad || q[i] > l.q_max_rad) {
-        std::ostringstream s;
-        s << to_string(params.shape) << " leaves joint " << i + 1 << "'s range ["
-          << l.q_min_rad / kDeg << ", " << l.q_max_rad / kDeg << "] deg at t = " << t << " s (q"
-          << i + 1 << " = " << q[i] / kDeg << " deg)";
-        throw UnreachableTarget(s.str());
-      }
-    }
-    ChainFrames<kJoints> f;
-    forward_kinematics(chain_, q, f);
-    const double det = position_jacobian(chain_, f).determinant();
-    if (std::abs(det) < kMinJacobianDet) {
+    check_point(chain_, params.shape, t, q, k > 0 ? &previous : nullptr);
+    previous = q;
+  }
+  // The task repeats: the solution continued over a whole cycle must come back to where it
+  // started. A path that winds a joint once around (a circle about the base axis) cannot, and q_d
+  // would jump a turn at every cycle's end.
+  JointVec end = q;
+  solve_position_ik(chain_, cartesian(params.period_s).x, end);
+  for (int i = 0; i < kJoints; ++i)
+    if (std::abs(end[i] - q_start_[i]) > 1e-6) {
       std::ostringstream s;
-      s << to_string(params.shape) << " passes too close to a singularity at t = " << t
-        << " s (|det J| = " << std::abs(det) << " m^3)";
+      s << to_string(params.shape) << " winds joint " << i + 1 << " by "
+        << (end[i] - q_start_[i]) / kDeg
+        << " deg a cycle: the repeated task needs q_d to return to its start";
       throw UnreachableTarget(s.str());
     }
-  }
 }
 
 CartesianReference PathTask::cartesian(double t_s) const {
