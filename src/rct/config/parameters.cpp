@@ -42,9 +42,9 @@ ParameterRow<C> custom_gain_row(std::string key, std::string doc, F field) {
   return r;
 }
 
-// The run's rows up to sim.* (before the declared blocks).
-std::vector<ParameterRow<C>> leading_rows() {
-  std::vector<ParameterRow<C>> rows{
+// The run's first rows: the scheme, its signal and the gains.
+std::vector<ParameterRow<C>> scheme_and_gain_rows() {
+  return {
       name_row<C>("scheme", "compensation scheme (see `rct list`)", RCT_FIELD(scheme),
                   [](const C& c) {
                     return schemes().contains(c.scheme)
@@ -64,125 +64,122 @@ std::vector<ParameterRow<C>> leading_rows() {
       custom_gain_row("gains.kp", "K_P, all joints (or kp1,kp2,kp3) [1/s^2]", RCT_FIELD(gains.kp)),
       custom_gain_row("gains.kd", "K_D, all joints (or kd1,kd2,kd3) [1/s]", RCT_FIELD(gains.kd)),
   };
-  for (ParameterRow<C>& r : arm_and_task_rows()) rows.push_back(std::move(r));
-  for (ParameterRow<C>& r : std::vector<ParameterRow<C>>{
-           bool_row<C>("model.friction", "the plant has viscous and Coulomb friction",
-                       RCT_FIELD(plant_friction)),
-           number_row<C>("model.friction_smoothing_rad_s",
-                         "eps of the smooth Coulomb sign tanh(qd/eps) [rad/s]",
-                         RCT_FIELD(friction_smoothing_rad_s), positive()),
-           triple_row<C>("model.coulomb_scale",
-                         "factor on the plant's Coulomb friction Tc+-, all joints or per joint",
-                         RCT_FIELD(coulomb_scale), non_negative()),
-           triple_row<C>("model.viscous_scale",
-                         "factor on the plant's viscous friction B, all joints or per joint",
-                         RCT_FIELD(viscous_scale), non_negative()),
-           choice_row<C>(
-               "model.dynamics",
-               "how the plant and nominal model evaluate D, h: closed_form (generated) or rne",
-               RCT_FIELD(dynamics), parse_dynamics_form, {"closed_form", "rne"})
-               .also([](const C& c) {
-                 const std::string why = closed_form_mismatch(c.arm);
-                 return c.dynamics != DynamicsForm::kClosedForm || why.empty()
-                            ? std::string()
-                            : "the closed form does not describe " + c.robot + ": " + why +
-                                  " (model.dynamics = rne handles any chain)";
-               }),
-           triple_row<C>("model_error.mass_scale", "nominal/plant link mass",
-                         RCT_FIELD(model_error.mass_scale), non_negative()),
-           triple_row<C>("model_error.inertia_scale", "nominal/plant link inertia",
-                         RCT_FIELD(model_error.inertia_scale), non_negative()),
-           bool_row<C>("model_error.friction_modelled", "the nominal model includes friction",
-                       RCT_FIELD(model_error.friction_modelled)),
-           bool_row<C>("model_error.motor_inertia_modelled",
-                       "the nominal model includes the rotor inertia Jm G^2",
-                       RCT_FIELD(model_error.motor_inertia_modelled)),
-           number_row<C>(
-               "model_error.perturb",
-               "random factor in [1-p, 1+p] on each nominal link mass and inertia (Corke perturb)",
-               RCT_FIELD(model_error.perturb), interval(0, false, 1, true, "must be in [0, 1)")),
-           integer_row<C>("model_error.perturb_seed", "seed of model_error.perturb",
-                          RCT_FIELD(model_error.perturb_seed), non_negative())
-               .seeds(SeedRole::kModel)
-               .matters_when([](const C& c) { return c.model_error.perturb != 0.0; }),
-           number_row<C>("model_error.payload_kg", "unmodelled point mass at the end point [kg]",
-                         RCT_FIELD(model_error.payload_kg), non_negative()),
-           number_row<C>(
-               "model_error.payload_at_s",
-               "when the payload appears [s] (first sample at or after; 0: from the start)",
-               RCT_FIELD(model_error.payload_at_s),
-               interval(0, false, Domain{}.hi, false, "must be >= 0 and before the run ends"))
-               .also([](const C& c) {
-                 return run_seconds_check(c, c.model_error.payload_at_s,
-                                          "must be >= 0 and before the run ends");
-               }),
-           triple_row<C>("sensing.encoder_counts",
-                         "encoder counts per motor revolution, all joints or per joint; 0: ideal q",
-                         RCT_FIELD(sensing.encoder_counts), non_negative()),
-           number_row<C>("sensing.q_noise_rad", "std of Gaussian noise on measured q",
-                         RCT_FIELD(sensing.q_noise_rad), non_negative()),
-           integer_row<C>("sensing.seed", "seed of the measurement noise", RCT_FIELD(sensing.seed),
-                          non_negative())
-               .seeds(SeedRole::kRun),
-           choice_row<C>(
-               "sensing.velocity",
-               "qd the loop sees: exact, difference (of measured q) or filtered (low-pass)",
-               RCT_FIELD(sensing.velocity), parse_velocity_estimate,
-               {"exact", "difference", "filtered"}),
-           number_row<C>("sensing.velocity_cutoff_hz",
-                         "cutoff of the filtered velocity estimate [Hz]",
-                         RCT_FIELD(sensing.velocity_cutoff_hz), positive()),
-           integer_row<C>("servo.delay_samples",
-                          "torque computed at t_k is applied from t_k+d (d samples)",
-                          RCT_FIELD(actuation.delay_samples), non_negative())
-               .also([](const C& c) {
-                 return run_seconds_check(c, double(c.actuation.delay_samples) * c.sample_time_s,
-                                          "must be shorter than the run");
-               }),
-           bool_row<C>("servo.saturate", "clamp the applied torque to the limits",
-                       RCT_FIELD(actuation.saturate)),
-           triple_row<C>("servo.torque_limit_nm",
-                         "joint torque limits when saturating [N m], all joints or per joint",
-                         RCT_FIELD(actuation.torque_limit_nm))
-               .also([](const C& c) {
-                 if (c.actuation.saturate)
-                   for (int i = 0; i < kJoints; ++i)
-                     if (!(c.actuation.torque_limit_nm[i] > 0))
-                       return std::string("must be positive when servo.saturate is on");
-                 return std::string();
-               }),
-           number_row<C>("sim.sample_time_s", "controller sampling time T [s]",
-                         RCT_FIELD(sample_time_s), positive())
-               .also([](const C& c) {
-                 const double per_cycle = c.task.period_s / c.sample_time_s;
-                 if (std::abs(per_cycle - std::round(per_cycle)) > 1e-9 * per_cycle ||
-                     per_cycle < 1)
-                   return std::string("the period task.period_s must be a whole number of samples");
-                 return std::string();
-               }),
-           integer_row<C>("sim.cycles", "cycles of the circle simulated", RCT_FIELD(cycles),
-                          at_least(1)),
-           integer_row<C>(
-               "sim.measure_cycle", "cycle the measures are taken over", RCT_FIELD(measure_cycle),
-               interval(1, false, Domain{}.hi, false, "must be between 1 and sim.cycles"))
-               .also([](const C& c) {
-                 return c.measure_cycle > c.cycles ? "must be between 1 and sim.cycles" : "";
-               }),
-           bool_row<C>("sim.reset_each_cycle",
-                       "put the arm back at its start state after every cycle (true ILC); false: "
-                       "it runs on",
-                       RCT_FIELD(reset_each_cycle)),
-           triple_row<C>("sim.q0_offset_rad", "initial position error q(0) - q_d(0) [rad]",
-                         RCT_FIELD(q0_offset_rad)),
-           triple_row<C>("sim.qd0_offset_rad_s", "initial velocity error [rad/s]",
-                         RCT_FIELD(qd0_offset_rad_s)),
-           number_row<C>("sim.max_error_rad", "divergence bound on |q_d - q| [rad]",
-                         RCT_FIELD(max_error_rad), positive()),
-           number_row<C>("sim.max_speed_rad_s", "divergence bound on |qd| [rad/s]",
-                         RCT_FIELD(max_speed_rad_s), positive()),
-       })
-    rows.push_back(std::move(r));
-  return rows;
+}
+
+// The rows from model.* to sim.*, after the arm and its task (arm_and_task_rows) and before the
+// declared blocks.
+std::vector<ParameterRow<C>> model_to_sim_rows() {
+  return {
+      bool_row<C>("model.friction", "the plant has viscous and Coulomb friction",
+                  RCT_FIELD(plant_friction)),
+      number_row<C>("model.friction_smoothing_rad_s",
+                    "eps of the smooth Coulomb sign tanh(qd/eps) [rad/s]",
+                    RCT_FIELD(friction_smoothing_rad_s), positive()),
+      triple_row<C>("model.coulomb_scale",
+                    "factor on the plant's Coulomb friction Tc+-, all joints or per joint",
+                    RCT_FIELD(coulomb_scale), non_negative()),
+      triple_row<C>("model.viscous_scale",
+                    "factor on the plant's viscous friction B, all joints or per joint",
+                    RCT_FIELD(viscous_scale), non_negative()),
+      choice_row<C>("model.dynamics",
+                    "how the plant and nominal model evaluate D, h: closed_form (generated) or rne",
+                    RCT_FIELD(dynamics), parse_dynamics_form, {"closed_form", "rne"})
+          .also([](const C& c) {
+            const std::string why = closed_form_mismatch(c.arm);
+            return c.dynamics != DynamicsForm::kClosedForm || why.empty()
+                       ? std::string()
+                       : "the closed form does not describe " + c.robot + ": " + why +
+                             " (model.dynamics = rne handles any chain)";
+          }),
+      triple_row<C>("model_error.mass_scale", "nominal/plant link mass",
+                    RCT_FIELD(model_error.mass_scale), non_negative()),
+      triple_row<C>("model_error.inertia_scale", "nominal/plant link inertia",
+                    RCT_FIELD(model_error.inertia_scale), non_negative()),
+      bool_row<C>("model_error.friction_modelled", "the nominal model includes friction",
+                  RCT_FIELD(model_error.friction_modelled)),
+      bool_row<C>("model_error.motor_inertia_modelled",
+                  "the nominal model includes the rotor inertia Jm G^2",
+                  RCT_FIELD(model_error.motor_inertia_modelled)),
+      number_row<C>(
+          "model_error.perturb",
+          "random factor in [1-p, 1+p] on each nominal link mass and inertia (Corke perturb)",
+          RCT_FIELD(model_error.perturb), interval(0, false, 1, true, "must be in [0, 1)")),
+      integer_row<C>("model_error.perturb_seed", "seed of model_error.perturb",
+                     RCT_FIELD(model_error.perturb_seed), non_negative())
+          .seeds(SeedRole::kModel)
+          .matters_when([](const C& c) { return c.model_error.perturb != 0.0; }),
+      number_row<C>("model_error.payload_kg", "unmodelled point mass at the end point [kg]",
+                    RCT_FIELD(model_error.payload_kg), non_negative()),
+      number_row<C>("model_error.payload_at_s",
+                    "when the payload appears [s] (first sample at or after; 0: from the start)",
+                    RCT_FIELD(model_error.payload_at_s),
+                    interval(0, false, Domain{}.hi, false, "must be >= 0 and before the run ends"))
+          .also([](const C& c) {
+            return run_seconds_check(c, c.model_error.payload_at_s,
+                                     "must be >= 0 and before the run ends");
+          }),
+      triple_row<C>("sensing.encoder_counts",
+                    "encoder counts per motor revolution, all joints or per joint; 0: ideal q",
+                    RCT_FIELD(sensing.encoder_counts), non_negative()),
+      number_row<C>("sensing.q_noise_rad", "std of Gaussian noise on measured q",
+                    RCT_FIELD(sensing.q_noise_rad), non_negative()),
+      integer_row<C>("sensing.seed", "seed of the measurement noise", RCT_FIELD(sensing.seed),
+                     non_negative())
+          .seeds(SeedRole::kRun),
+      choice_row<C>("sensing.velocity",
+                    "qd the loop sees: exact, difference (of measured q) or filtered (low-pass)",
+                    RCT_FIELD(sensing.velocity), parse_velocity_estimate,
+                    {"exact", "difference", "filtered"}),
+      number_row<C>("sensing.velocity_cutoff_hz", "cutoff of the filtered velocity estimate [Hz]",
+                    RCT_FIELD(sensing.velocity_cutoff_hz), positive()),
+      integer_row<C>("servo.delay_samples",
+                     "torque computed at t_k is applied from t_k+d (d samples)",
+                     RCT_FIELD(actuation.delay_samples), non_negative())
+          .also([](const C& c) {
+            return run_seconds_check(c, double(c.actuation.delay_samples) * c.sample_time_s,
+                                     "must be shorter than the run");
+          }),
+      bool_row<C>("servo.saturate", "clamp the applied torque to the limits",
+                  RCT_FIELD(actuation.saturate)),
+      triple_row<C>("servo.torque_limit_nm",
+                    "joint torque limits when saturating [N m], all joints or per joint",
+                    RCT_FIELD(actuation.torque_limit_nm))
+          .also([](const C& c) {
+            if (c.actuation.saturate)
+              for (int i = 0; i < kJoints; ++i)
+                if (!(c.actuation.torque_limit_nm[i] > 0))
+                  return std::string("must be positive when servo.saturate is on");
+            return std::string();
+          }),
+      number_row<C>("sim.sample_time_s", "controller sampling time T [s]", RCT_FIELD(sample_time_s),
+                    positive())
+          .also([](const C& c) {
+            const double per_cycle = c.task.period_s / c.sample_time_s;
+            if (std::abs(per_cycle - std::round(per_cycle)) > 1e-9 * per_cycle || per_cycle < 1)
+              return std::string("the period task.period_s must be a whole number of samples");
+            return std::string();
+          }),
+      integer_row<C>("sim.cycles", "cycles of the circle simulated", RCT_FIELD(cycles),
+                     at_least(1)),
+      integer_row<C>("sim.measure_cycle", "cycle the measures are taken over",
+                     RCT_FIELD(measure_cycle),
+                     interval(1, false, Domain{}.hi, false, "must be between 1 and sim.cycles"))
+          .also([](const C& c) {
+            return c.measure_cycle > c.cycles ? "must be between 1 and sim.cycles" : "";
+          }),
+      bool_row<C>("sim.reset_each_cycle",
+                  "put the arm back at its start state after every cycle (true ILC); false: "
+                  "it runs on",
+                  RCT_FIELD(reset_each_cycle)),
+      triple_row<C>("sim.q0_offset_rad", "initial position error q(0) - q_d(0) [rad]",
+                    RCT_FIELD(q0_offset_rad)),
+      triple_row<C>("sim.qd0_offset_rad_s", "initial velocity error [rad/s]",
+                    RCT_FIELD(qd0_offset_rad_s)),
+      number_row<C>("sim.max_error_rad", "divergence bound on |q_d - q| [rad]",
+                    RCT_FIELD(max_error_rad), positive()),
+      number_row<C>("sim.max_speed_rad_s", "divergence bound on |qd| [rad/s]",
+                    RCT_FIELD(max_speed_rad_s), positive()),
+  };
 }
 
 // CVODE's and ERKStep's settings do nothing to a fixed-step integrator, and its substeps nothing
@@ -277,7 +274,9 @@ std::vector<ParameterRow<C>> trailing_rows() {
 }
 
 std::vector<ParameterRow<C>> assemble_table() {
-  std::vector<ParameterRow<C>> t = leading_rows();
+  std::vector<ParameterRow<C>> t = scheme_and_gain_rows();
+  for (ParameterRow<C>& r : arm_and_task_rows()) t.push_back(std::move(r));
+  for (ParameterRow<C>& r : model_to_sim_rows()) t.push_back(std::move(r));
   const std::vector<BlockDeclaration>& blocks = parameter_blocks();
   for (std::size_t i = 0; i < blocks.size(); ++i)
     for (const ParameterRow<std::any>& r : blocks[i].rows)

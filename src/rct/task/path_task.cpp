@@ -63,7 +63,7 @@ JointVec start_solution(const Chain3& chain, const PathParams& params, const Vec
 // start). The analytic solution is wrapped within pi of the start, so a path that winds a joint
 // around jumps a turn half way; no smooth path moves a joint a quarter turn in 1/720 of a cycle.
 void check_point(const Chain3& chain, PathShape shape, double t, const JointVec& q,
-                 const JointVec* previous) {
+                 const JointVec* previous, double min_det) {
   for (int i = 0; previous && i < kJoints; ++i)
     if (std::abs(q[i] - (*previous)[i]) > 0.5 * std::numbers::pi) {
       std::ostringstream s;
@@ -82,8 +82,6 @@ void check_point(const Chain3& chain, PathShape shape, double t, const JointVec&
       throw UnreachableTarget(s.str());
     }
   }
-  const double reach = reach_m(chain);
-  const double min_det = kMinRelativeJacobianDet * reach * reach * reach;
   ChainFrames<kJoints> f;
   forward_kinematics(chain, q, f);
   const double det = position_jacobian(chain, f).determinant();
@@ -150,6 +148,8 @@ PathTask::PathTask(const Chain3& chain, const PathParams& params) : chain_(chain
   // Check the whole path once, here, so that a run never meets an unreachable point; the
   // numerical solution is continued point by point and kept as the seeds of joint().
   if (numerical_) seeds_.reserve(kChecks);
+  const double reach = reach_m(chain_);
+  const double min_det = kMinRelativeJacobianDet * reach * reach * reach;
   JointVec q = q_start_, previous = q_start_;
   for (int k = 0; k < kChecks; ++k) {
     const double t = params.period_s * k / kChecks;
@@ -164,7 +164,7 @@ PathTask::PathTask(const Chain3& chain, const PathParams& params) : chain_(chain
     } else {
       q = puma_inverse_kinematics(chain_, cartesian(t).x, params.branch, &q_start_);
     }
-    check_point(chain_, params.shape, t, q, k > 0 ? &previous : nullptr);
+    check_point(chain_, params.shape, t, q, k > 0 ? &previous : nullptr, min_det);
     previous = q;
   }
   // The task repeats: the solution continued over a whole cycle must come back to where it
