@@ -186,6 +186,47 @@ assert len({r["id"] for r in rows}) == 2 and len({r["Ep"] for r in rows}) == 1, 
 PY
 ok formats_robot "$rct" formats robot
 grep -q '^## \[\[joint\]\]' "$tmp/out" || { echo "FAIL formats robot"; fail=$((fail + 1)); }
+# Path files: waypoints and joint angles, a period the file sets, and bad rows named.
+ok path_waypoints "$rct" run --scheme B --cycles 2 --set task.shape="$src/paths/square.csv" --out "$tmp/pw"
+python3 - "$tmp/pw/metrics.csv" "$src/paths/square.csv" <<'PY' || { echo "FAIL path file not in metrics.csv"; fail=$((fail + 1)); }
+import csv, sys
+row = next(csv.DictReader(open(sys.argv[1])))
+assert row["task.shape"] == sys.argv[2] and row["status"] == "ok", row
+PY
+ok path_joints "$rct" run --scheme A --cycles 1 --set sim.measure_cycle=1 --set task.shape="$src/paths/joint-sway.csv"
+printf 't,q_1,q_2,q_3\n0,0.3,-0.6,1.2\n3,0.5,-0.5,1.0\n6,0.3,-0.6,1.2\n' >"$tmp/slow.csv"
+bad path_period "task.shape: .*slow\.csv's cycle lasts 6 s .* set task.period_s = 6" \
+  "$rct" run --set task.shape="$tmp/slow.csv" --out "$tmp/pp"
+[ ! -e "$tmp/pp" ] || { echo "FAIL a refused path wrote files"; fail=$((fail + 1)); }
+ok path_period_set "$rct" run --cycles 1 --set sim.measure_cycle=1 --set task.shape="$tmp/slow.csv" --set task.period_s=6
+printf 't,x,y,z\n0,0.6,0.1,0.1\n1,0.5,abc,0.2\n2,0.6,0.1,0.1\n' >"$tmp/badrow.csv"
+bad path_bad_row "task.shape: .*badrow\.csv:3: y: 'abc' is not a finite number" \
+  "$rct" run --set task.shape="$tmp/badrow.csv" --out "$tmp/pb"
+[ ! -e "$tmp/pb" ] || { echo "FAIL a refused path file wrote files"; fail=$((fail + 1)); }
+printf 't,x,y,z\n0,0.6,0.1,0.1\n1,2.5,0.1,0.2\n2,0.6,0.1,0.1\n' >"$tmp/far.csv"
+bad path_unreachable "far\.csv is unreachable at t = .* s \(.*far\.csv lines [0-9]+-[0-9]+\)" \
+  "$rct" run --set task.shape="$tmp/far.csv" --set task.period_s=2
+bad path_missing "cannot read path file '$tmp/none.csv'" "$rct" run --set task.shape="$tmp/none.csv"
+# The circle given as 256 waypoints is the circle to the spline's error: Scheme B's measures agree
+# to 1e-4 relative (measured 5e-6).
+python3 - "$tmp/circle256.csv" <<'PY'
+import math, sys
+u, v = (1, 0, 0), (0, math.cos(math.pi / 4), math.sin(math.pi / 4))
+with open(sys.argv[1], "w") as f:
+    f.write("t,x,y,z\n")
+    for i in range(257):
+        ph = 2 * math.pi * (i % 256) / 256
+        p = [c + 0.15 * (math.cos(ph) * a + math.sin(ph) * b) for c, a, b in zip((0.5, 0.15, 0.1), u, v)]
+        f.write("%r,%s\n" % (4.0 * i / 256, ",".join(repr(x) for x in p)))
+PY
+ok path_circle "$rct" run --scheme B --cycles 2 --out "$tmp/pc_file" --set task.shape="$tmp/circle256.csv"
+ok path_circle_ref "$rct" run --scheme B --cycles 2 --out "$tmp/pc_ref"
+python3 - "$tmp/pc_file/metrics.csv" "$tmp/pc_ref/metrics.csv" <<'PY' || { echo "FAIL circle as waypoints"; fail=$((fail + 1)); }
+import csv, sys
+a, b = (next(csv.DictReader(open(p))) for p in sys.argv[1:])
+for k in ("Ep", "Ev", "Ec"):
+    assert abs(float(a[k]) / float(b[k]) - 1) < 1e-4, (k, a[k], b[k])
+PY
 
 # results/readings.md is what plots/compare_readings.py makes of the committed readings.
 ok compare_readings python3 "$src/plots/compare_readings.py" "$tmp/readings.md" \

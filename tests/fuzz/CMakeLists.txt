@@ -5,7 +5,7 @@
 # RCT_FUZZ_SECONDS.
 set(RCT_FUZZ_TARGETS experiment_file sweep_file calibration_file calibration_journal values_csv
                      run_config set_option csv_text sweep_shard sweep_manifest
-                     robot_file)
+                     robot_file path_file)
 set(RCT_FUZZ_SECONDS 60 CACHE STRING "Seconds each fuzz_run_<target> test fuzzes (fuzz preset)")
 
 add_library(rct_fuzz_input STATIC fuzz_input.cpp)
@@ -18,7 +18,8 @@ if(NOT RCT_FUZZ)
 endif()
 
 math(EXPR fuzz_timeout "${RCT_FUZZ_SECONDS} + 600")
-set(seeds ${CMAKE_SOURCE_DIR}/experiments ${CMAKE_SOURCE_DIR}/tests/data ${CMAKE_SOURCE_DIR}/robots)
+set(seeds ${CMAKE_SOURCE_DIR}/experiments ${CMAKE_SOURCE_DIR}/tests/data ${CMAKE_SOURCE_DIR}/robots
+          ${CMAKE_SOURCE_DIR}/paths)
 foreach(t IN LISTS RCT_FUZZ_TARGETS)
   add_executable(fuzz_${t} ${t}_fuzz.cpp)
   target_link_libraries(fuzz_${t} PRIVATE rct_fuzz_input)

@@ -324,6 +324,19 @@ def test_a_robot_file_is_a_keyword_and_gives_the_built_in_arms_numbers(source_di
         rct.model(q, robot=tmp_path / "none.toml")
 
 
+def test_a_path_file_is_a_task_shape_given_as_a_path(source_dir, tmp_path):
+    import pathlib
+    square = pathlib.Path(source_dir) / "paths" / "square.csv"
+    r = rct.run(scheme="B", task__shape=square, sim__cycles=2)
+    assert r.status == "ok" and r.parameters["task.shape"] == str(square)
+    u = rct.run(scheme="uncompensated", params={"task.shape": str(square)}, sim__cycles=2)
+    assert r.Ep < u.Ep / 10  # Scheme B learns the file's path as it learns the circle
+    bad = tmp_path / "p.csv"
+    bad.write_text("t,x,y,z\n0,0.6,0.1,0.1\n1,0.5,abc,0.2\n2,0.6,0.1,0.1\n")
+    with pytest.raises(ValueError, match=r"task\.shape: .*p\.csv:3: y: 'abc' is not a finite"):
+        rct.run(task__shape=bad)
+
+
 def test_read_sweep_types_its_columns_and_expands_per_joint_keys(source_dir):
     f = rct.read_sweep(os.path.join(source_dir, "results", "sweeps", "sweep-gains.csv"))
     assert {"gains.kp_1", "gains.kp_2", "gains.kp_3"} <= set(f.columns)

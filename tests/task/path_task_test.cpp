@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <memory>
 #include <numbers>
+#include <sstream>
 
 #include "rct/robot/kinematics.hpp"
 #include "rct/robot/numerical_ik.hpp"
@@ -215,6 +217,134 @@ TEST(PathTask, TheSingularityMarginScalesWithTheArm) {
   for (int k = 0; k < 100; ++k) {
     const double t = 0.04 * k;
     EXPECT_LT((scaled.joint(t).q - big.joint(t).q).cwiseAbs().maxCoeff(), 1e-9);
+  }
+}
+
+// A path file's text: the default circle's end points (or joint angles) at n even times, closed.
+std::string sampled_circle_file(int n, bool joints) {
+  const PathTask circle(puma560(), {});
+  std::ostringstream s;
+  s.precision(17);
+  s << (joints ? "t,q_1,q_2,q_3\n" : "t,x,y,z\n");
+  for (int i = 0; i <= n; ++i) {
+    const double t = 4.0 * (i % n) / n;
+    const Vec3 v = joints ? Vec3(circle.joint(t).q) : circle.cartesian(t).x;
+    s << 4.0 * i / n << "," << v.x() << "," << v.y() << "," << v.z() << "\n";
+  }
+  return s.str();
+}
+
+PathParams file_path(const std::string& text) {
+  PathParams p;
+  p.shape = PathShape::kFile;
+  p.file = std::make_shared<const PathFile>(parse_path_file(text, "circle.csv"));
+  return p;
+}
+
+// Waypoints of the circle every 1/64 of a cycle: the spline's end point is the circle to its
+// interpolation error (5/384 h^4 max|x''''| = 1.8e-7 m at h = 1/16 s, r w^4 = 0.91 m/s^4), and the
+// joint reference is the circle's to the same order; the IK of the spline's points is exact.
+TEST(PathFileTask, WaypointsSampledFromTheCircleFollowTheCircle) {
+  const PathTask circle(puma560(), {}), file(puma560(), file_path(sampled_circle_file(64, false)));
+  EXPECT_FALSE(follows_joint_file(file.params()));
+  double dx = 0.0, dq = 0.0, dqd = 0.0;
+  for (int k = 0; k <= 1000; ++k) {
+    const double t = k * 8e-3;  // two cycles
+    dx = std::max(dx, (file.cartesian(t).x - circle.cartesian(t).x).norm());
+    const JointReference a = file.joint(t), b = circle.joint(t);
+    dq = std::max(dq, (a.q - b.q).cwiseAbs().maxCoeff());
+    dqd = std::max(dqd, (a.qd - b.qd).cwiseAbs().maxCoeff());
+    ASSERT_LT((end_point(puma560(), a.q) - file.cartesian(t).x).norm(), 1e-12) << t;
+  }
+  EXPECT_LT(dx, 2e-7);
+  EXPECT_GT(dx, 1e-9);  // it is the spline, not the circle
+  EXPECT_LT(dq, 2e-6);
+  EXPECT_LT(dqd, 2e-5);
+}
+
+TEST(PathFileTask, AWaypointPathsJointDerivativesMatchFiniteDifferences) {
+  PathParams p = file_path(sampled_circle_file(16, false));
+  for (const IkMethod ik : {IkMethod::kAnalytic, IkMethod::kNumerical}) {
+    p.ik = ik;
+    p.ik_start_rad = PathTask(puma560(), {}).joint(0.0).q + JointVec(0.1, 0.1, -0.1);
+    const PathTask task(puma560(), p);
+    constexpr double h = 1e-5;
+    for (int k = 0; k <= 800; ++k) {
+      const double t = k * 1e-2 + 1e-3;
+      const JointReference r = task.joint(t), l = task.joint(t - h), u = task.joint(t + h);
+      ASSERT_LT(((u.q - l.q) / (2 * h) - r.qd).cwiseAbs().maxCoeff(), 1e-5) << t;
+      ASSERT_LT(((u.qd - l.qd) / (2 * h) - r.qdd).cwiseAbs().maxCoeff(), 1e-4) << t;
+    }
+  }
+}
+
+// A joint file is followed as written (its knots exactly), and its end point is its kinematics.
+TEST(PathFileTask, AJointFileIsFollowedAsWrittenAndItsCartesianIsItsKinematics) {
+  const PathParams p = file_path(sampled_circle_file(32, true));
+  const PathTask task(puma560(), p), circle(puma560(), {});
+  EXPECT_TRUE(follows_joint_file(task.params()));
+  const PeriodicSpline& s = p.file->spline;
+  for (std::size_t i = 0; i < s.knots().size(); ++i)
+    for (int j = 0; j < kJoints; ++j)
+      EXPECT_EQ(task.joint(s.knots()[i]).q[j], s.values()(Eigen::Index(i), j));
+  constexpr double h = 1e-5;
+  for (int k = 0; k < 400; ++k) {
+    const double t = k * 2e-2 + 3e-3;
+    const CartesianReference x = task.cartesian(t), l = task.cartesian(t - h),
+                             u = task.cartesian(t + h);
+    ASSERT_LT((x.x - end_point(puma560(), task.joint(t).q)).norm(), 1e-15) << t;
+    ASSERT_LT(((u.x - l.x) / (2 * h) - x.xd).norm(), 1e-7) << t;
+    ASSERT_LT(((u.xd - l.xd) / (2 * h) - x.xdd).norm(), 1e-6) << t;
+    ASSERT_LT((x.x - circle.cartesian(t).x).norm(), 1e-5)
+        << t;  // the circle, to the spline's error
+  }
+}
+
+// A spike a millisecond wide, between two of 720 even checks (5.6 ms apart), is still checked:
+// the checks are four in the shortest row interval.
+TEST(PathFileTask, AShortRowIntervalIsCheckedFinely) {
+  PathParams p;
+  p.shape = PathShape::kFile;
+  p.file = std::make_shared<const PathFile>(parse_path_file(
+      "t,q_1,q_2,q_3\n0,0,-0.5,1\n2,0,-0.5,1\n2.001,0.6,-0.5,1\n2.002,0,-0.5,1\n4,0,-0.5,1\n",
+      "spike.csv"));
+  Chain3 limited = puma560();
+  limited.links[0].q_max_rad = 0.5;
+  EXPECT_NO_THROW(PathTask(puma560(), p));
+  try {
+    PathTask task(limited, p);
+    FAIL() << "accepted";
+  } catch (const UnreachableTarget& e) {
+    EXPECT_NE(std::string(e.what()).find("spike.csv leaves joint 1's range"), std::string::npos)
+        << e.what();
+    const std::string what = e.what();  // the rise (lines 3-4) or the fall (4-5)
+    EXPECT_TRUE(what.find("(spike.csv lines 3-4)") != std::string::npos ||
+                what.find("(spike.csv lines 4-5)") != std::string::npos)
+        << what;
+  }
+}
+
+TEST(PathFileTask, RefusesAnotherPeriodAnotherJointCountAndALimitNamingTheRows) {
+  PathParams p = file_path(sampled_circle_file(16, true));
+  p.period_s = 5.0;
+  EXPECT_THROW(PathTask(puma560(), p), std::invalid_argument);
+  PathParams two;
+  two.shape = PathShape::kFile;
+  two.file = std::make_shared<const PathFile>(
+      parse_path_file("t,q_1,q_2\n0,0,0\n1,1,1\n2,0,0\n", "two.csv"));
+  two.period_s = 2.0;
+  EXPECT_THROW(PathTask(puma560(), two), std::invalid_argument);
+  for (const bool joints : {true, false}) {
+    Chain3 limited = puma560();
+    limited.links[1].q_max_rad = PathTask(puma560(), {}).joint(0.0).q[1] + 0.01;
+    try {
+      PathTask task(limited, file_path(sampled_circle_file(16, joints)));
+      FAIL() << "accepted";
+    } catch (const UnreachableTarget& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("circle.csv leaves joint 2's range"), std::string::npos) << what;
+      EXPECT_NE(what.find("(circle.csv lines "), std::string::npos) << what;
+    }
   }
 }
 

@@ -224,6 +224,10 @@ def _result(d: dict, scheme_name: Optional[str] = None) -> Result:
                   d["timeseries"])
 
 
+# The parameters whose value may name a file, and so may be given as a path object.
+_PATH_KEYS = ("robot", "task.shape")
+
+
 def _text(key: str, v: Any) -> str:
     """A Python value as parameter text (what ``--set key=value`` takes)."""
     if isinstance(v, (bool, np.bool_)):
@@ -234,7 +238,7 @@ def _text(key: str, v: Any) -> str:
         return repr(float(v))  # the shortest text that reads back to the same double
     if isinstance(v, str):
         return v
-    if isinstance(v, os.PathLike) and key == "robot":  # robot=pathlib.Path("robots/x.toml")
+    if isinstance(v, os.PathLike) and key in _PATH_KEYS:  # robot=pathlib.Path("robots/x.toml")
         return os.fsdecode(v)
     if isinstance(v, (list, tuple, np.ndarray)) and all(
             isinstance(x, (int, float, np.integer, np.floating)) and not isinstance(x, bool)

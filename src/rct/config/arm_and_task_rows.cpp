@@ -1,12 +1,54 @@
 #include "rct/config/arm_and_task_rows.hpp"
 
+#include "rct/io/number_text.hpp"
+
 namespace rct {
 
 namespace {
 
 using C = RunConfig;
 
-bool solves_analytically(const C& c) { return !solves_numerically(c.arm, c.task); }
+bool solves_analytically(const C& c) {
+  return !follows_joint_file(c.task) && !solves_numerically(c.arm, c.task);
+}
+bool is_shape(const C& c) { return c.task.shape != PathShape::kFile; }
+bool solves_inverse(const C& c) { return !follows_joint_file(c.task); }
+
+// task.shape: a named shape, or a path file read here, at the edge (task/path_file.hpp).
+ParameterRow<C> shape_row() {
+  ParameterRow<C> r = make_row<C>(
+      "task.shape",
+      "path of the end point: circle (the paper's), figure8, or a path file's path (CSV of "
+      "t,x,y,z waypoints or t,q_1,...,q_N joint angles; docs/model.md)",
+      [](C& c, const std::string& v) {
+        const std::string value = trim(v);
+        if (value == "circle" || value == "figure8") {
+          c.task.shape = parse_path_shape(value);
+          c.task.file = nullptr;
+        } else {
+          c.task.file = read_path_file(value);
+          c.task.shape = PathShape::kFile;
+        }
+      },
+      [](const C& c) {
+        return c.task.shape == PathShape::kFile ? c.task.file->origin
+                                                : std::string(to_string(c.task.shape));
+      });
+  r.choices = {"circle", "figure8"};
+  return std::move(r).also([](const C& c) -> std::string {
+    if (c.task.shape != PathShape::kFile) return "";
+    const PathFile& f = *c.task.file;
+    if (f.spline.period() != c.task.period_s)
+      return f.origin + "'s cycle lasts " + format_double(f.spline.period()) +
+             " s (its last row's t) but task.period_s is " + format_double(c.task.period_s) +
+             " s: set task.period_s = " + format_double(f.spline.period());
+    if (f.kind == PathFileKind::kJoints && f.spline.channels() != kJoints)
+      return f.origin + " gives " + std::to_string(f.spline.channels()) +
+             " joint angles a row, and the arm " + c.robot + " has " + std::to_string(kJoints) +
+             " joints";
+    return "";
+  });
+}
 
 }  // namespace
 
@@ -21,19 +63,23 @@ std::vector<ParameterRow<C>> arm_and_task_rows() {
             c.robot = trim(v);
           },
           [](const C& c) { return c.robot; }),
-      choice_row<C>("task.shape", "path of the end point: circle (the paper's) or figure8",
-                    RCT_FIELD(task.shape), parse_path_shape, {"circle", "figure8"}),
+      shape_row(),
       triple_row<C>("task.centre_m", "circle centre in the base frame [m]",
-                    RCT_FIELD(task.centre_m)),
+                    RCT_FIELD(task.centre_m))
+          .matters_when(is_shape),
       number_row<C>("task.diameter_m", "circle diameter [m]", RCT_FIELD(task.diameter_m),
-                    positive()),
+                    positive())
+          .matters_when(is_shape),
       triple_row<C>("task.tilt_axis", "axis the circle's plane is tilted about",
-                    RCT_FIELD(task.tilt_axis)),
-      number_row<C>("task.tilt_deg", "tilt of the circle's plane [deg]", RCT_FIELD(task.tilt_deg)),
-      number_row<C>("task.period_s", "time for one cycle P [s]", RCT_FIELD(task.period_s),
-                    positive()),
+                    RCT_FIELD(task.tilt_axis))
+          .matters_when(is_shape),
+      number_row<C>("task.tilt_deg", "tilt of the circle's plane [deg]", RCT_FIELD(task.tilt_deg))
+          .matters_when(is_shape),
+      number_row<C>("task.period_s", "time for one cycle P [s] (a path file's: its last row's t)",
+                    RCT_FIELD(task.period_s), positive()),
       number_row<C>("task.start_phase_deg", "phase of the start point [deg]",
-                    RCT_FIELD(task.start_phase_deg)),
+                    RCT_FIELD(task.start_phase_deg))
+          .matters_when(is_shape),
       choice_row<C>("task.shoulder", "analytic IK's branch: right or left",
                     RCT_FIELD(task.branch.shoulder), parse_shoulder, {"right", "left"})
           .matters_when(solves_analytically),
@@ -44,6 +90,7 @@ std::vector<ParameterRow<C>> arm_and_task_rows() {
                     "how q_d is solved: auto (analytic on the PUMA's geometry, else numerical), "
                     "analytic or numerical",
                     RCT_FIELD(task.ik), parse_ik_method, {"auto", "analytic", "numerical"})
+          .matters_when(solves_inverse)
           .also([](const C& c) {
             const std::string why = puma_geometry_mismatch(c.arm);
             return c.task.ik != IkMethod::kAnalytic || why.empty()

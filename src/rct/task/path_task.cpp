@@ -2,10 +2,12 @@
 
 #include <Eigen/Geometry>
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <sstream>
 
+#include "rct/io/number_text.hpp"
 #include "rct/robot/kinematics.hpp"
 #include "rct/robot/numerical_ik.hpp"
 
@@ -27,6 +29,18 @@ double reach_m(const Chain3& chain) {
 // Points of one cycle at which the constructor solves and checks the path; the numerical
 // solution at any t starts from the nearest of them (1/720 of a cycle away at most).
 constexpr int kChecks = 720;
+// A path file is checked at four points in its shortest row interval at least (evenly in time,
+// since the numerical solution's seeds are looked up so), and at most at 65536.
+constexpr int kChecksPerRow = 4, kMaxChecks = 1 << 16;
+
+int checks_of(const PathParams& params) {
+  if (params.shape != PathShape::kFile) return kChecks;
+  const std::vector<double>& t = params.file->spline.knots();
+  double shortest = params.file->spline.period();
+  for (std::size_t i = 0; i + 1 < t.size(); ++i) shortest = std::min(shortest, t[i + 1] - t[i]);
+  const double wanted = std::ceil(kChecksPerRow * params.file->spline.period() / shortest);
+  return int(std::clamp(wanted, double(kChecks), double(kMaxChecks)));
+}
 
 std::string describe(const Vec3& p) {
   std::ostringstream s;
@@ -59,43 +73,19 @@ JointVec start_solution(const Chain3& chain, const PathParams& params, const Vec
   return q;
 }
 
-// One checked point of the path: q_d at t, after `previous` 1/720 of a cycle before (none at the
-// start). The analytic solution is wrapped within pi of the start, so a path that winds a joint
-// around jumps a turn half way; no smooth path moves a joint a quarter turn in 1/720 of a cycle.
-void check_point(const Chain3& chain, PathShape shape, double t, const JointVec& q,
-                 const JointVec* previous, double min_det) {
-  for (int i = 0; previous && i < kJoints; ++i)
-    if (std::abs(q[i] - (*previous)[i]) > 0.5 * std::numbers::pi) {
-      std::ostringstream s;
-      s << to_string(shape) << " makes joint " << i + 1 << " jump by "
-        << (q[i] - (*previous)[i]) / kDeg << " deg at t = " << t
-        << " s: it winds the joint around, and q_d cannot repeat";
-      throw UnreachableTarget(s.str());
-    }
-  for (int i = 0; i < kJoints; ++i) {
-    const LinkParams& l = chain.links[i];
-    if (q[i] < l.q_min_rad || q[i] > l.q_max_rad) {
-      std::ostringstream s;
-      s << to_string(shape) << " leaves joint " << i + 1 << "'s range [" << l.q_min_rad / kDeg
-        << ", " << l.q_max_rad / kDeg << "] deg at t = " << t << " s (q" << i + 1 << " = "
-        << q[i] / kDeg << " deg)";
-      throw UnreachableTarget(s.str());
-    }
-  }
-  ChainFrames<kJoints> f;
-  forward_kinematics(chain, q, f);
-  const double det = position_jacobian(chain, f).determinant();
-  if (std::abs(det) < min_det) {
-    std::ostringstream s;
-    s << to_string(shape) << " passes too close to a singularity at t = " << t
-      << " s (|det J| = " << std::abs(det) << " m^3, below " << min_det << ")";
-    throw UnreachableTarget(s.str());
-  }
-}
-
 }  // namespace
 
-const char* to_string(PathShape s) { return s == PathShape::kCircle ? "circle" : "figure8"; }
+const char* to_string(PathShape s) {
+  switch (s) {
+    case PathShape::kFigureEight:
+      return "figure8";
+    case PathShape::kFile:
+      return "path file";
+    case PathShape::kCircle:
+      break;
+  }
+  return "circle";
+}
 
 PathShape parse_path_shape(const std::string& s) {
   if (s == "circle") return PathShape::kCircle;
@@ -123,16 +113,88 @@ IkMethod parse_ik_method(const std::string& s) {
                               "' is not one of: auto, analytic, numerical");
 }
 
+bool follows_joint_file(const PathParams& params) {
+  return params.shape == PathShape::kFile && params.file &&
+         params.file->kind == PathFileKind::kJoints;
+}
+
 bool solves_numerically(const Chain3& chain, const PathParams& params) {
+  if (follows_joint_file(params)) return false;
   return params.ik == IkMethod::kNumerical ||
          (params.ik == IkMethod::kAuto && !puma_geometry_mismatch(chain).empty());
 }
 
+std::string PathTask::name() const {
+  return params_.shape == PathShape::kFile ? params_.file->origin : to_string(params_.shape);
+}
+
+std::string PathTask::at(double t_s) const {
+  std::ostringstream s;
+  s << " at t = " << t_s << " s";
+  if (params_.shape == PathShape::kFile) s << " (" << params_.file->rows_at(t_s) << ")";
+  return s.str();
+}
+
+// One checked point of the path: q_d at t, after `previous` one check before (none at the start).
+// The analytic solution is wrapped within pi of the start, so a path that winds a joint around
+// jumps a turn half way; no smooth path moves a joint a quarter turn between two checks.
+void PathTask::check_point(double t, const JointVec& q, const JointVec* previous,
+                           double min_det) const {
+  for (int i = 0; previous && i < kJoints; ++i)
+    if (std::abs(q[i] - (*previous)[i]) > 0.5 * std::numbers::pi) {
+      std::ostringstream s;
+      s << name() << " makes joint " << i + 1 << " jump by " << (q[i] - (*previous)[i]) / kDeg
+        << " deg" << at(t) << ": it winds the joint around, and q_d cannot repeat";
+      throw UnreachableTarget(s.str());
+    }
+  for (int i = 0; i < kJoints; ++i) {
+    const LinkParams& l = chain_.links[i];
+    if (q[i] < l.q_min_rad || q[i] > l.q_max_rad) {
+      std::ostringstream s;
+      s << name() << " leaves joint " << i + 1 << "'s range [" << l.q_min_rad / kDeg << ", "
+        << l.q_max_rad / kDeg << "] deg" << at(t) << " (q" << i + 1 << " = " << q[i] / kDeg
+        << " deg)";
+      throw UnreachableTarget(s.str());
+    }
+  }
+  if (follows_joint_file(params_)) return;  // joint space: no inverse is taken
+  ChainFrames<kJoints> f;
+  forward_kinematics(chain_, q, f);
+  const double det = position_jacobian(chain_, f).determinant();
+  if (std::abs(det) < min_det) {
+    std::ostringstream s;
+    s << name() << " passes too close to a singularity" << at(t) << " (|det J| = " << std::abs(det)
+      << " m^3, below " << min_det << ")";
+    throw UnreachableTarget(s.str());
+  }
+}
+
+namespace {
+
+void check_file(const PathParams& params) {
+  if (!params.file) throw std::invalid_argument("the task names a path file but holds none");
+  const PathFile& f = *params.file;
+  if (f.spline.period() != params.period_s)
+    throw std::invalid_argument(f.origin + "'s cycle lasts " + format_double(f.spline.period()) +
+                                " s (its last row's t), but task.period_s is " +
+                                format_double(params.period_s) + " s");
+  if (f.kind == PathFileKind::kJoints && f.spline.channels() != kJoints)
+    throw std::invalid_argument(f.origin + " gives " + std::to_string(f.spline.channels()) +
+                                " joint angles a row; the arm has " + std::to_string(kJoints) +
+                                " joints");
+}
+
+}  // namespace
+
 PathTask::PathTask(const Chain3& chain, const PathParams& params) : chain_(chain), params_(params) {
-  if (!(params.diameter_m > 0.0)) throw std::invalid_argument("circle diameter must be positive");
   if (!(params.period_s > 0.0)) throw std::invalid_argument("circle period must be positive");
-  if (!(params.tilt_axis.norm() > 0.0))
-    throw std::invalid_argument("circle tilt axis must be non-zero");
+  if (params.shape == PathShape::kFile) {
+    check_file(params);
+  } else {
+    if (!(params.diameter_m > 0.0)) throw std::invalid_argument("circle diameter must be positive");
+    if (!(params.tilt_axis.norm() > 0.0))
+      throw std::invalid_argument("circle tilt axis must be non-zero");
+  }
   const Eigen::AngleAxisd tilt(params.tilt_deg * kDeg, params.tilt_axis.normalized());
   u_ = tilt * Vec3::UnitX();
   v_ = tilt * Vec3::UnitY();
@@ -140,33 +202,46 @@ PathTask::PathTask(const Chain3& chain, const PathParams& params) : chain_(chain
   phase0_rad_ = params.start_phase_deg * kDeg;
 
   numerical_ = solves_numerically(chain_, params);
-  if (params.ik == IkMethod::kAnalytic)
+  checks_ = checks_of(params);
+  const bool joint_file = follows_joint_file(params);
+  if (params.ik == IkMethod::kAnalytic && !joint_file)
     if (const std::string why = puma_geometry_mismatch(chain_); !why.empty())
       throw std::invalid_argument("the analytic inverse kinematics needs the PUMA's geometry: " +
                                   why);
-  q_start_ = start_solution(chain_, params, cartesian(0.0).x, numerical_);
+  try {
+    q_start_ =
+        joint_file ? joint(0.0).q : start_solution(chain_, params, cartesian(0.0).x, numerical_);
+  } catch (const UnreachableTarget& e) {
+    throw UnreachableTarget(name() + " is unreachable" + at(0.0) + ": " + e.what());
+  }
   // Check the whole path once, here, so that a run never meets an unreachable point; the
   // numerical solution is continued point by point and kept as the seeds of joint().
-  if (numerical_) seeds_.reserve(kChecks);
+  if (numerical_) seeds_.reserve(std::size_t(checks_));
   const double reach = reach_m(chain_);
   const double min_det = kMinRelativeJacobianDet * reach * reach * reach;
   JointVec q = q_start_, previous = q_start_;
-  for (int k = 0; k < kChecks; ++k) {
-    const double t = params.period_s * k / kChecks;
-    if (numerical_) {
+  for (int k = 0; k < checks_; ++k) {
+    const double t = params.period_s * k / checks_;
+    if (joint_file) {
+      q = joint(t).q;
+    } else if (numerical_) {
       const IkSolve s = solve_position_ik(chain_, cartesian(t).x, q);
       if (!s.converged)
-        throw UnreachableTarget(to_string(params.shape) + std::string(" is unreachable at t = ") +
-                                std::to_string(t) + " s: the numerical inverse kinematics stops " +
-                                std::to_string(s.residual_m) + " m from " +
-                                describe(cartesian(t).x));
+        throw UnreachableTarget(
+            name() + " is unreachable" + at(t) + ": the numerical inverse kinematics stops " +
+            std::to_string(s.residual_m) + " m from " + describe(cartesian(t).x));
       seeds_.push_back(q);
     } else {
-      q = puma_inverse_kinematics(chain_, cartesian(t).x, params.branch, &q_start_);
+      try {
+        q = puma_inverse_kinematics(chain_, cartesian(t).x, params.branch, &q_start_);
+      } catch (const UnreachableTarget& e) {
+        throw UnreachableTarget(name() + " is unreachable" + at(t) + ": " + e.what());
+      }
     }
-    check_point(chain_, params.shape, t, q, k > 0 ? &previous : nullptr, min_det);
+    check_point(t, q, k > 0 ? &previous : nullptr, min_det);
     previous = q;
   }
+  if (joint_file) return;  // its rows close the path
   // The task repeats: the solution continued over a whole cycle must come back to where it
   // started. A path that winds a joint once around (a circle about the base axis) cannot, and q_d
   // would jump a turn at every cycle's end.
@@ -175,19 +250,32 @@ PathTask::PathTask(const Chain3& chain, const PathParams& params) : chain_(chain
   for (int i = 0; i < kJoints; ++i)
     if (std::abs(end[i] - q_start_[i]) > 1e-6) {
       std::ostringstream s;
-      s << to_string(params.shape) << " winds joint " << i + 1 << " by "
-        << (end[i] - q_start_[i]) / kDeg
+      s << name() << " winds joint " << i + 1 << " by " << (end[i] - q_start_[i]) / kDeg
         << " deg a cycle: the repeated task needs q_d to return to its start";
       throw UnreachableTarget(s.str());
     }
 }
 
 CartesianReference PathTask::cartesian(double t_s) const {
+  CartesianReference ref;
+  if (params_.shape == PathShape::kFile) {
+    if (params_.file->kind == PathFileKind::kWaypoints) {
+      params_.file->spline.evaluate(t_s, ref.x, ref.xd, ref.xdd);
+      return ref;
+    }
+    const JointReference q = joint(t_s, ref);
+    ChainFrames<kJoints> f;
+    forward_kinematics(chain_, q.q, f);
+    const Eigen::Matrix<double, 3, kJoints> j = position_jacobian(chain_, f);
+    ref.x = end_point(chain_, f);
+    ref.xd = j * q.qd;
+    ref.xdd = j * q.qdd + position_jacobian_dot(chain_, f, q.qd) * q.qd;
+    return ref;
+  }
   const double r = 0.5 * params_.diameter_m;
   const double ph = omega_rad_s_ * t_s + phase0_rad_;
   const double c = std::cos(ph), s = std::sin(ph);
   const double w = omega_rad_s_;
-  CartesianReference ref;
   if (params_.shape == PathShape::kFigureEight) {
     const double c2 = std::cos(2 * ph), s2 = std::sin(2 * ph);
     ref.x = params_.centre_m + r * (s * u_ + 0.5 * s2 * v_);
@@ -203,15 +291,19 @@ CartesianReference PathTask::cartesian(double t_s) const {
 
 JointReference PathTask::joint(double t_s, const CartesianReference& x) const {
   JointReference ref;
+  if (follows_joint_file(params_)) {
+    params_.file->spline.evaluate(t_s, ref.q, ref.qd, ref.qdd);
+    return ref;
+  }
   if (numerical_) {
     const double cycles = t_s / params_.period_s;
-    const long nearest = std::lround((cycles - std::floor(cycles)) * kChecks) % kChecks;
+    const long nearest = std::lround((cycles - std::floor(cycles)) * checks_) % checks_;
     ref.q = seeds_[std::size_t(nearest)];
     const IkSolve s = solve_position_ik(chain_, x.x, ref.q);
     if (!s.converged) {
       std::ostringstream m;
-      m << "the numerical inverse kinematics stops " << s.residual_m
-        << " m from the path at t = " << t_s << " s";
+      m << "the numerical inverse kinematics stops " << s.residual_m << " m from the path"
+        << at(t_s);
       throw UnreachableTarget(m.str());
     }
   } else {

@@ -39,13 +39,14 @@ bool same_kinematics(const Chain3& a, const Chain3& b) {
 }
 
 // Every field of PathParams is compared: one added to it (the size moves) must be added here.
-static_assert(sizeof(PathParams) == 128, "PathParams changed: compare its new field in same_path");
+static_assert(sizeof(PathParams) == 144, "PathParams changed: compare its new field in same_path");
 bool same_path(const PathParams& a, const PathParams& b) {
   return a.shape == b.shape && same(a.centre_m, b.centre_m) && same(a.diameter_m, b.diameter_m) &&
          same(a.tilt_axis, b.tilt_axis) && same(a.tilt_deg, b.tilt_deg) &&
          same(a.period_s, b.period_s) && same(a.start_phase_deg, b.start_phase_deg) &&
          a.branch.shoulder == b.branch.shoulder && a.branch.elbow == b.branch.elbow &&
-         a.ik == b.ik && same(a.ik_start_rad, b.ik_start_rad);
+         a.ik == b.ik && same(a.ik_start_rad, b.ik_start_rad) &&
+         (a.file == b.file || (a.file && b.file && same_path_file(*a.file, *b.file)));
 }
 
 struct Entry {
