@@ -16,6 +16,7 @@ packages=(
   libtomlplusplus-dev  # toml++: experiment files
   nlohmann-json3-dev   # nlohmann/json: run.json, typed
   libgtest-dev         # GoogleTest: the test suite
+  liborocos-kdl-dev    # Orocos KDL: the tests' independent truth for every shipped arm's dynamics
   libbenchmark-dev     # Google Benchmark: rct_bench
   python3 python3-matplotlib  # plots/*.py
   pybind11-dev python3-dev python3-numpy  # the Python module (build/<preset>/python/rct)

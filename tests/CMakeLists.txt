@@ -4,12 +4,29 @@ include(GoogleTest)
 # at the path of what it tests (tests/<folder>/ mirrors src/rct/<folder>/).
 file(GLOB_RECURSE RCT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 list(FILTER RCT_TEST_SOURCES EXCLUDE REGEX "^${CMAKE_CURRENT_SOURCE_DIR}/(allocation|fuzz)/")
+list(FILTER RCT_TEST_SOURCES EXCLUDE REGEX "/kdl_dynamics_test\\.cpp$")
 add_executable(rct_tests ${RCT_TEST_SOURCES})
 target_link_libraries(rct_tests PRIVATE ${RCT_LIB} GTest::gtest_main nlohmann_json::nlohmann_json)
 target_include_directories(rct_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(rct_tests PRIVATE RCT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
                                              RCT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(rct_tests DISCOVERY_TIMEOUT 60)
+
+# Every shipped arm's dynamics against Orocos KDL, a test-only dependency (install-deps.sh installs
+# liborocos-kdl-dev): a binary of its own where CMake finds it; without it the test skips, except
+# under CI=true.
+find_package(orocos_kdl QUIET)
+if(orocos_kdl_FOUND)
+  add_executable(rct_kdl_tests robot_file/kdl_dynamics_test.cpp)
+  target_link_libraries(rct_kdl_tests PRIVATE ${RCT_LIB} GTest::gtest_main ${orocos_kdl_LIBRARIES})
+  target_include_directories(rct_kdl_tests PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+  target_compile_definitions(rct_kdl_tests PRIVATE RCT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  gtest_discover_tests(rct_kdl_tests DISCOVERY_TIMEOUT 60)
+else()
+  add_test(NAME kdl_dynamics
+           COMMAND bash -c "echo 'Orocos KDL not found (scripts/install-deps.sh installs liborocos-kdl-dev)'; [ \"$CI\" = true ] && exit 1; exit 77")
+  set_tests_properties(kdl_dynamics PROPERTIES SKIP_RETURN_CODE 77)
+endif()
 
 # Command-line behaviour: exit codes, one-line errors, no partial files.
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:rct_cli>

@@ -184,6 +184,26 @@ rows = list(csv.DictReader(open(sys.argv[1])))
 assert sorted(r["robot"] for r in rows) == sorted(["puma560-3", sys.argv[2]]), rows
 assert len({r["id"] for r in rows}) == 2 and len({r["Ep"] for r in rows}) == 1, rows
 PY
+# Arms of other joint counts: rct model reads them, a run refuses them naming the file.
+ok model_six "$rct" model --robot "$src/robots/puma560.toml" --q 0,0.1,0.2,0.3,0.4,0.5
+head -1 "$tmp/out" | tr ',' '\n' | wc -l | grep -qx 42 && head -1 "$tmp/out" | grep -q ',D66,Cqd1,' ||
+  { echo "FAIL model of six joints: $(head -1 "$tmp/out")"; fail=$((fail + 1)); }
+ok model_two "$rct" model --robot "$src/robots/planar2.toml" --q 0,0
+head -1 "$tmp/out" | grep -qx 'D11,D12,D22,Cqd1,Cqd2,G1,G2,F1,F2,x,y,z' ||
+  { echo "FAIL model of two joints: $(head -1 "$tmp/out")"; fail=$((fail + 1)); }
+# At q = 0 both links lie along x: D = (m1 lc1^2 + m2 (l1 + lc2)^2, m2 lc2 (l1 + lc2), m2 lc2^2)
+# = (2.5, 0.75, 0.25), G = ((m1 lc1 + m2 l1) g + m2 lc2 g, m2 lc2 g) = (19.6, 4.9), the tip at x = 2.
+python3 - "$tmp/out" <<'PY' || { echo "FAIL model of two joints: $(sed -n 2p "$tmp/out")"; fail=$((fail + 1)); }
+import csv, sys
+row = {k: float(v) for k, v in next(csv.DictReader(open(sys.argv[1]))).items()}
+want = dict(D11=2.5, D12=0.75, D22=0.25, Cqd1=0, Cqd2=0, G1=19.6, G2=4.9, F1=0, F2=0, x=2, y=0, z=0)
+assert all(abs(row[k] - v) < 1e-12 for k, v in want.items()), row
+PY
+bad model_six_count "--q: expected 6 comma-separated values \(one per joint\), got 3" \
+  "$rct" model --robot "$src/robots/puma560.toml" --q 0,0,0
+bad run_six "robot: .*puma560\.toml:[0-9]+: joint: 6 joints; rct simulates arms of three joints so far" \
+  "$rct" run --robot "$src/robots/puma560.toml" --out "$tmp/six"
+[ ! -e "$tmp/six" ] || { echo "FAIL a refused arm wrote files"; fail=$((fail + 1)); }
 ok formats_robot "$rct" formats robot
 grep -q '^## \[\[joint\]\]' "$tmp/out" || { echo "FAIL formats robot"; fail=$((fail + 1)); }
 # Path files: waypoints and joint angles, a period the file sets, and bad rows named.
@@ -193,7 +213,16 @@ import csv, sys
 row = next(csv.DictReader(open(sys.argv[1])))
 assert row["task.shape"] == sys.argv[2] and row["status"] == "ok", row
 PY
-ok path_joints "$rct" run --scheme A --cycles 1 --set sim.measure_cycle=1 --set task.shape="$src/paths/joint-sway.csv"
+ok path_joints "$rct" run --scheme A --cycles 1 --set sim.measure_cycle=1 --set task.shape="$src/paths/joint-sway.csv" --out "$tmp/pj"
+python3 - "$tmp/pj/metrics.csv" <<'PY' || { echo "FAIL joint path's metrics"; fail=$((fail + 1)); }
+import csv, sys
+row = next(csv.DictReader(open(sys.argv[1])))
+assert row["status"] == "ok" and 0 < float(row["Ep"]) < 1, row
+PY
+printf '# two angles\nt,q_1,q_2\n0,0.3,-0.6\n2,0.5,-0.5\n4,0.3,-0.6\n' >"$tmp/two.csv"
+bad path_joint_count "task.shape: .*two\.csv:2: 2 joint angles a row, and the arm puma560-3 has 3 joints" \
+  "$rct" run --set task.shape="$tmp/two.csv" --out "$tmp/p2"
+[ ! -e "$tmp/p2" ] || { echo "FAIL a refused joint count wrote files"; fail=$((fail + 1)); }
 printf 't,q_1,q_2,q_3\n0,0.3,-0.6,1.2\n3,0.5,-0.5,1.0\n6,0.3,-0.6,1.2\n' >"$tmp/slow.csv"
 bad path_period "task.shape: .*slow\.csv's cycle lasts 6 s .* set task.period_s = 6" \
   "$rct" run --set task.shape="$tmp/slow.csv" --out "$tmp/pp"
@@ -205,8 +234,10 @@ bad path_bad_row "task.shape: .*badrow\.csv:3: y: 'abc' is not a finite number" 
 [ ! -e "$tmp/pb" ] || { echo "FAIL a refused path file wrote files"; fail=$((fail + 1)); }
 printf 't,x,y,z\n0,0.6,0.1,0.1\n1,2.5,0.1,0.2\n2,0.6,0.1,0.1\n' >"$tmp/far.csv"
 bad path_unreachable "far\.csv is unreachable at t = .* s \(.*far\.csv lines [0-9]+-[0-9]+\)" \
-  "$rct" run --set task.shape="$tmp/far.csv" --set task.period_s=2
-bad path_missing "cannot read path file '$tmp/none.csv'" "$rct" run --set task.shape="$tmp/none.csv"
+  "$rct" run --set task.shape="$tmp/far.csv" --set task.period_s=2 --out "$tmp/pu"
+[ ! -e "$tmp/pu" ] || { echo "FAIL an unreachable path wrote files"; fail=$((fail + 1)); }
+bad path_missing "cannot read path file '$tmp/none.csv'" "$rct" run --set task.shape="$tmp/none.csv" --out "$tmp/pm"
+[ ! -e "$tmp/pm" ] || { echo "FAIL a missing path file wrote files"; fail=$((fail + 1)); }
 # The circle given as 256 waypoints is the circle to the spline's error: Scheme B's measures agree
 # to 1e-4 relative (measured 5e-6).
 python3 - "$tmp/circle256.csv" <<'PY'

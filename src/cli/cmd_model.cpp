@@ -2,13 +2,14 @@
 #include <iomanip>
 #include <iostream>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "cli/commands.hpp"
 #include "cli/parse.hpp"
 #include "rct/io/atomic_file.hpp"
 #include "rct/io/number_text.hpp"
-#include "rct/robot/dynamics.hpp"
-#include "rct/robot/puma560.hpp"
+#include "rct/robot/arm_terms.hpp"
 #include "rct/robot_file/robot_file.hpp"
 
 namespace rct::cli {
@@ -16,39 +17,51 @@ namespace rct::cli {
 namespace {
 
 struct ModelOptions {
-  std::string q, qd = "0,0,0", format = "csv", robot = kBuiltinRobot;
+  std::string q, qd, format = "csv", robot = kBuiltinRobot;
   bool no_motor = false;
   bool no_friction = false;
 };
 
-void run_model(const ModelOptions& o) {
-  Chain3 chain = robot_arm(o.robot);
-  chain.include_motor_inertia = !o.no_motor;
-  chain.include_friction = !o.no_friction;
-  const JointVec q = parse_joint_vector(o.q, "--q");
-  const JointVec qd = parse_joint_vector(o.qd, "--qd");
-  ChainFrames<kJoints> f;
-  forward_kinematics(chain, q, f);
-  const JointMat d = mass_matrix(chain, f);
-  const JointVec c = coriolis_torque(chain, f, qd);
-  const JointVec g = gravity_torque(chain, f);
-  const JointVec fr = friction_torque(chain, qd);
-  const Vec3 x = end_point(chain, f);
+Eigen::VectorXd joint_values(const std::string& text, const std::string& what, int joints) {
+  if (text.empty()) return Eigen::VectorXd::Zero(joints);  // --qd left out: at rest
+  std::vector<double> v;
+  try {
+    v = parse_number_list(text);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(what + ": " + e.what() + " (in '" + text + "')");
+  }
+  if (int(v.size()) != joints)
+    throw std::invalid_argument(what + ": expected " + std::to_string(joints) +
+                                " comma-separated values (one per joint), got " +
+                                std::to_string(v.size()));
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), joints);
+}
 
-  const char* names[] = {"D11", "D12", "D13", "D22", "D23", "D33", "Cqd1", "Cqd2", "Cqd3",
-                         "G1",  "G2",  "G3",  "F1",  "F2",  "F3",  "x",    "y",    "z"};
-  const double values[] = {d(0, 0), d(0, 1), d(0, 2), d(1, 1), d(1, 2), d(2, 2), c[0], c[1], c[2],
-                           g[0],    g[1],    g[2],    fr[0],   fr[1],   fr[2],   x[0], x[1], x[2]};
+// D's upper triangle by rows (D11, D12, ..., DNN), then C qd, G and f per joint, then x, y, z.
+void run_model(const ModelOptions& o) {
+  const ArmDescription arm = robot_description(o.robot);
+  const int n = arm.joints();
+  const ArmTerms t = arm_terms(arm, joint_values(o.q, "--q", n), joint_values(o.qd, "--qd", n),
+                               !o.no_motor, !o.no_friction);
+  std::vector<std::pair<std::string, double>> cells;
+  for (int i = 0; i < n; ++i)
+    for (int j = i; j < n; ++j)
+      cells.emplace_back("D" + std::to_string(i + 1) + std::to_string(j + 1), t.D(i, j));
+  for (const auto& [name, v] :
+       {std::pair{"Cqd", &t.Cqd}, std::pair{"G", &t.G}, std::pair{"F", &t.F}})
+    for (int i = 0; i < n; ++i) cells.emplace_back(name + std::to_string(i + 1), (*v)[i]);
+  for (int i = 0; i < 3; ++i) cells.emplace_back(std::string(1, char('x' + i)), t.x[i]);
   std::ostringstream out;
   if (o.format == "csv") {
-    for (int i = 0; i < 18; ++i) out << (i ? "," : "") << names[i];
+    for (std::size_t i = 0; i < cells.size(); ++i) out << (i ? "," : "") << cells[i].first;
     out << "\n";
-    for (int i = 0; i < 18; ++i) out << (i ? "," : "") << format_double(values[i]);
+    for (std::size_t i = 0; i < cells.size(); ++i)
+      out << (i ? "," : "") << format_double(cells[i].second);
     out << "\n";
   } else {
     out << "{";
-    for (int i = 0; i < 18; ++i)
-      out << (i ? ", " : "") << '"' << names[i] << "\": " << format_double(values[i]);
+    for (std::size_t i = 0; i < cells.size(); ++i)
+      out << (i ? ", " : "") << '"' << cells[i].first << "\": " << format_double(cells[i].second);
     out << "}\n";
   }
   std::cout << out.str();
@@ -61,10 +74,12 @@ void add_model_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "model",
       "Print the arm's D(q), C(q,qd)qd, G(q), friction f(qd) and end point position (the built-in "
-      "PUMA's: its wrist centre) (one row; columns "
-      "D11,D12,D13,D22,D23,D33,Cqd1,Cqd2,Cqd3,G1,G2,G3,F1,F2,F3,x,y,z; SI units)");
-  cmd->add_option("--q", opts->q, "joint angles q1,q2,q3 [rad]")->required();
-  cmd->add_option("--qd", opts->qd, "joint velocities qd1,qd2,qd3 [rad/s]")->capture_default_str();
+      "PUMA's: its wrist centre), for an arm of any joint count N (one row; columns "
+      "D11,D12,...,DNN "
+      "(the upper triangle by rows), Cqd1..CqdN, G1..GN, F1..FN, x,y,z; SI units; for three joints "
+      "D11,D12,D13,D22,D23,D33,Cqd1,Cqd2,Cqd3,G1,G2,G3,F1,F2,F3,x,y,z)");
+  cmd->add_option("--q", opts->q, "joint angles q1,...,qN [rad]")->required();
+  cmd->add_option("--qd", opts->qd, "joint velocities qd1,...,qdN [rad/s] (default: at rest)");
   cmd->add_option("--robot", opts->robot,
                   std::string("the arm: ") + kBuiltinRobot + " (built in) or a robot file")
       ->capture_default_str();

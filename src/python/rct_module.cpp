@@ -25,8 +25,7 @@
 #include "rct/io/atomic_file.hpp"
 #include "rct/io/number_text.hpp"
 #include "rct/params/parameter_text.hpp"
-#include "rct/robot/dynamics.hpp"
-#include "rct/robot/puma560.hpp"
+#include "rct/robot/arm_terms.hpp"
 #include "rct/robot_file/robot_file.hpp"
 #include "rct/signals/training_signal.hpp"
 #include "rct/sim/integrator_method.hpp"
@@ -370,19 +369,42 @@ py::list registry_list(const R& registry) {
   return out;
 }
 
-py::dict model(const JointVec& q, const JointVec& qd, bool motor_inertia, bool friction,
+// A 1-D array of finite numbers of any length (the arm says how many it takes).
+Eigen::VectorXd joint_values(const py::handle& v, const std::string& what) {
+  py::array_t<double> a;
+  try {
+    a = py::array_t<double, py::array::forcecast>(py::reinterpret_borrow<py::object>(v));
+  } catch (py::error_already_set& e) {
+    if (!e.matches(PyExc_Exception)) throw;  // KeyboardInterrupt, SystemExit: not a bad value
+  }
+  if (!a || a.ndim() != 1) throw py::value_error(what + ": expected one number per joint");
+  Eigen::VectorXd out(a.shape(0));
+  for (py::ssize_t i = 0; i < a.shape(0); ++i) {
+    out[i] = a.at(i);
+    if (!std::isfinite(out[i]))
+      throw py::value_error(what + ": joint " + std::to_string(i + 1) + " is not finite");
+  }
+  return out;
+}
+
+py::dict model(const py::object& q, const py::object& qd, bool motor_inertia, bool friction,
                const std::string& robot) {
-  Chain3 chain = robot_arm(robot);
-  chain.include_motor_inertia = motor_inertia;
-  chain.include_friction = friction;
-  ChainFrames<kJoints> f;
-  forward_kinematics(chain, q, f);
+  const ArmDescription arm = robot_description(robot);
+  const Eigen::VectorXd qv = joint_values(q, "q");
+  const Eigen::VectorXd qdv =
+      qd.is_none() ? Eigen::VectorXd(Eigen::VectorXd::Zero(arm.joints())) : joint_values(qd, "qd");
+  ArmTerms t;
+  try {
+    t = arm_terms(arm, qv, qdv, motor_inertia, friction);
+  } catch (const std::invalid_argument& e) {
+    throw py::value_error(e.what());
+  }
   py::dict d;
-  d["D"] = JointMat(mass_matrix(chain, f));
-  d["Cqd"] = JointVec(coriolis_torque(chain, f, qd));
-  d["G"] = JointVec(gravity_torque(chain, f));
-  d["F"] = JointVec(friction_torque(chain, qd));
-  d["x"] = Vec3(end_point(chain, f));
+  d["D"] = t.D;
+  d["Cqd"] = t.Cqd;
+  d["G"] = t.G;
+  d["F"] = t.F;
+  d["x"] = t.x;
   return d;
 }
 
@@ -429,10 +451,7 @@ PYBIND11_MODULE(_rct, m) {
     }
     return out;
   });
-  m.def("model", [](const py::object& q, const py::object& qd, bool motor, bool friction,
-                    const std::string& robot) {
-    return model(joint_vector(q, "q"), joint_vector(qd, "qd"), motor, friction, robot);
-  });
+  m.def("model", &model);
   m.def("run", &run);
   m.def("run_many", &run_many);
   m.def("tune", &tune);

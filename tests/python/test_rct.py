@@ -324,6 +324,20 @@ def test_a_robot_file_is_a_keyword_and_gives_the_built_in_arms_numbers(source_di
         rct.model(q, robot=tmp_path / "none.toml")
 
 
+def test_model_takes_an_arm_of_any_joint_count(source_dir, cli):
+    import pathlib
+    six = pathlib.Path(source_dir) / "robots" / "puma560.toml"
+    q = [0.0, 0.1, 0.2, 0.3, 0.4, 0.5]
+    m = rct.model(q, robot=six)
+    assert m.D.shape == (6, 6) and m.G.shape == (6,) and np.all(np.linalg.eigvalsh(m.D) > 0)
+    out = subprocess.run([cli, "model", "--robot", str(six), "--q", ",".join(map(str, q))],
+                         check=True, capture_output=True, text=True).stdout.splitlines()
+    v = dict(zip(out[0].split(","), map(float, out[1].split(","))))
+    assert m.D[3, 5] == v["D46"] and m.G[4] == v["G5"] and m.x[2] == v["z"]
+    with pytest.raises(ValueError, match="q: expected 6 numbers"):
+        rct.model([0.1, 0.2, 0.3], robot=six)
+
+
 def test_a_path_file_is_a_task_shape_given_as_a_path(source_dir, tmp_path):
     import pathlib
     square = pathlib.Path(source_dir) / "paths" / "square.csv"

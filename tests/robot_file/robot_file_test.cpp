@@ -242,13 +242,30 @@ TEST(RobotFile, RefusalsNameFileLineAndKey) {
   }
 }
 
-// The three-joint limit of this version is a refusal, not a silent truncation.
+// The simulation's three joints are a refusal, not a silent truncation; a file of 2 to 7 joints
+// is read as an arm (rct model), one of 1 or 8 is refused by every reader.
 TEST(RobotFile, RefusesAnotherJointCount) {
-  const std::string two = shipped_text().substr(0, shipped_text().rfind("[[joint]]"));
+  const std::string text = shipped_text();
+  const std::string joint = text.substr(text.rfind("[[joint]]"));
+  const std::string two = text.substr(0, text.rfind("[[joint]]"));
   EXPECT_TRUE(std::regex_match(
-      refusal(two),
-      std::regex(R"(^arm\.toml:\d+: joint: 2 joints; rct simulates arms of three joints so far$)")))
+      refusal(two), std::regex(R"(^arm\.toml:\d+: joint: 2 joints; rct simulates arms of three )"
+                               R"(joints so far \(rct model reads arms of 2 to 7\)$)")))
       << refusal(two);
+  EXPECT_EQ(parse_robot_description(two, "arm.toml").joints(), 2);
+  const std::string one = text.substr(0, text.find("[[joint]]", text.find("[[joint]]") + 1));
+  std::string eight = text;
+  for (int i = 0; i < 5; ++i) eight += "\n" + joint;
+  for (const std::string& t : {one, eight}) {
+    try {
+      parse_robot_description(t, "arm.toml");
+      ADD_FAILURE() << "accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_TRUE(std::regex_match(
+          e.what(), std::regex(R"(^arm\.toml:\d+: joint: [18] joints; rct reads arms of 2 to 7$)")))
+          << e.what();
+    }
+  }
 }
 
 TEST(RobotFile, RefusesAnArmWithAJointThatMovesNothing) {

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <regex>
 #include <string>
 
 namespace rct {
@@ -56,6 +57,16 @@ TEST(PathFile, RefusesEachBadInputNamingTheLine) {
             "p.csv:4: t = 2 is not after the row before's 2 (t must increase, by 1e-9 s at least)");
   EXPECT_EQ(refusal("t,q_1\n0,1\n1e-12,1\n2,1\n").substr(0, 50),
             "p.csv:3: t = 1e-12 is not after the row before's 0");
+  EXPECT_EQ(refusal("t,q_1\n0,1\n2e7,1\n2e7,1\n").substr(0, 48),
+            "p.csv:4: t = 2e+07 is not after the row before's");
+  EXPECT_EQ(refusal("t,q_1\n0,0\n1e-4,1\n4,0\n").substr(0, 60),
+            "p.csv:3: t = 1e-04 is 1e-04 s after the row before: rows mus");
+  const std::string swing = refusal("t,q_1\n0,0\n2,0\n2.001,0.6\n2.002,0\n4,0\n");
+  EXPECT_TRUE(std::regex_search(
+      swing,
+      std::regex(R"(^p\.csv:\d: q_1: the spline from line \d to this one swings to -26\d\.\d+, )"
+                 R"(beyond the rows' own range \[0, 0\.6\] by more than its width)")))
+      << swing;
   EXPECT_EQ(refusal("t,x,y,z\n0,1,2,3e7\n"), "p.csv:2: z: 3e+07 is beyond 1e+06");
   EXPECT_EQ(refusal("t,q_1\n0,1\n2e9,1\n"), "p.csv:3: t = 2e+09 s is beyond 1e+09 s");
   EXPECT_EQ(refusal("t,q_1\n0,1\n1,2\n"),

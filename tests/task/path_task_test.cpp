@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <memory>
 #include <numbers>
 #include <sstream>
@@ -300,14 +301,20 @@ TEST(PathFileTask, AJointFileIsFollowedAsWrittenAndItsCartesianIsItsKinematics) 
   }
 }
 
-// A spike a millisecond wide, between two of 720 even checks (5.6 ms apart), is still checked:
-// the checks are four in the shortest row interval.
-TEST(PathFileTask, AShortRowIntervalIsCheckedFinely) {
+// A bump 3 ms wide in joint 1 (rows every millisecond, 0.6 rad at t = 2.002 s), between two of
+// 720 even checks (2.0 and 2.0056 s: they see 0.001 rad and less), is still checked: the checks
+// are four per row interval.
+TEST(PathFileTask, ANarrowBumpBetweenCoarseChecksIsChecked) {
+  std::ostringstream text;
+  text << "t,q_1,q_2,q_3\n";
+  for (int k = 0; k <= 4000; ++k) {
+    const double t = k * 1e-3, u = (t - 2.002) / 0.0008;
+    text << (k == 4000 ? 4.0 : t) << "," << (k == 4000 ? 0.0 : 0.6 * std::exp(-u * u))
+         << ",-0.5,1\n";
+  }
   PathParams p;
   p.shape = PathShape::kFile;
-  p.file = std::make_shared<const PathFile>(parse_path_file(
-      "t,q_1,q_2,q_3\n0,0,-0.5,1\n2,0,-0.5,1\n2.001,0.6,-0.5,1\n2.002,0,-0.5,1\n4,0,-0.5,1\n",
-      "spike.csv"));
+  p.file = std::make_shared<const PathFile>(parse_path_file(text.str(), "bump.csv"));
   Chain3 limited = puma560();
   limited.links[0].q_max_rad = 0.5;
   EXPECT_NO_THROW(PathTask(puma560(), p));
@@ -315,25 +322,32 @@ TEST(PathFileTask, AShortRowIntervalIsCheckedFinely) {
     PathTask task(limited, p);
     FAIL() << "accepted";
   } catch (const UnreachableTarget& e) {
-    EXPECT_NE(std::string(e.what()).find("spike.csv leaves joint 1's range"), std::string::npos)
-        << e.what();
-    const std::string what = e.what();  // the rise (lines 3-4) or the fall (4-5)
-    EXPECT_TRUE(what.find("(spike.csv lines 3-4)") != std::string::npos ||
-                what.find("(spike.csv lines 4-5)") != std::string::npos)
-        << what;
+    const std::string what = e.what();
+    EXPECT_NE(what.find("bump.csv leaves joint 1's range"), std::string::npos) << what;
+    EXPECT_NE(what.find("(bump.csv lines 20"), std::string::npos) << what;  // rows near t = 2
   }
 }
 
 TEST(PathFileTask, RefusesAnotherPeriodAnotherJointCountAndALimitNamingTheRows) {
+  const auto refusal = [](const PathParams& p) -> std::string {
+    try {
+      PathTask task(puma560(), p);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "(accepted)";
+  };
   PathParams p = file_path(sampled_circle_file(16, true));
   p.period_s = 5.0;
-  EXPECT_THROW(PathTask(puma560(), p), std::invalid_argument);
+  EXPECT_EQ(refusal(p),
+            "circle.csv's cycle lasts 4 s (its last row's t), but task.period_s is 5 s: set "
+            "task.period_s = 4");
   PathParams two;
   two.shape = PathShape::kFile;
   two.file = std::make_shared<const PathFile>(
-      parse_path_file("t,q_1,q_2\n0,0,0\n1,1,1\n2,0,0\n", "two.csv"));
+      parse_path_file("# two joints\nt,q_1,q_2\n0,0,0\n1,1,1\n2,0,0\n", "two.csv"));
   two.period_s = 2.0;
-  EXPECT_THROW(PathTask(puma560(), two), std::invalid_argument);
+  EXPECT_EQ(refusal(two), "two.csv:2: 2 joint angles a row; the arm has 3 joints");
   for (const bool joints : {true, false}) {
     Chain3 limited = puma560();
     limited.links[1].q_max_rad = PathTask(puma560(), {}).joint(0.0).q[1] + 0.01;

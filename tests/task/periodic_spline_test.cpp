@@ -86,6 +86,37 @@ TEST(PeriodicSpline, MatchesTheThreeKnotCaseSolvedByHand) {
   EXPECT_NEAR(at(p, 0.5).ds, 1.0 + ((1.0 - 0.75) * 6.0 + (0.75 - 1.0) * -6.0) / 6.0, 1e-14);
 }
 
+// s''(t_i) = M_i against the cyclic system of the header solved independently, densely, by numpy
+// (numpy.linalg.solve on the same equations for uneven()'s knots; every wrap-around entry used).
+TEST(PeriodicSpline, ItsSecondDerivativesAreTheCyclicSystemsSolution) {
+  const PeriodicSpline p = uneven();
+  const double m[2][7] = {{30.2134535724318, -28.6572123013799, 5.75481301489104, 1.67485680971522,
+                           13.7946385078961, -26.3484464181664, 2.43824543339471},
+                          {76.1843736465969, -26.051966614042, -11.5282429393213, 1.94205149449832,
+                           5.99418106425011, 12.6501965606937, -39.2771376327698}};
+  for (int c = 0; c < 2; ++c)
+    for (int i = 0; i < 7; ++i)
+      EXPECT_NEAR(at(p, p.knots()[std::size_t(i)], c).dds, m[c][i], 1e-12) << c << ", " << i;
+}
+
+TEST(PeriodicSpline, ItsRangeIsTheExtremesOfADenseSampling) {
+  const PeriodicSpline p = uneven();
+  for (int c = 0; c < 2; ++c) {
+    double lo = 1e300, hi = -1e300;
+    for (int k = 0; k <= 300000; ++k) {
+      const double v = at(p, 3.0 * k / 300000, c).s;
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+    const PeriodicSpline::Range r = p.range(c);
+    EXPECT_NEAR(r.min, lo, 1e-9);
+    EXPECT_NEAR(r.max, hi, 1e-9);
+    EXPECT_LE(r.min, lo);  // exact extremes: no sample beyond them
+    EXPECT_GE(r.max, hi);
+    EXPECT_LT(r.min, p.values().col(c).minCoeff());  // the spline overshoots these rows
+  }
+}
+
 TEST(PeriodicSpline, HoldsAConstantExactly) {
   Eigen::MatrixXd y = Eigen::MatrixXd::Constant(5, 1, 0.7);
   const PeriodicSpline p({0.0, 0.3, 1.0, 1.2, 2.0}, y);

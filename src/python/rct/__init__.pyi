@@ -103,7 +103,7 @@ class FileTable:
     keys: Dict[str, FileKey]
 
 def file_formats() -> Dict[str, List[FileTable]]: ...
-def model(q: npt.ArrayLike, qd: npt.ArrayLike = ..., *, motor_inertia: bool = ...,
+def model(q: npt.ArrayLike, qd: Optional[npt.ArrayLike] = ..., *, motor_inertia: bool = ...,
           friction: bool = ..., robot: _Path = ...) -> Model: ...
 def run(scheme: Optional[str] = ..., signal: Optional[str] = ..., gains: Optional[str] = ...,
         eta: Optional[float] = ..., *, config: Optional[_Path] = ..., timeseries: bool = ...,

@@ -43,9 +43,9 @@ ParameterRow<C> shape_row() {
              " s (its last row's t) but task.period_s is " + format_double(c.task.period_s) +
              " s: set task.period_s = " + format_double(f.spline.period());
     if (f.kind == PathFileKind::kJoints && f.spline.channels() != kJoints)
-      return f.origin + " gives " + std::to_string(f.spline.channels()) +
-             " joint angles a row, and the arm " + c.robot + " has " + std::to_string(kJoints) +
-             " joints";
+      return f.origin + ":" + std::to_string(f.header_line) + ": " +
+             std::to_string(f.spline.channels()) + " joint angles a row, and the arm " + c.robot +
+             " has " + std::to_string(kJoints) + " joints";
     return "";
   });
 }
@@ -93,7 +93,7 @@ std::vector<ParameterRow<C>> arm_and_task_rows() {
           .matters_when(solves_inverse)
           .also([](const C& c) {
             const std::string why = puma_geometry_mismatch(c.arm);
-            return c.task.ik != IkMethod::kAnalytic || why.empty()
+            return c.task.ik != IkMethod::kAnalytic || why.empty() || follows_joint_file(c.task)
                        ? std::string()
                        : "the analytic solution needs the PUMA's geometry, and " + c.robot +
                              " is not of it: " + why;
@@ -101,7 +101,7 @@ std::vector<ParameterRow<C>> arm_and_task_rows() {
       triple_row<C>("task.ik_start_rad",
                     "numerical IK: the configuration the path's solution is continuous with [rad]",
                     RCT_FIELD(task.ik_start_rad))
-          .matters_when([](const C& c) { return !solves_analytically(c); }),
+          .matters_when([](const C& c) { return solves_numerically(c.arm, c.task); }),
   };
 }
 

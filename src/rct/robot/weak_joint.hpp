@@ -10,7 +10,7 @@ namespace rct {
 /// factorisation of D is at most `relative` of D's largest diagonal entry (squared pivot against
 /// the entry), or -1 when D is positive definite with every pivot above it. The pivot of joint j
 /// is the inertia joint j moves that joints before it do not: zero for a joint whose links are
-/// massless and rotor-free at q.
-int weak_joint(const JointMat& d, double relative = 1e-10);
+/// massless and rotor-free at q. D is square, of any size.
+int weak_joint(const Eigen::Ref<const Eigen::MatrixXd>& d, double relative = 1e-10);
 
 }  // namespace rct

@@ -59,41 +59,52 @@ void to_standard(std::vector<RobotJoint>& joints) {
 // D(q) at two configurations: a joint that moves no inertia anywhere (the links beyond it massless
 // and no rotor) makes it singular, and forward dynamics undefined. Where it is singular only at
 // some configurations, the run's assembly finds it on the path (config/assembly.cpp).
-void check_inertia(const Chain3& chain, const std::string& origin) {
-  const ChainDynamics<kJoints> dynamics(chain);
-  for (const JointVec& q : {JointVec(JointVec::Zero()), JointVec(0.7, -1.1, 1.9)}) {
-    if (const int j = weak_joint(dynamics.mass_matrix(dynamics.state(q))); j >= 0) {
-      std::ostringstream s;
-      s << origin << ": joint[" << j + 1 << "] moves almost no inertia at q = (" << q[0] << ", "
-        << q[1] << ", " << q[2] << ") rad: D(q) is singular (a massless link and no rotor?)";
-      throw ConfigError(s.str());
+void check_inertia(const ArmDescription& arm, const std::string& origin) {
+  with_chain(arm, [&](const auto& chain) {
+    constexpr int N = chain_joints<std::decay_t<decltype(chain)>>::value;
+    const ChainDynamics<N> dynamics(chain);
+    const double pattern[] = {0.7, -1.1, 1.9, 0.4, -0.8, 1.3, -0.5};
+    const VecN<N> bent = Eigen::Map<const VecN<N>>(pattern);
+    for (const VecN<N>& q : {VecN<N>(VecN<N>::Zero()), bent}) {
+      if (const int j = weak_joint(dynamics.mass_matrix(dynamics.state(q))); j >= 0) {
+        std::ostringstream s;
+        s << origin << ": joint[" << j + 1 << "] moves almost no inertia at q = (";
+        for (int i = 0; i < N; ++i) s << (i ? ", " : "") << q[i];
+        s << ") rad: D(q) is singular (a massless link and no rotor?)";
+        throw ConfigError(s.str());
+      }
     }
-  }
+    return 0;
+  });
 }
 
-}  // namespace
-
-Chain3 parse_robot(const std::string& text, const std::string& origin) {
+// The file read and checked as a whole; `joints` > 0 also requires that many joints (the
+// simulation's three), naming the [[joint]] table.
+ArmDescription read_arm(const std::string& text, const std::string& origin, int joints) {
   const toml::table doc = parse_toml(text, origin);
   RobotDescription robot;
   robot_format().read(doc, robot, document_site(origin));
   for (const RobotJoint& j : robot.joints) check_units(j);
-  if (robot.joints.size() != std::size_t(kJoints))
+  const int n = int(robot.joints.size());
+  const auto refuse = [&](const std::string& why) {
     document_site(origin)
         .at(*doc.get("joint"), "joint")
-        .fail(std::to_string(robot.joints.size()) +
-              " joints; rct simulates arms of three joints so far");
+        .fail(std::to_string(n) + " joints; " + why);
+  };
+  if (n < kMinJoints || n > kMaxJoints)
+    refuse("rct reads arms of " + std::to_string(kMinJoints) + " to " + std::to_string(kMaxJoints));
+  if (joints > 0 && n != joints)
+    refuse("rct simulates arms of three joints so far (rct model reads arms of 2 to 7)");
   if (robot.convention == "modified") to_standard(robot.joints);
-  Chain3 chain;
-  for (int i = 0; i < kJoints; ++i) chain.links[i] = robot.joints[i].link;
-  chain.gravity_mps2 = robot.gravity_mps2;
-  chain.end_point_m = robot.end_point_m;
-  check_inertia(chain, origin);
-  return chain;
+  ArmDescription arm;
+  for (const RobotJoint& j : robot.joints) arm.links.push_back(j.link);
+  arm.gravity_mps2 = robot.gravity_mps2;
+  arm.end_point_m = robot.end_point_m;
+  check_inertia(arm, origin);
+  return arm;
 }
 
-Chain3 robot_arm(const std::string& robot) {
-  if (robot == kBuiltinRobot) return puma560();
+std::string read_robot_text(const std::string& robot) {
   std::error_code ec;
   if (std::filesystem::is_directory(robot, ec))
     throw ConfigError("robot file '" + robot + "' is a directory");
@@ -101,7 +112,27 @@ Chain3 robot_arm(const std::string& robot) {
   if (!text)
     throw ConfigError("cannot read robot file '" + robot + "' (a path, or the built-in " +
                       kBuiltinRobot + ")");
-  return parse_robot(*text, robot);
+  return *text;
+}
+
+}  // namespace
+
+ArmDescription parse_robot_description(const std::string& text, const std::string& origin) {
+  return read_arm(text, origin, 0);
+}
+
+Chain3 parse_robot(const std::string& text, const std::string& origin) {
+  return to_chain<kJoints>(read_arm(text, origin, kJoints));
+}
+
+ArmDescription robot_description(const std::string& robot) {
+  if (robot == kBuiltinRobot) return describe_arm(puma560());
+  return parse_robot_description(read_robot_text(robot), robot);
+}
+
+Chain3 robot_arm(const std::string& robot) {
+  if (robot == kBuiltinRobot) return puma560();
+  return parse_robot(read_robot_text(robot), robot);
 }
 
 std::vector<TomlFormatDoc> robot_file_docs() {

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "rct/params/toml_format.hpp"
+#include "rct/robot/arm_description.hpp"
 #include "rct/robot/puma560.hpp"
 
 namespace rct {
@@ -17,11 +18,17 @@ inline constexpr const char* kBuiltinRobot = "puma560-3";
 /// current directory). Throws ConfigError "file:line: key: why" for a file it refuses.
 Chain3 robot_arm(const std::string& robot);
 
-/// The chain a robot file's text (read from `origin`) describes. Beyond each key's own check:
-/// each joint gives its twist once (alpha_rad or alpha_deg) and its offset and limits at most
-/// once; the file has as many joints as the simulation (three, for now); and the joint-space
-/// inertia D(q) is positive definite (every joint moves some inertia).
+/// The arm a robot file's text (read from `origin`) describes, of 2 to 7 joints. Beyond each
+/// key's own check: each joint gives its twist once (alpha_rad or alpha_deg) and its offset and
+/// limits at most once, and the joint-space inertia D(q) is positive definite (every joint moves
+/// some inertia).
+ArmDescription parse_robot_description(const std::string& text, const std::string& origin);
+
+/// The same file as the chain a run simulates: refused unless it has three joints.
 Chain3 parse_robot(const std::string& text, const std::string& origin);
+
+/// The arm a `robot` value names, of any joint count (`rct model`, `rct.model`).
+ArmDescription robot_description(const std::string& robot);
 
 /// The robot file's tables as `rct formats robot` prints them.
 std::vector<TomlFormatDoc> robot_file_docs();

@@ -19,6 +19,7 @@ enum class PathFileKind { kWaypoints, kJoints };
 struct PathFile {
   std::string origin;  ///< the file's name as given
   PathFileKind kind = PathFileKind::kWaypoints;
+  int header_line = 0;
   std::vector<int> lines;  ///< each row's line in the file (from 1)
   PeriodicSpline spline;
 
@@ -29,7 +30,8 @@ struct PathFile {
 /// The file's text, read from `origin`: comment lines (#) and blank lines skipped; a header
 /// "t,x,y,z" or "t,q_1,...,q_N"; then at least 3 rows of as many finite numbers. Throws
 /// std::invalid_argument "origin:line: why" (a bad cell, t not increasing, the first t not 0, the
-/// last row not back at the first's point within 1e-9).
+/// last row not back at the first's point within 1e-9, rows closer than 1/16384 of the cycle,
+/// a spline that swings beyond the rows' range by more than its width).
 PathFile parse_path_file(const std::string& text, const std::string& origin);
 
 /// The path file at `path` (relative to the current directory). Throws std::invalid_argument

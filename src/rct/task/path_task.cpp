@@ -144,7 +144,10 @@ void PathTask::check_point(double t, const JointVec& q, const JointVec* previous
     if (std::abs(q[i] - (*previous)[i]) > 0.5 * std::numbers::pi) {
       std::ostringstream s;
       s << name() << " makes joint " << i + 1 << " jump by " << (q[i] - (*previous)[i]) / kDeg
-        << " deg" << at(t) << ": it winds the joint around, and q_d cannot repeat";
+        << " deg" << at(t)
+        << (follows_joint_file(params_)
+                ? ", a quarter turn between two checks: too fast for a reference"
+                : ": it winds the joint around, and q_d cannot repeat");
       throw UnreachableTarget(s.str());
     }
   for (int i = 0; i < kJoints; ++i) {
@@ -177,9 +180,11 @@ void check_file(const PathParams& params) {
   if (f.spline.period() != params.period_s)
     throw std::invalid_argument(f.origin + "'s cycle lasts " + format_double(f.spline.period()) +
                                 " s (its last row's t), but task.period_s is " +
-                                format_double(params.period_s) + " s");
+                                format_double(params.period_s) +
+                                " s: set task.period_s = " + format_double(f.spline.period()));
   if (f.kind == PathFileKind::kJoints && f.spline.channels() != kJoints)
-    throw std::invalid_argument(f.origin + " gives " + std::to_string(f.spline.channels()) +
+    throw std::invalid_argument(f.origin + ":" + std::to_string(f.header_line) + ": " +
+                                std::to_string(f.spline.channels()) +
                                 " joint angles a row; the arm has " + std::to_string(kJoints) +
                                 " joints");
 }

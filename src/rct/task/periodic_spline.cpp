@@ -57,6 +57,35 @@ PeriodicSpline::PeriodicSpline(std::vector<double> t, Eigen::MatrixXd y)
         "a periodic spline's second derivatives overflow (knots too close)");
 }
 
+PeriodicSpline::Range PeriodicSpline::range(int c) const {
+  Range r{y_(0, c), y_(0, c), 0, 0};
+  const auto take = [&](double v, int i) {
+    if (v < r.min) r = {v, r.max, i, r.max_interval};
+    if (v > r.max) r = {r.min, v, r.min_interval, i};
+  };
+  for (int i = 0; i + 1 < int(t_.size()); ++i) {
+    const double h = t_[std::size_t(i) + 1] - t_[std::size_t(i)];
+    const double y0 = y_(i, c), y1 = y_(i + 1, c), m0 = m_(i, c), m1 = m_(i + 1, c);
+    take(y1, i);
+    // s'(b) = A b^2 + B b + C on b = (t - t_i) / h in [0, 1] (the derivative in evaluate()).
+    const double qa = 0.5 * (m1 - m0) * h, qb = m0 * h, qc = (y1 - y0) / h - (2 * m0 + m1) * h / 6;
+    double roots[2];
+    int n = 0;
+    if (qa == 0.0) {
+      if (qb != 0.0) roots[n++] = -qc / qb;
+    } else if (const double disc = qb * qb - 4 * qa * qc; disc >= 0.0) {
+      roots[n++] = (-qb + std::sqrt(disc)) / (2 * qa);
+      roots[n++] = (-qb - std::sqrt(disc)) / (2 * qa);
+    }
+    for (int k = 0; k < n; ++k) {
+      const double b = roots[k], a = 1.0 - b;
+      if (b > 0.0 && b < 1.0)
+        take(a * y0 + b * y1 + ((a * a * a - a) * m0 + (b * b * b - b) * m1) * h * h / 6.0, i);
+    }
+  }
+  return r;
+}
+
 int PeriodicSpline::interval(double t) const {
   const double p = period();
   double tau = t - t_.front();

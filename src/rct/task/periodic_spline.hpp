@@ -28,6 +28,14 @@ class PeriodicSpline {
   /// The knots' values, one row per knot.
   const Eigen::MatrixXd& values() const { return y_; }
 
+  /// The least and greatest value of a channel over the cycle (exactly: at the knots or where s'
+  /// is zero inside an interval), and the intervals where they are.
+  struct Range {
+    double min, max;
+    int min_interval, max_interval;
+  };
+  Range range(int channel) const;
+
   /// The interval [t_i, t_{i+1}) holding t wrapped into [t_0, t_n): i in 0..n-1.
   int interval(double t) const;
   /// s, s' and s'' at t (any t: the spline repeats), each of channels() entries. Allocates

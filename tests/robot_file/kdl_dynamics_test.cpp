@@ -1,0 +1,101 @@
+// Every shipped arm's dynamics against Orocos KDL (liborocos-kdl-dev, a test-only dependency): the
+// same DH rows and inertial parameters built into a KDL::Chain, whose ChainDynParam (a composite
+// rigid body and a Newton–Euler of its own) gives D(q), C(q, qd) qd and G(q). A binary of its own,
+// built where CMake finds KDL (scripts/install-deps.sh installs it).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <kdl/chain.hpp>
+#include <kdl/chaindynparam.hpp>
+#include <random>
+
+#include "rct/robot/dynamics.hpp"
+#include "rct/robot_file/robot_file.hpp"
+
+namespace rct {
+namespace {
+
+// Standard DH: a segment turns about its root frame's z, then its tip is Rz(theta_offset) Tz(d)
+// Tx(a) Rx(alpha) away (KDL::Frame::DH), and its inertia is about the centre of mass, in the tip
+// frame (link i's frame i), as LinkParams holds it. The reflected rotor inertia Jm G^2 is the
+// joint's own inertia.
+KDL::Chain kdl_chain(const ArmDescription& arm, bool rotor) {
+  KDL::Chain chain;
+  for (const LinkParams& l : arm.links) {
+    const double g = std::abs(l.gear_ratio);
+    const KDL::Joint joint(KDL::Joint::RotZ, 1.0, 0.0, rotor ? l.motor_inertia_kgm2 * g * g : 0.0);
+    const Mat3& i = l.inertia_kgm2;
+    const KDL::RigidBodyInertia inertia(
+        l.mass_kg, KDL::Vector(l.com_m.x(), l.com_m.y(), l.com_m.z()),
+        KDL::RotationalInertia(i(0, 0), i(1, 1), i(2, 2), i(0, 1), i(0, 2), i(1, 2)));
+    chain.addSegment(KDL::Segment(
+        joint, KDL::Frame::DH(l.a_m, l.alpha_rad, l.d_m, l.theta_offset_rad), inertia));
+  }
+  return chain;
+}
+
+std::vector<std::string> shipped_arms() {
+  std::vector<std::string> files;
+  for (const auto& e : std::filesystem::directory_iterator(std::string(RCT_SOURCE_DIR) + "/robots"))
+    if (e.path().extension() == ".toml") files.push_back(e.path().string());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+template <int N>
+void expect_kdl_dynamics(const SerialChain<N>& chain, const KDL::Chain& kdl, std::mt19937& rng) {
+  const Vec3& g = chain.gravity_mps2;
+  KDL::ChainDynParam param(kdl, KDL::Vector(g.x(), g.y(), g.z()));
+  std::uniform_real_distribution<double> angle(-3.1, 3.1), rate(-2.0, 2.0);
+  for (int k = 0; k < 40; ++k) {
+    VecN<N> q, qd;
+    KDL::JntArray kq(N), kqd(N), kc(N), kg(N);
+    for (int i = 0; i < N; ++i) {
+      kq(i) = q[i] = angle(rng);
+      kqd(i) = qd[i] = rate(rng);
+    }
+    KDL::JntSpaceInertiaMatrix kd(N);
+    ASSERT_EQ(param.JntToMass(kq, kd), 0);
+    ASSERT_EQ(param.JntToCoriolis(kq, kqd, kc), 0);
+    ASSERT_EQ(param.JntToGravity(kq, kg), 0);
+    ChainFrames<N> f;
+    forward_kinematics(chain, q, f);
+    const MatN<N> d = mass_matrix(chain, f);
+    const VecN<N> c = coriolis_torque(chain, f, qd), gr = gravity_torque(chain, f);
+    const double scale = 1.0 + d.cwiseAbs().maxCoeff();
+    for (int i = 0; i < N; ++i) {
+      for (int j = 0; j < N; ++j) EXPECT_NEAR(d(i, j), kd(i, j), 1e-10 * scale) << i << j;
+      EXPECT_NEAR(c[i], kc(i), 1e-10 * scale) << i;
+      EXPECT_NEAR(gr[i], kg(i), 1e-10 * (1.0 + gr.cwiseAbs().maxCoeff())) << i;
+    }
+  }
+}
+
+TEST(KdlDynamics, EveryShippedArmHasKdlsDynamics) {
+  std::mt19937 rng(5);
+  const std::vector<std::string> files = shipped_arms();
+  ASSERT_GE(files.size(), 3u);
+  for (const std::string& file : files) {
+    for (const bool rotor : {false, true}) {
+      SCOPED_TRACE(file + (rotor ? ", rotor inertia in" : ", rotor inertia out"));
+      const ArmDescription arm = robot_description(file);
+      with_chain(arm, [&](auto chain) {
+        chain.include_motor_inertia = rotor;
+        expect_kdl_dynamics(chain, kdl_chain(arm, rotor), rng);
+        return 0;
+      });
+    }
+  }
+}
+
+// The built-in arm, which no file describes (robots/puma560-3.toml is checked equal to it in
+// robot_file_test.cpp).
+TEST(KdlDynamics, TheBuiltInArmHasKdlsDynamics) {
+  std::mt19937 rng(6);
+  const ArmDescription arm = describe_arm(puma560());
+  expect_kdl_dynamics(puma560(), kdl_chain(arm, true), rng);
+}
+
+}  // namespace
+}  // namespace rct
