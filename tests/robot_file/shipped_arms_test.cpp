@@ -1,4 +1,4 @@
-// The shipped arms beyond the paper's three links (robots/planar2.toml, robots/puma560.toml),
+// The shipped arms beyond the paper's three links (robots/planar2.toml, puma560.toml, panda.toml),
 // read as arms of any joint count: the two-link arm against its textbook closed form, the
 // six-joint PUMA against the identities every rigid-body model satisfies and against the paper's
 // three links, and rct model's terms for any count. Orocos KDL checks every shipped arm's dynamics
@@ -97,6 +97,35 @@ TEST(ShippedArms, TheSixJointPumaStartsWithThePapersThreeLinks) {
   EXPECT_GT(std::abs(t6.G[1]), std::abs(t3.G[1]));
 }
 
+// The Panda from its modified DH table: at q = 0 its flange is where Franka's documentation puts
+// it, (0.088, 0, 0.926) m (a4 + a5 + a7, d1 + d3 + d5 - d_F). Its gravity torques against the
+// authors' own model (GravityVector.cpp of github.com/marcocognetti/FrankaEmikaPandaDynModel,
+// evaluated at these configurations): that code was generated from a parameter set a little off
+// the tables this file copies, and differs from it by up to 0.12 N m over 30 random
+// configurations (of up to 47 N m); a wrong DH conversion or centre-of-mass frame would be off
+// by newtons.
+TEST(ShippedArms, ThePandaHasItsPublishedZeroPoseAndGravity) {
+  const ArmDescription panda = robot_description(kRobots + "panda.toml");
+  ASSERT_EQ(panda.joints(), 7);
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(7);
+  EXPECT_LT((arm_terms(panda, zero, zero, true, true).x - Vec3(0.088, 0.0, 0.926)).norm(), 1e-15);
+  const double q[3][7] = {{0, 0, 0, -1.5, 0, 1.5, 0.785},
+                          {0.1, -0.3, 0.2, -2.0, 0.3, 1.8, 0.5},
+                          {-0.8, 0.9, -0.5, -1.2, 1.1, 2.4, -1.0}};
+  const double published[3][7] = {
+      {0, -24.8237205372, 0, 18.1357369852, 0.714039707341, 1.67138378264, 0},
+      {0, -15.832728306, -1.79217593026, 19.0900945408, 0.742442258294, 1.68482477332,
+       -0.0154176296461},
+      {0, -45.1961639388, -8.31081423696, 17.7480988515, 0.0816209902629, 1.46183058347,
+       -0.00332520778228}};
+  for (int k = 0; k < 3; ++k) {
+    const ArmTerms t =
+        arm_terms(panda, Eigen::Map<const Eigen::VectorXd>(q[k], 7), zero, true, true);
+    for (int i = 0; i < 7; ++i)
+      EXPECT_NEAR(t.G[i], published[k][i], 0.15) << k << ", joint " << i + 1;
+  }
+}
+
 // For any rigid-body model: D symmetric positive definite, and qd' Ddot qd = 2 qd' C(q, qd) qd
 // (from the skew symmetry of Ddot - 2C), with Ddot = dD/dq qd by central differences.
 template <int N>
@@ -133,7 +162,7 @@ void expect_rigid_body_identities(const SerialChain<N>& chain, std::mt19937& rng
 
 TEST(ShippedArms, EveryShippedArmSatisfiesTheRigidBodyIdentities) {
   std::mt19937 rng(11);
-  for (const char* name : {"planar2.toml", "puma560-3.toml", "puma560.toml"}) {
+  for (const char* name : {"planar2.toml", "puma560-3.toml", "puma560.toml", "panda.toml"}) {
     SCOPED_TRACE(name);
     with_chain(robot_description(kRobots + name), [&](const auto& chain) {
       expect_rigid_body_identities(chain, rng);
