@@ -376,8 +376,9 @@ Eigen::VectorXd joint_values(const py::handle& v, const std::string& what) {
     a = py::array_t<double, py::array::forcecast>(py::reinterpret_borrow<py::object>(v));
   } catch (py::error_already_set& e) {
     if (!e.matches(PyExc_Exception)) throw;  // KeyboardInterrupt, SystemExit: not a bad value
+    throw py::value_error(what + ": not an array of numbers");
   }
-  if (!a || a.ndim() != 1) throw py::value_error(what + ": expected one number per joint");
+  if (a.ndim() != 1) throw py::value_error(what + ": expected one number per joint");
   Eigen::VectorXd out(a.shape(0));
   for (py::ssize_t i = 0; i < a.shape(0); ++i) {
     out[i] = a.at(i);

@@ -121,7 +121,7 @@ def file_formats() -> Dict[str, List[FileTable]]:
 class Model:
     """The plant's dynamics terms at one state: D(q) q'' + C(q, q') q' + G(q) + F(q') = tau."""
 
-    D: np.ndarray  # 3x3 inertia matrix
+    D: np.ndarray  # N x N inertia matrix (N joints)
     Cqd: np.ndarray  # Coriolis and centrifugal torque C(q, q') q'
     G: np.ndarray  # gravity torque
     friction: np.ndarray  # friction torque F(q')
