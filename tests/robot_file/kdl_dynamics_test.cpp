@@ -22,52 +22,53 @@ namespace {
 // Tx(a) Rx(alpha) away (KDL::Frame::DH), and its inertia is about the centre of mass, in the tip
 // frame (link i's frame i), as LinkParams holds it. The reflected rotor inertia Jm G^2 is the
 // joint's own inertia.
+KDL::Joint kdl_joint(const LinkParams& l, bool rotor) {
+  const double g = std::abs(l.gear_ratio);
+  return KDL::Joint(KDL::Joint::RotZ, 1.0, 0.0, rotor ? l.motor_inertia_kgm2 * g * g : 0.0);
+}
+
+KDL::RigidBodyInertia kdl_inertia(const LinkParams& l) {
+  const Mat3& i = l.inertia_kgm2;
+  return KDL::RigidBodyInertia(
+      l.mass_kg, KDL::Vector(l.com_m.x(), l.com_m.y(), l.com_m.z()),
+      KDL::RotationalInertia(i(0, 0), i(1, 1), i(2, 2), i(0, 1), i(0, 2), i(1, 2)));
+}
+
 KDL::Chain kdl_chain(const ArmDescription& arm, bool rotor) {
   KDL::Chain chain;
-  for (const LinkParams& l : arm.links) {
-    const double g = std::abs(l.gear_ratio);
-    const KDL::Joint joint(KDL::Joint::RotZ, 1.0, 0.0, rotor ? l.motor_inertia_kgm2 * g * g : 0.0);
-    const Mat3& i = l.inertia_kgm2;
-    const KDL::RigidBodyInertia inertia(
-        l.mass_kg, KDL::Vector(l.com_m.x(), l.com_m.y(), l.com_m.z()),
-        KDL::RotationalInertia(i(0, 0), i(1, 1), i(2, 2), i(0, 1), i(0, 2), i(1, 2)));
-    chain.addSegment(KDL::Segment(
-        joint, KDL::Frame::DH(l.a_m, l.alpha_rad, l.d_m, l.theta_offset_rad), inertia));
-  }
+  for (const LinkParams& l : arm.links)
+    chain.addSegment(KDL::Segment(kdl_joint(l, rotor),
+                                  KDL::Frame::DH(l.a_m, l.alpha_rad, l.d_m, l.theta_offset_rad),
+                                  kdl_inertia(l)));
   return chain;
+}
+
+// The file's rows as written, before any conversion.
+RobotDescription raw_rows(const std::string& file) {
+  const auto text = read_text_file(file);
+  if (!text) throw std::runtime_error("cannot read " + file);
+  RobotDescription robot;
+  robot_format().read(parse_toml(*text, file), robot, document_site(file));
+  return robot;
 }
 
 // A modified-DH file's rows as written, before rct's conversion to the standard table: joint i
 // turns after a fixed Rx(alpha_{i-1}) Tx(a_{i-1}) (the row's a and alpha), its segment's tip is
 // Tz(d_i) on, which is Craig's frame i, where the file gives the centre of mass and inertia. So
 // the conversion in robot_file.cpp is checked too, not shared with the truth.
-KDL::Chain kdl_chain_modified(const std::string& file, bool rotor) {
-  const auto text = read_text_file(file);
-  if (!text) throw std::runtime_error("cannot read " + file);
-  RobotDescription robot;
-  robot_format().read(parse_toml(*text, file), robot, document_site(file));
+KDL::Chain kdl_chain_modified(const RobotDescription& robot, bool rotor) {
   KDL::Chain chain;
   for (const RobotJoint& j : robot.joints) {
     const LinkParams& l = j.link;
     chain.addSegment(KDL::Segment(
         KDL::Joint(KDL::Joint::Fixed),
         KDL::Frame(KDL::Rotation::RotX(l.alpha_rad)) * KDL::Frame(KDL::Vector(l.a_m, 0.0, 0.0))));
-    const double g = std::abs(l.gear_ratio);
-    const KDL::Joint joint(KDL::Joint::RotZ, 1.0, 0.0, rotor ? l.motor_inertia_kgm2 * g * g : 0.0);
-    const Mat3& i = l.inertia_kgm2;
-    const KDL::RigidBodyInertia inertia(
-        l.mass_kg, KDL::Vector(l.com_m.x(), l.com_m.y(), l.com_m.z()),
-        KDL::RotationalInertia(i(0, 0), i(1, 1), i(2, 2), i(0, 1), i(0, 2), i(1, 2)));
-    chain.addSegment(KDL::Segment(
-        joint, KDL::Frame(KDL::Rotation::RotZ(l.theta_offset_rad), KDL::Vector(0, 0, l.d_m)),
-        inertia));
+    chain.addSegment(
+        KDL::Segment(kdl_joint(l, rotor),
+                     KDL::Frame(KDL::Rotation::RotZ(l.theta_offset_rad), KDL::Vector(0, 0, l.d_m)),
+                     kdl_inertia(l)));
   }
   return chain;
-}
-
-bool is_modified(const std::string& file) {
-  const auto text = read_text_file(file);
-  return text && text->find("convention = \"modified\"") != std::string::npos;
 }
 
 std::vector<std::string> shipped_arms() {
@@ -117,8 +118,10 @@ TEST(KdlDynamics, EveryShippedArmHasKdlsDynamics) {
       const ArmDescription arm = robot_description(file);
       with_chain(arm, [&](auto chain) {
         chain.include_motor_inertia = rotor;
+        const RobotDescription raw = raw_rows(file);
         expect_kdl_dynamics(
-            chain, is_modified(file) ? kdl_chain_modified(file, rotor) : kdl_chain(arm, rotor),
+            chain,
+            raw.convention == "modified" ? kdl_chain_modified(raw, rotor) : kdl_chain(arm, rotor),
             rng);
         return 0;
       });

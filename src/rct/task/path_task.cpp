@@ -214,8 +214,8 @@ PathTask::PathTask(const Chain3& chain, const PathParams& params) : chain_(chain
       throw std::invalid_argument("the analytic inverse kinematics needs the PUMA's geometry: " +
                                   why);
   try {
-    q_start_ =
-        joint_file ? joint(0.0).q : start_solution(chain_, params, cartesian(0.0).x, numerical_);
+    q_start_ = joint_file ? joint(0.0, {}).q
+                          : start_solution(chain_, params, cartesian(0.0).x, numerical_);
   } catch (const UnreachableTarget& e) {
     throw UnreachableTarget(name() + " is unreachable" + at(0.0) + ": " + e.what());
   }
@@ -228,7 +228,7 @@ PathTask::PathTask(const Chain3& chain, const PathParams& params) : chain_(chain
   for (int k = 0; k < checks_; ++k) {
     const double t = params.period_s * k / checks_;
     if (joint_file) {
-      q = joint(t).q;
+      q = joint(t, {}).q;  // the spline's, without the end point joint(t) would compute first
     } else if (numerical_) {
       const IkSolve s = solve_position_ik(chain_, cartesian(t).x, q);
       if (!s.converged)
