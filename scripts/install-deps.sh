@@ -15,8 +15,10 @@ packages=(
   libcli11-dev         # CLI11: the command line
   libtomlplusplus-dev  # toml++: experiment files
   nlohmann-json3-dev   # nlohmann/json: run.json, typed
+  liburdfdom-dev       # urdfdom: URDF robot descriptions
   libgtest-dev         # GoogleTest: the test suite
   liborocos-kdl-dev    # Orocos KDL: the tests' independent truth for every shipped arm's dynamics
+  libkdl-parser-dev    # kdl_parser: KDL reads the same URDFs in those tests
   libbenchmark-dev     # Google Benchmark: rct_bench
   python3 python3-matplotlib  # plots/*.py
   pybind11-dev python3-dev python3-numpy  # the Python module (build/<preset>/python/rct)

@@ -13,7 +13,8 @@ target_link_libraries(rct
   PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
           SUNDIALS::sunlinsoldense_shared SUNDIALS::sunnonlinsolfixedpoint_shared
           SUNDIALS::arkode_shared
-          NLopt::nlopt tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Threads::Threads)
+          NLopt::nlopt tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Threads::Threads
+          urdfdom::urdfdom_model)
 target_compile_definitions(rct PRIVATE RCT_VERSION="${PROJECT_VERSION}")
 
 file(GLOB RCT_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)

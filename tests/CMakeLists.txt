@@ -15,16 +15,21 @@ gtest_discover_tests(rct_tests DISCOVERY_TIMEOUT 60)
 # Every shipped arm's dynamics against Orocos KDL, a test-only dependency (install-deps.sh installs
 # liborocos-kdl-dev): a binary of its own where CMake finds it; without it the test skips, except
 # under CI=true.
+# kdl_parser is found by its library and header: its CMake package pulls in ROS 2's ament tooling.
 find_package(orocos_kdl QUIET)
-if(orocos_kdl_FOUND)
+find_library(RCT_KDL_PARSER_LIBRARY kdl_parser)
+find_path(RCT_KDL_PARSER_INCLUDE_DIR kdl_parser/kdl_parser.hpp)
+if(orocos_kdl_FOUND AND RCT_KDL_PARSER_LIBRARY AND RCT_KDL_PARSER_INCLUDE_DIR)
   add_executable(rct_kdl_tests robot_file/kdl_dynamics_test.cpp)
-  target_link_libraries(rct_kdl_tests PRIVATE ${RCT_LIB} GTest::gtest_main ${orocos_kdl_LIBRARIES})
-  target_include_directories(rct_kdl_tests PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+  target_link_libraries(rct_kdl_tests PRIVATE ${RCT_LIB} GTest::gtest_main ${orocos_kdl_LIBRARIES}
+                                              ${RCT_KDL_PARSER_LIBRARY})
+  target_include_directories(rct_kdl_tests PRIVATE ${orocos_kdl_INCLUDE_DIRS}
+                                                   ${RCT_KDL_PARSER_INCLUDE_DIR})
   target_compile_definitions(rct_kdl_tests PRIVATE RCT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   gtest_discover_tests(rct_kdl_tests DISCOVERY_TIMEOUT 60)
 else()
   add_test(NAME kdl_dynamics
-           COMMAND bash -c "echo 'Orocos KDL not found (scripts/install-deps.sh installs liborocos-kdl-dev)'; [ \"$CI\" = true ] && exit 1; exit 77")
+           COMMAND bash -c "echo 'Orocos KDL or kdl_parser not found (scripts/install-deps.sh installs liborocos-kdl-dev and libkdl-parser-dev)'; [ \"$CI\" = true ] && exit 1; exit 77")
   set_tests_properties(kdl_dynamics PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 

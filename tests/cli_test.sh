@@ -206,6 +206,27 @@ bad run_six "robot: .*puma560\.toml:[0-9]+: joint: 6 joints; rct simulates arms 
 [ ! -e "$tmp/six" ] || { echo "FAIL a refused arm wrote files"; fail=$((fail + 1)); }
 ok formats_robot "$rct" formats robot
 grep -q '^## \[\[joint\]\]' "$tmp/out" || { echo "FAIL formats robot"; fail=$((fail + 1)); }
+# URDF: rct model reads the Panda's (its flange at q = 0 where Franka puts it), a three-joint
+# URDF arm runs, and a bad URDF or another joint count is one line with no files.
+ok model_urdf "$rct" model --robot "$src/robots/panda.urdf" --q 0,0,0,0,0,0,0
+python3 - "$tmp/out" <<'PY' || { echo "FAIL model of the Panda URDF: $(sed -n 2p "$tmp/out")"; fail=$((fail + 1)); }
+import csv, sys
+row = {k: float(v) for k, v in next(csv.DictReader(open(sys.argv[1]))).items()}
+assert abs(row["x"] - 0.088) < 1e-12 and abs(row["y"]) < 1e-12 and abs(row["z"] - 0.926) < 1e-12, row
+PY
+ok run_urdf "$rct" run --robot "$src/robots/puma560-3-urdf.toml" --set model.dynamics=rne --cycles 1 \
+  --set sim.measure_cycle=1 --out "$tmp/urdf-run"
+python3 - "$tmp/urdf-run/metrics.csv" <<'PY' || { echo "FAIL URDF run's metrics"; fail=$((fail + 1)); }
+import csv, sys
+row = next(csv.DictReader(open(sys.argv[1])))
+assert row["status"] == "ok" and row["robot"].endswith("puma560-3-urdf.toml"), row
+PY
+bad run_urdf_count "robot: .*panda\.urdf: 7 joints; rct simulates arms of three joints so far" \
+  "$rct" run --robot "$src/robots/panda.urdf" --out "$tmp/panda-run"
+[ ! -e "$tmp/panda-run" ] || { echo "FAIL a refused URDF wrote files"; fail=$((fail + 1)); }
+sed 's/type="continuous"/type="prismatic"/' "$src/robots/puma560-3.urdf" >"$tmp/prismatic.urdf"
+bad run_urdf_prismatic "robot: .*prismatic\.urdf: not a URDF urdfdom reads: Joint \[joint1\] is of type PRISMATIC" \
+  "$rct" run --robot "$tmp/prismatic.urdf" --out "$tmp/prismatic-run"
 # Path files: waypoints and joint angles, a period the file sets, and bad rows named.
 ok path_waypoints "$rct" run --scheme B --cycles 2 --set task.shape="$src/paths/square.csv" --out "$tmp/pw"
 python3 - "$tmp/pw/metrics.csv" "$src/paths/square.csv" <<'PY' || { echo "FAIL path file not in metrics.csv"; fail=$((fail + 1)); }

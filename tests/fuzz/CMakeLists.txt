@@ -5,7 +5,7 @@
 # RCT_FUZZ_SECONDS.
 set(RCT_FUZZ_TARGETS experiment_file sweep_file calibration_file calibration_journal values_csv
                      run_config set_option csv_text sweep_shard sweep_manifest
-                     robot_file path_file)
+                     robot_file path_file urdf_file)
 set(RCT_FUZZ_SECONDS 60 CACHE STRING "Seconds each fuzz_run_<target> test fuzzes (fuzz preset)")
 
 add_library(rct_fuzz_input STATIC fuzz_input.cpp)

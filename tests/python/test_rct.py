@@ -338,6 +338,22 @@ def test_model_takes_an_arm_of_any_joint_count(source_dir, cli):
         rct.model([0.1, 0.2, 0.3], robot=six)
 
 
+def test_model_and_run_take_a_urdf(source_dir, tmp_path):
+    import pathlib
+    robots = pathlib.Path(source_dir) / "robots"
+    q = [0.2, -0.3, 0.1, -1.5, 0.4, 1.2, 0.3]
+    urdf, dh = rct.model(q, robot=robots / "panda.urdf"), rct.model(q, robot=robots / "panda.toml")
+    assert np.abs(urdf.D - dh.D).max() < 1e-10 and np.abs(urdf.G - dh.G).max() < 1e-10
+    r = rct.run(robot=robots / "puma560-3-urdf.toml", model__dynamics="rne", sim__cycles=1,
+                sim__measure_cycle=1, task__ik_start_rad=[0.45, 0.86, -2.94])
+    b = rct.run(model__dynamics="rne", sim__cycles=1, sim__measure_cycle=1)
+    assert r.status == "ok" and abs(r.Ep - b.Ep) <= 1e-8 * b.Ep
+    bad = tmp_path / "arm.urdf"
+    bad.write_text((robots / "puma560-3.urdf").read_text().replace('"continuous"', '"prismatic"'))
+    with pytest.raises(ValueError, match=r"arm\.urdf: not a URDF urdfdom reads: Joint \[joint1\] is of type PRISMATIC"):
+        rct.model([0, 0, 0], robot=bad)
+
+
 def test_a_path_file_is_a_task_shape_given_as_a_path(source_dir, tmp_path):
     import pathlib
     square = pathlib.Path(source_dir) / "paths" / "square.csv"

@@ -1,13 +1,16 @@
 // Every shipped arm's dynamics against Orocos KDL (liborocos-kdl-dev, a test-only dependency): the
-// same DH rows and inertial parameters built into a KDL::Chain, whose ChainDynParam (a composite
-// rigid body and a Newton–Euler of its own) gives D(q), C(q, qd) qd and G(q). A binary of its own,
-// built where CMake finds KDL (scripts/install-deps.sh installs it).
+// same DH rows and inertial parameters built into a KDL::Chain, or the same URDF read by
+// kdl_parser (libkdl-parser-dev), whose ChainDynParam (a composite rigid body and a Newton–Euler
+// of its own) gives D(q), C(q, qd) qd and G(q). A binary of its own, built where CMake finds KDL
+// and kdl_parser (scripts/install-deps.sh installs them).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <filesystem>
 #include <kdl/chain.hpp>
 #include <kdl/chaindynparam.hpp>
+#include <kdl/tree.hpp>
+#include <kdl_parser/kdl_parser.hpp>
 #include <random>
 
 #include "rct/io/atomic_file.hpp"
@@ -71,10 +74,27 @@ KDL::Chain kdl_chain_modified(const RobotDescription& robot, bool rotor) {
   return chain;
 }
 
+// The URDF read by kdl_parser, from its root to its one leaf (rct's reader refuses branches).
+KDL::Chain kdl_chain_of_urdf(const std::string& file) {
+  const auto xml = read_text_file(file);
+  if (!xml) throw std::runtime_error("cannot read " + file);
+  KDL::Tree tree;
+  if (!kdl_parser::treeFromString(*xml, tree))
+    throw std::runtime_error("kdl_parser refused " + file);
+  std::string leaf;
+  for (const auto& [name, element] : tree.getSegments())
+    if (GetTreeElementChildren(element).empty()) leaf = name;
+  KDL::Chain chain;
+  if (!tree.getChain(tree.getRootSegment()->first, leaf, chain))
+    throw std::runtime_error("no chain to " + leaf + " in " + file);
+  return chain;
+}
+
 std::vector<std::string> shipped_arms() {
   std::vector<std::string> files;
   for (const auto& e : std::filesystem::directory_iterator(std::string(RCT_SOURCE_DIR) + "/robots"))
-    if (e.path().extension() == ".toml") files.push_back(e.path().string());
+    if (e.path().extension() == ".toml" || e.path().extension() == ".urdf")
+      files.push_back(e.path().string());
   std::sort(files.begin(), files.end());
   return files;
 }
@@ -113,12 +133,24 @@ TEST(KdlDynamics, EveryShippedArmHasKdlsDynamics) {
   const std::vector<std::string> files = shipped_arms();
   ASSERT_GE(files.size(), 3u);
   for (const std::string& file : files) {
+    const bool urdf = std::filesystem::path(file).extension() == ".urdf";
+    const RobotDescription raw = urdf ? RobotDescription{} : raw_rows(file);
+    if (urdf || !raw.urdf.empty()) {  // kdl_parser gives its joints no rotor inertia
+      SCOPED_TRACE(file + ", as kdl_parser reads its URDF");
+      const std::string source =
+          urdf ? file : (std::filesystem::path(file).parent_path() / raw.urdf).string();
+      with_chain(robot_description(file), [&](auto chain) {
+        chain.include_motor_inertia = false;
+        expect_kdl_dynamics(chain, kdl_chain_of_urdf(source), rng);
+        return 0;
+      });
+      continue;
+    }
     for (const bool rotor : {false, true}) {
       SCOPED_TRACE(file + (rotor ? ", rotor inertia in" : ", rotor inertia out"));
       const ArmDescription arm = robot_description(file);
       with_chain(arm, [&](auto chain) {
         chain.include_motor_inertia = rotor;
-        const RobotDescription raw = raw_rows(file);
         expect_kdl_dynamics(
             chain,
             raw.convention == "modified" ? kdl_chain_modified(raw, rotor) : kdl_chain(arm, rotor),
@@ -127,6 +159,19 @@ TEST(KdlDynamics, EveryShippedArmHasKdlsDynamics) {
       });
     }
   }
+}
+
+// General joint placements (a moved base, tilted axes, a massive link fixed inside the chain):
+// what the shipped URDFs, all of whose axes are z, do not exercise.
+TEST(KdlDynamics, AUrdfOfGeneralPlacementsHasKdlsDynamics) {
+  std::mt19937 rng(8);
+  const std::string file = std::string(RCT_SOURCE_DIR) + "/tests/data/tilted.urdf";
+  const ArmDescription arm = robot_description(file);
+  ASSERT_EQ(arm.joints(), 5);
+  with_chain(arm, [&](const auto& chain) {
+    expect_kdl_dynamics(chain, kdl_chain_of_urdf(file), rng);
+    return 0;
+  });
 }
 
 // The built-in arm, which no file describes (robots/puma560-3.toml is checked equal to it in

@@ -16,6 +16,7 @@
 #include "rct/config/parameters.hpp"
 #include "rct/io/atomic_file.hpp"
 #include "rct/io/number_text.hpp"
+#include "rct/robot/arm_dynamics.hpp"
 #include "rct/robot/chain_dynamics.hpp"
 #include "rct/robot/kinematics.hpp"
 #include "rct/robot_file/robot_format.hpp"
@@ -156,14 +157,21 @@ TEST(RobotFile, AModifiedDhTableIsTheSameArm) {
             0.01);
 }
 
-TEST(RobotFile, AModifiedTableWithABaseTransformIsRefused) {
+// The first row's a_0 and alpha_0 place frame 0 away from the base: the table's own transforms,
+// composed in the test, give the end point; the PUMA's closed forms refuse the moved base.
+TEST(RobotFile, AModifiedTableWithABaseTransformMovesTheBase) {
   std::string text = modified_dh_text();
   text.replace(text.find("alpha_rad = 0\n"), 13, "alpha_rad = 0.5");
-  EXPECT_TRUE(std::regex_match(
-      refusal(text),
-      std::regex(
-          R"(^arm\.toml:\d+: joint\[1\]: modified DH: a_m and alpha of the first joint .*)")))
-      << refusal(text);
+  text.replace(text.find("a_m = 0\n"), 7, "a_m = 0.12");
+  const Chain3 read = parse_robot(text, "mdh.toml");
+  EXPECT_EQ(read.base_m, Vec3(0.12, 0.0, 0.0));
+  std::mt19937_64 rng(4);
+  for (int k = 0; k < 20; ++k) {
+    const JointVec q = test::random_vec(rng, 3.0);
+    EXPECT_LT((end_point(read, q) - modified_dh_end_point(text, q)).norm(), 1e-14);
+  }
+  EXPECT_EQ(closed_form_mismatch(read), "its base frame is moved");
+  EXPECT_EQ(puma_geometry_mismatch(read), "its base frame is moved");
 }
 
 TEST(RobotFile, DegreesAreExactAtRightAngles) {
@@ -232,7 +240,8 @@ TEST(RobotFile, RefusalsNameFileLineAndKey) {
        at("gravity_mps2") + R"(gravity_mps2: expected three numbers .*)"},
       {edited("name = \"PUMA 560, links 1-3\"", "name = 3"),
        at("name = ") + R"(name: expected a string$)"},
-      {edited("name = \"PUMA 560, links 1-3\"\n", ""), R"(^arm\.toml: needs name and joint$)"},
+      {edited("name = \"PUMA 560, links 1-3\"\n", ""), R"(^arm\.toml: needs name$)"},
+      {"name = \"x\"\n", R"(^arm\.toml: needs \[\[joint\]\] tables, one per joint, or urdf$)"},
       {"name = \"x\"\njoint = 3\n", R"(^arm\.toml:2: joint: expected \[\[joint\]\] tables$)"},
       {"name = \"x\"\n[[joint]\n", R"(^arm\.toml:2: .*)"},
   };

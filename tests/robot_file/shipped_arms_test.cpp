@@ -162,7 +162,8 @@ void expect_rigid_body_identities(const SerialChain<N>& chain, std::mt19937& rng
 
 TEST(ShippedArms, EveryShippedArmSatisfiesTheRigidBodyIdentities) {
   std::mt19937 rng(11);
-  for (const char* name : {"planar2.toml", "puma560-3.toml", "puma560.toml", "panda.toml"}) {
+  for (const char* name : {"planar2.toml", "puma560-3.toml", "puma560.toml", "panda.toml",
+                           "panda.urdf", "puma560-3-urdf.toml"}) {
     SCOPED_TRACE(name);
     with_chain(robot_description(kRobots + name), [&](const auto& chain) {
       expect_rigid_body_identities(chain, rng);

@@ -19,6 +19,9 @@ struct ArmDescription {
   std::vector<LinkParams> links;
   Vec3 gravity_mps2{0.0, 0.0, -9.81};
   Vec3 end_point_m = Vec3::Zero();  ///< in the last link's frame
+  /// Frame 0 in the base frame (SerialChain::base_rotation, base_m).
+  Mat3 base_rotation = Mat3::Identity();
+  Vec3 base_m = Vec3::Zero();
   int joints() const { return int(links.size()); }
 };
 
@@ -33,12 +36,18 @@ SerialChain<N> to_chain(const ArmDescription& arm) {
   for (int i = 0; i < N; ++i) chain.links[std::size_t(i)] = arm.links[std::size_t(i)];
   chain.gravity_mps2 = arm.gravity_mps2;
   chain.end_point_m = arm.end_point_m;
+  chain.base_rotation = arm.base_rotation;
+  chain.base_m = arm.base_m;
   return chain;
 }
 
 template <int N>
 ArmDescription describe_arm(const SerialChain<N>& chain) {
-  return {{chain.links.begin(), chain.links.end()}, chain.gravity_mps2, chain.end_point_m};
+  return {{chain.links.begin(), chain.links.end()},
+          chain.gravity_mps2,
+          chain.end_point_m,
+          chain.base_rotation,
+          chain.base_m};
 }
 
 /// N of a SerialChain<N> type: inside with_chain's generic lambda,

@@ -37,6 +37,7 @@ DynamicsForm parse_dynamics_form(const std::string& s) {
 std::string closed_form_mismatch(const Chain3& chain) {
   constexpr double half_pi = std::numbers::pi / 2;
   const std::array<double, kJoints> twist{half_pi, 0.0, -half_pi};
+  if (const std::string why = dh_geometry_mismatch(chain); !why.empty()) return why;
   for (int i = 0; i < kJoints; ++i)
     if (!(std::abs(chain.links[i].alpha_rad - twist[i]) <= 1e-12))
       return "link " + std::to_string(i + 1) + "'s twist is not the PUMA 560's";

@@ -21,7 +21,7 @@ class ChainDynamics {
   /// Everything about a configuration q that D(q) and h(q, qd) share, in the base frame.
   struct State {
     std::array<Vec3, N> z;        ///< joint axis i (z_{i-1} of DH)
-    std::array<Vec3, N + 1> o;    ///< frame origins, o[0] = 0
+    std::array<Vec3, N + 1> o;    ///< frame origins, o[0] the chain's base_m
     std::array<Vec3, N> com;      ///< centre of mass of link i
     std::array<Mat3, N> inertia;  ///< inertia of link i about its centre of mass
     std::array<Mat3, N> rot;      ///< orientation of link i's frame (frame i + 1 of DH)
@@ -44,19 +44,26 @@ class ChainDynamics {
 
   State state(const VecIn<N>& q) const {
     State s;
-    Mat3 r = Mat3::Identity();
-    s.o[0].setZero();
+    Mat3 r = chain_.base_rotation;
+    s.o[0] = chain_.base_m;
     for (int i = 0; i < N; ++i) {
       const LinkParams& l = chain_.links[i];
       s.z[i] = r.col(2);
       const double th = q[i] + l.theta_offset_rad;
       const double ct = std::cos(th), st = std::sin(th);
-      const double ca = cos_alpha_[i], sa = sin_alpha_[i];
       Mat3 a;
-      a << ct, -st * ca, st * sa,  //
-          st, ct * ca, -ct * sa,   //
-          0.0, sa, ca;
-      s.o[i + 1] = s.o[i] + r * Vec3(l.a_m * ct, l.a_m * st, l.d_m);
+      if (l.placed) {  // Rz(theta) P_i (serial_chain.hpp)
+        Mat3 rz;
+        rz << ct, -st, 0.0, st, ct, 0.0, 0.0, 0.0, 1.0;
+        a = rz * l.placement_rotation;
+        s.o[i + 1] = s.o[i] + r * (rz * l.placement_m);
+      } else {
+        const double ca = cos_alpha_[i], sa = sin_alpha_[i];
+        a << ct, -st * ca, st * sa,  //
+            st, ct * ca, -ct * sa,   //
+            0.0, sa, ca;
+        s.o[i + 1] = s.o[i] + r * Vec3(l.a_m * ct, l.a_m * st, l.d_m);
+      }
       r = r * a;
       s.rot[i] = r;
       s.com[i] = s.o[i + 1] + r * l.com_m;

@@ -8,17 +8,25 @@
 
 namespace rct {
 
-/// Poses of frames 0..N in the base frame (frame 0 is the base).
+/// Poses of frames 0..N in the base frame (frame 0 is the chain's base_rotation and base_m).
 template <int N>
 struct ChainFrames {
   std::array<Mat3, N + 1> rotation;
   std::array<Vec3, N + 1> origin;
 };
 
-/// Rotation and translation of one standard-DH link transform A_i(q_i).
+/// Rotation and translation of one link transform A_i(q_i): the standard-DH row's, or
+/// Rz(theta) P_i for a placed link (serial_chain.hpp).
 inline void dh_transform(const LinkParams& l, double q, Mat3& r, Vec3& p) {
   const double th = q + l.theta_offset_rad;
   const double ct = std::cos(th), st = std::sin(th);
+  if (l.placed) {
+    Mat3 rz;
+    rz << ct, -st, 0.0, st, ct, 0.0, 0.0, 0.0, 1.0;
+    r = rz * l.placement_rotation;
+    p = rz * l.placement_m;
+    return;
+  }
   const double ca = std::cos(l.alpha_rad), sa = std::sin(l.alpha_rad);
   r << ct, -st * ca, st * sa,  //
       st, ct * ca, -ct * sa,   //
@@ -28,8 +36,8 @@ inline void dh_transform(const LinkParams& l, double q, Mat3& r, Vec3& p) {
 
 template <int N>
 void forward_kinematics(const SerialChain<N>& chain, const VecIn<N>& q, ChainFrames<N>& f) {
-  f.rotation[0].setIdentity();
-  f.origin[0].setZero();
+  f.rotation[0] = chain.base_rotation;
+  f.origin[0] = chain.base_m;
   Mat3 r;
   Vec3 p;
   for (int i = 0; i < N; ++i) {

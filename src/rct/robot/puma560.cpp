@@ -87,6 +87,7 @@ std::string puma_geometry_mismatch(const Chain3& chain) {
   const LinkParams& l3 = chain.links[2];
   constexpr double pi = std::numbers::pi;
   constexpr double tol = 1e-12;
+  if (const std::string why = dh_geometry_mismatch(chain); !why.empty()) return why;
   if (std::abs(l1.alpha_rad - pi / 2) > tol || std::abs(l2.alpha_rad) > tol ||
       std::abs(l3.alpha_rad + pi / 2) > tol)
     return "the twists are not +90, 0, -90 deg";

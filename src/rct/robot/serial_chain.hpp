@@ -1,5 +1,6 @@
-// A serial chain of revolute joints described by standard Denavit–Hartenberg parameters and
-// rigid-body inertial parameters, plus the drive (motor inertia, gear ratio, friction).
+// A serial chain of revolute joints described by standard Denavit–Hartenberg parameters (or general
+// joint placements) and rigid-body inertial parameters, plus the drive (motor inertia, gear ratio,
+// friction).
 //
 // The plant and the controller's nominal model are both instances of this struct; they differ
 // only in their numbers (see control/model_error.hpp).
@@ -7,6 +8,7 @@
 
 #include <array>
 #include <limits>
+#include <string>
 
 #include "rct/types.hpp"
 
@@ -33,6 +35,14 @@ struct LinkParams {
   double viscous_motor = 0.0;       ///< B, motor side [N m s/rad]
   double coulomb_pos_motor = 0.0;   ///< Tc+, motor side [N m], acts for qdot > 0
   double coulomb_neg_motor = 0.0;   ///< Tc-, motor side [N m] (negative), acts for qdot < 0
+
+  /// A general placement instead of the DH row (a URDF's joint origins and axes):
+  /// A_i = Rz(q_i + theta_offset) P_i with P_i = (placement_rotation, placement_m); a_m,
+  /// alpha_rad and d_m are then unused. A DH row is the placement Tz(d) Tx(a) Rx(alpha); it keeps
+  /// its own evaluation, so that a DH chain's frames keep their bits.
+  bool placed = false;
+  Mat3 placement_rotation = Mat3::Identity();
+  Vec3 placement_m = Vec3::Zero();
 };
 
 /// Inertia of a point mass m at offset r about the origin: m (|r|^2 1 - r r'). With it the
@@ -46,6 +56,10 @@ struct SerialChain {
   std::array<LinkParams, N> links{};
   /// Gravitational acceleration in the base frame.
   Vec3 gravity_mps2{0.0, 0.0, -9.81};
+  /// Frame 0 in the base frame: joint 1 turns about its z axis (a URDF's first joint sits away
+  /// from the root link's origin). The identity for a DH table.
+  Mat3 base_rotation = Mat3::Identity();
+  Vec3 base_m = Vec3::Zero();
   /// The end point whose Cartesian path is the task, in the last link's frame.
   Vec3 end_point_m = Vec3::Zero();
   /// Adds Jm G^2 to the diagonal of D (the rotor inertia reflected through the gears).
@@ -55,5 +69,17 @@ struct SerialChain {
   /// Width of the smooth sign used for Coulomb friction: sign(qdot) ~ tanh(qdot / eps) [rad/s].
   double friction_smoothing_rad_s = 0.01;
 };
+
+/// Why `chain` is not a DH table on the base frame (a placed link, a moved base), or "" when it
+/// is: the PUMA's closed-form dynamics and analytic inverse kinematics are written for one.
+template <int N>
+std::string dh_geometry_mismatch(const SerialChain<N>& chain) {
+  if (chain.base_rotation != Mat3::Identity() || chain.base_m != Vec3::Zero())
+    return "its base frame is moved";
+  for (int i = 0; i < N; ++i)
+    if (chain.links[std::size_t(i)].placed)
+      return "joint " + std::to_string(i + 1) + " is placed by a general transform, not a DH row";
+  return "";
+}
 
 }  // namespace rct

@@ -148,7 +148,30 @@ std::vector<JointField> joint_fields() {
                  if (!(v[0] >= 0 && v[1] <= 0)) site.fail("expected Tc+ >= 0 and Tc- <= 0");
                  j.link.coulomb_pos_motor = v[0];
                  j.link.coulomb_neg_motor = v[1];
+                 j.given.push_back("coulomb_motor");
                }});
+  return f;
+}
+
+// The [[joint]] table's drive keys, read into a [[drive]]'s joint: one declaration for both.
+std::vector<TomlField<RobotDrive>> drive_fields() {
+  std::vector<TomlField<RobotDrive>> f{
+      {"joint", "a string", "the URDF joint this drive turns",
+       [](RobotDrive& d, const toml::node& n, const TomlSite& site) {
+         d.joint = string_value(n, site, "a string");
+       },
+       true}};
+  for (const char* key : {"motor_inertia_kgm2", "gear_ratio", "viscous_motor", "coulomb_motor"}) {
+    const JointField& j = *robot_joint_format().find(key);
+    f.push_back({j.key, j.takes,
+                 j.meaning + (j.key == "viscous_motor" || j.key == "coulomb_motor"
+                                  ? "; only where the URDF's <dynamics> gives no friction"
+                                  : ""),
+                 [read = j.read](RobotDrive& d, const toml::node& n, const TomlSite& site) {
+                   read(d.drive, n, site);
+                 },
+                 j.required});
+  }
   return f;
 }
 
@@ -171,17 +194,45 @@ std::vector<RobotField> robot_fields() {
              r.convention =
                  choice_value(n, site, {"standard", "modified"}, "\"standard\" or \"modified\"");
            }},
+          {"urdf", "a path",
+           "a URDF file (relative to this file's folder) that describes the arm instead of "
+           "[[joint]] tables: links, joint placements and axes, inertials, <dynamics> friction",
+           [](RobotDescription& r, const toml::node& n, const TomlSite& site) {
+             r.urdf = string_value(n, site, "a path");
+             if (r.urdf.empty()) site.fail("expected a path");
+             r.urdf_site = site;
+           }},
+          {"end_link", "a string",
+           "with urdf: the link that carries the end point (default: the chain's last link)",
+           [](RobotDescription& r, const toml::node& n, const TomlSite& site) {
+             r.end_link = string_value(n, site, "a string");
+           }},
+          {"drive", "[[drive]] tables",
+           "with urdf: per joint, what URDF has no place for (rotor inertia, gear ratio)",
+           [](RobotDescription& r, const toml::node& n, const TomlSite& site) {
+             if (!n.is_array_of_tables()) site.fail("expected [[drive]] tables");
+             int i = 0;
+             for (const toml::node& e : *n.as_array()) {
+               RobotDrive d;
+               d.site = site.at(e, "");
+               d.site.key = "drive[" + std::to_string(++i) + "]";
+               robot_drive_format().read(*e.as_table(), d, d.site);
+               r.drives.push_back(std::move(d));
+             }
+           }},
           {"gravity_mps2", "three numbers [m/s^2]",
            "gravitational acceleration in the base frame (default [0, 0, -9.81])",
            [](RobotDescription& r, const toml::node& n, const TomlSite& site) {
              r.gravity_mps2 = vec3_value(n, site, "three numbers [x, y, z] [m/s^2]");
            }},
           {"end_point_m", "three numbers [m]",
-           "the point whose path is the task, in the last link's frame (default [0, 0, 0])",
+           "the point whose path is the task, in the last link's frame, or end_link's (default "
+           "[0, 0, 0])",
            [](RobotDescription& r, const toml::node& n, const TomlSite& site) {
              r.end_point_m = vec3_value(n, site, "three numbers [x, y, z] [m]");
            }},
-          {"joint", "[[joint]] tables, base first", "one per joint: its DH row, link and drive",
+          {"joint", "[[joint]] tables, base first",
+           "one per joint: its DH row, link and drive (or urdf instead)",
            [](RobotDescription& r, const toml::node& n, const TomlSite& site) {
              if (!n.is_array_of_tables()) site.fail("expected [[joint]] tables");
              int i = 0;
@@ -192,8 +243,7 @@ std::vector<RobotField> robot_fields() {
                robot_joint_format().read(*e.as_table(), j, j.site);
                r.joints.push_back(std::move(j));
              }
-           },
-           true, nullptr, "expected [[joint]] tables, one per joint"}};
+           }}};
 }
 
 }  // namespace
@@ -205,6 +255,11 @@ const TomlFormat<RobotDescription>& robot_format() {
 
 const TomlFormat<RobotJoint>& robot_joint_format() {
   static const TomlFormat<RobotJoint> format{"[[joint]]", joint_fields()};
+  return format;
+}
+
+const TomlFormat<RobotDrive>& robot_drive_format() {
+  static const TomlFormat<RobotDrive> format{"[[drive]]", drive_fields()};
   return format;
 }
 

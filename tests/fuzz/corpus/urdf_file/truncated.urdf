@@ -1,0 +1,1 @@
+<robot name="a"><link name="l0"/>
