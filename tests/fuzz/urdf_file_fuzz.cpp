@@ -1,7 +1,7 @@
 // URDF robot descriptions (robots/*.urdf, `robot = "FILE.urdf"`, a robot file's urdf key): an
 // accepted file is an arm whose reading is the same the second time; one that also passes the
-// arm's checks (2 to 7 joints, D(q) invertible) has a finite forward dynamics at a fixed state.
-// Every refusal is one line.
+// arm's checks (2 to 7 joints, D(q) invertible) has a finite forward dynamics at a fixed state,
+// and a robot file naming it reads the same arm. Every refusal is one line.
 #include "fuzz_input.hpp"
 #include "rct/robot/chain_dynamics.hpp"
 #include "rct/robot_file/robot_file.hpp"
@@ -15,12 +15,24 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (!fuzz::accepted([&] { arm = parse_urdf(text, "fuzz.urdf"); })) return 0;
   const ArmDescription again = parse_urdf(text, "fuzz.urdf");
   if (again.joints() != arm.joints()) fuzz::finding("the same URDF read twice gave two arms");
-  for (int i = 0; i < arm.joints(); ++i) {
-    const LinkParams &a = arm.links[std::size_t(i)], &b = again.links[std::size_t(i)];
-    if (a.mass_kg != b.mass_kg || a.inertia_kgm2 != b.inertia_kgm2 ||
-        a.placement_rotation != b.placement_rotation || a.placement_m != b.placement_m)
-      fuzz::finding("the same URDF read twice gave two arms");
-  }
+  const auto same_arm = [](const ArmDescription& x, const ArmDescription& y, bool drives) {
+    if (x.joints() != y.joints() || x.base_rotation != y.base_rotation || x.base_m != y.base_m ||
+        x.end_point_m != y.end_point_m || x.gravity_mps2 != y.gravity_mps2)
+      return false;
+    for (int i = 0; i < x.joints(); ++i) {
+      const LinkParams &a = x.links[std::size_t(i)], &b = y.links[std::size_t(i)];
+      if (a.mass_kg != b.mass_kg || a.com_m != b.com_m || a.inertia_kgm2 != b.inertia_kgm2 ||
+          a.placement_rotation != b.placement_rotation || a.placement_m != b.placement_m ||
+          a.q_min_rad != b.q_min_rad || a.q_max_rad != b.q_max_rad)
+        return false;
+      if (drives &&
+          (a.viscous_motor != b.viscous_motor || a.coulomb_pos_motor != b.coulomb_pos_motor ||
+           a.coulomb_neg_motor != b.coulomb_neg_motor || a.gear_ratio != b.gear_ratio))
+        return false;
+    }
+    return true;
+  };
+  if (!same_arm(arm, again, true)) fuzz::finding("the same URDF read twice gave two arms");
   ArmDescription checked;
   const std::string path = fuzz::write_input("fuzz.urdf", text).string();
   if (!fuzz::accepted([&] { checked = robot_description(path); })) return 0;
@@ -33,5 +45,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       fuzz::finding("an accepted URDF gives a non-finite acceleration");
     return 0;
   });
+  // The same URDF through a robot file beside it, which takes the same defaults.
+  const std::string robot =
+      fuzz::write_input("fuzz-urdf.toml", "name = \"fuzz\"\nurdf = \"fuzz.urdf\"\n");
+  if (!same_arm(robot_description(robot), checked, true))
+    fuzz::finding("a robot file naming the URDF read another arm");
   return 0;
 }

@@ -10,6 +10,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <iomanip>
 #include <random>
 #include <sstream>
 
@@ -33,6 +34,21 @@ Eigen::VectorXd random_vector(std::mt19937& rng, int n, double lo, double hi) {
 }
 
 double max_abs(const Eigen::MatrixXd& m) { return m.cwiseAbs().maxCoeff(); }
+
+std::string refusal(const std::string& xml, const UrdfOptions& options = {}) {
+  try {
+    parse_urdf(xml, "arm.urdf", options);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
+
+std::string replaced(std::string s, const std::string& from, const std::string& to) {
+  const std::size_t at = s.find(from);
+  if (at == std::string::npos) throw std::logic_error("no '" + from + "'");
+  return s.replace(at, from.size(), to);
+}
 
 void expect_same_terms(const ArmDescription& a, const ArmDescription& b, double tol) {
   ASSERT_EQ(a.joints(), b.joints());
@@ -58,6 +74,49 @@ TEST(Urdf, ThePandaUrdfIsThePandaFile) {
   expect_same_terms(urdf, dh, 1e-10);
   EXPECT_EQ(urdf.links[3].q_min_rad, -3.0718);
   EXPECT_EQ(urdf.links[3].q_max_rad, -0.0698);
+}
+
+// Franka's URDFs carry the hand: two prismatic fingers branch off it. Ended at the hand, the arm is
+// the seven joints with the hand and fingers (at zero) on link 7; without an end link, the branch
+// is refused with the remedy.
+TEST(Urdf, AHandBeyondTheEndLinkIsHeldAtZero) {
+  std::string xml = *read_text_file(kRobots + "panda.urdf");
+  const std::string finger =
+      "<joint name=\"panda_finger_joint%\" type=\"prismatic\"><parent link=\"panda_hand\"/>"
+      "<child link=\"panda_leftfinger%\"/><origin xyz=\"0 0 0.0584\"/><axis xyz=\"0 1 0\"/>"
+      "<limit lower=\"0\" upper=\"0.04\" effort=\"20\" velocity=\"0.2\"/></joint>"
+      "<link name=\"panda_leftfinger%\"><inertial><mass value=\"0.015\"/><inertia ixx=\"2e-6\" "
+      "iyy=\"2e-6\" izz=\"1e-6\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial></link>";
+  std::string hand =
+      "<joint name=\"panda_hand_joint\" type=\"fixed\"><parent link=\"panda_link8\"/><child "
+      "link=\"panda_hand\"/><origin rpy=\"0 0 -0.785398163397\"/></joint><link "
+      "name=\"panda_hand\"><inertial><origin xyz=\"0 0 0.04\"/><mass value=\"0.73\"/><inertia "
+      "ixx=\"0.001\" iyy=\"0.0025\" izz=\"0.0017\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>"
+      "</link>";
+  for (const char* side : {"1", "2"}) {
+    std::string f = finger;
+    for (std::size_t at; (at = f.find('%')) != std::string::npos;) f.replace(at, 1, side);
+    hand += f;
+  }
+  xml.replace(xml.find("</robot>"), 8, hand + "</robot>");
+  EXPECT_EQ(refusal(xml),
+            "arm.urdf: link 'panda_hand': branches into 2 moving branches "
+            "(panda_finger_joint1, panda_finger_joint2): rct reads serial chains; name the link to "
+            "end at (end_link): the joints beyond it are held at zero");
+  UrdfOptions at_hand;
+  at_hand.end_link = "panda_hand";
+  const ArmDescription arm = parse_urdf(xml, "panda-hand.urdf", at_hand);
+  const ArmDescription bare = robot_description(kRobots + "panda.urdf");
+  ASSERT_EQ(arm.joints(), 7);
+  EXPECT_NEAR(arm.links[6].mass_kg, bare.links[6].mass_kg + 0.73 + 2 * 0.015, 1e-14);
+  // The hand's frame is the flange's turned about z: the same end point.
+  std::mt19937 rng(2);
+  for (int k = 0; k < 10; ++k) {
+    const Eigen::VectorXd q = random_vector(rng, 7, -2.5, 2.5), zero = Eigen::VectorXd::Zero(7);
+    EXPECT_LT(
+        (arm_terms(arm, q, zero, true, true).x - arm_terms(bare, q, zero, true, true).x).norm(),
+        1e-14);
+  }
 }
 
 TEST(Urdf, ThePumaUrdfIsTheBuiltInArmAndRunsAsIt) {
@@ -163,10 +222,9 @@ std::string vec_text(const Vec3& v) {
   return s.str();
 }
 
-std::string tilted_urdf() {
+std::string urdf_of(const std::vector<Step>& steps) {
   std::ostringstream s;
   s << "<robot name=\"tilted\">\n<link name=\"l0\"/>\n";
-  const auto& steps = tilted_steps();
   for (std::size_t i = 0; i < steps.size(); ++i) {
     const Step& st = steps[i];
     const bool fixed = st.axis.isZero();
@@ -180,13 +238,16 @@ std::string tilted_urdf() {
     if (st.mass > 0)
       s << "<inertial><origin xyz=\"" << vec_text(st.com) << "\" rpy=\""
         << vec_text(st.inertial_rpy) << "\"/><mass value=\"" << st.mass << "\"/>"
-        << "<inertia ixx=\"" << st.inertia.x() << "\" iyy=\"" << st.inertia.y() << "\" izz=\""
-        << st.inertia.z() << "\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>";
+        << "<inertia ixx=\"" << std::setprecision(17) << st.inertia.x() << "\" iyy=\""
+        << st.inertia.y() << "\" izz=\"" << st.inertia.z()
+        << "\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>";
     s << "</link>\n";
   }
   s << "</robot>\n";
   return s.str();
 }
+
+std::string tilted_urdf() { return urdf_of(tilted_steps()); }
 
 // Every link's frame for joint angles q, by the URDF's definition: origin, then a turn about the
 // axis.
@@ -254,20 +315,67 @@ TEST(Urdf, GeneralPlacementsHaveTheUrdfsKinematicsAndEnergies) {
   }
 }
 
-// A fixed joint merges its link into the one before it: the same arm with the massive middle
-// link's inertial moved onto its parent (in the parent's frame) has the same dynamics.
+// A fixed joint merges its link into the one before it: the same arm with l4's inertial moved by
+// hand onto l3 (combined in the test: parallel axes, the sum's principal axes as the inertial's
+// rpy) has the same dynamics.
 TEST(Urdf, AFixedLinkIsMergedIntoItsParent) {
-  const ArmDescription arm = parse_urdf(tilted_urdf(), "tilted.urdf");
-  std::string xml = tilted_urdf();
-  // Drop l4's inertial and put a point-free equivalent nowhere: the arm must then differ.
-  const std::size_t at = xml.find("<link name=\"l4\">");
-  const std::size_t end = xml.find("</link>", at);
-  xml.replace(at, end - at, "<link name=\"l4\">");
-  const ArmDescription lighter = parse_urdf(xml, "lighter.urdf");
-  const Eigen::VectorXd q = Eigen::VectorXd::LinSpaced(4, 0.3, -0.6);
-  const ArmTerms a = arm_terms(arm, q, q, true, true), b = arm_terms(lighter, q, q, true, true);
-  EXPECT_GT(max_abs(a.G - b.G), 0.1);  // l4's 0.8 kg counts
+  std::vector<Step> steps = tilted_steps();
+  Step &l3 = steps[2], &l4 = steps[3];
+  const Frame to_l3 = origin(l4.xyz, l4.rpy);
+  const Vec3 c3 = l3.com, c4 = to_l3.p + to_l3.r * l4.com;
+  const Mat3 r3 = origin(Vec3::Zero(), l3.inertial_rpy).r,
+             r4 = to_l3.r * origin(Vec3::Zero(), l4.inertial_rpy).r;
+  const double m = l3.mass + l4.mass;
+  const Vec3 c = (l3.mass * c3 + l4.mass * c4) / m;
+  const Mat3 inertia = r3 * l3.inertia.asDiagonal() * r3.transpose() +
+                       r4 * l4.inertia.asDiagonal() * r4.transpose() +
+                       point_mass_inertia(l3.mass, c3 - c) + point_mass_inertia(l4.mass, c4 - c);
+  const Eigen::SelfAdjointEigenSolver<Mat3> principal(inertia);
+  Mat3 axes = principal.eigenvectors();
+  if (axes.determinant() < 0) axes.col(2) *= -1.0;
+  const Vec3 ypr = axes.eulerAngles(2, 1, 0);
+  l3 = {l3.xyz, l3.rpy, l3.axis, m, c, {ypr[2], ypr[1], ypr[0]}, principal.eigenvalues()};
+  l4.mass = 0.0;
+  const ArmDescription arm = parse_urdf(tilted_urdf(), "tilted.urdf"),
+                       by_hand = parse_urdf(urdf_of(steps), "by-hand.urdf");
   EXPECT_NEAR(arm.links[1].mass_kg, 1.5 + 0.8, 1e-15);
+  expect_same_terms(arm, by_hand, 1e-12);
+}
+
+// Beyond the end link the joints are held at zero and everything is merged into the last link:
+// the reduced arm's D and G are the full arm's at those joints' zero.
+TEST(Urdf, TheJointsBeyondTheEndLinkAreHeldAtZero) {
+  UrdfOptions at_l3;
+  at_l3.end_link = "l3";
+  const ArmDescription full = parse_urdf(tilted_urdf(), "tilted.urdf"),
+                       reduced = parse_urdf(tilted_urdf(), "tilted.urdf", at_l3);
+  ASSERT_EQ(reduced.joints(), 2);
+  EXPECT_NEAR(reduced.links[1].mass_kg, 1.5 + 0.8 + 1.2 + 0.7, 1e-14);
+  std::mt19937 rng(9);
+  for (int k = 0; k < 10; ++k) {
+    const Eigen::VectorXd q2 = random_vector(rng, 2, -2.5, 2.5);
+    Eigen::VectorXd q4 = Eigen::VectorXd::Zero(4);
+    q4.head(2) = q2;
+    const ArmTerms f = arm_terms(full, q4, Eigen::VectorXd::Zero(4), true, true),
+                   r = arm_terms(reduced, q2, Eigen::VectorXd::Zero(2), true, true);
+    EXPECT_LT(max_abs(f.D.topLeftCorner(2, 2) - r.D), 1e-12);
+    EXPECT_LT(max_abs(f.G.head(2) - r.G), 1e-12);
+  }
+}
+
+// A massive link fixed beside the chain (a UR-style base_link_inertia, a sensor on link 2) is
+// merged into the link it hangs from, as if it were on the chain.
+TEST(Urdf, AFixedSideBranchIsMergedIntoItsLink) {
+  const std::string side =
+      "<joint name=\"js\" type=\"fixed\"><parent link=\"l2\"/><child link=\"ls\"/>"
+      "<origin xyz=\"0.1 0.2 0\" rpy=\"0 0 0\"/></joint><link name=\"ls\"><inertial><mass "
+      "value=\"0.4\"/><inertia ixx=\"0.001\" iyy=\"0.001\" izz=\"0.001\" ixy=\"0\" ixz=\"0\" "
+      "iyz=\"0\"/></inertial></link></robot>";
+  std::string xml = tilted_urdf();
+  xml.replace(xml.find("</robot>"), 9, side);
+  const ArmDescription arm = parse_urdf(xml, "side.urdf");
+  EXPECT_NEAR(arm.links[0].mass_kg, 2.0 + 0.4, 1e-15);
+  EXPECT_EQ(arm.joints(), 4);
 }
 
 TEST(Urdf, ADrivesGearReflectsTheUrdfsFrictionAndAddsItsRotor) {
@@ -296,25 +404,21 @@ TEST(Urdf, ADrivesGearReflectsTheUrdfsFrictionAndAddsItsRotor) {
     parse_urdf(xml, "geared.urdf", options);
     FAIL() << "accepted";
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("joint 'j2' has friction in the URDF's <dynamics>"),
+    EXPECT_NE(std::string(e.what()).find("joint 'j2' has damping in the URDF's <dynamics>; give "
+                                         "viscous friction in one place"),
               std::string::npos)
         << e.what();
   }
-}
-
-std::string refusal(const std::string& xml, const UrdfOptions& options = {}) {
-  try {
-    parse_urdf(xml, "arm.urdf", options);
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "(accepted)";
-}
-
-std::string replaced(std::string s, const std::string& from, const std::string& to) {
-  const std::size_t at = s.find(from);
-  if (at == std::string::npos) throw std::logic_error("no '" + from + "'");
-  return s.replace(at, from.size(), to);
+  // The URDF's damping with the drive's own Coulomb friction (which differs by direction) is one
+  // of each.
+  xml = replaced(xml, " friction=\"0.5\"", "");
+  options.drives[0].drive.given = {"coulomb_motor"};
+  options.drives[0].drive.link.coulomb_pos_motor = 0.1;
+  options.drives[0].drive.link.coulomb_neg_motor = -0.2;
+  const LinkParams both = parse_urdf(xml, "geared.urdf", options).links[0];
+  EXPECT_DOUBLE_EQ(both.viscous_motor * 100.0, 2.0);
+  EXPECT_EQ(both.coulomb_pos_motor, 0.1);
+  EXPECT_EQ(both.coulomb_neg_motor, -0.2);
 }
 
 TEST(Urdf, RefusalsNameTheFileTheElementAndWhy) {
@@ -324,13 +428,21 @@ TEST(Urdf, RefusalsNameTheFileTheElementAndWhy) {
   const std::string l2_inertial =
       ok.substr(ok.find(l2), ok.find("</link>", ok.find(l2)) - ok.find(l2));
   const std::string branch =
-      "<joint name=\"jb\" type=\"fixed\"><parent link=\"l2\"/><child link=\"lb\"/></joint>"
-      "<link name=\"lb\"/></robot>";
+      "<joint name=\"jb\" type=\"continuous\"><parent link=\"l2\"/><child link=\"lb\"/>"
+      "</joint><link name=\"lb\"><inertial><mass value=\"1\"/><inertia ixx=\"0.01\" "
+      "iyy=\"0.01\" izz=\"0.01\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial></link></robot>";
+  std::vector<Step> steps = tilted_steps();
+  steps[1].inertia = Vec3(0.02, -0.03, 0.01);
+  const std::string not_semi_definite = urdf_of(steps);
   const std::pair<std::string, std::string> cases[] = {
       {"<robot name=\"x\"><link name=\"a\"></robot>", "arm.urdf: not a URDF urdfdom reads"},
       {replaced(ok, "</robot>", branch),
-       "arm.urdf: link 'l2': has 2 child joints (j3, jb): rct reads serial chains, not branched "
-       "trees"},
+       "arm.urdf: link 'l2': branches into 2 moving branches (j3, jb): rct reads serial chains; "
+       "name the link to end at (end_link): the joints beyond it are held at zero"},
+      {replaced(ok, j3, "<joint name=\"j3\" type=\"revolute\"><mimic joint=\"j2\"/>"),
+       "arm.urdf: joint 'j3': mimics joint 'j2': rct reads independent joints"},
+      {replaced(ok, "<mass value=\"2\"/>", "<mass value=\"2,5\"/>"),
+       "arm.urdf: not a URDF urdfdom reads: "},
       {replaced(ok, j3, "<joint name=\"j3\" type=\"prismatic\">"),
        "arm.urdf: joint 'j3': is prismatic: rct reads revolute joints"},
       {replaced(ok, j3, "<joint name=\"j3\" type=\"floating\">"),
@@ -343,11 +455,10 @@ TEST(Urdf, RefusalsNameTheFileTheElementAndWhy) {
        "moves needs one"},
       {replaced(ok, "<mass value=\"2\"/>", "<mass value=\"-2\"/>"),
        "arm.urdf: link 'l2': its <inertial> mass must be >= 0"},
-      {replaced(ok, "ixx=\"0.02\" iyy=\"0.03\" izz=\"0.01\" ixy=\"0\"",
-                "ixx=\"0.02\" iyy=\"0.03\" izz=\"0.01\" ixy=\"0.5\""),
+      {not_semi_definite,
        "arm.urdf: link 'l2': its <inertia> is not positive semi-definite (an eigenvalue is "},
       {replaced(ok, "<axis xyz=\"0 1 0\"/>", "<axis xyz=\"0 0 0\"/>"),
-       "arm.urdf: "},  // urdfdom or rct: either way one line naming the file
+       "arm.urdf: joint 'j2': its <axis> is zero"},
   };
   for (const auto& [xml, expected] : cases) {
     const std::string got = refusal(xml);
@@ -364,12 +475,16 @@ TEST(Urdf, RefusalsNameTheFileTheElementAndWhy) {
             "serial chains");
   UrdfOptions elsewhere;
   elsewhere.end_link = "nowhere";
-  EXPECT_EQ(refusal(ok, elsewhere),
-            "arm.urdf: link 'nowhere': is not on the chain from the root link");
-  UrdfOptions early;
-  early.end_link = "l2";
-  EXPECT_EQ(refusal(ok, early),
-            "arm.urdf: link 'l2': the end link must be moved by the chain's last joint");
+  EXPECT_EQ(refusal(ok, elsewhere), "arm.urdf: link 'nowhere': is not a link of the URDF");
+  // With an end link, a moving branch before it is a tree; one beyond it is held at zero.
+  UrdfOptions at_l7;
+  at_l7.end_link = "l7";
+  EXPECT_EQ(refusal(replaced(ok, "</robot>", branch), at_l7),
+            "arm.urdf: joint 'jb': moves a branch off the chain from the root to link 'l7': rct "
+            "reads serial chains, not trees");
+  UrdfOptions at_l2;
+  at_l2.end_link = "l2";
+  EXPECT_EQ(refusal(replaced(ok, "</robot>", branch), at_l2), "(accepted)");
   UrdfOptions stranger;
   stranger.drives.push_back({});
   stranger.drives[0].joint = "j9";
@@ -399,7 +514,8 @@ TEST(Urdf, ARobotFileNamesItsUrdfBesideIt) {
   EXPECT_EQ(robot("urdf = \"tilted.urdf\"\nconvention = \"modified\"\n"),
             "arm.toml:3: convention: is for [[joint]] tables; a URDF places its joints itself");
   EXPECT_EQ(robot("end_link = \"l7\"\n[[joint]]\na_m = 0\n"),
-            "arm.toml:2: end_link: goes with urdf; [[joint]] tables give their drives themselves");
+            "arm.toml:2: end_link: goes with urdf; a [[joint]] table's end point is on its last "
+            "link");
   EXPECT_EQ(robot("urdf = \"tilted.urdf\"\n[[drive]]\njoint = \"j2\"\ngear_ratio = 0\n"),
             "arm.toml:5: drive[1].gear_ratio: must not be 0");
   // A run takes three joints: the four-joint URDF is refused at its urdf key.

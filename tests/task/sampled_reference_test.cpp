@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "rct/robot/kinematics.hpp"
+#include "rct/robot_file/robot_file.hpp"
 
 namespace rct {
 namespace {
@@ -68,6 +69,20 @@ TEST(SampledReference, OneTablePerPathArmAndSampleTime) {
   limited.links[2].q_min_rad = -4.0;
   limited.links[2].q_max_rad = 1.0;
   EXPECT_NE(shared_reference(PathTask(limited, path), 1e-3, 8000), a);
+  // A general placement (a URDF's) or a moved base is geometry too, though a placed link's DH
+  // fields are all zero (two URDF arms shared one table before).
+  const Chain3 placed = robot_arm(std::string(RCT_SOURCE_DIR) + "/robots/puma560-3-urdf.toml");
+  Chain3 shorter = placed;
+  shorter.links[1].placement_m.x() -= 0.03;
+  PathParams numerical = path;
+  numerical.ik = IkMethod::kNumerical;
+  numerical.ik_start_rad = JointVec(0.45, 0.86, -2.94);
+  const auto p = shared_reference(PathTask(placed, numerical), 1e-3, 8000);
+  EXPECT_NE(shared_reference(PathTask(shorter, numerical), 1e-3, 8000), p);
+  Chain3 moved = placed;
+  moved.base_m.z() += 0.02;
+  EXPECT_NE(shared_reference(PathTask(moved, numerical), 1e-3, 8000), p);
+  EXPECT_EQ(shared_reference(PathTask(placed, numerical), 1e-3, 8000), p);
 
   // A longer run gets a longer table, and the one in use stays whole for its runs.
   const auto b = shared_reference(task, 1e-3, 16000);

@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -121,8 +122,8 @@ ArmDescription read_arm(const std::string& text, const std::string& origin, int 
     refuse_key("joint", "give [[joint]] tables or urdf, not both");
     refuse_key("convention", "is for [[joint]] tables; a URDF places its joints itself");
   } else {
-    for (const char* key : {"end_link", "drive"})
-      refuse_key(key, "goes with urdf; [[joint]] tables give their drives themselves");
+    refuse_key("end_link", "goes with urdf; a [[joint]] table's end point is on its last link");
+    refuse_key("drive", "goes with urdf; [[joint]] tables give their drives themselves");
   }
   robot_format().read(doc, robot, top);
   ArmDescription arm;
@@ -145,7 +146,9 @@ ArmDescription read_arm(const std::string& text, const std::string& origin, int 
 }
 
 bool is_urdf(const std::string& robot) {
-  return std::filesystem::path(robot).extension() == ".urdf";
+  std::string ext = std::filesystem::path(robot).extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".urdf";
 }
 
 // A URDF given as the robot itself: its defaults (gravity -z, the end point at the last link's

@@ -9,7 +9,6 @@
 #include <cctype>
 #include <map>
 #include <mutex>
-#include <optional>
 #include <sstream>
 
 namespace rct {
@@ -94,8 +93,11 @@ class UrdfReader {
   ArmDescription read(const std::string& xml) {
     std::string why;
     const urdf::ModelInterfaceSharedPtr model = parse_with_urdfdom(xml, why);
-    if (!model || !model->getRoot())
+    // urdfdom returns a model even where it logged an error (a <mass> it could not read is then
+    // zero): either is a refusal.
+    if (!model || !model->getRoot() || !why.empty())
       throw ConfigError(origin_ + ": not a URDF urdfdom reads" + (why.empty() ? "" : ": " + why));
+    model_ = model.get();
     refuse_loops(*model);
     walk(*model->getRoot());
     return finish();
@@ -120,40 +122,98 @@ class UrdfReader {
     }
   }
 
-  // From the root link down the one chain; `at` is the pose of the current URDF link in the
-  // current moving frame (the world before the first joint, else joint i's aligned frame turned
-  // by q_i).
+  const urdf::Link& child_of(const urdf::Joint& j) const {
+    const urdf::LinkConstSharedPtr l = model_->getLink(j.child_link_name);
+    if (!l) fail("joint", j.name, "its child link '" + j.child_link_name + "' is not found");
+    return *l;
+  }
+
+  // Whether a joint below `link` moves.
+  bool subtree_moves(const urdf::Link& link) const {
+    for (const auto& j : link.child_joints)
+      if (j->type != urdf::Joint::FIXED || subtree_moves(child_of(*j))) return true;
+    return false;
+  }
+
+  // The joints from the root to the end link: end_link's ancestors or, without one, down the one
+  // branch that moves, then down fixed joints while they do not branch.
+  std::vector<const urdf::Joint*> path_to_end(const urdf::Link& root) const {
+    std::vector<const urdf::Joint*> path;
+    if (!options_.end_link.empty()) {
+      urdf::LinkConstSharedPtr at = model_->getLink(options_.end_link);
+      if (!at) fail("link", options_.end_link, "is not a link of the URDF");
+      while (at->parent_joint) {
+        path.push_back(at->parent_joint.get());
+        at = model_->getLink(at->parent_joint->parent_link_name);
+      }
+      std::reverse(path.begin(), path.end());
+      return path;
+    }
+    for (const urdf::Link* link = &root;;) {
+      std::vector<const urdf::Joint*> moving;
+      std::string names;
+      for (const auto& j : link->child_joints)
+        if (j->type != urdf::Joint::FIXED || subtree_moves(child_of(*j))) {
+          moving.push_back(j.get());
+          names += (names.empty() ? "" : ", ") + j->name;
+        }
+      if (moving.size() > 1)
+        fail("link", link->name,
+             "branches into " + std::to_string(moving.size()) + " moving branches (" + names +
+                 "): rct reads serial chains; name the link to end at (end_link): the joints "
+                 "beyond it are held at zero");
+      const urdf::Joint* next = !moving.empty()                  ? moving.front()
+                                : link->child_joints.size() == 1 ? link->child_joints.front().get()
+                                                                 : nullptr;
+      if (!next) return path;
+      path.push_back(next);
+      link = &child_of(*next);
+    }
+  }
+
+  // From the root link along the path; `at` is the pose of the current URDF link in the current
+  // moving frame (the world before the first joint, else joint i's aligned frame turned by q_i).
+  // What branches off the path is merged into the link it hangs from, its joints held at zero,
+  // where it does not move; beyond the end link everything is, joints held at zero.
   void walk(const urdf::Link& root) {
+    const std::vector<const urdf::Joint*> path = path_to_end(root);
     const urdf::Link* link = &root;
     Pose at;
     bool moved_by_joint = false;
-    for (;;) {
+    for (std::size_t k = 0;; ++k) {
       add_inertial(*link, at, moved_by_joint);
-      if (link->name == options_.end_link) end_ = {joints_.size(), at};
-      if (link->child_joints.empty()) break;
-      if (link->child_joints.size() > 1) {
-        std::string names;
-        for (const auto& j : link->child_joints) names += (names.empty() ? "" : ", ") + j->name;
-        fail("link", link->name,
-             "has " + std::to_string(link->child_joints.size()) + " child joints (" + names +
-                 "): rct reads serial chains, not branched trees");
+      const urdf::Joint* next = k < path.size() ? path[k] : nullptr;
+      for (const auto& j : link->child_joints) {
+        if (j.get() == next) continue;
+        if (next && (j->type != urdf::Joint::FIXED || subtree_moves(child_of(*j))))
+          fail("joint", j->name,
+               "moves a branch off the chain from the root to link '" + end_name(path, root) +
+                   "': rct reads serial chains, not trees");
+        merge(child_of(*j), at * pose_of(j->parent_to_joint_origin_transform));
       }
-      const urdf::Joint& joint = *link->child_joints.front();
-      const Pose placed = at * pose_of(joint.parent_to_joint_origin_transform);
-      const urdf::Link* child =
-          link->child_links.empty() ? nullptr : link->child_links.front().get();
-      if (!child || child->name != joint.child_link_name)
-        fail("joint", joint.name, "its child link '" + joint.child_link_name + "' is not found");
-      if (joint.type == urdf::Joint::FIXED) {
+      if (!next) break;
+      const Pose placed = at * pose_of(next->parent_to_joint_origin_transform);
+      if (next->type == urdf::Joint::FIXED) {
         at = placed;  // merged into the link before it
         moved_by_joint = false;
       } else {
-        at = turn(joint, placed);
+        at = turn(*next, placed);
         moved_by_joint = true;
       }
-      link = child;
+      link = &child_of(*next);
     }
-    leaf_pose_ = at;
+    end_pose_ = at;
+  }
+
+  std::string end_name(const std::vector<const urdf::Joint*>& path, const urdf::Link& root) const {
+    return path.empty() ? root.name : path.back()->child_link_name;
+  }
+
+  // A link fixed to the current one, and everything below it with its joints held at zero.
+  void merge(const urdf::Link& link, const Pose& at) {
+    add_inertial(link, at, false);
+    for (const auto& j : link.child_joints)
+      merge(child_of(*j), at * pose_of(j->parent_to_joint_origin_transform));
   }
 
   // A revolute joint: the aligned frame (its z along the axis) closes the previous link's
@@ -168,6 +228,9 @@ class UrdfReader {
                                                      : "of unknown type";
       fail("joint", joint.name, std::string("is ") + kind + ": rct reads revolute joints");
     }
+    if (joint.mimic)
+      fail("joint", joint.name,
+           "mimics joint '" + joint.mimic->joint_name + "': rct reads independent joints");
     LinkParams l;
     if (joint.type == J::REVOLUTE) {
       if (!joint.limits) fail("joint", joint.name, "a revolute joint needs <limit lower upper>");
@@ -229,12 +292,7 @@ class UrdfReader {
   }
 
   ArmDescription finish() {
-    if (!options_.end_link.empty() && !end_)
-      fail("link", options_.end_link, "is not on the chain from the root link");
-    const Pose end_pose = end_ ? end_->second : leaf_pose_;
-    if (end_ && end_->first != joints_.size())
-      fail("link", options_.end_link, "the end link must be moved by the chain's last joint");
-    if (!joints_.empty()) joints_.back().placement = end_pose;
+    if (!joints_.empty()) joints_.back().placement = end_pose_;
     apply_drives();
     ArmDescription arm;
     arm.base_rotation = base_.r;
@@ -270,21 +328,22 @@ class UrdfReader {
         return std::find(given.begin(), given.end(), k) != given.end();
       };
       LinkParams& l = it->link;
-      const bool urdf_friction = l.viscous_motor != 0.0 || l.coulomb_pos_motor != 0.0;
-      if (urdf_friction && (gives("viscous_motor") || gives("coulomb_motor")))
+      if (l.viscous_motor != 0.0 && gives("viscous_motor"))
         d.site.fail("joint '" + d.joint +
-                    "' has friction in the URDF's <dynamics>; give it in one place");
+                    "' has damping in the URDF's <dynamics>; give viscous friction in one place");
+      if (l.coulomb_pos_motor != 0.0 && gives("coulomb_motor"))
+        d.site.fail("joint '" + d.joint +
+                    "' has friction in the URDF's <dynamics>; give Coulomb friction in one place");
       const LinkParams& g = d.drive.link;
       l.motor_inertia_kgm2 = g.motor_inertia_kgm2;
       l.gear_ratio = g.gear_ratio;
-      if (gives("viscous_motor")) l.viscous_motor = g.viscous_motor;
+      // The URDF's joint-side friction, motor side through the gears.
+      const double r = std::abs(l.gear_ratio);
+      l.viscous_motor = gives("viscous_motor") ? g.viscous_motor : l.viscous_motor / (r * r);
       if (gives("coulomb_motor")) {
         l.coulomb_pos_motor = g.coulomb_pos_motor;
         l.coulomb_neg_motor = g.coulomb_neg_motor;
-      }
-      if (urdf_friction) {  // the URDF's joint-side friction, motor side through the gears
-        const double r = std::abs(l.gear_ratio);
-        l.viscous_motor /= r * r;
+      } else {
         l.coulomb_pos_motor /= r;
         l.coulomb_neg_motor /= r;
       }
@@ -303,8 +362,8 @@ class UrdfReader {
   const UrdfOptions& options_;
   std::vector<ChainJoint> joints_;
   Pose base_;
-  std::optional<std::pair<std::size_t, Pose>> end_;  // joints before end_link, its pose
-  Pose leaf_pose_;                                   // the last link's, in the last turned frame
+  const urdf::ModelInterface* model_ = nullptr;
+  Pose end_pose_;  // the end link's, in the last turned frame
 };
 
 }  // namespace

@@ -16,14 +16,16 @@ namespace rct {
 namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 // Below this |det J| / reach^3 the path counts as too close to a singularity, reach being the sum
-// of the arm's lengths (|a|, |d| and the end point's offset), so that an arm scaled down keeps the
-// PUMA's margin: 5e-3 m^3 on the PUMA (reach 1.034 m), where the smallest det on the default
-// circle is about 0.048 m^3.
+// of the arm's lengths (|a|, |d|, or a placed link's |x| + |y| + |z|, and the end point's offset:
+// a DH row's (a, 0, d) placed as a URDF's joint origin has the row's reach), so that an arm scaled
+// down keeps the PUMA's margin: 5e-3 m^3 on the PUMA (reach 1.034 m), where the smallest det on the
+// default circle is about 0.048 m^3.
 constexpr double kMinRelativeJacobianDet = 5e-3 / (1.03395 * 1.03395 * 1.03395);
 
 double reach_m(const Chain3& chain) {
   double r = chain.end_point_m.norm();
-  for (const LinkParams& l : chain.links) r += std::abs(l.a_m) + std::abs(l.d_m);
+  for (const LinkParams& l : chain.links)
+    r += l.placed ? l.placement_m.lpNorm<1>() : std::abs(l.a_m) + std::abs(l.d_m);
   return r;
 }
 // Points of one cycle at which the constructor solves and checks the path; the numerical

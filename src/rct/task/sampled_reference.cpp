@@ -25,17 +25,29 @@ bool same(const Vec3& a, const Vec3& b) {
   return same(a.x(), b.x()) && same(a.y(), b.y()) && same(a.z(), b.z());
 }
 
+bool same(const Mat3& a, const Mat3& b) {
+  for (int i = 0; i < 9; ++i)
+    if (!same(a.data()[i], b.data()[i])) return false;
+  return true;
+}
+
 // What the reference depends on: the path, the arm's kinematics and joint ranges (not its masses
-// or friction, so runs that calibrate those share one table) and T.
+// or friction, so runs that calibrate those share one table) and T. A field added to the link or
+// the chain (their sizes move) must be sorted into one or the other here.
+static_assert(sizeof(LinkParams) == 296, "LinkParams changed: compare a kinematic field here");
+static_assert(sizeof(Chain3) == 1048, "SerialChain changed: compare a kinematic field here");
 bool same_kinematics(const Chain3& a, const Chain3& b) {
   for (int i = 0; i < kJoints; ++i) {
     const LinkParams &x = a.links[std::size_t(i)], &y = b.links[std::size_t(i)];
     if (!same(x.a_m, y.a_m) || !same(x.alpha_rad, y.alpha_rad) || !same(x.d_m, y.d_m) ||
         !same(x.theta_offset_rad, y.theta_offset_rad) || !same(x.q_min_rad, y.q_min_rad) ||
-        !same(x.q_max_rad, y.q_max_rad))  // the limits choose the turn the path starts on
+        !same(x.q_max_rad, y.q_max_rad) ||  // the limits choose the turn the path starts on
+        x.placed != y.placed || !same(x.placement_rotation, y.placement_rotation) ||
+        !same(x.placement_m, y.placement_m))
       return false;
   }
-  return same(a.end_point_m, b.end_point_m);
+  return same(a.end_point_m, b.end_point_m) && same(a.base_rotation, b.base_rotation) &&
+         same(a.base_m, b.base_m);
 }
 
 // Every field of PathParams is compared: one added to it (the size moves) must be added here.
