@@ -80,9 +80,9 @@ void add_model_command(CLI::App& app) {
       "D11,D12,D13,D22,D23,D33,Cqd1,Cqd2,Cqd3,G1,G2,G3,F1,F2,F3,x,y,z)");
   cmd->add_option("--q", opts->q, "joint angles q1,...,qN [rad]")->required();
   cmd->add_option("--qd", opts->qd, "joint velocities qd1,...,qdN [rad/s] (default: at rest)");
-  cmd->add_option(
-         "--robot", opts->robot,
-         std::string("the arm: ") + kBuiltinRobot + " (built in) or a robot file of 2 to 7 joints")
+  cmd->add_option("--robot", opts->robot,
+                  std::string("the arm: ") + kBuiltinRobot +
+                      " (built in), a robot file or a URDF (.urdf) of 2 to 7 joints")
       ->capture_default_str();
   cmd->add_option("--format", opts->format, "output format")
       ->check(CLI::IsMember({"csv", "json"}))

@@ -132,9 +132,10 @@ def model(q: Sequence[float], qd: Optional[Sequence[float]] = None, *,
           motor_inertia: bool = True, friction: bool = True,
           robot: "str | os.PathLike[str]" = "puma560-3") -> Model:
     """An arm's dynamics terms at joint angles q [rad] and rates qd [rad/s] (``rct model``; qd
-    None: at rest): ``robot`` is the built-in "puma560-3" (the PUMA 560's first three links) or a
-    robot file's path, of 2 to 7 joints, and q and qd have one number per joint. Raises ValueError
-    for a robot file it refuses (the CLI's message) or a q of another length."""
+    None: at rest): ``robot`` is the built-in "puma560-3" (the PUMA 560's first three links) or
+    the path of a robot file or a URDF (``.urdf``), of 2 to 7 joints, and q and qd have one number
+    per joint. Raises ValueError for a file it refuses (the CLI's message) or a q of another
+    length."""
     d = _rct.model(q, qd, motor_inertia, friction, _text("robot", robot))
     return Model(d["D"], d["Cqd"], d["G"], d["F"], d["x"])
 

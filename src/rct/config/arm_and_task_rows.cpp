@@ -57,7 +57,8 @@ std::vector<ParameterRow<C>> arm_and_task_rows() {
       make_row<C>(
           "robot",
           std::string("the arm: ") + kBuiltinRobot +
-              " (built in: links 1-3 of the PUMA 560) or a robot file's path (docs/model.md)",
+              " (built in: links 1-3 of the PUMA 560), or the path of a robot file or a URDF "
+              "(docs/model.md)",
           [](C& c, const std::string& v) {
             c.arm = robot_arm(trim(v));
             c.robot = trim(v);
