@@ -4,9 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <cstring>
 #include <numbers>
 
 #include "rct/robot/puma560.hpp"
+#include "rct/robot_file/robot_file.hpp"
 #include "test_util.hpp"
 
 namespace rct {
@@ -74,6 +77,64 @@ TEST(NumericalIk, AnUnreachableTargetEndsUnconvergedAndFinite) {
   EXPECT_EQ(s.iterations, 100);
   EXPECT_GT(s.residual_m, 2.0);  // the arm reaches 0.864 m
   EXPECT_TRUE(q.allFinite());
+}
+
+// An arm of more than three joints around a closed path (a circle of 0.1 m about the end point at
+// a posture, tilted 30 degrees), each point solved from the last: with the posture term every point
+// is on the target and nearest the posture along its self-motion, so that after a cycle q is back
+// at the first point's solution (measured: within 3e-12 rad on the PUMA 560, 7e-12 on the Panda).
+// Without it the Panda's minimal-norm steps drift along its self-motion, 0.0225 rad a cycle.
+template <int N>
+void follow_circle(const SerialChain<N>& chain, const VecN<N>& posture, bool with_posture,
+                   double& drift_rad) {
+  const Vec3 centre = end_point(chain, posture);
+  const Vec3 u = Vec3::UnitX(), v = Vec3(0.0, std::cos(0.5236), std::sin(0.5236));
+  constexpr int kPoints = 720;
+  VecN<N> q = posture, first = posture;
+  for (int k = 0; k <= kPoints; ++k) {
+    const double phase = 2.0 * std::numbers::pi * k / kPoints;
+    const Vec3 target = centre + 0.1 * (std::cos(phase) * u + std::sin(phase) * v);
+    const IkSolve s = solve_position_ik(chain, target, q, with_posture ? &posture : nullptr);
+    ASSERT_TRUE(s.converged) << k << ": " << s.residual_m << " m after " << s.iterations;
+    EXPECT_LE((end_point(chain, q) - target).norm(), kIkTolerance_m) << k;
+    if (k == 0) first = q;
+  }
+  drift_rad = (q - first).cwiseAbs().maxCoeff();
+}
+
+TEST(NumericalIk, ARedundantArmComesBackAroundAClosedPathWithAPosture) {
+  const std::string robots = std::string(RCT_SOURCE_DIR) + "/robots/";
+  const VecN<6> puma_home = (VecN<6>() << 0.2, 0.6, -0.4, 0.3, 0.5, 0.1).finished();
+  const VecN<7> panda_home = (VecN<7>() << 0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.785).finished();
+  for (const bool with_posture : {true, false}) {
+    SCOPED_TRACE(with_posture ? "with the posture" : "without it");
+    double puma_drift = 0.0, panda_drift = 0.0;
+    follow_circle(to_chain<6>(robot_description(robots + "puma560.toml")), puma_home, with_posture,
+                  puma_drift);
+    follow_circle(to_chain<7>(robot_description(robots + "panda.toml")), panda_home, with_posture,
+                  panda_drift);
+    // The PUMA's end point is its wrist centre, which joints 4-6 do not move: their Jacobian
+    // columns are zero, the minimal-norm steps leave them be, and joints 1-3 have one solution.
+    EXPECT_LT(puma_drift, 1e-9);
+    if (with_posture)
+      EXPECT_LT(panda_drift, 1e-9);
+    else
+      EXPECT_GT(panda_drift, 1e-3);  // what the posture term is for (measured: 0.0225 rad)
+    std::printf("drift after a cycle, %s: PUMA 560 %.3g rad, Panda %.3g rad\n",
+                with_posture ? "with the posture" : "without", puma_drift, panda_drift);
+  }
+}
+
+// For three joints the posture is not read: the solve is the one without it, to the bit.
+TEST(NumericalIk, ThreeJointsIgnoreThePosture) {
+  const Chain3 arm = puma560();
+  const JointVec start(0.3, 0.7, -2.5), posture(1.0, -1.0, 1.0);
+  const Vec3 target = end_point(arm, JointVec(0.35, 0.75, -2.45));
+  JointVec a = start, b = start;
+  const IkSolve sa = solve_position_ik(arm, target, a),
+                sb = solve_position_ik(arm, target, b, &posture);
+  EXPECT_EQ(sa.iterations, sb.iterations);
+  EXPECT_EQ(std::memcmp(a.data(), b.data(), sizeof(double) * 3), 0);
 }
 
 }  // namespace

@@ -18,6 +18,8 @@ struct IkSolve {
 
 /// The end point reached to this distance counts as on the target [m]: a few ulps of a metre.
 inline constexpr double kIkTolerance_m = 1e-12;
+/// With a posture: the null-space step below this counts as at the posture's nearest solution.
+inline constexpr double kIkPostureTolerance_rad = 1e-11;
 
 /// Moves q, the start guess, until the end point reaches `target`: damped least squares
 /// (Wampler 1986; Nakamura & Hanafusa 1986), dq = J^T (J J^T + lambda^2 I)^{-1} e. The damping
@@ -26,10 +28,19 @@ inline constexpr double kIkTolerance_m = 1e-12;
 /// quadratically. Far from the target only the cap of 0.2 rad on every joint's step keeps a step
 /// short. The solution is the one in whose basin the guess lies: the branch of the guess when it
 /// starts near one (task/path_task.cpp continues a path 1/720 of a cycle at a time). No allocation.
+///
+/// An arm of more than three joints has, for a position, a manifold of solutions (its self-motion),
+/// and the minimal-norm steps above drift along it: a closed path need not bring q back. With a
+/// `posture`, each step also moves q toward it in the null space of J (Liegeois 1977): dq +=
+/// k (I - J^T (J J^T + lambda^2 I)^{-1} J) (posture - q), k = 1/2, which leaves the end point where
+/// it is to first order. The solve then ends at the solution nearest the posture on the
+/// self-motion manifold through the guess (the posture step below kIkPostureTolerance_rad as
+/// well), a function of the target alone near it, so that a closed path repeats. For N <= 3 the
+/// null space is empty and the posture is not read.
 template <int N>
 IkSolve solve_position_ik(const SerialChain<N>& chain, const Vec3& target, VecN<N>& q,
-                          int max_iterations = 200) {
-  constexpr double kMaxDamping_m2 = 1e-4, kMaxStep_rad = 0.2;
+                          const VecN<N>* posture, int max_iterations = 200) {
+  constexpr double kMaxDamping_m2 = 1e-4, kMaxStep_rad = 0.2, kPostureGain = 0.5;
   IkSolve s;
   for (s.iterations = 0;; ++s.iterations) {
     ChainFrames<N> f;
@@ -37,14 +48,29 @@ IkSolve solve_position_ik(const SerialChain<N>& chain, const Vec3& target, VecN<
     const Vec3 e = target - end_point(chain, f);
     s.residual_m = e.norm();
     s.converged = s.residual_m <= kIkTolerance_m;
-    if (s.converged || s.iterations == max_iterations) return s;
     const Eigen::Matrix<double, 3, N> j = position_jacobian(chain, f);
     const Mat3 a = j * j.transpose() + std::min(e.squaredNorm(), kMaxDamping_m2) * Mat3::Identity();
+    VecN<N> null = VecN<N>::Zero();
+    if constexpr (N > 3) {
+      if (posture) {
+        const VecN<N> z = *posture - q;
+        null = z - j.transpose() * a.llt().solve(j * z);
+        s.converged = s.converged && null.cwiseAbs().maxCoeff() <= kIkPostureTolerance_rad;
+      }
+    }
+    if (s.converged || s.iterations == max_iterations) return s;
     VecN<N> dq = j.transpose() * a.llt().solve(e);
+    if constexpr (N > 3) dq += kPostureGain * null;
     const double largest = dq.cwiseAbs().maxCoeff();
     if (largest > kMaxStep_rad) dq *= kMaxStep_rad / largest;
     q += dq;
   }
+}
+
+template <int N>
+IkSolve solve_position_ik(const SerialChain<N>& chain, const Vec3& target, VecN<N>& q,
+                          int max_iterations = 200) {
+  return solve_position_ik<N>(chain, target, q, nullptr, max_iterations);
 }
 
 }  // namespace rct
