@@ -473,6 +473,16 @@ TEST(Urdf, RefusalsNameTheFileTheElementAndWhy) {
   EXPECT_EQ(refusal(loop),
             "arm.urdf: link 'l2': is the child of two joints (j2, jl): a closed loop; rct reads "
             "serial chains");
+  // A cycle apart from the root's tree (urdfdom takes it: every link of it has one parent).
+  UrdfOptions in_cycle;
+  in_cycle.end_link = "ca";
+  EXPECT_EQ(refusal(replaced(ok, "</robot>",
+                             "<link name=\"ca\"/><link name=\"cb\"/><joint name=\"jab\" "
+                             "type=\"fixed\"><parent link=\"ca\"/><child link=\"cb\"/></joint>"
+                             "<joint name=\"jba\" type=\"fixed\"><parent link=\"cb\"/><child "
+                             "link=\"ca\"/></joint></robot>"),
+                    in_cycle),
+            "arm.urdf: link 'ca': is not reached from the root link 'l0' (a closed loop)");
   UrdfOptions elsewhere;
   elsewhere.end_link = "nowhere";
   EXPECT_EQ(refusal(ok, elsewhere), "arm.urdf: link 'nowhere': is not a link of the URDF");

@@ -143,6 +143,10 @@ class UrdfReader {
       urdf::LinkConstSharedPtr at = model_->getLink(options_.end_link);
       if (!at) fail("link", options_.end_link, "is not a link of the URDF");
       while (at->parent_joint) {
+        // A cycle apart from the root's tree (each link of it a child once) never ends.
+        if (path.size() > model_->links_.size())
+          fail("link", options_.end_link,
+               "is not reached from the root link '" + root.name + "' (a closed loop)");
         path.push_back(at->parent_joint.get());
         at = model_->getLink(at->parent_joint->parent_link_name);
       }
