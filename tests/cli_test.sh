@@ -224,6 +224,13 @@ PY
 bad run_urdf_count "robot: .*panda\.urdf: 7 joints; rct simulates arms of three joints so far" \
   "$rct" run --robot "$src/robots/panda.urdf" --out "$tmp/panda-run"
 [ ! -e "$tmp/panda-run" ] || { echo "FAIL a refused URDF wrote files"; fail=$((fail + 1)); }
+# The URDF arm keeps the DH arm's singularity margin (its reach counts the joint origins): the
+# same small circle near the shoulder axis is refused by both at the same point and bound.
+near_axis=(--cycles 1 --set sim.measure_cycle=1 --set task.centre_m=0.1,0.15,0.1 --set task.diameter_m=0.1)
+singular="circle passes too close to a singularity at t = 1\.76111 s \(\|det J\| = 0\.00496531 m\^3, below 0\.005\)"
+bad run_singular_dh "$singular" "$rct" run "${near_axis[@]}"
+bad run_singular_urdf "$singular" "$rct" run --robot "$src/robots/puma560-3-urdf.toml" \
+  --set model.dynamics=rne --set task.ik_start_rad=0.45,0.86,-2.94 "${near_axis[@]}"
 sed 's/type="continuous"/type="prismatic"/' "$src/robots/puma560-3.urdf" >"$tmp/prismatic.urdf"
 bad run_urdf_prismatic "robot: .*prismatic\.urdf: not a URDF urdfdom reads: Joint \[joint1\] is of type PRISMATIC" \
   "$rct" run --robot "$tmp/prismatic.urdf" --out "$tmp/prismatic-run"
