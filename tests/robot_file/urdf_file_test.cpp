@@ -340,6 +340,10 @@ TEST(Urdf, AFixedLinkIsMergedIntoItsParent) {
                        by_hand = parse_urdf(urdf_of(steps), "by-hand.urdf");
   EXPECT_NEAR(arm.links[1].mass_kg, 1.5 + 0.8, 1e-15);
   expect_same_terms(arm, by_hand, 1e-12);
+  // The inertial may sit on a link fixed to the moving one (l3 without its own).
+  std::vector<Step> bare = tilted_steps();
+  bare[2].mass = 0.0;
+  EXPECT_NEAR(parse_urdf(urdf_of(bare), "bare.urdf").links[1].mass_kg, 0.8, 1e-15);
 }
 
 // Beyond the end link the joints are held at zero and everything is merged into the last link:
@@ -451,8 +455,8 @@ TEST(Urdf, RefusalsNameTheFileTheElementAndWhy) {
        "arm.urdf: joint 'j3': is continuous but its <limit> gives lower and upper: make it "
        "revolute, or drop them"},
       {replaced(ok, l2_inertial, l2),
-       "arm.urdf: link 'l2': has no <inertial>: a link that a joint "
-       "moves needs one"},
+       "arm.urdf: link 'l2': has no <inertial>, nor does any link fixed to it: the body joint "
+       "'j2' moves needs one"},
       {replaced(ok, "<mass value=\"2\"/>", "<mass value=\"-2\"/>"),
        "arm.urdf: link 'l2': its <inertial> mass must be >= 0"},
       {not_semi_definite,

@@ -183,9 +183,8 @@ class UrdfReader {
     const std::vector<const urdf::Joint*> path = path_to_end(root);
     const urdf::Link* link = &root;
     Pose at;
-    bool moved_by_joint = false;
     for (std::size_t k = 0;; ++k) {
-      add_inertial(*link, at, moved_by_joint);
+      add_inertial(*link, at);
       const urdf::Joint* next = k < path.size() ? path[k] : nullptr;
       for (const auto& j : link->child_joints) {
         if (j.get() == next) continue;
@@ -197,13 +196,8 @@ class UrdfReader {
       }
       if (!next) break;
       const Pose placed = at * pose_of(next->parent_to_joint_origin_transform);
-      if (next->type == urdf::Joint::FIXED) {
-        at = placed;  // merged into the link before it
-        moved_by_joint = false;
-      } else {
-        at = turn(*next, placed);
-        moved_by_joint = true;
-      }
+      at = next->type == urdf::Joint::FIXED ? placed  // merged into the link before it
+                                            : turn(*next, placed);
       link = &child_of(*next);
     }
     end_pose_ = at;
@@ -215,7 +209,7 @@ class UrdfReader {
 
   // A link fixed to the current one, and everything below it with its joints held at zero.
   void merge(const urdf::Link& link, const Pose& at) {
-    add_inertial(link, at, false);
+    add_inertial(link, at);
     for (const auto& j : link.child_joints)
       merge(child_of(*j), at * pose_of(j->parent_to_joint_origin_transform));
   }
@@ -265,16 +259,12 @@ class UrdfReader {
       l.coulomb_neg_motor = -joint.dynamics->friction;
     }
     l.placed = true;
-    joints_.push_back({joint.name, l, {}, Pose{}});
+    joints_.push_back({joint.name, joint.child_link_name, l, {}, Pose{}});
     return Pose{align.transpose(), Vec3::Zero()};
   }
 
-  void add_inertial(const urdf::Link& link, const Pose& at, bool moved_by_joint) {
-    if (!link.inertial) {
-      if (moved_by_joint)
-        fail("link", link.name, "has no <inertial>: a link that a joint moves needs one");
-      return;
-    }
+  void add_inertial(const urdf::Link& link, const Pose& at) {
+    if (!link.inertial) return;  // a massless frame; a moving body needs one (finish)
     const urdf::Inertial& in = *link.inertial;
     if (!(in.mass >= 0.0)) fail("link", link.name, "its <inertial> mass must be >= 0");
     Mat3 i;
@@ -304,6 +294,10 @@ class UrdfReader {
     arm.gravity_mps2 = options_.gravity_mps2;
     arm.end_point_m = options_.end_point_m;
     for (ChainJoint& j : joints_) {
+      if (j.parts.empty())  // the body a joint moves: its link and the links fixed to it
+        fail("link", j.child,
+             "has no <inertial>, nor does any link fixed to it: the body joint '" + j.name +
+                 "' moves needs one");
       // The parts were gathered in the turned aligned frame; frame i is that frame moved by P_i.
       const Body b = combined(j.parts);
       j.link.placement_rotation = j.placement.r;
@@ -355,7 +349,7 @@ class UrdfReader {
   }
 
   struct ChainJoint {
-    std::string name;
+    std::string name, child;  // the joint's and its child link's
     LinkParams link;
     std::vector<Body> parts;  // in the turned aligned frame
     Pose placement;           // P_i: frame i in the turned aligned frame

@@ -28,8 +28,9 @@ struct UrdfOptions {
 /// counts them). Refused as a ConfigError "origin: <element 'name'>: why": what urdfdom cannot read
 /// or logs an error on, a closed loop, a moving branch off the chain (or, without an end link,
 /// two), a prismatic, floating, planar or mimic joint on the chain, a continuous joint with limits,
-/// a moving link without <inertial>, a negative mass or an inertia that is not positive
-/// semi-definite, an unknown end link, or a drive for a joint the chain does not have.
+/// a moving body (a link and those fixed to it) without <inertial>, a negative mass or an inertia
+/// that is not positive semi-definite, an unknown end link, or a drive for a joint the chain does
+/// not have.
 ArmDescription parse_urdf(const std::string& xml, const std::string& origin,
                           const UrdfOptions& options = {});
 
