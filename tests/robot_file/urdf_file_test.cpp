@@ -477,16 +477,26 @@ TEST(Urdf, RefusalsNameTheFileTheElementAndWhy) {
   EXPECT_EQ(refusal(loop),
             "arm.urdf: link 'l2': is the child of two joints (j2, jl): a closed loop; rct reads "
             "serial chains");
-  // A cycle apart from the root's tree (urdfdom takes it: every link of it has one parent).
+  // A cycle apart from the root's tree (urdfdom takes it: every link of it has one parent), with
+  // the end link in it or not: its bodies would be dropped.
+  const std::string detached = replaced(
+      ok, "</robot>",
+      "<link name=\"ca\"/><link name=\"cb\"/><joint name=\"jab\" type=\"fixed\"><parent "
+      "link=\"ca\"/><child link=\"cb\"/></joint><joint name=\"jba\" type=\"fixed\"><parent "
+      "link=\"cb\"/><child link=\"ca\"/></joint></robot>");
   UrdfOptions in_cycle;
   in_cycle.end_link = "ca";
-  EXPECT_EQ(refusal(replaced(ok, "</robot>",
-                             "<link name=\"ca\"/><link name=\"cb\"/><joint name=\"jab\" "
-                             "type=\"fixed\"><parent link=\"ca\"/><child link=\"cb\"/></joint>"
-                             "<joint name=\"jba\" type=\"fixed\"><parent link=\"cb\"/><child "
-                             "link=\"ca\"/></joint></robot>"),
-                    in_cycle),
-            "arm.urdf: link 'ca': is not reached from the root link 'l0' (a closed loop)");
+  for (const UrdfOptions& o : {UrdfOptions{}, in_cycle})
+    EXPECT_EQ(refusal(detached, o),
+              "arm.urdf: link 'ca': is not reached from the root link 'l0' (a closed loop): rct "
+              "reads serial chains");
+  // The walks recurse once per link: a tree of more than 1000 is refused before them.
+  std::string tall = "<robot name=\"tall\"><link name=\"k0\"/>";
+  for (int i = 1; i <= 1000; ++i)
+    tall += "<joint name=\"f" + std::to_string(i) + "\" type=\"fixed\"><parent link=\"k" +
+            std::to_string(i - 1) + "\"/><child link=\"k" + std::to_string(i) +
+            "\"/></joint><link name=\"k" + std::to_string(i) + "\"/>";
+  EXPECT_EQ(refusal(tall + "</robot>"), "arm.urdf: 1001 links; rct reads URDFs of up to 1000");
   UrdfOptions elsewhere;
   elsewhere.end_link = "nowhere";
   EXPECT_EQ(refusal(ok, elsewhere), "arm.urdf: link 'nowhere': is not a link of the URDF");

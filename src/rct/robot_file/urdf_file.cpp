@@ -110,8 +110,12 @@ class UrdfReader {
   }
 
   // urdfdom keeps the last of a link's parent joints: two are a closed loop, which no serial chain
-  // (nor URDF's tree) describes.
+  // (nor URDF's tree) describes; so is a cycle apart from the root's tree, where every link has
+  // one parent but none reaches the root. The walks below recurse once per link: a robot has tens.
   void refuse_loops(const urdf::ModelInterface& model) const {
+    if (model.links_.size() > kMaxLinks)
+      throw ConfigError(origin_ + ": " + std::to_string(model.links_.size()) +
+                        " links; rct reads URDFs of up to " + std::to_string(kMaxLinks));
     std::map<std::string, std::string> parent_of;
     for (const auto& [name, joint] : model.joints_) {
       const auto [at, fresh] = parent_of.emplace(joint->child_link_name, name);
@@ -120,7 +124,20 @@ class UrdfReader {
              "is the child of two joints (" + at->second + ", " + name +
                  "): a closed loop; rct reads serial chains");
     }
+    const urdf::LinkConstSharedPtr root = model.getRoot();
+    for (const auto& [name, link] : model.links_) {
+      urdf::LinkConstSharedPtr at = link;
+      for (std::size_t steps = 0; at && at != root && at->parent_joint; ++steps) {
+        if (steps > model.links_.size()) break;
+        at = model.getLink(at->parent_joint->parent_link_name);
+      }
+      if (at != root)
+        fail("link", name,
+             "is not reached from the root link '" + root->name +
+                 "' (a closed loop): rct reads serial chains");
+    }
   }
+  static constexpr std::size_t kMaxLinks = 1000;
 
   const urdf::Link& child_of(const urdf::Joint& j) const {
     const urdf::LinkConstSharedPtr l = model_->getLink(j.child_link_name);

@@ -16,8 +16,9 @@ namespace rct {
 namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 // Below this |det J| / reach^3 the path counts as too close to a singularity, reach being the sum
-// of the arm's lengths (|a|, |d|, or a placed link's |x| + |y| + |z|, and the end point's offset:
-// a DH row's (a, 0, d) placed as a URDF's joint origin has the row's reach), so that an arm scaled
+// of the arm's lengths (|a| + |d|, or a placed link's hypot(x, y) + |z| in its joint's frame, whose
+// z is the joint's axis, so that spinning the frame about it changes nothing and a DH row placed as
+// a URDF's joint origin has the row's reach; and the end point's offset), so that an arm scaled
 // down keeps the PUMA's margin: 5e-3 m^3 on the PUMA (reach 1.034 m), where the smallest det on the
 // default circle is about 0.048 m^3.
 constexpr double kMinRelativeJacobianDet = 5e-3 / (1.03395 * 1.03395 * 1.03395);
@@ -25,7 +26,8 @@ constexpr double kMinRelativeJacobianDet = 5e-3 / (1.03395 * 1.03395 * 1.03395);
 double reach_m(const Chain3& chain) {
   double r = chain.end_point_m.norm();
   for (const LinkParams& l : chain.links)
-    r += l.placed ? l.placement_m.lpNorm<1>() : std::abs(l.a_m) + std::abs(l.d_m);
+    r += l.placed ? std::hypot(l.placement_m.x(), l.placement_m.y()) + std::abs(l.placement_m.z())
+                  : std::abs(l.a_m) + std::abs(l.d_m);
   return r;
 }
 // Points of one cycle at which the constructor solves and checks the path; the numerical
