@@ -97,6 +97,18 @@ class UrdfReader {
     // zero): either is a refusal.
     if (!model || !model->getRoot() || !why.empty())
       throw ConfigError(origin_ + ": not a URDF urdfdom reads" + (why.empty() ? "" : ": " + why));
+    // A cycle in the file is a cycle of shared pointers in urdfdom's tree (each link holds its
+    // children): unlinked when the reading ends, refused or not, so that nothing leaks.
+    struct Unlink {
+      urdf::ModelInterface& m;
+      ~Unlink() {
+        for (auto& [name, link] : m.links_) {
+          link->child_links.clear();
+          link->child_joints.clear();
+          link->parent_joint.reset();
+        }
+      }
+    } unlink{*model};
     model_ = model.get();
     refuse_loops(*model);
     walk(*model->getRoot());
