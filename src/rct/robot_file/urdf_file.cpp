@@ -210,6 +210,7 @@ class UrdfReader {
   // where it does not move; beyond the end link everything is, joints held at zero.
   void walk(const urdf::Link& root) {
     const std::vector<const urdf::Joint*> path = path_to_end(root);
+    const std::string end = path.empty() ? root.name : path.back()->child_link_name;
     const urdf::Link* link = &root;
     Pose at;
     for (std::size_t k = 0;; ++k) {
@@ -219,7 +220,7 @@ class UrdfReader {
         if (j.get() == next) continue;
         if (next && (j->type != urdf::Joint::FIXED || subtree_moves(child_of(*j))))
           fail("joint", j->name,
-               "moves a branch off the chain from the root to link '" + end_name(path, root) +
+               "moves a branch off the chain from the root to link '" + end +
                    "': rct reads serial chains, not trees");
         merge(child_of(*j), at * pose_of(j->parent_to_joint_origin_transform));
       }
@@ -230,10 +231,6 @@ class UrdfReader {
       link = &child_of(*next);
     }
     end_pose_ = at;
-  }
-
-  std::string end_name(const std::vector<const urdf::Joint*>& path, const urdf::Link& root) const {
-    return path.empty() ? root.name : path.back()->child_link_name;
   }
 
   // A link fixed to the current one, and everything below it with its joints held at zero.
