@@ -13,6 +13,16 @@ double degrees_to_radians(double deg) {
   return deg * (std::numbers::pi / 180.0);
 }
 
+std::string semi_definite_mismatch(const Mat3& inertia) {
+  const double scale = inertia.cwiseAbs().maxCoeff();
+  const double lowest =
+      Eigen::SelfAdjointEigenSolver<Mat3>(inertia, Eigen::EigenvaluesOnly).eigenvalues().minCoeff();
+  if (!(lowest < -1e-12 * scale)) return "";
+  std::ostringstream s;
+  s << "is not positive semi-definite (an eigenvalue is " << lowest << " kg m^2)";
+  return s.str();
+}
+
 namespace {
 
 using JointField = TomlField<RobotJoint>;
@@ -87,14 +97,7 @@ Mat3 inertia_value(const toml::node& n, const TomlSite& site) {
   i << v[0], v[3], v[5],  //
       v[3], v[1], v[4],   //
       v[5], v[4], v[2];
-  const double scale = i.cwiseAbs().maxCoeff();
-  const double lowest =
-      Eigen::SelfAdjointEigenSolver<Mat3>(i, Eigen::EigenvaluesOnly).eigenvalues().minCoeff();
-  if (lowest < -1e-12 * scale) {
-    std::ostringstream s;
-    s << "is not positive semi-definite (an eigenvalue is " << lowest << " kg m^2)";
-    site.fail(s.str());
-  }
+  if (const std::string why = semi_definite_mismatch(i); !why.empty()) site.fail(why);
   return i;
 }
 

@@ -56,4 +56,9 @@ const TomlFormat<RobotDrive>& robot_drive_format();
 /// does), so that a DH table written in degrees gives the same bits as one written in radians.
 double degrees_to_radians(double deg);
 
+/// Why an inertia tensor is not a body's, "is not positive semi-definite (an eigenvalue is ...)"
+/// (below -1e-12 of its largest entry), or "" when it is: semi-definite, not definite, since the
+/// PUMA's link 1 holds the inertia about its axis alone.
+std::string semi_definite_mismatch(const Mat3& inertia);
+
 }  // namespace rct

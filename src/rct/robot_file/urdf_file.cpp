@@ -3,13 +3,11 @@
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
-#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cctype>
 #include <map>
 #include <mutex>
-#include <sstream>
 
 namespace rct {
 
@@ -298,14 +296,8 @@ class UrdfReader {
         in.ixy, in.iyy, in.iyz,   //
         in.ixz, in.iyz, in.izz;
     if (!i.allFinite()) fail("link", link.name, "its <inertia> is not finite");
-    const double scale = i.cwiseAbs().maxCoeff();
-    const double lowest =
-        Eigen::SelfAdjointEigenSolver<Mat3>(i, Eigen::EigenvaluesOnly).eigenvalues().minCoeff();
-    if (lowest < -1e-12 * scale) {
-      std::ostringstream s;
-      s << "its <inertia> is not positive semi-definite (an eigenvalue is " << lowest << " kg m^2)";
-      fail("link", link.name, s.str());
-    }
+    if (const std::string why = semi_definite_mismatch(i); !why.empty())
+      fail("link", link.name, "its <inertia> " + why);
     if (joints_.empty()) return;  // before the first joint: the base, which does not move
     const Pose frame = at * pose_of(in.origin);
     joints_.back().parts.push_back({in.mass, frame.p, frame.r * i * frame.r.transpose()});
