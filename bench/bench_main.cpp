@@ -26,7 +26,8 @@
 
 namespace {
 
-const rct::JointVec kQ(0.1, 0.7, -0.4), kQd(0.3, -0.2, 0.5), kTau(1.0, 20.0, 3.0);
+const rct::JointVec kQ = rct::Vec3(0.1, 0.7, -0.4), kQd = rct::Vec3(0.3, -0.2, 0.5),
+                    kTau = rct::Vec3(1.0, 20.0, 3.0);
 
 // --- plant dynamics -------------------------------------------------------------------------
 
@@ -164,14 +165,14 @@ void BM_ControlSample(benchmark::State& state) {
     const double t = double(k) * T;
     const rct::JointReference ref = task.joint(t);
     const rct::JointVec q = plant->q(), qd = plant->qd();
-    rct::TrackingError err{ref.q - q, ref.qd - qd, rct::JointVec::Zero()};
+    rct::TrackingError err{ref.q - q, ref.qd - qd, rct::JointVec::Zero(rct::kJoints)};
     if (k > 0) {
       err.edd = ref.qdd - (qd - qd_prev) / T;
       map.output_error(signal->compute(err, cfg.gains), cfg.gains, cfg.output_error, out_error);
       net.learn(out_error, cfg.eta, cfg.alpha);
     }
     input << ref.q * cfg.input_scale[0], ref.qd * cfg.input_scale[1], ref.qdd * cfg.input_scale[2];
-    rct::Compensation comp;
+    rct::Compensation comp(rct::kJoints);
     map.apply(net.forward(input), comp);
     const rct::JointVec tau = controller.torque(q, qd, ref, comp);
     benchmark::DoNotOptimize(plant->advance(tau, double(k + 1) * T));

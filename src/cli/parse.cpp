@@ -16,7 +16,7 @@ JointVec parse_joint_vector(const std::string& text, const std::string& what) {
   if (values.size() != static_cast<std::size_t>(kJoints))
     throw std::invalid_argument(what + ": expected " + std::to_string(kJoints) +
                                 " comma-separated values, got " + std::to_string(values.size()));
-  return JointVec(values[0], values[1], values[2]);
+  return Vec3(values[0], values[1], values[2]);
 }
 
 }  // namespace rct::cli

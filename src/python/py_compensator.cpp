@@ -37,7 +37,7 @@ JointVec joint_vector(const py::handle& v, const std::string& what) {
     }
     throw py::value_error(what + ": expected 3 numbers (one per joint), got " + shape);
   }
-  JointVec out;
+  JointVec out(kJoints);
   for (int i = 0; i < kJoints; ++i) {
     out[i] = a.at(i);
     if (!std::isfinite(out[i]))

@@ -1,4 +1,4 @@
-// Fixed-size linear-algebra types shared by the whole library.
+// Linear-algebra types shared by the whole library.
 #pragma once
 
 #include <Eigen/Dense>
@@ -6,8 +6,12 @@
 
 namespace rct {
 
-/// Number of joints of the plant studied here (the first three PUMA 560 links).
+/// Joints of the built-in plant (the first three PUMA 560 links) and of every arm the simulation
+/// runs so far.
 inline constexpr int kJoints = 3;
+
+/// The most joints an arm may have (robot files and URDFs are read for 2 to 7).
+inline constexpr int kMaxJoints = 7;
 
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
@@ -22,8 +26,13 @@ using MatN = Eigen::Matrix<double, N, N>;
 template <int N>
 using VecIn = std::type_identity_t<VecN<N>>;
 
-/// Joint-space vector / matrix of the plant.
-using JointVec = VecN<kJoints>;
-using JointMat = MatN<kJoints>;
+/// Joint-space vector and matrix of the simulation loop: as many entries as the arm has joints,
+/// held inline (room for kMaxJoints), so that one loop runs every arm without allocating. Where
+/// the count is fixed at compile time (the dynamics, the regressor, the kinematics: VecN<N>), a
+/// JointVec converts to and from VecN<N> by assignment; the arithmetic there keeps its
+/// fixed-size kernels (and so its bits), which matrix products and solves on a dynamic size
+/// would not.
+using JointVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxJoints, 1>;
+using JointMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxJoints, kMaxJoints>;
 
 }  // namespace rct

@@ -14,12 +14,14 @@
 #include <Eigen/Dense>
 #include <atomic>
 #include <cerrno>
+#include <cmath>
 #include <cstdlib>
 #include <new>
 #include <string>
 #include <vector>
 
 #include "rct/config/assembly.hpp"
+#include "rct/robot_file/robot_file.hpp"
 #include "rct/schemes/scheme.hpp"
 #include "rct/sim/integrator_method.hpp"
 
@@ -225,6 +227,45 @@ TEST_P(PerSampleLoopIntegrator, AllocatesNothingOverAThousandSamples) {
   ASSERT_GE(w.at_last_, 0);
   EXPECT_EQ(w.at_last_ - w.at_first_, 0) << GetParam();
 }
+
+// The plant of an arm of any joint count (2, 3, 6 and 7: the shipped arms), through every
+// integrator: a thousand advances allocate nothing. (The loop's other parts run three-joint arms
+// so far; their test is the one above.)
+class PlantOfAnyArm : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(PlantOfAnyArm, AdvancesAThousandSamplesWithoutAllocating) {
+  const ArmDescription arm =
+      robot_description(std::string(RCT_SOURCE_DIR) + "/robots/" + GetParam());
+  with_chain(arm, [&](const auto& chain) {
+    const ArmDynamics dynamics(chain, DynamicsForm::kRne);
+    const int n = dynamics.joints();
+    for (const auto* entry : integrator_methods().entries()) {
+      IntegratorParams p;
+      p.method = entry->name;
+      const JointVec q0 = JointVec::Constant(n, 0.3), qd0 = JointVec::Constant(n, -0.2);
+      JointVec tau = JointVec::Zero(n);
+      const auto plant = make_plant_integrator(dynamics, p, q0, qd0, 0.0);
+      long first = -1;
+      for (int k = 1; k <= 1100; ++k) {
+        if (k == 100) first = g_allocations.load();
+        tau[k % n] = 0.5 * std::sin(0.01 * k);  // a torque that changes every sample
+        ASSERT_TRUE(plant->advance(tau, k * 1e-3)) << entry->name << ": " << plant->error();
+      }
+      EXPECT_EQ(g_allocations.load() - first, 0) << GetParam() << ", " << entry->name;
+    }
+  });
+}
+
+INSTANTIATE_TEST_SUITE_P(ShippedArms, PlantOfAnyArm,
+                         ::testing::Values("planar2.toml", "puma560-3.toml", "puma560.toml",
+                                           "panda.toml"),
+                         [](const auto& i) {
+                           std::string s = i.param;
+                           s = s.substr(0, s.find('.'));
+                           for (char& c : s)
+                             if (c == '-') c = '_';
+                           return s;
+                         });
 
 // Every servo option at once: quantized, noisy, differenced and filtered measurements,
 // a delay, saturation and a payload picked up inside the counted window (at sample 500).

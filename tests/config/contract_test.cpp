@@ -283,11 +283,12 @@ TEST(SignalContract, EverySignalVanishesWithTheErrorAndIsFinite) {
     SCOPED_TRACE(e->name);
     EXPECT_FALSE(e->description.empty());
     const auto s = training_signals().make(e->name);
-    const TrackingError zero{JointVec::Zero(), JointVec::Zero(), JointVec::Zero()};
-    EXPECT_EQ(s->compute(zero, g), JointVec::Zero());
-    const TrackingError x{JointVec(0.1, -0.2, 0.3), JointVec(1, 2, -1), JointVec(-3, 0.5, 2)};
+    const TrackingError zero{JointVec::Zero(kJoints), JointVec::Zero(kJoints),
+                             JointVec::Zero(kJoints)};
+    EXPECT_EQ(s->compute(zero, g), JointVec::Zero(kJoints));
+    const TrackingError x{Vec3(0.1, -0.2, 0.3), Vec3(1, 2, -1), Vec3(-3, 0.5, 2)};
     EXPECT_TRUE(s->compute(x, g).allFinite());
-    EXPECT_NE(s->compute(x, g), JointVec::Zero());
+    EXPECT_NE(s->compute(x, g), JointVec::Zero(kJoints));
   }
 }
 

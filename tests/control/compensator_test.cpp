@@ -24,7 +24,7 @@ struct Probe final : Compensator {
   }
   void compensate(const SampleView& s, Compensation& c) override {
     compensated.push_back(s.k);
-    c.phi_tau = JointVec(1.0, -2.0, 0.5);
+    c.phi_tau = Vec3(1.0, -2.0, 0.5);
   }
 };
 
@@ -70,7 +70,7 @@ TEST(Compensator, TheLoopDrivesARegisteredCompensatorWithoutANetwork) {
     EXPECT_EQ(Probe::errors[i], with.err[i + 1]);
   // Its compensation enters the law: at k = 0 the state is the same with and without it.
   run_closed_loop(short_run("uncompensated"), &without);
-  EXPECT_EQ(with.tau[0] - without.tau[0], JointVec(1.0, -2.0, 0.5));
+  EXPECT_EQ(with.tau[0] - without.tau[0], Vec3(1.0, -2.0, 0.5));
 }
 
 TEST(Compensator, ANetworkSchemeMakesANetworkCompensatorAndRecordsItsOutputs) {

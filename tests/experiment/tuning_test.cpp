@@ -50,14 +50,14 @@ TEST(TuneConfig, TheGuardKeepsPidsIntegralGainStableOverThirtyCycles) {
   EXPECT_GT(r.ev_limit_value, r.best.value);
   for (const double ki : {r.best.value, r.best.value * std::pow(10.0, 0.1)}) {
     RunConfig c = cfg;
-    c.block<PidParams>().ki = JointVec::Constant(ki);
+    c.block<PidParams>().ki = JointVec::Constant(kJoints, ki);
     c.cycles = 30;
     EXPECT_FALSE(run_closed_loop(c).diverged) << "ki = " << ki;
   }
   RunConfig u = cfg;
   u.scheme = "uncompensated";
   RunConfig b = cfg;
-  b.block<PidParams>().ki = JointVec::Constant(r.best.value);
+  b.block<PidParams>().ki = JointVec::Constant(kJoints, r.best.value);
   EXPECT_LE(measure(b, run_closed_loop(b), "Ev"), measure(u, run_closed_loop(u), "Ev"));
 }
 
@@ -89,7 +89,7 @@ TEST(LearningGain, EachSchemeTunesItsOwnGainInItsOwnInterval) {
     EXPECT_LE(std::log10(e.value), 2.0 + 1e-12);
   }
   apply_tuned(cfg, t, p);
-  EXPECT_EQ(cfg.block<PidParams>().ki, JointVec::Constant(t.best.value));
+  EXPECT_EQ(cfg.block<PidParams>().ki, JointVec::Constant(kJoints, t.best.value));
   EXPECT_EQ(gain_value(cfg, *ki), t.best.value);
   RunConfig none;
   EXPECT_THROW(tune_config(none, p), std::invalid_argument);  // uncompensated: nothing to tune

@@ -13,7 +13,7 @@ namespace {
 
 JointVec random_vec(std::mt19937& g, double scale) {
   std::uniform_real_distribution<double> u(-scale, scale);
-  return JointVec(u(g), u(g), u(g));
+  return Vec3(u(g), u(g), u(g));
 }
 
 double max_abs(const JointVec& v) { return v.cwiseAbs().maxCoeff(); }
@@ -54,12 +54,12 @@ TEST(ArmRegressor, AccelerationColumnsAreTheMassMatrix) {
   const ArmRegressor reg(arm);
   const ChainDynamics<kJoints> rne(arm);
   const ArmParameters theta = arm_parameters(arm);
-  const JointVec q = random_vec(g, 3.0), qd = random_vec(g, 2.0), zero = JointVec::Zero();
-  const JointMat d = rne.mass_matrix(rne.state(q));
+  const JointVec q = random_vec(g, 3.0), qd = random_vec(g, 2.0), zero = JointVec::Zero(kJoints);
+  const MatN<kJoints> d = rne.mass_matrix(rne.state(q));
   ArmRegressorMatrix y0, y;
   reg.evaluate(q, qd, zero, zero, y0);
   for (int j = 0; j < kJoints; ++j) {
-    reg.evaluate(q, qd, zero, JointVec::Unit(j), y);
+    reg.evaluate(q, qd, zero, JointVec::Unit(kJoints, j), y);
     EXPECT_LE(max_abs((y - y0) * theta - d.col(j)), 1e-12 * (1.0 + d.norm()));
   }
 }
@@ -73,19 +73,20 @@ TEST(ArmRegressor, ItsCoriolisMatrixMakesDdotMinus2CSkewSymmetric) {
     const ChainDynamics<kJoints> rne(arm);
     const ArmParameters theta = arm_parameters(arm);
     for (int trial = 0; trial < 10; ++trial) {
-      const JointVec q = random_vec(g, 3.0), qd = random_vec(g, 2.0), zero = JointVec::Zero();
+      const JointVec q = random_vec(g, 3.0), qd = random_vec(g, 2.0),
+                     zero = JointVec::Zero(kJoints);
       ArmRegressorMatrix y0, y;
       reg.evaluate(q, qd, zero, zero, y0);
-      JointMat c;
+      MatN<kJoints> c;
       for (int j = 0; j < kJoints; ++j) {
-        reg.evaluate(q, qd, JointVec::Unit(j), zero, y);
+        reg.evaluate(q, qd, JointVec::Unit(kJoints, j), zero, y);
         c.col(j) = (y - y0) * theta;
       }
       const double h = 1e-6;
-      const JointMat ddot =
+      const MatN<kJoints> ddot =
           (rne.mass_matrix(rne.state(q + h * qd)) - rne.mass_matrix(rne.state(q - h * qd))) /
           (2 * h);
-      const JointMat n = ddot - 2 * c;
+      const MatN<kJoints> n = ddot - 2 * c;
       EXPECT_LT((n + n.transpose()).cwiseAbs().maxCoeff(), 1e-7 * (1.0 + ddot.norm()));
       EXPECT_LT((ddot - c - c.transpose()).cwiseAbs().maxCoeff(), 1e-7 * (1.0 + ddot.norm()));
       // And the velocity product is h(q, qd): C(q, qd) qd + G = the Newton–Euler bias.

@@ -14,7 +14,7 @@ namespace {
 
 constexpr int kSamples = 200;
 
-JointMat mass_at(const Chain3& c, const JointVec& q) {
+MatN<kJoints> mass_at(const Chain3& c, const JointVec& q) {
   ChainFrames<kJoints> f;
   forward_kinematics(c, q, f);
   return mass_matrix(c, f);
@@ -28,25 +28,26 @@ TEST(Dynamics, MassMatrixIsSymmetricPositiveDefinite) {
     // Raw RNE columns, before the symmetrisation in mass_matrix.
     ChainFrames<kJoints> f;
     forward_kinematics(chain, q, f);
-    JointMat raw;
+    MatN<kJoints> raw;
     for (int j = 0; j < kJoints; ++j)
-      raw.col(j) = rne_links(chain, f, JointVec::Zero(), JointVec::Unit(j), Vec3::Zero());
+      raw.col(j) =
+          rne_links(chain, f, JointVec::Zero(kJoints), JointVec::Unit(kJoints, j), Vec3::Zero());
     EXPECT_LT((raw - raw.transpose()).cwiseAbs().maxCoeff(), 1e-12) << "q = " << q.transpose();
-    const Eigen::SelfAdjointEigenSolver<JointMat> eig(mass_at(chain, q));
+    const Eigen::SelfAdjointEigenSolver<MatN<kJoints>> eig(mass_at(chain, q));
     EXPECT_GT(eig.eigenvalues().minCoeff(), 0.0) << "q = " << q.transpose();
   }
 }
 
 // The Christoffel-symbol Coriolis matrix from finite differences of D:
 // C_kj = sum_i 0.5 (dD_kj/dq_i + dD_ki/dq_j - dD_ij/dq_k) qd_i.
-JointMat christoffel_coriolis(const Chain3& c, const JointVec& q, const JointVec& qd) {
+MatN<kJoints> christoffel_coriolis(const Chain3& c, const JointVec& q, const JointVec& qd) {
   constexpr double h = 1e-6;
-  std::array<JointMat, kJoints> dd;  // dD/dq_i
+  std::array<MatN<kJoints>, kJoints> dd;  // dD/dq_i
   for (int i = 0; i < kJoints; ++i) {
-    const JointVec e = JointVec::Unit(i) * h;
+    const JointVec e = JointVec::Unit(kJoints, i) * h;
     dd[i] = (mass_at(c, q + e) - mass_at(c, q - e)) / (2 * h);
   }
-  JointMat cm = JointMat::Zero();
+  MatN<kJoints> cm = MatN<kJoints>::Zero();
   for (int k = 0; k < kJoints; ++k)
     for (int j = 0; j < kJoints; ++j)
       for (int i = 0; i < kJoints; ++i)
@@ -57,10 +58,11 @@ JointMat christoffel_coriolis(const Chain3& c, const JointVec& q, const JointVec
 // RNE's velocity terms c(qd) = C(q, qd) qd are exactly quadratic in qd, so polarisation gives the
 // matrix with symmetric Christoffel symbols from RNE alone: C e_j = (c(qd + e_j) - c(qd - e_j))
 // / 4.
-JointMat rne_coriolis_matrix(const Chain3& c, const ChainFrames<kJoints>& f, const JointVec& qd) {
-  JointMat cm;
+MatN<kJoints> rne_coriolis_matrix(const Chain3& c, const ChainFrames<kJoints>& f,
+                                  const JointVec& qd) {
+  MatN<kJoints> cm;
   for (int j = 0; j < kJoints; ++j) {
-    const JointVec e = JointVec::Unit(j);
+    const JointVec e = JointVec::Unit(kJoints, j);
     cm.col(j) =
         (coriolis_torque(c, f, JointVec(qd + e)) - coriolis_torque(c, f, JointVec(qd - e))) / 4;
   }
@@ -73,7 +75,7 @@ TEST(Dynamics, RneCoriolisMatchesChristoffelSymbols) {
   for (int k = 0; k < kSamples; ++k) {
     const JointVec q = test::random_vec(rng, std::numbers::pi);
     const JointVec qd = test::random_vec(rng, 2.0);
-    const JointMat cm = christoffel_coriolis(chain, q, qd);
+    const MatN<kJoints> cm = christoffel_coriolis(chain, q, qd);
     ChainFrames<kJoints> f;
     forward_kinematics(chain, q, f);
     const JointVec cqd = coriolis_torque(chain, f, qd);
@@ -97,10 +99,10 @@ TEST(Dynamics, DdotMinus2CFromRneVelocityTermsIsSkew) {
     const JointVec qd = test::random_vec(rng, 2.0);
     ChainFrames<kJoints> f;
     forward_kinematics(chain, q, f);
-    const JointMat cm = rne_coriolis_matrix(chain, f, qd);
+    const MatN<kJoints> cm = rne_coriolis_matrix(chain, f, qd);
     constexpr double h = 1e-6;
-    const JointMat ddot = (mass_at(chain, q + h * qd) - mass_at(chain, q - h * qd)) / (2 * h);
-    const JointMat n = ddot - 2 * cm;
+    const MatN<kJoints> ddot = (mass_at(chain, q + h * qd) - mass_at(chain, q - h * qd)) / (2 * h);
+    const MatN<kJoints> n = ddot - 2 * cm;
     EXPECT_LT((n + n.transpose()).cwiseAbs().maxCoeff(), 1e-7 * (1 + ddot.cwiseAbs().maxCoeff()))
         << "q = " << q.transpose() << ", qd = " << qd.transpose();
     // The energy form: qd' (Ddot - 2C) qd = 0.
@@ -138,8 +140,8 @@ TEST(Dynamics, GravityIsTheGradientOfPotentialEnergy) {
     constexpr double h = 1e-6;
     for (int i = 0; i < kJoints; ++i) {
       ChainFrames<kJoints> fp, fm;
-      forward_kinematics(chain, JointVec(q + h * JointVec::Unit(i)), fp);
-      forward_kinematics(chain, JointVec(q - h * JointVec::Unit(i)), fm);
+      forward_kinematics(chain, JointVec(q + h * JointVec::Unit(kJoints, i)), fp);
+      forward_kinematics(chain, JointVec(q - h * JointVec::Unit(kJoints, i)), fm);
       const double dv = (potential_energy(chain, fp) - potential_energy(chain, fm)) / (2 * h);
       EXPECT_NEAR(g[i], dv, 1e-6) << "joint " << i + 1 << ", q = " << q.transpose();
     }
@@ -149,13 +151,13 @@ TEST(Dynamics, GravityIsTheGradientOfPotentialEnergy) {
 TEST(Dynamics, EnergyIsConservedWithoutTorqueOrFriction) {
   Chain3 chain = puma560();
   chain.include_friction = false;
-  const JointVec tau = JointVec::Zero();
+  const JointVec tau = JointVec::Zero(kJoints);
   const auto energy = [&](const JointVec& q, const JointVec& qd) {
     ChainFrames<kJoints> f;
     forward_kinematics(chain, q, f);
     return 0.5 * qd.dot(mass_matrix(chain, f) * qd) + potential_energy(chain, f);
   };
-  JointVec q(0.3, 0.4, -0.5), qd(1.0, -0.5, 0.8);
+  JointVec q = Vec3(0.3, 0.4, -0.5), qd = Vec3(1.0, -0.5, 0.8);
   const double e0 = energy(q, qd);
   // Classic RK4 with a small step: its energy error is far below the tolerance asserted.
   constexpr double h = 1e-4;
@@ -178,7 +180,7 @@ TEST(Dynamics, Puma560HandValuesAtZero) {
   const Chain3 chain = puma560();
   const LinkParams &l2 = chain.links[1], &l3 = chain.links[2];
   ChainFrames<kJoints> f;
-  forward_kinematics(chain, JointVec::Zero(), f);
+  forward_kinematics(chain, JointVec::Zero(kJoints), f);
   const JointVec g = gravity_torque(chain, f);
   const double g2 =
       9.81 * (l2.mass_kg * (l2.a_m + l2.com_m.x()) + l3.mass_kg * (l2.a_m + l3.a_m + l3.com_m.x()));
@@ -190,7 +192,7 @@ TEST(Dynamics, Puma560HandValuesAtZero) {
   // D33: link 3 turns about z2, which is frame 3's -y axis; its centre of mass sits at
   // (a3 + r3x, r3z) from that axis in frame 3's x-z plane, so by the parallel-axis theorem
   // D33 = I3yy + m3 ((a3 + r3x)^2 + r3z^2) + Jm G3^2 (at every q, as D33 depends on no joint).
-  const JointMat d = mass_matrix(chain, f);
+  const MatN<kJoints> d = mass_matrix(chain, f);
   const double d33 = l3.inertia_kgm2(1, 1) +
                      l3.mass_kg * (std::pow(l3.a_m + l3.com_m.x(), 2) + std::pow(l3.com_m.z(), 2)) +
                      l3.motor_inertia_kgm2 * l3.gear_ratio * l3.gear_ratio;
@@ -199,7 +201,7 @@ TEST(Dynamics, Puma560HandValuesAtZero) {
   // Motor inertia: leaving it out lowers each diagonal entry by exactly Jm G^2.
   Chain3 bare = chain;
   bare.include_motor_inertia = false;
-  const JointMat db = mass_matrix(bare, f);
+  const MatN<kJoints> db = mass_matrix(bare, f);
   for (int i = 0; i < kJoints; ++i)
     EXPECT_NEAR(d(i, i) - db(i, i), 200e-6 * std::pow(chain.links[i].gear_ratio, 2), 1e-12);
 }
@@ -239,7 +241,7 @@ TEST(Dynamics, TwoLinkPlanarArmMatchesClosedForm) {
 
 TEST(Dynamics, FrictionIsViscousPlusSmoothCoulombReflectedThroughTheGears) {
   const Chain3 chain = puma560();
-  const JointVec fast(5.0, 5.0, -5.0);  // |qd| >> eps: tanh saturates
+  const JointVec fast = Vec3(5.0, 5.0, -5.0);  // |qd| >> eps: tanh saturates
   const JointVec f = friction_torque(chain, fast);
   for (int i = 0; i < kJoints; ++i) {
     const LinkParams& l = chain.links[i];
@@ -247,7 +249,7 @@ TEST(Dynamics, FrictionIsViscousPlusSmoothCoulombReflectedThroughTheGears) {
     const double tc = fast[i] > 0 ? l.coulomb_pos_motor : l.coulomb_neg_motor;
     EXPECT_NEAR(f[i], l.viscous_motor * g * g * fast[i] + g * tc, 1e-9);
   }
-  EXPECT_EQ(friction_torque(chain, JointVec::Zero()), JointVec::Zero());
+  EXPECT_EQ(friction_torque(chain, JointVec::Zero(kJoints)), JointVec::Zero(kJoints));
   // Friction always opposes motion (dissipative).
   std::mt19937_64 rng(6);
   for (int k = 0; k < kSamples; ++k) {

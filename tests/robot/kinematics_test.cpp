@@ -14,7 +14,7 @@ namespace {
 TEST(Kinematics, WristCentreAtZeroPose) {
   // q = 0: upper arm along x0, forearm (d4) pointing up, shoulder offset d3 along -y0.
   const Chain3 c = puma560();
-  const Vec3 p = end_point(c, JointVec::Zero());
+  const Vec3 p = end_point(c, JointVec::Zero(kJoints));
   EXPECT_NEAR(p.x(), 0.4318 + 0.0203, 1e-15);
   EXPECT_NEAR(p.y(), -0.15005, 1e-15);
   EXPECT_NEAR(p.z(), 0.4318, 1e-15);
@@ -31,7 +31,7 @@ TEST(Kinematics, JacobianAndItsDerivativeMatchFiniteDifferences) {
     const JointMat j = position_jacobian(c, f);
     constexpr double h = 1e-6;
     for (int i = 0; i < kJoints; ++i) {
-      const JointVec e = JointVec::Unit(i) * h;
+      const JointVec e = JointVec::Unit(kJoints, i) * h;
       const Vec3 col = (end_point(c, JointVec(q + e)) - end_point(c, JointVec(q - e))) / (2 * h);
       EXPECT_LT((j.col(i) - col).norm(), 1e-8);
     }

@@ -20,12 +20,12 @@ TEST(NumericalIk, FindsTheAnalyticSolutionOfTheBranchItStartsOn) {
   std::mt19937_64 rng(5);
   int solved = 0;
   for (int k = 0; k < 300; ++k) {
-    const JointVec q_true = test::random_vec(rng, 2.5);
+    const VecN<kJoints> q_true = test::random_vec(rng, 2.5);
     ChainFrames<kJoints> f;
     forward_kinematics(arm, q_true, f);
     if (std::abs(position_jacobian(arm, f).determinant()) < 0.02) continue;  // near a singularity
     const Vec3 target = end_point(arm, f);
-    JointVec q = q_true + test::random_vec(rng, 0.15);
+    VecN<kJoints> q = q_true + test::random_vec(rng, 0.15);
     const IkSolve s = solve_position_ik(arm, target, q);
     ASSERT_TRUE(s.converged) << k << ": " << s.residual_m << " m after " << s.iterations;
     EXPECT_LE(s.residual_m, kIkTolerance_m);
@@ -45,11 +45,11 @@ TEST(NumericalIk, RecoversAConfigurationOfAnArmWithoutAClosedForm) {
   std::mt19937_64 rng(8);
   int solved = 0;
   for (int k = 0; k < 300; ++k) {
-    const JointVec q_true = test::random_vec(rng, 2.5);
+    const VecN<kJoints> q_true = test::random_vec(rng, 2.5);
     ChainFrames<kJoints> f;
     forward_kinematics(arm, q_true, f);
     if (std::abs(position_jacobian(arm, f).determinant()) < 0.02) continue;
-    JointVec q = q_true + test::random_vec(rng, 0.15);
+    VecN<kJoints> q = q_true + test::random_vec(rng, 0.15);
     ASSERT_TRUE(solve_position_ik(arm, end_point(arm, f), q).converged) << k;
     EXPECT_LT((q - q_true).cwiseAbs().maxCoeff(), 1e-10) << k;
     ++solved;
@@ -62,8 +62,8 @@ TEST(NumericalIk, AgreesWithTheClosedFormOnEveryBranch) {
   const Vec3 target(0.45, 0.2, 0.3);
   for (const auto shoulder : {IkBranch::Shoulder::kRight, IkBranch::Shoulder::kLeft})
     for (const auto elbow : {IkBranch::Elbow::kUp, IkBranch::Elbow::kDown}) {
-      const JointVec analytic = puma_inverse_kinematics(arm, target, {shoulder, elbow});
-      JointVec q = analytic + JointVec(0.1, -0.1, 0.1);
+      const VecN<kJoints> analytic = puma_inverse_kinematics(arm, target, {shoulder, elbow});
+      VecN<kJoints> q = analytic + Vec3(0.1, -0.1, 0.1);
       ASSERT_TRUE(solve_position_ik(arm, target, q).converged);
       EXPECT_LT((q - analytic).cwiseAbs().maxCoeff(), 1e-10);
     }
@@ -71,7 +71,7 @@ TEST(NumericalIk, AgreesWithTheClosedFormOnEveryBranch) {
 
 TEST(NumericalIk, AnUnreachableTargetEndsUnconvergedAndFinite) {
   const Chain3 arm = puma560();
-  JointVec q(0.2, 0.5, -1.0);
+  VecN<kJoints> q = Vec3(0.2, 0.5, -1.0);
   const IkSolve s = solve_position_ik(arm, Vec3(3.0, 0.0, 0.0), q, 100);
   EXPECT_FALSE(s.converged);
   EXPECT_EQ(s.iterations, 100);
@@ -155,9 +155,9 @@ TEST(NumericalIk, APostureSolveConvergesFromRandomStarts) {
 // For three joints the posture is not read: the solve is the one without it, to the bit.
 TEST(NumericalIk, ThreeJointsIgnoreThePosture) {
   const Chain3 arm = puma560();
-  const JointVec start(0.3, 0.7, -2.5), posture(1.0, -1.0, 1.0);
-  const Vec3 target = end_point(arm, JointVec(0.35, 0.75, -2.45));
-  JointVec a = start, b = start;
+  const VecN<kJoints> start = Vec3(0.3, 0.7, -2.5), posture = Vec3(1.0, -1.0, 1.0);
+  const Vec3 target = end_point(arm, Vec3(0.35, 0.75, -2.45));
+  VecN<kJoints> a = start, b = start;
   const IkSolve sa = solve_position_ik(arm, target, a),
                 sb = solve_position_ik(arm, target, b, &posture);
   EXPECT_EQ(sa.iterations, sb.iterations);

@@ -152,7 +152,7 @@ TEST(RobotFile, AModifiedDhTableIsTheSameArm) {
   std::string as_standard = text;
   as_standard.replace(as_standard.find("convention = \"modified\""), 23,
                       "convention = \"standard\"");
-  const JointVec q(0.3, 0.8, -2.0);
+  const JointVec q = Vec3(0.3, 0.8, -2.0);
   EXPECT_GT((end_point(parse_robot(as_standard, "sdh.toml"), q) - end_point(built_in, q)).norm(),
             0.01);
 }

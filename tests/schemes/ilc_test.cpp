@@ -24,18 +24,18 @@ TEST(Ilc, TheNextCycleAddsTheGainTimesTheLeadingError) {
   cfg.block<IlcParams>().gain = 0.5;
   cfg.block<IlcParams>().q_cutoff_hz = 1e9;
   const auto comp = make_compensator(*schemes().make("ilc"), cfg, run_controller(cfg));
-  const JointReference ref{JointVec::Zero(), JointVec::Zero(),
-                           JointVec::Zero()};  // Eigen leaves {} unset
-  const JointVec z = JointVec::Zero();
-  const auto e_of = [](long k) { return JointVec(0.001 * k, -0.002, 0.0005 * k * k); };
-  const auto ed_of = [](long k) { return JointVec(0.01, 0.003 * k, -0.02); };
+  const JointReference ref{JointVec::Zero(kJoints), JointVec::Zero(kJoints),
+                           JointVec::Zero(kJoints)};  // Eigen leaves {} unset
+  const JointVec z = JointVec::Zero(kJoints);
+  const auto e_of = [](long k) { return Vec3(0.001 * k, -0.002, 0.0005 * k * k); };
+  const auto ed_of = [](long k) { return Vec3(0.01, 0.003 * k, -0.02); };
   const double T = 1e-3;
   std::vector<JointVec> second(10);
   for (long k = 0; k < 20; ++k) {
     const TrackingError err{e_of(k), ed_of(k), z};
     const SampleView v{k, k * T, T, ref, z, z, err, cfg.gains};
     if (k > 0) comp->learn(v);
-    Compensation c;
+    Compensation c(kJoints);
     comp->compensate(v, c);
     if (k < 10) {
       EXPECT_EQ(c.phi_a, z) << "first cycle, sample " << k;
@@ -72,19 +72,19 @@ TEST(IlcForms, TheModelBasedUpdateAddsTheGainTimesTheLeadingV) {
   cfg.block<IlcParams>().type = IlcType::kModel;
   cfg.block<IlcParams>().q_cutoff_hz = 1e9;
   const auto comp = make_compensator(*schemes().make("ilc"), cfg, run_controller(cfg));
-  const JointReference ref{JointVec::Zero(), JointVec::Zero(),
-                           JointVec::Zero()};  // Eigen leaves {} unset
-  const JointVec z = JointVec::Zero();
-  const auto e_of = [](long k) { return JointVec(0.001 * k, -0.002, 0.0005 * k * k); };
-  const auto ed_of = [](long k) { return JointVec(0.01, 0.003 * k, -0.02); };
-  const auto edd_of = [](long k) { return JointVec(0.5 - 0.1 * k, 0.2, 0.03 * k); };
+  const JointReference ref{JointVec::Zero(kJoints), JointVec::Zero(kJoints),
+                           JointVec::Zero(kJoints)};  // Eigen leaves {} unset
+  const JointVec z = JointVec::Zero(kJoints);
+  const auto e_of = [](long k) { return Vec3(0.001 * k, -0.002, 0.0005 * k * k); };
+  const auto ed_of = [](long k) { return Vec3(0.01, 0.003 * k, -0.02); };
+  const auto edd_of = [](long k) { return Vec3(0.5 - 0.1 * k, 0.2, 0.03 * k); };
   const double T = 1e-3;
   std::vector<JointVec> second(10);
   for (long k = 0; k < 20; ++k) {
     const TrackingError err{e_of(k), ed_of(k), edd_of(k)};
     const SampleView v{k, k * T, T, ref, z, z, err, cfg.gains};
     if (k > 0) comp->learn(v);
-    Compensation c;
+    Compensation c(kJoints);
     comp->compensate(v, c);
     if (k >= 10) second[k - 10] = c.phi_a;
   }

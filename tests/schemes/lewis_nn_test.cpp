@@ -25,15 +25,15 @@ TEST(LewisNn, ItsFirstTwoSamplesByHand) {
   cfg.block<LewisParams>().gain = 50.0;
   cfg.block<LewisParams>().hidden = 6;
   const auto comp = make_compensator(*schemes().make("lewis_nn"), cfg, run_controller(cfg));
-  const JointReference ref{JointVec::Zero(), JointVec::Zero(),
-                           JointVec::Zero()};  // Eigen leaves {} unset
-  const JointVec q = JointVec::Zero(), qd = JointVec::Zero();
-  const TrackingError err{JointVec(0.01, -0.02, 0.03), JointVec(0.1, 0.2, -0.1), JointVec::Zero()};
+  const JointReference ref{JointVec::Zero(kJoints), JointVec::Zero(kJoints),
+                           JointVec::Zero(kJoints)};  // Eigen leaves {} unset
+  const JointVec q = JointVec::Zero(kJoints), qd = JointVec::Zero(kJoints);
+  const TrackingError err{Vec3(0.01, -0.02, 0.03), Vec3(0.1, 0.2, -0.1), JointVec::Zero(kJoints)};
   const JointVec r1 = err.ed + cfg.gains.kp.cwiseQuotient(cfg.gains.kd).cwiseProduct(err.e);
   const double T = 1e-3;
-  Compensation c;
+  Compensation c(kJoints);
   comp->compensate(SampleView{0, 0.0, T, ref, q, qd, err, cfg.gains}, c);
-  EXPECT_EQ(c.phi_tau, JointVec::Zero());
+  EXPECT_EQ(c.phi_tau, JointVec::Zero(kJoints));
   comp->compensate(SampleView{1, T, T, ref, q, qd, err, cfg.gains}, c);
   const JointVec want = T * cfg.block<LewisParams>().gain * (6 / 4.0 + 1.0) * r1;
   EXPECT_LT((c.phi_tau - want).cwiseAbs().maxCoeff(), 1e-14);
@@ -83,10 +83,10 @@ void expect_lewis_by_hand(RunConfig cfg, const LewisByHand& want, const JointRef
   cfg.block<LewisParams>().zb = want.zb;
   validate(cfg);
   const auto comp = make_compensator(*schemes().make("lewis_nn"), cfg, run_controller(cfg));
-  const JointVec q = JointVec::Zero(), qd = JointVec::Zero();
+  const JointVec q = JointVec::Zero(kJoints), qd = JointVec::Zero(kJoints);
   const std::vector<JointVec> by_hand = want.samples(8);
   for (int n = 0; n < 8; ++n) {
-    Compensation c;
+    Compensation c(kJoints);
     comp->compensate(SampleView{n, n * want.T, want.T, ref, q, qd, err, cfg.gains}, c);
     const JointVec& w = by_hand[std::size_t(n)];
     EXPECT_LT((c.phi_tau - w).cwiseAbs().maxCoeff(), 1e-11 * (1.0 + w.norm()))
@@ -96,11 +96,11 @@ void expect_lewis_by_hand(RunConfig cfg, const LewisByHand& want, const JointRef
 
 struct LewisState {
   JointReference ref;
-  TrackingError err{JointVec(0.01, -0.02, 0.03), JointVec(0.1, 0.2, -0.1), JointVec::Zero()};
+  TrackingError err{Vec3(0.01, -0.02, 0.03), Vec3(0.1, 0.2, -0.1), JointVec::Zero(kJoints)};
   LewisState() {
-    ref.q = JointVec(0.4, -1.1, 2.0);
-    ref.qd = JointVec(0.3, -0.2, 0.5);
-    ref.qdd = JointVec(-0.6, 0.9, 1.2);
+    ref.q = Vec3(0.4, -1.1, 2.0);
+    ref.qd = Vec3(0.3, -0.2, 0.5);
+    ref.qdd = Vec3(-0.6, 0.9, 1.2);
   }
   JointVec r(const Gains& g) const { return err.ed + g.kp.cwiseQuotient(g.kd).cwiseProduct(err.e); }
   Eigen::VectorXd x(const std::array<double, 3>& s) const {

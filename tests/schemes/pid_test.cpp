@@ -15,17 +15,17 @@ namespace {
 TEST(Pid, IntegratesTheErrorAndClampsIt) {
   RunConfig cfg;
   cfg.scheme = "pid";
-  cfg.block<PidParams>().ki = JointVec(100.0, 200.0, 300.0);
+  cfg.block<PidParams>().ki = Vec3(100.0, 200.0, 300.0);
   cfg.block<PidParams>().integral_limit_rad_s = 2e-3;
   const auto scheme = schemes().make("pid");
   EXPECT_EQ(scheme->network(), nullptr);
   const auto comp = make_compensator(*scheme, cfg, run_controller(cfg));
-  const JointReference ref{JointVec::Zero(), JointVec::Zero(),
-                           JointVec::Zero()};  // Eigen leaves {} unset
-  const JointVec q = JointVec::Zero(), qd = JointVec::Zero();
-  const TrackingError err{JointVec(0.5, -1.0, 0.25), JointVec::Zero(), JointVec::Zero()};
+  const JointReference ref{JointVec::Zero(kJoints), JointVec::Zero(kJoints),
+                           JointVec::Zero(kJoints)};  // Eigen leaves {} unset
+  const JointVec q = JointVec::Zero(kJoints), qd = JointVec::Zero(kJoints);
+  const TrackingError err{Vec3(0.5, -1.0, 0.25), JointVec::Zero(kJoints), JointVec::Zero(kJoints)};
   const double T = 1e-3;
-  Compensation c;
+  Compensation c(kJoints);
   comp->compensate(SampleView{0, 0.0, T, ref, q, qd, err, cfg.gains}, c);
   // z = T e = (5e-4, -1e-3, 2.5e-4); phi_a = K_I z.
   EXPECT_DOUBLE_EQ(c.phi_a[0], 100.0 * 5e-4);
@@ -39,8 +39,8 @@ TEST(Pid, IntegratesTheErrorAndClampsIt) {
   EXPECT_DOUBLE_EQ(c.phi_a[0], 100.0 * 2e-3);  // clamped from sample 4 on
   EXPECT_DOUBLE_EQ(c.phi_a[1], 200.0 * -2e-3);
   EXPECT_DOUBLE_EQ(c.phi_a[2], 300.0 * 2e-3);
-  EXPECT_EQ(c.phi_d, JointVec::Zero());
-  EXPECT_EQ(c.phi_tau, JointVec::Zero());
+  EXPECT_EQ(c.phi_d, JointVec::Zero(kJoints));
+  EXPECT_EQ(c.phi_tau, JointVec::Zero(kJoints));
 }
 
 // K_I's default is a quarter of each joint's Routh–Hurwitz bound K_D K_P of the run's own gains
@@ -53,10 +53,11 @@ TEST(Pid, ItsDefaultKiIsAQuarterOfEachJointsBound) {
   set_parameter(cfg, "gains.kp", "100,400,900");
   set_parameter(cfg, "gains.kd", "20,40,60");
   const auto comp = make_compensator(*schemes().make("pid"), cfg, run_controller(cfg));
-  const JointReference ref{JointVec::Zero(), JointVec::Zero(), JointVec::Zero()};
-  const JointVec zero = JointVec::Zero();
-  const TrackingError err{JointVec(1e-3, 1e-3, 1e-3), zero, zero};
-  Compensation c;
+  const JointReference ref{JointVec::Zero(kJoints), JointVec::Zero(kJoints),
+                           JointVec::Zero(kJoints)};
+  const JointVec zero = JointVec::Zero(kJoints);
+  const TrackingError err{Vec3(1e-3, 1e-3, 1e-3), zero, zero};
+  Compensation c(kJoints);
   comp->compensate(SampleView{0, 0.0, 1e-3, ref, zero, zero, err, cfg.gains}, c);
   // z = T e = 1e-6 on every joint; K_I = K_D K_P / 4 = (500, 4000, 13500).
   EXPECT_DOUBLE_EQ(c.phi_a[0], 500.0 * 1e-6);
@@ -89,7 +90,7 @@ TEST(Pid, IntegralActionCutsTheUncompensatedError) {
   RunConfig pid = unc;
   pid.scheme = "pid";
   pid.block<PidParams>().ki =
-      JointVec::Constant(1e4);  // below K_D K_P = 31250: stable at the high gains
+      JointVec::Constant(kJoints, 1e4);  // below K_D K_P = 31250: stable at the high gains
   pid.block<PidParams>().integral_limit_rad_s = 1.0;
   const RunResult a = run_closed_loop(unc), b = run_closed_loop(pid);
   ASSERT_FALSE(b.diverged) << b.message;

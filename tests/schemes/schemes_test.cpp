@@ -39,7 +39,7 @@ TEST_P(EveryNetworkScheme, BackPropagatedGradientMatchesFiniteDifferences) {
   Mlp net = random_net(m, 3);
   Eigen::VectorXd x(9);
   x << 0.3, -0.2, 0.9, 0.1, 0.5, -0.7, 0.2, 0.05, -0.4;
-  const JointVec s(0.7, -1.3, 0.4);
+  const JointVec s = Vec3(0.7, -1.3, 0.4);
   Eigen::VectorXd e(m);
   map.output_error(s, kGains, OutputError::kGradient, e);
   net.forward(x);
@@ -50,7 +50,7 @@ TEST_P(EveryNetworkScheme, BackPropagatedGradientMatchesFiniteDifferences) {
   const auto objective = [&](const Eigen::VectorXd& w) {
     Mlp probe = net;
     probe.set_weights(w);
-    Compensation c;
+    Compensation c(kJoints);
     map.apply(probe.forward(x), c);
     return s.dot(combined_output(GetParam(), c, kGains));
   };
@@ -81,17 +81,16 @@ TEST_P(EveryNetworkScheme, TorqueFollowsThePapersControlLaw) {
   const OutputMap& map = *scheme->network();
   Eigen::VectorXd y(map.output_count());
   for (Eigen::Index i = 0; i < y.size(); ++i) y[i] = u(rng);
-  const JointVec q(0.4, 1.0, -3.1), qd(0.2, -0.1, 0.3);
-  const JointReference ref{JointVec(0.41, 0.98, -3.12), JointVec(0.25, -0.05, 0.2),
-                           JointVec(0.5, 0.4, -0.6)};
-  Compensation c;
+  const JointVec q = Vec3(0.4, 1.0, -3.1), qd = Vec3(0.2, -0.1, 0.3);
+  const JointReference ref{Vec3(0.41, 0.98, -3.12), Vec3(0.25, -0.05, 0.2), Vec3(0.5, 0.4, -0.6)};
+  Compensation c(kJoints);
   map.apply(y, c);
   const JointVec tau = ct.torque(q, qd, ref, c);
 
   // Eqs. 6 (A), 9 (B), 11 (C), and the feedforward law, written out from the outputs y.
   const JointVec e = ref.q - q, ed = ref.qd - qd;
-  JointVec phi_a = JointVec::Zero(), phi_d = JointVec::Zero(), phi_q = JointVec::Zero(),
-           phi_tau = JointVec::Zero();
+  JointVec phi_a = JointVec::Zero(kJoints), phi_d = JointVec::Zero(kJoints),
+           phi_q = JointVec::Zero(kJoints), phi_tau = JointVec::Zero(kJoints);
   if (name == "A") {
     phi_a = y.segment<3>(0);
     phi_d = y.segment<3>(3);
@@ -128,7 +127,7 @@ INSTANTIATE_TEST_SUITE_P(Schemes, EveryNetworkScheme,
                          ::testing::Values("A", "B", "C", "feedforward"));
 
 TEST(Schemes, RawOutputErrorPutsSIntoEveryGroup) {
-  const JointVec s(1, 2, 3);
+  const JointVec s = Vec3(1, 2, 3);
   const std::unique_ptr<Scheme> scheme_a = schemes().make("A");
   const OutputMap* a = scheme_a->network();
   Eigen::VectorXd e(9);
@@ -140,7 +139,7 @@ TEST(Schemes, RawOutputErrorPutsSIntoEveryGroup) {
 }
 
 TEST(Signals, MatchTheirDefinitions) {
-  const TrackingError x{JointVec(0.1, -0.2, 0.3), JointVec(1, 2, -1), JointVec(-3, 0.5, 2)};
+  const TrackingError x{Vec3(0.1, -0.2, 0.3), Vec3(1, 2, -1), Vec3(-3, 0.5, 2)};
   const JointVec v = training_signals().make("v")->compute(x, kGains);
   const JointVec vpd = training_signals().make("vPD")->compute(x, kGains);
   const JointVec vp = training_signals().make("vP")->compute(x, kGains);

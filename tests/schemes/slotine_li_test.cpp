@@ -29,20 +29,20 @@ TEST(SlotineLi, ItsLawAtASampleIsTheNominalInverseDynamicsAtTheReferenceAccelera
   const auto comp = make_compensator(*schemes().make("slotine_li"), cfg, ct);
   const JointVec lambda = cfg.gains.kp.cwiseQuotient(cfg.gains.kd);
   JointReference ref;
-  ref.q = JointVec(0.3, -0.8, 1.2);
-  ref.qd = JointVec(0.2, 0.1, -0.3);
-  ref.qdd = JointVec(-0.5, 0.4, 0.9);
-  const JointVec e(0.01, -0.02, 0.005);
+  ref.q = Vec3(0.3, -0.8, 1.2);
+  ref.qd = Vec3(0.2, 0.1, -0.3);
+  ref.qdd = Vec3(-0.5, 0.4, 0.9);
+  const JointVec e = Vec3(0.01, -0.02, 0.005);
   const JointVec ed = -lambda.cwiseProduct(e);
   const JointVec q = ref.q - e, qd = ref.qd - ed;
-  const TrackingError err{e, ed, JointVec::Zero()};
-  Compensation c;
+  const TrackingError err{e, ed, JointVec::Zero(kJoints)};
+  Compensation c(kJoints);
   comp->compensate(SampleView{0, 0.0, 1e-3, ref, q, qd, err, cfg.gains}, c);
   const ChainDynamics<kJoints> nominal(ct.model());
   const JointVec want = nominal.inverse(q, qd, ref.qdd + lambda.cwiseProduct(ed));
-  const JointVec got = c.phi_tau + ct.torque(q, qd, ref, Compensation{});
+  const JointVec got = c.phi_tau + ct.torque(q, qd, ref, Compensation(kJoints));
   EXPECT_LT((got - want).cwiseAbs().maxCoeff(), 1e-10 * want.norm());
-  EXPECT_EQ(c.phi_a, JointVec::Zero());
+  EXPECT_EQ(c.phi_a, JointVec::Zero(kJoints));
 }
 
 // Slotine–Li at gamma > 0 on a state with s != 0, two samples, against the law written out with
@@ -56,15 +56,15 @@ TEST(SlotineLi, ItsLawAndUpdateAtAStateWithSlidingError) {
   const auto probe = std::make_unique<SlotineLiAdaptation>(ct, cfg.block<AdaptiveParams>().gamma);
   const JointVec lambda = cfg.gains.kp.cwiseQuotient(cfg.gains.kd);
   JointReference ref;
-  ref.q = JointVec(0.3, -0.8, 1.2);
-  ref.qd = JointVec(0.2, 0.1, -0.3);
-  ref.qdd = JointVec(-0.5, 0.4, 0.9);
-  const JointVec e(0.01, -0.02, 0.005), ed(0.3, 0.2, -0.4);
+  ref.q = Vec3(0.3, -0.8, 1.2);
+  ref.qd = Vec3(0.2, 0.1, -0.3);
+  ref.qdd = Vec3(-0.5, 0.4, 0.9);
+  const JointVec e = Vec3(0.01, -0.02, 0.005), ed = Vec3(0.3, 0.2, -0.4);
   const JointVec s = ed + lambda.cwiseProduct(e);
   ASSERT_GT(s.norm(), 0.1);
   const JointVec q = ref.q - e, qd = ref.qd - ed;
   const JointVec qd_r = ref.qd + lambda.cwiseProduct(e), qdd_r = ref.qdd + lambda.cwiseProduct(ed);
-  const TrackingError err{e, ed, JointVec::Zero()};
+  const TrackingError err{e, ed, JointVec::Zero(kJoints)};
   const double T = 1e-3;
 
   // The nominal model's D qdd_r + C(q, qd) qd_r + G + f(qd), with C qd_r by polarisation.
@@ -83,12 +83,12 @@ TEST(SlotineLi, ItsLawAndUpdateAtAStateWithSlidingError) {
 
   // Sample 1: the estimate moves by T gamma Y' s first, and the torque uses the moved estimate.
   const ArmParameters theta1 = theta0 + T * cfg.block<AdaptiveParams>().gamma * y.transpose() * s;
-  Compensation c;
+  Compensation c(kJoints);
   probe->compensate(SampleView{0, 0.0, T, ref, q, qd, err, cfg.gains}, c);
   EXPECT_LT((probe->estimate() - theta1).cwiseAbs().maxCoeff(), 1e-12 * theta1.norm());
   const JointVec want1 =
       y_theta0 + T * cfg.block<AdaptiveParams>().gamma * y * (y.transpose() * s) + d * kd_s;
-  const JointVec got1 = c.phi_tau + ct.torque(q, qd, ref, Compensation{});
+  const JointVec got1 = c.phi_tau + ct.torque(q, qd, ref, Compensation(kJoints));
   EXPECT_LT((got1 - want1).cwiseAbs().maxCoeff(), 1e-9 * want1.norm())
       << "got " << got1.transpose() << ", want " << want1.transpose();
   EXPECT_GT((d * kd_s).norm(), 0.01 * want1.norm());          // the K_D s term matters here
@@ -99,8 +99,9 @@ TEST(SlotineLi, ItsLawAndUpdateAtAStateWithSlidingError) {
   const ArmParameters theta2 = theta1 + T * cfg.block<AdaptiveParams>().gamma * y.transpose() * s;
   EXPECT_LT((probe->estimate() - theta2).cwiseAbs().maxCoeff(), 1e-12 * theta2.norm());
   const JointVec want2 = y * theta2 + d * kd_s;
-  EXPECT_LT((c.phi_tau + ct.torque(q, qd, ref, Compensation{}) - want2).cwiseAbs().maxCoeff(),
-            1e-9 * want2.norm());
+  EXPECT_LT(
+      (c.phi_tau + ct.torque(q, qd, ref, Compensation(kJoints)) - want2).cwiseAbs().maxCoeff(),
+      1e-9 * want2.norm());
 }
 
 // Gamma = gamma I makes |theta_hat - theta|^2 / (2 gamma) + s'Ds/2 a Lyapunov function that falls
@@ -189,10 +190,10 @@ TEST(SlotineLiForms, TheUpdateWithADiagonalGamma) {
   SlotineLiAdaptation probe(ct, 1.0, gamma, 0.0, 1.0);
   const JointVec lambda = cfg.gains.kp.cwiseQuotient(cfg.gains.kd);
   JointReference ref;
-  ref.q = JointVec(0.3, -0.8, 1.2);
-  ref.qd = JointVec(0.2, 0.1, -0.3);
-  ref.qdd = JointVec(-0.5, 0.4, 0.9);
-  const JointVec e(0.01, -0.02, 0.005), ed(0.3, 0.2, -0.4);
+  ref.q = Vec3(0.3, -0.8, 1.2);
+  ref.qd = Vec3(0.2, 0.1, -0.3);
+  ref.qdd = Vec3(-0.5, 0.4, 0.9);
+  const JointVec e = Vec3(0.01, -0.02, 0.005), ed = Vec3(0.3, 0.2, -0.4);
   const JointVec s = ed + lambda.cwiseProduct(e);
   const JointVec q = ref.q - e, qd = ref.qd - ed;
   ArmRegressorMatrix y;
@@ -202,8 +203,8 @@ TEST(SlotineLiForms, TheUpdateWithADiagonalGamma) {
   ArmParameters want = theta0;
   const double T = 1e-3;
   for (int i = 0; i < kArmParameters; ++i) want[i] += T * gamma[i] * y.col(i).dot(s);
-  const TrackingError err{e, ed, JointVec::Zero()};
-  Compensation c;
+  const TrackingError err{e, ed, JointVec::Zero(kJoints)};
+  Compensation c(kJoints);
   probe.compensate(SampleView{0, 0.0, T, ref, q, qd, err, cfg.gains}, c);
   EXPECT_LT((probe.estimate() - want).cwiseAbs().maxCoeff(), 1e-12 * want.norm());
   EXPECT_GT((want - theta0).norm(), 1e-3 * theta0.norm());
@@ -224,15 +225,15 @@ TEST(SlotineLiForms, TheCompositeUpdateOverTwoSamplesByHand) {
   const JointVec lambda = cfg.gains.kp.cwiseQuotient(cfg.gains.kd);
   const ArmRegressor regressor(ct.model());
   JointReference ref0, ref1;
-  ref0.q = JointVec(0.3, -0.8, 1.2);
-  ref0.qd = JointVec(0.2, 0.1, -0.3);
-  ref0.qdd = JointVec(-0.5, 0.4, 0.9);
+  ref0.q = Vec3(0.3, -0.8, 1.2);
+  ref0.qd = Vec3(0.2, 0.1, -0.3);
+  ref0.qdd = Vec3(-0.5, 0.4, 0.9);
   ref1.q = ref0.q + T * ref0.qd;
   ref1.qd = ref0.qd + T * ref0.qdd;
-  ref1.qdd = JointVec(-0.49, 0.41, 0.88);
-  const JointVec e0(0.01, -0.02, 0.005), ed0(0.3, 0.2, -0.4);
+  ref1.qdd = Vec3(-0.49, 0.41, 0.88);
+  const JointVec e0 = Vec3(0.01, -0.02, 0.005), ed0 = Vec3(0.3, 0.2, -0.4);
   const JointVec q0 = ref0.q - e0, qd0 = ref0.qd - ed0;
-  const JointVec qdd_meas(-2.0, 1.5, 3.0);  // what the arm did over the interval
+  const JointVec qdd_meas = Vec3(-2.0, 1.5, 3.0);  // what the arm did over the interval
   const JointVec qd1 = qd0 + T * qdd_meas, q1 = q0 + T * 0.5 * (qd0 + qd1);
   const JointVec e1 = ref1.q - q1, ed1 = ref1.qd - qd1;
   const JointVec edd1 = ref1.qdd - qdd_meas;
@@ -257,8 +258,8 @@ TEST(SlotineLiForms, TheCompositeUpdateOverTwoSamplesByHand) {
   const ArmParameters theta_b =
       theta_a + T * scale.cwiseProduct(gamma * (y1.transpose() * s1) - rho * (w.transpose() * eps));
 
-  Compensation c;
-  const TrackingError err0{e0, ed0, JointVec::Zero()}, err1{e1, ed1, edd1};
+  Compensation c(kJoints);
+  const TrackingError err0{e0, ed0, JointVec::Zero(kJoints)}, err1{e1, ed1, edd1};
   probe.compensate(SampleView{0, 0.0, T, ref0, q0, qd0, err0, cfg.gains}, c);
   EXPECT_LT((probe.estimate() - theta_a).cwiseAbs().maxCoeff(), 1e-12 * theta_a.norm());
   probe.compensate(SampleView{1, T, T, ref1, q1, qd1, err1, cfg.gains}, c);

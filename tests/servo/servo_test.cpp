@@ -29,7 +29,7 @@ TEST(Sensor, QuantizesOntoTheEncoderGridWithinHalfACount) {
   for (int trial = 0; trial < 1000; ++trial) {
     const JointVec q = test::random_vec(rng, 3.0);
     JointVec q_m, qd_m;
-    s.measure(q, JointVec::Zero(), q_m, qd_m);
+    s.measure(q, JointVec::Zero(kJoints), q_m, qd_m);
     for (int i = 0; i < kJoints; ++i) {
       const double counts = q_m[i] / s.resolution()[i];
       EXPECT_NEAR(counts, std::round(counts), 1e-6) << "not on the grid";
@@ -41,7 +41,7 @@ TEST(Sensor, QuantizesOntoTheEncoderGridWithinHalfACount) {
 TEST(Sensor, IdealSensingIsTheTrueStateBitForBit) {
   Sensor s(SensingParams{}, puma560(), 1e-3);
   EXPECT_TRUE(s.ideal());
-  const JointVec q(0.1, -0.2, 3.0), qd(0.3, 0.0, -0.7);
+  const JointVec q = Vec3(0.1, -0.2, 3.0), qd = Vec3(0.3, 0.0, -0.7);
   JointVec q_m, qd_m;
   s.measure(q, qd, q_m, qd_m);
   EXPECT_EQ(q_m, q);
@@ -56,7 +56,7 @@ std::vector<JointVec> noisy_measurements(long seed, double level) {
   std::vector<JointVec> out;
   for (int k = 0; k < 500; ++k) {
     JointVec q_m, qd_m;
-    s.measure(JointVec::Constant(0.5), JointVec::Zero(), q_m, qd_m);
+    s.measure(JointVec::Constant(kJoints, 0.5), JointVec::Zero(kJoints), q_m, qd_m);
     out.push_back(q_m);
   }
   return out;
@@ -71,7 +71,8 @@ TEST(Sensor, NoiseIsReproduciblePerSeedAndHasItsLevel) {
   for (const JointVec& v : a) sum_sq += (v.array() - 0.5).square().sum();
   const double sd = std::sqrt(sum_sq / (3.0 * double(a.size())));
   EXPECT_NEAR(sd, 1e-4, 0.1e-4);  // 1500 draws: the sample sd is within 10%
-  for (const JointVec& v : noisy_measurements(7, 0.0)) EXPECT_EQ(v, JointVec::Constant(0.5));
+  for (const JointVec& v : noisy_measurements(7, 0.0))
+    EXPECT_EQ(v, JointVec::Constant(kJoints, 0.5));
 }
 
 TEST(Sensor, DifferenceVelocityIsTheBackwardDifferenceOfTheMeasuredQ) {
@@ -82,8 +83,8 @@ TEST(Sensor, DifferenceVelocityIsTheBackwardDifferenceOfTheMeasuredQ) {
   Sensor s(p, puma560(), T);
   JointVec prev;
   for (int k = 0; k < 50; ++k) {
-    const JointVec q = JointVec(0.2, -0.1, 2.9) + k * T * JointVec(0.5, -0.3, 0.8);
-    const JointVec qd(0.5, -0.3, 0.8);
+    const JointVec q = Vec3(0.2, -0.1, 2.9) + k * T * Vec3(0.5, -0.3, 0.8);
+    const JointVec qd = Vec3(0.5, -0.3, 0.8);
     JointVec q_m, qd_m;
     s.measure(q, qd, q_m, qd_m);
     if (k == 0)
@@ -103,9 +104,9 @@ TEST(Sensor, FilteredVelocityHasTheFirstOrderStepResponse) {
   // At rest, then q moving at 1 rad/s from sample 1 on: the differenced velocity steps 0 -> 1,
   // the filtered one follows 1 - (1 - a)^k.
   for (int k = 0; k < 200; ++k) {
-    const JointVec q = JointVec::Constant(k * T);
+    const JointVec q = JointVec::Constant(kJoints, k * T);
     JointVec q_m, qd_m;
-    s.measure(q, JointVec::Zero(), q_m, qd_m);
+    s.measure(q, JointVec::Zero(kJoints), q_m, qd_m);
     const double want = k == 0 ? 0.0 : 1.0 - std::pow(1.0 - a, k);
     EXPECT_NEAR(qd_m[0], want, 1e-9) << "k=" << k;
   }
@@ -118,14 +119,14 @@ TEST(Actuator, DelaysByWholeSamplesHoldingTheFirstCommand) {
   const std::vector<double> cmd{1, 2, 3, 4, 5};
   const std::vector<double> want{1, 1, 2, 3, 4};  // applied from t_{k+1}; the first is held
   for (std::size_t k = 0; k < cmd.size(); ++k)
-    EXPECT_EQ(one.apply(JointVec::Constant(cmd[k]))[0], want[k]) << "k=" << k;
+    EXPECT_EQ(one.apply(JointVec::Constant(kJoints, cmd[k]))[0], want[k]) << "k=" << k;
   p.delay_samples = 2;
   Actuator two(p);
   const std::vector<double> want2{1, 1, 1, 2, 3};
   for (std::size_t k = 0; k < cmd.size(); ++k)
-    EXPECT_EQ(two.apply(JointVec::Constant(cmd[k]))[0], want2[k]) << "k=" << k;
+    EXPECT_EQ(two.apply(JointVec::Constant(kJoints, cmd[k]))[0], want2[k]) << "k=" << k;
   Actuator none(ActuationParams{});
-  for (double c : cmd) EXPECT_EQ(none.apply(JointVec::Constant(c))[0], c);
+  for (double c : cmd) EXPECT_EQ(none.apply(JointVec::Constant(kJoints, c))[0], c);
 }
 
 TEST(Actuator, SaturationClampsJointByJoint) {
@@ -133,7 +134,7 @@ TEST(Actuator, SaturationClampsJointByJoint) {
   p.saturate = true;
   p.torque_limit_nm = {10, 20, 30};
   Actuator a(p);
-  EXPECT_EQ(a.apply(JointVec(15, -25, 5)), JointVec(10, -20, 5));
+  EXPECT_EQ(a.apply(Vec3(15, -25, 5)), Vec3(10, -20, 5));
 }
 
 /// Records the computed and applied torques and the true state of a run.

@@ -45,7 +45,7 @@ class AnalyticErrorResponse : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(AnalyticErrorResponse, JointErrorFollowsTheIdealSecondOrderEquation) {
   RunConfig c = perfect_model(GetParam());
-  c.q0_offset_rad = JointVec(0.02, -0.015, 0.01);
+  c.q0_offset_rad = Vec3(0.02, -0.015, 0.01);
   c.cycles = 1;
   const double w = std::sqrt(c.gains.kp[0]);
   ASSERT_DOUBLE_EQ(c.gains.kd[0], 2 * w);
@@ -187,8 +187,8 @@ TEST(ClosedLoop, UncompensatedErrorIsFarLargerAtLowGains) {
 
 TEST(ClosedLoop, AbsurdGainsDivergeAsAResultWithItsTime) {
   RunConfig c;
-  c.gains.kp = JointVec::Constant(1e7);  // K_P T^2 >> 1: the sampled loop is unstable
-  c.gains.kd = JointVec::Constant(1e4);
+  c.gains.kp = JointVec::Constant(kJoints, 1e7);  // K_P T^2 >> 1: the sampled loop is unstable
+  c.gains.kd = JointVec::Constant(kJoints, 1e4);
   const RunResult r = run_closed_loop(c);
   EXPECT_TRUE(r.diverged);
   EXPECT_GT(r.diverged_at_s, 0.0);

@@ -22,7 +22,7 @@ struct Deviation {
 // 200 samples of 1 ms with a torque that flips sign every sample (large jumps at every boundary).
 Deviation square_wave(const char* method, bool reset) {
   Chain3 plant = puma560();
-  const JointVec q0(0.3, -0.4, 2.9), qd0(0.2, -0.1, 0.3);
+  const JointVec q0 = Vec3(0.3, -0.4, 2.9), qd0 = Vec3(0.2, -0.1, 0.3);
   IntegratorParams tight;
   tight.rtol = 1e-12;
   tight.atol_q_rad = 1e-14;
@@ -39,7 +39,7 @@ Deviation square_wave(const char* method, bool reset) {
   double dev = 0.0;
   for (int k = 0; k < 200; ++k) {
     const double s = k % 2 ? 1.0 : -1.0;
-    const JointVec tau = s * JointVec(30.0, 80.0, 20.0);
+    const JointVec tau = s * Vec3(30.0, 80.0, 20.0);
     const double t1 = (k + 1) * 1e-3;
     EXPECT_TRUE(ref.advance(tau, t1));
     EXPECT_TRUE(erk->advance(tau, t1)) << erk->error();

@@ -1,6 +1,7 @@
 // The fixed-size N_Vector against SUNDIALS' serial one with its fused operations enabled: every
 // operation, on the same random inputs, gives the same bits, the special cases of a linear sum
-// (coefficients 1, -1, a == b, a == -b) and aliased arguments included.
+// (coefficients 1, -1, a == b, a == -b) and aliased arguments included, at every length (2 n for
+// n = 2 to 7 joints).
 #include "rct/sim/fixed_nvector.hpp"
 
 #include <gtest/gtest.h>
@@ -13,15 +14,14 @@
 namespace rct {
 namespace {
 
-constexpr int N = kStateSize;
-
 // A fixed vector and a serial one, side by side, holding the same values.
 struct Pair {
   N_Vector f, s;
 };
 
-class FixedNVector : public ::testing::Test {
+class FixedNVector : public ::testing::TestWithParam<int> {
  protected:
+  const int N = GetParam();
   void SetUp() override { ASSERT_EQ(SUNContext_Create(nullptr, &ctx_), 0); }
   void TearDown() override {
     for (const Pair& p : made_) {
@@ -31,7 +31,8 @@ class FixedNVector : public ::testing::Test {
     SUNContext_Free(&ctx_);
   }
   Pair make(bool with_zeros = false) {
-    Pair p{new_fixed_vector(ctx_), N_VNew_Serial(N, ctx_)};
+    Pair p{new_fixed_vector(ctx_, N), N_VNew_Serial(N, ctx_)};
+    EXPECT_NE(p.f, nullptr);
     EXPECT_EQ(N_VEnableFusedOps_Serial(p.s, SUNTRUE), 0);
     std::uniform_real_distribution<double> u(-3.0, 3.0);
     for (int i = 0; i < N; ++i) {
@@ -41,7 +42,7 @@ class FixedNVector : public ::testing::Test {
     made_.push_back(p);
     return p;
   }
-  static void expect_same(const Pair& p, const char* what) {
+  void expect_same(const Pair& p, const char* what) const {
     EXPECT_EQ(std::memcmp(N_VGetArrayPointer(p.f), N_VGetArrayPointer(p.s), N * sizeof(double)), 0)
         << what;
   }
@@ -53,7 +54,7 @@ class FixedNVector : public ::testing::Test {
   std::vector<Pair> made_;
 };
 
-TEST_F(FixedNVector, LinearSumInEveryCaseAndAliasing) {
+TEST_P(FixedNVector, LinearSumInEveryCaseAndAliasing) {
   const double coefficients[] = {1.0, -1.0, 0.3, -0.3, 0.7, 0.0, 2.5e-3};
   for (double a : coefficients)
     for (double b : coefficients) {
@@ -70,7 +71,7 @@ TEST_F(FixedNVector, LinearSumInEveryCaseAndAliasing) {
     }
 }
 
-TEST_F(FixedNVector, ElementwiseOperationsAndNorms) {
+TEST_P(FixedNVector, ElementwiseOperationsAndNorms) {
   Pair x = make(true), y = make(), w = make(), z = make(), id = make();
   for (double c : {1.0, -1.0, 0.37}) {
     N_VScale(c, x.f, z.f), N_VScale(c, x.s, z.s), expect_same(z, "scale");
@@ -100,7 +101,7 @@ TEST_F(FixedNVector, ElementwiseOperationsAndNorms) {
   EXPECT_EQ(N_VGetLength(x.f), N);
 }
 
-TEST_F(FixedNVector, FusedAndArrayOperationsWithAliasing) {
+TEST_P(FixedNVector, FusedAndArrayOperationsWithAliasing) {
   for (int nvec : {1, 2, 3, 5}) {
     std::vector<Pair> X, Y;
     std::vector<double> c;
@@ -157,7 +158,7 @@ TEST_F(FixedNVector, FusedAndArrayOperationsWithAliasing) {
   }
 }
 
-TEST_F(FixedNVector, ClonesHoldTheirOwnSixDoubles) {
+TEST_P(FixedNVector, ClonesHoldTheirOwnDoubles) {
   const Pair x = make();
   N_Vector c = N_VClone(x.f);
   ASSERT_NE(c, nullptr);
@@ -169,6 +170,16 @@ TEST_F(FixedNVector, ClonesHoldTheirOwnSixDoubles) {
   N_Vector e = N_VCloneEmpty(x.f);
   EXPECT_EQ(N_VGetArrayPointer(e), nullptr);
   N_VDestroy(e);
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryJointCount, FixedNVector, ::testing::Values(4, 6, 8, 10, 12, 14));
+
+TEST(FixedNVectorLength, IsTwiceAJointCountOfTwoToSeven) {
+  SUNContext ctx = nullptr;
+  ASSERT_EQ(SUNContext_Create(nullptr, &ctx), 0);
+  for (const int length : {0, 2, 3, 5, 16})
+    EXPECT_EQ(new_fixed_vector(ctx, length), nullptr) << length;
+  SUNContext_Free(&ctx);
 }
 
 }  // namespace

@@ -22,7 +22,7 @@ struct SmoothInterval {
     c.include_friction = false;
     return c;
   }();
-  JointVec q0{0.3, -0.4, 2.9}, qd0{0.5, -0.3, 0.8}, tau{5.0, -20.0, 3.0};
+  JointVec q0 = Vec3(0.3, -0.4, 2.9), qd0 = Vec3(0.5, -0.3, 0.8), tau = Vec3(5.0, -20.0, 3.0);
   std::unique_ptr<CvodePlant> reference(double t1, double rtol, double atol) const {
     IntegratorParams tight;
     tight.rtol = rtol;
@@ -71,17 +71,17 @@ TEST(FixedStepPlant, RejectsBadSettings) {
   IntegratorParams p;
   p.method = "rk4";
   p.substeps = 0;
-  EXPECT_THROW(
-      make_plant_integrator(ArmDynamics(puma560()), p, JointVec::Zero(), JointVec::Zero(), 0.0),
-      std::invalid_argument);
-  EXPECT_THROW(FixedStepPlant(ArmDynamics(puma560()), p, JointVec::Zero(), JointVec::Zero(), 0.0,
-                              FixedStepPlant::Rule::kEuler, 0),
+  EXPECT_THROW(make_plant_integrator(ArmDynamics(puma560()), p, JointVec::Zero(kJoints),
+                                     JointVec::Zero(kJoints), 0.0),
+               std::invalid_argument);
+  EXPECT_THROW(FixedStepPlant(ArmDynamics(puma560()), p, JointVec::Zero(kJoints),
+                              JointVec::Zero(kJoints), 0.0, FixedStepPlant::Rule::kEuler, 0),
                std::invalid_argument);
   p.method = "rk5";
   p.substeps = 1;
-  EXPECT_THROW(
-      make_plant_integrator(ArmDynamics(puma560()), p, JointVec::Zero(), JointVec::Zero(), 0.0),
-      std::invalid_argument);
+  EXPECT_THROW(make_plant_integrator(ArmDynamics(puma560()), p, JointVec::Zero(kJoints),
+                                     JointVec::Zero(kJoints), 0.0),
+               std::invalid_argument);
   RunConfig c;
   EXPECT_THROW(set_parameter(c, "integrator.method", "rk5"), ConfigError);
   set_parameter(c, "integrator.substeps", "0");
@@ -113,7 +113,7 @@ TEST(FixedStepPlant, ClosedLoopAgreesWithCvodeAtFineSteps) {
 
 // rk4x2 is RK4 with two steps per sample, to the bit.
 TEST(FixedStepPlant, Rk4x2IsRk4WithTwoStepsPerSample) {
-  const JointVec q0(0.3, -0.4, 2.9), qd0(0.5, -0.3, 0.8), tau(5.0, -20.0, 3.0);
+  const JointVec q0 = Vec3(0.3, -0.4, 2.9), qd0 = Vec3(0.5, -0.3, 0.8), tau = Vec3(5.0, -20.0, 3.0);
   IntegratorParams named, counted;
   named.method = "rk4x2";
   counted.method = "rk4";

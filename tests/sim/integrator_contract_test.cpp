@@ -114,7 +114,7 @@ TEST_P(IntegratorContract, MeetsTheAccuracyRuleExactlyWhenItSaysSo) {
 
 TEST_P(IntegratorContract, AResetStartsWhereAFreshIntegratorWould) {
   const ArmDynamics arm(puma560());
-  const JointVec q0(0.3, -0.4, 2.9), qd0(0.2, -0.1, 0.3), tau(5.0, -20.0, 3.0);
+  const JointVec q0 = Vec3(0.3, -0.4, 2.9), qd0 = Vec3(0.2, -0.1, 0.3), tau = Vec3(5.0, -20.0, 3.0);
   const auto used = make_plant_integrator(arm, params(), q0, qd0, 0.0);
   for (int k = 1; k <= 5; ++k) ASSERT_TRUE(used->advance(tau * k, k * 1e-3)) << used->error();
   used->reset_state(q0, qd0);
@@ -144,12 +144,12 @@ TEST_P(IntegratorContract, AResetStartsWhereAFreshIntegratorWould) {
 }
 
 TEST_P(IntegratorContract, ReachesEachSampleExactlyAndCountsItsWork) {
-  const auto p = make_plant_integrator(ArmDynamics(puma560()), params(), JointVec(0.3, -0.4, 2.9),
-                                       JointVec::Zero(), 0.0);
+  const auto p = make_plant_integrator(ArmDynamics(puma560()), params(), Vec3(0.3, -0.4, 2.9),
+                                       JointVec::Zero(kJoints), 0.0);
   long rhs = 0, steps = 0;
   for (int k = 1; k <= 20; ++k) {
     const double t = k * 1e-3;
-    ASSERT_TRUE(p->advance(JointVec(1.0, 2.0, 3.0), t)) << p->error();
+    ASSERT_TRUE(p->advance(Vec3(1.0, 2.0, 3.0), t)) << p->error();
     EXPECT_EQ(p->time(), t);
     EXPECT_GT(p->rhs_evaluations(), rhs);
     EXPECT_GT(p->steps(), steps);
@@ -160,13 +160,13 @@ TEST_P(IntegratorContract, ReachesEachSampleExactlyAndCountsItsWork) {
 }
 
 TEST_P(IntegratorContract, ASwappedPlantTakesEffectAtTheNextAdvance) {
-  const JointVec q0(0.3, -0.4, 2.9), tau(5.0, -20.0, 3.0);
+  const JointVec q0 = Vec3(0.3, -0.4, 2.9), tau = Vec3(5.0, -20.0, 3.0);
   Chain3 heavy = puma560();
   heavy.links[2].mass_kg *= 3.0;
   const auto same =
-      make_plant_integrator(ArmDynamics(puma560()), params(), q0, JointVec::Zero(), 0);
+      make_plant_integrator(ArmDynamics(puma560()), params(), q0, JointVec::Zero(kJoints), 0);
   const auto swapped =
-      make_plant_integrator(ArmDynamics(puma560()), params(), q0, JointVec::Zero(), 0);
+      make_plant_integrator(ArmDynamics(puma560()), params(), q0, JointVec::Zero(kJoints), 0);
   ASSERT_TRUE(same->advance(tau, 1e-3));
   ASSERT_TRUE(swapped->advance(tau, 1e-3));
   EXPECT_EQ(same->q(), swapped->q());
@@ -177,10 +177,10 @@ TEST_P(IntegratorContract, ASwappedPlantTakesEffectAtTheNextAdvance) {
 }
 
 TEST_P(IntegratorContract, ANonFiniteTorqueFailsTheAdvanceWithoutThrowing) {
-  const auto p = make_plant_integrator(ArmDynamics(puma560()), params(), JointVec(0.3, -0.4, 2.9),
-                                       JointVec::Zero(), 0.0);
+  const auto p = make_plant_integrator(ArmDynamics(puma560()), params(), Vec3(0.3, -0.4, 2.9),
+                                       JointVec::Zero(kJoints), 0.0);
   bool ok = true;
-  EXPECT_NO_THROW(ok = p->advance(JointVec(1.0, std::nan(""), 3.0), 1e-3));
+  EXPECT_NO_THROW(ok = p->advance(Vec3(1.0, std::nan(""), 3.0), 1e-3));
   EXPECT_FALSE(ok);
 }
 

@@ -37,15 +37,16 @@ TEST(LoopStages, TheReferenceComesFromTheTableWhereItHoldsTheSampleAndIsComputed
 TEST(LoopStages, TheMeasurementsErrorTakesItsAccelerationFromThePreviousVelocity) {
   Sensor ideal(SensingParams{}, puma560(), kT);
   JointReference ref;
-  ref.q = JointVec(1.0, 2.0, 3.0);
-  ref.qd = JointVec(0.1, 0.2, 0.3);
-  ref.qdd = JointVec(-1.0, 0.5, 2.0);
-  const JointVec q(0.9, 2.1, 3.0), qd(0.0, 0.3, 0.3), qd_prev(0.01, 0.29, 0.31);
+  ref.q = Vec3(1.0, 2.0, 3.0);
+  ref.qd = Vec3(0.1, 0.2, 0.3);
+  ref.qdd = Vec3(-1.0, 0.5, 2.0);
+  const JointVec q = Vec3(0.9, 2.1, 3.0), qd = Vec3(0.0, 0.3, 0.3),
+                 qd_prev = Vec3(0.01, 0.29, 0.31);
   const Measurement start = measure_stage(ideal, q, qd, ref, nullptr, kT);
   EXPECT_EQ(start.q, q);
   EXPECT_EQ(start.err.e, ref.q - q);
   EXPECT_EQ(start.err.ed, ref.qd - qd);
-  EXPECT_EQ(start.err.edd, JointVec::Zero());
+  EXPECT_EQ(start.err.edd, JointVec::Zero(kJoints));
   const Measurement later = measure_stage(ideal, q, qd, ref, &qd_prev, kT);
   EXPECT_EQ(later.err.edd, JointVec(ref.qdd - (qd - qd_prev) / kT));
 }
@@ -54,15 +55,15 @@ TEST(LoopStages, DivergenceIsBeyondEitherBoundOrNotANumber) {
   LoopTiming t;
   t.max_error_rad = 1.0;
   t.max_speed_rad_s = 5.0;
-  EXPECT_EQ(divergence_stage(t, JointVec(1.0, -1.0, 0.0), JointVec(5.0, -5.0, 0.0)), nullptr);
-  EXPECT_NE(divergence_stage(t, JointVec(1.0, -1.0001, 0.0), JointVec::Zero()), nullptr);
-  EXPECT_NE(divergence_stage(t, JointVec::Zero(), JointVec(0.0, 5.0001, 0.0)), nullptr);
+  EXPECT_EQ(divergence_stage(t, Vec3(1.0, -1.0, 0.0), Vec3(5.0, -5.0, 0.0)), nullptr);
+  EXPECT_NE(divergence_stage(t, Vec3(1.0, -1.0001, 0.0), JointVec::Zero(kJoints)), nullptr);
+  EXPECT_NE(divergence_stage(t, JointVec::Zero(kJoints), Vec3(0.0, 5.0001, 0.0)), nullptr);
   // A NaN in any joint, the first or a later one (where Eigen's plain maxCoeff would skip it).
   for (int i = 0; i < kJoints; ++i) {
-    JointVec nan = JointVec::Zero();
+    JointVec nan = JointVec::Zero(kJoints);
     nan[i] = std::nan("");
-    EXPECT_NE(divergence_stage(t, nan, JointVec::Zero()), nullptr) << "e, joint " << i;
-    EXPECT_NE(divergence_stage(t, JointVec::Zero(), nan), nullptr) << "qd, joint " << i;
+    EXPECT_NE(divergence_stage(t, nan, JointVec::Zero(kJoints)), nullptr) << "e, joint " << i;
+    EXPECT_NE(divergence_stage(t, JointVec::Zero(kJoints), nan), nullptr) << "qd, joint " << i;
   }
 }
 
@@ -88,7 +89,7 @@ TEST(LoopStages, TheWindowResetsAndMeasuresFollowTheCycles) {
   r.cycle_velocity.resize(3);
   const Vec3 x_d(1.0, 0.0, 0.0), x(1.0, 0.0, 0.5);
   for (long k = 0; k <= 12; ++k)
-    measures_stage(t, k, JointVec(double(k), 0.0, 0.0), JointVec(0.0, 2.0, 0.0), x_d, x, r);
+    measures_stage(t, k, Vec3(double(k), 0.0, 0.0), Vec3(0.0, 2.0, 0.0), x_d, x, r);
   EXPECT_EQ(r.cycle_position[0].count(), 4);  // k = 1..4 (k = 0 is in no cycle)
   EXPECT_EQ(r.cycle_position[1].sum_squared(), 25.0 + 36.0 + 49.0 + 64.0);
   EXPECT_EQ(r.metrics.position.sum_squared(), r.cycle_position[1].sum_squared());
@@ -100,52 +101,53 @@ TEST(LoopStages, AResetPutsThePlantBackAndMeasuresTheStartAfresh) {
   SensingParams filtered;
   filtered.velocity = VelocityEstimate::kFiltered;
   Sensor sensor(filtered, puma560(), kT);
-  const JointVec q0(0.3, -0.4, 2.9), qd0(0.2, -0.1, 0.3);
+  const JointVec q0 = Vec3(0.3, -0.4, 2.9), qd0 = Vec3(0.2, -0.1, 0.3);
   const auto plant = make_plant_integrator(ArmDynamics(puma560()), IntegratorParams{}, q0, qd0, 0);
   JointVec q_m, qd_m;
   for (int k = 1; k <= 5; ++k) {
     sensor.measure(plant->q(), plant->qd(), q_m, qd_m);
-    ASSERT_TRUE(plant->advance(JointVec(5.0, -20.0, 3.0), k * kT));
+    ASSERT_TRUE(plant->advance(Vec3(5.0, -20.0, 3.0), k * kT));
   }
   JointReference ref;
   ref.q = q0;
   ref.qd = qd0;
-  ref.qdd = JointVec(1.0, 1.0, 1.0);
+  ref.qdd = Vec3(1.0, 1.0, 1.0);
   const Measurement m = reset_stage(*plant, sensor, q0, qd0, ref, kT);
   EXPECT_EQ(plant->q(), q0);
   EXPECT_EQ(plant->qd(), qd0);
   EXPECT_EQ(m.q, q0);
   EXPECT_EQ(m.qd, qd0);  // the filter restarted: its first estimate is the true velocity
-  EXPECT_EQ(m.err.e, JointVec::Zero());
-  EXPECT_EQ(m.err.edd, JointVec::Zero());
+  EXPECT_EQ(m.err.e, JointVec::Zero(kJoints));
+  EXPECT_EQ(m.err.edd, JointVec::Zero(kJoints));
 }
 
 TEST(LoopStages, ControlIsTheComputedTorqueOfTheCompensationOnTheViewsState) {
   const ComputedTorque controller(ArmDynamics(puma560()), Gains{});
   NoCompensation none;
   JointReference ref;
-  ref.q = JointVec(1.0, 2.0, 3.0);
-  ref.qd = JointVec(0.1, 0.2, 0.3);
-  ref.qdd = JointVec(-1.0, 0.5, 2.0);
-  const JointVec q(0.9, 2.1, 3.0), qd(0.0, 0.3, 0.3);
-  const TrackingError err{ref.q - q, ref.qd - qd, JointVec::Zero()};
+  ref.q = Vec3(1.0, 2.0, 3.0);
+  ref.qd = Vec3(0.1, 0.2, 0.3);
+  ref.qdd = Vec3(-1.0, 0.5, 2.0);
+  const JointVec q = Vec3(0.9, 2.1, 3.0), qd = Vec3(0.0, 0.3, 0.3);
+  const TrackingError err{ref.q - q, ref.qd - qd, JointVec::Zero(kJoints)};
   const SampleView view{3, 3 * kT, kT, ref, q, qd, err, controller.gains()};
-  EXPECT_EQ(control_stage(none, controller, view), controller.torque(q, qd, ref, Compensation{}));
+  EXPECT_EQ(control_stage(none, controller, view),
+            controller.torque(q, qd, ref, Compensation(kJoints)));
   // A compensator's every field reaches the law, on the state the view holds.
   struct Fixed final : Compensator {
     void learn(const SampleView&) override {}
     void compensate(const SampleView&, Compensation& c) override {
-      c.phi_a = JointVec(0.1, -0.2, 0.3);
-      c.phi_d = JointVec(-0.01, 0.02, 0.0);
-      c.phi_q = JointVec(0.001, 0.0, -0.002);
-      c.phi_tau = JointVec(1.0, -2.0, 0.5);
+      c.phi_a = Vec3(0.1, -0.2, 0.3);
+      c.phi_d = Vec3(-0.01, 0.02, 0.0);
+      c.phi_q = Vec3(0.001, 0.0, -0.002);
+      c.phi_tau = Vec3(1.0, -2.0, 0.5);
     }
   } fixed;
-  Compensation expected;
+  Compensation expected(kJoints);
   fixed.compensate(view, expected);
   const JointVec tau = control_stage(fixed, controller, view);
   EXPECT_EQ(tau, controller.torque(q, qd, ref, expected));
-  EXPECT_GT((tau - controller.torque(q, qd, ref, Compensation{})).norm(), 1.0);
+  EXPECT_GT((tau - controller.torque(q, qd, ref, Compensation(kJoints))).norm(), 1.0);
 }
 
 // What a compensator sees, sample by sample: the state of every view it was handed.
@@ -171,7 +173,7 @@ TEST(LoopStages, AroundAResetLearnSeesTheCyclesEndAndCompensateTheFreshStart) {
   c.cycles = 2;
   c.measure_cycle = 2;
   c.reset_each_cycle = true;
-  c.q0_offset_rad = JointVec(0.01, 0.0, 0.0);  // so that the cycle's end is not the start
+  c.q0_offset_rad = Vec3(0.01, 0.0, 0.0);  // so that the cycle's end is not the start
   const std::unique_ptr<AssembledRun> run = assemble_run(c);
   auto recorder = std::make_unique<ViewRecorder>();
   ViewRecorder& seen = *recorder;
@@ -189,8 +191,8 @@ TEST(LoopStages, AroundAResetLearnSeesTheCyclesEndAndCompensateTheFreshStart) {
   EXPECT_GT((learnt.q - run->loop.q0).norm(), 1e-3) << "the cycle's end is far from the start";
   EXPECT_EQ(compensated.q, run->loop.q0);
   EXPECT_EQ(compensated.qd, run->loop.qd0);
-  EXPECT_EQ(compensated.edd, JointVec::Zero());
-  EXPECT_NE(learnt.edd, JointVec::Zero());
+  EXPECT_EQ(compensated.edd, JointVec::Zero(kJoints));
+  EXPECT_NE(learnt.edd, JointVec::Zero(kJoints));
   // Without a reset the two views are one measurement.
   for (long k = 1; k < 2 * N; ++k) {
     if (k == N) continue;

@@ -132,7 +132,7 @@ TEST(NumericalIkTask, OnThePumaItIsTheAnalyticReference) {
   const PathTask analytic(arm, {});
   PathParams p;
   p.ik = IkMethod::kNumerical;
-  p.ik_start_rad = analytic.joint(0.0).q + JointVec(0.2, -0.2, 0.2);
+  p.ik_start_rad = analytic.joint(0.0).q + Vec3(0.2, -0.2, 0.2);
   const PathTask numerical(arm, p);
   for (int k = 0; k <= 2000; ++k) {
     const double t = k * 4e-3;  // two cycles
@@ -149,7 +149,7 @@ TEST(NumericalIkTask, AnArmWithoutAClosedFormFollowsThePathSmoothly) {
   for (const PathShape shape : {PathShape::kCircle, PathShape::kFigureEight}) {
     PathParams p;
     p.shape = shape;
-    p.ik_start_rad = JointVec(0.5, 1.0, -2.5);
+    p.ik_start_rad = Vec3(0.5, 1.0, -2.5);
     ASSERT_TRUE(solves_numerically(arm, p));
     const PathTask task(arm, p);
     constexpr double h = 1e-5;
@@ -191,7 +191,7 @@ TEST(PathTask, APathThatWindsAJointAroundIsRefused) {
   for (const IkMethod ik : {IkMethod::kAnalytic, IkMethod::kNumerical}) {
     SCOPED_TRACE(to_string(ik));
     around.ik = ik;
-    around.ik_start_rad = JointVec(0.0, 0.8, -2.8);
+    around.ik_start_rad = Vec3(0.0, 0.8, -2.8);
     try {
       PathTask task(puma560(), around);
       FAIL() << "accepted";
@@ -267,7 +267,7 @@ TEST(PathFileTask, AWaypointPathsJointDerivativesMatchFiniteDifferences) {
   PathParams p = file_path(sampled_circle_file(16, false));
   for (const IkMethod ik : {IkMethod::kAnalytic, IkMethod::kNumerical}) {
     p.ik = ik;
-    p.ik_start_rad = PathTask(puma560(), {}).joint(0.0).q + JointVec(0.1, 0.1, -0.1);
+    p.ik_start_rad = PathTask(puma560(), {}).joint(0.0).q + Vec3(0.1, 0.1, -0.1);
     const PathTask task(puma560(), p);
     constexpr double h = 1e-5;
     for (int k = 0; k <= 800; ++k) {

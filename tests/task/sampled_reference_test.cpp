@@ -76,7 +76,7 @@ TEST(SampledReference, OneTablePerPathArmAndSampleTime) {
   shorter.links[1].placement_m.x() -= 0.03;
   PathParams numerical = path;
   numerical.ik = IkMethod::kNumerical;
-  numerical.ik_start_rad = JointVec(0.45, 0.86, -2.94);
+  numerical.ik_start_rad = Vec3(0.45, 0.86, -2.94);
   const auto p = shared_reference(PathTask(placed, numerical), 1e-3, 8000);
   EXPECT_NE(shared_reference(PathTask(shorter, numerical), 1e-3, 8000), p);
   Chain3 moved = placed;

@@ -59,7 +59,7 @@ void check_inertia_along(const PathTask& task, const ArmDynamics& plant, const s
     const JointVec q = task.joint(t).q;
     JointMat d;
     JointVec h;
-    plant.mass_and_bias(q, JointVec::Zero(), d, h);
+    plant.mass_and_bias(q, JointVec::Zero(q.size()), d, h);
     if (const int j = weak_joint(d); j >= 0)
       throw std::invalid_argument("robot " + robot + ": joint " + std::to_string(j + 1) +
                                   " moves almost no inertia at t = " + format_double(t) +

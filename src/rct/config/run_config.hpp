@@ -59,8 +59,8 @@ struct RunConfig {
   /// after the reset, and a law that reads the last sample interval (Slotine–Li's composite term)
   /// sees one that straddles it.
   bool reset_each_cycle = false;
-  JointVec q0_offset_rad = JointVec::Zero();     ///< q(0) = q_d(0) + offset
-  JointVec qd0_offset_rad_s = JointVec::Zero();  ///< qd(0) = qd_d(0) + offset
+  JointVec q0_offset_rad = JointVec::Zero(kJoints);     ///< q(0) = q_d(0) + offset
+  JointVec qd0_offset_rad_s = JointVec::Zero(kJoints);  ///< qd(0) = qd_d(0) + offset
   /// The run has diverged when any |q_d - q| exceeds this, or any |qd| exceeds max_speed.
   double max_error_rad = 3.0;
   double max_speed_rad_s = 50.0;

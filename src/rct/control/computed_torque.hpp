@@ -8,19 +8,23 @@
 
 namespace rct {
 
-/// Diagonal PD gains (the paper uses equal gains on every joint).
+/// Diagonal PD gains (the paper uses equal gains on every joint); by default the paper's high
+/// gains on the built-in arm's joints.
 struct Gains {
-  JointVec kp = JointVec::Constant(625.0);
-  JointVec kd = JointVec::Constant(50.0);
+  JointVec kp = JointVec::Constant(kJoints, 625.0);
+  JointVec kd = JointVec::Constant(kJoints, 50.0);
 };
 
 /// What a compensator adds: to the reference (phi_a, phi_d, phi_q: RCT, eq. 6) or to the torque
 /// (phi_tau: the feedforward scheme). Zero means the plain computed-torque law.
 struct Compensation {
-  JointVec phi_a = JointVec::Zero();
-  JointVec phi_d = JointVec::Zero();
-  JointVec phi_q = JointVec::Zero();
-  JointVec phi_tau = JointVec::Zero();
+  /// All terms zero, one entry per joint.
+  explicit Compensation(Eigen::Index joints)
+      : phi_a(JointVec::Zero(joints)),
+        phi_d(JointVec::Zero(joints)),
+        phi_q(JointVec::Zero(joints)),
+        phi_tau(JointVec::Zero(joints)) {}
+  JointVec phi_a, phi_d, phi_q, phi_tau;
 };
 
 /// tau = Dhat(q) (qdd_d + phi_a + K_D (qd_d + phi_d - qd) + K_P (q_d + phi_q - q)) + hhat(q, qd)

@@ -7,11 +7,11 @@ namespace rct {
 Gains gain_set(const std::string& name) {
   Gains g;
   if (name == "high") {
-    g.kd = JointVec::Constant(50.0);
-    g.kp = JointVec::Constant(625.0);
+    g.kd = JointVec::Constant(kJoints, 50.0);
+    g.kp = JointVec::Constant(kJoints, 625.0);
   } else if (name == "low") {
-    g.kd = JointVec::Constant(10.0);
-    g.kp = JointVec::Constant(25.0);
+    g.kd = JointVec::Constant(kJoints, 10.0);
+    g.kp = JointVec::Constant(kJoints, 25.0);
   } else {
     throw std::invalid_argument("gain set '" + name + "' is not one of: high, low");
   }

@@ -42,10 +42,16 @@ inline std::string bool_text(bool b) { return b ? "true" : "false"; }
 std::array<double, 3> parse_triple(const std::string& text);
 inline void assign_triple(Vec3& v, const std::array<double, 3>& a) { v = Vec3(a[0], a[1], a[2]); }
 inline void assign_triple(std::array<double, 3>& v, const std::array<double, 3>& a) { v = a; }
+inline void assign_triple(JointVec& v, const std::array<double, 3>& a) {
+  v = Vec3(a[0], a[1], a[2]);
+}
 
 /// "a,b,c"; with one_when_equal, "a" when all three are equal.
 std::string triple_text(const Vec3& v, bool one_when_equal = false);
 std::string triple_text(const std::array<double, 3>& v, bool one_when_equal = false);
+inline std::string triple_text(const JointVec& v, bool one_when_equal = false) {
+  return triple_text(Vec3(v), one_when_equal);
+}
 
 /// What a parameter's text form holds, for writers that keep types (TOML, JSON): true/false, one
 /// whole number (written without '.', 'e' or 'E'), one other number, several numbers, or text.

@@ -12,7 +12,7 @@
 
 namespace rct {
 
-inline constexpr int kMinJoints = 2, kMaxJoints = 7;
+inline constexpr int kMinJoints = 2;  // kMaxJoints: types.hpp
 
 /// The links from the base, one per revolute joint, and what the chain shares.
 struct ArmDescription {

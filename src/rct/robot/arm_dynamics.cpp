@@ -12,7 +12,7 @@ namespace {
 
 /// x = D^{-1} b for a symmetric positive definite 3 x 3 D, by Cholesky D = L L' written out: a
 /// third of Eigen's general fixed-size LLT here. Non-finite when D is not positive definite.
-JointVec solve_spd3(const JointMat& d, const JointVec& b) {
+Vec3 solve_spd3(const Mat3& d, const Vec3& b) {
   const double l00 = std::sqrt(d(0, 0)), i00 = 1.0 / l00;
   const double l10 = d(1, 0) * i00, l20 = d(2, 0) * i00;
   const double l11 = std::sqrt(d(1, 1) - l10 * l10), i11 = 1.0 / l11;
@@ -21,7 +21,7 @@ JointVec solve_spd3(const JointMat& d, const JointVec& b) {
   const double y0 = b[0] * i00, y1 = (b[1] - l10 * y0) * i11,
                y2 = (b[2] - l20 * y0 - l21 * y1) * i22;
   const double x2 = y2 * i22, x1 = (y1 - l21 * x2) * i11;
-  return JointVec((y0 - l10 * x1 - l20 * x2) * i00, x1, x2);
+  return Vec3((y0 - l10 * x1 - l20 * x2) * i00, x1, x2);
 }
 
 }  // namespace
@@ -63,46 +63,75 @@ Puma3Parameters closed_form_parameters(const Chain3& chain) {
   return p;
 }
 
-ArmDynamics::ArmDynamics(const Chain3& chain, DynamicsForm form)
-    : rne_(chain), form_(form), rotor_(rotor_inertia(chain)) {
-  for (int i = 0; i < kJoints; ++i) offset_[i] = chain.links[i].theta_offset_rad;
-  if (form_ != DynamicsForm::kClosedForm) return;
-  if (const std::string why = closed_form_mismatch(chain); !why.empty())
+const Chain3& ArmDynamics::chain() const {
+  if (const auto* d = std::get_if<ChainDynamics<3>>(&rne_)) return d->chain();
+  throw std::logic_error("ArmDynamics::chain(): the arm has " + std::to_string(joints()) +
+                         " joints, not three");
+}
+
+ArmDescription ArmDynamics::description() const {
+  return std::visit([](const auto& d) { return describe_arm(d.chain()); }, rne_);
+}
+
+void ArmDynamics::prepare_closed_form() {
+  const Chain3& c = rne3().chain();
+  rotor_ = rotor_inertia(c);
+  for (int i = 0; i < 3; ++i) offset_[std::size_t(i)] = c.links[std::size_t(i)].theta_offset_rad;
+  if (const std::string why = closed_form_mismatch(c); !why.empty())
     throw std::invalid_argument("the closed-form dynamics do not apply: " + why +
                                 " (model.dynamics = \"rne\" handles any chain)");
-  puma3_coefficients(closed_form_parameters(chain), coefficients_);
+  puma3_coefficients(closed_form_parameters(c), coefficients_);
+}
+
+JointVec ArmDynamics::friction(const JointVec& qd) const {
+  return std::visit([&](const auto& d) -> JointVec { return d.friction(qd); }, rne_);
 }
 
 void ArmDynamics::mass_and_bias(const JointVec& q, const JointVec& qd, JointMat& d,
                                 JointVec& h) const {
   if (form_ == DynamicsForm::kRne) {
-    const ChainDynamics<kJoints>::State s = rne_.state(q);
-    d = rne_.mass_matrix(s);
-    h = rne_.bias(s, qd);
+    std::visit(
+        [&](const auto& rne) {
+          const auto s = rne.state(q);
+          d = rne.mass_matrix(s);
+          h = rne.bias(s, qd);
+        },
+        rne_);
     return;
   }
+  Mat3 d3;
+  Vec3 h3;
+  closed_form(q, qd, d3, h3);
+  d = d3;
+  h = h3;
+}
+
+void ArmDynamics::closed_form(const JointVec& q, const JointVec& qd, Mat3& d, Vec3& h) const {
   const double th2 = q[1] + offset_[1], th3 = q[2] + offset_[2];
   const Puma3Trig t{std::sin(th2), std::cos(th2), std::sin(th3), std::cos(th3)};
-  puma3_mass_and_bias(coefficients_, t, qd.data(), d.data(), h.data());
+  const Vec3 qd3 = qd;
+  puma3_mass_and_bias(coefficients_, t, qd3.data(), d.data(), h.data());
   d.diagonal() += rotor_;
 }
 
 // The generic form is the chain's own (model.dynamics = "rne" reproduces earlier results bit for
 // bit).
 JointVec ArmDynamics::forward(const JointVec& q, const JointVec& qd, const JointVec& tau) const {
-  if (form_ == DynamicsForm::kRne) return rne_.forward(q, qd, tau);
-  JointMat d;
-  JointVec h;
-  mass_and_bias(q, qd, d, h);
-  return solve_spd3(d, tau - h - friction(qd));
+  if (form_ == DynamicsForm::kRne)
+    return std::visit([&](const auto& d) -> JointVec { return d.forward(q, qd, tau); }, rne_);
+  Mat3 d;
+  Vec3 h;
+  closed_form(q, qd, d, h);
+  return solve_spd3(d, Vec3(tau) - h - rne3().friction(qd));
 }
 
 JointVec ArmDynamics::inverse(const JointVec& q, const JointVec& qd, const JointVec& u) const {
-  if (form_ == DynamicsForm::kRne) return rne_.inverse(q, qd, u);
-  JointMat d;
-  JointVec h;
-  mass_and_bias(q, qd, d, h);
-  return d * u + h + friction(qd);
+  if (form_ == DynamicsForm::kRne)
+    return std::visit([&](const auto& d) -> JointVec { return d.inverse(q, qd, u); }, rne_);
+  Mat3 d;
+  Vec3 h;
+  closed_form(q, qd, d, h);
+  return d * Vec3(u) + h + rne3().friction(qd);
 }
 
 }  // namespace rct

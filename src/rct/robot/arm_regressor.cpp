@@ -97,7 +97,7 @@ void ArmRegressor::evaluate(const JointVec& q, const JointVec& qd, const JointVe
   RotatedBasis basis;
   for (int i = 0; i < kJoints; ++i)
     for (int e = 0; e < 6; ++e) basis[i][e] = s.rot[i] * inertia_basis(e) * s.rot[i].transpose();
-  const JointVec zero = JointVec::Zero();
+  const JointVec zero = JointVec::Zero(kJoints);
   add_link_columns(s, basis, zero, qdd_r, arm.gravity_mps2, 1.0, y);
   add_link_columns(s, basis, qd + qd_r, zero, Vec3::Zero(), 0.25, y);
   add_link_columns(s, basis, qd - qd_r, zero, Vec3::Zero(), -0.25, y);

@@ -137,8 +137,8 @@ JointVec puma_inverse_kinematics(const Chain3& chain, const Vec3& p, IkBranch br
     const Eigen::Vector2d elbow(a2 * std::cos(q2), a2 * std::sin(q2));
     const bool up = up_normal.dot(elbow) >= 0.0;
     if (up == (branch.elbow == IkBranch::Elbow::kUp)) {
-      JointVec q(q1, q2, psi - beta);
-      const JointVec centre = near ? *near : JointVec::Zero();
+      JointVec q = Vec3(q1, q2, psi - beta);
+      const JointVec centre = near ? *near : JointVec::Zero(kJoints);
       for (int i = 0; i < kJoints; ++i) q[i] = centre[i] + wrap(q[i] - centre[i]);
       return q;
     }

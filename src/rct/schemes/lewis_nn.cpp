@@ -73,7 +73,9 @@ class LewisNetwork final : public Compensator {
     a_ = sigma_;
     a_.head(n).array() -= slope_.array() * z_.array();
     w_ *= 1.0 - gain * p_.kappa * rn;
-    w_.noalias() += gain * a_ * r.transpose();
+    a_ *= gain;  // scaled in place: the outer product with r of a run-time size would evaluate
+                 // gain a into a temporary of its own (an allocation per sample)
+    w_.noalias() += a_ * r.transpose();
     v_ *= 1.0 - gain_v * p_.kappa * rn;
     v_.noalias() += gain_v * x_ * b_.transpose();
   }

@@ -17,20 +17,22 @@ namespace {
 
 class IntegralAction final : public Compensator {
  public:
-  IntegralAction(const JointVec& ki, double limit) : ki_(ki), limit_(limit) {}
+  IntegralAction(const JointVec& ki, double limit)
+      : ki_(ki), limit_(limit), z_(JointVec::Zero(ki.size())) {}
 
   // The integral advances with every sample's error, the first one included (learn() starts at
   // k = 1, so compensate() takes the k = 0 error itself).
   void learn(const SampleView&) override {}
   void compensate(const SampleView& s, Compensation& c) override {
-    for (int i = 0; i < kJoints; ++i) z_[i] = std::clamp(z_[i] + s.T * s.err.e[i], -limit_, limit_);
+    for (Eigen::Index i = 0; i < z_.size(); ++i)
+      z_[i] = std::clamp(z_[i] + s.T * s.err.e[i], -limit_, limit_);
     c.phi_a = ki_.cwiseProduct(z_);
   }
 
  private:
   JointVec ki_;
   double limit_;
-  JointVec z_ = JointVec::Zero();
+  JointVec z_;
 };
 
 struct Pid : Scheme {

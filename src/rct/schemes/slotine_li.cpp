@@ -106,9 +106,10 @@ void SlotineLiAdaptation::compensate(const SampleView& v, Compensation& c) {
   const JointVec s = v.err.ed + lambda.cwiseProduct(v.err.e);
   regressor_.evaluate(v.q, v.qd, qd_r, qdd_r, y_);
   if (plain_) {
-    theta_.noalias() += (v.T * gamma_) * (y_.transpose() * s);  // the 1987 law, Gamma = gamma I
+    theta_.noalias() +=
+        (v.T * gamma_) * (y_.transpose() * Vec3(s));  // the 1987 law, Gamma = gamma I
   } else {
-    step_.noalias() = (v.T * gamma_) * (y_.transpose() * s);
+    step_.noalias() = (v.T * gamma_) * (y_.transpose() * Vec3(s));
     if (rho_ > 0 && samples_ > 0) {
       // The last interval: mean acceleration qdd_d - edd at the midpoint state, and its torque.
       const JointVec q_mid = 0.5 * (q_prev_ + v.q), qd_mid = 0.5 * (qd_prev_ + v.qd);
@@ -131,7 +132,7 @@ void SlotineLiAdaptation::compensate(const SampleView& v, Compensation& c) {
   // phi_tau = Y theta_hat - (Dhat qdd_d + hhat + fhat).
   c.phi_tau = y_ * theta_ - controller_.dynamics().inverse(v.q, v.qd, v.ref.qdd);
   if (rho_ > 0) {
-    tau_prev_ = c.phi_tau + controller_.torque(v.q, v.qd, v.ref, Compensation{});
+    tau_prev_ = c.phi_tau + controller_.torque(v.q, v.qd, v.ref, Compensation(v.q.size()));
     q_prev_ = v.q;
     qd_prev_ = v.qd;
     ++samples_;

@@ -59,7 +59,7 @@ class SlotineLiAdaptation final : public Compensator {
   const ArmParameters& estimate() const { return theta_; }
   /// The filtered torque prediction error W_f theta_hat - tau_f of the last update (zero without
   /// the composite term or before its second sample).
-  const JointVec& prediction_error() const { return eps_; }
+  const VecN<kJoints>& prediction_error() const { return eps_; }
 
  private:
   ComputedTorque controller_;  // the plain law and its nominal model
@@ -71,7 +71,8 @@ class SlotineLiAdaptation final : public Compensator {
   bool plain_;  // Gamma = gamma I and no composite term: the 1987 law, computed as such
   ArmRegressorMatrix y_, w_, w_f_;
   ArmParameters step_;
-  JointVec tau_prev_, tau_f_, q_prev_, qd_prev_, eps_ = JointVec::Zero();
+  // At the regressor's size, so that its products keep their fixed-size kernels.
+  VecN<kJoints> tau_prev_, tau_f_, q_prev_, qd_prev_, eps_ = VecN<kJoints>::Zero();
   long samples_ = 0;
 };
 

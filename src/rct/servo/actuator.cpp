@@ -6,14 +6,14 @@
 namespace rct {
 
 Actuator::Actuator(const ActuationParams& p)
-    : p_(p), queue_(std::size_t(std::max(p.delay_samples, 0)) + 1, JointVec::Zero()) {
+    : p_(p), queue_(std::size_t(std::max(p.delay_samples, 0)) + 1) {
   if (p.delay_samples < 0) throw std::invalid_argument("servo.delay_samples must be >= 0");
 }
 
 JointVec Actuator::saturate(const JointVec& tau) const {
   if (!p_.saturate) return tau;
-  JointVec out;
-  for (int i = 0; i < kJoints; ++i)
+  JointVec out(tau.size());
+  for (Eigen::Index i = 0; i < tau.size(); ++i)
     out[i] = std::clamp(tau[i], -p_.torque_limit_nm[i], p_.torque_limit_nm[i]);
   return out;
 }

@@ -28,7 +28,12 @@ VelocityEstimate parse_velocity_estimate(const std::string& s) {
 }
 
 Sensor::Sensor(const SensingParams& p, const Chain3& chain, double sample_time_s)
-    : p_(p), T_(sample_time_s), noise_(std::uint64_t(p.seed)) {
+    : p_(p),
+      T_(sample_time_s),
+      resolution_(JointVec::Zero(kJoints)),
+      noise_(std::uint64_t(p.seed)),
+      q_prev_(JointVec::Zero(kJoints)),
+      qd_est_(JointVec::Zero(kJoints)) {
   for (int i = 0; i < kJoints; ++i) {
     const double counts = p.encoder_counts[i];
     resolution_[i] =
@@ -41,7 +46,7 @@ Sensor::Sensor(const SensingParams& p, const Chain3& chain, double sample_time_s
 
 JointVec Sensor::quantize(const JointVec& q) const {
   JointVec out = q;
-  for (int i = 0; i < kJoints; ++i)
+  for (Eigen::Index i = 0; i < q.size(); ++i)
     if (resolution_[i] > 0) out[i] = std::round(q[i] / resolution_[i]) * resolution_[i];
   return out;
 }
@@ -54,7 +59,7 @@ void Sensor::measure(const JointVec& q, const JointVec& qd, JointVec& q_m, Joint
   }
   q_m = quantize(q);
   if (p_.q_noise_rad > 0)
-    for (int i = 0; i < kJoints; ++i) q_m[i] += p_.q_noise_rad * noise_.normal();
+    for (Eigen::Index i = 0; i < q_m.size(); ++i) q_m[i] += p_.q_noise_rad * noise_.normal();
   if (p_.velocity == VelocityEstimate::kExact) {
     qd_m = qd;
     return;

@@ -38,7 +38,7 @@ class Sensor {
   double alpha_;  // filter gain 1 - exp(-2 pi f_c T)
   RandomStream noise_;
   bool first_ = true;
-  JointVec q_prev_ = JointVec::Zero(), qd_est_ = JointVec::Zero();
+  JointVec q_prev_, qd_est_;
 };
 
 }  // namespace rct

@@ -72,7 +72,7 @@ class SampleStep {
     const SampleView learn_view{k, t, T_, ref, measured.q, measured.qd, measured.err, gains};
     if (k > 0) L_.compensator->learn(learn_view);
 
-    const JointVec nan = JointVec::Constant(std::numeric_limits<double>::quiet_NaN());
+    const JointVec nan = JointVec::Constant(q.size(), std::numeric_limits<double>::quiet_NaN());
     SampleRecord rec{t, &ref, target.x_desired, q, qd, x, nan, nan, nullptr};
     if (k == n_total_) {
       if (observer_) observer_->on_sample(rec);

@@ -68,7 +68,7 @@ CvodePlant::CvodePlant(const ArmDynamics& plant, const IntegratorParams& p, cons
     s.nls = check_ptr(SUNNonlinSol_FixedPoint(s.y, 0, s.ctx), "SUNNonlinSol_FixedPoint");
     check(CVodeSetNonlinearSolver(s.mem, s.nls), "CVodeSetNonlinearSolver");
   } else {
-    s.a = check_ptr(SUNDenseMatrix(2 * kJoints, 2 * kJoints, s.ctx), "SUNDenseMatrix");
+    s.a = check_ptr(SUNDenseMatrix(2 * s.joints, 2 * s.joints, s.ctx), "SUNDenseMatrix");
     s.ls = check_ptr(SUNLinSol_Dense(s.y, s.a, s.ctx), "SUNLinSol_Dense");
     check(CVodeSetLinearSolver(s.mem, s.ls, s.a), "CVodeSetLinearSolver");
     s.ewt = check_ptr(N_VClone(s.y), "N_VClone");
@@ -78,9 +78,14 @@ CvodePlant::CvodePlant(const ArmDynamics& plant, const IntegratorParams& p, cons
 
 CvodePlant::~CvodePlant() = default;
 
-void CvodePlant::set_plant(const ArmDynamics& plant) { impl_->plant = plant; }
+void CvodePlant::set_plant(const ArmDynamics& plant) {
+  if (plant.joints() != impl_->joints)
+    throw std::invalid_argument("set_plant: an arm of another joint count");
+  impl_->plant = plant;
+}
 
 void CvodePlant::reset_state(const JointVec& q, const JointVec& qd) {
+  check_joint_count(impl_->plant, q, qd, "reset_state");
   impl_->write_state(q, qd);
   q_ = q;
   qd_ = qd;
@@ -89,6 +94,10 @@ void CvodePlant::reset_state(const JointVec& q, const JointVec& qd) {
 
 bool CvodePlant::advance(const JointVec& tau, double t_next_s) {
   Impl& s = *impl_;
+  if (const char* why = torque_size_mismatch(tau, s.joints)) {
+    error_ = why;
+    return false;
+  }
   s.tau = tau;
   // The input jumps at t_: restart the multistep history there (or, if asked, keep it).
   const bool restart = (params_restart_ && t_ > t0_) || state_reset_;

@@ -38,9 +38,14 @@ ErkPlant::ErkPlant(const ArmDynamics& plant, const IntegratorParams& p, const Jo
 
 ErkPlant::~ErkPlant() = default;
 
-void ErkPlant::set_plant(const ArmDynamics& plant) { impl_->plant = plant; }
+void ErkPlant::set_plant(const ArmDynamics& plant) {
+  if (plant.joints() != impl_->joints)
+    throw std::invalid_argument("set_plant: an arm of another joint count");
+  impl_->plant = plant;
+}
 
 void ErkPlant::reset_state(const JointVec& q, const JointVec& qd) {
+  check_joint_count(impl_->plant, q, qd, "reset_state");
   impl_->write_state(q, qd);
   q_ = q;
   qd_ = qd;
@@ -49,6 +54,10 @@ void ErkPlant::reset_state(const JointVec& q, const JointVec& qd) {
 
 bool ErkPlant::advance(const JointVec& tau, double t_next_s) {
   Impl& s = *impl_;
+  if (const char* why = torque_size_mismatch(tau, s.joints)) {
+    error_ = why;
+    return false;
+  }
   s.tau = tau;
   // The held torque jumps at t_: drop the derivative kept from the last stage, keep the step.
   if ((reset_each_sample_ && t_ > t0_) || state_reset_) {

@@ -19,11 +19,17 @@ FixedStepPlant::FixedStepPlant(const ArmDynamics& plant, const IntegratorParams&
       atol_q_(params.atol_q_rad),
       atol_qd_(params.atol_qd_rad_s) {
   if (steps_per_sample_ < 1) throw std::invalid_argument("integrator.substeps must be at least 1");
+  check_joint_count(plant_, q0, qd0, "the plant's start");
 }
 
-void FixedStepPlant::set_plant(const ArmDynamics& plant) { plant_ = plant; }
+void FixedStepPlant::set_plant(const ArmDynamics& plant) {
+  if (plant.joints() != plant_.joints())
+    throw std::invalid_argument("set_plant: an arm of another joint count");
+  plant_ = plant;
+}
 
 void FixedStepPlant::reset_state(const JointVec& q, const JointVec& qd) {
+  check_joint_count(plant_, q, qd, "reset_state");
   q_ = q;
   qd_ = qd;
 }
@@ -53,6 +59,10 @@ void FixedStepPlant::step(JointVec& q, JointVec& qd, const JointVec& tau, double
 }
 
 bool FixedStepPlant::advance(const JointVec& tau, double t_next_s) {
+  if (const char* why = torque_size_mismatch(tau, plant_.joints())) {
+    error_ = why;
+    return false;
+  }
   const double h = (t_next_s - t_) / steps_per_sample_;
   JointVec q = q_, qd = qd_, a1;
   for (int i = 0; i < steps_per_sample_; ++i) {
@@ -85,14 +95,15 @@ void FixedStepPlant::estimate_error(const JointVec& q1, const JointVec& qd1, con
   for (int i = 0; i < steps; ++i) step(q, qd, tau, h_other, i == 0 ? &a1 : nullptr, nullptr);
   counting_ = true;
   double sum = 0.0;
-  for (int i = 0; i < kJoints; ++i) {
+  const Eigen::Index n = q1.size();
+  for (Eigen::Index i = 0; i < n; ++i) {
     const double eq = factor * (q1[i] - q[i]) / (rtol_ * std::abs(q1[i]) + atol_q_);
     const double eqd = factor * (qd1[i] - qd[i]) / (rtol_ * std::abs(qd1[i]) + atol_qd_);
     sum += eq * eq + eqd * eqd;
   }
   // A non-finite estimate (a trial solution that blew up) counts as an infinite error.
   const double wrms =
-      std::isfinite(sum) ? std::sqrt(sum / (2 * kJoints)) : std::numeric_limits<double>::infinity();
+      std::isfinite(sum) ? std::sqrt(sum / double(2 * n)) : std::numeric_limits<double>::infinity();
   estimate_sum_sq_ += wrms * wrms;
   ++estimated_;
   if (wrms > estimate_max_) {

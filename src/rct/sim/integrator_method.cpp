@@ -16,6 +16,18 @@ std::unique_ptr<IntegratorMethod> integrator_method(const std::string& name) {
   return integrator_methods().make(name);
 }
 
+void check_joint_count(const ArmDynamics& plant, const JointVec& q, const JointVec& qd,
+                       const char* what) {
+  if (q.size() != plant.joints() || qd.size() != plant.joints())
+    throw std::invalid_argument(std::string(what) + ": a state of " + std::to_string(q.size()) +
+                                " and " + std::to_string(qd.size()) + " joints for an arm of " +
+                                std::to_string(plant.joints()));
+}
+
+const char* torque_size_mismatch(const JointVec& tau, int joints) {
+  return tau.size() == joints ? nullptr : "the torque has another joint count than the arm";
+}
+
 std::unique_ptr<PlantIntegrator> make_plant_integrator(const ArmDynamics& plant,
                                                        const IntegratorParams& params,
                                                        const JointVec& q0, const JointVec& qd0,

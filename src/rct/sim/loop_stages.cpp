@@ -14,7 +14,7 @@ Measurement measure_stage(Sensor& sensor, const JointVec& q, const JointVec& qd,
                           const JointReference& ref, const JointVec* qd_prev, double T) {
   Measurement m;
   sensor.measure(q, qd, m.q, m.qd);
-  m.err = TrackingError{ref.q - m.q, ref.qd - m.qd, JointVec::Zero()};
+  m.err = TrackingError{ref.q - m.q, ref.qd - m.qd, JointVec::Zero(q.size())};
   if (qd_prev) m.err.edd = ref.qdd - (m.qd - *qd_prev) / T;
   return m;
 }
@@ -62,7 +62,7 @@ Measurement reset_stage(PlantIntegrator& plant, Sensor& sensor, const JointVec& 
 
 JointVec control_stage(Compensator& compensator, const ComputedTorque& controller,
                        const SampleView& view) {
-  Compensation comp;
+  Compensation comp(view.q.size());
   compensator.compensate(view, comp);
   return controller.torque(view.q, view.qd, view.ref, comp);
 }

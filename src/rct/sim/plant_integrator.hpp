@@ -96,8 +96,17 @@ class PlantIntegrator {
   long rhs_evals_ = 0, steps_ = 0;
 };
 
+/// Throws std::invalid_argument unless q and qd have the plant's joint count (`what` names the
+/// call): a state of another count would be read past its end, silently, in a release build.
+void check_joint_count(const ArmDynamics& plant, const JointVec& q, const JointVec& qd,
+                       const char* what);
+
+/// Why a torque of tau.size() joints cannot drive a plant of `joints`, or null.
+const char* torque_size_mismatch(const JointVec& tau, int joints);
+
 /// The integrator `params.method` names, starting from (q0, qd0) at t0_s; throws
-/// std::invalid_argument for an unregistered name (integrator_method.cpp).
+/// std::invalid_argument for an unregistered name or a start state of another joint count than
+/// the plant's (integrator_method.cpp).
 std::unique_ptr<PlantIntegrator> make_plant_integrator(const ArmDynamics& plant,
                                                        const IntegratorParams& params,
                                                        const JointVec& q0, const JointVec& qd0,

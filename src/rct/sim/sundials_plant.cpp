@@ -1,5 +1,8 @@
 #include "rct/sim/sundials_plant.hpp"
 
+#include <cmath>
+#include <stdexcept>
+
 #include "rct/sim/fixed_nvector.hpp"
 
 namespace rct {
@@ -7,27 +10,30 @@ namespace rct {
 SundialsPlant::SundialsPlant(const ArmDynamics& chain, const IntegratorParams& p,
                              const JointVec& q0, const JointVec& qd0, const char* solver_name,
                              StateVector vector)
-    : plant(chain), solver(solver_name) {
+    : plant(chain),
+      joints(chain.joints()),
+      tau(JointVec::Zero(chain.joints())),
+      solver(solver_name) {
+  check_joint_count(plant, q0, qd0, "the plant's start");
   check(SUNContext_Create(nullptr, &ctx), "SUNContext_Create");
   // The fixed-size vector wherever SUNDIALS takes any N_Vector (the same bits as the serial one);
   // the caller asks for the serial one where a solver needs it (BDF's dense linear solver).
-  static_assert(kStateSize == 2 * kJoints);
   if (vector == StateVector::kSerial) {
-    y = check_ptr(N_VNew_Serial(2 * kJoints, ctx), "N_VNew_Serial");
-    abstol = check_ptr(N_VNew_Serial(2 * kJoints, ctx), "N_VNew_Serial");
+    y = check_ptr(N_VNew_Serial(2 * joints, ctx), "N_VNew_Serial");
+    abstol = check_ptr(N_VNew_Serial(2 * joints, ctx), "N_VNew_Serial");
     // Fused vector operations: fewer calls through the N_Vector table per step.
     check(N_VEnableFusedOps_Serial(y, SUNTRUE), "N_VEnableFusedOps_Serial");
   } else {
-    y = check_ptr(new_fixed_vector(ctx), "new_fixed_vector");
-    abstol = check_ptr(new_fixed_vector(ctx), "new_fixed_vector");
+    y = check_ptr(new_fixed_vector(ctx, 2 * joints), "new_fixed_vector");
+    abstol = check_ptr(new_fixed_vector(ctx, 2 * joints), "new_fixed_vector");
   }
   double* yv = N_VGetArrayPointer(y);
   double* at = N_VGetArrayPointer(abstol);
-  for (int i = 0; i < kJoints; ++i) {
+  for (int i = 0; i < joints; ++i) {
     yv[i] = q0[i];
-    yv[kJoints + i] = qd0[i];
+    yv[joints + i] = qd0[i];
     at[i] = p.atol_q_rad;
-    at[kJoints + i] = p.atol_qd_rad_s;
+    at[joints + i] = p.atol_qd_rad_s;
   }
 }
 
@@ -39,13 +45,23 @@ SundialsPlant::~SundialsPlant() {
 
 int SundialsPlant::rhs(sunrealtype, N_Vector y, N_Vector ydot, void* user) {
   const SundialsPlant& self = *static_cast<const SundialsPlant*>(user);
-  const Eigen::Map<const Eigen::Matrix<double, 2 * kJoints, 1>> x(N_VGetArrayPointer(y));
-  Eigen::Map<Eigen::Matrix<double, 2 * kJoints, 1>> xdot(N_VGetArrayPointer(ydot));
-  const JointVec q = x.head<kJoints>(), qd = x.tail<kJoints>();
+  const int n = self.joints;
+  const double* x = N_VGetArrayPointer(y);
+  double* xdot = N_VGetArrayPointer(ydot);
+  JointVec q(n), qd(n);
+  for (int i = 0; i < n; ++i) {
+    q[i] = x[i];
+    qd[i] = x[n + i];
+  }
   if (!q.allFinite() || !qd.allFinite()) return -1;
-  xdot.head<kJoints>() = qd;
-  xdot.tail<kJoints>() = self.plant.forward(q, qd, self.tau);
-  return xdot.allFinite() ? 0 : 1;
+  const JointVec qdd = self.plant.forward(q, qd, self.tau);
+  bool finite = true;
+  for (int i = 0; i < n; ++i) {
+    xdot[i] = qd[i];
+    xdot[n + i] = qdd[i];
+    finite = finite && std::isfinite(qdd[i]);
+  }
+  return finite ? 0 : 1;
 }
 
 void SundialsPlant::on_error(int, const char* module, const char* function, char* msg, void* user) {
@@ -59,17 +75,17 @@ void SundialsPlant::check(int flag, const char* what) const {
 
 void SundialsPlant::write_state(const JointVec& q, const JointVec& qd) {
   double* yv = N_VGetArrayPointer(y);
-  for (int i = 0; i < kJoints; ++i) {
+  for (int i = 0; i < joints; ++i) {
     yv[i] = q[i];
-    yv[kJoints + i] = qd[i];
+    yv[joints + i] = qd[i];
   }
 }
 
 bool SundialsPlant::read_state(JointVec& q, JointVec& qd) const {
   const double* yv = N_VGetArrayPointer(y);
-  for (int i = 0; i < kJoints; ++i) {
+  for (int i = 0; i < joints; ++i) {
     q[i] = yv[i];
-    qd[i] = yv[kJoints + i];
+    qd[i] = yv[joints + i];
   }
   return q.allFinite() && qd.allFinite();
 }

@@ -25,7 +25,8 @@ struct SundialsPlant {
   SundialsPlant& operator=(const SundialsPlant&) = delete;
 
   ArmDynamics plant;
-  JointVec tau = JointVec::Zero();
+  int joints;    ///< the state holds 2 joints doubles
+  JointVec tau;  ///< one per joint
   SUNContext ctx = nullptr;
   N_Vector y = nullptr;
   N_Vector abstol = nullptr;

@@ -56,7 +56,7 @@ std::string describe(const Vec3& p) {
 // 45 deg) starts at the turn of the angle inside it, and the path follows from there.
 JointVec start_solution(const Chain3& chain, const PathParams& params, const Vec3& x0,
                         bool numerical) {
-  JointVec q = params.ik_start_rad;
+  VecN<kJoints> q = params.ik_start_rad;
   if (numerical) {
     const IkSolve s = solve_position_ik(chain, x0, q);
     if (!s.converged)
@@ -234,7 +234,9 @@ PathTask::PathTask(const Chain3& chain, const PathParams& params) : chain_(chain
     if (joint_file) {
       q = joint(t, {}).q;  // the spline's, without the end point joint(t) would compute first
     } else if (numerical_) {
-      const IkSolve s = solve_position_ik(chain_, cartesian(t).x, q);
+      VecN<kJoints> q_ik = q;
+      const IkSolve s = solve_position_ik(chain_, cartesian(t).x, q_ik);
+      q = q_ik;
       if (!s.converged)
         throw UnreachableTarget(
             name() + " is unreachable" + at(t) + ": the numerical inverse kinematics stops " +
@@ -254,7 +256,7 @@ PathTask::PathTask(const Chain3& chain, const PathParams& params) : chain_(chain
   // The task repeats: the solution continued over a whole cycle must come back to where it
   // started. A path that winds a joint once around (a circle about the base axis) cannot, and q_d
   // would jump a turn at every cycle's end.
-  JointVec end = q;
+  VecN<kJoints> end = q;
   solve_position_ik(chain_, cartesian(params.period_s).x, end);
   for (int i = 0; i < kJoints; ++i)
     if (std::abs(end[i] - q_start_[i]) > 1e-6) {
@@ -277,8 +279,9 @@ CartesianReference PathTask::cartesian(double t_s) const {
     forward_kinematics(chain_, q.q, f);
     const Eigen::Matrix<double, 3, kJoints> j = position_jacobian(chain_, f);
     ref.x = end_point(chain_, f);
-    ref.xd = j * q.qd;
-    ref.xdd = j * q.qdd + position_jacobian_dot(chain_, f, q.qd) * q.qd;
+    const VecN<kJoints> qd = q.qd, qdd = q.qdd;
+    ref.xd = j * qd;
+    ref.xdd = j * qdd + position_jacobian_dot(chain_, f, qd) * qd;
     return ref;
   }
   const double r = 0.5 * params_.diameter_m;
@@ -301,14 +304,19 @@ CartesianReference PathTask::cartesian(double t_s) const {
 JointReference PathTask::joint(double t_s, const CartesianReference& x) const {
   JointReference ref;
   if (follows_joint_file(params_)) {
+    const Eigen::Index n = params_.file->spline.channels();
+    ref.q.resize(n);
+    ref.qd.resize(n);
+    ref.qdd.resize(n);
     params_.file->spline.evaluate(t_s, ref.q, ref.qd, ref.qdd);
     return ref;
   }
   if (numerical_) {
     const double cycles = t_s / params_.period_s;
     const long nearest = std::lround((cycles - std::floor(cycles)) * checks_) % checks_;
-    ref.q = seeds_[std::size_t(nearest)];
-    const IkSolve s = solve_position_ik(chain_, x.x, ref.q);
+    VecN<kJoints> q = seeds_[std::size_t(nearest)];
+    const IkSolve s = solve_position_ik(chain_, x.x, q);
+    ref.q = q;
     if (!s.converged) {
       std::ostringstream m;
       m << "the numerical inverse kinematics stops " << s.residual_m << " m from the path"
@@ -320,9 +328,13 @@ JointReference PathTask::joint(double t_s, const CartesianReference& x) const {
   }
   ChainFrames<kJoints> f;
   forward_kinematics(chain_, ref.q, f);
-  const Eigen::PartialPivLU<JointMat> lu(position_jacobian(chain_, f));
-  ref.qd = lu.solve(x.xd);
-  ref.qdd = lu.solve(x.xdd - position_jacobian_dot(chain_, f, ref.qd) * ref.qd);
+  const Eigen::PartialPivLU<MatN<kJoints>> lu(position_jacobian(chain_, f));
+  // Solved into fixed-size vectors: a solve into a JointVec takes the dynamic-size triangular
+  // kernels, which round otherwise.
+  const VecN<kJoints> qd = lu.solve(x.xd);
+  const VecN<kJoints> qdd = lu.solve(x.xdd - position_jacobian_dot(chain_, f, qd) * qd);
+  ref.qd = qd;
+  ref.qdd = qdd;
   return ref;
 }
 

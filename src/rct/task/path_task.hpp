@@ -48,7 +48,7 @@ struct PathParams {
   IkMethod ik = IkMethod::kAuto;
   /// Where the numerical solution starts: the path's first point is solved from here, and every
   /// later point from the one before, so q_d is the solution continuous with this configuration.
-  JointVec ik_start_rad = JointVec::Zero();
+  JointVec ik_start_rad = JointVec::Zero(kJoints);
   /// kFile: the file read (its period must be period_s; centre, diameter, tilt and phase unused).
   std::shared_ptr<const PathFile> file;
 };

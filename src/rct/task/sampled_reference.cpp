@@ -25,6 +25,13 @@ bool same(const Vec3& a, const Vec3& b) {
   return same(a.x(), b.x()) && same(a.y(), b.y()) && same(a.z(), b.z());
 }
 
+bool same(const JointVec& a, const JointVec& b) {
+  if (a.size() != b.size()) return false;
+  for (Eigen::Index i = 0; i < a.size(); ++i)
+    if (!same(a[i], b[i])) return false;
+  return true;
+}
+
 bool same(const Mat3& a, const Mat3& b) {
   for (int i = 0; i < 9; ++i)
     if (!same(a.data()[i], b.data()[i])) return false;
@@ -51,7 +58,7 @@ bool same_kinematics(const Chain3& a, const Chain3& b) {
 }
 
 // Every field of PathParams is compared: one added to it (the size moves) must be added here.
-static_assert(sizeof(PathParams) == 144, "PathParams changed: compare its new field in same_path");
+static_assert(sizeof(PathParams) == 184, "PathParams changed: compare its new field in same_path");
 bool same_path(const PathParams& a, const PathParams& b) {
   return a.shape == b.shape && same(a.centre_m, b.centre_m) && same(a.diameter_m, b.diameter_m) &&
          same(a.tilt_axis, b.tilt_axis) && same(a.tilt_deg, b.tilt_deg) &&
