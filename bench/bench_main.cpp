@@ -19,6 +19,7 @@
 #include "rct/robot/puma560.hpp"
 #include "rct/signals/training_signal.hpp"
 #include "rct/sim/cvode_plant.hpp"
+#include "shipped_arm_tasks.hpp"
 
 #ifndef RCT_SOURCE_DIR
 #define RCT_SOURCE_DIR "."
@@ -144,7 +145,7 @@ void BM_ControlSample(benchmark::State& state) {
   rct::MlpParams p = cfg.network;
   p.inputs = 9;
   const rct::OutputMap& map = *scheme->network();
-  p.outputs = map.output_count();
+  p.outputs = map.output_count(rct::kJoints);
   rct::Mlp net(p);
   Eigen::VectorXd input(9), out_error(p.outputs);
   const double T = cfg.sample_time_s;
@@ -226,6 +227,23 @@ BENCHMARK_CAPTURE(BM_FullRunIntegrator, verner, "verner")->Unit(benchmark::kMill
 BENCHMARK_CAPTURE(BM_FullRunIntegrator, rk4, "rk4")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_FullRunIntegrator, rk4x2, "rk4x2")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_FullRunIntegrator, euler, "euler")->Unit(benchmark::kMillisecond);
+
+// Scheme B's 8-s run on an arm of another joint count (the shipped arms' circles, as the tests run
+// them), with the default integrator (0) or rk4x2 (1); and the built-in arm on the same generic
+// Newton-Euler dynamics, for the cost of the count alone.
+void BM_FullRunOnArm(benchmark::State& state) {
+  const std::vector<rct::test::ArmCase>& arms = rct::test::shipped_arm_cases();
+  rct::RunConfig cfg;
+  if (state.range(0) < long(arms.size()))
+    cfg = rct::test::on_arm(arms[std::size_t(state.range(0))]);
+  else
+    rct::set_parameter(cfg, "model.dynamics", "rne");
+  cfg.scheme = "B";
+  if (state.range(1) == 1) rct::set_parameter(cfg, "integrator.method", "rk4x2");
+  state.SetLabel(std::to_string(cfg.joints()) + " joints, " + cfg.integrator.method);
+  full_run(state, cfg);
+}
+BENCHMARK(BM_FullRunOnArm)->ArgsProduct({{0, 1, 2, 3}, {0, 1}})->Unit(benchmark::kMillisecond);
 
 // The first performance step's changes one at a time on the 8-s Scheme B run
 // (docs/performance.md): 0 the state before them (generic RNE, CVODE's own first step, rtol 1e-8),

@@ -46,6 +46,7 @@ set_tests_properties(progress PROPERTIES LABELS cli)
 # Allocation counting replaces malloc and its kin for the whole process: a binary of its own.
 add_executable(rct_alloc_tests allocation/per_sample_allocation_test.cpp)
 target_link_libraries(rct_alloc_tests PRIVATE ${RCT_LIB} GTest::gtest_main)
+target_include_directories(rct_alloc_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(rct_alloc_tests PRIVATE RCT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(rct_alloc_tests DISCOVERY_TIMEOUT 60)
 

@@ -201,13 +201,22 @@ assert all(abs(row[k] - v) < 1e-12 for k, v in want.items()), row
 PY
 bad model_six_count "--q: expected 6 comma-separated values \(one per joint\), got 3" \
   "$rct" model --robot "$src/robots/puma560.toml" --q 0,0,0
-bad run_six "robot: .*puma560\.toml:[0-9]+: joint: 6 joints; rct simulates arms of three joints so far" \
-  "$rct" run --robot "$src/robots/puma560.toml" --out "$tmp/six"
+# The six-joint PUMA runs; a per-joint key of another count than its six is one line, no files.
+ok run_six "$rct" run --robot "$src/robots/puma560.toml" --cycles 1 --set sim.measure_cycle=1 \
+  --set task.ik_start_rad=0.3,-0.6,2.6,0,0.4,0 --out "$tmp/six-run"
+python3 - "$tmp/six-run/metrics.csv" <<'PY' || { echo "FAIL run_six metrics"; fail=$((fail + 1)); }
+import csv, sys
+row = next(csv.DictReader(open(sys.argv[1])))
+assert row["status"] == "ok" and row["robot"].endswith("puma560.toml"), row
+assert row["sensing.encoder_counts"] == "0,0,0,0,0,0" and row["gains.kp"] == "625", row
+PY
+bad run_six_count "sim.q0_offset_rad: 3 numbers for an arm of 6 joints \(one number sets every joint\)" \
+  "$rct" run --robot "$src/robots/puma560.toml" --set sim.q0_offset_rad=0.1,0,0 --out "$tmp/six"
 [ ! -e "$tmp/six" ] || { echo "FAIL a refused arm wrote files"; fail=$((fail + 1)); }
 ok formats_robot "$rct" formats robot
 grep -q '^## \[\[joint\]\]' "$tmp/out" || { echo "FAIL formats robot"; fail=$((fail + 1)); }
-# URDF: rct model reads the Panda's (its flange at q = 0 where Franka puts it), a three-joint
-# URDF arm runs, and a bad URDF or another joint count is one line with no files.
+# URDF: rct model reads the Panda's (its flange at q = 0 where Franka puts it), URDF arms run,
+# and a bad URDF is one line with no files.
 ok model_urdf "$rct" model --robot "$src/robots/panda.urdf" --q 0,0,0,0,0,0,0
 python3 - "$tmp/out" <<'PY' || { echo "FAIL model of the Panda URDF: $(sed -n 2p "$tmp/out")"; fail=$((fail + 1)); }
 import csv, sys
@@ -221,9 +230,13 @@ import csv, sys
 row = next(csv.DictReader(open(sys.argv[1])))
 assert row["status"] == "ok" and row["robot"].endswith("puma560-3-urdf.toml"), row
 PY
-bad run_urdf_count "robot: .*panda\.urdf: 7 joints; rct simulates arms of three joints so far" \
-  "$rct" run --robot "$src/robots/panda.urdf" --out "$tmp/panda-run"
-[ ! -e "$tmp/panda-run" ] || { echo "FAIL a refused URDF wrote files"; fail=$((fail + 1)); }
+# The seven-joint Panda's URDF runs, its time series one column per joint.
+ok run_urdf_seven "$rct" run --robot "$src/robots/panda.urdf" --scheme B --cycles 1 \
+  --set sim.measure_cycle=1 --set task.centre_m=0.45,0,0.45 --set task.diameter_m=0.2 \
+  --set task.tilt_deg=30 --set task.ik_start_rad=0,-0.785,0,-2.356,0,1.571,0.785 \
+  --out "$tmp/panda-run" --timeseries
+head -1 "$tmp/panda-run/timeseries.csv" | grep -q ',q_7,qdot_des_1,.*,nn_14$' ||
+  { echo "FAIL run_urdf_seven columns: $(head -1 "$tmp/panda-run/timeseries.csv")"; fail=$((fail + 1)); }
 # The URDF arm keeps the DH arm's singularity margin (its reach counts the joint origins): the
 # same small circle near the shoulder axis is refused by both at the same point and bound.
 near_axis=(--cycles 1 --set sim.measure_cycle=1 --set task.centre_m=0.1,0.15,0.1 --set task.diameter_m=0.1)

@@ -6,7 +6,6 @@
 #include <vector>
 
 #include "cli/commands.hpp"
-#include "cli/parse.hpp"
 #include "rct/io/atomic_file.hpp"
 #include "rct/io/number_text.hpp"
 #include "rct/robot/arm_terms.hpp"

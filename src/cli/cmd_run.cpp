@@ -38,7 +38,7 @@ void run(const RunCommand& o) {
     throw std::invalid_argument("--timeseries needs --out DIR");
   std::unique_ptr<TimeseriesCsv> series;
   if (o.timeseries)
-    series = std::make_unique<TimeseriesCsv>(network_outputs(*schemes().make(cfg.scheme)));
+    series = std::make_unique<TimeseriesCsv>(cfg.joints(), timeseries_network_outputs(cfg));
   const RunResult r = run_closed_loop(cfg, series.get());
   std::cout << summary_line(cfg, r) << "\n";
   if (!r.warning.empty()) std::cerr << "rct run: warning: " << r.warning << "\n";

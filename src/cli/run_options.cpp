@@ -13,7 +13,8 @@ void add_run_options(CLI::App* cmd, RunOptions& o) {
   cmd->add_option("--gains", o.gains, "paper gain set: high (KD 50, KP 625) or low (KD 10, KP 25)");
   cmd->add_option(
       "--robot", o.robot,
-      "the arm: puma560-3 (built in, the default), a robot file or a URDF (docs/model.md)");
+      "the arm: puma560-3 (built in, the default), or a robot file or URDF of 2 to 7 joints "
+      "(docs/model.md)");
   cmd->add_option("--kp", o.kp, "K_P on every joint (overrides --gains)");
   cmd->add_option("--kd", o.kd, "K_D on every joint (overrides --gains)");
   cmd->add_option("--T", o.sample_time, "sampling time [s] (default 0.001)");

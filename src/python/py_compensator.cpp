@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "rct/robot/arm_description.hpp"
+
 namespace py = pybind11;
 
 namespace rct::python {
@@ -18,7 +20,7 @@ Sample sample_of(const SampleView& s) {
 
 }  // namespace
 
-JointVec joint_vector(const py::handle& v, const std::string& what) {
+JointVec joint_vector(const py::handle& v, const std::string& what, int joints) {
   py::array_t<double> a;
   try {
     // Not array_t::ensure: it clears any error, a KeyboardInterrupt raised while converting (a
@@ -27,7 +29,10 @@ JointVec joint_vector(const py::handle& v, const std::string& what) {
   } catch (py::error_already_set& e) {
     if (!e.matches(PyExc_Exception)) throw;  // KeyboardInterrupt, SystemExit: not a bad value
   }
-  if (!a || a.ndim() != 1 || a.shape(0) != kJoints) {
+  const bool count_ok =
+      a && a.ndim() == 1 &&
+      (joints > 0 ? a.shape(0) == joints : a.shape(0) >= kMinJoints && a.shape(0) <= kMaxJoints);
+  if (!count_ok) {
     std::string shape = "not an array of numbers";
     if (a) {
       shape = "shape (";
@@ -35,10 +40,14 @@ JointVec joint_vector(const py::handle& v, const std::string& what) {
         shape += (i ? ", " : "") + std::to_string(a.shape(i));
       shape += a.ndim() == 1 ? ",)" : ")";
     }
-    throw py::value_error(what + ": expected 3 numbers (one per joint), got " + shape);
+    const std::string expected =
+        joints > 0 ? std::to_string(joints) + " numbers"
+                   : std::to_string(kMinJoints) + " to " + std::to_string(kMaxJoints) + " numbers";
+    throw py::value_error(what + ": expected " + expected + " (one per joint), got " + shape);
   }
-  JointVec out(kJoints);
-  for (int i = 0; i < kJoints; ++i) {
+  const Eigen::Index n = a.shape(0);
+  JointVec out(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
     out[i] = a.at(i);
     if (!std::isfinite(out[i]))
       throw py::value_error(what + ": joint " + std::to_string(i + 1) + " is not finite");
@@ -57,7 +66,7 @@ void PyCompensator::compensate(const SampleView& s, Compensation& c) {
   if (r.is_none()) return;
   const auto field = [&r](const char* name, JointVec& out) {
     const py::object v = r.attr(name);
-    if (!v.is_none()) out = joint_vector(v, std::string("Compensation.") + name);
+    if (!v.is_none()) out = joint_vector(v, std::string("Compensation.") + name, int(out.size()));
   };
   if (!py::hasattr(r, "phi_a"))
     throw py::type_error("compensate() must return rct.Compensation or None, not " +

@@ -31,7 +31,8 @@ class PyCompensator final : public Compensator {
   long calls_ = 0;
 };
 
-/// A Python value as a joint vector: 3 finite numbers, or a ValueError naming `what`.
-JointVec joint_vector(const pybind11::handle& v, const std::string& what);
+/// A Python value as a joint vector: `joints` finite numbers (0: any count an arm may have, 2 to
+/// 7), or a ValueError naming `what`.
+JointVec joint_vector(const pybind11::handle& v, const std::string& what, int joints);
 
 }  // namespace rct::python

@@ -67,10 +67,15 @@ py::object typed(const std::string& text) {
   return py::str(text);
 }
 
-// A parameter's value as Python holds it: a three-valued key always a 3-tuple of floats, or the
+// A parameter's value as Python holds it: a three-valued key always a 3-tuple of floats, a
+// per-joint key a tuple of one float per joint of the arm (one number filling them all), or the
 // word its row takes instead of numbers (pid.ki's "auto").
 py::object typed_parameter(const ParameterRow<RunConfig>& row, const RunConfig& cfg) {
   const std::string text = row.get(cfg);
+  if (row.per_joint && typed_text(text).kind != TypedText::kText) {
+    const JointVec v = parse_joint_values(text, cfg.joints());
+    return py::tuple(py::cast(std::vector<double>(v.data(), v.data() + v.size())));
+  }
   if (row.width == 3 && typed_text(text).kind != TypedText::kText) {
     const auto v = parse_triple(text);
     return py::make_tuple(v[0], v[1], v[2]);
@@ -81,13 +86,13 @@ py::object typed_parameter(const ParameterRow<RunConfig>& row, const RunConfig& 
 // Collects every sample of a run in memory, in timeseries_columns' layout.
 class SeriesCollector final : public SampleObserver {
  public:
-  explicit SeriesCollector(int outputs) : outputs_(outputs) {}
+  SeriesCollector(int joints, int outputs) : joints_(joints), outputs_(outputs) {}
   void on_sample(const SampleRecord& r) override {
     append_timeseries_values(r, outputs_, values_);
     ++rows_;
   }
   py::dict arrays() const {
-    const std::vector<std::string> names = timeseries_columns(outputs_);
+    const std::vector<std::string> names = timeseries_columns(joints_, outputs_);
     const std::size_t width = names.size();
     py::dict out;
     for (std::size_t c = 0; c < width; ++c) {
@@ -100,7 +105,7 @@ class SeriesCollector final : public SampleObserver {
   }
 
  private:
-  int outputs_;
+  int joints_, outputs_;
   long rows_ = 0;
   std::vector<double> values_;
 };
@@ -179,7 +184,7 @@ RunResult run_python(const RunConfig& cfg, const py::object& compensator, Sample
 }
 
 int outputs_of(const RunConfig& cfg, bool python) {
-  return python ? 0 : network_outputs(*schemes().make(cfg.scheme));
+  return python ? 0 : timeseries_network_outputs(cfg);
 }
 
 py::dict run(const Params& params, const std::optional<std::string>& config, bool timeseries,
@@ -187,7 +192,7 @@ py::dict run(const Params& params, const std::optional<std::string>& config, boo
   const RunConfig cfg = make_config(params, config);
   const bool python = !compensator.is_none();
   std::optional<SeriesCollector> series;
-  if (timeseries) series.emplace(outputs_of(cfg, python));
+  if (timeseries) series.emplace(cfg.joints(), outputs_of(cfg, python));
   SampleObserver* obs = series ? &*series : nullptr;
   const RunResult r =
       python ? run_python(cfg, compensator, obs)
@@ -357,6 +362,7 @@ py::list parameters() {
     d["default_text"] = r.get(defaults);
     d["choices"] = r.choices;
     d["width"] = r.width;
+    d["per_joint"] = r.per_joint;
     out.append(d);
   }
   return out;
@@ -453,13 +459,20 @@ PYBIND11_MODULE(_rct, m) {
     return out;
   });
   m.def("model", &model);
+  m.def("robot_joints", [](const std::string& robot) {
+    try {
+      return robot_description(robot).joints();
+    } catch (const std::invalid_argument& e) {
+      throw py::value_error(e.what());
+    }
+  });
   m.def("run", &run);
   m.def("run_many", &run_many);
   m.def("tune", &tune);
   m.def("tune_python", &tune_python);
   m.def("current_column_name", &current_column_name);
   m.def("validate_joint_vector",
-        [](const py::object& v, const std::string& what) { return joint_vector(v, what); });
+        [](const py::object& v, const std::string& what) { return joint_vector(v, what, 0); });
 }
 
 }  // namespace rct::python

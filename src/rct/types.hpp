@@ -6,8 +6,8 @@
 
 namespace rct {
 
-/// Joints of the built-in plant (the first three PUMA 560 links) and of every arm the simulation
-/// runs so far.
+/// Joints of the built-in plant (the first three PUMA 560 links): the default size of every
+/// per-joint value (a robot file's arm refits them to its own count).
 inline constexpr int kJoints = 3;
 
 /// The most joints an arm may have (robot files and URDFs are read for 2 to 7).

@@ -24,6 +24,7 @@
 #include "rct/robot_file/robot_file.hpp"
 #include "rct/schemes/scheme.hpp"
 #include "rct/sim/integrator_method.hpp"
+#include "shipped_arm_tasks.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};
@@ -212,6 +213,26 @@ TEST_P(PerSampleLoop, AllocatesNothingOverAThousandSamples) {
       << AllocationWindow::kFirst + AllocationWindow::kSamples;
 }
 
+// The same loop on the shipped arms of 2, 6 and 7 joints, every scheme.
+class PerSampleLoopOfAnyArm
+    : public ::testing::TestWithParam<std::tuple<test::ArmCase, std::string>> {};
+
+TEST_P(PerSampleLoopOfAnyArm, AllocatesNothingOverAThousandSamples) {
+  RunConfig cfg = test::on_arm(std::get<0>(GetParam()));
+  cfg.scheme = std::get<1>(GetParam());
+  cfg.cycles = cfg.measure_cycle = 1;
+  if (cfg.scheme == "ilc") {  // as above
+    cfg.task.period_s = 0.5;
+    cfg.cycles = cfg.measure_cycle = 3;
+  }
+  AllocationWindow w;
+  const RunResult r = run_closed_loop(cfg, &w);
+  ASSERT_FALSE(r.diverged) << r.message;
+  ASSERT_GE(w.at_first_, 0);
+  ASSERT_GE(w.at_last_, 0);
+  EXPECT_EQ(w.at_last_ - w.at_first_, 0);
+}
+
 // Every integrator behind the PlantIntegrator contract, with Scheme B.
 class PerSampleLoopIntegrator : public ::testing::TestWithParam<std::string> {};
 
@@ -229,8 +250,7 @@ TEST_P(PerSampleLoopIntegrator, AllocatesNothingOverAThousandSamples) {
 }
 
 // The plant of an arm of any joint count (2, 3, 6 and 7: the shipped arms), through every
-// integrator: a thousand advances allocate nothing. (The loop's other parts run three-joint arms
-// so far; their test is the one above.)
+// integrator: a thousand advances allocate nothing.
 class PlantOfAnyArm : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(PlantOfAnyArm, AdvancesAThousandSamplesWithoutAllocating) {
@@ -274,12 +294,12 @@ TEST(PerSampleLoopServo, AllocatesNothingWithEveryServoOption) {
   cfg.scheme = "B";
   cfg.cycles = 1;
   cfg.measure_cycle = 1;
-  cfg.sensing.encoder_counts = {1000, 800, 1000};
+  cfg.sensing.encoder_counts = Vec3(1000, 800, 1000);
   cfg.sensing.q_noise_rad = 1e-5;
   cfg.sensing.velocity = VelocityEstimate::kFiltered;
   cfg.actuation.delay_samples = 2;
   cfg.actuation.saturate = true;
-  cfg.actuation.torque_limit_nm = {60, 120, 60};
+  cfg.actuation.torque_limit_nm = Vec3(60, 120, 60);
   cfg.model_error.payload_kg = 1.0;
   cfg.model_error.payload_at_s = 0.5;
   AllocationWindow w;
@@ -304,6 +324,13 @@ INSTANTIATE_TEST_SUITE_P(EveryMethod, PerSampleLoopIntegrator,
 
 INSTANTIATE_TEST_SUITE_P(EveryScheme, PerSampleLoop, ::testing::ValuesIn(names(schemes())),
                          [](const auto& i) { return i.param; });
+
+INSTANTIATE_TEST_SUITE_P(EveryScheme, PerSampleLoopOfAnyArm,
+                         ::testing::Combine(::testing::ValuesIn(test::shipped_arm_cases()),
+                                            ::testing::ValuesIn(names(schemes()))),
+                         [](const auto& i) {
+                           return test::arm_name(std::get<0>(i.param)) + "_" + std::get<1>(i.param);
+                         });
 
 }  // namespace
 }  // namespace rct

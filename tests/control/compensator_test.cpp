@@ -79,7 +79,7 @@ TEST(Compensator, ANetworkSchemeMakesANetworkCompensatorAndRecordsItsOutputs) {
   const std::unique_ptr<Compensator> comp = make_compensator(*b, c, run_controller(c));
   ASSERT_NE(dynamic_cast<NetworkCompensator*>(comp.get()), nullptr);
   ASSERT_NE(comp->recorded(), nullptr);
-  EXPECT_EQ(comp->recorded()->size(), network_outputs(*b));
+  EXPECT_EQ(comp->recorded()->size(), network_outputs(*b, kJoints));
   const std::unique_ptr<Compensator> none =
       make_compensator(*schemes().make("uncompensated"), c, run_controller(c));
   EXPECT_EQ(none->recorded(), nullptr);

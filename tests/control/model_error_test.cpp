@@ -6,14 +6,16 @@
 #include <algorithm>
 #include <vector>
 
+#include "rct/robot/puma560.hpp"
+
 namespace rct {
 namespace {
 
 TEST(ModelError, PerturbDrawsIndependentFactorsWithinTheBandFromTheSeed) {
   const Chain3 plant = puma560();
   ModelError e;
-  e.mass_scale = {1.0, 1.0, 1.0};
-  e.inertia_scale = {1.0, 1.0, 1.0};
+  e.mass_scale = Vec3(1.0, 1.0, 1.0);
+  e.inertia_scale = Vec3(1.0, 1.0, 1.0);
   EXPECT_EQ(nominal_model(plant, e).links[1].mass_kg, plant.links[1].mass_kg);  // p = 0: exact
   e.perturb = 0.3;
   std::vector<double> factors;
@@ -50,7 +52,7 @@ TEST(ModelError, PerturbMultipliesTheScales) {
   ModelError a;  // default scales 0.8
   a.perturb = 0.2;
   ModelError b = a;
-  b.mass_scale = {1.0, 1.0, 1.0};
+  b.mass_scale = Vec3(1.0, 1.0, 1.0);
   for (int i = 0; i < kJoints; ++i)
     EXPECT_NEAR(nominal_model(plant, a).links[i].mass_kg,
                 0.8 * nominal_model(plant, b).links[i].mass_kg, 1e-12);

@@ -89,7 +89,8 @@ TEST(LearningGain, EachSchemeTunesItsOwnGainInItsOwnInterval) {
     EXPECT_LE(std::log10(e.value), 2.0 + 1e-12);
   }
   apply_tuned(cfg, t, p);
-  EXPECT_EQ(cfg.block<PidParams>().ki, JointVec::Constant(kJoints, t.best.value));
+  // One number, kept as one: pid.ki fills the arm's joints when the scheme is made.
+  EXPECT_EQ(cfg.block<PidParams>().ki, JointVec::Constant(1, t.best.value));
   EXPECT_EQ(gain_value(cfg, *ki), t.best.value);
   RunConfig none;
   EXPECT_THROW(tune_config(none, p), std::invalid_argument);  // uncompensated: nothing to tune

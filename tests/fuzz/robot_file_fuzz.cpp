@@ -1,7 +1,6 @@
 // Robot files (robots/*.toml, `robot = "FILE"`): an accepted file is an arm of 2 to 7 joints whose
-// forward dynamics is finite at a fixed state and that reads the same the second time; a
-// three-joint one is also the chain the `robot` parameter takes by its path, and any other count
-// is refused there in one line.
+// forward dynamics is finite at a fixed state and that reads the same the second time, and the
+// chain the `robot` parameter takes by its path.
 #include <cmath>
 
 #include "fuzz_input.hpp"
@@ -34,14 +33,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     set_parameter(cfg, "robot", path);
   } catch (const ConfigError& e) {
-    if (arm.joints() == kJoints)
-      fuzz::finding(std::string("the robot parameter refused a file the reader took: ") + e.what());
-    fuzz::expect_clear_message(e);
-    return 0;
+    fuzz::finding(std::string("the robot parameter refused a file the reader took: ") + e.what());
   }
-  if (arm.joints() != kJoints) fuzz::finding("the robot parameter took an arm the run cannot");
-  for (int i = 0; i < kJoints; ++i) {
-    const LinkParams &a = cfg.arm.links[std::size_t(i)], &b = arm.links[std::size_t(i)];
+  if (cfg.joints() != arm.joints()) fuzz::finding("the robot parameter read another joint count");
+  for (int i = 0; i < arm.joints(); ++i) {
+    const LinkParams& a = std::visit(
+        [i](const auto& c) -> const LinkParams& { return c.links[std::size_t(i)]; }, cfg.arm);
+    const LinkParams& b = arm.links[std::size_t(i)];
     if (a.a_m != b.a_m || a.alpha_rad != b.alpha_rad || a.d_m != b.d_m || a.mass_kg != b.mass_kg ||
         a.com_m != b.com_m || a.inertia_kgm2 != b.inertia_kgm2 || a.gear_ratio != b.gear_ratio ||
         a.q_min_rad != b.q_min_rad || a.q_max_rad != b.q_max_rad)

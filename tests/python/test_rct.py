@@ -338,6 +338,41 @@ def test_model_takes_an_arm_of_any_joint_count(source_dir, cli):
         rct.model([0.1, 0.2, 0.3], robot=six)
 
 
+def test_run_takes_an_arm_of_any_joint_count(source_dir, tmp_path):
+    import pathlib
+    six = pathlib.Path(source_dir) / "robots" / "puma560.toml"
+    start = [0.3, -0.6, 2.6, 0, 0.4, 0]
+    r = rct.run(scheme="B", robot=six, task__ik_start_rad=start, sim__cycles=1,
+                sim__measure_cycle=1, timeseries=True)
+    u = rct.run(robot=six, task__ik_start_rad=start, sim__cycles=1, sim__measure_cycle=1)
+    assert r.status == "ok" and r.Ep < u.Ep / 100
+    assert "q_6" in r.timeseries and "q_7" not in r.timeseries and "nn_12" in r.timeseries
+    assert r.parameters["gains.kp"] == (625.0,) * 6
+    assert r.parameters["task.ik_start_rad"] == tuple(float(x) for x in start)
+
+    class Offset(rct.Compensator):
+        def compensate(self, s):
+            return rct.Compensation(phi_tau=np.full(len(s.q), 0.01))
+
+    assert rct.run(robot=six, task__ik_start_rad=start, sim__cycles=1, sim__measure_cycle=1,
+                   compensator=Offset()).status == "ok"
+
+    class Short(rct.Compensator):
+        def compensate(self, s):
+            return rct.Compensation(phi_tau=[0.0, 0.0, 0.0])
+
+    with pytest.raises(ValueError, match=r"Compensation\.phi_tau: expected 6 numbers"):
+        rct.run(robot=six, task__ik_start_rad=start, compensator=Short())
+    with pytest.raises(ValueError, match="sim.q0_offset_rad: 3 numbers for an arm of 6 joints"):
+        rct.run(robot=six, task__ik_start_rad=start, sim__q0_offset_rad=[0.1, 0, 0])
+    sweep = tmp_path / "mixed.csv"
+    sweep.write_text("robot,gains.kp,Ep\npuma560-3,625,1\n%s,\"1,2,3,4,5,6\",2\n%s,50,3\n"
+                     % (six, six))
+    f = rct.read_sweep(sweep)
+    assert list(f["gains.kp_6"][1:]) == [6, 50] and np.isnan(f["gains.kp_4"][0])
+    assert list(f["gains.kp_3"]) == [625, 3, 50]
+
+
 def test_model_and_run_take_a_urdf(source_dir, tmp_path):
     import pathlib
     robots = pathlib.Path(source_dir) / "robots"

@@ -5,8 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <string>
 
 #include "rct/control/model_error.hpp"
+#include "rct/robot_file/robot_file.hpp"
 
 namespace rct {
 namespace {
@@ -45,6 +47,41 @@ TEST(ArmRegressor, YThetaIsTheNewtonEulerTorqueTo1e12) {
       const JointVec want = rne.inverse(q, qd, qdd);
       EXPECT_LE(max_abs(y * theta - want), 1e-12 * (1.0 + max_abs(want))) << "trial " << trial;
     }
+  }
+}
+
+// Every shipped arm (2, 3, 6 and 7 joints; the Panda's modified DH rows): Y theta is its
+// Newton-Euler torque, and theta has its 14 N named entries.
+TEST(ArmRegressor, YThetaIsTheNewtonEulerTorqueOnEveryShippedArm) {
+  std::mt19937 g(13);
+  for (const char* file : {"planar2.toml", "puma560-3.toml", "puma560.toml", "panda.toml"}) {
+    const ArmDescription arm = robot_description(std::string(RCT_SOURCE_DIR) + "/robots/" + file);
+    with_chain(arm, [&](const auto& chain) {
+      constexpr int N = chain_joints<std::decay_t<decltype(chain)>>::value;
+      const ArmRegressorN<N> reg(chain);
+      const ChainDynamics<N> rne(chain);
+      const ArmParametersN<N> theta = arm_parameters(chain);
+      std::uniform_real_distribution<double> u(-2.0, 2.0);
+      const auto draw = [&] {
+        VecN<N> v;
+        for (int i = 0; i < N; ++i) v[i] = u(g);
+        return v;
+      };
+      for (int trial = 0; trial < 30; ++trial) {
+        const VecN<N> q = draw(), qd = draw(), qdd = draw();
+        ArmRegressorMatrixN<N> y;
+        reg.evaluate(q, qd, qd, qdd, y);
+        const VecN<N> want = rne.inverse(q, qd, qdd);
+        EXPECT_LE((y * theta - want).cwiseAbs().maxCoeff(),
+                  1e-12 * (1.0 + want.cwiseAbs().maxCoeff()))
+            << file << ", trial " << trial;
+      }
+      // theta has 14 N entries, named per joint count.
+      EXPECT_EQ(kArmParametersOf<N>, 14 * N);
+      EXPECT_EQ(arm_parameter_name(10 * N, N), "rotor1");
+      EXPECT_EQ(arm_parameter_name(14 * N - 1, N), "coulomb-" + std::to_string(N));
+      return 0;
+    });
   }
 }
 

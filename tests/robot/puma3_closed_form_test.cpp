@@ -68,8 +68,8 @@ TEST(Puma3ClosedForm, MatchesRneWithoutFrictionOrRotorInertia) {
 
 TEST(Puma3ClosedForm, MatchesRneOnTheNominalModelAndWithAPayload) {
   ModelError e;
-  e.mass_scale = {0.8, 1.3, 0.7};
-  e.inertia_scale = {1.2, 0.9, 1.1};
+  e.mass_scale = Vec3(0.8, 1.3, 0.7);
+  e.inertia_scale = Vec3(1.2, 0.9, 1.1);
   expect_matches_rne(nominal_model(puma560(), e), 3);
   expect_matches_rne(with_payload(puma560(), 2.5), 4);
 }

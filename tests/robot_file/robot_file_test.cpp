@@ -52,7 +52,7 @@ std::string refusal(const std::string& text) {
 }
 
 TEST(RobotFile, ShippedPumaIsTheBuiltInArmFieldByField) {
-  const Chain3 file = robot_arm(kShipped);
+  const Chain3 file = std::get<Chain3>(robot_arm(kShipped));
   const Chain3 built_in = puma560();
   for (int i = 0; i < kJoints; ++i) {
     const LinkParams& f = file.links[i];
@@ -352,7 +352,8 @@ TEST(RobotFile, ARobotParameterThatNamesNoFileIsOneLine) {
 }
 
 // The generic formulation takes what the closed form cannot: gravity along x0 (a wall-mounted
-// PUMA). The closed form is refused before the run, naming the setting that fixes it.
+// PUMA). Such a robot selects it; the closed form asked for after the robot is refused before the
+// run, naming the setting that fixes it.
 TEST(RobotFile, AnArmOutsideTheClosedFormRunsOnTheGenericDynamics) {
   test::ScratchDir dir("robot-file");
   const std::string path = (dir / "wall.toml").string();
@@ -360,6 +361,8 @@ TEST(RobotFile, AnArmOutsideTheClosedFormRunsOnTheGenericDynamics) {
       path, edited("gravity_mps2 = [0.0, 0.0, -9.81]", "gravity_mps2 = [-9.81, 0.0, 0.0]"));
   RunConfig c;
   set_parameter(c, "robot", path);
+  EXPECT_EQ(c.dynamics, DynamicsForm::kRne);
+  set_parameter(c, "model.dynamics", "closed_form");
   try {
     validate(c);
     FAIL() << "the closed form was accepted for gravity along x0";

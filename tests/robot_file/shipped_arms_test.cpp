@@ -180,14 +180,7 @@ TEST(ShippedArms, TheirTermsRefuseAStateOfAnotherLength) {
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "q: expected 6 numbers (one per joint), got 3");
   }
-  try {
-    robot_arm(kRobots + "puma560.toml");
-    FAIL() << "accepted";
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("6 joints; rct simulates arms of three joints so far"),
-              std::string::npos)
-        << e.what();
-  }
+  EXPECT_EQ(joint_count(robot_arm(kRobots + "puma560.toml")), 6);
 }
 
 }  // namespace

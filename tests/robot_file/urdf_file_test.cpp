@@ -124,6 +124,8 @@ TEST(Urdf, ThePumaUrdfIsTheBuiltInArmAndRunsAsIt) {
   expect_same_terms(robot_description(file), describe_arm(puma560()), 1e-12);
   RunConfig urdf;
   set_parameter(urdf, "robot", file);
+  EXPECT_EQ(urdf.dynamics, DynamicsForm::kRne);  // the robot selects it
+  set_parameter(urdf, "model.dynamics", "closed_form");
   try {
     validate(urdf);
     FAIL() << "the closed form was accepted for a URDF's placed joints";
@@ -542,17 +544,12 @@ TEST(Urdf, ARobotFileNamesItsUrdfBesideIt) {
             "link");
   EXPECT_EQ(robot("urdf = \"tilted.urdf\"\n[[drive]]\njoint = \"j2\"\ngear_ratio = 0\n"),
             "arm.toml:5: drive[1].gear_ratio: must not be 0");
-  // A run takes three joints: the four-joint URDF is refused at its urdf key.
+  // A run takes the four-joint URDF, and one number per joint of it.
   RunConfig c;
   write_file_atomically((dir / "arm.toml").string(), "name = \"t\"\nurdf = \"tilted.urdf\"\n");
-  try {
-    set_parameter(c, "robot", (dir / "arm.toml").string());
-    FAIL() << "accepted";
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("arm.toml:2: urdf: 4 joints; rct simulates arms of three"),
-              std::string::npos)
-        << e.what();
-  }
+  set_parameter(c, "robot", (dir / "arm.toml").string());
+  EXPECT_EQ(c.joints(), 4);
+  EXPECT_EQ(c.gains.kd, JointVec::Constant(4, 50.0));
 }
 
 }  // namespace

@@ -72,7 +72,8 @@ TEST(Pid, ItsDefaultKiIsAQuarterOfEachJointsBound) {
     FAIL() << "accepted";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("pid.ki: "), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("'automatic': expected auto, or 1 or 3 numbers >= 0"),
+    EXPECT_NE(std::string(e.what()).find(
+                  "'automatic': expected auto, or 1 number or one per joint, >= 0"),
               std::string::npos)
         << e.what();
   }

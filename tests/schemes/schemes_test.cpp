@@ -35,7 +35,7 @@ class EveryNetworkScheme : public ::testing::TestWithParam<std::string> {};
 TEST_P(EveryNetworkScheme, BackPropagatedGradientMatchesFiniteDifferences) {
   const std::unique_ptr<Scheme> scheme = schemes().make(GetParam());
   const OutputMap& map = *scheme->network();
-  const int m = map.output_count();
+  const int m = map.output_count(kJoints);
   Mlp net = random_net(m, 3);
   Eigen::VectorXd x(9);
   x << 0.3, -0.2, 0.9, 0.1, 0.5, -0.7, 0.2, 0.05, -0.4;
@@ -79,7 +79,7 @@ TEST_P(EveryNetworkScheme, TorqueFollowsThePapersControlLaw) {
   std::mt19937_64 rng(9);
   std::uniform_real_distribution<double> u(-1, 1);
   const OutputMap& map = *scheme->network();
-  Eigen::VectorXd y(map.output_count());
+  Eigen::VectorXd y(map.output_count(kJoints));
   for (Eigen::Index i = 0; i < y.size(); ++i) y[i] = u(rng);
   const JointVec q = Vec3(0.4, 1.0, -3.1), qd = Vec3(0.2, -0.1, 0.3);
   const JointReference ref{Vec3(0.41, 0.98, -3.12), Vec3(0.25, -0.05, 0.2), Vec3(0.5, 0.4, -0.6)};
@@ -168,7 +168,7 @@ TEST(Learning, SameSeedIsBitIdenticalAndAnotherSeedDiffers) {
   c.cycles = 1;
   c.measure_cycle = 1;
   const auto series = [](const RunConfig& cfg) {
-    TimeseriesCsv ts(network_outputs(*schemes().make(cfg.scheme)));
+    TimeseriesCsv ts(cfg.joints(), timeseries_network_outputs(cfg));
     run_closed_loop(cfg, &ts);
     return ts.text();
   };
@@ -180,7 +180,7 @@ TEST(Learning, SameSeedIsBitIdenticalAndAnotherSeedDiffers) {
 
 // A scheme defined here, registered with one line, runs through the unchanged loop.
 struct HalfPositionScheme : NetworkScheme {
-  int output_count() const override { return kJoints; }
+  int outputs_per_joint() const override { return 1; }
   void apply(const Eigen::VectorXd& y, Compensation& c) const override { c.phi_q = 0.5 * y; }
   void output_error(const JointVec& s, const Gains&, OutputError,
                     Eigen::VectorXd& e) const override {

@@ -38,7 +38,7 @@ TEST(SlotineLi, ItsLawAtASampleIsTheNominalInverseDynamicsAtTheReferenceAccelera
   const TrackingError err{e, ed, JointVec::Zero(kJoints)};
   Compensation c(kJoints);
   comp->compensate(SampleView{0, 0.0, 1e-3, ref, q, qd, err, cfg.gains}, c);
-  const ChainDynamics<kJoints> nominal(ct.model());
+  const ChainDynamics<kJoints> nominal(std::get<Chain3>(ct.model()));
   const JointVec want = nominal.inverse(q, qd, ref.qdd + lambda.cwiseProduct(ed));
   const JointVec got = c.phi_tau + ct.torque(q, qd, ref, Compensation(kJoints));
   EXPECT_LT((got - want).cwiseAbs().maxCoeff(), 1e-10 * want.norm());
@@ -68,7 +68,7 @@ TEST(SlotineLi, ItsLawAndUpdateAtAStateWithSlidingError) {
   const double T = 1e-3;
 
   // The nominal model's D qdd_r + C(q, qd) qd_r + G + f(qd), with C qd_r by polarisation.
-  const Chain3& m = ct.model();
+  const Chain3 m = std::get<Chain3>(ct.model());
   ChainFrames<kJoints> f;
   forward_kinematics(m, q, f);
   const JointMat d = mass_matrix(m, f);
@@ -135,8 +135,8 @@ TEST(SlotineLi, ItsEstimateMovesTowardThePlantsParameters) {
   cfg.measure_cycle = 3;
   const RunResult r = run_closed_loop(cfg);
   ASSERT_FALSE(r.diverged) << r.message;
-  const ArmParameters truth = arm_parameters(plant_arm(cfg));
-  const ArmParameters start = arm_parameters(run_controller(cfg).model());
+  const ArmParameters truth = arm_parameters(std::get<Chain3>(plant_arm(cfg)));
+  const ArmParameters start = arm_parameters(std::get<Chain3>(run_controller(cfg).model()));
   const double before = (start - truth).norm(), after = (KeepsEstimate::last - truth).norm();
   EXPECT_LT(after, 0.8 * before) << "|theta_hat - theta| " << before << " -> " << after;
 }
@@ -148,7 +148,7 @@ TEST(SlotineLi, ItsEstimateMovesTowardThePlantsParameters) {
 TEST(SlotineLiForms, TheNormalisedGammaEqualisesEachParametersTorqueRate) {
   const RunConfig cfg = test::scheme_config("slotine_li");
   const ComputedTorque ct = run_controller(cfg);
-  const ArmRegressor regressor(ct.model());
+  const ArmRegressor regressor(std::get<Chain3>(ct.model()));
   const PathTask task(ct.model(), cfg.task);
   const double gamma = 7.0;
   const ArmParameters g = regressor_normalised_gamma(regressor, task, cfg.task.period_s, gamma);
@@ -197,9 +197,9 @@ TEST(SlotineLiForms, TheUpdateWithADiagonalGamma) {
   const JointVec s = ed + lambda.cwiseProduct(e);
   const JointVec q = ref.q - e, qd = ref.qd - ed;
   ArmRegressorMatrix y;
-  ArmRegressor(ct.model())
+  ArmRegressor(std::get<Chain3>(ct.model()))
       .evaluate(q, qd, ref.qd + lambda.cwiseProduct(e), ref.qdd + lambda.cwiseProduct(ed), y);
-  const ArmParameters theta0 = arm_parameters(ct.model());
+  const ArmParameters theta0 = arm_parameters(std::get<Chain3>(ct.model()));
   ArmParameters want = theta0;
   const double T = 1e-3;
   for (int i = 0; i < kArmParameters; ++i) want[i] += T * gamma[i] * y.col(i).dot(s);
@@ -223,7 +223,7 @@ TEST(SlotineLiForms, TheCompositeUpdateOverTwoSamplesByHand) {
   for (int i = 0; i < kArmParameters; ++i) scale[i] = 0.2 + 0.1 * i;
   SlotineLiAdaptation probe(ct, gamma, scale, rho, 0.3);
   const JointVec lambda = cfg.gains.kp.cwiseQuotient(cfg.gains.kd);
-  const ArmRegressor regressor(ct.model());
+  const ArmRegressor regressor(std::get<Chain3>(ct.model()));
   JointReference ref0, ref1;
   ref0.q = Vec3(0.3, -0.8, 1.2);
   ref0.qd = Vec3(0.2, 0.1, -0.3);
@@ -244,13 +244,14 @@ TEST(SlotineLiForms, TheCompositeUpdateOverTwoSamplesByHand) {
     regressor.evaluate(q, qd, r.qd + lambda.cwiseProduct(e), r.qdd + lambda.cwiseProduct(ed), y);
     return y;
   };
-  const ArmParameters theta0 = arm_parameters(ct.model());
+  const ArmParameters theta0 = arm_parameters(std::get<Chain3>(ct.model()));
   const JointVec s0 = ed0 + lambda.cwiseProduct(e0), s1 = ed1 + lambda.cwiseProduct(e1);
   const ArmRegressorMatrix y0 = y_at(ref0, e0, ed0, q0, qd0), y1 = y_at(ref1, e1, ed1, q1, qd1);
   const ArmParameters theta_a = theta0 + T * gamma * scale.cwiseProduct(y0.transpose() * s0);
   ChainFrames<kJoints> f;
-  forward_kinematics(ct.model(), q0, f);
-  const JointVec tau0 = y0 * theta_a + mass_matrix(ct.model(), f) * cfg.gains.kd.cwiseProduct(s0);
+  forward_kinematics(std::get<Chain3>(ct.model()), q0, f);
+  const JointVec tau0 =
+      y0 * theta_a + mass_matrix(std::get<Chain3>(ct.model()), f) * cfg.gains.kd.cwiseProduct(s0);
   ArmRegressorMatrix w;
   const JointVec q_mid = 0.5 * (q0 + q1), qd_mid = 0.5 * (qd0 + qd1);
   regressor.evaluate(q_mid, qd_mid, qd_mid, qdd_meas, w);
@@ -299,8 +300,8 @@ RCT_REGISTER_SCHEME(ProbeComposite, "test-composite-probe", "test: composite pre
 TEST(SlotineLiForms, ThePredictionErrorIsTheTorqueModelsError) {
   RunConfig exact = test::scheme_config("test-composite-probe");
   exact.cycles = exact.measure_cycle = 1;
-  exact.model_error.mass_scale = {1.0, 1.0, 1.0};
-  exact.model_error.inertia_scale = {1.0, 1.0, 1.0};
+  exact.model_error.mass_scale = Vec3(1.0, 1.0, 1.0);
+  exact.model_error.inertia_scale = Vec3(1.0, 1.0, 1.0);
   exact.model_error.friction_modelled = true;
   exact.plant_friction = false;
   KeepsPredictionError::largest = 0;
@@ -313,8 +314,8 @@ TEST(SlotineLiForms, ThePredictionErrorIsTheTorqueModelsError) {
   ASSERT_FALSE(run_closed_loop(exact).diverged);
   EXPECT_LT(KeepsPredictionError::largest, 0.2);
   RunConfig wrong = exact;
-  wrong.model_error.mass_scale = {0.8, 0.8, 0.8};
-  wrong.model_error.inertia_scale = {0.8, 0.8, 0.8};
+  wrong.model_error.mass_scale = Vec3(0.8, 0.8, 0.8);
+  wrong.model_error.inertia_scale = Vec3(0.8, 0.8, 0.8);
   wrong.model_error.friction_modelled = false;
   KeepsPredictionError::largest = 0;
   ASSERT_FALSE(run_closed_loop(wrong).diverged);

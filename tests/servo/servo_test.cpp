@@ -18,7 +18,7 @@ namespace {
 
 TEST(Sensor, QuantizesOntoTheEncoderGridWithinHalfACount) {
   SensingParams p;
-  p.encoder_counts = {1000, 800, 1000};
+  p.encoder_counts = Vec3(1000, 800, 1000);
   const Chain3 chain = puma560();
   Sensor s(p, chain, 1e-3);
   for (int i = 0; i < kJoints; ++i)
@@ -77,7 +77,7 @@ TEST(Sensor, NoiseIsReproduciblePerSeedAndHasItsLevel) {
 
 TEST(Sensor, DifferenceVelocityIsTheBackwardDifferenceOfTheMeasuredQ) {
   SensingParams p;
-  p.encoder_counts = {1000, 800, 1000};
+  p.encoder_counts = Vec3(1000, 800, 1000);
   p.velocity = VelocityEstimate::kDifference;
   const double T = 1e-3;
   Sensor s(p, puma560(), T);
@@ -115,26 +115,27 @@ TEST(Sensor, FilteredVelocityHasTheFirstOrderStepResponse) {
 TEST(Actuator, DelaysByWholeSamplesHoldingTheFirstCommand) {
   ActuationParams p;
   p.delay_samples = 1;
-  Actuator one(p);
+  Actuator one(p, kJoints);
   const std::vector<double> cmd{1, 2, 3, 4, 5};
   const std::vector<double> want{1, 1, 2, 3, 4};  // applied from t_{k+1}; the first is held
   for (std::size_t k = 0; k < cmd.size(); ++k)
     EXPECT_EQ(one.apply(JointVec::Constant(kJoints, cmd[k]))[0], want[k]) << "k=" << k;
   p.delay_samples = 2;
-  Actuator two(p);
+  Actuator two(p, kJoints);
   const std::vector<double> want2{1, 1, 1, 2, 3};
   for (std::size_t k = 0; k < cmd.size(); ++k)
     EXPECT_EQ(two.apply(JointVec::Constant(kJoints, cmd[k]))[0], want2[k]) << "k=" << k;
-  Actuator none(ActuationParams{});
+  Actuator none(ActuationParams{}, kJoints);
   for (double c : cmd) EXPECT_EQ(none.apply(JointVec::Constant(kJoints, c))[0], c);
 }
 
 TEST(Actuator, SaturationClampsJointByJoint) {
   ActuationParams p;
   p.saturate = true;
-  p.torque_limit_nm = {10, 20, 30};
-  Actuator a(p);
+  p.torque_limit_nm = Vec3(10, 20, 30);
+  Actuator a(p, kJoints);
   EXPECT_EQ(a.apply(Vec3(15, -25, 5)), Vec3(10, -20, 5));
+  EXPECT_THROW(Actuator(p, 6), std::invalid_argument);  // three limits, six joints
 }
 
 /// Records the computed and applied torques and the true state of a run.
@@ -173,7 +174,7 @@ TEST(ServoLoop, SaturationClampsTheAppliedTorqueAndRecordsIt) {
   for (std::size_t k = 0; k + 1 < free.tau.size(); ++k)
     peak2 = std::max(peak2, std::abs(free.tau[k][1]));
   c.actuation.saturate = true;
-  c.actuation.torque_limit_nm = {1e3, 0.9 * peak2, 1e3};
+  c.actuation.torque_limit_nm = Vec3(1e3, 0.9 * peak2, 1e3);
   Recorder sat;
   const RunResult res = run_closed_loop(c, &sat);
   long clamped = 0;
@@ -221,7 +222,7 @@ TEST(ServoLoop, MeasuresKeepTheTrueStateWhileTheLoopSeesMeasurements) {
   RunConfig c = short_run();
   c.scheme = "uncompensated";
   c.sensing.q_noise_rad = 1e-3;
-  c.sensing.encoder_counts = {250, 200, 250};
+  c.sensing.encoder_counts = Vec3(250, 200, 250);
   TrueErrorRecorder r;
   const RunResult noisy = run_closed_loop(c, &r);
   ASSERT_FALSE(noisy.diverged);

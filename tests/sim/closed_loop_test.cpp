@@ -21,8 +21,8 @@ RunConfig perfect_model(const std::string& gains) {
   RunConfig c;
   c.gains_set = gains;
   c.gains = gain_set(gains);
-  c.model_error.mass_scale = {1, 1, 1};
-  c.model_error.inertia_scale = {1, 1, 1};
+  c.model_error.mass_scale = Vec3(1, 1, 1);
+  c.model_error.inertia_scale = Vec3(1, 1, 1);
   c.plant_friction = false;  // eq. 5 needs a smooth plant: Coulomb friction jumps within a sample
   return c;
 }

@@ -71,7 +71,8 @@ TEST(SampledReference, OneTablePerPathArmAndSampleTime) {
   EXPECT_NE(shared_reference(PathTask(limited, path), 1e-3, 8000), a);
   // A general placement (a URDF's) or a moved base is geometry too, though a placed link's DH
   // fields are all zero (two URDF arms shared one table before).
-  const Chain3 placed = robot_arm(std::string(RCT_SOURCE_DIR) + "/robots/puma560-3-urdf.toml");
+  const Chain3 placed =
+      std::get<Chain3>(robot_arm(std::string(RCT_SOURCE_DIR) + "/robots/puma560-3-urdf.toml"));
   Chain3 shorter = placed;
   shorter.links[1].placement_m.x() -= 0.03;
   PathParams numerical = path;

@@ -61,13 +61,16 @@ class Parameter:
     default: Any
     description: str
     choices: Tuple[str, ...]
-    width: int  # 3 for a per-joint (or x, y, z) triple
+    width: int  # 3 for an x, y, z triple or a per-joint key (its default: three joints)
+    per_joint: bool = False  # one number per joint of the robot (or one for every joint)
 
 
 def params() -> Dict[str, Parameter]:
     """Every parameter key, in result-column order: its default, description and choices."""
     return {
-        p["key"]: Parameter(p["key"], p["default"], p["description"], tuple(p["choices"]), p["width"])
+        p["key"]: Parameter(
+            p["key"], p["default"], p["description"], tuple(p["choices"]), p["width"], p["per_joint"]
+        )
         for p in _rct.parameters()
     }
 
@@ -142,7 +145,8 @@ def model(q: Sequence[float], qd: Optional[Sequence[float]] = None, *,
 
 class Compensation:
     """What a compensator adds (RCT, eq. 6): to the reference's acceleration (phi_a), velocity
-    (phi_d) and position (phi_q), or to the torque (phi_tau). Each is 3 numbers; None is zero."""
+    (phi_d) and position (phi_q), or to the torque (phi_tau). Each is one number per joint of the
+    run's arm (3 on the built-in one); None is zero."""
 
     __slots__ = ("phi_a", "phi_d", "phi_q", "phi_tau")
 
@@ -362,6 +366,35 @@ def tune(scheme: Optional[str] = None, signal: Optional[str] = None,
                  d["on_bound"], _result(d["result"], name), list(d["trace"]))
 
 
+def _row_joints(header: List[str], rows: List[List[str]]) -> List[Optional[int]]:
+    """Each row's joint count, from its robot column (None where it cannot be read)."""
+    if "robot" not in header:
+        return [None] * len(rows)
+    i = header.index("robot")
+    counts: Dict[str, Optional[int]] = {}
+    for r in rows:
+        name = r[i] if i < len(r) else ""
+        if name not in counts:
+            try:
+                counts[name] = _rct.robot_joints(name)
+            except ValueError:
+                counts[name] = None
+    return [counts[r[i] if i < len(r) else ""] for r in rows]
+
+
+def _spread(cells: List[str], joints: List[Optional[int]], width: int) -> List[List[str]]:
+    """The cells of a three-valued (width 3) or per-joint (width 0) column as equally long lists.
+    A per-joint column has as many entries as the most joints of its rows' robots (the robot
+    column; a robot that cannot be read counts as its cell's length, or 3 for one number): one
+    number fills its row's joints, and a row of fewer joints is empty (NaN) beyond them."""
+    lists = [c.split(",") for c in cells]
+    if width == 3:
+        return [p * 3 if len(p) == 1 else p for p in lists]
+    own = [len(p) if len(p) > 1 else (j if j is not None else 3) for p, j in zip(lists, joints)]
+    n = max(own + [1])
+    return [(p * m if len(p) == 1 else p) + [""] * (n - m) for p, m in zip(lists, own)]
+
+
 def _frame(path, triples: Mapping[str, int]):
     import pandas as pd
 
@@ -370,12 +403,15 @@ def _frame(path, triples: Mapping[str, int]):
     if not rows:
         raise ValueError("%s: empty file" % path)
     header = [_rct.current_column_name(h) for h in rows[0]]
+    joints = _row_joints(header, rows[1:])
     columns: Dict[str, list] = {}
     for i, name in enumerate(header):
         cells = [r[i] if i < len(r) else "" for r in rows[1:]]
-        if triples.get(name, 1) == 3:
-            parts = [(c.split(",") * 3)[:3] if "," not in c else c.split(",") for c in cells]
-            for j in range(3):
+        width = triples.get(name, 1)
+        if width in (0, 3):
+            parts = _spread(cells, joints, width)
+            n = len(parts[0]) if parts else 0
+            for j in range(n):
                 columns["%s_%d" % (name, j + 1)] = _typed_column([p[j] for p in parts])
         else:
             columns[name] = _typed_column(cells)
@@ -410,9 +446,10 @@ def _cell(text: str) -> Any:
 
 def read_sweep(path) -> "pandas.DataFrame":  # noqa: F821
     """A merged sweep or study CSV (``rct merge``) as a DataFrame: numbers as numbers, true/false
-    as bools, and every three-valued parameter (gains.kp, task.centre_m, ...) as three columns
-    key_1, key_2, key_3."""
-    widths = {k: p.width for k, p in params().items()}
+    as bools, every three-valued parameter (task.centre_m, ...) as three columns key_1, key_2,
+    key_3, and every per-joint one (gains.kp, ...) as one column per joint of the rows' robots
+    (key_1 ... key_N; NaN beyond a row's own joints)."""
+    widths = {k: (0 if p.per_joint else p.width) for k, p in params().items()}
     return _frame(path, widths)
 
 

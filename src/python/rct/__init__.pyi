@@ -33,6 +33,7 @@ class Parameter:
     description: str
     choices: Tuple[str, ...]
     width: int
+    per_joint: bool = ...
 
 @dataclass(frozen=True)
 class Model:

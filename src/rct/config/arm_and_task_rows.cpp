@@ -42,10 +42,10 @@ ParameterRow<C> shape_row() {
       return f.origin + "'s cycle lasts " + format_double(f.spline.period()) +
              " s (its last row's t) but task.period_s is " + format_double(c.task.period_s) +
              " s: set task.period_s = " + format_double(f.spline.period());
-    if (f.kind == PathFileKind::kJoints && f.spline.channels() != kJoints)
+    if (f.kind == PathFileKind::kJoints && f.spline.channels() != c.joints())
       return f.origin + ":" + std::to_string(f.header_line) + ": " +
              std::to_string(f.spline.channels()) + " joint angles a row, and the arm " + c.robot +
-             " has " + std::to_string(kJoints) + " joints";
+             " has " + std::to_string(c.joints()) + " joints";
     return "";
   });
 }
@@ -58,10 +58,16 @@ std::vector<ParameterRow<C>> arm_and_task_rows() {
           "robot",
           std::string("the arm: ") + kBuiltinRobot +
               " (built in: links 1-3 of the PUMA 560), or the path of a robot file or a URDF "
-              "(docs/model.md)",
+              "of 2 to 7 joints (docs/model.md); per-joint keys set to one number on every joint "
+              "keep it on every joint of the new arm; until model.dynamics is set, the robot "
+              "chooses it (closed_form where it describes the arm, else rne)",
           [](C& c, const std::string& v) {
             c.arm = robot_arm(trim(v));
             c.robot = trim(v);
+            fit_to_arm(c);
+            if (!c.dynamics_set)
+              c.dynamics = closed_form_mismatch(c.arm).empty() ? DynamicsForm::kClosedForm
+                                                               : DynamicsForm::kRne;
           },
           [](const C& c) { return c.robot; }),
       shape_row(),
@@ -99,9 +105,10 @@ std::vector<ParameterRow<C>> arm_and_task_rows() {
                        : "the analytic solution needs the PUMA's geometry, and " + c.robot +
                              " is not of it: " + why;
           }),
-      triple_row<C>("task.ik_start_rad",
-                    "numerical IK: the configuration the path's solution is continuous with [rad]",
-                    RCT_FIELD(task.ik_start_rad))
+      joint_row<C>("task.ik_start_rad",
+                   "numerical IK: the configuration the path's solution is continuous with, and "
+                   "an arm of more than three joints' posture [rad]",
+                   RCT_FIELD(task.ik_start_rad), arm_joints)
           .matters_when([](const C& c) { return solves_numerically(c.arm, c.task); }),
   };
 }

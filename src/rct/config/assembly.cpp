@@ -10,22 +10,37 @@
 
 namespace rct {
 
-Chain3 plant_arm(const RunConfig& cfg) {
-  Chain3 base = cfg.arm;
-  base.friction_smoothing_rad_s = cfg.friction_smoothing_rad_s;
-  base.include_friction = cfg.plant_friction;
-  for (int i = 0; i < kJoints; ++i) {  // scales of exactly 1 leave the values' bits unchanged
-    LinkParams& l = base.links[i];
-    l.viscous_motor *= cfg.viscous_scale[i];
-    l.coulomb_pos_motor *= cfg.coulomb_scale[i];
-    l.coulomb_neg_motor *= cfg.coulomb_scale[i];
-  }
-  return base;
+AnyChain plant_arm(const RunConfig& cfg) {
+  const int n = cfg.joints();
+  if (cfg.viscous_scale.size() != n || cfg.coulomb_scale.size() != n)
+    throw std::invalid_argument(
+        "model.viscous_scale and model.coulomb_scale need one number per "
+        "joint of the arm");
+  AnyChain arm = cfg.arm;
+  std::visit(
+      [&cfg, n](auto& base) {
+        base.friction_smoothing_rad_s = cfg.friction_smoothing_rad_s;
+        base.include_friction = cfg.plant_friction;
+        for (int i = 0; i < n; ++i) {  // scales of exactly 1 leave the values' bits unchanged
+          LinkParams& l = base.links[std::size_t(i)];
+          l.viscous_motor *= cfg.viscous_scale[i];
+          l.coulomb_pos_motor *= cfg.coulomb_scale[i];
+          l.coulomb_neg_motor *= cfg.coulomb_scale[i];
+        }
+      },
+      arm);
+  return arm;
+}
+
+Gains run_gains(const RunConfig& cfg) {
+  if (cfg.gains.kp.size() != cfg.joints() || cfg.gains.kd.size() != cfg.joints())
+    throw std::invalid_argument("gains.kp and gains.kd need one number per joint of the arm");
+  return cfg.gains;
 }
 
 ComputedTorque run_controller(const RunConfig& cfg) {
   return ComputedTorque(ArmDynamics(nominal_model(plant_arm(cfg), cfg.model_error), cfg.dynamics),
-                        cfg.gains);
+                        run_gains(cfg));
 }
 
 NetworkLearning network_learning(const RunConfig& cfg) {
@@ -86,8 +101,8 @@ std::unique_ptr<AssembledRun> assemble_run(const RunConfig& cfg) {
                           cfg.max_error_rad,
                           cfg.max_speed_rad_s};
 
-  const Chain3 base = plant_arm(cfg);
-  const Chain3 plant_model = with_payload(base, cfg.model_error.payload_kg);
+  const AnyChain base = plant_arm(cfg);
+  const AnyChain plant_model = with_payload(base, cfg.model_error.payload_kg);
   PathTask task(base, cfg.task);
   // A payload that appears later: the plant starts without it and switches at that sample.
   const ArmDynamics plant_dynamics(plant_model, cfg.dynamics);
@@ -96,6 +111,10 @@ std::unique_ptr<AssembledRun> assemble_run(const RunConfig& cfg) {
   std::shared_ptr<const SampledReference> reference =
       shared_reference(task, T, n_cycle * long(cfg.cycles));
   const JointReference ref0 = task.joint(0.0);
+  if (cfg.q0_offset_rad.size() != cfg.joints() || cfg.qd0_offset_rad_s.size() != cfg.joints())
+    throw std::invalid_argument(
+        "sim.q0_offset_rad and sim.qd0_offset_rad_s need one number per "
+        "joint of the arm");
   const JointVec q0 = ref0.q + cfg.q0_offset_rad, qd0 = ref0.qd + cfg.qd0_offset_rad_s;
   std::unique_ptr<PlantIntegrator> plant =
       make_plant_integrator(payload_later ? ArmDynamics(base, cfg.dynamics) : plant_dynamics,
@@ -105,7 +124,7 @@ std::unique_ptr<AssembledRun> assemble_run(const RunConfig& cfg) {
       std::move(scheme),
       ClosedLoop{timing, q0, qd0, plant_model, run_controller(cfg), std::move(task),
                  std::move(reference), std::move(plant), std::nullopt, 0,
-                 Sensor(cfg.sensing, base, T), Actuator(cfg.actuation), nullptr}});
+                 Sensor(cfg.sensing, base, T), Actuator(cfg.actuation, cfg.joints()), nullptr}});
   if (payload_later) {
     run->loop.later_plant = plant_dynamics;
     run->loop.later_plant_sample = long(std::ceil(cfg.model_error.payload_at_s / T - 1e-9));

@@ -10,8 +10,8 @@
 
 namespace rct {
 
-/// The plant's arm without payload: the PUMA 560 with the configuration's friction settings.
-Chain3 plant_arm(const RunConfig& cfg);
+/// The plant's arm without payload: cfg's robot with the configuration's friction settings.
+AnyChain plant_arm(const RunConfig& cfg);
 
 /// The run's computed-torque controller: cfg's gains on the nominal model of plant_arm(cfg).
 ComputedTorque run_controller(const RunConfig& cfg);

@@ -23,7 +23,7 @@ ParameterRow<C> paper_gain_set_row() {
   ParameterRow<C> r = make_row<C>(
       "gains.set", "paper gain set: high (K_D 50, K_P 625) or low (K_D 10, K_P 25)",
       [](C& c, const std::string& v) {
-        c.gains = gain_set(trim(v));
+        c.gains = gain_set(trim(v), c.joints());
         c.gains_set = trim(v);
       },
       [](const C& c) { return c.gains_set; });
@@ -31,10 +31,26 @@ ParameterRow<C> paper_gain_set_row() {
   return r;
 }
 
+// model.dynamics: once set, it is the run's, whatever robot comes after (which chooses it until
+// then: arm_and_task_rows.cpp).
+ParameterRow<C> dynamics_row() {
+  ParameterRow<C> r = choice_row<C>(
+      "model.dynamics",
+      "how the plant and nominal model evaluate D, h: closed_form (generated) or rne; unset, the "
+      "robot chooses (closed_form where it describes the arm)",
+      RCT_FIELD(dynamics), parse_dynamics_form, {"closed_form", "rne"});
+  r.set = [set = r.set](C& c, const std::string& v) {
+    set(c, v);
+    c.dynamics_set = true;
+  };
+  return r;
+}
+
 // K_P or K_D set by hand: the gain set becomes "custom".
 template <class F>
 ParameterRow<C> custom_gain_row(std::string key, std::string doc, F field) {
-  ParameterRow<C> r = triple_row<C>(std::move(key), std::move(doc), field, positive(), true);
+  ParameterRow<C> r =
+      joint_row<C>(std::move(key), std::move(doc), field, arm_joints, positive(), true);
   r.set = [set = r.set](C& c, const std::string& v) {
     set(c, v);
     c.gains_set = "custom";
@@ -61,8 +77,10 @@ std::vector<ParameterRow<C>> scheme_and_gain_rows() {
                   })
           .applies_to({Scope::kNetworkSchemes, {}}),
       paper_gain_set_row(),
-      custom_gain_row("gains.kp", "K_P, all joints (or kp1,kp2,kp3) [1/s^2]", RCT_FIELD(gains.kp)),
-      custom_gain_row("gains.kd", "K_D, all joints (or kd1,kd2,kd3) [1/s]", RCT_FIELD(gains.kd)),
+      custom_gain_row("gains.kp", "K_P, all joints (or one per joint: kp1,kp2,...) [1/s^2]",
+                      RCT_FIELD(gains.kp)),
+      custom_gain_row("gains.kd", "K_D, all joints (or one per joint: kd1,kd2,...) [1/s]",
+                      RCT_FIELD(gains.kd)),
   };
 }
 
@@ -75,26 +93,23 @@ std::vector<ParameterRow<C>> model_to_sim_rows() {
       number_row<C>("model.friction_smoothing_rad_s",
                     "eps of the smooth Coulomb sign tanh(qd/eps) [rad/s]",
                     RCT_FIELD(friction_smoothing_rad_s), positive()),
-      triple_row<C>("model.coulomb_scale",
-                    "factor on the plant's Coulomb friction Tc+-, all joints or per joint",
-                    RCT_FIELD(coulomb_scale), non_negative()),
-      triple_row<C>("model.viscous_scale",
-                    "factor on the plant's viscous friction B, all joints or per joint",
-                    RCT_FIELD(viscous_scale), non_negative()),
-      choice_row<C>("model.dynamics",
-                    "how the plant and nominal model evaluate D, h: closed_form (generated) or rne",
-                    RCT_FIELD(dynamics), parse_dynamics_form, {"closed_form", "rne"})
-          .also([](const C& c) {
-            const std::string why = closed_form_mismatch(c.arm);
-            return c.dynamics != DynamicsForm::kClosedForm || why.empty()
-                       ? std::string()
-                       : "the closed form does not describe " + c.robot + ": " + why +
-                             " (model.dynamics = rne handles any chain)";
-          }),
-      triple_row<C>("model_error.mass_scale", "nominal/plant link mass",
-                    RCT_FIELD(model_error.mass_scale), non_negative()),
-      triple_row<C>("model_error.inertia_scale", "nominal/plant link inertia",
-                    RCT_FIELD(model_error.inertia_scale), non_negative()),
+      joint_row<C>("model.coulomb_scale",
+                   "factor on the plant's Coulomb friction Tc+-, all joints or per joint",
+                   RCT_FIELD(coulomb_scale), arm_joints, non_negative()),
+      joint_row<C>("model.viscous_scale",
+                   "factor on the plant's viscous friction B, all joints or per joint",
+                   RCT_FIELD(viscous_scale), arm_joints, non_negative()),
+      dynamics_row().also([](const C& c) {
+        const std::string why = closed_form_mismatch(c.arm);
+        return c.dynamics != DynamicsForm::kClosedForm || why.empty()
+                   ? std::string()
+                   : "the closed form does not describe " + c.robot + ": " + why +
+                         " (model.dynamics = rne handles any chain)";
+      }),
+      joint_row<C>("model_error.mass_scale", "nominal/plant link mass",
+                   RCT_FIELD(model_error.mass_scale), arm_joints, non_negative()),
+      joint_row<C>("model_error.inertia_scale", "nominal/plant link inertia",
+                   RCT_FIELD(model_error.inertia_scale), arm_joints, non_negative()),
       bool_row<C>("model_error.friction_modelled", "the nominal model includes friction",
                   RCT_FIELD(model_error.friction_modelled)),
       bool_row<C>("model_error.motor_inertia_modelled",
@@ -118,9 +133,9 @@ std::vector<ParameterRow<C>> model_to_sim_rows() {
             return run_seconds_check(c, c.model_error.payload_at_s,
                                      "must be >= 0 and before the run ends");
           }),
-      triple_row<C>("sensing.encoder_counts",
-                    "encoder counts per motor revolution, all joints or per joint; 0: ideal q",
-                    RCT_FIELD(sensing.encoder_counts), non_negative()),
+      joint_row<C>("sensing.encoder_counts",
+                   "encoder counts per motor revolution, all joints or per joint; 0: ideal q",
+                   RCT_FIELD(sensing.encoder_counts), arm_joints, non_negative()),
       number_row<C>("sensing.q_noise_rad", "std of Gaussian noise on measured q",
                     RCT_FIELD(sensing.q_noise_rad), non_negative()),
       integer_row<C>("sensing.seed", "seed of the measurement noise", RCT_FIELD(sensing.seed),
@@ -141,12 +156,12 @@ std::vector<ParameterRow<C>> model_to_sim_rows() {
           }),
       bool_row<C>("servo.saturate", "clamp the applied torque to the limits",
                   RCT_FIELD(actuation.saturate)),
-      triple_row<C>("servo.torque_limit_nm",
-                    "joint torque limits when saturating [N m], all joints or per joint",
-                    RCT_FIELD(actuation.torque_limit_nm))
+      joint_row<C>("servo.torque_limit_nm",
+                   "joint torque limits when saturating [N m], all joints or per joint",
+                   RCT_FIELD(actuation.torque_limit_nm), arm_joints)
           .also([](const C& c) {
             if (c.actuation.saturate)
-              for (int i = 0; i < kJoints; ++i)
+              for (Eigen::Index i = 0; i < c.actuation.torque_limit_nm.size(); ++i)
                 if (!(c.actuation.torque_limit_nm[i] > 0))
                   return std::string("must be positive when servo.saturate is on");
             return std::string();
@@ -171,10 +186,10 @@ std::vector<ParameterRow<C>> model_to_sim_rows() {
                   "put the arm back at its start state after every cycle (true ILC); false: "
                   "it runs on",
                   RCT_FIELD(reset_each_cycle)),
-      triple_row<C>("sim.q0_offset_rad", "initial position error q(0) - q_d(0) [rad]",
-                    RCT_FIELD(q0_offset_rad)),
-      triple_row<C>("sim.qd0_offset_rad_s", "initial velocity error [rad/s]",
-                    RCT_FIELD(qd0_offset_rad_s)),
+      joint_row<C>("sim.q0_offset_rad", "initial position error q(0) - q_d(0) [rad]",
+                   RCT_FIELD(q0_offset_rad), arm_joints),
+      joint_row<C>("sim.qd0_offset_rad_s", "initial velocity error [rad/s]",
+                   RCT_FIELD(qd0_offset_rad_s), arm_joints),
       number_row<C>("sim.max_error_rad", "divergence bound on |q_d - q| [rad]",
                     RCT_FIELD(max_error_rad), positive()),
       number_row<C>("sim.max_speed_rad_s", "divergence bound on |qd| [rad/s]",
@@ -351,9 +366,18 @@ bool parameter_applies(const ParameterSpec& p, const std::string& scheme) {
   return parameter_applies(p.key, p.scope, scheme, *schemes().make(scheme));
 }
 
-void validate(const RunConfig& c) {
+void fit_to_arm(RunConfig& c) {
   for (const ParameterRow<C>& r : parameter_rows())
+    if (r.fit) r.fit(c, c.joints());
+}
+
+void validate(const RunConfig& c) {
+  for (const ParameterRow<C>& r : parameter_rows()) {
     if (const std::string why = r.check(c); !why.empty()) throw ConfigError(r.key + ": " + why);
+    if (r.joint_check)
+      if (const std::string why = r.joint_check(c, c.joints()); !why.empty())
+        throw ConfigError(r.key + ": " + why);
+  }
   for (const ParameterRow<C>& r : parameter_rows())
     if (const std::string why = r.rule(c); !why.empty()) throw ConfigError(r.key + ": " + why);
 }

@@ -28,9 +28,11 @@ struct RunConfig {
   Gains gains = gain_set("high");
 
   /// The arm: kBuiltinRobot or a robot file's path, and the chain it names (read when the key is
-  /// set, so that a run never reads a file). model.* and model_error.* act on this chain.
+  /// set, so that a run never reads a file), of 2 to 7 joints. model.* and model_error.* act on
+  /// this chain; every per-joint key has one number per joint of it.
   std::string robot = kBuiltinRobot;
-  Chain3 arm = puma560();
+  AnyChain arm = puma560();
+  int joints() const { return joint_count(arm); }
 
   PathParams task;
   ModelError model_error;
@@ -40,11 +42,14 @@ struct RunConfig {
   /// paper gives no friction values, and how much of it is Coulomb and how much viscous sets E_v
   /// (docs/reproduction.md). 1 = mdl_puma560's values. The nominal model, when it
   /// models friction, models the scaled friction.
-  std::array<double, 3> coulomb_scale{1.0, 1.0, 1.0};
-  std::array<double, 3> viscous_scale{1.0, 1.0, 1.0};
+  JointVec coulomb_scale = JointVec::Ones(kJoints);
+  JointVec viscous_scale = JointVec::Ones(kJoints);
   /// How the plant and the nominal model evaluate D and h: the generated closed form (the same
   /// physics to rounding, 3-4x cheaper) or the generic recursive Newton–Euler chain.
   DynamicsForm dynamics = DynamicsForm::kClosedForm;
+  /// Whether model.dynamics was set. Until it is, the robot chooses: the closed form where it
+  /// describes the arm, else rne (arm_and_task_rows.cpp), in whatever order the keys come.
+  bool dynamics_set = false;
 
   /// Sampling time of the controller. 1 ms: the usual servo rate of a computed-torque PUMA
   /// controller, and the rate at which the paper's A-beats-feedforward gap shows (docs/model.md,
@@ -93,5 +98,11 @@ struct RunConfig {
 
   MetricReading reading = MetricReading::kSquared;
 };
+
+/// The joints of the arm c simulates (the count the per-joint keys' joint_row reads).
+inline int arm_joints(const RunConfig& c) { return c.joints(); }
+
+/// Fits every per-joint key's value to c's arm (ParameterRow::fit), after the robot has changed.
+void fit_to_arm(RunConfig& c);
 
 }  // namespace rct

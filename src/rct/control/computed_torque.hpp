@@ -41,7 +41,9 @@ class ComputedTorque {
   }
 
   const Gains& gains() const { return gains_; }
-  const Chain3& model() const { return model_.chain(); }
+  /// The nominal model's chain.
+  AnyChain model() const { return model_.any_chain(); }
+  int joints() const { return model_.joints(); }
   const ArmDynamics& dynamics() const { return model_; }
 
  private:

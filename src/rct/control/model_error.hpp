@@ -4,7 +4,7 @@
 #include <array>
 #include <cstdint>
 
-#include "rct/robot/puma560.hpp"
+#include "rct/robot/any_chain.hpp"
 
 namespace rct {
 
@@ -17,8 +17,9 @@ namespace rct {
 /// and friction, unmodelled, carries most of the error, as in a computed-torque controller
 /// built from a rigid-body model.
 struct ModelError {
-  std::array<double, kJoints> mass_scale{0.8, 0.8, 0.8};     ///< nominal m_i = scale * m_i
-  std::array<double, kJoints> inertia_scale{0.8, 0.8, 0.8};  ///< nominal I_i = scale * I_i
+  /// One per link (per joint of the arm: config/parameters.cpp fits them to the robot).
+  JointVec mass_scale = JointVec::Constant(kJoints, 0.8);     ///< nominal m_i = scale * m_i
+  JointVec inertia_scale = JointVec::Constant(kJoints, 0.8);  ///< nominal I_i = scale * I_i
   bool friction_modelled = false;      ///< the nominal model includes the plant's friction
   bool motor_inertia_modelled = true;  ///< the nominal model includes Jm G^2
   double payload_kg = 0.0;  ///< a point mass at the end point that the nominal model ignores
@@ -31,10 +32,15 @@ struct ModelError {
   std::uint64_t perturb_seed = 1;
 };
 
-/// The plant with an unmodelled payload added (a point mass at the end point, on link 3).
-Chain3 with_payload(const Chain3& chain, double payload_kg);
+/// The plant with an unmodelled payload added (a point mass at the end point, on the last link).
+template <int N>
+SerialChain<N> with_payload(const SerialChain<N>& chain, double payload_kg);
+AnyChain with_payload(const AnyChain& chain, double payload_kg);
 
-/// The controller's nominal model: the plant (without its payload) transformed by `error`.
-Chain3 nominal_model(const Chain3& plant_without_payload, const ModelError& error);
+/// The controller's nominal model: the plant (without its payload) transformed by `error`, whose
+/// scales have one entry per link (std::invalid_argument otherwise).
+template <int N>
+SerialChain<N> nominal_model(const SerialChain<N>& plant_without_payload, const ModelError& error);
+AnyChain nominal_model(const AnyChain& plant_without_payload, const ModelError& error);
 
 }  // namespace rct

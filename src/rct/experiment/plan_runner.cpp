@@ -28,7 +28,7 @@ ConfigOutcome run_one(const TableConfig& tc, bool timeseries, const ExperimentPl
     job.paper = PaperGain{scaled_paper_eta(plan, *tc.paper->eta), tc.paper->alpha};
   std::optional<TimeseriesCsv> series;
   if (timeseries)
-    series.emplace(network_outputs(*schemes().make(job.config.scheme)), kTimeseriesStride);
+    series.emplace(job.config.joints(), timeseries_network_outputs(job.config), kTimeseriesStride);
   RowRun row = run_row(job, plan.tuner, series ? &*series : nullptr);
   evals += row.simulations;
   ConfigOutcome o;

@@ -105,16 +105,20 @@ std::string current_column_name(const std::string& name) {
   return name;
 }
 
-TimeseriesCsv::TimeseriesCsv(int network_outputs, int stride)
+TimeseriesCsv::TimeseriesCsv(int joints, int network_outputs, int stride)
     : outputs_(network_outputs), stride_(stride) {
   if (stride < 1) throw std::invalid_argument("time series stride must be at least 1");
-  text_ = join(timeseries_columns(outputs_)) + "\n";
+  text_ = join(timeseries_columns(joints, outputs_)) + "\n";
 }
 
-std::vector<std::string> timeseries_columns(int network_outputs) {
+int timeseries_network_outputs(const RunConfig& cfg) {
+  return network_outputs(*schemes().make(cfg.scheme), cfg.joints());
+}
+
+std::vector<std::string> timeseries_columns(int joints, int network_outputs) {
   std::vector<std::string> h = {"t"};
   for (const char* g : {"q_des_", "q_", "qdot_des_", "qdot_", "tau_", "tau_applied_"})
-    for (int i = 1; i <= kJoints; ++i) h.push_back(g + std::to_string(i));
+    for (int i = 1; i <= joints; ++i) h.push_back(g + std::to_string(i));
   for (const char* g : {"x_des", "y_des", "z_des", "x", "y", "z"}) h.emplace_back(g);
   for (int i = 1; i <= network_outputs; ++i) h.push_back("nn_" + std::to_string(i));
   return h;

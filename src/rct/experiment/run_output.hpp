@@ -28,8 +28,10 @@ std::string current_column_name(const std::string& name);
 std::string summary_line(const RunConfig& cfg, const RunResult& r);
 
 /// The time series' columns: t, q_des_i, q_i, qdot_des_i, qdot_i, tau_i, tau_applied_i, x_des,
-/// y_des, z_des, x, y, z, then nn_1..nn_outputs.
-std::vector<std::string> timeseries_columns(int network_outputs);
+/// y_des, z_des, x, y, z, then nn_1..nn_outputs (i = 1..joints).
+std::vector<std::string> timeseries_columns(int joints, int network_outputs);
+/// The network outputs a time series of cfg's run has (0 for a scheme without a network).
+int timeseries_network_outputs(const RunConfig& cfg);
 /// One sample's values in timeseries_columns' order (NaN for network outputs it lacks), appended
 /// to `out`.
 void append_timeseries_values(const SampleRecord& r, int network_outputs, std::vector<double>& out);
@@ -38,7 +40,7 @@ void append_timeseries_values(const SampleRecord& r, int network_outputs, std::v
 /// starting with the first.
 class TimeseriesCsv : public SampleObserver {
  public:
-  explicit TimeseriesCsv(int network_outputs, int stride = 1);
+  TimeseriesCsv(int joints, int network_outputs, int stride = 1);
   void on_sample(const SampleRecord& r) override;
   const std::string& text() const { return text_; }
 

@@ -83,7 +83,16 @@ struct ParameterRow {
   std::function<bool(const T&)> matters = [](const T&) { return true; };
   Domain domain;  ///< the per-value interval check() applies (for docs and contract tests)
   std::vector<std::string> choices;  ///< a choice row's names (each parses and round-trips)
-  int width = 1;  ///< numbers it holds: 3 for a triple ("a,b,c", one per joint or axis)
+  int width = 1;  ///< numbers it holds: 3 for a triple ("a,b,c", one per axis or link 1-3)
+  /// One number per joint of the run's arm (joint_row): how many, the robot decides.
+  bool per_joint = false;
+  /// A per-joint row's value refitted to an arm of n joints, when the robot changes: a value equal
+  /// on every joint keeps its number on every joint of the new arm; other values stay as given,
+  /// and check() refuses them unless they already have n entries.
+  std::function<void(T&, int n)> fit;
+  /// For a per-joint row of a block, which does not see the arm: why its value does not fit an arm
+  /// of n joints ("" when it does); validate() asks it with the run's count.
+  std::function<std::string(const T&, int n)> joint_check;
   Scope scope;
   SeedRole seed = SeedRole::kNone;
 
@@ -133,6 +142,10 @@ ParameterRow<T> lift(const ParameterRow<S>& r, Get part) {
   t.matters = [matters = r.matters, part](const T& c) { return matters(part(c)); };
   t.choices = r.choices;
   t.width = r.width;
+  t.per_joint = r.per_joint;
+  if (r.fit) t.fit = [fit = r.fit, part](T& c, int n) { fit(part(c), n); };
+  if (r.joint_check)
+    t.joint_check = [check = r.joint_check, part](const T& c, int n) { return check(part(c), n); };
   t.scope = r.scope;
   t.seed = r.seed;
   return t;
@@ -192,6 +205,34 @@ ParameterRow<T> triple_row(std::string key, std::string doc, F field, Domain d =
       [field, one_when_equal](const T& c) { return triple_text(field(c), one_when_equal); },
       [field, d](const T& c) { return row_detail::check_all(field(c), d); }, d);
   r.width = 3;
+  return r;
+}
+
+/// One number per joint ("a,b,..."; one number sets every joint) in a JointVec: `joints(c)` is the
+/// count of the arm c simulates, whose joints a single number fills and whose count check()
+/// requires (a value set before the robot is fitted to it: ParameterRow::fit).
+/// `one_when_equal`: written as one number when all are equal (the paper's gains).
+template <class T, class F, class J>
+ParameterRow<T> joint_row(std::string key, std::string doc, F field, J joints, Domain d = {},
+                          bool one_when_equal = false) {
+  ParameterRow<T> r = make_row<T>(
+      std::move(key), std::move(doc),
+      [field, joints](T& c, const std::string& v) { field(c) = parse_joint_values(v, joints(c)); },
+      [field, one_when_equal](const T& c) { return joint_text(field(c), one_when_equal); },
+      [field, joints, d](const T& c) {
+        const JointVec& v = field(c);
+        if (v.size() != joints(c))
+          return std::to_string(v.size()) + " numbers for an arm of " + std::to_string(joints(c)) +
+                 " joints (one number sets every joint)";
+        return row_detail::check_all(v, d);
+      },
+      d);
+  r.width = 3;
+  r.per_joint = true;
+  r.fit = [field](T& c, int n) {
+    JointVec& v = field(c);
+    if (v.size() > 0 && v.size() != n && (v.array() == v[0]).all()) v = JointVec::Constant(n, v[0]);
+  };
   return r;
 }
 

@@ -1,5 +1,6 @@
 #include "rct/params/parameter_text.hpp"
 
+#include <string>
 #include <vector>
 
 #include "rct/io/number_text.hpp"
@@ -32,6 +33,23 @@ std::array<double, 3> parse_triple(const std::string& text) {
 std::string triple_text(const std::array<double, 3>& v, bool one_when_equal) {
   if (one_when_equal && v[1] == v[0] && v[2] == v[0]) return format_double(v[0]);
   return format_double(v[0]) + "," + format_double(v[1]) + "," + format_double(v[2]);
+}
+
+JointVec parse_joint_values(const std::string& text, Eigen::Index joints) {
+  const std::vector<double> v = parse_number_list(text);
+  if (v.size() == 1) return JointVec::Constant(joints > 0 ? joints : 1, v[0]);
+  if (v.empty() || v.size() > std::size_t(kMaxJoints))
+    throw std::invalid_argument("'" + text + "' needs 1 number, or one per joint (up to " +
+                                std::to_string(kMaxJoints) + ")");
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), Eigen::Index(v.size()));
+}
+
+std::string joint_text(const JointVec& v, bool one_when_equal) {
+  if (v.size() == 0) return "";
+  if (one_when_equal && (v.array() == v[0]).all()) return format_double(v[0]);
+  std::string s;
+  for (Eigen::Index i = 0; i < v.size(); ++i) s += (i ? "," : "") + format_double(v[i]);
+  return s;
 }
 
 TypedText typed_text(const std::string& text) {

@@ -42,16 +42,18 @@ inline std::string bool_text(bool b) { return b ? "true" : "false"; }
 std::array<double, 3> parse_triple(const std::string& text);
 inline void assign_triple(Vec3& v, const std::array<double, 3>& a) { v = Vec3(a[0], a[1], a[2]); }
 inline void assign_triple(std::array<double, 3>& v, const std::array<double, 3>& a) { v = a; }
-inline void assign_triple(JointVec& v, const std::array<double, 3>& a) {
-  v = Vec3(a[0], a[1], a[2]);
-}
 
 /// "a,b,c"; with one_when_equal, "a" when all three are equal.
 std::string triple_text(const Vec3& v, bool one_when_equal = false);
 std::string triple_text(const std::array<double, 3>& v, bool one_when_equal = false);
-inline std::string triple_text(const JointVec& v, bool one_when_equal = false) {
-  return triple_text(Vec3(v), one_when_equal);
-}
+
+/// One number per joint, "a,b,...": 1 to kMaxJoints numbers, one number filling `joints` entries
+/// (1 when joints is 0); throws std::invalid_argument "'text' needs 1 number, or one per joint
+/// (up to 7)".
+JointVec parse_joint_values(const std::string& text, Eigen::Index joints);
+/// "a,b,..." (a three-joint vector as triple_text writes it); with one_when_equal, "a" when all
+/// are equal.
+std::string joint_text(const JointVec& v, bool one_when_equal = false);
 
 /// What a parameter's text form holds, for writers that keep types (TOML, JSON): true/false, one
 /// whole number (written without '.', 'e' or 'E'), one other number, several numbers, or text.

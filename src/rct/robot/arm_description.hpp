@@ -1,6 +1,6 @@
 // An arm of any joint count the library reads (2 to 7), as a robot file describes it, and the one
 // place that turns the count, known at run time, into the SerialChain<N> the kinematics and
-// dynamics are written for (with_chain). The simulation itself runs three-joint arms so far.
+// dynamics are written for (with_chain); a run holds it as an AnyChain (any_chain.hpp).
 #pragma once
 
 #include <stdexcept>

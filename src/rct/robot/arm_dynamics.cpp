@@ -63,6 +63,19 @@ Puma3Parameters closed_form_parameters(const Chain3& chain) {
   return p;
 }
 
+std::string closed_form_mismatch(const AnyChain& chain) {
+  if (const auto* c = std::get_if<Chain3>(&chain)) return closed_form_mismatch(*c);
+  return "it has " + std::to_string(joint_count(chain)) +
+         " joints, and the closed form is the PUMA 560's first three";
+}
+
+ArmDynamics::ArmDynamics(const AnyChain& chain, DynamicsForm form)
+    : ArmDynamics(std::visit([form](const auto& c) { return ArmDynamics(c, form); }, chain)) {}
+
+AnyChain ArmDynamics::any_chain() const {
+  return std::visit([](const auto& d) { return AnyChain(d.chain()); }, rne_);
+}
+
 const Chain3& ArmDynamics::chain() const {
   if (const auto* d = std::get_if<ChainDynamics<3>>(&rne_)) return d->chain();
   throw std::logic_error("ArmDynamics::chain(): the arm has " + std::to_string(joints()) +

@@ -11,6 +11,7 @@
 #include <string>
 #include <variant>
 
+#include "rct/robot/any_chain.hpp"
 #include "rct/robot/arm_description.hpp"
 #include "rct/robot/chain_dynamics.hpp"
 #include "rct/robot/puma3_closed_form.hpp"
@@ -27,6 +28,8 @@ DynamicsForm parse_dynamics_form(const std::string& s);
 /// Why the closed form does not describe `chain` (a twist or the gravity direction), or "" when
 /// it does.
 std::string closed_form_mismatch(const Chain3& chain);
+/// The same for a chain of any count (one of other than three joints has no closed form).
+std::string closed_form_mismatch(const AnyChain& chain);
 
 /// Puma3Parameters of a chain (its lengths, inertial parameters and gravity).
 Puma3Parameters closed_form_parameters(const Chain3& chain);
@@ -39,9 +42,13 @@ class ArmDynamics {
   template <int N>
   explicit ArmDynamics(const SerialChain<N>& chain,
                        DynamicsForm form = N == 3 ? DynamicsForm::kClosedForm : DynamicsForm::kRne);
+  /// The chain a run configuration holds, of the count it holds.
+  ArmDynamics(const AnyChain& chain, DynamicsForm form);
 
   /// The three-joint chain (std::logic_error for an arm of another count).
   const Chain3& chain() const;
+  /// The chain, of any joint count.
+  AnyChain any_chain() const;
   /// The chain's links and geometry as a description of any joint count (without the chain's
   /// switches: rotor inertia, friction and its smoothing).
   ArmDescription description() const;

@@ -81,6 +81,11 @@ std::string describe(const Vec3& p) {
 }
 }  // namespace
 
+std::string puma_geometry_mismatch(const AnyChain& chain) {
+  if (const auto* c = std::get_if<Chain3>(&chain)) return puma_geometry_mismatch(*c);
+  return "it has " + std::to_string(joint_count(chain)) + " joints, not the PUMA's three";
+}
+
 std::string puma_geometry_mismatch(const Chain3& chain) {
   const LinkParams& l1 = chain.links[0];
   const LinkParams& l2 = chain.links[1];

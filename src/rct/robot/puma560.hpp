@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "rct/robot/any_chain.hpp"
 #include "rct/robot/serial_chain.hpp"
 
 namespace rct {
@@ -45,6 +46,8 @@ struct UnreachableTarget : std::domain_error {
 /// Why puma_inverse_kinematics does not apply to `chain` (its twists, offsets or end point), or ""
 /// when it does.
 std::string puma_geometry_mismatch(const Chain3& chain);
+/// The same for a chain of any count (one of other than three joints is not of the geometry).
+std::string puma_geometry_mismatch(const AnyChain& chain);
 
 /// Analytic inverse kinematics of the wrist centre of a PUMA-like arm (alpha = +pi/2, 0, -pi/2;
 /// a1 = d1 = d2 = 0, joint offsets zero). Throws UnreachableTarget for points out of reach and

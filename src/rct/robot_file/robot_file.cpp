@@ -188,11 +188,9 @@ ArmDescription robot_description(const std::string& robot) {
   return parse_robot_description(read_robot_text(robot), robot);
 }
 
-Chain3 robot_arm(const std::string& robot) {
+AnyChain robot_arm(const std::string& robot) {
   if (robot == kBuiltinRobot) return puma560();
-  if (is_urdf(robot))
-    return to_chain<kJoints>(read_bare_urdf(read_robot_text(robot), robot, kJoints));
-  return parse_robot(read_robot_text(robot), robot);
+  return any_chain(robot_description(robot));
 }
 
 std::vector<TomlFormatDoc> robot_file_docs() {

@@ -17,7 +17,8 @@ inline constexpr const char* kBuiltinRobot = "puma560-3";
 /// The arm a `robot` value names: kBuiltinRobot, or the path (relative to the current directory)
 /// of a robot file or of a URDF (a name ending in .urdf: urdf_file.hpp, with its defaults). Throws
 /// ConfigError "file:line: key: why" (a URDF: "file: element 'name': why") for a file it refuses.
-Chain3 robot_arm(const std::string& robot);
+/// Arms of 2 to 7 joints.
+AnyChain robot_arm(const std::string& robot);
 
 /// The arm a robot file's text (read from `origin`) describes, of 2 to 7 joints: its [[joint]]
 /// tables, or the URDF its `urdf` key names (read from the file's folder). Beyond each key's own

@@ -6,13 +6,13 @@
 namespace rct {
 namespace {
 struct Feedforward : NetworkScheme {
-  int output_count() const override { return kJoints; }
+  int outputs_per_joint() const override { return 1; }
   void apply(const Eigen::VectorXd& y, Compensation& c) const override {
-    c.phi_tau = y.head<kJoints>();
+    c.phi_tau = y.head(c.phi_tau.size());
   }
   void output_error(const JointVec& s, const Gains&, OutputError,
                     Eigen::VectorXd& e) const override {
-    e.head<kJoints>() = s;
+    e.head(s.size()) = s;
   }
 };
 }  // namespace

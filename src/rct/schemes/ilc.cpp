@@ -54,12 +54,12 @@ namespace {
 
 class IterativeLearning final : public Compensator {
  public:
-  IterativeLearning(const IlcParams& p, long samples_per_cycle, double T)
+  IterativeLearning(const IlcParams& p, int joints, long samples_per_cycle, double T)
       : p_(p),
         n_(samples_per_cycle),
         a_(1.0 - std::exp(-2.0 * M_PI * p.q_cutoff_hz * T)),
-        applied_(3, samples_per_cycle),
-        next_(3, samples_per_cycle) {
+        applied_(joints, samples_per_cycle),
+        next_(joints, samples_per_cycle) {
     applied_.setZero();
     next_.setZero();
   }
@@ -95,7 +95,7 @@ class IterativeLearning final : public Compensator {
   IlcParams p_;
   long n_;
   double a_;
-  Eigen::MatrixXd applied_, next_;  // 3 x N: phi_a of every sample of the cycle
+  Eigen::MatrixXd applied_, next_;  // joints x N: phi_a of every sample of the cycle
 };
 
 struct Ilc : Scheme {
@@ -104,7 +104,7 @@ struct Ilc : Scheme {
     const long n = std::lround(ctx.task.period_s / ctx.sample_time_s);
     if (p.lead_samples >= n)
       throw std::invalid_argument("ilc.lead_samples must be below the samples of one cycle");
-    return std::make_unique<IterativeLearning>(p, n, ctx.sample_time_s);
+    return std::make_unique<IterativeLearning>(p, ctx.controller.joints(), n, ctx.sample_time_s);
   }
   std::optional<LearningGain> learning_gain() const override {
     return LearningGain{"ilc.gain", "γ", -3.0, 0.5};

@@ -29,15 +29,15 @@
 namespace rct {
 namespace {
 
-constexpr int kInputs = 16;  // e, edot, q_d, qd_d, qdd_d (3 each) and the bias input
-
 class LewisNetwork final : public Compensator {
  public:
-  LewisNetwork(const LewisParams& p, const std::array<double, 3>& scale)
+  // 5 joints + 1 inputs: e, edot, q_d, qd_d, qdd_d (one per joint each) and the bias input.
+  LewisNetwork(const LewisParams& p, const std::array<double, 3>& scale, int joints)
       : p_(p),
         scale_(p.scale_inputs ? scale : std::array<double, 3>{1.0, 1.0, 1.0}),
-        v_(kInputs, p.hidden),
-        w_(p.hidden + 1, kJoints),
+        v_(5 * joints + 1, p.hidden),
+        w_(p.hidden + 1, joints),
+        x_(5 * joints + 1),
         z_(p.hidden),
         sigma_(p.hidden + 1),
         slope_(p.hidden),
@@ -68,7 +68,12 @@ class LewisNetwork final : public Compensator {
 
     // The tuning law, from this sample's values (b uses W before its update).
     const double rn = r.norm(), gain = s.T * p_.gain, gain_v = gain * p_.g_ratio;
-    b_.noalias() = w_.topRows(n) * r;
+    // Against a fixed-size three-vector for three joints: the product sums a row's tail in another
+    // order for a run-time size, and the built-in arm's runs keep their bits.
+    if (r.size() == 3)
+      b_.noalias() = w_.topRows(n) * Vec3(r);
+    else
+      b_.noalias() = w_.topRows(n) * r;
     b_.array() *= slope_.array();
     a_ = sigma_;
     a_.head(n).array() -= slope_.array() * z_.array();
@@ -84,14 +89,14 @@ class LewisNetwork final : public Compensator {
   LewisParams p_;
   std::array<double, 3> scale_;  // of positions, velocities, accelerations among the inputs
   Eigen::MatrixXd v_, w_;        // first layer (inputs x hidden), second (hidden + bias x joints)
-  Eigen::Matrix<double, kInputs, 1> x_;
+  Eigen::VectorXd x_;
   Eigen::VectorXd z_, sigma_, slope_, a_, b_;
 };
 
 struct LewisNn : Scheme {
   std::unique_ptr<Compensator> make_compensator(const SchemeContext& ctx) const override {
     return std::make_unique<LewisNetwork>(ctx.parameters.get<LewisParams>(),
-                                          ctx.network.input_scale);
+                                          ctx.network.input_scale, ctx.controller.joints());
   }
   std::optional<LearningGain> learning_gain() const override {
     return LearningGain{"lewis.gain", "F", -1.0, 5.0};

@@ -15,9 +15,10 @@ namespace rct {
 
 class NetworkCompensator final : public Compensator {
  public:
-  /// `scheme` maps outputs to the control law and errors back; it must have outputs.
+  /// `scheme` maps outputs to the control law and errors back; it must have outputs. The network
+  /// has 3 `joints` inputs (q_d, qd_d, qdd_d) and the scheme's outputs for that many joints.
   NetworkCompensator(const OutputMap& scheme, std::unique_ptr<TrainingSignal> signal,
-                     const NetworkLearning& p);
+                     const NetworkLearning& p, int joints);
 
   /// Back-propagates the training signal of this sample's error at the outputs the previous
   /// sample's forward pass produced (their activations are still the network's).

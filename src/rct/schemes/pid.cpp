@@ -7,6 +7,8 @@
 #include "rct/schemes/pid.hpp"
 
 #include <algorithm>
+#include <stdexcept>
+#include <string>
 
 #include "rct/control/compensator.hpp"
 #include "rct/params/parameter_blocks.hpp"
@@ -39,9 +41,14 @@ struct Pid : Scheme {
   std::unique_ptr<Compensator> make_compensator(const SchemeContext& ctx) const override {
     const PidParams& p = ctx.parameters.get<PidParams>();
     const Gains& g = ctx.controller.gains();
-    return std::make_unique<IntegralAction>(
-        p.ki.value_or(JointVec(kPidKiBoundFraction * g.kd.cwiseProduct(g.kp))),
-        p.integral_limit_rad_s);
+    const Eigen::Index n = ctx.controller.joints();
+    JointVec ki = p.ki.value_or(JointVec(kPidKiBoundFraction * g.kd.cwiseProduct(g.kp)));
+    if (ki.size() == 1) ki = JointVec::Constant(n, ki[0]);  // one number: every joint
+    if (ki.size() != n)
+      throw std::invalid_argument("pid.ki: " + std::to_string(ki.size()) +
+                                  " numbers for an arm of " + std::to_string(n) +
+                                  " joints (one number sets every joint)");
+    return std::make_unique<IntegralAction>(ki, p.integral_limit_rad_s);
   }
   // K_I from 1 to 10^4.5: the error dynamics e''' + K_D e'' + K_P e' + K_I e = 0 are stable only
   // for K_I < K_D K_P (31250 at the paper's high gains, 250 at its low ones); the tuner finds the
@@ -57,24 +64,36 @@ ParameterRow<PidParams> ki_row() {
   const Domain d = non_negative();
   ParameterRow<P> r = make_row<P>(
       "pid.ki",
-      "pid scheme: integral gain K_I, all joints (or ki1,ki2,ki3) [1/s^3]; auto: a quarter of "
+      "pid scheme: integral gain K_I, all joints (or one per joint: ki1,ki2,...) [1/s^3]; auto: a "
+      "quarter of "
       "each joint's stability bound K_D K_P",
       [](P& p, const std::string& v) {
         if (trim(v) == "auto") {
           p.ki.reset();
           return;
         }
-        JointVec k;
         try {
-          assign_triple(k, parse_triple(v));
+          p.ki = parse_joint_values(v, 0);  // one number stays one: the arm's count is not known
         } catch (const std::invalid_argument&) {
-          throw std::invalid_argument("'" + trim(v) + "': expected auto, or 1 or 3 numbers >= 0");
+          throw std::invalid_argument("'" + trim(v) +
+                                      "': expected auto, or 1 number or one per joint, >= 0");
         }
-        p.ki = k;
       },
-      [](const P& p) { return p.ki ? triple_text(*p.ki, true) : std::string("auto"); },
+      [](const P& p) { return p.ki ? joint_text(*p.ki, true) : std::string("auto"); },
       [d](const P& p) { return p.ki ? row_detail::check_all(*p.ki, d) : std::string(); }, d);
   r.width = 3;
+  r.per_joint = true;
+  // One number stays one (the block does not know the arm); a list equal on every joint becomes
+  // one number when the robot changes, and another list must have the arm's count.
+  r.fit = [](P& p, int) {
+    if (p.ki && p.ki->size() > 1 && (p.ki->array() == (*p.ki)[0]).all())
+      p.ki = JointVec::Constant(1, (*p.ki)[0]);
+  };
+  r.joint_check = [](const P& p, int n) {
+    if (!p.ki || p.ki->size() == 1 || p.ki->size() == n) return std::string();
+    return std::to_string(p.ki->size()) + " numbers for an arm of " + std::to_string(n) +
+           " joints (one number sets every joint)";
+  };
   return r;
 }
 

@@ -16,26 +16,26 @@ class ReferenceCompensation : public NetworkScheme {
   };
   explicit ReferenceCompensation(Groups g) : groups_(g) {}
 
-  int output_count() const override {
-    return kJoints * (int(groups_.acceleration) + int(groups_.velocity) + int(groups_.position));
+  int outputs_per_joint() const override {
+    return int(groups_.acceleration) + int(groups_.velocity) + int(groups_.position);
   }
 
   void apply(const Eigen::VectorXd& y, Compensation& c) const override {
+    const Eigen::Index n = c.phi_a.size();
     int k = 0;
-    if (groups_.acceleration) c.phi_a = y.segment<kJoints>(kJoints * k++);
-    if (groups_.velocity) c.phi_d = y.segment<kJoints>(kJoints * k++);
-    if (groups_.position) c.phi_q = y.segment<kJoints>(kJoints * k++);
+    if (groups_.acceleration) c.phi_a = y.segment(n * k++, n);
+    if (groups_.velocity) c.phi_d = y.segment(n * k++, n);
+    if (groups_.position) c.phi_q = y.segment(n * k++, n);
   }
 
   void output_error(const JointVec& s, const Gains& g, OutputError mode,
                     Eigen::VectorXd& e) const override {
     const bool raw = mode == OutputError::kRaw;
+    const Eigen::Index n = s.size();
     int k = 0;
-    if (groups_.acceleration) e.segment<kJoints>(kJoints * k++) = s;
-    if (groups_.velocity)
-      e.segment<kJoints>(kJoints * k++) = raw ? s : JointVec(g.kd.cwiseProduct(s));
-    if (groups_.position)
-      e.segment<kJoints>(kJoints * k++) = raw ? s : JointVec(g.kp.cwiseProduct(s));
+    if (groups_.acceleration) e.segment(n * k++, n) = s;
+    if (groups_.velocity) e.segment(n * k++, n) = raw ? s : JointVec(g.kd.cwiseProduct(s));
+    if (groups_.position) e.segment(n * k++, n) = raw ? s : JointVec(g.kp.cwiseProduct(s));
   }
 
  private:

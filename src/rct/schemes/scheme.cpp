@@ -21,7 +21,7 @@ SchemeRegistry& schemes() {
 std::unique_ptr<Compensator> Scheme::make_compensator(const SchemeContext& ctx) const {
   if (!network()) return std::make_unique<NoCompensation>();
   return std::make_unique<NetworkCompensator>(*network(), training_signals().make(ctx.signal),
-                                              ctx.network);
+                                              ctx.network, ctx.controller.joints());
 }
 
 std::optional<LearningGain> Scheme::learning_gain() const {

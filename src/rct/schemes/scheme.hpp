@@ -46,11 +46,12 @@ struct LearningGain {
 class OutputMap {
  public:
   virtual ~OutputMap() = default;
-  /// Network outputs (at least 1).
-  virtual int output_count() const = 0;
+  /// Network outputs per joint of the arm (at least 1): the network has joints times as many.
+  virtual int outputs_per_joint() const = 0;
+  int output_count(int joints) const { return joints * outputs_per_joint(); }
   /// Writes the compensation that the outputs y stand for (only the fields the map uses).
   virtual void apply(const Eigen::VectorXd& y, Compensation& c) const = 0;
-  /// The error injected at the outputs for training signal s (size output_count()).
+  /// The error injected at the outputs for training signal s (size output_count(s.size())).
   virtual void output_error(const JointVec& s, const Gains& g, OutputError mode,
                             Eigen::VectorXd& e) const = 0;
 };
@@ -86,9 +87,9 @@ class NetworkScheme : public Scheme, public OutputMap {
   const OutputMap* network() const final { return this; }
 };
 
-/// The outputs of a scheme's network, 0 without one.
-inline int network_outputs(const Scheme& s) {
-  return s.network() ? s.network()->output_count() : 0;
+/// The outputs of a scheme's network on an arm of `joints` joints, 0 without one.
+inline int network_outputs(const Scheme& s, int joints) {
+  return s.network() ? s.network()->output_count(joints) : 0;
 }
 
 using SchemeRegistry = Registry<Scheme>;

@@ -3,7 +3,7 @@
 //   qd_r = qd_d + Lambda e,  qdd_r = qdd_d + Lambda edot,  s = edot + Lambda e = qd_r - qd,
 //   tau = Y(q, qd, qd_r, qdd_r) theta_hat + Dhat(q) K_D s,
 //   theta_hat' = Gamma Y' s,  Gamma = gamma I  (`adaptive.gamma`, tuned),
-// over the arm's 42 parameters (robot/arm_regressor.hpp: links, rotors, friction), starting from
+// over the arm's 14 N parameters (robot/arm_regressor.hpp: links, rotors, friction), starting from
 // the nominal model's. K_D s = K_D edot + K_P e is the computed torque's PD term, and Dhat(q) K_D
 // is positive definite, so V = s'Ds/2 + (theta - theta_hat)' Gamma^-1 (theta - theta_hat)/2 has V'
 // = -s' Dhat K_D s <= 0 (the Ddot - 2C skew property of the Christoffel C). The update is explicit
@@ -33,6 +33,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "rct/params/parameter_blocks.hpp"
 #include "rct/schemes/scheme.hpp"
@@ -49,10 +50,12 @@ GammaScaling parse_gamma_scaling(const std::string& s) {
   throw std::invalid_argument("Gamma scaling '" + s + "' is not one of: identity, regressor");
 }
 
-ArmParameters regressor_normalised_gamma(const ArmRegressor& regressor, const PathTask& task,
-                                         double period_s, double gamma, int points) {
-  ArmParameters c = ArmParameters::Zero();
-  ArmRegressorMatrix y;
+template <int N>
+ArmParametersN<N> regressor_normalised_gamma(const ArmRegressorN<N>& regressor,
+                                             const PathTask& task, double period_s, double gamma,
+                                             int points) {
+  ArmParametersN<N> c = ArmParametersN<N>::Zero();
+  ArmRegressorMatrixN<N> y;
   for (int i = 0; i < points; ++i) {
     const JointReference r = task.joint(period_s * i / points);
     regressor.evaluate(r.q, r.qd, r.qd, r.qdd, y);
@@ -61,7 +64,7 @@ ArmParameters regressor_normalised_gamma(const ArmRegressor& regressor, const Pa
   const double floor = 1e-8 * c.maxCoeff();
   double log_sum = 0;
   int excited = 0;
-  for (int i = 0; i < kArmParameters; ++i)
+  for (int i = 0; i < kArmParametersOf<N>; ++i)
     if (c[i] >= floor && c[i] > 0) {
       log_sum += std::log(c[i]);
       ++excited;
@@ -71,35 +74,51 @@ ArmParameters regressor_normalised_gamma(const ArmRegressor& regressor, const Pa
         "adaptive.gamma_scaling = regressor: the reference excites no "
         "regressor column");
   const double g = std::exp(log_sum / excited);
-  ArmParameters out = ArmParameters::Zero();
-  for (int i = 0; i < kArmParameters; ++i)
+  ArmParametersN<N> out = ArmParametersN<N>::Zero();
+  for (int i = 0; i < kArmParametersOf<N>; ++i)
     if (c[i] >= floor && c[i] > 0) out[i] = gamma * g / c[i];
   return out;
 }
 
-SlotineLiAdaptation::SlotineLiAdaptation(const ComputedTorque& controller, double gamma)
+namespace {
+
+// The nominal model's chain, of N joints.
+template <int N>
+SerialChain<N> model_chain(const ComputedTorque& controller) {
+  const AnyChain model = controller.model();
+  if (const auto* c = std::get_if<SerialChain<N>>(&model)) return *c;
+  throw std::invalid_argument("slotine_li: a law for " + std::to_string(N) +
+                              " joints on an arm of " + std::to_string(controller.joints()));
+}
+
+}  // namespace
+
+template <int N>
+SlotineLiAdaptationN<N>::SlotineLiAdaptationN(const ComputedTorque& controller, double gamma)
     : controller_(controller),
-      regressor_(controller.model()),
-      theta_(arm_parameters(controller.model())),
+      regressor_(model_chain<N>(controller)),
+      theta_(arm_parameters(model_chain<N>(controller))),
       gamma_(gamma),
-      gamma_scale_(ArmParameters::Ones()),
+      gamma_scale_(ArmParametersN<N>::Ones()),
       rho_(0.0),
       a_(1.0),
       plain_(rho_ == 0 && (gamma_scale_.array() == 1.0).all()) {}
 
-SlotineLiAdaptation::SlotineLiAdaptation(const ComputedTorque& controller, double gamma,
-                                         const ArmParameters& scale, double composite_weight,
-                                         double composite_a)
+template <int N>
+SlotineLiAdaptationN<N>::SlotineLiAdaptationN(const ComputedTorque& controller, double gamma,
+                                              const ArmParametersN<N>& scale,
+                                              double composite_weight, double composite_a)
     : controller_(controller),
-      regressor_(controller.model()),
-      theta_(arm_parameters(controller.model())),
+      regressor_(model_chain<N>(controller)),
+      theta_(arm_parameters(model_chain<N>(controller))),
       gamma_(gamma),
       gamma_scale_(scale),
       rho_(composite_weight),
       a_(composite_a),
       plain_(rho_ == 0 && (gamma_scale_.array() == 1.0).all()) {}
 
-void SlotineLiAdaptation::compensate(const SampleView& v, Compensation& c) {
+template <int N>
+void SlotineLiAdaptationN<N>::compensate(const SampleView& v, Compensation& c) {
   const JointVec lambda = v.gains.kp.cwiseQuotient(v.gains.kd);
   const JointVec qd_r = v.ref.qd + lambda.cwiseProduct(v.err.e);
   const JointVec qdd_r = v.ref.qdd + lambda.cwiseProduct(v.err.ed);
@@ -107,9 +126,9 @@ void SlotineLiAdaptation::compensate(const SampleView& v, Compensation& c) {
   regressor_.evaluate(v.q, v.qd, qd_r, qdd_r, y_);
   if (plain_) {
     theta_.noalias() +=
-        (v.T * gamma_) * (y_.transpose() * Vec3(s));  // the 1987 law, Gamma = gamma I
+        (v.T * gamma_) * (y_.transpose() * VecN<N>(s));  // the 1987 law, Gamma = gamma I
   } else {
-    step_.noalias() = (v.T * gamma_) * (y_.transpose() * Vec3(s));
+    step_.noalias() = (v.T * gamma_) * (y_.transpose() * VecN<N>(s));
     if (rho_ > 0 && samples_ > 0) {
       // The last interval: mean acceleration qdd_d - edd at the midpoint state, and its torque.
       const JointVec q_mid = 0.5 * (q_prev_ + v.q), qd_mid = 0.5 * (qd_prev_ + v.qd);
@@ -139,21 +158,40 @@ void SlotineLiAdaptation::compensate(const SampleView& v, Compensation& c) {
   }
 }
 
+#define RCT_SLOTINE_LI_FOR(N)                                                                     \
+  template ArmParametersN<N> regressor_normalised_gamma(const ArmRegressorN<N>&, const PathTask&, \
+                                                        double, double, int);                     \
+  template class SlotineLiAdaptationN<N>;
+RCT_SLOTINE_LI_FOR(2)
+RCT_SLOTINE_LI_FOR(3)
+RCT_SLOTINE_LI_FOR(4)
+RCT_SLOTINE_LI_FOR(5)
+RCT_SLOTINE_LI_FOR(6)
+RCT_SLOTINE_LI_FOR(7)
+#undef RCT_SLOTINE_LI_FOR
+
 namespace {
+
+template <int N>
+std::unique_ptr<Compensator> make_adaptation(const SchemeContext& ctx,
+                                             const SerialChain<N>& model) {
+  const AdaptiveParams& p = ctx.parameters.get<AdaptiveParams>();
+  const ComputedTorque& controller = ctx.controller;
+  if (p.gamma_scaling == GammaScaling::kIdentity && p.composite_weight == 0)
+    return std::make_unique<SlotineLiAdaptationN<N>>(controller, p.gamma);
+  ArmParametersN<N> scale = ArmParametersN<N>::Ones();
+  if (p.gamma_scaling == GammaScaling::kRegressor)
+    scale = regressor_normalised_gamma(ArmRegressorN<N>(model), PathTask(model, ctx.task),
+                                       ctx.task.period_s, 1.0);
+  const double a = 1.0 - std::exp(-2.0 * M_PI * p.composite_cutoff_hz * ctx.sample_time_s);
+  return std::make_unique<SlotineLiAdaptationN<N>>(controller, p.gamma, scale, p.composite_weight,
+                                                   a);
+}
 
 struct SlotineLi : Scheme {
   std::unique_ptr<Compensator> make_compensator(const SchemeContext& ctx) const override {
-    const AdaptiveParams& p = ctx.parameters.get<AdaptiveParams>();
-    const ComputedTorque& controller = ctx.controller;
-    if (p.gamma_scaling == GammaScaling::kIdentity && p.composite_weight == 0)
-      return std::make_unique<SlotineLiAdaptation>(controller, p.gamma);
-    ArmParameters scale = ArmParameters::Ones();
-    if (p.gamma_scaling == GammaScaling::kRegressor)
-      scale = regressor_normalised_gamma(ArmRegressor(controller.model()),
-                                         PathTask(controller.model(), ctx.task), ctx.task.period_s,
-                                         1.0);
-    const double a = 1.0 - std::exp(-2.0 * M_PI * p.composite_cutoff_hz * ctx.sample_time_s);
-    return std::make_unique<SlotineLiAdaptation>(controller, p.gamma, scale, p.composite_weight, a);
+    return std::visit([&ctx](const auto& model) { return make_adaptation(ctx, model); },
+                      ctx.controller.model());
   }
   std::optional<LearningGain> learning_gain() const override {
     return LearningGain{"adaptive.gamma", "γ", -1.0, 5.0};
@@ -185,5 +223,5 @@ std::vector<ParameterRow<AdaptiveParams>> adaptive_rows() {
 RCT_REGISTER_PARAMETERS(AdaptiveParams, "adaptive", 20, adaptive_rows(), "slotine_li");
 RCT_REGISTER_SCHEME(
     SlotineLi, "slotine_li",
-    "Slotine-Li adaptive computed torque over the arm's 42 parameters (gamma; composite option)");
+    "Slotine-Li adaptive computed torque over the arm's 14 N parameters (gamma; composite option)");
 }  // namespace rct

@@ -2,12 +2,17 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <string>
 
 namespace rct {
 
-Actuator::Actuator(const ActuationParams& p)
+Actuator::Actuator(const ActuationParams& p, int joints)
     : p_(p), queue_(std::size_t(std::max(p.delay_samples, 0)) + 1) {
   if (p.delay_samples < 0) throw std::invalid_argument("servo.delay_samples must be >= 0");
+  if (p.saturate && p.torque_limit_nm.size() != joints)
+    throw std::invalid_argument(
+        "servo.torque_limit_nm: " + std::to_string(p.torque_limit_nm.size()) + " limits for " +
+        std::to_string(joints) + " joints");
 }
 
 JointVec Actuator::saturate(const JointVec& tau) const {

@@ -11,7 +11,9 @@ namespace rct {
 
 class Actuator {
  public:
-  explicit Actuator(const ActuationParams& p);
+  /// Throws std::invalid_argument for a negative delay, or when saturating without one torque
+  /// limit per joint of the arm's `joints`.
+  Actuator(const ActuationParams& p, int joints);
 
   /// The torque applied over the sample that starts now, given the one computed now: the one
   /// computed d samples ago (the first one computed while none has arrived yet), clamped to the

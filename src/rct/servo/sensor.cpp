@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <numbers>
 #include <stdexcept>
+#include <string>
 
 namespace rct {
 
@@ -27,18 +28,28 @@ VelocityEstimate parse_velocity_estimate(const std::string& s) {
                               "' is not one of: exact, difference, filtered");
 }
 
-Sensor::Sensor(const SensingParams& p, const Chain3& chain, double sample_time_s)
+Sensor::Sensor(const SensingParams& p, const AnyChain& chain, double sample_time_s)
     : p_(p),
       T_(sample_time_s),
-      resolution_(JointVec::Zero(kJoints)),
+      resolution_(JointVec::Zero(joint_count(chain))),
       noise_(std::uint64_t(p.seed)),
-      q_prev_(JointVec::Zero(kJoints)),
-      qd_est_(JointVec::Zero(kJoints)) {
-  for (int i = 0; i < kJoints; ++i) {
-    const double counts = p.encoder_counts[i];
-    resolution_[i] =
-        counts > 0 ? 2.0 * std::numbers::pi / (counts * std::abs(chain.links[i].gear_ratio)) : 0.0;
-  }
+      q_prev_(JointVec::Zero(joint_count(chain))),
+      qd_est_(JointVec::Zero(joint_count(chain))) {
+  const int n = joint_count(chain);
+  if (p.encoder_counts.size() != n)
+    throw std::invalid_argument(
+        "sensing.encoder_counts: " + std::to_string(p.encoder_counts.size()) + " counts for " +
+        std::to_string(n) + " joints");
+  std::visit(
+      [&](const auto& c) {
+        for (int i = 0; i < n; ++i) {
+          const double counts = p.encoder_counts[i];
+          resolution_[i] = counts > 0 ? 2.0 * std::numbers::pi /
+                                            (counts * std::abs(c.links[std::size_t(i)].gear_ratio))
+                                      : 0.0;
+        }
+      },
+      chain);
   alpha_ = 1.0 - std::exp(-2.0 * std::numbers::pi * p.velocity_cutoff_hz * sample_time_s);
   ideal_ = (resolution_.array() == 0.0).all() && p.q_noise_rad == 0.0 &&
            p.velocity == VelocityEstimate::kExact;

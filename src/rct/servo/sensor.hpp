@@ -4,7 +4,7 @@
 #pragma once
 
 #include "rct/random/random_stream.hpp"
-#include "rct/robot/puma560.hpp"
+#include "rct/robot/any_chain.hpp"
 #include "rct/servo/servo_params.hpp"
 
 namespace rct {
@@ -12,7 +12,8 @@ namespace rct {
 class Sensor {
  public:
   /// `chain` gives the gear ratios the encoder counts are reflected through; T the sample time.
-  Sensor(const SensingParams& p, const Chain3& chain, double sample_time_s);
+  /// Throws std::invalid_argument unless p has one encoder count per joint.
+  Sensor(const SensingParams& p, const AnyChain& chain, double sample_time_s);
 
   /// Whether every option is the ideal one (measured = true, bit for bit).
   bool ideal() const { return ideal_; }

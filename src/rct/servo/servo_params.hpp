@@ -3,8 +3,9 @@
 // measurements, torque applied at once and without limit), bit for bit.
 #pragma once
 
-#include <array>
 #include <string>
+
+#include "rct/types.hpp"
 
 namespace rct {
 
@@ -21,8 +22,8 @@ VelocityEstimate parse_velocity_estimate(const std::string& s);
 struct SensingParams {
   /// Encoder counts per motor revolution, joint by joint; 0 = an ideal (unquantized) q. A count
   /// is 2 pi / (counts |G|) rad at the joint. The PUMA 560's are 1000, 800, 1000 for joints 1–3
-  /// (docs/servo.md).
-  std::array<double, 3> encoder_counts{0.0, 0.0, 0.0};
+  /// (docs/servo.md). One per joint of the arm (config/parameters.cpp fits them to the robot).
+  JointVec encoder_counts = JointVec::Zero(kJoints);
   double q_noise_rad = 0.0;  ///< standard deviation of Gaussian noise on the measured q
   long seed = 1;             ///< seeds the noise (>= 0)
   VelocityEstimate velocity = VelocityEstimate::kExact;
@@ -35,7 +36,7 @@ struct ActuationParams {
   /// tracking before t = 0).
   int delay_samples = 0;
   bool saturate = false;  ///< clamp the applied torque to +-torque_limit_nm
-  std::array<double, 3> torque_limit_nm{0.0, 0.0, 0.0};
+  JointVec torque_limit_nm = JointVec::Zero(kJoints);  ///< one per joint
 };
 
 }  // namespace rct

@@ -49,7 +49,7 @@ class SampleObserver {
 struct ClosedLoop {
   LoopTiming timing;
   JointVec q0, qd0;  ///< the start state (a reset returns to it)
-  Chain3 arm;        ///< the plant's arm (with its payload): the end point is measured on it
+  AnyChain arm;      ///< the plant's arm (with its payload): the end point is measured on it
   ComputedTorque controller;
   PathTask task;
   /// task's reference at the samples, shared with the configuration's other runs; null (or

@@ -23,7 +23,8 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 // default circle is about 0.048 m^3.
 constexpr double kMinRelativeJacobianDet = 5e-3 / (1.03395 * 1.03395 * 1.03395);
 
-double reach_m(const Chain3& chain) {
+template <int N>
+double reach_m(const SerialChain<N>& chain) {
   double r = chain.end_point_m.norm();
   for (const LinkParams& l : chain.links)
     r += l.placed ? std::hypot(l.placement_m.x(), l.placement_m.y()) + std::abs(l.placement_m.z())
@@ -54,27 +55,44 @@ std::string describe(const Vec3& p) {
 // The solution at the path's start: analytic on its branch, or numerical from the stated start.
 // IK wraps angles into (-pi, pi]; a joint whose range lies elsewhere (the PUMA's elbow, -225 to
 // 45 deg) starts at the turn of the angle inside it, and the path follows from there.
-JointVec start_solution(const Chain3& chain, const PathParams& params, const Vec3& x0,
+template <int N>
+JointVec start_solution(const SerialChain<N>& chain, const PathParams& params, const Vec3& x0,
                         bool numerical) {
-  VecN<kJoints> q = params.ik_start_rad;
-  if (numerical) {
-    const IkSolve s = solve_position_ik(chain, x0, q);
+  VecN<N> q = VecN<N>::Zero();
+  if (numerical) {  // ik_start_rad's count is the arm's (checked by the constructor)
+    q = params.ik_start_rad;
+    const VecN<N> posture = params.ik_start_rad;
+    const IkSolve s = solve_position_ik(chain, x0, q, &posture);
     if (!s.converged)
       throw UnreachableTarget("the numerical inverse kinematics does not reach the path's start " +
                               describe(x0) + " from task.ik_start_rad (" +
                               std::to_string(s.residual_m) + " m off after " +
                               std::to_string(s.iterations) + " steps)");
-  } else {
+  } else if constexpr (N == 3) {
     q = puma_inverse_kinematics(chain, x0, params.branch);
   }
-  for (int i = 0; i < kJoints; ++i) {
-    const LinkParams& l = chain.links[i];
+  for (int i = 0; i < N; ++i) {
+    const LinkParams& l = chain.links[std::size_t(i)];
     for (const double turn : {-2.0 * std::numbers::pi, 2.0 * std::numbers::pi})
       if ((q[i] < l.q_min_rad || q[i] > l.q_max_rad) && q[i] + turn >= l.q_min_rad &&
           q[i] + turn <= l.q_max_rad)
         q[i] += turn;
   }
   return q;
+}
+
+// How far from singular the path's Jacobian is, in m^3: |det J| for three joints; for more,
+// sqrt(det(J J')) (Yoshikawa's manipulability, the product of J's singular values); for two,
+// sqrt(det(J' J)) times the reach, J having two singular values.
+template <int N>
+double jacobian_measure(const Eigen::Matrix<double, 3, N>& j, [[maybe_unused]] double reach) {
+  if constexpr (N == 3) {
+    return std::abs(j.determinant());
+  } else if constexpr (N > 3) {
+    return std::sqrt(std::max(0.0, (j * j.transpose()).determinant()));
+  } else {
+    return std::sqrt(std::max(0.0, (j.transpose() * j).determinant())) * reach;
+  }
 }
 
 }  // namespace
@@ -122,7 +140,7 @@ bool follows_joint_file(const PathParams& params) {
          params.file->kind == PathFileKind::kJoints;
 }
 
-bool solves_numerically(const Chain3& chain, const PathParams& params) {
+bool solves_numerically(const AnyChain& chain, const PathParams& params) {
   if (follows_joint_file(params)) return false;
   return params.ik == IkMethod::kNumerical ||
          (params.ik == IkMethod::kAuto && !puma_geometry_mismatch(chain).empty());
@@ -144,7 +162,8 @@ std::string PathTask::at(double t_s) const {
 // jumps a turn half way; no smooth path moves a joint a quarter turn between two checks.
 void PathTask::check_point(double t, const JointVec& q, const JointVec* previous,
                            double min_det) const {
-  for (int i = 0; previous && i < kJoints; ++i)
+  const int n = joint_count(chain_);
+  for (int i = 0; previous && i < n; ++i)
     if (std::abs(q[i] - (*previous)[i]) > 0.5 * std::numbers::pi) {
       std::ostringstream s;
       s << name() << " makes joint " << i + 1 << " jump by " << (q[i] - (*previous)[i]) / kDeg
@@ -154,8 +173,9 @@ void PathTask::check_point(double t, const JointVec& q, const JointVec* previous
                 : ": it winds the joint around, and q_d cannot repeat");
       throw UnreachableTarget(s.str());
     }
-  for (int i = 0; i < kJoints; ++i) {
-    const LinkParams& l = chain_.links[i];
+  for (int i = 0; i < n; ++i) {
+    const LinkParams& l = std::visit(
+        [i](const auto& c) -> const LinkParams& { return c.links[std::size_t(i)]; }, chain_);
     if (q[i] < l.q_min_rad || q[i] > l.q_max_rad) {
       std::ostringstream s;
       s << name() << " leaves joint " << i + 1 << "'s range [" << l.q_min_rad / kDeg << ", "
@@ -165,20 +185,26 @@ void PathTask::check_point(double t, const JointVec& q, const JointVec* previous
     }
   }
   if (follows_joint_file(params_)) return;  // joint space: no inverse is taken
-  ChainFrames<kJoints> f;
-  forward_kinematics(chain_, q, f);
-  const double det = position_jacobian(chain_, f).determinant();
-  if (std::abs(det) < min_det) {
+  const double det = std::visit(
+      [&q](const auto& c) {
+        constexpr int N = chain_joints<std::decay_t<decltype(c)>>::value;
+        ChainFrames<N> f;
+        forward_kinematics(c, VecN<N>(q), f);
+        return jacobian_measure<N>(position_jacobian(c, f), reach_m(c));
+      },
+      chain_);
+  if (det < min_det) {
     std::ostringstream s;
-    s << name() << " passes too close to a singularity" << at(t) << " (|det J| = " << std::abs(det)
-      << " m^3, below " << min_det << ")";
+    s << name() << " passes too close to a singularity" << at(t)
+      << (n == 3 ? " (|det J| = " : " (the manipulability measure = ") << det << " m^3, below "
+      << min_det << ")";
     throw UnreachableTarget(s.str());
   }
 }
 
 namespace {
 
-void check_file(const PathParams& params) {
+void check_file(const PathParams& params, int joints) {
   if (!params.file) throw std::invalid_argument("the task names a path file but holds none");
   const PathFile& f = *params.file;
   if (f.spline.period() != params.period_s)
@@ -186,19 +212,21 @@ void check_file(const PathParams& params) {
                                 " s (its last row's t), but task.period_s is " +
                                 format_double(params.period_s) +
                                 " s: set task.period_s = " + format_double(f.spline.period()));
-  if (f.kind == PathFileKind::kJoints && f.spline.channels() != kJoints)
+  if (f.kind == PathFileKind::kJoints && f.spline.channels() != joints)
     throw std::invalid_argument(f.origin + ":" + std::to_string(f.header_line) + ": " +
                                 std::to_string(f.spline.channels()) +
-                                " joint angles a row; the arm has " + std::to_string(kJoints) +
+                                " joint angles a row; the arm has " + std::to_string(joints) +
                                 " joints");
 }
 
 }  // namespace
 
-PathTask::PathTask(const Chain3& chain, const PathParams& params) : chain_(chain), params_(params) {
+PathTask::PathTask(const AnyChain& chain, const PathParams& params)
+    : chain_(chain), params_(params) {
   if (!(params.period_s > 0.0)) throw std::invalid_argument("circle period must be positive");
+  const int n = joint_count(chain);
   if (params.shape == PathShape::kFile) {
-    check_file(params);
+    check_file(params, n);
   } else {
     if (!(params.diameter_m > 0.0)) throw std::invalid_argument("circle diameter must be positive");
     if (!(params.tilt_axis.norm() > 0.0))
@@ -212,21 +240,36 @@ PathTask::PathTask(const Chain3& chain, const PathParams& params) : chain_(chain
 
   numerical_ = solves_numerically(chain_, params);
   checks_ = checks_of(params);
-  const bool joint_file = follows_joint_file(params);
-  if (params.ik == IkMethod::kAnalytic && !joint_file)
+  if (params.ik == IkMethod::kAnalytic && !follows_joint_file(params))
     if (const std::string why = puma_geometry_mismatch(chain_); !why.empty())
       throw std::invalid_argument("the analytic inverse kinematics needs the PUMA's geometry: " +
                                   why);
+  if (numerical_ && params.ik_start_rad.size() != n)
+    throw std::invalid_argument("task.ik_start_rad has " +
+                                std::to_string(params.ik_start_rad.size()) +
+                                " numbers for an arm of " + std::to_string(n) + " joints");
+  std::visit([this](const auto& c) { solve_path(c); }, chain_);
+}
+
+// Solves the path once, here, and checks every point, so that a run never meets an unreachable
+// one; the numerical solution is continued point by point and kept (three joints: as the seeds
+// of joint(); other counts: as the knots of q_d's spline).
+template <int N>
+void PathTask::solve_path(const SerialChain<N>& chain) {
+  const PathParams& params = params_;
+  const bool joint_file = follows_joint_file(params);
   try {
-    q_start_ = joint_file ? joint(0.0, {}).q
-                          : start_solution(chain_, params, cartesian(0.0).x, numerical_);
+    q_start_ =
+        joint_file ? joint(0.0, {}).q : start_solution(chain, params, cartesian(0.0).x, numerical_);
   } catch (const UnreachableTarget& e) {
     throw UnreachableTarget(name() + " is unreachable" + at(0.0) + ": " + e.what());
   }
-  // Check the whole path once, here, so that a run never meets an unreachable point; the
-  // numerical solution is continued point by point and kept as the seeds of joint().
-  if (numerical_) seeds_.reserve(std::size_t(checks_));
-  const double reach = reach_m(chain_);
+  const bool spline = numerical_ && N != 3;
+  if (numerical_ && !spline) seeds_.reserve(std::size_t(checks_));
+  Eigen::MatrixXd knots;
+  if (spline) knots.resize(checks_ + 1, N);
+  const VecN<N> posture = numerical_ ? VecN<N>(params.ik_start_rad) : VecN<N>::Zero();
+  const double reach = reach_m(chain);
   const double min_det = kMinRelativeJacobianDet * reach * reach * reach;
   JointVec q = q_start_, previous = q_start_;
   for (int k = 0; k < checks_; ++k) {
@@ -234,17 +277,20 @@ PathTask::PathTask(const Chain3& chain, const PathParams& params) : chain_(chain
     if (joint_file) {
       q = joint(t, {}).q;  // the spline's, without the end point joint(t) would compute first
     } else if (numerical_) {
-      VecN<kJoints> q_ik = q;
-      const IkSolve s = solve_position_ik(chain_, cartesian(t).x, q_ik);
+      VecN<N> q_ik = q;
+      const IkSolve s = solve_position_ik(chain, cartesian(t).x, q_ik, &posture);
       q = q_ik;
       if (!s.converged)
         throw UnreachableTarget(
             name() + " is unreachable" + at(t) + ": the numerical inverse kinematics stops " +
             std::to_string(s.residual_m) + " m from " + describe(cartesian(t).x));
-      seeds_.push_back(q);
-    } else {
+      if (spline)
+        knots.row(k) = q.transpose();
+      else
+        seeds_.push_back(q);
+    } else if constexpr (N == 3) {
       try {
-        q = puma_inverse_kinematics(chain_, cartesian(t).x, params.branch, &q_start_);
+        q = puma_inverse_kinematics(chain, cartesian(t).x, params.branch, &q_start_);
       } catch (const UnreachableTarget& e) {
         throw UnreachableTarget(name() + " is unreachable" + at(t) + ": " + e.what());
       }
@@ -256,15 +302,20 @@ PathTask::PathTask(const Chain3& chain, const PathParams& params) : chain_(chain
   // The task repeats: the solution continued over a whole cycle must come back to where it
   // started. A path that winds a joint once around (a circle about the base axis) cannot, and q_d
   // would jump a turn at every cycle's end.
-  VecN<kJoints> end = q;
-  solve_position_ik(chain_, cartesian(params.period_s).x, end);
-  for (int i = 0; i < kJoints; ++i)
+  VecN<N> end = q;
+  solve_position_ik(chain, cartesian(params.period_s).x, end, &posture);
+  for (int i = 0; i < N; ++i)
     if (std::abs(end[i] - q_start_[i]) > 1e-6) {
       std::ostringstream s;
       s << name() << " winds joint " << i + 1 << " by " << (end[i] - q_start_[i]) / kDeg
         << " deg a cycle: the repeated task needs q_d to return to its start";
       throw UnreachableTarget(s.str());
     }
+  if (!spline) return;
+  knots.row(checks_) = knots.row(0);
+  std::vector<double> t(std::size_t(checks_) + 1);
+  for (int k = 0; k <= checks_; ++k) t[std::size_t(k)] = params.period_s * k / checks_;
+  joint_spline_ = std::make_shared<const PeriodicSpline>(std::move(t), std::move(knots));
 }
 
 CartesianReference PathTask::cartesian(double t_s) const {
@@ -275,13 +326,18 @@ CartesianReference PathTask::cartesian(double t_s) const {
       return ref;
     }
     const JointReference q = joint(t_s, ref);
-    ChainFrames<kJoints> f;
-    forward_kinematics(chain_, q.q, f);
-    const Eigen::Matrix<double, 3, kJoints> j = position_jacobian(chain_, f);
-    ref.x = end_point(chain_, f);
-    const VecN<kJoints> qd = q.qd, qdd = q.qdd;
-    ref.xd = j * qd;
-    ref.xdd = j * qdd + position_jacobian_dot(chain_, f, qd) * qd;
+    std::visit(
+        [&q, &ref](const auto& c) {
+          constexpr int N = chain_joints<std::decay_t<decltype(c)>>::value;
+          ChainFrames<N> f;
+          forward_kinematics(c, VecN<N>(q.q), f);
+          const Eigen::Matrix<double, 3, N> j = position_jacobian(c, f);
+          ref.x = end_point(c, f);
+          const VecN<N> qd = q.qd, qdd = q.qdd;
+          ref.xd = j * qd;
+          ref.xdd = j * qdd + position_jacobian_dot(c, f, qd) * qd;
+        },
+        chain_);
     return ref;
   }
   const double r = 0.5 * params_.diameter_m;
@@ -303,19 +359,21 @@ CartesianReference PathTask::cartesian(double t_s) const {
 
 JointReference PathTask::joint(double t_s, const CartesianReference& x) const {
   JointReference ref;
-  if (follows_joint_file(params_)) {
-    const Eigen::Index n = params_.file->spline.channels();
+  if (follows_joint_file(params_) || joint_spline_) {
+    const PeriodicSpline& spline = joint_spline_ ? *joint_spline_ : params_.file->spline;
+    const Eigen::Index n = spline.channels();
     ref.q.resize(n);
     ref.qd.resize(n);
     ref.qdd.resize(n);
-    params_.file->spline.evaluate(t_s, ref.q, ref.qd, ref.qdd);
+    spline.evaluate(t_s, ref.q, ref.qd, ref.qdd);
     return ref;
   }
+  const Chain3& chain = std::get<Chain3>(chain_);  // other counts follow a spline
   if (numerical_) {
     const double cycles = t_s / params_.period_s;
     const long nearest = std::lround((cycles - std::floor(cycles)) * checks_) % checks_;
     VecN<kJoints> q = seeds_[std::size_t(nearest)];
-    const IkSolve s = solve_position_ik(chain_, x.x, q);
+    const IkSolve s = solve_position_ik(chain, x.x, q);
     ref.q = q;
     if (!s.converged) {
       std::ostringstream m;
@@ -324,15 +382,15 @@ JointReference PathTask::joint(double t_s, const CartesianReference& x) const {
       throw UnreachableTarget(m.str());
     }
   } else {
-    ref.q = puma_inverse_kinematics(chain_, x.x, params_.branch, &q_start_);
+    ref.q = puma_inverse_kinematics(chain, x.x, params_.branch, &q_start_);
   }
   ChainFrames<kJoints> f;
-  forward_kinematics(chain_, ref.q, f);
-  const Eigen::PartialPivLU<MatN<kJoints>> lu(position_jacobian(chain_, f));
+  forward_kinematics(chain, ref.q, f);
+  const Eigen::PartialPivLU<MatN<kJoints>> lu(position_jacobian(chain, f));
   // Solved into fixed-size vectors: a solve into a JointVec takes the dynamic-size triangular
   // kernels, which round otherwise.
   const VecN<kJoints> qd = lu.solve(x.xd);
-  const VecN<kJoints> qdd = lu.solve(x.xdd - position_jacobian_dot(chain_, f, qd) * qd);
+  const VecN<kJoints> qdd = lu.solve(x.xdd - position_jacobian_dot(chain, f, qd) * qd);
   ref.qd = qd;
   ref.qdd = qdd;
   return ref;

@@ -24,7 +24,11 @@ PathShape parse_path_shape(const std::string& s);
 /// How q_d is solved from the path: the PUMA's analytic solution on a named branch, or damped
 /// least squares (robot/numerical_ik.hpp) continued along the path from a stated start
 /// configuration. kAuto: the analytic solution where the arm has the PUMA's geometry, else the
-/// numerical one.
+/// numerical one. An arm of other than three joints has no square Jacobian to invert for qd_d and
+/// qdd_d: its q_d is the periodic cubic spline through the numerical solutions at the checked
+/// points of a cycle (720 at least), qd_d and qdd_d the spline's derivatives; an arm of more than
+/// three joints is solved with ik_start_rad as its posture (the self-motion's nearest point to
+/// it), so that q_d is a function of the point and repeats.
 enum class IkMethod { kAuto, kAnalytic, kNumerical };
 const char* to_string(IkMethod m);
 IkMethod parse_ik_method(const std::string& s);
@@ -48,6 +52,7 @@ struct PathParams {
   IkMethod ik = IkMethod::kAuto;
   /// Where the numerical solution starts: the path's first point is solved from here, and every
   /// later point from the one before, so q_d is the solution continuous with this configuration.
+  /// One per joint; an arm of more than three joints' posture too.
   JointVec ik_start_rad = JointVec::Zero(kJoints);
   /// kFile: the file read (its period must be period_s; centre, diameter, tilt and phase unused).
   std::shared_ptr<const PathFile> file;
@@ -57,7 +62,7 @@ struct PathParams {
 bool follows_joint_file(const PathParams& params);
 
 /// Whether `params` solves q_d numerically on `chain` (kAuto resolved).
-bool solves_numerically(const Chain3& chain, const PathParams& params);
+bool solves_numerically(const AnyChain& chain, const PathParams& params);
 
 /// The path as a joint-space reference: q_d by inverse kinematics (analytic on a PUMA-geometry
 /// chain, or numerical), qdot_d = J^{-1} xdot, qddot_d = J^{-1} (xddot - Jdot qdot_d).
@@ -69,7 +74,7 @@ class PathTask {
   /// singularity (|det J| below a threshold; not checked for a joint file, which needs no
   /// inverse) or outside a joint's range (LinkParams limits), and std::invalid_argument when the
   /// analytic solution is asked of an arm it does not describe.
-  PathTask(const Chain3& chain, const PathParams& params);
+  PathTask(const AnyChain& chain, const PathParams& params);
 
   /// The end point's desired motion (a joint file's: its forward kinematics).
   CartesianReference cartesian(double t_s) const;
@@ -81,7 +86,7 @@ class PathTask {
   JointReference joint(double t_s, const CartesianReference& x) const;
   const PathParams& params() const { return params_; }
   /// The arm whose kinematics turn the path into joint motion.
-  const Chain3& chain() const { return chain_; }
+  const AnyChain& chain() const { return chain_; }
   /// Unit vectors spanning the path's plane, and its normal.
   const Vec3& u() const { return u_; }
   const Vec3& v() const { return v_; }
@@ -92,14 +97,18 @@ class PathTask {
  private:
   std::string name() const;
   void check_point(double t, const JointVec& q, const JointVec* previous, double min_det) const;
+  template <int N>
+  void solve_path(const SerialChain<N>& chain);
 
-  Chain3 chain_;
+  AnyChain chain_;
   PathParams params_;
   Vec3 u_, v_;
   JointVec q_start_;  ///< IK at t = 0; later analytic solutions are wrapped within pi of it
   bool numerical_ = false;
   int checks_;                   ///< points of a cycle solved and checked by the constructor
-  std::vector<JointVec> seeds_;  ///< numerical: the solution at the checked points
+  std::vector<JointVec> seeds_;  ///< numerical, three joints: the solution at the checked points
+  /// Numerical, other than three joints: q_d through the solutions at the checked points.
+  std::shared_ptr<const PeriodicSpline> joint_spline_;
   double omega_rad_s_;
   double phase0_rad_;
 };

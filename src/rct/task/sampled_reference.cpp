@@ -43,8 +43,9 @@ bool same(const Mat3& a, const Mat3& b) {
 // the chain (their sizes move) must be sorted into one or the other here.
 static_assert(sizeof(LinkParams) == 296, "LinkParams changed: compare a kinematic field here");
 static_assert(sizeof(Chain3) == 1048, "SerialChain changed: compare a kinematic field here");
-bool same_kinematics(const Chain3& a, const Chain3& b) {
-  for (int i = 0; i < kJoints; ++i) {
+template <int N>
+bool same_kinematics(const SerialChain<N>& a, const SerialChain<N>& b) {
+  for (int i = 0; i < N; ++i) {
     const LinkParams &x = a.links[std::size_t(i)], &y = b.links[std::size_t(i)];
     if (!same(x.a_m, y.a_m) || !same(x.alpha_rad, y.alpha_rad) || !same(x.d_m, y.d_m) ||
         !same(x.theta_offset_rad, y.theta_offset_rad) || !same(x.q_min_rad, y.q_min_rad) ||
@@ -55,6 +56,14 @@ bool same_kinematics(const Chain3& a, const Chain3& b) {
   }
   return same(a.end_point_m, b.end_point_m) && same(a.base_rotation, b.base_rotation) &&
          same(a.base_m, b.base_m);
+}
+bool same_kinematics(const AnyChain& a, const AnyChain& b) {
+  return a.index() == b.index() && std::visit(
+                                       [&b](const auto& x) {
+                                         using Chain = std::decay_t<decltype(x)>;
+                                         return same_kinematics(x, std::get<Chain>(b));
+                                       },
+                                       a);
 }
 
 // Every field of PathParams is compared: one added to it (the size moves) must be added here.
@@ -70,7 +79,7 @@ bool same_path(const PathParams& a, const PathParams& b) {
 
 struct Entry {
   PathParams path;
-  Chain3 arm;
+  AnyChain arm;
   double T;
   std::shared_ptr<const SampledReference> table;
 };
