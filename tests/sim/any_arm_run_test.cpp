@@ -12,6 +12,7 @@
 
 #include "rct/config/assembly.hpp"
 #include "rct/config/parameters.hpp"
+#include "rct/experiment/config_file.hpp"
 #include "rct/experiment/run_output.hpp"
 #include "rct/robot/kinematics.hpp"
 #include "rct/schemes/scheme.hpp"
@@ -90,6 +91,23 @@ TEST(AnyArmKeys, TheDynamicsFormAndPidKiDoNotDependOnTheKeysOrder) {
                 std::string::npos)
           << e.what();
     }
+  }
+  // model.dynamics = auto hands the choice back to the robot (a result's parameters rerun on
+  // another arm).
+  RunConfig back;
+  set_parameter(back, "model.dynamics", "closed_form");
+  set_parameter(back, "robot", panda);
+  set_parameter(back, "model.dynamics", "auto");
+  EXPECT_EQ(back.dynamics, DynamicsForm::kRne);
+  validate(back);
+  // A file's list equal on every joint is that number on every joint, before or after the robot.
+  for (const bool robot_first : {true, false}) {
+    std::vector<Assignment> keys = {{"sim.q0_offset_rad", "0,0,0", "f.toml:2"}};
+    keys.insert(robot_first ? keys.begin() : keys.end(), {"robot", panda, "f.toml:1"});
+    RunConfig f;
+    apply_assignments(f, keys);
+    EXPECT_EQ(f.q0_offset_rad, JointVec::Zero(7));
+    validate(f);
   }
   RunConfig p;
   set_parameter(p, "scheme", "pid");

@@ -14,6 +14,7 @@ from __future__ import annotations
 import csv
 import math
 import os
+import warnings
 from dataclasses import dataclass, field
 from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple
 
@@ -377,22 +378,26 @@ def _row_joints(header: List[str], rows: List[List[str]]) -> List[Optional[int]]
         if name not in counts:
             try:
                 counts[name] = _rct.robot_joints(name)
-            except ValueError:
+            except ValueError as e:
+                warnings.warn("robot %r: %s; its per-joint cells count as given (one number as "
+                              "three joints)" % (name, e))
                 counts[name] = None
     return [counts[r[i] if i < len(r) else ""] for r in rows]
 
 
-def _spread(cells: List[str], joints: List[Optional[int]], width: int) -> List[List[str]]:
-    """The cells of a three-valued (width 3) or per-joint (width 0) column as equally long lists.
+def _spread(cells: List[str], joints: List[Optional[int]],
+            width: int) -> Tuple[List[List[str]], int]:
+    """The cells of a three-valued (width 3) or per-joint (width 0) column as equally long lists,
+    and their length.
     A per-joint column has as many entries as the most joints of its rows' robots (the robot
     column; a robot that cannot be read counts as its cell's length, or 3 for one number): one
     number fills its row's joints, and a row of fewer joints is empty (NaN) beyond them."""
     lists = [c.split(",") for c in cells]
     if width == 3:
-        return [p * 3 if len(p) == 1 else p for p in lists]
+        return [p * 3 if len(p) == 1 else p for p in lists], 3
     own = [len(p) if len(p) > 1 else (j if j is not None else 3) for p, j in zip(lists, joints)]
-    n = max(own + [1])
-    return [(p * m if len(p) == 1 else p) + [""] * (n - m) for p, m in zip(lists, own)]
+    n = max(own) if own else 3  # a file without rows: the built-in arm's three
+    return [(p * m if len(p) == 1 else p) + [""] * (n - m) for p, m in zip(lists, own)], n
 
 
 def _frame(path, triples: Mapping[str, int]):
@@ -409,8 +414,7 @@ def _frame(path, triples: Mapping[str, int]):
         cells = [r[i] if i < len(r) else "" for r in rows[1:]]
         width = triples.get(name, 1)
         if width in (0, 3):
-            parts = _spread(cells, joints, width)
-            n = len(parts[0]) if parts else 0
+            parts, n = _spread(cells, joints, width)
             for j in range(n):
                 columns["%s_%d" % (name, j + 1)] = _typed_column([p[j] for p in parts])
         else:

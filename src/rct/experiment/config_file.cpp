@@ -84,6 +84,9 @@ void apply_assignments(RunConfig& cfg, const std::vector<Assignment>& assignment
     if (a.key == "gains.set") apply(a);
   for (const Assignment& a : assignments)
     if (a.key != "gains.set") apply(a);
+  // A per-joint list equal on every joint, given before or after the robot, is that number on
+  // every joint of the robot (a file applies its tables in key order).
+  fit_to_arm(cfg);
 }
 
 namespace {
