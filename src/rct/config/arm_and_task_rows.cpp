@@ -12,6 +12,12 @@ bool solves_analytically(const C& c) {
   return !follows_joint_file(c.task) && !solves_numerically(c.arm, c.task);
 }
 bool is_shape(const C& c) { return c.task.shape != PathShape::kFile; }
+
+// The robot's choice of the dynamics form, while model.dynamics is unset.
+void choose_dynamics(C& c) {
+  c.dynamics_set = false;
+  c.dynamics = closed_form_mismatch(c.arm).empty() ? DynamicsForm::kClosedForm : DynamicsForm::kRne;
+}
 bool solves_inverse(const C& c) { return !follows_joint_file(c.task); }
 
 // task.shape: a named shape, or a path file read here, at the edge (task/path_file.hpp).
@@ -65,9 +71,7 @@ std::vector<ParameterRow<C>> arm_and_task_rows() {
             c.arm = robot_arm(trim(v));
             c.robot = trim(v);
             fit_to_arm(c);
-            if (!c.dynamics_set)
-              c.dynamics = closed_form_mismatch(c.arm).empty() ? DynamicsForm::kClosedForm
-                                                               : DynamicsForm::kRne;
+            if (!c.dynamics_set) choose_dynamics(c);
           },
           [](const C& c) { return c.robot; }),
       shape_row(),
@@ -111,6 +115,20 @@ std::vector<ParameterRow<C>> arm_and_task_rows() {
                    RCT_FIELD(task.ik_start_rad), arm_joints)
           .matters_when([](const C& c) { return solves_numerically(c.arm, c.task); }),
   };
+}
+
+ParameterRow<C> dynamics_row() {
+  ParameterRow<C> r = choice_row<C>(
+      "model.dynamics",
+      "how the plant and nominal model evaluate D, h: closed_form (generated) or rne; unset or "
+      "auto, the robot chooses (closed_form where it describes the arm)",
+      RCT_FIELD(dynamics), parse_dynamics_form, {"closed_form", "rne"});
+  r.set = [set = r.set](C& c, const std::string& v) {
+    if (trim(v) == "auto") return choose_dynamics(c);  // a result rerun on another arm
+    set(c, v);
+    c.dynamics_set = true;
+  };
+  return r;
 }
 
 }  // namespace rct

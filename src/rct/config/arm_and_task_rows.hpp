@@ -12,4 +12,8 @@ namespace rct {
 
 std::vector<ParameterRow<RunConfig>> arm_and_task_rows();
 
+/// model.dynamics: once set, it is the run's, whatever robot comes after; until then, or set to
+/// auto, the robot chooses (the closed form where it describes the arm, else rne).
+ParameterRow<RunConfig> dynamics_row();
+
 }  // namespace rct

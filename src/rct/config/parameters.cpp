@@ -31,27 +31,6 @@ ParameterRow<C> paper_gain_set_row() {
   return r;
 }
 
-// model.dynamics: once set, it is the run's, whatever robot comes after (which chooses it until
-// then: arm_and_task_rows.cpp).
-ParameterRow<C> dynamics_row() {
-  ParameterRow<C> r = choice_row<C>(
-      "model.dynamics",
-      "how the plant and nominal model evaluate D, h: closed_form (generated) or rne; unset or "
-      "auto, the robot chooses (closed_form where it describes the arm)",
-      RCT_FIELD(dynamics), parse_dynamics_form, {"closed_form", "rne"});
-  r.set = [set = r.set](C& c, const std::string& v) {
-    if (trim(v) == "auto") {  // the robot's choice again (a rerun of a result on another arm)
-      c.dynamics_set = false;
-      c.dynamics =
-          closed_form_mismatch(c.arm).empty() ? DynamicsForm::kClosedForm : DynamicsForm::kRne;
-      return;
-    }
-    set(c, v);
-    c.dynamics_set = true;
-  };
-  return r;
-}
-
 // K_P or K_D set by hand: the gain set becomes "custom".
 template <class F>
 ParameterRow<C> custom_gain_row(std::string key, std::string doc, F field) {
