@@ -371,6 +371,13 @@ def test_run_takes_an_arm_of_any_joint_count(source_dir, tmp_path):
     f = rct.read_sweep(sweep)
     assert list(f["gains.kp_6"][1:]) == [6, 50] and np.isnan(f["gains.kp_4"][0])
     assert list(f["gains.kp_3"]) == [625, 3, 50]
+    empty = tmp_path / "empty.csv"
+    empty.write_text("robot,gains.kp,Ep\n")
+    assert {"gains.kp_1", "gains.kp_2", "gains.kp_3"} <= set(rct.read_sweep(empty).columns)
+    elsewhere = tmp_path / "elsewhere.csv"
+    elsewhere.write_text("robot,gains.kp,Ep\nnot/here.toml,625,1\n")
+    with pytest.warns(UserWarning, match="not/here.toml"):
+        assert "gains.kp_3" in rct.read_sweep(elsewhere).columns
 
 
 def test_model_and_run_take_a_urdf(source_dir, tmp_path):
