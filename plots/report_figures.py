@@ -12,6 +12,8 @@ rms_median) and writes <study>-*.png beside it:
   - conditions that vary together (the sensing and servo studies, whose conditions are zipped):
     median E_p against the condition, a line per scheme and signal with its interquartile range,
     log axis, a panel per gain set and per level of a factor crossed with every condition;
+  - several arms (`robot`): a figure per arm, a panel per gain set and path (`task.shape`), a bar
+    per scheme and signal (median E_p, interquartile range, diverged rows marked);
   - otherwise (seeds, figure eight): median E_p per configuration with its interquartile range.
 Exit status 3 when matplotlib is missing (rct reports it as a warning), 1 on other errors.
 """
@@ -28,7 +30,8 @@ plt = pyplot()
 
 CELL_KEYS = ("scheme", "signal", "gains.set", "gains.kp", "gains.kd")
 SCHEME_COLOURS = {"A": "tab:blue", "B": "tab:green", "C": "tab:purple", "feedforward": "tab:orange",
-                  "uncompensated": "tab:red"}
+                  "uncompensated": "tab:red", "pid": "tab:brown", "slotine_li": "tab:pink",
+                  "lewis_nn": "tab:olive", "ilc": "tab:cyan"}
 
 
 def number(s):
@@ -230,6 +233,76 @@ def condition_lines(name, conds, rows, directory):
     return [save(fig, os.path.join(directory, name + "-conditions.png"))]
 
 
+def arm_figures(name, rows, directory):
+    """A figure per arm: a panel per gain set and path, a bar per scheme and signal."""
+    # The paper's rows in its tables' order, then the baselines; anything else after them.
+    order = [("uncompensated", "—"), ("A", "v"), ("B", "v"), ("C", "v"), ("feedforward", "v"),
+             ("B", "vPD"), ("B", "vP"), ("pid", "—"), ("slotine_li", "—"), ("lewis_nn", "—"),
+             ("ilc", "—")]
+
+    def bar_key(k):  # a scheme whose signal does not vary (""): at its first place in the order
+        at = [i for i, o in enumerate(order) if o == k or (k[1] == "" and o[0] == k[0])]
+        return (at[0] if at else len(order), k)
+
+    def stem(path):
+        return os.path.splitext(os.path.basename(path))[0]
+
+    # A bar per row: when another factor varies too, this is not a figure of this kind.
+    cells = {tuple(r.get(k, "") for k in ("robot", "gains.set", "task.shape", "scheme", "signal"))
+             for r in rows}
+    if len(cells) < len(rows):
+        return None
+    made = []
+    for arm in sorted({r["robot"] for r in rows}):
+        mine = [r for r in rows if r["robot"] == arm]
+        gains = sorted({r.get("gains.set", "") for r in mine})
+        paths = sorted({r.get("task.shape", "") for r in mine}, key=lambda p: (p != "circle", p))
+        bars_of = sorted({(r.get("scheme", ""), r.get("signal", "")) for r in mine}, key=bar_key)
+        fig, axes = plt.subplots(len(gains), len(paths), figsize=(5.5 * len(paths), 3.9 * len(gains)),
+                                 squeeze=False, sharey=True)
+        # One log range for every panel of the arm, from its data (bars start at its bottom).
+        ends = [v for r in mine for v in (number(r["Ep_q1"]), number(r["Ep_median"]), number(r["Ep_q3"]))
+                if v is not None and math.isfinite(v) and v > 0]
+        bottom = min(ends) / 3 if ends else 1e-9
+        top = max(ends) * 3 if ends else 1.0
+        for gi, g in enumerate(gains):
+            for pi, path in enumerate(paths):
+                ax = axes[gi][pi]
+                at = {(r.get("scheme", ""), r.get("signal", "")): r for r in mine
+                      if r.get("gains.set", "") == g and r.get("task.shape", "") == path}
+                for i, key in enumerate(bars_of):
+                    r = at.get(key)
+                    m = number(r["Ep_median"]) if r else None
+                    if m is None or not math.isfinite(m) or m <= 0:
+                        if r and r.get("diverged") == r.get("n"):  # a cross at the panel's top
+                            ax.annotate("x", (i, 0.95), xycoords=("data", "axes fraction"),
+                                        ha="center", va="center", fontsize=11,
+                                        color=SCHEME_COLOURS.get(key[0], "grey"))
+                        continue
+                    q1, q3 = number(r["Ep_q1"]), number(r["Ep_q3"])
+                    err = [[m - q1 if q1 is not None and math.isfinite(q1) else 0],
+                           [q3 - m if q3 is not None and math.isfinite(q3) else 0]]
+                    ax.bar([i], [m - bottom], bottom=bottom, yerr=err,
+                           color=SCHEME_COLOURS.get(key[0], "grey"), capsize=2,
+                           hatch="//" if key[1] not in ("v", "—", "") else None)
+                    if int(r.get("diverged", "0") or 0):
+                        ax.annotate(r["diverged"] + " div.", (i, m), fontsize=6, ha="center",
+                                    va="bottom")
+                ax.set_yscale("log")
+                ax.set_ylim(bottom, top)
+                ax.set_xticks(range(len(bars_of)))
+                ax.set_xticklabels([k[0] + ("" if k[1] in ("v", "—", "") else " " + k[1])
+                                    for k in bars_of], rotation=60, ha="right", fontsize=7)
+                ax.set_title(", ".join(t for t in ((g + " gains") if g else "", stem(path) if path else "")
+                                       if t), fontsize=9)
+                ax.grid(True, axis="y", alpha=0.3)
+                if pi == 0:
+                    ax.set_ylabel("E_p: median, bars = IQR")
+        fig.suptitle("%s: %s, E_p per scheme (x: every replicate diverged)" % (name, stem(arm)))
+        made.append(save(fig, os.path.join(directory, "%s-%s.png" % (name, stem(arm)))))
+    return made
+
+
 def draw(path, directory):
     name = os.path.basename(path)[: -len("-summary.csv")]
     factors, rows = read_summary(path)
@@ -237,6 +310,10 @@ def draw(path, directory):
         return []
     if "gains.kp" in factors and "gains.kd" in factors:
         return heat_maps(name, rows, directory)
+    if "robot" in factors and len({r["robot"] for r in rows}) > 1:
+        made = arm_figures(name, rows, directory)
+        if made is not None:
+            return made
     conds = [f for f in factors if f not in CELL_KEYS]
     numeric = [f for f in conds if all(number(r[f]) is not None for r in rows) and
                len({r[f] for r in rows}) >= 3 and crossed(rows, f, [c for c in conds if c != f])]

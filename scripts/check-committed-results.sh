@@ -19,7 +19,9 @@
 #                             seed_cycles.csv, claim_seeds.csv and run.json, which hold them all,
 #                             are not rerun
 #   results/baselines-sensing/  the same four rows under experiments/baselines-sensing.toml
-#   results/studies/          (13 min) every 25th run of each study (at least one) rerun, the rest
+#   results/studies/          (13 min) every 25th run of each study (at least one; of the arms
+#                             study every 78th, four runs of 312, each a 30-cycle search on a
+#                             full arm) rerun, the rest
 #                             taken from the committed CSV: the sweep must accept those rows as its
 #                             own (same ids, same columns) and the rerun rows must come out as
 #                             committed; then the whole report regenerates from the merged CSVs
@@ -144,10 +146,11 @@ part_baselines-sensing() {
   compare "$tmp/baselines-sensing-committed" "$tmp/baselines-sensing"
 }
 
-# A sweep resumed from its committed merged CSV with every 25th run dropped reruns those runs.
-resumed_sweep() { # resumed_sweep SWEEP_FILE COMMITTED_CSV DIR
+# A sweep resumed from its committed merged CSV with every STRIDE-th run dropped (25 unless
+# given) reruns those runs.
+resumed_sweep() { # resumed_sweep SWEEP_FILE COMMITTED_CSV DIR [STRIDE]
   mkdir -p "$3"
-  awk 'NR == 1 || (NR - 2) % 25 != 0' "$2" >"$3/shard-1-of-1.csv"
+  awk -v stride="${4:-25}" 'NR == 1 || (NR - 2) % stride != 0' "$2" >"$3/shard-1-of-1.csv"
   local kept dropped said
   kept=$(($(wc -l <"$3/shard-1-of-1.csv") - 1))
   dropped=$(($(wc -l <"$2") - 1 - kept))
@@ -157,18 +160,21 @@ resumed_sweep() { # resumed_sweep SWEEP_FILE COMMITTED_CSV DIR
     failed=1
   fi
 }
+# The arms study's runs are each a 30-cycle search on a six- or seven-joint arm (about 20 times a
+# two-cycle search on the paper's arm): every 78th, four of its 312, keeps CI's time.
+declare -A study_stride=([arms]=78)
 studies_in_part() {
   local dirs=() f name
   for f in experiments/study-*.toml; do
     name=$(basename "$f" .toml)
     name=${name#study-}
-    resumed_sweep "$f" "results/studies/$name.csv" "$tmp/studies/$name"
+    resumed_sweep "$f" "results/studies/$name.csv" "$tmp/studies/$name" "${study_stride[$name]:-25}"
     dirs+=("$tmp/studies/$name")
   done
   "$rct" report "${dirs[@]}" --out "$tmp/studies-report" >/dev/null
 }
 part_studies() {
-  timed studies-every-25th-run studies_in_part
+  timed studies-in-part studies_in_part
   compare results/studies "$tmp/studies-report"
 }
 sweep_in_part() {

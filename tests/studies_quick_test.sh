@@ -3,8 +3,11 @@
 # what CI runs of the studies. Checks the report names every study, tallies the claims, and (where
 # Debian's matplotlib is installed) draws a figure per study.
 set -u
-rct=$1
-src=$2
+rct=$(realpath "$1")
+src=$(realpath "$2")
+# From the source tree, as experiments/run-studies.sh: a study's robot and path files are named
+# relative to the current directory (docs/model.md, Robot files).
+cd "$src" || exit 1
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail=0
@@ -29,6 +32,12 @@ for d in "${dirs[@]}"; do
     echo "FAIL no figure for $name"; fail=$((fail + 1))
   fi
 done
+# Several arms: a figure per arm (plots/report_figures.py).
+if [ -z "$plots" ]; then
+  for arm in puma560 panda; do
+    [ -s "$tmp/report/arms-$arm.png" ] || { echo "FAIL no figure arms-$arm.png"; fail=$((fail + 1)); }
+  done
+fi
 grep -q "^| 1\. Every NN scheme" "$tmp/report/README.md" || { echo "FAIL no claims table"; fail=$((fail + 1)); }
 # Without an interpreter (or matplotlib): a warning, the report all the same, no figure links.
 "$rct" report "${dirs[@]}" --out "$tmp/report3" --python "$tmp/no-python" >/dev/null 2>"$tmp/err" ||

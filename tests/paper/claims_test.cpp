@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -73,9 +74,9 @@ TEST_P(ClaimEdges, PassJustInsideAndFailJustOutside) {
 INSTANTIATE_TEST_SUITE_P(
     Thresholds, ClaimEdges,
     ::testing::Values(
-        // 1: E_p(unc)/E_p(S) >= 10 at both gains (unc 1 at high gains, 100 at low).
-        Edge{"c1_high_C", 1, {"high", "C", "v"}, 0.099, 0.101},
-        Edge{"c1_low_ff", 1, {"low", "feedforward", "v"}, 9.9, 10.1},
+        // 1: E_p(unc)/E_p(S) >= 5 at both gains (unc 1 at high gains, 100 at low).
+        Edge{"c1_high_C", 1, {"high", "C", "v"}, 0.198, 0.202},
+        Edge{"c1_low_ff", 1, {"low", "feedforward", "v"}, 19.8, 20.2},
         // 2: max/min of A and B <= 3 at both gains (B 1e-3 at high, 2e-3 at low).
         Edge{"c2_high_A", 2, {"high", "A", "v"}, 2.97e-3, 3.03e-3},
         Edge{"c2_low_B_below", 2, {"low", "B", "v"}, 2e-3 / 2.97, 2e-3 / 3.03},
@@ -121,24 +122,54 @@ TEST(Claims, AMissingCellFailsTheClaimsThatReadIt) {
   EXPECT_TRUE(judge(2, t));
 }
 
-// The paper's own values (experiments/paper_tables.csv, Jung & Hsia Tables 1-3) pass claims 2-6.
-// Claim 1's formula (>= 10 at both gains) fails on them: Scheme C at low gains is 252.25/32.02 =
-// 7.9 below uncompensated, in keeping with claim 3 ("fails badly at low gains").
-TEST(Claims, ThePapersOwnValues) {
+// The paper's own values (experiments/paper_tables.csv, Jung & Hsia Tables 1-3) pass every claim,
+// each with the margin docs/reproduction.md states (Claims on the paper's own values): the
+// threshold of a claim must not fail the paper it judges. Claim 1 once asked 10x and failed here:
+// Scheme C at low gains is 252.25/32.02 = 7.9 below uncompensated (claim 3: C "fails badly at low
+// gains"); its 5x leaves the paper a factor 1.6.
+TEST(Claims, ThePapersOwnValuesPassEveryClaim) {
   const auto paper =
       read_paper_values(std::filesystem::path(RCT_SOURCE_DIR) / "experiments" / "paper_tables.csv");
-  const EpLookup ep = [&](const std::string& g, const std::string& s, const std::string& sig) {
+  const auto cell = [&](const std::string& g, const std::string& s, const std::string& sig) {
     const std::string signal = s == "uncompensated" ? "" : sig;
     // Table 3 holds the signals; the schemes' v rows are Tables 1 (high) and 2 (low).
     const int table = sig != "v" && s == "B" ? 3 : g == "high" ? 1 : 2;
     const auto it = paper.find(paper_key(table, g, s, signal));
     return it == paper.end() ? std::nan("") : it->second.ep;
   };
+  const EpLookup ep = cell;
   const std::vector<Claim>& claims = paper_claims();
-  EXPECT_FALSE(claims[0].judge(ep).first) << claims[0].judge(ep).second;
-  for (std::size_t c = 1; c < claims.size(); ++c)
+  for (std::size_t c = 0; c < claims.size(); ++c)
     EXPECT_TRUE(claims[c].judge(ep).first)
         << "claim " << c + 1 << ": " << claims[c].judge(ep).second;
+  // The margins docs/reproduction.md states, from the transcribed values.
+  double weakest = INFINITY;
+  for (const char* g : {"high", "low"})
+    for (const char* s : {"A", "B", "C", "feedforward"})
+      weakest = std::min(weakest, cell(g, "uncompensated", "") / cell(g, s, "v"));
+  EXPECT_NEAR(weakest, 252.2535 / 32.0186, 1e-12);  // C at low gains: 7.88, against 5
+  // Claim 2: A and B within 3x (1.54 high, 1.08 low).
+  EXPECT_NEAR(cell("high", "A", "v") / cell("high", "B", "v"), 1.536, 1e-3);
+  EXPECT_NEAR(cell("low", "B", "v") / cell("low", "A", "v"), 1.080, 1e-3);
+  // Claim 3: C/B at least 5 high, 100 low.
+  EXPECT_NEAR(cell("high", "C", "v") / cell("high", "B", "v"), 15.57, 1e-2);
+  EXPECT_NEAR(cell("low", "C", "v") / cell("low", "B", "v"), 4815, 1);
+  // Claim 4: ff/A at least 2, larger at low gains (by 6.0x).
+  const double ff_high = cell("high", "feedforward", "v") / cell("high", "A", "v");
+  const double ff_low = cell("low", "feedforward", "v") / cell("low", "A", "v");
+  EXPECT_NEAR(ff_high, 19.12, 1e-2);
+  EXPECT_NEAR(ff_low, 114.8, 0.1);
+  EXPECT_NEAR(ff_low / ff_high, 6.006, 1e-3);
+  // Claim 5: low/high of A and B at most 0.2 x uncompensated's 268 = 53.6.
+  const double unc = cell("low", "uncompensated", "") / cell("high", "uncompensated", "");
+  EXPECT_NEAR(0.2 * unc, 53.60, 1e-2);
+  EXPECT_NEAR(cell("low", "A", "v") / cell("high", "A", "v"), 14.31, 1e-2);
+  EXPECT_NEAR(cell("low", "B", "v") / cell("high", "B", "v"), 23.75, 1e-2);  // 2.3x inside it
+  // Claim 6: v < vPD < vP, the closest step v to vPD at low gains (2.0x).
+  EXPECT_NEAR(cell("high", "B", "vPD") / cell("high", "B", "v"), 21.75, 1e-2);
+  EXPECT_NEAR(cell("high", "B", "vP") / cell("high", "B", "vPD"), 10.13, 1e-2);
+  EXPECT_NEAR(cell("low", "B", "vPD") / cell("low", "B", "v"), 1.988, 1e-3);
+  EXPECT_NEAR(cell("low", "B", "vP") / cell("low", "B", "vPD"), 5765, 1);
 }
 
 }  // namespace

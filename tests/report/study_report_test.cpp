@@ -4,9 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <set>
 
 #include "rct/experiment/run_output.hpp"
 #include "rct/io/number_text.hpp"
@@ -213,6 +215,122 @@ TEST(StudyReport, AClaimWithoutItsCellsIsNotJudged) {
   EXPECT_EQ(s.claims[5].evaluated, 0);
   EXPECT_EQ(s.claims[0].evaluated, 2);
   EXPECT_EQ(s.claims[0].passed, 2);
+}
+
+// A baseline's keys on another scheme are "—" (they cannot change its run), as the network keys
+// on a scheme without network: adaptive.gamma, tuned for slotine_li and at its default elsewhere,
+// is no factor; lewis.seed, zipped with network.seed, is a replicate of Lewis' rows alone, so that
+// the network rows of every seed find the uncompensated rows they share (claims judged at both).
+TEST(StudyReport, ABaselinesKeysOnAnotherSchemeDoNotSplitItsRows) {
+  StudyData d = made_up_study({{"exact", {all_claims_hold(), all_claims_hold()}}});
+  d.header.push_back("adaptive.gamma");
+  d.header.push_back("lewis.seed");
+  for (auto& r : d.rows) {
+    r.push_back("10000");
+    r.push_back(r[5] == "uncompensated" ? "1" : r[10]);  // zipped with network.seed
+  }
+  const auto baseline = [&](const std::string& scheme, int seed) {
+    std::vector<std::string> r = study_row("high|" + scheme + "|", 1e-3, 1, "exact");
+    r[0] += scheme + std::to_string(seed);
+    r[1] = scheme == "slotine_li" ? "true" : "false";
+    r.push_back(scheme == "slotine_li" ? "1234" : "10000");
+    r.push_back(std::to_string(seed));
+    return r;
+  };
+  d.rows.push_back(baseline("slotine_li", 1));
+  for (int seed = 1; seed <= 2; ++seed) d.rows.push_back(baseline("lewis_nn", seed));
+  const StudySummary s = summarise(d);
+  EXPECT_EQ(s.factors, (std::vector<std::string>{"scheme", "signal", "gains.set"}));
+  EXPECT_EQ(s.replicates, (std::vector<std::string>{"lewis.seed", "network.seed"}));
+  for (std::size_t i = 0; i < s.claims.size(); ++i) {
+    EXPECT_EQ(s.claims[i].evaluated, 2) << "claim " << i + 1;
+    EXPECT_EQ(s.claims[i].passed, 2) << "claim " << i + 1;
+  }
+  int lewis_groups = 0;
+  for (const StudyGroup& g : s.groups) {
+    if (g.levels[0] == "lewis_nn") {
+      ++lewis_groups;
+      EXPECT_EQ(g.n, 2);
+    }
+  }
+  EXPECT_EQ(lewis_groups, 1);
+}
+
+// A per-joint key at one number on every joint is that number whatever the arm's joint count: the
+// defaults of a six- and a seven-joint arm ("1,1,1,1,1,1", "1,1,1,1,1,1,1") are no factor, and a
+// list that differs between joints stays a list.
+TEST(StudyReport, APerJointListOfOneNumberIsThatNumber) {
+  StudyData d = made_up_study({{"exact", {all_claims_hold()}}});
+  d.header.push_back("model.coulomb_scale");
+  d.header.push_back("servo.torque_limit_nm");
+  StudyData two = d;
+  two.rows.clear();
+  for (const char* joints : {"1,1,1,1,1,1", "1,1,1,1,1,1,1"})
+    for (auto r : d.rows) {
+      r[0] += joints;
+      r.push_back(joints);
+      r.push_back(r[5] == "A" ? "40,50,15" : "0,0,0");
+      two.rows.push_back(r);
+    }
+  const StudySummary s = summarise(two);
+  EXPECT_EQ(std::count(s.factors.begin(), s.factors.end(), "model.coulomb_scale"), 0);
+  EXPECT_EQ(std::count(s.factors.begin(), s.factors.end(), "servo.torque_limit_nm"), 1);
+  std::set<std::string> limits;
+  for (const StudyGroup& g : s.groups) limits.insert(g.levels.back());
+  EXPECT_EQ(limits, (std::set<std::string>{"0", "40,50,15"}));
+}
+
+// A study measured elsewhere than the paper's second of two cycles says where.
+TEST(StudyReport, SaysWhichCycleAStudyMeasures) {
+  const auto with_cycles = [](const std::vector<std::string>& measure) {
+    StudyData d = made_up_study({{"exact", {all_claims_hold()}}});
+    d.header.push_back("sim.measure_cycle");
+    d.header.push_back("sim.cycles");
+    for (std::size_t i = 0; i < d.rows.size(); ++i) {
+      d.rows[i].push_back(measure[i % measure.size()]);
+      d.rows[i].push_back(measure[i % measure.size()]);
+    }
+    return summarise(d);
+  };
+  EXPECT_EQ(with_cycles({"2"}).measured, "");
+  EXPECT_EQ(summarise(made_up_study({{"exact", {all_claims_hold()}}})).measured, "");
+  const StudySummary thirty = with_cycles({"30"});
+  EXPECT_EQ(thirty.measured, "cycle 30 of 30");
+  EXPECT_NE(report_markdown({thirty}, {{}}).find("E_p over cycle 30 of 30."), std::string::npos);
+  EXPECT_EQ(with_cycles({"2", "3"}).measured, "cycle 2 of 2 or 3 of 3");
+}
+
+// A factor zipped with an earlier one (an arm's circle with its robot) follows from it: the tables
+// leave its column out and the factor line says so; a factor that does not follow (the path) stays.
+TEST(StudyReport, TablesLeaveOutAFactorThatFollowsFromTheOnesBefore) {
+  StudyData d = made_up_study({{"exact", {all_claims_hold()}}});
+  d.header.push_back("robot");
+  d.header.push_back("task.shape");
+  d.header.push_back("task.centre_m");
+  StudyData two;
+  two.name = d.name;
+  two.header = d.header;
+  for (const char* robot : {"robots/puma560.toml", "robots/panda.toml"})
+    for (const char* shape : {"circle", "paths/square.csv"})
+      for (auto r : d.rows) {
+        r[0] += std::string(robot) + shape;
+        r.push_back(robot);
+        r.push_back(shape);
+        r.push_back(std::string(robot) == "robots/panda.toml" ? "0.45,0,0.45" : "0.5,0.15,0.1");
+        two.rows.push_back(r);
+      }
+  const StudySummary s = summarise(two);
+  ASSERT_EQ(s.condition_factors,
+            (std::vector<std::string>{"robot", "task.shape", "task.centre_m"}));
+  for (const ClaimTally& c : s.claims) EXPECT_EQ(c.evaluated, 4);
+  const std::string md = report_markdown({s}, {{}});
+  EXPECT_NE(md.find("(`task.centre_m` follows from the factors before it in the list"),
+            std::string::npos);
+  EXPECT_NE(md.find("| robot | task.shape | 1 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| scheme | signal | gains.set | robot | task.shape | n |"), std::string::npos)
+      << md;
+  EXPECT_EQ(md.find("| task.centre_m |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| robots/panda.toml | paths/square.csv |"), std::string::npos) << md;
 }
 
 // A real (tiny) study through rct sweep: every scheme at both gain sets, two seeds; the

@@ -92,8 +92,14 @@ TEST(SchemeDefaults, TheCommittedSweepsKeepTheirIds) {
                                   std::pair{"study-sampling", "studies/sampling.csv"},
                                   std::pair{"study-seeds", "studies/seeds.csv"},
                                   std::pair{"study-sensing", "studies/sensing.csv"},
-                                  std::pair{"study-servo", "studies/servo.csv"}}) {
+                                  std::pair{"study-servo", "studies/servo.csv"},
+                                  std::pair{"study-arms", "studies/arms.csv"}}) {
+    // From the source tree, as the studies run: a robot or path file is named relative to the
+    // current directory (the arms study's).
+    const std::filesystem::path here = std::filesystem::current_path();
+    std::filesystem::current_path(src);
     const SweepPlan plan = load_sweep(src / "experiments" / (std::string(file) + ".toml"), {});
+    std::filesystem::current_path(here);
     std::set<std::string> expanded, committed;
     for (const SweepRun& r : plan.runs) expanded.insert(r.id);
     const auto rows = parse_csv(read_text_file(src / "results" / csv).value_or(""), csv);
@@ -103,7 +109,7 @@ TEST(SchemeDefaults, TheCommittedSweepsKeepTheirIds) {
     EXPECT_EQ(expanded, committed) << file << " against results/" << csv;
     ++sweeps;
   }
-  EXPECT_EQ(sweeps, 9);
+  EXPECT_EQ(sweeps, 10);
 }
 
 // No committed sweep runs a baseline, whose defaults moved: for every moved default, a run at the

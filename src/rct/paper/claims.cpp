@@ -16,15 +16,17 @@ std::string num(double v) { return short_number(v); }
 // NaN (missing or diverged) fails every comparison, as it should.
 const std::vector<Claim>& paper_claims() {
   static const std::vector<Claim> all = {
+      // "Far better" as 5x: the paper's own weakest ratio is Scheme C's at low gains, 252.25 /
+      // 32.02 = 7.9 (C "fails badly at low gains", claim 3); 10x failed the paper's own values.
       {"Every NN scheme tracks far better than the uncompensated controller, at both gains.",
-       "for g in {high, low}, S in {A, B, C, feedforward}: E_p(unc, g) / E_p(S, g) ≥ 10",
+       "for g in {high, low}, S in {A, B, C, feedforward}: E_p(unc, g) / E_p(S, g) ≥ 5",
        [](const EpLookup& ep) {
          bool ok = true;
          std::string f;
          for (const char* g : {"high", "low"})
            for (const char* s : {"A", "B", "C", "feedforward"}) {
              const double r = ep(g, "uncompensated", "") / ep(g, s, "v");
-             ok = ok && r >= 10;
+             ok = ok && r >= 5;
              f += std::string(g) + " " + s + ": " + num(r) + "; ";
            }
          return std::pair{ok, f};

@@ -59,11 +59,47 @@ bool level_less(const std::vector<std::string>& a, const std::vector<std::string
   return a.size() < b.size();
 }
 
-// A level for a table: numbers to 4 significant digits, vectors of equal numbers as one.
+// A per-joint list whose entries are all one number, as that number: "1,1,1,1,1,1" (a six-joint
+// arm's default) and "1,1,1" (the paper arm's) are the same setting, as one number sets every
+// joint.
+std::string one_if_equal(const std::string& v) {
+  const auto comma = v.find(',');
+  if (comma == std::string::npos) return v;
+  const std::string first = v.substr(0, comma);
+  for (std::size_t at = comma + 1;;) {
+    const auto next = v.find(',', at);
+    if (v.substr(at, next == std::string::npos ? std::string::npos : next - at) != first) return v;
+    if (next == std::string::npos) return first;
+    at = next + 1;
+  }
+}
+
+// A level for a table: numbers to 4 significant digits.
 std::string display(const std::string& v) {
   char* end = nullptr;
   const double x = std::strtod(v.c_str(), &end);
   return !v.empty() && *end == 0 ? short_number(x) : v;
+}
+
+// Which columns of a table to show: a column whose every level follows from the shown columns
+// before it (a factor zipped with an earlier one, as an arm's task keys with `robot`) adds nothing
+// to read, and is left out.
+std::vector<bool> shown_columns(const std::vector<std::vector<std::string>>& rows,
+                                std::size_t columns) {
+  std::vector<bool> shown(columns, true);
+  for (std::size_t i = 0; i < columns; ++i) {
+    std::map<std::vector<std::string>, std::string> level_of;
+    bool follows = i > 0;
+    for (const auto& r : rows) {
+      std::vector<std::string> before;
+      for (std::size_t j = 0; j < i; ++j)
+        if (shown[j]) before.push_back(r[j]);
+      const auto [at, fresh] = level_of.emplace(before, r[i]);
+      if (!fresh && at->second != r[i]) follows = false;
+    }
+    shown[i] = !follows;
+  }
+  return shown;
 }
 
 }  // namespace
@@ -118,16 +154,38 @@ StudySummary summarise(const StudyData& d) {
   };
   const auto has_network = [&facts](const std::string& scheme) { return facts(scheme).network; };
 
-  // A run's value of a key as the report sees it: a tuned learning gain (eta, or a baseline's
-  // own) is "tuned"; the network keys of a scheme without network are "—" (they do not apply).
-  const auto level = [&](const std::vector<std::string>& r, const std::string& key) {
-    const std::string v = r[c.of(key, d.name)];
-    if (r[tuned_col] == "true" && key == facts(r[scheme_col]).gain_key) return std::string("tuned");
-    if ((key == "signal" || key.rfind("learning.", 0) == 0 || key.rfind("network.", 0) == 0) &&
-        !has_network(r[scheme_col]))
-      return std::string("—");
-    return v;
+  // Whether a key can change a run of a scheme, asked once per pair: parameter_applies for a
+  // scheme this rct knows. Of a scheme it does not know (from a newer rct) only the keys of every
+  // run are taken to apply, not a network's or a named scheme's. A key it does not know applies.
+  std::map<std::pair<std::string, std::string>, bool> applies_of;
+  const auto applies = [&applies_of](const std::string& key, const std::string& scheme) {
+    const auto at = applies_of.find({key, scheme});
+    if (at != applies_of.end()) return at->second;
+    bool a = true;
+    for (const ParameterSpec& p : parameter_specs()) {
+      if (p.key != key) continue;
+      a = schemes().contains(scheme) ? parameter_applies(p, scheme)
+                                     : p.scope.kind == Scope::kEveryRun;
+      break;
+    }
+    return applies_of.emplace(std::pair{key, scheme}, a).first->second;
   };
+
+  // A run's value of a key as the report sees it: a tuned learning gain (eta, or a baseline's
+  // own) is "tuned"; a key that cannot change the run's scheme (the network keys of a scheme
+  // without network, one baseline's keys on another scheme) is "—".
+  const auto level = [&](const std::vector<std::string>& r, const std::string& key) {
+    if (r[tuned_col] == "true" && key == facts(r[scheme_col]).gain_key) return std::string("tuned");
+    if (!applies(key, r[scheme_col])) return std::string("—");
+    return one_if_equal(r[c.of(key, d.name)]);
+  };
+  std::set<std::pair<std::string, std::string>> measured;  // (sim.measure_cycle, sim.cycles)
+  if (c.at.count("sim.measure_cycle") && c.at.count("sim.cycles"))
+    for (const auto& r : d.rows)
+      measured.insert({r[c.of("sim.measure_cycle", d.name)], r[c.of("sim.cycles", d.name)]});
+  if (measured != std::set<std::pair<std::string, std::string>>{{"2", "2"}})
+    for (const auto& [cycle, of] : measured)
+      s.measured += (s.measured.empty() ? "cycle " : " or ") + cycle + " of " + of;
   bool custom_gains = false;
   for (const auto& r : d.rows)
     custom_gains = custom_gains || r[c.of("gains.set", d.name)] == "custom";
@@ -256,7 +314,8 @@ std::string report_markdown(const std::vector<StudySummary>& studies,
   o << "# Beyond the paper: studies\n\n"
     << "Written by `rct report` from the merged sweeps of `experiments/study-*.toml`. E_p is the "
        "paper's position measure of the second cycle (squared reading, rad^2 summed over "
-       "samples), as in `results/tables.md`; it grows with the number of samples, so where the "
+       "samples), as in `results/tables.md`, unless a study says which cycle it measures; it grows "
+       "with the number of samples, so where the "
        "sampling time varies compare the RMS error instead. Each table gives, per condition, the "
        "median and "
        "the interquartile range over the replicates (network seeds, perturbation draws). Each "
@@ -284,9 +343,27 @@ std::string report_markdown(const std::vector<StudySummary>& studies,
     const StudySummary& s = studies[si];
     o << "## " << s.name << "\n\n";
     if (!s.description.empty()) o << s.description << ".\n\n";
+    if (!s.measured.empty()) o << "E_p over " << s.measured << ".\n\n";
     o << s.runs << " runs; factors: ";
     for (std::size_t i = 0; i < s.factors.size(); ++i)
       o << (i ? ", " : "") << "`" << s.factors[i] << "`";
+    std::vector<std::vector<std::string>> group_levels;
+    for (const StudyGroup& g : s.groups) group_levels.push_back(g.levels);
+    const std::vector<bool> shown = shown_columns(group_levels, s.factors.size());
+    std::string hidden;
+    int n_hidden = 0;
+    for (std::size_t i = 0; i < s.factors.size(); ++i)
+      if (!shown[i]) {
+        hidden += (hidden.empty() ? "`" : ", `") + s.factors[i] + "`";
+        ++n_hidden;
+      }
+    if (n_hidden > 0)
+      o << " (" << hidden
+        << (n_hidden == 1
+                ? " follows from the factors before it in the list, so the tables leave it"
+                : " follow from the factors before them in the list, so the tables "
+                  "leave them")
+        << " out)";
     o << "; replicates: ";
     if (s.replicates.empty()) o << "none";
     for (std::size_t i = 0; i < s.replicates.size(); ++i)
@@ -302,16 +379,24 @@ std::string report_markdown(const std::vector<StudySummary>& studies,
         << " |\n";
     }
     if (!s.condition_claims.empty()) {
+      std::vector<std::vector<std::string>> conditions;
+      for (const auto& cc : s.condition_claims) conditions.push_back(cc.first);
+      const std::vector<bool> cond_shown = shown_columns(conditions, s.condition_factors.size());
+      std::size_t cond_columns = 0;
       o << "\nClaims per condition (PASS / judged):\n\n|";
-      for (const std::string& f : s.condition_factors) o << " " << f << " |";
+      for (std::size_t i = 0; i < s.condition_factors.size(); ++i)
+        if (cond_shown[i]) {
+          o << " " << s.condition_factors[i] << " |";
+          ++cond_columns;
+        }
       for (std::size_t k = 0; k < paper_claims().size(); ++k) o << " " << k + 1 << " |";
       o << "\n|";
-      for (std::size_t i = 0; i < s.condition_factors.size() + paper_claims().size(); ++i)
-        o << "---|";
+      for (std::size_t i = 0; i < cond_columns + paper_claims().size(); ++i) o << "---|";
       o << "\n";
       for (const auto& [condition, tallies] : s.condition_claims) {
         o << "|";
-        for (const std::string& l : condition) o << " " << display(l) << " |";
+        for (std::size_t i = 0; i < condition.size(); ++i)
+          if (cond_shown[i]) o << " " << display(condition[i]) << " |";
         for (const ClaimTally& t : tallies)
           o << " "
             << (t.evaluated ? std::to_string(t.passed) + "/" + std::to_string(t.evaluated) : "—")
@@ -320,13 +405,19 @@ std::string report_markdown(const std::vector<StudySummary>& studies,
       }
     }
     o << "\n|";
-    for (const std::string& f : s.factors) o << " " << f << " |";
+    std::size_t columns = 0;
+    for (std::size_t i = 0; i < s.factors.size(); ++i)
+      if (shown[i]) {
+        o << " " << s.factors[i] << " |";
+        ++columns;
+      }
     o << " n | diverged | E_p median | E_p IQR | RMS error median [rad] |\n|";
-    for (std::size_t i = 0; i < s.factors.size() + 5; ++i) o << "---|";
+    for (std::size_t i = 0; i < columns + 5; ++i) o << "---|";
     o << "\n";
     for (const StudyGroup& g : s.groups) {
       o << "|";
-      for (const std::string& l : g.levels) o << " " << display(l) << " |";
+      for (std::size_t i = 0; i < g.levels.size(); ++i)
+        if (shown[i]) o << " " << display(g.levels[i]) << " |";
       o << " " << g.n << " | " << g.diverged << " | " << num(g.median) << " | "
         << (g.n - g.diverged > 1 ? num(g.q1) + " – " + num(g.q3) : std::string("—")) << " | "
         << num(g.rms_median) << " |\n";

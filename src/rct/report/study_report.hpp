@@ -34,6 +34,9 @@ struct ClaimTally {
 
 struct StudySummary {
   std::string name, description;
+  /// Where the runs measure E_p when not the paper's second of two cycles (e.g. "cycle 30 of
+  /// 30"); "" for the paper's.
+  std::string measured;
   std::vector<std::string> factors;     ///< parameter keys that vary (replicates excluded)
   std::vector<std::string> replicates;  ///< the replicate keys that vary
   int runs = 0;
