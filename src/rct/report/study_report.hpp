@@ -53,8 +53,8 @@ StudySummary summarise(const StudyData& d);
 /// The summary as CSV: factors..., n, diverged, Ep_median, Ep_q1, Ep_q3, rms_median (plots/).
 std::string summary_csv(const StudySummary& s);
 
-/// results/studies/README.md: per study its claim tallies, figures (figures[i] lists study i's,
-/// file names relative to the report; one list per study) and E_p table.
+/// results/studies/README.md (study_markdown.cpp): per study its claim tallies, figures (figures[i]
+/// lists study i's, file names relative to the report; one list per study) and E_p table.
 std::string report_markdown(const std::vector<StudySummary>& studies,
                             const std::vector<std::vector<std::string>>& figures);
 
