@@ -19,7 +19,7 @@
 #                             seed_cycles.csv, claim_seeds.csv and run.json, which hold them all,
 #                             are not rerun
 #   results/baselines-sensing/  the same four rows under experiments/baselines-sensing.toml
-#   results/studies/          (13 min) every 25th run of each study (at least one; of the arms
+#   results/studies/          (2.5 min) every 25th run of each study (at least one; of the arms
 #                             study every 78th, four runs of 312, each a 30-cycle search on a
 #                             full arm) rerun, the rest
 #                             taken from the committed CSV: the sweep must accept those rows as its
