@@ -124,9 +124,9 @@ TEST(Claims, AMissingCellFailsTheClaimsThatReadIt) {
 
 // The paper's own values (experiments/paper_tables.csv, Jung & Hsia Tables 1-3) pass every claim,
 // each with the margin docs/reproduction.md states (Claims on the paper's own values): the
-// threshold of a claim must not fail the paper it judges. Claim 1 once asked 10x and failed here:
-// Scheme C at low gains is 252.25/32.02 = 7.9 below uncompensated (claim 3: C "fails badly at low
-// gains"); its 5x leaves the paper a factor 1.6.
+// threshold of a claim must not fail the paper it judges. Claim 1's weakest cell is Scheme C at
+// low gains, 252.25/32.02 = 7.9 below uncompensated (claim 3: C "fails badly at low gains"); its
+// 5x leaves the paper a factor 1.6.
 TEST(Claims, ThePapersOwnValuesPassEveryClaim) {
   const auto paper =
       read_paper_values(std::filesystem::path(RCT_SOURCE_DIR) / "experiments" / "paper_tables.csv");

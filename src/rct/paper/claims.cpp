@@ -17,7 +17,7 @@ std::string num(double v) { return short_number(v); }
 const std::vector<Claim>& paper_claims() {
   static const std::vector<Claim> all = {
       // "Far better" as 5x: the paper's own weakest ratio is Scheme C's at low gains, 252.25 /
-      // 32.02 = 7.9 (C "fails badly at low gains", claim 3); 10x failed the paper's own values.
+      // 32.02 = 7.9 (C "fails badly at low gains", claim 3), so the threshold sits below it.
       {"Every NN scheme tracks far better than the uncompensated controller, at both gains.",
        "for g in {high, low}, S in {A, B, C, feedforward}: E_p(unc, g) / E_p(S, g) ≥ 5",
        [](const EpLookup& ep) {
