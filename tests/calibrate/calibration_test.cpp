@@ -628,6 +628,41 @@ profile_points = 3
   }
 }
 
+// [fixed] holds a knob at a stated value instead of fitting it: every row runs with it (the truth
+// T = 2 ms fixed, Coulomb alone recovers exactly; T = 4 ms fixed, it cannot), best.toml's [base]
+// carries it and residuals.md names it.
+TEST(Calibration, AFixedValueHoldsOnEveryRowAndInBestToml) {
+  const Files f("fixed");
+  const std::string free_and_search = R"(
+[free]
+"model.coulomb_scale" = { lo = 0.1, hi = 3.0, scale = "log" }
+[search]
+global_evals = 12
+local_evals = 20
+profile_points = 3
+)";
+  const fs::path file = setup(f, "[fixed]\n\"sim.sample_time_s\" = 2e-3\n" + free_and_search);
+  const CalibrationSpec spec = load_calibration(file, false);
+  ASSERT_EQ(spec.fixed.size(), 1u);
+  for (const TableConfig& c : spec.plan.configs) EXPECT_EQ(c.config.sample_time_s, 2e-3);
+  const CalibrationResult r = calibrate(spec, 2, nullptr);
+  EXPECT_NEAR(std::stod(r.best.values[0]), 0.5, 0.5 * 0.02);
+  EXPECT_LT(r.best.objective, 0.01);
+  write_calibration(f.dir / "out", spec, r, 0.0, std::nullopt);
+  const ExperimentPlan best = load_plan(f.dir / "out" / "best.toml", {});
+  for (const TableConfig& c : best.configs) EXPECT_EQ(c.config.sample_time_s, 2e-3);
+  EXPECT_NE(read(f.dir / "out" / "residuals.md")
+                .find("- Fixed, not fitted (the calibration file's [fixed]): "
+                      "`sim.sample_time_s` = 0.002"),
+            std::string::npos);
+
+  // Held at the wrong value, the free knob cannot make up for it.
+  const Files g("fixed_wrong");
+  const CalibrationSpec wrong = load_calibration(
+      setup(g, "[fixed]\n\"sim.sample_time_s\" = 4e-3\n" + free_and_search), false);
+  EXPECT_GT(calibrate(wrong, 2, nullptr).best.objective, 0.02);
+}
+
 struct BadCase {
   const char* name;
   const char* text;     // replaces the [free] block (or the whole file when it has "experiment")
@@ -762,6 +797,27 @@ INSTANTIATE_TEST_SUITE_P(
             "experiment = \"experiment.toml\"\n[[target]]\ntable = 1\ngains = \"\"\n"
             "scheme = \"uncompensated\"\n[free]\n\"model.coulomb_scale\" = { lo = 1, hi = 2 }\n",
             ":4: target.gains: expected a gain set (high or low)"},
+        BadCase{"fixed_unknown",
+                "[fixed]\n\"model.frobnication\" = 1\n[free]\n"
+                "\"model.coulomb_scale\" = { lo = 1, hi = 2 }\n",
+                ":14: fixed.model.frobnication: unknown parameter"},
+        BadCase{"fixed_and_free",
+                "[fixed]\n\"model.coulomb_scale\" = 1\n[free]\n"
+                "\"model.coulomb_scale\" = { lo = 1, hi = 2 }\n",
+                ":14: fixed.model.coulomb_scale: also in [free]"},
+        BadCase{
+            "fixed_row_key",
+            "[fixed]\n\"gains.kp\" = 5\n[free]\n\"model.coulomb_scale\" = { lo = 1, hi = 2 }\n",
+            ":14: fixed.gains.kp: set by every row of the experiment itself; it cannot be fixed"},
+        BadCase{"fixed_bad_value",
+                "[fixed]\n\"sim.sample_time_s\" = 3e-3\n[free]\n"
+                "\"model.coulomb_scale\" = { lo = 1, hi = 2 }\n",
+                ":14: fixed.sim.sample_time_s: value 0.003: sim.sample_time_s: the period"},
+        BadCase{"fixed_not_table",
+                "experiment = \"experiment.toml\"\nfixed = 3\n[[target]]\ntable = 1\n"
+                "gains = \"high\"\nscheme = \"uncompensated\"\n[free]\n"
+                "\"model.coulomb_scale\" = { lo = 1, hi = 2 }\n",
+                ":2: fixed: expected a table"},
         BadCase{"quick_free",
                 "[free]\n\"model.coulomb_scale\" = { lo = 1, hi = 2 }\n[quick]\nfree = [\"x\"]\n",
                 ":16: quick.free: 'x' is not a [free] key"}),

@@ -157,6 +157,43 @@ FreeParameter resolve_free(const CalibrationSpec& spec, const FreeRow& row,
   return p;
 }
 
+// [fixed]: each key a run parameter no row sets itself and not also free, set on every row (a
+// value must be valid in each) and in [base], so best.toml and the reproduction hold it too.
+void apply_fixed(CalibrationSpec& spec, const std::vector<Assignment>& fixed,
+                 const std::vector<FreeRow>& free) {
+  for (const Assignment& a : fixed) {
+    const std::string at = a.origin + ": fixed." + a.key;
+    try {
+      get_parameter(RunConfig(), a.key);
+    } catch (const ConfigError&) {
+      throw ConfigError(at + ": unknown parameter (see `rct params`)");
+    }
+    if (kRowKeys.count(a.key))
+      throw ConfigError(at + ": set by every row of the experiment itself; it cannot be fixed");
+    if (std::any_of(free.begin(), free.end(), [&](const FreeRow& r) { return r.p.key == a.key; }))
+      throw ConfigError(at + ": also in [free]: a parameter is fitted or fixed, not both");
+    for (TableConfig& c : spec.plan.configs) {
+      for (const Assignment& own : c.own)
+        if (own.key == a.key)
+          throw ConfigError(at + ": row " + own.origin + " sets it itself; it cannot be fixed");
+      try {
+        set_parameter(c.config, a.key, a.value);
+        fit_to_arm(c.config);
+        validate(c.config);
+      } catch (const ConfigError& e) {
+        throw ConfigError(at + ": value " + a.value + ": " + e.what());
+      }
+    }
+    const auto it = std::find_if(spec.plan.base.begin(), spec.plan.base.end(),
+                                 [&](const Assignment& b) { return b.key == a.key; });
+    if (it != spec.plan.base.end())
+      *it = a;
+    else
+      spec.plan.base.push_back(a);
+    spec.fixed.push_back(a);
+  }
+}
+
 // [quick]'s `free`: every key a [free] one; with --quick only those are fitted.
 void keep_quick_free(CalibrationSpec& spec, const SearchPart& q, bool quick) {
   std::vector<FreeParameter> kept;
@@ -198,6 +235,7 @@ CalibrationSpec load_calibration(const std::filesystem::path& file, bool quick) 
   spec.gain_tuned = f.gain_tuned;
   if (f.seeds) spec.seeds = *f.seeds;
   read_experiment(spec, f, file);
+  apply_fixed(spec, f.fixed, f.free ? *f.free : std::vector<FreeRow>{});
   const std::map<std::string, PaperValues> values = read_paper_values(spec.targets_source);
 
   if (!f.target || f.target->empty())

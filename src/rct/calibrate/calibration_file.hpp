@@ -85,6 +85,9 @@ struct CalibrationSpec {
   /// row's own and the next ones); a cell's log ratio is the median over them.
   int seeds = 1;
   std::vector<FreeParameter> free;
+  /// [fixed]: values the file states instead of fitting (an unidentifiable knob held at its
+  /// source's value), set on every row and written into best.toml's [base] like the experiment's.
+  std::vector<Assignment> fixed;
   CalibrationSearch search;
   /// Every other row of the experiment that has values in the targets file: not fitted, judged.
   std::vector<TargetCell> held_out;

@@ -243,6 +243,10 @@ TomlFormat<CalibrationFile> declare_calibration_format() {
            {"free", "a table of key = { lo, hi, scale } or { values }",
             "the parameters fitted: `rct params` keys or paper_eta_scale", read_free, true, nullptr,
             "expected a [free] table (the parameters to fit)"},
+           {"fixed", "a table of key = value", "values held, not fitted (`rct params` keys)",
+            [](CalibrationFile& f, const toml::node& n, const TomlSite& site) {
+              f.fixed = table_assignments(table_value(n, site), "", site.origin);
+            }},
            {"search", "a table ([search])", "the search's budget and stops",
             [](CalibrationFile& f, const toml::node& n, const TomlSite& site) {
               f.search = &n;

@@ -46,6 +46,7 @@ struct CalibrationFile {
   std::optional<int> seeds;
   std::optional<std::vector<TargetRow>> target;
   std::optional<std::vector<FreeRow>> free;
+  std::vector<Assignment> fixed;  ///< [fixed], as written
   /// Read after the file, [search] over the defaults and [quick] over [search]: they point into
   /// the document read, so are valid only while it lives.
   const toml::node* search = nullptr;

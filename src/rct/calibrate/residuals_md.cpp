@@ -60,6 +60,12 @@ std::string residuals_md(const CalibrationSpec& spec, const CalibrationResult& r
     << " (at most " << spec.search.local_evals << " evaluations a start); "
     << r.evaluations.size() + 1 << " points, " << r.simulations << " simulations, "
     << short_number(wall_s, 3) << " s\n";
+  if (!spec.fixed.empty()) {
+    s << "- Fixed, not fitted (the calibration file's [fixed]):";
+    for (std::size_t i = 0; i < spec.fixed.size(); ++i)
+      s << (i ? ", `" : " `") << spec.fixed[i].key << "` = " << spec.fixed[i].value;
+    s << "\n";
+  }
   int starts = 0, converged = 0;
   for (const CombinationSummary& c : r.combination_summaries) {
     starts += c.starts;
