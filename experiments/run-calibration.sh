@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The two fitted readings of the paper, end to end (about 1.2 hours on 2 cores).
+# The two fitted readings of the paper, end to end (about 18 minutes on 2 cores).
 # The calibrated reading:
 #   1. the plant's open choices fitted to the uncompensated rows    -> results/calibration/plant
 #   2. the learning setup fitted to Table 1's network rows           -> results/calibration/network
@@ -8,7 +8,7 @@
 #   3. rct reproduce on the calibrated experiment (Tables 2-3 predicted) -> results/calibrated
 # The sensing reading:
 #   4. the plant fitted to Table 1's uncompensated row alone          -> results/calibration/sensing-plant
-#   5. sensing, friction smoothing and the paper's eta scale fitted to Table 1's network rows (all
+#   5. the encoders, the velocity filter's cutoff and the paper's eta scale fitted to Table 1's network rows (all
 #      three measures, three seeds)   -> results/calibration/sensing-network, experiments/paper-sensing.toml
 #   6. rct reproduce on it (Tables 2-3 and Table 2's uncompensated row predicted) -> results/sensing
 # and the readings side by side (with the default one, results/)  -> results/readings.md

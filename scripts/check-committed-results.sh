@@ -29,7 +29,7 @@
 #                             edges (low-gains-edges.csv, bisected by experiments/low-gains-ablation.py
 #                             with the Python module in about 1.5 min: not rerun)
 #   results/sweeps/           the same for sweep-gains.csv
-#   results/calibration/      (1.2 h; the plant stage alone 14 min) not rerun: only
+#   results/calibration/      (18 min with the two reproductions) not rerun: only
 #                             experiments/paper-calibrated.toml and paper-sensing.toml must be the
 #                             network and sensing-network fits' best.toml (the reproductions above
 #                             are checked from them). The stages' own files are guarded only by
