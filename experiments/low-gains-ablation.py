@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """The low-gain ablations read side by side (docs/fidelity.md).
 
-For each choice of experiments/study-low-gains.toml (the sensing reading with one open choice
-changed), from the committed studies results/studies/low-gains.csv (eta tuned) and
+For each choice of experiments/study-low-gains.toml (the earlier sensing reading, at c71b80d, with
+one open choice changed), from the committed studies results/studies/low-gains.csv (eta tuned) and
 low-gains-paper-eta.csv (the paper's eta x c) and their claims CSVs:
   - A's and B's E_p low/high ratio (medians over seeds) at the paper's eta x c and tuned, against
     the paper's 14.3 and 23.8;
@@ -208,8 +208,8 @@ def main():
              "Written by `experiments/low-gains-ablation.py` from `results/studies/low-gains.csv` (η "
              "tuned), `low-gains-paper-eta.csv` (the paper's η × 0.0782) and their `-claims.csv`, and the "
              "stability edges it bisects (`low-gains-edges.csv`: the largest η whose two-cycle run does "
-             f"not diverge, to 0.01 decade, median over seeds 1–{seeds}). Each row is the sensing "
-             "reading with one choice changed (experiments/study-low-gains.toml). Paper: A's E_p "
+             f"not diverge, to 0.01 decade, median over seeds 1–{seeds}). Each row is the earlier "
+             "sensing reading (c71b80d) with one choice changed (experiments/study-low-gains.toml). Paper: A's E_p "
              f"low/high {paper_ratio['A']:.1f}, B's {paper_ratio['B']:.1f}; its η rises "
              f"{paper_eta_ratio['A']:.0f}× (A) and {paper_eta_ratio['B']:.1f}× (B). A ratio reads "
              "∞ where the low-gain cell diverged in most seeds, — where the high-gain one did.", "",

@@ -641,9 +641,11 @@ global_evals = 12
 local_evals = 20
 profile_points = 3
 )";
-  const fs::path file = setup(f, "[fixed]\n\"sim.sample_time_s\" = 2e-3\n" + free_and_search);
+  // adaptive.gamma (no row here adapts) sorts before the experiment's [base] keys.
+  const fs::path file =
+      setup(f, "[fixed]\n\"sim.sample_time_s\" = 2e-3\n\"adaptive.gamma\" = 2\n" + free_and_search);
   const CalibrationSpec spec = load_calibration(file, false);
-  ASSERT_EQ(spec.fixed.size(), 1u);
+  ASSERT_EQ(spec.fixed.size(), 2u);
   for (const TableConfig& c : spec.plan.configs) EXPECT_EQ(c.config.sample_time_s, 2e-3);
   const CalibrationResult r = calibrate(spec, 2, nullptr);
   EXPECT_NEAR(std::stod(r.best.values[0]), 0.5, 0.5 * 0.02);
@@ -651,9 +653,19 @@ profile_points = 3
   write_calibration(f.dir / "out", spec, r, 0.0, std::nullopt);
   const ExperimentPlan best = load_plan(f.dir / "out" / "best.toml", {});
   for (const TableConfig& c : best.configs) EXPECT_EQ(c.config.sample_time_s, 2e-3);
+  // The fixed key sits in [base] in key order, so the file reads back to itself.
+  const std::string text = read(f.dir / "out" / "best.toml");
+  const std::string header = text.substr(0, text.find("paper_values"));
+  const std::vector<Assignment> fitted = fitted_assignments(spec, r);
+  ExperimentPlan again = best;
+  std::erase_if(again.base, [&](const Assignment& b) {
+    return std::any_of(fitted.begin(), fitted.end(),
+                       [&](const Assignment& x) { return x.key == b.key; });
+  });
+  EXPECT_EQ(experiment_toml(again, fitted, f.dir / "out", header), text);
   EXPECT_NE(read(f.dir / "out" / "residuals.md")
                 .find("- Fixed, not fitted (the calibration file's [fixed]): "
-                      "`sim.sample_time_s` = 0.002"),
+                      "`adaptive.gamma` = 2, `sim.sample_time_s` = 0.002"),
             std::string::npos);
 
   // Held at the wrong value, the free knob cannot make up for it.
@@ -661,6 +673,48 @@ profile_points = 3
   const CalibrationSpec wrong = load_calibration(
       setup(g, "[fixed]\n\"sim.sample_time_s\" = 4e-3\n" + free_and_search), false);
   EXPECT_GT(calibrate(wrong, 2, nullptr).best.objective, 0.02);
+}
+
+// A fixed value is part of each row's [base], as in best.toml: a row that draws from a seed only
+// through it (measurement noise) runs at the calibration's seeds; a value the experiment's [base]
+// already sets is replaced there, not written twice; a row setting the key itself is refused.
+TEST(Calibration, AFixedValueIsPartOfTheRowsAsInBestToml) {
+  const Files f("fixed_rows");
+  f.write(
+      "values.csv",
+      "table,gains,KD,KP,scheme,signal,eta,alpha,Ep_rad,Ev_rad_s,Ec_m\n"
+      "1,high,50,625,uncompensated,,,,0.94,1.6,0.25\n2,low,10,25,uncompensated,,,,252,108,69\n");
+  f.write("experiment.toml", std::string(kExperiment) + R"([config.set]
+"model.coulomb_scale" = 2
+)");
+  const std::string head = "experiment = \"experiment.toml\"\nseeds = 2\n" + std::string(kTargets);
+  const fs::path file = f.write("c.toml", head + R"([fixed]
+"sensing.q_noise_rad" = 1e-5
+"integrator.substeps" = 4
+[free]
+"model.viscous_scale" = { lo = 0.5, hi = 2.0 }
+)");
+  const CalibrationSpec spec = load_calibration(file, false);
+  EXPECT_TRUE(spec.plan.configs[0].seeded);
+  EXPECT_EQ(spec.plan.configs[0].config.sensing.q_noise_rad, 1e-5);
+  EXPECT_EQ(std::count_if(spec.plan.base.begin(), spec.plan.base.end(),
+                          [](const Assignment& a) { return a.key == "integrator.substeps"; }),
+            1);
+  EXPECT_EQ(spec.plan.configs[0].config.integrator.substeps, 4);
+  const fs::path own = f.write("own.toml", head + R"([fixed]
+"model.coulomb_scale" = 1
+[free]
+"model.viscous_scale" = { lo = 0.5, hi = 2.0 }
+)");
+  try {
+    load_calibration(own, false);
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("fixed.model.coulomb_scale: row "), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("sets it itself; it cannot be fixed"), std::string::npos)
+        << e.what();
+  }
 }
 
 struct BadCase {

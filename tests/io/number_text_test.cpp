@@ -47,6 +47,9 @@ TEST(FormatDouble, EveryCommittedResultIsShortestAndRoundTrips) {
   long numbers = 0, files = 0;
   for (const auto& entry : std::filesystem::recursive_directory_iterator(results)) {
     if (entry.path().extension() != ".csv") continue;
+    // A calibration's run journal (.runs-journal.csv) is kept beside its results to resume, but is
+    // not committed (.gitignore): its first column is a hex run id without a header.
+    if (entry.path().filename().string().front() == '.') continue;
     ++files;
     const auto text = read_text_file(entry.path());
     ASSERT_TRUE(text) << entry.path();

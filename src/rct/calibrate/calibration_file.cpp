@@ -157,10 +157,12 @@ FreeParameter resolve_free(const CalibrationSpec& spec, const FreeRow& row,
   return p;
 }
 
-// [fixed]: each key a run parameter no row sets itself and not also free, set on every row (a
-// value must be valid in each) and in [base], so best.toml and the reproduction hold it too.
+// [fixed]: each key a run parameter no row sets itself and not also free, its value valid in every
+// row (refused at the calibration file's line). The plan is then read again with them in its
+// [base], so the rows are resolved exactly as best.toml's will be.
 void apply_fixed(CalibrationSpec& spec, const std::vector<Assignment>& fixed,
-                 const std::vector<FreeRow>& free) {
+                 const std::vector<FreeRow>& free, const std::filesystem::path& experiment) {
+  if (fixed.empty()) return;
   for (const Assignment& a : fixed) {
     const std::string at = a.origin + ": fixed." + a.key;
     try {
@@ -172,26 +174,22 @@ void apply_fixed(CalibrationSpec& spec, const std::vector<Assignment>& fixed,
       throw ConfigError(at + ": set by every row of the experiment itself; it cannot be fixed");
     if (std::any_of(free.begin(), free.end(), [&](const FreeRow& r) { return r.p.key == a.key; }))
       throw ConfigError(at + ": also in [free]: a parameter is fitted or fixed, not both");
-    for (TableConfig& c : spec.plan.configs) {
+    for (const TableConfig& c : spec.plan.configs) {
       for (const Assignment& own : c.own)
         if (own.key == a.key)
           throw ConfigError(at + ": row " + own.origin + " sets it itself; it cannot be fixed");
+      RunConfig probe = c.config;
       try {
-        set_parameter(c.config, a.key, a.value);
-        fit_to_arm(c.config);
-        validate(c.config);
+        set_parameter(probe, a.key, a.value);
+        fit_to_arm(probe);
+        validate(probe);
       } catch (const ConfigError& e) {
         throw ConfigError(at + ": value " + a.value + ": " + e.what());
       }
     }
-    const auto it = std::find_if(spec.plan.base.begin(), spec.plan.base.end(),
-                                 [&](const Assignment& b) { return b.key == a.key; });
-    if (it != spec.plan.base.end())
-      *it = a;
-    else
-      spec.plan.base.push_back(a);
-    spec.fixed.push_back(a);
   }
+  spec.plan = load_plan(experiment, {}, fixed);
+  spec.fixed = fixed;
 }
 
 // [quick]'s `free`: every key a [free] one; with --quick only those are fitted.
@@ -212,7 +210,9 @@ void read_experiment(CalibrationSpec& spec, const CalibrationFile& f,
                      const std::filesystem::path& file) {
   if (!f.experiment)
     throw ConfigError(spec.source + ": experiment: missing (the experiment file to calibrate)");
-  spec.plan = load_plan((file.parent_path() / *f.experiment).lexically_normal(), {});
+  const std::filesystem::path experiment = (file.parent_path() / *f.experiment).lexically_normal();
+  spec.plan = load_plan(experiment, {});
+  apply_fixed(spec, f.fixed, f.free ? *f.free : std::vector<FreeRow>{}, experiment);
   if (f.targets)
     spec.targets_source = (file.parent_path() / *f.targets).lexically_normal().string();
   else if (!spec.plan.paper_values.empty())
@@ -235,7 +235,6 @@ CalibrationSpec load_calibration(const std::filesystem::path& file, bool quick) 
   spec.gain_tuned = f.gain_tuned;
   if (f.seeds) spec.seeds = *f.seeds;
   read_experiment(spec, f, file);
-  apply_fixed(spec, f.fixed, f.free ? *f.free : std::vector<FreeRow>{});
   const std::map<std::string, PaperValues> values = read_paper_values(spec.targets_source);
 
   if (!f.target || f.target->empty())

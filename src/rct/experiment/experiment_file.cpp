@@ -79,7 +79,8 @@ TableConfig resolve_row(ConfigRow row, const RunConfig& base,
 }  // namespace
 
 ExperimentPlan load_plan(const std::filesystem::path& file,
-                         const std::vector<Assignment>& overrides) {
+                         const std::vector<Assignment>& overrides,
+                         const std::vector<Assignment>& base_additions) {
   const std::string name = file.string();
   ExperimentFile f;
   experiment_format().read(experiment_document(file), f, document_site(name));
@@ -89,6 +90,17 @@ ExperimentPlan load_plan(const std::filesystem::path& file,
   const std::map<std::string, PaperValues> paper = plan.paper_values.empty()
                                                        ? std::map<std::string, PaperValues>()
                                                        : read_paper_values(plan.paper_values);
+  for (const Assignment& a : base_additions) {
+    // Key order, as a [base] table reads: a file written from the plan reads back to itself.
+    const auto same = std::find_if(plan.base.begin(), plan.base.end(),
+                                   [&](const Assignment& b) { return b.key == a.key; });
+    if (same != plan.base.end())
+      *same = a;
+    else
+      plan.base.insert(std::find_if(plan.base.begin(), plan.base.end(),
+                                    [&](const Assignment& b) { return b.key > a.key; }),
+                       a);
+  }
   RunConfig base;
   apply_assignments(base, plan.base);
   for (ConfigRow& row : f.rows)

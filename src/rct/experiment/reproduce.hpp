@@ -80,9 +80,12 @@ std::string experiment_toml(const ExperimentPlan& plan, const std::vector<Assign
 std::string config_identity(const TableConfig& c);
 
 /// Reads and validates an experiment file (see experiments/paper.toml); `overrides` (--set)
-/// apply to every configuration after [base]. Throws ConfigError with file, line and key.
+/// apply to every configuration after [base]. `base_additions` join [base] itself (replacing a key
+/// it sets, else in key order), as if the file had them: a calibration's [fixed] values, which
+/// best.toml then writes there. Throws ConfigError with file, line and key.
 ExperimentPlan load_plan(const std::filesystem::path& file,
-                         const std::vector<Assignment>& overrides);
+                         const std::vector<Assignment>& overrides,
+                         const std::vector<Assignment>& base_additions = {});
 
 /// The experiment file's tables and keys as declared (`rct formats experiment`).
 std::vector<TomlFormatDoc> experiment_file_docs();
