@@ -114,14 +114,50 @@ def test_tune_finds_the_gain_the_cxx_tuner_finds_for_a_python_compensator():
     keys = {"gains.set": "low", "sim.cycles": 2, "integrator.method": "rk4",
             "pid.integral_limit_rad_s": 1.0}
     tuner = {"global_evals": 6, "local_evals": 4}
-    cxx = rct.tune(scheme="pid", params=keys, lo=0.0, hi=2.3, tuner=tuner)
-    py = rct.tune(compensator=PythonPid, attribute="ki", params=keys, lo=0.0, hi=2.3, tuner=tuner)
+    cxx = rct.tune(scheme="pid", params=keys, lo=1.0, hi=10**2.3, tuner=tuner)
+    py = rct.tune(compensator=PythonPid, attribute="ki", params=keys, lo=1.0, hi=10**2.3,
+                  tuner=tuner)
     assert cxx.key == "pid.ki" and py.key == "ki" and cxx.found and py.found
     assert py.result.parameters["scheme"] == "python:PythonPid"
     assert abs(py.value - cxx.value) <= 1e-9 * cxx.value
     assert py.evaluations == cxx.evaluations == len(cxx.trace)
     assert cxx.result.parameters["pid.ki"] == (cxx.value,) * 3
     assert rct.run(scheme="pid", params=dict(keys, **{"pid.ki": cxx.value})).Ep == cxx.result.Ep
+
+
+def test_tuner_bounds_are_in_the_gains_own_units_and_refused_before_any_run(empty_cwd):
+    keys = {"sim.cycles": 1, "sim.measure_cycle": 1, "integrator.method": "rk4"}
+    tuner = {"global_evals": 4, "local_evals": 0}
+    t = rct.tune(scheme="B", params=keys, lo=1e-5, hi=1e-3, tuner=tuner)
+    assert t.found and all(1e-5 <= e["value"] <= 1e-3 for e in t.trace)
+    assert min(e["value"] for e in t.trace) < 1e-4 < max(e["value"] for e in t.trace)
+    # The trace says None where a run did not diverge, as Result does.
+    assert all(e["diverged_at_s"] is None for e in t.trace if not e["diverged"])
+    # A Python compensator's attribute: a gain of 10^10000 was once what lo=1, hi=1e4 meant.
+    ki = rct.tune(compensator=PythonPid, attribute="ki", params=keys, lo=1, hi=1e4, tuner=tuner)
+    assert all(1 <= e["value"] <= 1e4 for e in ki.trace)
+    for lo, hi, message in ((0, 1, r"lo = 0: expected a positive, finite gain"),
+                            (-1e-3, 1e-2, r"lo = -0.001: expected a positive"),
+                            (1e-5, math.inf, r"hi = inf: expected a positive, finite"),
+                            (1e-5, math.nan, r"hi = nan: expected a positive"),
+                            (1e-2, 1e-3, r"lo = 0.01 must be below hi = 0.001"),
+                            (1e-3, 1e-3, r"lo = 0.001 must be below hi = 0.001")):
+        with pytest.raises(ValueError, match=message):
+            rct.tune(scheme="B", params=keys, lo=lo, hi=hi, tuner=tuner)
+        with pytest.raises(ValueError, match=message):
+            rct.tune(compensator=PythonPid, attribute="ki", params=keys, lo=lo, hi=hi)
+    with pytest.raises(TypeError, match=r"lo: expected a number \(the gain in its own units\), "
+                                        r"not str"):
+        rct.tune(scheme="B", lo="1e-5")
+    assert os.listdir(empty_cwd) == []
+
+
+def test_a_tune_that_finds_nothing_has_no_objective():
+    # Every candidate of eta in [0.3, 1] diverges at high gains.
+    t = rct.tune(scheme="A", params={"sim.cycles": 2}, lo=0.3, hi=1.0,
+                 tuner={"global_evals": 3, "local_evals": 0})
+    assert not t.found and t.value is None and math.isnan(t.objective)
+    assert all(e["diverged"] and e["diverged_at_s"] > 0 for e in t.trace)
 
 
 def test_bad_input_is_the_right_exception_with_the_clis_message(empty_cwd):
@@ -147,7 +183,7 @@ def test_bad_input_is_the_right_exception_with_the_clis_message(empty_cwd):
     with pytest.raises(ValueError, match=r"tuner: unknown setting 'log10_lo' \(global_evals, "):
         rct.tune(scheme="B", tuner={"log10_lo": -5})
     with pytest.raises(AttributeError, match="no attribute 'kii'"):
-        rct.tune(compensator=PythonPid, attribute="kii", lo=0.0, hi=1.0)
+        rct.tune(compensator=PythonPid, attribute="kii", lo=1.0, hi=10.0)
     with pytest.raises(ValueError, match="gains.kp"):
         rct.run(params={"gains.kp": -1.0})
     with pytest.raises(ValueError, match="expected a number"):
@@ -155,7 +191,7 @@ def test_bad_input_is_the_right_exception_with_the_clis_message(empty_cwd):
     with pytest.raises(ValueError, match="has no learning gain"):
         rct.tune(scheme="uncompensated")
     with pytest.raises(ValueError, match="stability guard"):
-        rct.tune(compensator=PythonPid, attribute="ki", lo=0.0, hi=1.0,
+        rct.tune(compensator=PythonPid, attribute="ki", lo=1.0, hi=10.0,
                  tuner={"guard_cycles": 5})
     with pytest.raises(ValueError, match="needs attribute="):
         rct.tune(compensator=PythonPid)
@@ -216,7 +252,7 @@ def test_an_exception_in_a_python_compensator_stops_the_run_with_that_exception(
     with pytest.raises(TypeError, match="rct.Compensation or None, not tuple"):
         rct.run(compensator=WrongType(), params=keys)
     with pytest.raises(ZeroDivisionError, match="at sample 100"):  # through the tuner, too
-        rct.tune(compensator=Raises, attribute="gamma", lo=0.0, hi=1.0, params=keys,
+        rct.tune(compensator=Raises, attribute="gamma", lo=1.0, hi=10.0, params=keys,
                  tuner={"global_evals": 3, "local_evals": 0})
     with pytest.raises(ValueError, match="compensator= replaces the scheme"):
         rct.run(scheme="B", compensator=PythonPid())
@@ -235,7 +271,7 @@ LONG = {
     "run": 'rct.run(scheme="B", sim__cycles=1000)',
     "tune": 'rct.tune(scheme="B", sim__cycles=100)',
     "python": "rct.run(compensator=P(), sim__cycles=1000)",
-    "python_tune": 'rct.tune(compensator=P, attribute="gain", lo=0, hi=1, sim__cycles=100)',
+    "python_tune": 'rct.tune(compensator=P, attribute="gain", lo=1, hi=10, sim__cycles=100)',
 }
 
 

@@ -321,8 +321,9 @@ def run_many(runs: Iterable[Mapping[str, Any]], jobs: int = 1, *, config=None) -
 
 @dataclass
 class Tuned:
-    """A tuned gain: its key (or attribute), its value (None when every value diverged), the run
-    at it, and the tuner's trace (every distinct evaluation, in order)."""
+    """A tuned gain: its key (or attribute), its value (None when every value diverged), the
+    objective there (NaN when nothing was found), the run at it, and the tuner's trace (every
+    distinct evaluation, in order; ``diverged_at_s`` None for a run that did not diverge)."""
 
     key: str
     value: Optional[float]
@@ -335,36 +336,63 @@ class Tuned:
     trace: List[Dict[str, Any]] = field(default_factory=list)
 
 
+def _log10_bound(name: str, v: Any) -> float:
+    """A tuner bound given in the gain's own units, as the log10 the tuner searches on."""
+    if isinstance(v, (bool, np.bool_)) or not isinstance(v, (int, float, np.integer, np.floating)):
+        raise TypeError("%s: expected a number (the gain in its own units), not %s"
+                        % (name, type(v).__name__))
+    x = float(v)
+    if not (math.isfinite(x) and x > 0):
+        raise ValueError("%s = %r: expected a positive, finite gain in its own units (the tuner "
+                         "searches its logarithm)" % (name, v))
+    return math.log10(x)
+
+
+def _bounds(lo: Any, hi: Any) -> Tuple[Optional[float], Optional[float]]:
+    lo10 = None if lo is None else _log10_bound("lo", lo)
+    hi10 = None if hi is None else _log10_bound("hi", hi)
+    if lo10 is not None and hi10 is not None and not lo10 < hi10:
+        raise ValueError("lo = %r must be below hi = %r" % (lo, hi))
+    return lo10, hi10
+
+
 def tune(scheme: Optional[str] = None, signal: Optional[str] = None,
          gains: Optional[str] = None, *, config=None, params: Optional[Mapping[str, Any]] = None,
          lo: Optional[float] = None, hi: Optional[float] = None,
          tuner: Optional[Mapping[str, Any]] = None,
          compensator: Optional[Callable[[], Compensator]] = None,
          attribute: Optional[str] = None, **keys) -> Tuned:
-    """Tunes a learning gain by the harness's tuner (``rct tune``): a global pass on log10 of the
-    gain in [lo, hi], then a local polish.
+    """Tunes a learning gain by the harness's tuner (``rct tune``) between ``lo`` and ``hi``, given
+    in the gain's own units (``lo=1e-5, hi=1e-2`` for eta): a global pass over the gain's
+    logarithm (candidates log-spaced, as a gain spanning decades needs), then a local polish.
 
     Without ``compensator``: the scheme's own gain (eta for the network schemes; lo, hi default to
-    the scheme's interval). With ``compensator`` (a class or factory giving a fresh
+    the scheme's own search interval). With ``compensator`` (a class or factory giving a fresh
     ``rct.Compensator``) and ``attribute``: that attribute of it, set before each run; lo and hi
-    are then required. ``tuner``: global_evals, local_evals, global_algorithm, local_algorithm,
-    objective ("Ep", "Ev", "Ec"), guard_cycles, guard_margin, guard_ev_factor.
+    are then required. Bounds that are not positive and finite, or lo >= hi, are refused before
+    any run. ``tuner``: global_evals, local_evals, global_algorithm, local_algorithm, objective
+    ("Ep", "Ev", "Ec"), guard_cycles, guard_margin, guard_ev_factor.
     """
     pairs = _pairs(scheme, signal, gains, None, params, keys)
     t = dict(tuner or {})
+    lo10, hi10 = _bounds(lo, hi)
     if compensator is None:
         if attribute is not None:
             raise ValueError("attribute= tunes a Python compensator: pass compensator= too")
-        d = _rct.tune(pairs, _config(config), t, lo, hi)
+        d = _rct.tune(pairs, _config(config), t, lo10, hi10)
         name = None
     else:
-        if attribute is None or lo is None or hi is None:
-            raise ValueError("tuning a Python compensator needs attribute=, lo= and hi= (log10)")
+        if attribute is None or lo10 is None or hi10 is None:
+            raise ValueError("tuning a Python compensator needs attribute=, lo= and hi= (the "
+                             "attribute's own units)")
         name = _python_scheme(getattr(compensator, "__name__", type(compensator).__name__),
                               pairs)
-        d = _rct.tune_python(pairs, _config(config), t, compensator, attribute, lo, hi)
-    return Tuned(d["key"], d["value"], d["found"], d["objective"], d["evaluations"], d["edge"],
-                 d["on_bound"], _result(d["result"], name), list(d["trace"]))
+        d = _rct.tune_python(pairs, _config(config), t, compensator, attribute, lo10, hi10)
+    trace = [dict(e, diverged_at_s=e["diverged_at_s"] if e["diverged"] else None)
+             for e in d["trace"]]
+    objective = d["objective"] if d["found"] else math.nan
+    return Tuned(d["key"], d["value"], d["found"], objective, d["evaluations"], d["edge"],
+                 d["on_bound"], _result(d["result"], name), trace)
 
 
 def _row_joints(header: List[str], rows: List[List[str]]) -> List[Optional[int]]:
