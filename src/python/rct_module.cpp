@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <future>
+#include <map>
 #include <optional>
 
 #include "py_compensator.hpp"
@@ -341,13 +342,20 @@ py::dict tune_python(const Params& params, const std::optional<std::string>& con
     py::setattr(c, attribute.c_str(), py::float_(value));
     return c;
   };
+  // Each candidate's run is kept, so the result at the best is the run the tuner scored (a Python
+  // compensator need not be deterministic) and is not run again.
+  std::map<double, RunResult> runs;
   const GainObjective f = [&](double value) {
-    return evaluation_of(value, cfg, run_python(cfg, at(value), nullptr), p.objective);
+    const RunResult& r =
+        runs.insert_or_assign(value, run_python(cfg, at(value), nullptr)).first->second;
+    return evaluation_of(value, cfg, r, p.objective);
   };
   const TuneResult t = tune_gain(f, p, {lo, hi}, cfg.task.period_s * cfg.cycles);
   py::dict out = tune_summary(t, attribute);
   const double best = t.found ? t.best.value : std::pow(10.0, lo);
-  out["result"] = result_dict(cfg, run_python(cfg, at(best), nullptr), nullptr);
+  const auto kept = runs.find(best);
+  out["result"] = result_dict(
+      cfg, kept != runs.end() ? kept->second : run_python(cfg, at(best), nullptr), nullptr);
   return out;
 }
 

@@ -152,6 +152,32 @@ def test_tuner_bounds_are_in_the_gains_own_units_and_refused_before_any_run(empt
     assert os.listdir(empty_cwd) == []
 
 
+class CountedPid(PythonPid):
+    """PythonPid that counts the runs it starts (its first compensate of a run)."""
+
+    runs = 0
+
+    def __init__(self):
+        super().__init__()
+        self.started = False
+
+    def compensate(self, s):
+        if not self.started:
+            CountedPid.runs += 1
+            self.started = True
+        return super().compensate(s)
+
+
+def test_a_python_tune_runs_each_candidate_once_and_returns_that_run():
+    keys = {"gains.set": "low", "sim.cycles": 1, "sim.measure_cycle": 1, "integrator.method": "rk4"}
+    CountedPid.runs = 0
+    t = rct.tune(compensator=CountedPid, attribute="ki", params=keys, lo=1, hi=1e3,
+                 tuner={"global_evals": 5, "local_evals": 3})
+    assert t.found and CountedPid.runs == t.evaluations == len(t.trace)
+    best = [e for e in t.trace if e["value"] == t.value]
+    assert len(best) == 1 and best[0]["objective"] == t.result.Ep == t.objective
+
+
 def test_a_tune_that_finds_nothing_has_no_objective():
     # Every candidate of eta in [0.3, 1] diverges at high gains.
     t = rct.tune(scheme="A", params={"sim.cycles": 2}, lo=0.3, hi=1.0,
