@@ -186,6 +186,35 @@ def test_a_tune_that_finds_nothing_has_no_objective():
     assert all(e["diverged"] and e["diverged_at_s"] > 0 for e in t.trace)
 
 
+def test_keys_and_values_as_numpy_and_typos_give_them(empty_cwd):
+    one = {"sim.measure_cycle": 1, "integrator.method": "rk4"}
+    # A whole float (what np.linspace gives) is a count for an integer key, and the same number
+    # for any other key.
+    assert rct.run(sim__cycles=np.linspace(1, 3, 3)[0], params=one).status == "ok"
+    assert (rct.run(params=dict(one, **{"sim.cycles": 1.0, "task.tilt_deg": 45.0})).Ep
+            == rct.run(params=dict(one, **{"sim.cycles": 1, "task.tilt_deg": 45})).Ep)
+    assert rct.run(params=dict(one, **{"sim.cycles": 1,
+                                       "sensing.encoder_counts": [1000.0, 800.0, 1000.0]})).status == "ok"
+    with pytest.raises(ValueError, match=r"sim.cycles.*whole number"):
+        rct.run(sim__cycles=1.5)
+    with pytest.raises(ValueError, match=r"^unknown parameter 'learning.etta' "
+                                         r"\(did you mean 'learning.eta'\?\)$"):
+        rct.run(params={"learning.etta": 1e-3})
+    with pytest.raises(ValueError, match=r"unknown parameter 'timeserie' \(did you mean "
+                                         r"'timeseries'\?\)"):
+        rct.run(timeserie=True)
+    with pytest.raises(ValueError, match=r"unknown parameter 'zzz' \(see rct.params\(\)\)"):
+        rct.run(zzz=1)
+    with pytest.raises(TypeError, match=r"params: expected a mapping of dotted keys to values "
+                                        r".* not list"):
+        rct.run(params=[("learning.eta", 1e-3)])
+    with pytest.raises(ValueError, match=r"^run 1: unknown parameter 'gains' \(did you mean "
+                                         r"'gains.set', 'gains.kp' or 'gains.kd'\?\)$"):
+        rct.run_many([{"scheme": "B"}, {"gains": "low"}])
+    assert rct.__version__ == rct.version().split()[1] and rct.__version__[0].isdigit()
+    assert os.listdir(empty_cwd) == []
+
+
 def test_bad_input_is_the_right_exception_with_the_clis_message(empty_cwd):
     with pytest.raises(ValueError, match="unknown parameter 'sim.cycle'"):
         rct.run(params={"sim.cycle": 2})

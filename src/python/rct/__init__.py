@@ -12,6 +12,8 @@ A compensator written in Python (a subclass of ``rct.Compensator``) runs in that
 from __future__ import annotations
 
 import csv
+import difflib
+import functools
 import math
 import os
 import warnings
@@ -47,6 +49,9 @@ __all__ = [
     "tune",
     "version",
 ]
+
+
+__version__ = _rct.version().split()[1]  # "0.1.0", from the build's version line
 
 
 def version() -> str:
@@ -235,6 +240,35 @@ def _result(d: dict, scheme_name: Optional[str] = None) -> Result:
 _PATH_KEYS = ("robot", "task.shape")
 
 
+def _number_text(x: float) -> str:
+    """A float as parameter text: a whole one as an integer (3.0, what numpy's linspace gives,
+    is the count 3 for an integer key and the same double for any other), else the shortest text
+    that reads back to the same double."""
+    if x.is_integer() and abs(x) < 2.0 ** 53:
+        return str(int(x))
+    return repr(x)
+
+
+@functools.lru_cache(maxsize=1)
+def _param_keys() -> Tuple[str, ...]:
+    return tuple(p["key"] for p in _rct.parameters())
+
+
+def _unknown_key(key: str, extra: Sequence[str] = ()) -> ValueError:
+    """An unknown parameter key, with the nearest known ones: the keys it is the group of
+    ("gains": gains.set, gains.kp, gains.kd), else the closest key or keyword of the call."""
+    group = [k for k in _param_keys() if k.startswith(key + ".")]
+    near = group[:3] or difflib.get_close_matches(key, list(_param_keys()) + list(extra), n=1,
+                                                  cutoff=0.6)
+    if near:
+        names = ["'%s'" % k for k in near]
+        hint = " (did you mean %s?)" % (names[0] if len(names) == 1 else
+                                        ", ".join(names[:-1]) + " or " + names[-1])
+    else:
+        hint = " (see rct.params())"
+    return ValueError("unknown parameter '%s'%s" % (key, hint))
+
+
 def _text(key: str, v: Any) -> str:
     """A Python value as parameter text (what ``--set key=value`` takes)."""
     if isinstance(v, (bool, np.bool_)):
@@ -242,7 +276,7 @@ def _text(key: str, v: Any) -> str:
     if isinstance(v, (int, np.integer)):
         return str(int(v))
     if isinstance(v, (float, np.floating)):
-        return repr(float(v))  # the shortest text that reads back to the same double
+        return _number_text(float(v))
     if isinstance(v, str):
         return v
     if isinstance(v, os.PathLike) and key in _PATH_KEYS:  # robot=pathlib.Path("robots/x.toml")
@@ -250,20 +284,34 @@ def _text(key: str, v: Any) -> str:
     if isinstance(v, (list, tuple, np.ndarray)) and all(
             isinstance(x, (int, float, np.integer, np.floating)) and not isinstance(x, bool)
             for x in v):
-        return ",".join(repr(float(x)) for x in v)
+        return ",".join(_number_text(float(x)) for x in v)
     raise ValueError("%s: expected a number, a bool, a string or a list of numbers, not %s"
                      % (key, type(v).__name__))
 
 
-def _pairs(scheme, signal, gains, eta, params, keys) -> List[Tuple[str, str]]:
+# The keyword arguments of run and tune, suggested for a misspelt one passed as a key.
+_KEYWORDS = ("scheme", "signal", "gains", "eta", "config", "timeseries", "params", "compensator",
+             "lo", "hi", "tuner", "attribute")
+
+
+def _pairs(scheme, signal, gains, eta, params_, keys) -> List[Tuple[str, str]]:
     pairs: List[Tuple[str, str]] = []
     for key, v in (("scheme", scheme), ("signal", signal), ("gains.set", gains),
                    ("learning.eta", eta)):
         if v is not None:
             pairs.append((key, _text(key, v)))
-    pairs += [(k, _text(k, v)) for k, v in (params or {}).items()]
+    if params_ is not None and not isinstance(params_, Mapping):
+        raise TypeError("params: expected a mapping of dotted keys to values "
+                        "({\"learning.eta\": 1e-3}), not %s" % type(params_).__name__)
+    known = _param_keys()
+    for k, v in (params_ or {}).items():
+        if k not in known:
+            raise _unknown_key(k)
+        pairs.append((k, _text(k, v)))
     for k, v in keys.items():  # sim__cycles=4 is "sim.cycles"
         key = k.replace("__", ".")
+        if key not in known:
+            raise _unknown_key(key, _KEYWORDS)
         pairs.append((key, _text(key, v)))
     # A registry name the table would refuse as a bad value is a KeyError here, naming the valid.
     for key, registry, kind in (("scheme", schemes, "scheme"),
@@ -315,7 +363,12 @@ def run_many(runs: Iterable[Mapping[str, Any]], jobs: int = 1, *, config=None) -
     """Many runs on ``jobs`` C++ threads (the GIL released), each a dict of dotted keys
     (``{"scheme": "B", "gains.set": "low"}``). Results come in input order and do not depend on
     ``jobs``. Ctrl-C stops them all."""
-    pairs = [_pairs(None, None, None, None, r, {}) for r in runs]
+    pairs = []
+    for i, r in enumerate(runs):
+        try:
+            pairs.append(_pairs(None, None, None, None, r, {}))
+        except (ValueError, KeyError, TypeError) as e:
+            raise type(e)("run %d: %s" % (i, e.args[0] if e.args else e)) from None
     return [_result(d) for d in _rct.run_many(pairs, _config(config), int(jobs))]
 
 
