@@ -178,6 +178,40 @@ def test_a_python_tune_runs_each_candidate_once_and_returns_that_run():
     assert len(best) == 1 and best[0]["objective"] == t.result.Ep == t.objective
 
 
+class ResettablePid(PythonPid):
+    def reset(self):
+        self.z = np.zeros(3)
+
+
+def test_a_compensator_is_a_class_or_an_instance_by_one_rule(empty_cwd):
+    keys = {"gains.set": "low", "sim.cycles": 2, "integrator.method": "rk4"}
+    by_class = rct.run(compensator=PythonPid, params=keys)
+    assert by_class.parameters["scheme"] == "python:PythonPid"
+    assert by_class.Ep == rct.run(compensator=PythonPid(), params=keys).Ep
+    assert rct.run(compensator=lambda: PythonPid(100.0), params=keys).Ep != by_class.Ep
+    # An instance runs once as it is; again only through its reset().
+    once = PythonPid()
+    assert rct.run(compensator=once, params=keys).Ep == by_class.Ep
+    with pytest.raises(ValueError, match=r"^compensator: this PythonPid instance has run already "
+                                         r"and its state would carry over: pass the class"):
+        rct.run(compensator=once, params=keys)
+    again = ResettablePid()
+    assert [rct.run(compensator=again, params=keys).Ep for _ in range(2)] == [by_class.Ep] * 2
+    # tune runs a deep copy of an instance per candidate and leaves the instance alone.
+    template = PythonPid(ki=7.0)
+    t = rct.tune(compensator=template, attribute="ki", params=keys, lo=1, hi=1e3,
+                 tuner={"global_evals": 3, "local_evals": 0})
+    assert t.found and template.ki == 7.0 and not np.any(template.z)
+    assert t.result.parameters["scheme"] == "python:PythonPid"
+    with pytest.raises(TypeError, match=r"^compensator: <lambda>\(\) gave int, not an "
+                                        r"rct.Compensator$"):
+        rct.run(compensator=lambda: 3, params=keys)
+    with pytest.raises(TypeError, match=r"compensator: expected an rct.Compensator, its class or "
+                                        r"a factory, not int"):
+        rct.tune(compensator=3, attribute="ki", lo=1, hi=10)
+    assert os.listdir(empty_cwd) == []
+
+
 def test_a_tune_that_finds_nothing_has_no_objective():
     # Every candidate of eta in [0.3, 1] diverges at high gains.
     t = rct.tune(scheme="A", params={"sim.cycles": 2}, lo=0.3, hi=1.0,

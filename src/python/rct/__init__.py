@@ -11,6 +11,7 @@ A compensator written in Python (a subclass of ``rct.Compensator``) runs in that
 
 from __future__ import annotations
 
+import copy
 import csv
 import difflib
 import functools
@@ -177,8 +178,18 @@ class Compensator:
     (q_des, qdot_des, qddot_des), the measured state (q, qdot), the tracking error of those
     measurements (e, edot, eddot) and the gains (kp, kd), as numpy arrays, and k, t, T. A law that
     learns from what its previous output produced does it in learn; a law whose update is part of
-    this sample's output does it in compensate. Pass a fresh instance to every run.
+    this sample's output does it in compensate.
+
+    ``run`` and ``tune`` take the class (or any factory) or an instance. A class is called for
+    every run. An instance runs as it is once; run again, it is ``reset()`` first if its class
+    defines reset, and refused otherwise (its state would carry over). ``tune`` runs a deep copy of
+    an instance for every candidate, the instance itself untouched.
     """
+
+    def reset(self) -> None:
+        """Returns the compensator to its state before any run. Define it to run one instance
+        more than once; the loop calls it before every run after the first."""
+        raise NotImplementedError
 
     def learn(self, sample: Sample) -> None:
         """Learns from what the previous sample's compensation produced (default: nothing)."""
@@ -327,6 +338,55 @@ def _config(config) -> Optional[str]:
     return None if config is None else str(config)
 
 
+def _defines_reset(c: Compensator) -> bool:
+    return type(c).reset is not Compensator.reset
+
+
+def _made(factory: Callable[[], Any]) -> Compensator:
+    c = factory()
+    if not isinstance(c, Compensator):
+        raise TypeError("compensator: %s() gave %s, not an rct.Compensator"
+                        % (getattr(factory, "__name__", "the factory"), type(c).__name__))
+    return c
+
+
+def _for_run(compensator: Any) -> Compensator:
+    """The instance a run uses: a class or factory's new one, or the instance itself (reset when it
+    has run before, refused when it cannot be)."""
+    if isinstance(compensator, Compensator):
+        if getattr(compensator, "_rct_ran", False):
+            if not _defines_reset(compensator):
+                raise ValueError(
+                    "compensator: this %s instance has run already and its state would carry over: "
+                    "pass the class (a fresh one each run) or a new instance, or define reset()"
+                    % type(compensator).__name__)
+            compensator.reset()
+        compensator._rct_ran = True
+        return compensator
+    if callable(compensator):
+        c = _made(compensator)
+        c._rct_ran = True
+        return c
+    raise TypeError("compensator: expected an rct.Compensator, its class or a factory, not %s"
+                    % type(compensator).__name__)
+
+
+def _factory(compensator: Any) -> Callable[[], Compensator]:
+    """What tune calls for every candidate: the class or factory, or a deep copy of an instance."""
+    if isinstance(compensator, Compensator):
+        return lambda: copy.deepcopy(compensator)
+    if callable(compensator):
+        return lambda: _made(compensator)
+    raise TypeError("compensator: expected an rct.Compensator, its class or a factory, not %s"
+                    % type(compensator).__name__)
+
+
+def _compensator_name(compensator: Any) -> str:
+    if isinstance(compensator, Compensator):
+        return type(compensator).__name__
+    return getattr(compensator, "__name__", type(compensator).__name__)
+
+
 def _python_scheme(name: str, pairs) -> str:
     """The loop's scheme under a Python compensator (uncompensated: it adds nothing of its own),
     and the name results report for it."""
@@ -340,22 +400,23 @@ def _python_scheme(name: str, pairs) -> str:
 def run(scheme: Optional[str] = None, signal: Optional[str] = None,
         gains: Optional[str] = None, eta: Optional[float] = None, *, config=None,
         timeseries: bool = False, params: Optional[Mapping[str, Any]] = None,
-        compensator: Optional[Compensator] = None, **keys) -> Result:
+        compensator: Any = None, **keys) -> Result:
     """One closed-loop run (``rct run``).
 
     scheme, signal, gains ("high"/"low"), eta: the common keys; ``params`` any others by their
     dotted key (``{"sim.sample_time_s": 2e-3}``), or as keywords with ``__`` for the dot
     (``sim__cycles=4``); ``config``: an experiment file whose keys come first. ``compensator``: a
-    Python ``rct.Compensator`` run in place of a scheme (a fresh instance). ``timeseries``: every
+    Python ``rct.Compensator`` run in place of a scheme: its class (or a factory), called for the
+    run, or an instance (see ``Compensator`` for running one twice). ``timeseries``: every
     sample's state, reference and torque as numpy arrays in ``Result.timeseries``.
 
     Raises ValueError for a bad key or value (the CLI's message), KeyError for an unknown scheme or
     signal; a diverging run is a result (status "diverged"), not an error.
     """
     pairs = _pairs(scheme, signal, gains, eta, params, keys)
-    name = (None if compensator is None
-            else _python_scheme(type(compensator).__name__, pairs))
-    d = _rct.run(pairs, _config(config), bool(timeseries), compensator)
+    instance = None if compensator is None else _for_run(compensator)
+    name = None if compensator is None else _python_scheme(_compensator_name(compensator), pairs)
+    d = _rct.run(pairs, _config(config), bool(timeseries), instance)
     return _result(d, name)
 
 
@@ -413,7 +474,7 @@ def tune(scheme: Optional[str] = None, signal: Optional[str] = None,
          gains: Optional[str] = None, *, config=None, params: Optional[Mapping[str, Any]] = None,
          lo: Optional[float] = None, hi: Optional[float] = None,
          tuner: Optional[Mapping[str, Any]] = None,
-         compensator: Optional[Callable[[], Compensator]] = None,
+         compensator: Any = None,
          attribute: Optional[str] = None, **keys) -> Tuned:
     """Tunes a learning gain by the harness's tuner (``rct tune``) between ``lo`` and ``hi``, given
     in the gain's own units (``lo=1e-5, hi=1e-2`` for eta): a global pass over the gain's
@@ -421,7 +482,8 @@ def tune(scheme: Optional[str] = None, signal: Optional[str] = None,
 
     Without ``compensator``: the scheme's own gain (eta for the network schemes; lo, hi default to
     the scheme's own search interval). With ``compensator`` (a class or factory giving a fresh
-    ``rct.Compensator``) and ``attribute``: that attribute of it, set before each run; lo and hi
+    ``rct.Compensator``, or an instance, deep-copied for every candidate) and ``attribute``: that
+    attribute of it, set before each run; lo and hi
     are then required. Bounds that are not positive and finite, or lo >= hi, are refused before
     any run. ``tuner``: global_evals, local_evals, global_algorithm, local_algorithm, objective
     ("Ep", "Ev", "Ec"), guard_cycles, guard_margin, guard_ev_factor.
@@ -438,9 +500,9 @@ def tune(scheme: Optional[str] = None, signal: Optional[str] = None,
         if attribute is None or lo10 is None or hi10 is None:
             raise ValueError("tuning a Python compensator needs attribute=, lo= and hi= (the "
                              "attribute's own units)")
-        name = _python_scheme(getattr(compensator, "__name__", type(compensator).__name__),
-                              pairs)
-        d = _rct.tune_python(pairs, _config(config), t, compensator, attribute, lo10, hi10)
+        name = _python_scheme(_compensator_name(compensator), pairs)
+        d = _rct.tune_python(pairs, _config(config), t, _factory(compensator), attribute, lo10,
+                             hi10)
     trace = [dict(e, diverged_at_s=e["diverged_at_s"] if e["diverged"] else None)
              for e in d["trace"]]
     objective = d["objective"] if d["found"] else math.nan
