@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "rct/io/number_text.hpp"
 #include "rct/robot/arm_description.hpp"
 
 namespace py = pybind11;
@@ -20,7 +21,7 @@ Sample sample_of(const SampleView& s) {
 
 }  // namespace
 
-JointVec joint_vector(const py::handle& v, const std::string& what, int joints) {
+JointVec joint_vector(const py::handle& v, const std::string& what, int joints, bool finite_only) {
   py::array_t<double> a;
   try {
     // Not array_t::ensure: it clears any error, a KeyboardInterrupt raised while converting (a
@@ -49,7 +50,7 @@ JointVec joint_vector(const py::handle& v, const std::string& what, int joints) 
   JointVec out(n);
   for (Eigen::Index i = 0; i < n; ++i) {
     out[i] = a.at(i);
-    if (!std::isfinite(out[i]))
+    if (finite_only && !std::isfinite(out[i]))
       throw py::value_error(what + ": joint " + std::to_string(i + 1) + " is not finite");
   }
   return out;
@@ -64,9 +65,18 @@ void PyCompensator::learn(const SampleView& s) {
 void PyCompensator::compensate(const SampleView& s, Compensation& c) {
   const py::object r = obj_.attr("compensate")(sample_of(s));
   if (r.is_none()) return;
-  const auto field = [&r](const char* name, JointVec& out) {
+  const auto field = [&](const char* name, JointVec& out) {
     const py::object v = r.attr(name);
-    if (!v.is_none()) out = joint_vector(v, std::string("Compensation.") + name, int(out.size()));
+    if (v.is_none()) return;
+    const std::string what = std::string("Compensation.") + name;
+    out = joint_vector(v, what, int(out.size()), false);
+    for (Eigen::Index i = 0; i < out.size() && non_finite_.empty(); ++i)
+      if (!std::isfinite(out[i]))
+        non_finite_ = what + ", joint " + std::to_string(i + 1) + ", was " +
+                      (std::isnan(out[i]) ? "nan"
+                       : out[i] > 0       ? "inf"
+                                          : "-inf") +
+                      " at sample " + std::to_string(s.k) + ", t = " + format_double(s.t_s) + " s";
   };
   if (!py::hasattr(r, "phi_a"))
     throw py::type_error("compensate() must return rct.Compensation or None, not " +

@@ -26,13 +26,20 @@ class PyCompensator final : public Compensator {
   void learn(const SampleView& s) override;
   void compensate(const SampleView& s, Compensation& c) override;
 
+  /// The first output that was not finite ("Compensation.phi_a, joint 1, was nan at sample 12,
+  /// t = 0.012 s"), empty if none: it makes the torque non-finite, so the loop ends the run there
+  /// as diverged, and this names the cause in its message.
+  const std::string& non_finite() const { return non_finite_; }
+
  private:
   pybind11::object obj_;
   long calls_ = 0;
+  std::string non_finite_;
 };
 
-/// A Python value as a joint vector: `joints` finite numbers (0: any count an arm may have, 2 to
-/// 7), or a ValueError naming `what`.
-JointVec joint_vector(const pybind11::handle& v, const std::string& what, int joints);
+/// A Python value as a joint vector: `joints` numbers (0: any count an arm may have, 2 to 7),
+/// finite unless `finite_only` is false, or a ValueError naming `what`.
+JointVec joint_vector(const pybind11::handle& v, const std::string& what, int joints,
+                      bool finite_only = true);
 
 }  // namespace rct::python

@@ -178,8 +178,13 @@ auto interruptible(F&& f) -> decltype(f(std::declval<const std::atomic<bool>&>()
 RunResult run_python(const RunConfig& cfg, const py::object& compensator, SampleObserver* obs) {
   const auto start = std::chrono::steady_clock::now();
   const std::unique_ptr<AssembledRun> run = assemble_run(cfg);
-  run->loop.compensator = std::make_unique<PyCompensator>(compensator);
+  auto owned = std::make_unique<PyCompensator>(compensator);
+  const PyCompensator& python = *owned;
+  run->loop.compensator = std::move(owned);
   RunResult r = run_loop(run->loop, obs);
+  // A non-finite output is a diverged run, as a diverging plant is: the message names it.
+  if (r.diverged && !python.non_finite().empty())
+    r.message = "the compensator's " + python.non_finite() + " (" + r.message + ")";
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }
@@ -479,8 +484,11 @@ PYBIND11_MODULE(_rct, m) {
   m.def("tune", &tune);
   m.def("tune_python", &tune_python);
   m.def("current_column_name", &current_column_name);
-  m.def("validate_joint_vector",
-        [](const py::object& v, const std::string& what) { return joint_vector(v, what, 0); });
+  // A Compensation's field: its shape checked here, a non-finite value left for the run to end
+  // as diverged at its sample (PyCompensator::non_finite).
+  m.def("validate_joint_vector", [](const py::object& v, const std::string& what) {
+    return joint_vector(v, what, 0, false);
+  });
 }
 
 }  // namespace rct::python

@@ -307,6 +307,20 @@ class WrongType(rct.Compensator):
         return (0.0, 0.0, 0.0)
 
 
+class GoesNan(rct.Compensator):
+    def compensate(self, s):
+        return rct.Compensation(phi_q=np.array([0.0, np.nan if s.k >= 250 else 0.0, 0.0]))
+
+
+def test_a_non_finite_compensation_is_a_diverged_result_naming_sample_and_time():
+    r = rct.run(compensator=GoesNan, params={"sim.cycles": 1, "sim.measure_cycle": 1,
+                                             "integrator.method": "rk4"})
+    assert r.diverged and r.status == "diverged" and r.diverged_at_s == pytest.approx(0.25)
+    assert r.message.startswith("the compensator's Compensation.phi_q, joint 2, was nan at "
+                                "sample 250, t = 0.25 s (")
+    assert math.isnan(r.Ep)
+
+
 class InterruptingArray:
     """A value whose conversion to an array is where a Ctrl-C lands."""
 
