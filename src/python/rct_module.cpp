@@ -436,19 +436,23 @@ PYBIND11_MODULE(_rct, m) {
   py::register_exception<RunCancelled>(m, "RunCancelled", PyExc_RuntimeError);
 
   py::class_<Sample>(m, "Sample", "What a compensator sees at sample k (t = k T): copies")
-      .def_readonly("k", &Sample::k)
-      .def_readonly("t", &Sample::t)
-      .def_readonly("T", &Sample::T)
-      .def_readonly("q_des", &Sample::q_des)
-      .def_readonly("qdot_des", &Sample::qdot_des)
-      .def_readonly("qddot_des", &Sample::qddot_des)
-      .def_readonly("q", &Sample::q)
-      .def_readonly("qdot", &Sample::qdot)
-      .def_readonly("e", &Sample::e)
-      .def_readonly("edot", &Sample::edot)
-      .def_readonly("eddot", &Sample::eddot)
-      .def_readonly("kp", &Sample::kp)
-      .def_readonly("kd", &Sample::kd)
+      .def_readonly("k", &Sample::k, "the sample index, from 0 at t = 0 (cycles run on)")
+      .def_readonly("t", &Sample::t, "the time of the sample, k T [s]")
+      .def_readonly("T", &Sample::T, "the sampling time [s]")
+      .def_readonly("q_des", &Sample::q_des, "the reference's joint angles q_d [rad]")
+      .def_readonly("qdot_des", &Sample::qdot_des, "the reference's joint velocities [rad/s]")
+      .def_readonly("qddot_des", &Sample::qddot_des,
+                    "the reference's joint accelerations [rad/s^2]")
+      .def_readonly("q", &Sample::q, "the measured joint angles [rad] (after the sensing model)")
+      .def_readonly("qdot", &Sample::qdot,
+                    "the measured (or estimated, sensing.velocity) joint velocities [rad/s]")
+      .def_readonly("e", &Sample::e, "the position error q_d - q of the measurements [rad]")
+      .def_readonly("edot", &Sample::edot, "the velocity error [rad/s]")
+      .def_readonly("eddot", &Sample::eddot,
+                    "the acceleration error (sensing.acceleration; by default the paper's finite "
+                    "difference of the measured velocity) [rad/s^2]")
+      .def_readonly("kp", &Sample::kp, "the position gains K_P, one per joint [1/s^2]")
+      .def_readonly("kd", &Sample::kd, "the velocity gains K_D, one per joint [1/s]")
       .def("__repr__",
            [](const Sample& s) { return "<rct.Sample k=" + std::to_string(s.k) + ">"; });
 

@@ -321,6 +321,23 @@ def test_a_non_finite_compensation_is_a_diverged_result_naming_sample_and_time()
     assert math.isnan(r.Ep)
 
 
+def test_a_python_compensators_result_reruns_from_its_parameters_and_samples_say_what_they_are():
+    keys = {"gains.set": "low", "sim.cycles": 1, "sim.measure_cycle": 1,
+            "integrator.method": "rk4"}
+    r = rct.run(compensator=PythonPid, params=keys)
+    again = rct.run(compensator=PythonPid, params=r.parameters)
+    assert again.Ep == r.Ep and again.parameters["scheme"] == "python:PythonPid"
+    with pytest.raises(ValueError, match=r"^scheme 'python:PythonPid' is a Python compensator's: "
+                                         r"rerun it with compensator=PythonPid"):
+        rct.run(params=r.parameters)
+    with pytest.raises(ValueError, match=r"scheme 'python:PythonPid' is a Python compensator's"):
+        rct.run(compensator=GoesNan, params=r.parameters)
+    for name in ("k", "t", "T", "q_des", "qdot_des", "qddot_des", "q", "qdot", "e", "edot",
+                 "eddot", "kp", "kd"):
+        assert len(getattr(rct.Sample, name).__doc__ or "") > 10, name
+    assert "diverged" in rct.Result.diverged.__doc__
+
+
 class InterruptingArray:
     """A value whose conversion to an array is where a Ctrl-C lands."""
 

@@ -218,6 +218,7 @@ class Result:
 
     @property
     def diverged(self) -> bool:
+        """True when the run ended early (status "diverged"): see diverged_at_s and message."""
         return self.status == "diverged"
 
     def to_pandas(self):
@@ -305,7 +306,8 @@ _KEYWORDS = ("scheme", "signal", "gains", "eta", "config", "timeseries", "params
              "lo", "hi", "tuner", "attribute")
 
 
-def _pairs(scheme, signal, gains, eta, params_, keys) -> List[Tuple[str, str]]:
+def _pairs(scheme, signal, gains, eta, params_, keys,
+           python: Optional[str] = None) -> List[Tuple[str, str]]:
     pairs: List[Tuple[str, str]] = []
     for key, v in (("scheme", scheme), ("signal", signal), ("gains.set", gains),
                    ("learning.eta", eta)):
@@ -324,6 +326,15 @@ def _pairs(scheme, signal, gains, eta, params_, keys) -> List[Tuple[str, str]]:
         if key not in known:
             raise _unknown_key(key, _KEYWORDS)
         pairs.append((key, _text(key, v)))
+    # A Python compensator's result names its scheme "python:Name": its parameters rerun it with
+    # that compensator (the scheme dropped), and say so without one.
+    for k, v in list(pairs):
+        if k == "scheme" and v.startswith("python:"):
+            if python is None or v != "python:" + python:
+                raise ValueError(
+                    "scheme '%s' is a Python compensator's: rerun it with compensator=%s (its "
+                    "class or an instance of it)" % (v, v[len("python:"):]))
+            pairs.remove((k, v))
     # A registry name the table would refuse as a bad value is a KeyError here, naming the valid.
     for key, registry, kind in (("scheme", schemes, "scheme"),
                                 ("signal", signals, "training signal")):
@@ -413,7 +424,8 @@ def run(scheme: Optional[str] = None, signal: Optional[str] = None,
     Raises ValueError for a bad key or value (the CLI's message), KeyError for an unknown scheme or
     signal; a diverging run is a result (status "diverged"), not an error.
     """
-    pairs = _pairs(scheme, signal, gains, eta, params, keys)
+    pairs = _pairs(scheme, signal, gains, eta, params, keys,
+                   None if compensator is None else _compensator_name(compensator))
     instance = None if compensator is None else _for_run(compensator)
     name = None if compensator is None else _python_scheme(_compensator_name(compensator), pairs)
     d = _rct.run(pairs, _config(config), bool(timeseries), instance)
@@ -488,7 +500,8 @@ def tune(scheme: Optional[str] = None, signal: Optional[str] = None,
     any run. ``tuner``: global_evals, local_evals, global_algorithm, local_algorithm, objective
     ("Ep", "Ev", "Ec"), guard_cycles, guard_margin, guard_ev_factor.
     """
-    pairs = _pairs(scheme, signal, gains, None, params, keys)
+    pairs = _pairs(scheme, signal, gains, None, params, keys,
+                   None if compensator is None else _compensator_name(compensator))
     t = dict(tuner or {})
     lo10, hi10 = _bounds(lo, hi)
     if compensator is None:
