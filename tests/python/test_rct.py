@@ -338,6 +338,14 @@ def test_a_python_compensators_result_reruns_from_its_parameters_and_samples_say
     assert "diverged" in rct.Result.diverged.__doc__
 
 
+def test_an_unknown_scheme_from_a_config_file_is_a_key_error(tmp_path):
+    (tmp_path / "z.toml").write_text('scheme = "Z"\n')
+    with pytest.raises(KeyError, match=r"unknown scheme 'Z'; valid: A, B, C"):
+        rct.run(config=tmp_path / "z.toml")
+    with pytest.raises(KeyError, match=r"unknown scheme 'Z'"):
+        rct.run_many([{}], config=tmp_path / "z.toml")
+
+
 class InterruptingArray:
     """A value whose conversion to an array is where a Ctrl-C lands."""
 

@@ -345,6 +345,18 @@ def _pairs(scheme, signal, gains, eta, params_, keys,
     return pairs
 
 
+def _registry_errors(f: Callable[..., Any], *args: Any) -> Any:
+    """Calls the module: an unknown scheme or signal that only the C++ side saw (from a config
+    file) is the KeyError every other route gives."""
+    try:
+        return f(*args)
+    except ConfigError as e:
+        text = str(e)
+        if "unknown scheme '" in text or "unknown training signal '" in text:
+            raise KeyError(text) from None
+        raise
+
+
 def _config(config) -> Optional[str]:
     return None if config is None else str(config)
 
@@ -428,7 +440,7 @@ def run(scheme: Optional[str] = None, signal: Optional[str] = None,
                    None if compensator is None else _compensator_name(compensator))
     instance = None if compensator is None else _for_run(compensator)
     name = None if compensator is None else _python_scheme(_compensator_name(compensator), pairs)
-    d = _rct.run(pairs, _config(config), bool(timeseries), instance)
+    d = _registry_errors(_rct.run, pairs, _config(config), bool(timeseries), instance)
     return _result(d, name)
 
 
@@ -442,7 +454,7 @@ def run_many(runs: Iterable[Mapping[str, Any]], jobs: int = 1, *, config=None) -
             pairs.append(_pairs(None, None, None, None, r, {}))
         except (ValueError, KeyError, TypeError) as e:
             raise type(e)("run %d: %s" % (i, e.args[0] if e.args else e)) from None
-    return [_result(d) for d in _rct.run_many(pairs, _config(config), int(jobs))]
+    return [_result(d) for d in _registry_errors(_rct.run_many, pairs, _config(config), int(jobs))]
 
 
 @dataclass
@@ -507,15 +519,15 @@ def tune(scheme: Optional[str] = None, signal: Optional[str] = None,
     if compensator is None:
         if attribute is not None:
             raise ValueError("attribute= tunes a Python compensator: pass compensator= too")
-        d = _rct.tune(pairs, _config(config), t, lo10, hi10)
+        d = _registry_errors(_rct.tune, pairs, _config(config), t, lo10, hi10)
         name = None
     else:
         if attribute is None or lo10 is None or hi10 is None:
             raise ValueError("tuning a Python compensator needs attribute=, lo= and hi= (the "
                              "attribute's own units)")
         name = _python_scheme(_compensator_name(compensator), pairs)
-        d = _rct.tune_python(pairs, _config(config), t, _factory(compensator), attribute, lo10,
-                             hi10)
+        d = _registry_errors(_rct.tune_python, pairs, _config(config), t, _factory(compensator),
+                             attribute, lo10, hi10)
     trace = [dict(e, diverged_at_s=e["diverged_at_s"] if e["diverged"] else None)
              for e in d["trace"]]
     objective = d["objective"] if d["found"] else math.nan
