@@ -346,6 +346,18 @@ def test_an_unknown_scheme_from_a_config_file_is_a_key_error(tmp_path):
         rct.run_many([{}], config=tmp_path / "z.toml")
 
 
+def test_a_results_row_is_typed_as_read_sweep_types_a_sweeps():
+    pd = pytest.importorskip("pandas")
+    r = rct.run(params={"sim.cycles": 1, "sim.measure_cycle": 1, "integrator.method": "rk4"})
+    row = r.to_pandas()
+    assert len(row) == 1 and pd.api.types.is_float_dtype(row["diverged_at_s"])
+    assert math.isnan(row["diverged_at_s"][0])
+    assert list(row[["task.centre_m_1", "task.centre_m_2", "task.centre_m_3"]].iloc[0]) == \
+        list(r.parameters["task.centre_m"])
+    assert row["gains.kp_1"][0] == r.parameters["gains.kp"][0] and "gains.kp" not in row
+    assert row["sim.cycles"][0] == 1 and row["status"][0] == "ok"
+
+
 class InterruptingArray:
     """A value whose conversion to an array is where a Ctrl-C lands."""
 

@@ -223,14 +223,19 @@ class Result:
 
     def to_pandas(self):
         """The time series as a DataFrame (one row per sample) when collected, else one row of
-        measures and parameters (metrics.csv). Needs pandas (Debian: python3-pandas)."""
+        measures and parameters (metrics.csv) typed as ``read_sweep`` types a sweep's rows: a
+        three-valued or per-joint key as columns key_1 ... key_N, a measure that does not apply
+        (diverged_at_s of a run that did not diverge) NaN. Needs pandas (Debian: python3-pandas)."""
         import pandas as pd
 
         if self.timeseries is not None:
             return pd.DataFrame(self.timeseries)
-        row = dict(self.measures)
-        row.update({k: (",".join(map(repr, v)) if isinstance(v, tuple) else v)
-                    for k, v in self.parameters.items()})
+        row: Dict[str, Any] = {k: (math.nan if v is None else v) for k, v in self.measures.items()}
+        for k, v in self.parameters.items():
+            if isinstance(v, tuple):
+                row.update({"%s_%d" % (k, j + 1): x for j, x in enumerate(v)})
+            else:
+                row[k] = v
         return pd.DataFrame([row])
 
     def __repr__(self) -> str:
