@@ -242,9 +242,11 @@ def test_keys_and_values_as_numpy_and_typos_give_them(empty_cwd):
     with pytest.raises(TypeError, match=r"params: expected a mapping of dotted keys to values "
                                         r".* not list"):
         rct.run(params=[("learning.eta", 1e-3)])
-    with pytest.raises(ValueError, match=r"^run 1: unknown parameter 'gains' \(did you mean "
-                                         r"'gains.set', 'gains.kp' or 'gains.kd'\?\)$"):
-        rct.run_many([{"scheme": "B"}, {"gains": "low"}])
+    with pytest.raises(ValueError, match=r"^run 1: unknown parameter 'gains.kpp' \(did you mean "
+                                         r"'gains.kp'\?\)$"):
+        rct.run_many([{"scheme": "B"}, {"gains.kpp": 3}])
+    with pytest.raises(ValueError, match=r"^unknown parameter 'gain' \(did you mean 'gains'\?\)"):
+        rct.run(gain="low")
     assert rct.__version__ == rct.version().split()[1] and rct.__version__[0].isdigit()
     assert os.listdir(empty_cwd) == []
 
@@ -356,6 +358,26 @@ def test_a_results_row_is_typed_as_read_sweep_types_a_sweeps():
         list(r.parameters["task.centre_m"])
     assert row["gains.kp_1"][0] == r.parameters["gains.kp"][0] and "gains.kp" not in row
     assert row["sim.cycles"][0] == 1 and row["status"][0] == "ok"
+
+
+def test_run_many_takes_runs_vocabulary_compensators_and_time_series():
+    one = {"sim__cycles": 1, "sim.measure_cycle": 1, "integrator.method": "rk4"}
+    runs = [dict(one, scheme="B", gains="low", eta=1e-3),
+            dict(one, compensator=PythonPid),
+            dict(one, scheme="A", timeseries=True),
+            dict(one, params={"scheme": "C", "gains.set": "low"})]
+    many = rct.run_many(runs, jobs=-1)
+    alone = [rct.run(**{k.replace(".", "__"): v for k, v in r.items()}) for r in runs]
+    assert [m.Ep for m in many] == [a.Ep for a in alone]
+    assert many[0].parameters["gains.set"] == "low" and many[0].parameters["learning.eta"] == 1e-3
+    assert many[1].parameters["scheme"] == "python:PythonPid"
+    assert many[2].timeseries is not None and many[0].timeseries is None
+    with pytest.raises(ValueError, match=r"^run 3: .*sim.cycles"):
+        rct.run_many([dict(one, compensator=PythonPid)] * 3 + [{"sim.cycles": -3}])
+    with pytest.raises(ValueError, match=r"jobs = 0: expected a count >= 1, or -1"):
+        rct.run_many([one], jobs=0)
+    with pytest.raises(TypeError, match=r"^run 0: expected a dict of run\(\)'s arguments"):
+        rct.run_many([("scheme", "B")])
 
 
 class InterruptingArray:

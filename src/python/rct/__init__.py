@@ -449,17 +449,61 @@ def run(scheme: Optional[str] = None, signal: Optional[str] = None,
     return _result(d, name)
 
 
+# run()'s own arguments, which a run_many entry takes by the same names.
+_RUN_ARGUMENTS = ("scheme", "signal", "gains", "eta", "params", "timeseries", "compensator")
+
+
+def _jobs(jobs: Any) -> int:
+    if isinstance(jobs, bool) or not isinstance(jobs, (int, np.integer)) or not (
+            jobs == -1 or jobs >= 1):
+        raise ValueError("jobs = %r: expected a count >= 1, or -1 for every core" % (jobs,))
+    return os.cpu_count() or 1 if jobs == -1 else int(jobs)
+
+
 def run_many(runs: Iterable[Mapping[str, Any]], jobs: int = 1, *, config=None) -> List[Result]:
-    """Many runs on ``jobs`` C++ threads (the GIL released), each a dict of dotted keys
-    (``{"scheme": "B", "gains.set": "low"}``). Results come in input order and do not depend on
-    ``jobs``. Ctrl-C stops them all."""
-    pairs = []
+    """Many runs, each a dict of ``run``'s own arguments and keys, by the same names
+    (``{"scheme": "B", "gains": "low", "eta": 1e-3, "sim__cycles": 4}``, dotted keys too, and
+    ``params``, ``timeseries``, ``compensator``). The C++ runs go on ``jobs`` threads with the GIL
+    released (-1: every core); a run with a Python compensator or a time series runs on the
+    calling thread. Results come in input order and do not depend on ``jobs``. Ctrl-C stops them
+    all."""
+    n = _jobs(jobs)
+    entries: List[Tuple[List[Tuple[str, str]], Dict[str, Any]]] = []
     for i, r in enumerate(runs):
         try:
-            pairs.append(_pairs(None, None, None, None, r, {}))
+            if not isinstance(r, Mapping):
+                raise TypeError("expected a dict of run()'s arguments and keys, not %s"
+                                % type(r).__name__)
+            own = {k: v for k, v in r.items() if k in _RUN_ARGUMENTS}
+            keys = {k: v for k, v in r.items() if k not in _RUN_ARGUMENTS}
+            if own.get("compensator") is not None or own.get("timeseries"):
+                entries.append(([], dict(own, **keys)))
+                continue
+            entries.append((_pairs(own.get("scheme"), own.get("signal"), own.get("gains"),
+                                   own.get("eta"), own.get("params"), keys), {}))
         except (ValueError, KeyError, TypeError) as e:
             raise type(e)("run %d: %s" % (i, e.args[0] if e.args else e)) from None
-    return [_result(d) for d in _registry_errors(_rct.run_many, pairs, _config(config), int(jobs))]
+    at = [i for i, (_, single) in enumerate(entries) if not single]  # batch index -> input index
+    batch = [entries[i][0] for i in at]
+    try:
+        done = iter(_registry_errors(_rct.run_many, batch, _config(config), n) if batch else [])
+    except (ValueError, KeyError) as e:
+        # The module numbers the batch's runs: name the run by its place in the input.
+        text = str(e.args[0] if e.args else e)
+        head, sep, rest = text.partition(": ")
+        if sep and head.startswith("run ") and head[4:].isdigit() and int(head[4:]) < len(at):
+            text = "run %d: %s" % (at[int(head[4:])], rest)
+        raise type(e)(text) from None
+    out: List[Result] = []
+    for i, (_, single) in enumerate(entries):
+        if not single:
+            out.append(_result(next(done)))
+            continue
+        try:
+            out.append(run(config=config, **single))
+        except (ValueError, KeyError, TypeError) as e:
+            raise type(e)("run %d: %s" % (i, e.args[0] if e.args else e)) from None
+    return out
 
 
 @dataclass
