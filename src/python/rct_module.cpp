@@ -19,6 +19,8 @@
 #include "rct/config/assembly.hpp"
 #include "rct/config/parameters.hpp"
 #include "rct/experiment/config_file.hpp"
+#include "rct/experiment/row_run.hpp"
+#include "rct/experiment/run_id.hpp"
 #include "rct/experiment/run_output.hpp"
 #include "rct/experiment/tuner_settings.hpp"
 #include "rct/experiment/tuning.hpp"
@@ -30,6 +32,7 @@
 #include "rct/robot_file/robot_file.hpp"
 #include "rct/signals/training_signal.hpp"
 #include "rct/sim/integrator_method.hpp"
+#include "rct/sweep/sweep_store.hpp"
 
 namespace py = pybind11;
 
@@ -231,6 +234,51 @@ py::list run_many(const std::vector<Params>& runs, const std::optional<std::stri
   py::list out;
   for (std::size_t i = 0; i < cfgs.size(); ++i)
     out.append(result_dict(cfgs[i], results[i], nullptr));
+  return out;
+}
+
+TunerParams tuner_of(const py::dict& d);
+
+// The rows `rct sweep` and `rct merge` write for these runs: the header, then one row per
+// distinct run id, sorted by id, each the CLI's own (sweep_csv_row). A run marked tuned has its
+// scheme's learning gain tuned first, as `learning.eta = "tuned"` in a sweep file does.
+std::string sweep_csv(const std::vector<Params>& runs, const std::vector<bool>& tuned,
+                      const std::optional<std::string>& config, const py::dict& tuner,
+                      std::optional<double> log10_lo, std::optional<double> log10_hi, int jobs) {
+  if (jobs < 1) throw py::value_error("jobs: must be at least 1");
+  TunerParams p = tuner_of(tuner);
+  if (log10_lo) p.log10_lo = *log10_lo;
+  if (log10_hi) p.log10_hi = *log10_hi;
+  validate(p);
+  std::map<std::string, SweepRun> plan;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    SweepRun r;
+    try {
+      r.config = make_config(runs[i], config);
+    } catch (const ConfigError& e) {
+      throw ConfigError("run " + std::to_string(i) + ": " + e.what());
+    }
+    r.tuned = tuned.at(i) && scheme_learning_gain(r.config.scheme).has_value();
+    r.id = run_id(r.config, r.tuned, p);
+    plan.emplace(r.id, std::move(r));  // identical runs run once, as in a sweep
+  }
+  std::vector<const SweepRun*> todo;
+  for (const auto& [id, r] : plan) todo.push_back(&r);
+  std::vector<std::string> rows(todo.size());
+  interruptible([&](const std::atomic<bool>& cancel) {
+    run_jobs(
+        todo.size(), jobs,
+        [&](std::size_t i) {
+          const CancelScope scope(&cancel);
+          const RowRun row = run_row({todo[i]->config, todo[i]->tuned, std::nullopt}, p);
+          rows[i] =
+              sweep_csv_row(*todo[i], row.config, row.run, row.tune ? row.tune->evaluations : 0);
+        },
+        &cancel);
+    return 0;
+  });
+  std::string out = sweep_csv_header();
+  for (const std::string& r : rows) out += r;
   return out;
 }
 
@@ -487,6 +535,7 @@ PYBIND11_MODULE(_rct, m) {
   m.def("run_many", &run_many);
   m.def("tune", &tune);
   m.def("tune_python", &tune_python);
+  m.def("sweep_csv", &sweep_csv);
   m.def("current_column_name", &current_column_name);
   // A Compensation's field: its shape checked here, a non-finite value left for the run to end
   // as diverged at its sample (PyCompensator::non_finite).

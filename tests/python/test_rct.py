@@ -380,6 +380,51 @@ def test_run_many_takes_runs_vocabulary_compensators_and_time_series():
         rct.run_many([("scheme", "B")])
 
 
+SWEEP = """[sweep]
+description = "rct.sweep against the command line"
+[base]
+"sim.cycles" = 1
+"sim.measure_cycle" = 1
+"integrator.method" = "rk4"
+[tuner]
+log10_lo = -4.0
+log10_hi = -2.0
+global_evals = 3
+local_evals = 1
+[axes]
+scheme = ["B", "uncompensated"]
+"learning.eta" = [1e-4, "tuned"]
+"gains.set" = ["high", "low"]
+"""
+
+
+def test_sweep_gives_the_command_lines_rows(tmp_path):
+    pd = pytest.importorskip("pandas")
+    (tmp_path / "s.toml").write_text(SWEEP)
+    cli = os.environ["RCT_CLI"]
+    subprocess.run([cli, "sweep", str(tmp_path / "s.toml"), "--out", str(tmp_path / "d"),
+                    "--quiet"], check=True)
+    subprocess.run([cli, "merge", str(tmp_path / "d"), "--out", str(tmp_path / "m.csv")],
+                   check=True)
+    grid = {"scheme": ["B", "uncompensated"], "eta": [1e-4, "tuned"], "gains": ["high", "low"]}
+    common = {"sim__cycles": 1, "sim.measure_cycle": 1, "integrator.method": "rk4"}
+    ours = rct.sweep(grid, jobs=2, tuner={"global_evals": 3, "local_evals": 1}, lo=1e-4, hi=1e-2,
+                     **common)
+    theirs = rct.read_sweep(tmp_path / "m.csv")
+    assert len(ours) == 6  # uncompensated has no eta: its two runs per gain set are one
+    pd.testing.assert_frame_equal(ours, theirs)
+    # The same runs as a list, at one job: the same frame.
+    listed = [dict(common, scheme=s, eta=e, gains=g) for s in grid["scheme"]
+              for e in grid["eta"] for g in grid["gains"]]
+    pd.testing.assert_frame_equal(
+        rct.sweep(listed, jobs=1, tuner={"global_evals": 3, "local_evals": 1}, lo=1e-4, hi=1e-2),
+        theirs)
+    with pytest.raises(ValueError, match=r"grid axis 'scheme': expected a non-empty list"):
+        rct.sweep({"scheme": []})
+    with pytest.raises(ValueError, match=r"^run 0: sweep runs the C\+\+ schemes"):
+        rct.sweep([{"compensator": PythonPid}])
+
+
 class InterruptingArray:
     """A value whose conversion to an array is where a Ctrl-C lands."""
 

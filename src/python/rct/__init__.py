@@ -15,6 +15,7 @@ import copy
 import csv
 import difflib
 import functools
+import itertools
 import math
 import os
 import warnings
@@ -618,12 +619,16 @@ def _spread(cells: List[str], joints: List[Optional[int]],
 
 
 def _frame(path, triples: Mapping[str, int]):
-    import pandas as pd
-
     with open(path, newline="") as f:
         rows = list(csv.reader(f))
     if not rows:
         raise ValueError("%s: empty file" % path)
+    return _frame_of(rows, triples)
+
+
+def _frame_of(rows: List[List[str]], triples: Mapping[str, int]):
+    import pandas as pd
+
     header = [_rct.current_column_name(h) for h in rows[0]]
     joints = _row_joints(header, rows[1:])
     columns: Dict[str, list] = {}
@@ -670,8 +675,70 @@ def read_sweep(path) -> "pandas.DataFrame":  # noqa: F821
     as bools, every three-valued parameter (task.centre_m, ...) as three columns key_1, key_2,
     key_3, and every per-joint one (gains.kp, ...) as one column per joint of the rows' robots
     (key_1 ... key_N; NaN beyond a row's own joints)."""
-    widths = {k: (0 if p.per_joint else p.width) for k, p in params().items()}
-    return _frame(path, widths)
+    return _frame(path, _sweep_widths())
+
+
+def _sweep_widths() -> Dict[str, int]:
+    return {k: (0 if p.per_joint else p.width) for k, p in params().items()}
+
+
+def _grid(runs: Any, common: Mapping[str, Any]) -> List[Dict[str, Any]]:
+    if isinstance(runs, Mapping):
+        axes = []
+        for k, values in runs.items():
+            if isinstance(values, (str, bytes)) or not isinstance(
+                    values, (list, tuple, np.ndarray, range)) or len(values) == 0:
+                raise ValueError("grid axis %r: expected a non-empty list of values" % (k,))
+            axes.append((k, list(values)))
+        return [dict(common, **dict(zip([k for k, _ in axes], combo)))
+                for combo in itertools.product(*[v for _, v in axes])]
+    out = []
+    for i, r in enumerate(runs):
+        if not isinstance(r, Mapping):
+            raise TypeError("run %d: expected a dict of run()'s arguments and keys, not %s"
+                            % (i, type(r).__name__))
+        out.append(dict(common, **r))
+    return out
+
+
+def sweep(runs: Any, jobs: int = -1, *, config=None, tuner: Optional[Mapping[str, Any]] = None,
+          lo: Optional[float] = None, hi: Optional[float] = None,
+          **common) -> "pandas.DataFrame":  # noqa: F821
+    """A parameter sweep as one tidy DataFrame: the rows ``rct sweep`` and ``rct merge`` write for
+    the same runs (the same run ids, columns and numbers), typed as ``read_sweep`` types them.
+
+    ``runs``: a grid, a dict from ``run``'s arguments or keys to lists of values (every
+    combination: ``{"scheme": ["A", "B"], "gains": ["high", "low"]}``), or a list of dicts as
+    ``run_many`` takes; ``common`` keys apply to every run. ``eta="tuned"`` tunes the scheme's
+    learning gain first (``tuner=``, and ``lo``, ``hi`` in eta's units, as in ``tune``; the
+    harness's interval by default). Identical runs run once; rows are sorted by
+    id. ``jobs``: C++ threads, the GIL released (-1: every core). Python compensators and time
+    series are ``run``'s and ``run_many``'s.
+    """
+    n = _jobs(jobs)
+    lo10, hi10 = _bounds(lo, hi)
+    entries = _grid(runs, common)
+    pairs, tuned = [], []
+    for i, e in enumerate(entries):
+        try:
+            own = {k: v for k, v in e.items() if k in _RUN_ARGUMENTS}
+            keys = {k: v for k, v in e.items() if k not in _RUN_ARGUMENTS}
+            if own.get("compensator") is not None or own.get("timeseries"):
+                raise ValueError("sweep runs the C++ schemes: compensator= and timeseries= are "
+                                 "run's and run_many's")
+            eta = own.get("eta")
+            for name in ("learning.eta", "learning__eta"):
+                if isinstance(keys.get(name), str):
+                    eta = keys.pop(name)
+            is_tuned = isinstance(eta, str) and eta == "tuned"
+            pairs.append(_pairs(own.get("scheme"), own.get("signal"), own.get("gains"),
+                                None if is_tuned else eta, own.get("params"), keys))
+            tuned.append(is_tuned)
+        except (ValueError, KeyError, TypeError) as err:
+            raise type(err)("run %d: %s" % (i, err.args[0] if err.args else err)) from None
+    text = _registry_errors(_rct.sweep_csv, pairs, tuned, _config(config), dict(tuner or {}),
+                            lo10, hi10, n)
+    return _frame_of(list(csv.reader(text.splitlines())), _sweep_widths())
 
 
 def read_table(path) -> "pandas.DataFrame":  # noqa: F821
