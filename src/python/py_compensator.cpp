@@ -12,14 +12,11 @@ namespace py = pybind11;
 
 namespace rct::python {
 
-namespace {
-
-Sample sample_of(const SampleView& s) {
-  return Sample{s.k,  s.t_s,   s.T,      s.ref.q,   s.ref.qd,   s.ref.qdd, s.q,
-                s.qd, s.err.e, s.err.ed, s.err.edd, s.gains.kp, s.gains.kd};
+Sample PyCompensator::sample_of(const SampleView& s) const {
+  return Sample{s.k,     s.t_s,    s.T,       period_,    s.k % samples_per_cycle_,
+                s.ref.q, s.ref.qd, s.ref.qdd, s.q,        s.qd,
+                s.err.e, s.err.ed, s.err.edd, s.gains.kp, s.gains.kd};
 }
-
-}  // namespace
 
 JointVec joint_vector(const py::handle& v, const std::string& what, int joints, bool finite_only) {
   py::array_t<double> a;

@@ -5,6 +5,9 @@
 
 #include <pybind11/pybind11.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "rct/control/compensator.hpp"
 
 namespace rct::python {
@@ -13,6 +16,8 @@ namespace rct::python {
 struct Sample {
   long k = 0;
   double t = 0.0, T = 0.0;
+  double period = 0.0;                  ///< the path's period P [s]
+  long k_cycle = 0;                     ///< the sample's index within its cycle, 0 .. P/T - 1
   JointVec q_des, qdot_des, qddot_des;  ///< the reference
   JointVec q, qdot;                     ///< the measured state
   JointVec e, edot, eddot;              ///< the tracking error of the measurements
@@ -22,7 +27,11 @@ struct Sample {
 /// Wraps a Python object with learn(sample) and compensate(sample) -> Compensation (or None).
 class PyCompensator final : public Compensator {
  public:
-  explicit PyCompensator(pybind11::object obj) : obj_(std::move(obj)) {}
+  /// `period_s`, `T`: the path's period and the sampling time, which each Sample carries.
+  PyCompensator(pybind11::object obj, double period_s, double T)
+      : obj_(std::move(obj)),
+        period_(period_s),
+        samples_per_cycle_(std::max(1L, std::lround(period_s / T))) {}
   void learn(const SampleView& s) override;
   void compensate(const SampleView& s, Compensation& c) override;
 
@@ -32,7 +41,10 @@ class PyCompensator final : public Compensator {
   const std::string& non_finite() const { return non_finite_; }
 
  private:
+  Sample sample_of(const SampleView& s) const;
   pybind11::object obj_;
+  double period_;
+  long samples_per_cycle_;
   long calls_ = 0;
   std::string non_finite_;
 };

@@ -181,7 +181,7 @@ auto interruptible(F&& f) -> decltype(f(std::declval<const std::atomic<bool>&>()
 RunResult run_python(const RunConfig& cfg, const py::object& compensator, SampleObserver* obs) {
   const auto start = std::chrono::steady_clock::now();
   const std::unique_ptr<AssembledRun> run = assemble_run(cfg);
-  auto owned = std::make_unique<PyCompensator>(compensator);
+  auto owned = std::make_unique<PyCompensator>(compensator, cfg.task.period_s, cfg.sample_time_s);
   const PyCompensator& python = *owned;
   run->loop.compensator = std::move(owned);
   RunResult r = run_loop(run->loop, obs);
@@ -487,6 +487,9 @@ PYBIND11_MODULE(_rct, m) {
       .def_readonly("k", &Sample::k, "the sample index, from 0 at t = 0 (cycles run on)")
       .def_readonly("t", &Sample::t, "the time of the sample, k T [s]")
       .def_readonly("T", &Sample::T, "the sampling time [s]")
+      .def_readonly("period", &Sample::period, "the path's period P, one cycle [s]")
+      .def_readonly("k_cycle", &Sample::k_cycle,
+                    "the sample's index within its cycle, 0 to P/T - 1 (k mod P/T)")
       .def_readonly("q_des", &Sample::q_des, "the reference's joint angles q_d [rad]")
       .def_readonly("qdot_des", &Sample::qdot_des, "the reference's joint velocities [rad/s]")
       .def_readonly("qddot_des", &Sample::qddot_des,

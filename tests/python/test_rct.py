@@ -425,6 +425,34 @@ def test_sweep_gives_the_command_lines_rows(tmp_path):
         rct.sweep([{"compensator": PythonPid}])
 
 
+class Clock(rct.Compensator):
+    def __init__(self):
+        self.seen = []
+
+    def compensate(self, s):
+        self.seen.append((s.k, s.k_cycle, s.period, s.T))
+
+
+class ResetRaises(PythonPid):
+    def reset(self):
+        raise RuntimeError("cannot reset")
+
+
+def test_a_sample_says_where_in_its_cycle_it_is_and_a_failing_reset_is_the_callers():
+    c = Clock()
+    rct.run(compensator=c, params={"sim.cycles": 2, "sim.measure_cycle": 2,
+                                   "sim.sample_time_s": 4e-3, "integrator.method": "rk4"})
+    ks = [k for k, _, _, _ in c.seen]
+    assert all(kc == k % 1000 and p == 4.0 and T == 4e-3 for k, kc, p, T in c.seen)
+    assert 0 in ks and 999 in ks and 1000 in ks  # the second cycle starts at k_cycle 0 again
+    keys = {"sim.cycles": 1, "sim.measure_cycle": 1, "integrator.method": "rk4"}
+    once = ResetRaises()
+    rct.run(compensator=once, params=keys)
+    with pytest.raises(RuntimeError, match="cannot reset"):
+        rct.run(compensator=once, params=keys)
+    assert rct.run(params=keys).status == "ok"
+
+
 class InterruptingArray:
     """A value whose conversion to an array is where a Ctrl-C lands."""
 
@@ -479,6 +507,8 @@ LONG = {
     "tune": 'rct.tune(scheme="B", sim__cycles=100)',
     "python": "rct.run(compensator=P(), sim__cycles=1000)",
     "python_tune": 'rct.tune(compensator=P, attribute="gain", lo=1, hi=10, sim__cycles=100)',
+    "sweep": 'rct.sweep({"scheme": ["A", "B"], "gains": ["high", "low"]}, jobs=2, '
+             'sim__cycles=400)',
 }
 
 

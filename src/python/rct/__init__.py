@@ -177,7 +177,8 @@ class Compensator:
     The loop calls, at every sample k: ``learn(sample)`` (from k = 1 on), then
     ``compensate(sample)`` (up to the last sample but one), with the same sample: the reference
     (q_des, qdot_des, qddot_des), the measured state (q, qdot), the tracking error of those
-    measurements (e, edot, eddot) and the gains (kp, kd), as numpy arrays, and k, t, T. A law that
+    measurements (e, edot, eddot) and the gains (kp, kd), as numpy arrays, and k, t, T, the
+    path's period and the index within the cycle (k_cycle). A law that
     learns from what its previous output produced does it in learn; a law whose update is part of
     this sample's output does it in compensate.
 

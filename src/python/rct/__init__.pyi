@@ -15,6 +15,8 @@ class Sample:
     k: int
     t: float
     T: float
+    period: float
+    k_cycle: int
     q_des: np.ndarray
     qdot_des: np.ndarray
     qddot_des: np.ndarray
