@@ -212,6 +212,38 @@ def test_a_compensator_is_a_class_or_an_instance_by_one_rule(empty_cwd):
     assert os.listdir(empty_cwd) == []
 
 
+def test_an_instance_refused_before_its_run_may_run_and_tune_resets_a_used_one():
+    keys = {"gains.set": "low", "sim.cycles": 1, "sim.measure_cycle": 1,
+            "integrator.method": "rk4"}
+    fresh = rct.run(compensator=PythonPid, params=keys).Ep
+    k = PythonPid()
+    with pytest.raises(ValueError, match="sim.cycles"):
+        rct.run(compensator=k, params=dict(keys, **{"sim.cycles": -1}))
+    assert rct.run(compensator=k, params=keys).Ep == fresh  # the refused call did not use it
+    used = PythonPid()
+    rct.run(compensator=used, params=keys)
+    with pytest.raises(ValueError, match="has run already"):
+        rct.tune(compensator=used, attribute="ki", params=keys, lo=1, hi=10)
+    r = ResettablePid()
+    rct.run(compensator=r, params=keys)
+    t = rct.tune(compensator=r, attribute="ki", params=keys, lo=1, hi=1e3,
+                 tuner={"global_evals": 2, "local_evals": 0})
+    assert t.found
+    with pytest.raises(ValueError, match=r"^unknown parameter 'lo' \(lo= is tune's and sweep's "
+                                         r"argument, not this call's\)$"):
+        rct.run(lo=1)
+    with pytest.raises(ValueError, match=r"^run 0: unknown parameter 'config' \(config= is "):
+        rct.run_many([{"config": "x.toml"}])
+    with pytest.raises(ValueError, match=r"^run 1: unknown parameter 'sim.cyclez'"):
+        rct.run_many([dict(keys, scheme="B"), dict(keys, compensator=PythonPid,
+                                                    **{"sim.cyclez": 1})])
+    with pytest.raises(ValueError, match=r"grid: expected at least one axis"):
+        rct.sweep({})
+    assert rct.run_many([dict(keys, scheme="B")], jobs=1.0)[0].status == "ok"
+    with pytest.raises(TypeError, match=r"jobs: expected a count, not str"):
+        rct.run_many([keys], jobs="2")
+
+
 def test_a_tune_that_finds_nothing_has_no_objective():
     # Every candidate of eta in [0.3, 1] diverges at high gains.
     t = rct.tune(scheme="A", params={"sim.cycles": 2}, lo=0.3, hi=1.0,

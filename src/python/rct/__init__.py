@@ -190,8 +190,8 @@ class Compensator:
 
     def reset(self) -> None:
         """Returns the compensator to its state before any run. Define it to run one instance
-        more than once; the loop calls it before every run after the first."""
-        raise NotImplementedError
+        more than once: ``run`` calls it before every run of the instance after the first (and
+        ``tune`` on each copy of an instance that has run). The base does nothing."""
 
     def learn(self, sample: Sample) -> None:
         """Learns from what the previous sample's compensation produced (default: nothing)."""
@@ -263,7 +263,8 @@ def _number_text(x: float) -> str:
     """A float as parameter text: a whole one as an integer (3.0, what numpy's linspace gives,
     is the count 3 for an integer key and the same double for any other), else the shortest text
     that reads back to the same double."""
-    if x.is_integer() and abs(x) < 2.0 ** 53:
+    negative_zero = x == 0 and math.copysign(1.0, x) < 0
+    if x.is_integer() and abs(x) < 2.0 ** 53 and not negative_zero:
         return str(int(x))
     return repr(x)
 
@@ -274,8 +275,12 @@ def _param_keys() -> Tuple[str, ...]:
 
 
 def _unknown_key(key: str, extra: Sequence[str] = ()) -> ValueError:
-    """An unknown parameter key, with the nearest known ones: the keys it is the group of
-    ("gains": gains.set, gains.kp, gains.kd), else the closest key or keyword of the call."""
+    """An unknown parameter key, with the nearest known ones: another call's keyword by its name,
+    the keys it is the group of ("gains": gains.set, gains.kp, gains.kd), else the closest key or
+    keyword of the call."""
+    if key in _ALL_KEYWORDS and key not in extra:
+        return ValueError("unknown parameter '%s' (%s= is %s argument, not this call's)"
+                          % (key, key, _ALL_KEYWORDS[key]))
     group = [k for k in _param_keys() if k.startswith(key + ".")]
     near = group[:3] or difflib.get_close_matches(key, list(_param_keys()) + list(extra), n=1,
                                                   cutoff=0.6)
@@ -308,13 +313,19 @@ def _text(key: str, v: Any) -> str:
                      % (key, type(v).__name__))
 
 
-# The keyword arguments of run and tune, suggested for a misspelt one passed as a key.
-_KEYWORDS = ("scheme", "signal", "gains", "eta", "config", "timeseries", "params", "compensator",
-             "lo", "hi", "tuner", "attribute")
+# Each call's keyword arguments, suggested for a misspelt one passed as a key.
+_RUN_KEYWORDS = ("scheme", "signal", "gains", "eta", "config", "timeseries", "params",
+                 "compensator")
+_TUNE_KEYWORDS = ("scheme", "signal", "gains", "config", "params", "lo", "hi", "tuner",
+                  "compensator", "attribute")
+_ALL_KEYWORDS = {"lo": "tune's and sweep's", "hi": "tune's and sweep's", "tuner": "tune's and "
+                 "sweep's", "attribute": "tune's", "config": "run's, run_many's and sweep's",
+                 "jobs": "run_many's and sweep's", "timeseries": "run's and a run_many entry's",
+                 "eta": "run's, a run_many or sweep entry's"}
 
 
-def _pairs(scheme, signal, gains, eta, params_, keys,
-           python: Optional[str] = None) -> List[Tuple[str, str]]:
+def _pairs(scheme, signal, gains, eta, params_, keys, python: Optional[str] = None,
+           keywords: Sequence[str] = _RUN_KEYWORDS) -> List[Tuple[str, str]]:
     pairs: List[Tuple[str, str]] = []
     for key, v in (("scheme", scheme), ("signal", signal), ("gains.set", gains),
                    ("learning.eta", eta)):
@@ -331,7 +342,7 @@ def _pairs(scheme, signal, gains, eta, params_, keys,
     for k, v in keys.items():  # sim__cycles=4 is "sim.cycles"
         key = k.replace("__", ".")
         if key not in known:
-            raise _unknown_key(key, _KEYWORDS)
+            raise _unknown_key(key, keywords)
         pairs.append((key, _text(key, v)))
     # A Python compensator's result names its scheme "python:Name": its parameters rerun it with
     # that compensator (the scheme dropped), and say so without one.
@@ -380,31 +391,46 @@ def _made(factory: Callable[[], Any]) -> Compensator:
     return c
 
 
+def _reset_if_ran(c: Compensator) -> None:
+    """An instance that has run is reset, or refused when its class defines no reset()."""
+    if getattr(c, "_rct_ran", False):
+        if not _defines_reset(c):
+            raise ValueError(
+                "compensator: this %s instance has run already and its state would carry over: "
+                "pass the class (a fresh one each run) or a new instance, or define reset()"
+                % type(c).__name__)
+        c.reset()
+
+
 def _for_run(compensator: Any) -> Compensator:
     """The instance a run uses: a class or factory's new one, or the instance itself (reset when it
-    has run before, refused when it cannot be)."""
+    has run before, refused when it cannot be). It is marked as run once its run starts."""
     if isinstance(compensator, Compensator):
-        if getattr(compensator, "_rct_ran", False):
-            if not _defines_reset(compensator):
-                raise ValueError(
-                    "compensator: this %s instance has run already and its state would carry over: "
-                    "pass the class (a fresh one each run) or a new instance, or define reset()"
-                    % type(compensator).__name__)
-            compensator.reset()
-        compensator._rct_ran = True
+        _reset_if_ran(compensator)
         return compensator
     if callable(compensator):
-        c = _made(compensator)
-        c._rct_ran = True
-        return c
+        return _made(compensator)
     raise TypeError("compensator: expected an rct.Compensator, its class or a factory, not %s"
                     % type(compensator).__name__)
 
 
+def _copy_of(c: Compensator) -> Compensator:
+    try:
+        d = copy.deepcopy(c)
+    except Exception as e:
+        raise TypeError("compensator: tune deep-copies an instance for every candidate, and this "
+                        "%s instance cannot be copied (%s): pass its class or a factory"
+                        % (type(c).__name__, e)) from None
+    _reset_if_ran(d)
+    return d
+
+
 def _factory(compensator: Any) -> Callable[[], Compensator]:
-    """What tune calls for every candidate: the class or factory, or a deep copy of an instance."""
+    """What tune calls for every candidate: the class or factory, or a deep copy of an instance
+    (reset first when the instance has run; checked once here, before any run)."""
     if isinstance(compensator, Compensator):
-        return lambda: copy.deepcopy(compensator)
+        _copy_of(compensator)
+        return lambda: _copy_of(compensator)
     if callable(compensator):
         return lambda: _made(compensator)
     raise TypeError("compensator: expected an rct.Compensator, its class or a factory, not %s"
@@ -414,7 +440,8 @@ def _factory(compensator: Any) -> Callable[[], Compensator]:
 def _compensator_name(compensator: Any) -> str:
     if isinstance(compensator, Compensator):
         return type(compensator).__name__
-    return getattr(compensator, "__name__", type(compensator).__name__)
+    f = getattr(compensator, "func", compensator)  # functools.partial(Class, ...)
+    return getattr(f, "__name__", type(f).__name__)
 
 
 def _python_scheme(name: str, pairs) -> str:
@@ -447,7 +474,16 @@ def run(scheme: Optional[str] = None, signal: Optional[str] = None,
                    None if compensator is None else _compensator_name(compensator))
     instance = None if compensator is None else _for_run(compensator)
     name = None if compensator is None else _python_scheme(_compensator_name(compensator), pairs)
-    d = _registry_errors(_rct.run, pairs, _config(config), bool(timeseries), instance)
+    try:
+        d = _registry_errors(_rct.run, pairs, _config(config), bool(timeseries), instance)
+    except (ConfigError, KeyError):  # refused before the loop started: the instance did not run
+        raise
+    except BaseException:
+        if instance is not None:
+            instance._rct_ran = True
+        raise
+    if instance is not None:
+        instance._rct_ran = True
     return _result(d, name)
 
 
@@ -456,8 +492,10 @@ _RUN_ARGUMENTS = ("scheme", "signal", "gains", "eta", "params", "timeseries", "c
 
 
 def _jobs(jobs: Any) -> int:
-    if isinstance(jobs, bool) or not isinstance(jobs, (int, np.integer)) or not (
-            jobs == -1 or jobs >= 1):
+    if isinstance(jobs, (bool, np.bool_)) or not isinstance(
+            jobs, (int, float, np.integer, np.floating)):
+        raise TypeError("jobs: expected a count, not %s" % type(jobs).__name__)
+    if not (float(jobs).is_integer() and (jobs == -1 or jobs >= 1)):
         raise ValueError("jobs = %r: expected a count >= 1, or -1 for every core" % (jobs,))
     return os.cpu_count() or 1 if jobs == -1 else int(jobs)
 
@@ -479,10 +517,16 @@ def run_many(runs: Iterable[Mapping[str, Any]], jobs: int = 1, *, config=None) -
             own = {k: v for k, v in r.items() if k in _RUN_ARGUMENTS}
             keys = {k: v for k, v in r.items() if k not in _RUN_ARGUMENTS}
             if own.get("compensator") is not None or own.get("timeseries"):
+                # Checked now, so that a mistake is found before the batch runs.
+                _pairs(own.get("scheme"), own.get("signal"), own.get("gains"), own.get("eta"),
+                       own.get("params"), dict(keys),
+                       None if own.get("compensator") is None
+                       else _compensator_name(own["compensator"]), _RUN_ARGUMENTS)
                 entries.append(([], dict(own, **keys)))
                 continue
             entries.append((_pairs(own.get("scheme"), own.get("signal"), own.get("gains"),
-                                   own.get("eta"), own.get("params"), keys), {}))
+                                   own.get("eta"), own.get("params"), keys, None,
+                                   _RUN_ARGUMENTS), {}))
         except (ValueError, KeyError, TypeError) as e:
             raise type(e)("run %d: %s" % (i, e.args[0] if e.args else e)) from None
     at = [i for i, (_, single) in enumerate(entries) if not single]  # batch index -> input index
@@ -564,7 +608,8 @@ def tune(scheme: Optional[str] = None, signal: Optional[str] = None,
     ("Ep", "Ev", "Ec"), guard_cycles, guard_margin, guard_ev_factor.
     """
     pairs = _pairs(scheme, signal, gains, None, params, keys,
-                   None if compensator is None else _compensator_name(compensator))
+                   None if compensator is None else _compensator_name(compensator),
+                   _TUNE_KEYWORDS)
     t = dict(tuner or {})
     lo10, hi10 = _bounds(lo, hi)
     if compensator is None:
@@ -685,10 +730,13 @@ def _sweep_widths() -> Dict[str, int]:
 
 def _grid(runs: Any, common: Mapping[str, Any]) -> List[Dict[str, Any]]:
     if isinstance(runs, Mapping):
+        if not runs:
+            raise ValueError("grid: expected at least one axis (a key and its list of values)")
         axes = []
         for k, values in runs.items():
             if isinstance(values, (str, bytes)) or not isinstance(
-                    values, (list, tuple, np.ndarray, range)) or len(values) == 0:
+                    values, (list, tuple, np.ndarray, range)) or np.ndim(values) < 1 or \
+                    len(values) == 0:
                 raise ValueError("grid axis %r: expected a non-empty list of values" % (k,))
             axes.append((k, list(values)))
         return [dict(common, **dict(zip([k for k, _ in axes], combo)))
@@ -733,7 +781,8 @@ def sweep(runs: Any, jobs: int = -1, *, config=None, tuner: Optional[Mapping[str
                     eta = keys.pop(name)
             is_tuned = isinstance(eta, str) and eta == "tuned"
             pairs.append(_pairs(own.get("scheme"), own.get("signal"), own.get("gains"),
-                                None if is_tuned else eta, own.get("params"), keys))
+                                None if is_tuned else eta, own.get("params"), keys, None,
+                                _RUN_ARGUMENTS))
             tuned.append(is_tuned)
         except (ValueError, KeyError, TypeError) as err:
             raise type(err)("run %d: %s" % (i, err.args[0] if err.args else err)) from None
