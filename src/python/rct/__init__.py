@@ -491,6 +491,24 @@ def run(scheme: Optional[str] = None, signal: Optional[str] = None,
 _RUN_ARGUMENTS = ("scheme", "signal", "gains", "eta", "params", "timeseries", "compensator")
 
 
+def _split_entry(entry: Mapping[str, Any]) -> Tuple[Dict[str, Any], Dict[str, Any]]:
+    """A run_many or sweep entry: run()'s own arguments, and the parameter keys."""
+    return ({k: v for k, v in entry.items() if k in _RUN_ARGUMENTS},
+            {k: v for k, v in entry.items() if k not in _RUN_ARGUMENTS})
+
+
+def _entry_pairs(own: Mapping[str, Any], keys: Dict[str, Any], eta: Any) -> List[Tuple[str, str]]:
+    compensator = own.get("compensator")
+    return _pairs(own.get("scheme"), own.get("signal"), own.get("gains"), eta, own.get("params"),
+                  keys, None if compensator is None else _compensator_name(compensator),
+                  _RUN_ARGUMENTS)
+
+
+def _numbered(i: int, e: BaseException) -> BaseException:
+    """The same exception, its message prefixed with the run's place in the input."""
+    return type(e)("run %d: %s" % (i, e.args[0] if e.args else e))
+
+
 def _jobs(jobs: Any) -> int:
     if isinstance(jobs, (bool, np.bool_)) or not isinstance(
             jobs, (int, float, np.integer, np.floating)):
@@ -514,21 +532,15 @@ def run_many(runs: Iterable[Mapping[str, Any]], jobs: int = 1, *, config=None) -
             if not isinstance(r, Mapping):
                 raise TypeError("expected a dict of run()'s arguments and keys, not %s"
                                 % type(r).__name__)
-            own = {k: v for k, v in r.items() if k in _RUN_ARGUMENTS}
-            keys = {k: v for k, v in r.items() if k not in _RUN_ARGUMENTS}
+            own, keys = _split_entry(r)
+            pairs = _entry_pairs(own, dict(keys), own.get("eta"))
             if own.get("compensator") is not None or own.get("timeseries"):
-                # Checked now, so that a mistake is found before the batch runs.
-                _pairs(own.get("scheme"), own.get("signal"), own.get("gains"), own.get("eta"),
-                       own.get("params"), dict(keys),
-                       None if own.get("compensator") is None
-                       else _compensator_name(own["compensator"]), _RUN_ARGUMENTS)
+                # Run by run() below; its pairs were checked now, before the batch runs.
                 entries.append(([], dict(own, **keys)))
-                continue
-            entries.append((_pairs(own.get("scheme"), own.get("signal"), own.get("gains"),
-                                   own.get("eta"), own.get("params"), keys, None,
-                                   _RUN_ARGUMENTS), {}))
+            else:
+                entries.append((pairs, {}))
         except (ValueError, KeyError, TypeError) as e:
-            raise type(e)("run %d: %s" % (i, e.args[0] if e.args else e)) from None
+            raise _numbered(i, e) from None
     at = [i for i, (_, single) in enumerate(entries) if not single]  # batch index -> input index
     batch = [entries[i][0] for i in at]
     try:
@@ -548,7 +560,7 @@ def run_many(runs: Iterable[Mapping[str, Any]], jobs: int = 1, *, config=None) -
         try:
             out.append(run(config=config, **single))
         except (ValueError, KeyError, TypeError) as e:
-            raise type(e)("run %d: %s" % (i, e.args[0] if e.args else e)) from None
+            raise _numbered(i, e) from None
     return out
 
 
@@ -770,8 +782,7 @@ def sweep(runs: Any, jobs: int = -1, *, config=None, tuner: Optional[Mapping[str
     pairs, tuned = [], []
     for i, e in enumerate(entries):
         try:
-            own = {k: v for k, v in e.items() if k in _RUN_ARGUMENTS}
-            keys = {k: v for k, v in e.items() if k not in _RUN_ARGUMENTS}
+            own, keys = _split_entry(e)
             if own.get("compensator") is not None or own.get("timeseries"):
                 raise ValueError("sweep runs the C++ schemes: compensator= and timeseries= are "
                                  "run's and run_many's")
@@ -780,12 +791,10 @@ def sweep(runs: Any, jobs: int = -1, *, config=None, tuner: Optional[Mapping[str
                 if isinstance(keys.get(name), str):
                     eta = keys.pop(name)
             is_tuned = isinstance(eta, str) and eta == "tuned"
-            pairs.append(_pairs(own.get("scheme"), own.get("signal"), own.get("gains"),
-                                None if is_tuned else eta, own.get("params"), keys, None,
-                                _RUN_ARGUMENTS))
+            pairs.append(_entry_pairs(own, keys, None if is_tuned else eta))
             tuned.append(is_tuned)
         except (ValueError, KeyError, TypeError) as err:
-            raise type(err)("run %d: %s" % (i, err.args[0] if err.args else err)) from None
+            raise _numbered(i, err) from None
     text = _registry_errors(_rct.sweep_csv, pairs, tuned, _config(config), dict(tuner or {}),
                             lo10, hi10, n)
     return _frame_of(list(csv.reader(text.splitlines())), _sweep_widths())

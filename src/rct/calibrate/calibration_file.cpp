@@ -108,6 +108,18 @@ void hold_out(CalibrationSpec& spec, const std::map<std::string, PaperValues>& v
   }
 }
 
+// A key the calibration sets on every row (`role`: "free" or "fixed"): one that no row sets itself,
+// neither by its table, gains, scheme and eta nor in its own `set`.
+void check_row_free_key(const CalibrationSpec& spec, const std::string& key, const std::string& at,
+                        const char* role) {
+  if (kRowKeys.count(key))
+    throw ConfigError(at + ": set by every row of the experiment itself; it cannot be " + role);
+  for (const TableConfig& c : spec.plan.configs)
+    for (const Assignment& a : c.own)
+      if (a.key == key)
+        throw ConfigError(at + ": row " + a.origin + " sets it itself; it cannot be " + role);
+}
+
 // A [free] entry resolved: a run parameter (or paper_eta_scale) no row sets itself, its range or
 // choices valid in every configuration the calibration runs.
 FreeParameter resolve_free(const CalibrationSpec& spec, const FreeRow& row,
@@ -122,12 +134,7 @@ FreeParameter resolve_free(const CalibrationSpec& spec, const FreeRow& row,
       throw ConfigError(at + ": unknown parameter (see `rct params` or " +
                         std::string(kPaperEtaScaleKey) + ")");
     }
-  if (kRowKeys.count(key))
-    throw ConfigError(at + ": set by every row of the experiment itself; it cannot be free");
-  for (const TableConfig& c : spec.plan.configs)
-    for (const Assignment& a : c.own)
-      if (a.key == key)
-        throw ConfigError(at + ": row " + a.origin + " sets it itself; it cannot be free");
+  check_row_free_key(spec, key, at, "free");
   p.log_scale = row.scale == "log";
   if (p.experiment_key) {
     // Not a run parameter: a positive factor on every network row's paper eta.
@@ -170,14 +177,10 @@ void apply_fixed(CalibrationSpec& spec, const std::vector<Assignment>& fixed,
     } catch (const ConfigError&) {
       throw ConfigError(at + ": unknown parameter (see `rct params`)");
     }
-    if (kRowKeys.count(a.key))
-      throw ConfigError(at + ": set by every row of the experiment itself; it cannot be fixed");
+    check_row_free_key(spec, a.key, at, "fixed");
     if (std::any_of(free.begin(), free.end(), [&](const FreeRow& r) { return r.p.key == a.key; }))
       throw ConfigError(at + ": also in [free]: a parameter is fitted or fixed, not both");
     for (const TableConfig& c : spec.plan.configs) {
-      for (const Assignment& own : c.own)
-        if (own.key == a.key)
-          throw ConfigError(at + ": row " + own.origin + " sets it itself; it cannot be fixed");
       RunConfig probe = c.config;
       try {
         set_parameter(probe, a.key, a.value);
