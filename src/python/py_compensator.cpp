@@ -3,8 +3,11 @@
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
 
+#include <chrono>
 #include <cmath>
+#include <memory>
 
+#include "rct/config/assembly.hpp"
 #include "rct/io/number_text.hpp"
 #include "rct/robot/arm_description.hpp"
 
@@ -13,9 +16,21 @@ namespace py = pybind11;
 namespace rct::python {
 
 Sample PyCompensator::sample_of(const SampleView& s) const {
-  return Sample{s.k,     s.t_s,    s.T,       period_,    s.k % samples_per_cycle_,
-                s.ref.q, s.ref.qd, s.ref.qdd, s.q,        s.qd,
-                s.err.e, s.err.ed, s.err.edd, s.gains.kp, s.gains.kd};
+  Sample out{s.k,     s.t_s,    s.T,       period_,    s.k % samples_per_cycle_,
+             s.ref.q, s.ref.qd, s.ref.qdd, s.q,        s.qd,
+             s.err.e, s.err.ed, s.err.edd, s.gains.kp, s.gains.kd,
+             {},      {},       {},        {}};
+  nominal_.mass_and_bias(s.q, s.qd, out.D_hat, out.h_hat);
+  out.f_hat = nominal_.friction(s.qd);
+  out.tau_applied = tau_applied_;
+  return out;
+}
+
+std::vector<std::string> compensation_columns(int joints) {
+  std::vector<std::string> out;
+  for (const char* field : {"phi_a_", "phi_d_", "phi_q_", "phi_tau_"})
+    for (int i = 1; i <= joints; ++i) out.push_back(field + std::to_string(i));
+  return out;
 }
 
 JointVec joint_vector(const py::handle& v, const std::string& what, int joints, bool finite_only) {
@@ -61,7 +76,10 @@ void PyCompensator::learn(const SampleView& s) {
 
 void PyCompensator::compensate(const SampleView& s, Compensation& c) {
   const py::object r = obj_.attr("compensate")(sample_of(s));
-  if (r.is_none()) return;
+  if (r.is_none()) {
+    outputs_.setZero();
+    return;
+  }
   const auto field = [&](const char* name, JointVec& out) {
     const py::object v = r.attr(name);
     if (v.is_none()) return;
@@ -82,6 +100,42 @@ void PyCompensator::compensate(const SampleView& s, Compensation& c) {
   field("phi_d", c.phi_d);
   field("phi_q", c.phi_q);
   field("phi_tau", c.phi_tau);
+  outputs_ << c.phi_a, c.phi_d, c.phi_q, c.phi_tau;
+}
+
+namespace {
+
+// Hands the compensator the torque each sample applied, then passes the sample on (if asked).
+class AppliedTorqueTap final : public SampleObserver {
+ public:
+  AppliedTorqueTap(PyCompensator& c, SampleObserver* next) : c_(c), next_(next) {}
+  void on_sample(const SampleRecord& r) override {
+    c_.applied(r.tau_applied);
+    if (next_) next_->on_sample(r);
+  }
+
+ private:
+  PyCompensator& c_;
+  SampleObserver* next_;
+};
+
+}  // namespace
+
+RunResult run_python(const RunConfig& cfg, const py::object& compensator,
+                     SampleObserver* observer) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::unique_ptr<AssembledRun> run = assemble_run(cfg);
+  auto owned = std::make_unique<PyCompensator>(compensator, cfg.task.period_s, cfg.sample_time_s,
+                                               run->loop.controller.dynamics());
+  PyCompensator& python = *owned;
+  run->loop.compensator = std::move(owned);
+  AppliedTorqueTap tap(python, observer);
+  RunResult r = run_loop(run->loop, &tap);
+  // A non-finite output is a diverged run, as a diverging plant is: the message names it.
+  if (r.diverged && !python.non_finite().empty())
+    r.message = "the compensator's " + python.non_finite() + " (" + r.message + ")";
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
 }
 
 }  // namespace rct::python

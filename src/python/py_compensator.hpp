@@ -7,8 +7,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 
+#include "rct/config/run_config.hpp"
 #include "rct/control/compensator.hpp"
+#include "rct/sim/closed_loop.hpp"
 
 namespace rct::python {
 
@@ -22,18 +26,31 @@ struct Sample {
   JointVec q, qdot;                     ///< the measured state
   JointVec e, edot, eddot;              ///< the tracking error of the measurements
   JointVec kp, kd;                      ///< the gains
+  /// The nominal model at the measured state: tau = D_hat u + h_hat + f_hat + phi_tau is the law.
+  JointMat D_hat;
+  JointVec h_hat, f_hat;
+  JointVec tau_applied;  ///< the torque applied over the previous sample (zeros at k = 0)
 };
 
 /// Wraps a Python object with learn(sample) and compensate(sample) -> Compensation (or None).
 class PyCompensator final : public Compensator {
  public:
-  /// `period_s`, `T`: the path's period and the sampling time, which each Sample carries.
-  PyCompensator(pybind11::object obj, double period_s, double T)
+  /// `period_s`, `T`: the path's period and the sampling time, which each Sample carries;
+  /// `nominal`: the controller's model (it outlives the compensator), evaluated for each Sample.
+  PyCompensator(pybind11::object obj, double period_s, double T, const ArmDynamics& nominal)
       : obj_(std::move(obj)),
         period_(period_s),
-        samples_per_cycle_(std::max(1L, std::lround(period_s / T))) {}
+        samples_per_cycle_(std::max(1L, std::lround(period_s / T))),
+        nominal_(nominal),
+        tau_applied_(JointVec::Zero(nominal.joints())),
+        outputs_(Eigen::VectorXd::Zero(4 * nominal.joints())) {}
   void learn(const SampleView& s) override;
   void compensate(const SampleView& s, Compensation& c) override;
+  /// The last compensation, phi_a, phi_d, phi_q, phi_tau one after another (time series columns).
+  const Eigen::VectorXd* recorded() const override { return &outputs_; }
+  /// The torque the actuator applied over the sample just computed (the loop reports it to its
+  /// observer, after compensate): the next Sample's tau_applied.
+  void applied(const JointVec& tau) { tau_applied_ = tau; }
 
   /// The first output that was not finite ("Compensation.phi_a, joint 1, was nan at sample 12,
   /// t = 0.012 s"), empty if none: it makes the torque non-finite, so the loop ends the run there
@@ -45,9 +62,20 @@ class PyCompensator final : public Compensator {
   pybind11::object obj_;
   double period_;
   long samples_per_cycle_;
+  const ArmDynamics& nominal_;
+  JointVec tau_applied_;
+  Eigen::VectorXd outputs_;
   long calls_ = 0;
   std::string non_finite_;
 };
+
+/// The names of recorded()'s values as time series columns: phi_a_1 ... phi_tau_N.
+std::vector<std::string> compensation_columns(int joints);
+
+/// cfg's run with `compensator` (a Python object) in place of its scheme's, on this thread with the
+/// GIL held; a non-finite output ends it as diverged, its message naming the output.
+RunResult run_python(const RunConfig& cfg, const pybind11::object& compensator,
+                     SampleObserver* observer);
 
 /// A Python value as a joint vector: `joints` numbers (0: any count an arm may have, 2 to 7),
 /// finite unless `finite_only` is false, or a ValueError naming `what`.

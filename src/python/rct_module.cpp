@@ -87,16 +87,22 @@ py::object typed_parameter(const ParameterRow<RunConfig>& row, const RunConfig& 
   return typed(text);
 }
 
-// Collects every sample of a run in memory, in timeseries_columns' layout.
+// Collects every sample of a run in memory, in timeseries_columns' layout: the state's columns,
+// then a network's outputs (nn_1 ...) or a Python compensator's (phi_a_1 ... phi_tau_N).
 class SeriesCollector final : public SampleObserver {
  public:
-  SeriesCollector(int joints, int outputs) : joints_(joints), outputs_(outputs) {}
+  SeriesCollector(const RunConfig& cfg, bool python)
+      : names_(timeseries_columns(cfg.joints(), python ? 0 : timeseries_network_outputs(cfg))),
+        outputs_(python ? 4 * cfg.joints() : timeseries_network_outputs(cfg)) {
+    if (python)
+      for (std::string& c : compensation_columns(cfg.joints())) names_.push_back(std::move(c));
+  }
   void on_sample(const SampleRecord& r) override {
     append_timeseries_values(r, outputs_, values_);
     ++rows_;
   }
   py::dict arrays() const {
-    const std::vector<std::string> names = timeseries_columns(joints_, outputs_);
+    const std::vector<std::string>& names = names_;
     const std::size_t width = names.size();
     py::dict out;
     for (std::size_t c = 0; c < width; ++c) {
@@ -109,7 +115,8 @@ class SeriesCollector final : public SampleObserver {
   }
 
  private:
-  int joints_, outputs_;
+  std::vector<std::string> names_;
+  int outputs_;
   long rows_ = 0;
   std::vector<double> values_;
 };
@@ -177,31 +184,12 @@ auto interruptible(F&& f) -> decltype(f(std::declval<const std::atomic<bool>&>()
   return done.get();
 }
 
-// A run whose compensator is a Python object, on this thread with the GIL held.
-RunResult run_python(const RunConfig& cfg, const py::object& compensator, SampleObserver* obs) {
-  const auto start = std::chrono::steady_clock::now();
-  const std::unique_ptr<AssembledRun> run = assemble_run(cfg);
-  auto owned = std::make_unique<PyCompensator>(compensator, cfg.task.period_s, cfg.sample_time_s);
-  const PyCompensator& python = *owned;
-  run->loop.compensator = std::move(owned);
-  RunResult r = run_loop(run->loop, obs);
-  // A non-finite output is a diverged run, as a diverging plant is: the message names it.
-  if (r.diverged && !python.non_finite().empty())
-    r.message = "the compensator's " + python.non_finite() + " (" + r.message + ")";
-  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return r;
-}
-
-int outputs_of(const RunConfig& cfg, bool python) {
-  return python ? 0 : timeseries_network_outputs(cfg);
-}
-
 py::dict run(const Params& params, const std::optional<std::string>& config, bool timeseries,
              const py::object& compensator) {
   const RunConfig cfg = make_config(params, config);
   const bool python = !compensator.is_none();
   std::optional<SeriesCollector> series;
-  if (timeseries) series.emplace(cfg.joints(), outputs_of(cfg, python));
+  if (timeseries) series.emplace(cfg, python);
   SampleObserver* obs = series ? &*series : nullptr;
   const RunResult r =
       python ? run_python(cfg, compensator, obs)
@@ -504,6 +492,18 @@ PYBIND11_MODULE(_rct, m) {
                     "difference of the measured velocity) [rad/s^2]")
       .def_readonly("kp", &Sample::kp, "the position gains K_P, one per joint [1/s^2]")
       .def_readonly("kd", &Sample::kd, "the velocity gains K_D, one per joint [1/s]")
+      .def_readonly("D_hat", &Sample::D_hat,
+                    "the nominal model's inertia matrix D^(q) at the measured q, N x N [kg m^2]")
+      .def_readonly("h_hat", &Sample::h_hat,
+                    "the nominal model's Coriolis, centrifugal and gravity torque h^(q, qdot) = "
+                    "C^ qdot + G^ at the measured state [N m]")
+      .def_readonly("f_hat", &Sample::f_hat,
+                    "the nominal model's friction f^(qdot) at the measured qdot (zeros unless "
+                    "model_error.friction_modelled) [N m]; the law is tau = D_hat u + h_hat + "
+                    "f_hat + phi_tau")
+      .def_readonly("tau_applied", &Sample::tau_applied,
+                    "the torque applied over the previous sample, after the actuator's delay "
+                    "and saturation (zeros at k = 0) [N m]")
       .def("__repr__",
            [](const Sample& s) { return "<rct.Sample k=" + std::to_string(s.k) + ">"; });
 

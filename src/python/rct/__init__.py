@@ -240,6 +240,60 @@ class Result:
                 row[k] = v
         return pd.DataFrame([row])
 
+    def plot(self, fig=None):
+        """The run at a glance, as a matplotlib Figure (``fig``: one to draw into, else a new one).
+        With a time series (``timeseries=True``): each joint's error q_d - q [mrad] over time,
+        the end point's path against the reference's, in the plane of the two base axes the
+        reference spans most, and E_p per cycle; without one, E_p and E_v per cycle. A diverged
+        run says where in its title. Needs matplotlib (Debian: python3-matplotlib)."""
+        import matplotlib.pyplot as plt
+        from matplotlib.ticker import MaxNLocator
+
+        def per_cycle(ax, series):
+            for values, style, label in series:
+                if np.isfinite(values).any():
+                    ax.semilogy(cycles, values, style, label=label)
+            if not any(np.isfinite(v).any() for v, _, _ in series):
+                ax.text(0.5, 0.5, "no cycle completed", ha="center", va="center",
+                        transform=ax.transAxes)
+            ax.set_xlabel("cycle")
+            ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+
+        if fig is None:
+            fig = plt.figure(figsize=(12, 3.6) if self.timeseries is not None else (6, 3.6))
+        ts = self.timeseries
+        cycles = np.arange(1, len(self.cycle_Ep) + 1)
+        if ts is None:
+            ax = fig.add_subplot(1, 1, 1)
+            per_cycle(ax, [(self.cycle_Ep, "o-", "E_p"), (self.cycle_Ev, "s--", "E_v")])
+            if ax.lines:
+                ax.legend()
+        else:
+            joints = sum(1 for c in ts if c.startswith("q_des_"))
+            err, path, curve = fig.subplots(1, 3)
+            for j in range(1, joints + 1):
+                err.plot(ts["t"], 1e3 * (ts["q_des_%d" % j] - ts["q_%d" % j]), label="joint %d" % j)
+            err.set_xlabel("t [s]")
+            err.set_ylabel("q_d - q [mrad]")
+            err.legend()
+            spans = [np.nanmax(ts[a + "_des"]) - np.nanmin(ts[a + "_des"]) for a in "xyz"]
+            a, b = sorted(sorted(range(3), key=lambda i: -spans[i])[:2])
+            path.plot(ts["xyz"[a] + "_des"], ts["xyz"[b] + "_des"], color="0.6", lw=4,
+                      label="reference")
+            path.plot(ts["xyz"[a]], ts["xyz"[b]], color="C3", lw=1, label="end point")
+            path.set_xlabel("%s [m]" % "xyz"[a])
+            path.set_ylabel("%s [m]" % "xyz"[b])
+            path.set_aspect("equal", adjustable="datalim")
+            path.legend()
+            per_cycle(curve, [(self.cycle_Ep, "o-", "E_p")])
+            curve.set_ylabel("E_p")
+        title = "%s, %s gains" % (self.parameters.get("scheme"), self.parameters.get("gains.set"))
+        if self.diverged:
+            title += ": diverged at t = %.4g s" % self.diverged_at_s
+        fig.suptitle(title)
+        fig.tight_layout()
+        return fig
+
     def __repr__(self) -> str:
         return "Result(Ep=%.4g, Ev=%.4g, Ec=%.4g, status=%r, scheme=%r)" % (
             self.Ep, self.Ev, self.Ec, self.status, self.parameters.get("scheme"))

@@ -5,6 +5,7 @@ from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Seque
 
 import numpy as np
 import numpy.typing as npt
+import matplotlib.figure
 import pandas
 
 _Path = Union[str, PathLike[str]]
@@ -27,6 +28,10 @@ class Sample:
     eddot: np.ndarray
     kp: np.ndarray
     kd: np.ndarray
+    D_hat: np.ndarray
+    h_hat: np.ndarray
+    f_hat: np.ndarray
+    tau_applied: np.ndarray
 
 @dataclass(frozen=True)
 class Parameter:
@@ -75,6 +80,7 @@ class Result:
     @property
     def diverged(self) -> bool: ...
     def to_pandas(self) -> pandas.DataFrame: ...
+    def plot(self, fig: Optional[matplotlib.figure.Figure] = ...) -> matplotlib.figure.Figure: ...
 
 @dataclass
 class Tuned:
