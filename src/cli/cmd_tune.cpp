@@ -65,7 +65,8 @@ void add_tune_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "tune",
       "Tune the learning gain of one configuration: eta for the network schemes, the scheme's "
-      "own gain for the others (`rct list`); in log10, a global pass, then a local polish "
+      "own gain for the others (`rct list`); in log10 (--scale linear: on the gain), a global "
+      "pass, then a local polish "
       "(default DIRECT-L then BOBYQA)");
   add_run_options(cmd, o->run);
   cmd->add_option("--lo", o->lo, "lower bound of log10(gain) (default: the scheme's own; eta: -6)");

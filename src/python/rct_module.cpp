@@ -298,8 +298,8 @@ TunerParams tuner_of(const py::dict& d) {
     } catch (const py::cast_error&) {
     }
     if (!text)
-      throw py::value_error("tuner." + key + ": " + std::string(py::repr(v)) +
-                            " is not a value of the right kind: " + s->expected);
+      throw py::type_error("tuner." + key + ": " + std::string(py::repr(v)) +
+                           " is not a value of the right kind: " + s->expected);
     try {
       set_tuner_setting(p, key, *text);
     } catch (const std::invalid_argument& e) {

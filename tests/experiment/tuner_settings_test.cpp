@@ -69,7 +69,7 @@ TEST(TunerSettings, APlanWrittenBackReadsToTheSameSettingsGuardAndBoundsIncluded
       dir,
       "log10_lo = -5.5\nlog10_hi = -1.25\nglobal_evals = 100000\nlocal_evals = 0\n"
       "global_algorithm = \"GRID\"\nlocal_algorithm = \"GOLDEN\"\nobjective = \"Ev\"\n"
-      "guard_cycles = 30\nguard_margin = 0.1\nguard_ev_factor = 1.5\n"
+      "guard_cycles = 30\nguard_margin = 0.1\nguard_ev_factor = 1.5\nscale = \"linear\"\n"
       "[tuner.bounds]\n\"pid.ki\" = [1.0, 3.5]\n");
   const std::string text = experiment_toml(plan, {}, dir, "# back\n");
   for (const TunerSetting& s : tuner_settings())
@@ -80,9 +80,14 @@ TEST(TunerSettings, APlanWrittenBackReadsToTheSameSettingsGuardAndBoundsIncluded
     EXPECT_EQ(s.row.get(back.tuner), s.row.get(plan.tuner)) << s.row.key;
   EXPECT_EQ(back.tuner.global_evals, 100000);
   EXPECT_EQ(back.tuner.bounds, plan.tuner.bounds);
-  // Unguarded, the guard's keys are not written (files from before the guard stay as they were).
+  EXPECT_EQ(back.tuner.scale, "linear");
+  // Unguarded, the guard's keys are not written, and on the log axis the scale is not (files from
+  // before them stay as they were).
   const ExperimentPlan plain = plan_with_tuner(dir, "global_evals = 5\n");
   EXPECT_EQ(experiment_toml(plain, {}, dir, "").find("guard_"), std::string::npos);
+  EXPECT_EQ(experiment_toml(plain, {}, dir, "").find("scale"), std::string::npos);
+  EXPECT_NE(refusal(dir, "scale = \"cubic\"\n").find("tuner.scale"), std::string::npos)
+      << refusal(dir, "scale = \"cubic\"\n");
 }
 
 // The run-id text of a tuned run, spelled out: the gain's interval, the search's settings in the
@@ -101,15 +106,21 @@ TEST(TunerSettings, ARunIdHashesTheSearchInItsFixedForm) {
   EXPECT_EQ(run_id(cfg, true, t),
             hex16(fnv1a64(identity + "tuned:-6,-1,18,10,GN_DIRECT_L,LN_BOBYQA,Ev\n" +
                           "guard:30,0.1,1.5\n")));
+  // The linear axis is another search (the log axis, the default, adds nothing: ids stay).
+  t = {};
+  t.scale = "linear";
+  EXPECT_EQ(
+      run_id(cfg, true, t),
+      hex16(fnv1a64(identity + "tuned:-6,-1,18,10,GN_DIRECT_L,LN_BOBYQA,Ep\n" + "scale:linear\n")));
 }
 
 TEST(TunerSettings, RunJsonWritesTheTunerUnderTheFilesKeys) {
   const test::ScratchDir dir("tuner_settings_run_json");
   for (const bool guarded : {false, true}) {
     ExperimentPlan plan = plan_with_tuner(
-        dir, guarded
-                 ? "guard_cycles = 30\nguard_margin = 0.1\n[tuner.bounds]\n\"pid.ki\" = [1, 3]\n"
-                 : "global_evals = 7\n");
+        dir, guarded ? "guard_cycles = 30\nguard_margin = 0.1\nscale = \"linear\"\n[tuner.bounds]\n"
+                       "\"pid.ki\" = [1, 3]\n"
+                     : "global_evals = 7\n");
     for (TableConfig& c : plan.configs) {  // written as run at a fixed eta: no tuner result needed
       c.tuned = false;
       c.config.eta = 1e-3;
@@ -123,7 +134,9 @@ TEST(TunerSettings, RunJsonWritesTheTunerUnderTheFilesKeys) {
     for (const auto& [k, v] : j["tuner"].items()) keys.insert(k);
     std::set<std::string> expected;
     for (const TunerSetting& s : tuner_settings())
-      if (s.role != TunerSetting::Role::kGuard || guarded) expected.insert(s.row.key);
+      if (s.role == TunerSetting::Role::kSearch || s.role == TunerSetting::Role::kInterval ||
+          guarded)  // the guarded file also sets the scale
+        expected.insert(s.row.key);
     if (guarded) expected.insert("bounds");
     EXPECT_EQ(keys, expected) << (guarded ? "guarded" : "unguarded");
     EXPECT_EQ(j["tuner"]["global_evals"], guarded ? 18 : 7);

@@ -136,6 +136,17 @@ def test_tuner_bounds_are_in_the_gains_own_units_and_refused_before_any_run(empt
     # A Python compensator's attribute: a gain of 10^10000 was once what lo=1, hi=1e4 meant.
     ki = rct.tune(compensator=PythonPid, attribute="ki", params=keys, lo=1, hi=1e4, tuner=tuner)
     assert all(1 <= e["value"] <= 1e4 for e in ki.trace)
+    # The axis is an option: a grid on the log axis is log-spaced, on the linear one evenly spaced.
+    grid = {"global_algorithm": "GRID", "local_algorithm": "GOLDEN", "global_evals": 4,
+            "local_evals": 0}
+    for scale, want in (("log", [100, 100 * 4 ** (1 / 3), 100 * 4 ** (2 / 3), 400]),
+                        ("linear", [100, 200, 300, 400])):
+        for t in (rct.tune(compensator=PythonPid, attribute="ki", params=keys, lo=100, hi=400,
+                           tuner=dict(grid, scale=scale)),
+                  rct.tune(scheme="pid", params=keys, lo=100, hi=400, tuner=dict(grid, scale=scale))):
+            assert np.allclose([e["value"] for e in t.trace], want, rtol=1e-12), scale
+    with pytest.raises(ValueError, match=r"tuner.scale: 'cubic': expected \"log\" or \"linear\""):
+        rct.tune(scheme="B", tuner={"scale": "cubic"})
     for lo, hi, message in ((0, 1, r"lo = 0: expected a positive, finite gain"),
                             (-1e-3, 1e-2, r"lo = -0.001: expected a positive"),
                             (1e-5, math.inf, r"hi = inf: expected a positive, finite"),
@@ -290,16 +301,28 @@ def test_bad_input_is_the_right_exception_with_the_clis_message(empty_cwd):
         rct.run(params={"sim.cycles": 0})
     with pytest.raises(KeyError, match="unknown scheme 'Z'; valid: A, B, C"):
         rct.run(scheme="Z")
+    # A misspelt name is suggested: a registry's, or any key's choice (the C++ message, extended).
+    with pytest.raises(KeyError, match=r"unknown scheme 'b' \(did you mean 'B'\?\); valid: A, B"):
+        rct.run(scheme="b")
+    with pytest.raises(KeyError, match=r"unknown training signal 'vpd' \(did you mean 'vPD'\?\)"):
+        rct.run(scheme="B", signal="vpd")
+    with pytest.raises(rct.ConfigError, match=r"^params: gains.set: gain set 'hgih' is not one of: "
+                                              r"high, low \(did you mean 'high'\?\)$"):
+        rct.run(gains="hgih")
+    with pytest.raises(rct.ConfigError, match=r"'rk45' is not one of: .* \(did you mean 'rk4'\?\)$"):
+        rct.run(integrator__method="rk45")
+    with pytest.raises(rct.ConfigError, match=r"^run 0: .*'hgih' is not one of: high, low \(did "):
+        rct.run_many([{"gains": "hgih"}])
     with pytest.raises(KeyError, match="unknown training signal"):
         rct.run(scheme="A", signal="w")
     with pytest.raises(KeyError, match="unknown training signal 'w'; valid: v, vP, vPD"):
         rct.run(params={"signal": "w"})
-    with pytest.raises(ValueError, match="tuner.global_evals"):
+    with pytest.raises(TypeError, match="tuner.global_evals"):
         rct.tune(scheme="B", tuner={"global_evals": "ten"})
     # The tuner's settings are read by the one table: its rules and words.
     with pytest.raises(ValueError, match=r"tuner.global_evals: -1: expected a count >= 0"):
         rct.tune(scheme="B", tuner={"global_evals": -1})
-    with pytest.raises(ValueError, match=r"tuner.local_evals: True is not a value of the right kind"):
+    with pytest.raises(TypeError, match=r"tuner.local_evals: True is not a value of the right kind"):
         rct.tune(scheme="B", tuner={"local_evals": True})
     with pytest.raises(ValueError, match=r"tuner.objective: 'Eq': expected \"Ep\", \"Ev\" or \"Ec\""):
         rct.tune(scheme="B", tuner={"objective": "Eq"})
@@ -309,8 +332,11 @@ def test_bad_input_is_the_right_exception_with_the_clis_message(empty_cwd):
         rct.tune(compensator=PythonPid, attribute="kii", lo=1.0, hi=10.0)
     with pytest.raises(ValueError, match="gains.kp"):
         rct.run(params={"gains.kp": -1.0})
-    with pytest.raises(ValueError, match="expected a number"):
+    with pytest.raises(TypeError, match=r"^sim.cycles: expected a number, a bool, a string or a "
+                                        r"list of numbers, not object$"):
         rct.run(params={"sim.cycles": object()})
+    with pytest.raises(TypeError, match=r"^scheme: expected .* not list$"):
+        rct.run(scheme=["A"])
     with pytest.raises(ValueError, match="has no learning gain"):
         rct.tune(scheme="uncompensated")
     with pytest.raises(ValueError, match="stability guard"):

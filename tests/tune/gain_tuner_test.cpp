@@ -102,6 +102,73 @@ TEST(EtaTuner, GridThenGoldenSectionClosesOnASmoothMinimumAndStopsAtTheEdge) {
   }
 }
 
+// The linear axis: a gain known within a decade (an integral gain between 100 and 400) whose
+// minimum, at 310, has on the log axis no more candidates near it than anywhere else. The grid's
+// points are evenly spaced in the gain itself, golden section closes within its bracket, and the
+// default NLopt passes find the minimum too.
+TEST(EtaTuner, OnTheLinearAxisCandidatesAreEvenlySpacedInTheGain) {
+  const auto bowl = [](double ki) {
+    TuneEvaluation e;
+    e.value = ki;
+    e.objective = 1e-3 * (1.0 + (ki - 310.0) * (ki - 310.0) / 1e4);
+    return e;
+  };
+  const Log10Interval in{2.0, std::log10(400.0)};
+  TunerParams p;
+  p.scale = "linear";
+  p.global_algorithm = "GRID";
+  p.local_algorithm = "GOLDEN";
+  p.global_evals = 7;  // 100, 150, ..., 400
+  p.local_evals = 20;
+  const TuneResult r = tune_gain(bowl, p, in, 8.0);
+  ASSERT_TRUE(r.found);
+  for (std::size_t i = 0; i < 7; ++i) EXPECT_NEAR(r.trace[i].value, 100.0 + 50.0 * i, 1e-9) << i;
+  EXPECT_NEAR(r.best.value, 310.0, 0.05);
+  for (std::size_t i = 7; i < r.trace.size(); ++i) {  // inside [250, 350], one spacing either side
+    EXPECT_GE(r.trace[i].value, 250.0 - 1e-9);
+    EXPECT_LE(r.trace[i].value, 350.0 + 1e-9);
+  }
+  EXPECT_FALSE(r.on_bound);
+  p = {};
+  p.scale = "linear";
+  const TuneResult nlopt = tune_gain(bowl, p, in, 8.0);
+  ASSERT_TRUE(nlopt.found);
+  EXPECT_NEAR(nlopt.best.value, 310.0, 1.0);
+  for (const TuneEvaluation& e : nlopt.trace) {
+    EXPECT_GE(e.value, 100.0 - 1e-9);
+    EXPECT_LE(e.value, 400.0 + 1e-9);
+  }
+  // The same search on the log axis spaces its grid in decades: 100, 126, 159, ...
+  p.scale = "log";
+  p.global_algorithm = "GRID";
+  p.local_algorithm = "GOLDEN";
+  p.global_evals = 7;
+  p.local_evals = 0;
+  const TuneResult logged = tune_gain(bowl, p, in, 8.0);
+  EXPECT_NEAR(logged.trace[1].value, std::pow(10.0, 2.0 + std::log10(4.0) / 6), 1e-9);
+  // A best at a bound is flagged on the linear axis too (the same fraction of the interval).
+  const auto rising = [](double ki) {
+    TuneEvaluation e;
+    e.value = ki;
+    e.objective = ki;
+    return e;
+  };
+  p = {};
+  p.scale = "linear";
+  EXPECT_TRUE(tune_gain(rising, p, in, 8.0).on_bound);
+  p.scale = "cubic";
+  EXPECT_THROW(
+      {
+        try {
+          validate(p);
+        } catch (const std::invalid_argument& e) {
+          EXPECT_STREQ(e.what(), "tuner scale 'cubic': expected log or linear");
+          throw;
+        }
+      },
+      std::invalid_argument);
+}
+
 TEST(EtaTuner, RejectsUnknownOrGradientAlgorithmsAndEmptyBudgets) {
   const auto message = [](TunerParams p) {
     try {

@@ -18,6 +18,7 @@ import functools
 import itertools
 import math
 import os
+import re
 import warnings
 from dataclasses import dataclass, field
 from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple
@@ -363,8 +364,8 @@ def _text(key: str, v: Any) -> str:
             isinstance(x, (int, float, np.integer, np.floating)) and not isinstance(x, bool)
             for x in v):
         return ",".join(_number_text(float(x)) for x in v)
-    raise ValueError("%s: expected a number, a bool, a string or a list of numbers, not %s"
-                     % (key, type(v).__name__))
+    raise TypeError("%s: expected a number, a bool, a string or a list of numbers, not %s"
+                    % (key, type(v).__name__))
 
 
 # Each call's keyword arguments, suggested for a misspelt one passed as a key.
@@ -413,19 +414,40 @@ def _pairs(scheme, signal, gains, eta, params_, keys, python: Optional[str] = No
         names = registry()
         for k, v in pairs:
             if k == key and v not in names:
-                raise KeyError("unknown %s '%s'; valid: %s" % (kind, v, ", ".join(names)))
+                raise KeyError("unknown %s '%s'%s; valid: %s"
+                               % (kind, v, _did_you_mean(v, names), ", ".join(names)))
     return pairs
+
+
+def _did_you_mean(word: str, names: Iterable[str]) -> str:
+    """" (did you mean 'B'?)" for the name nearest to word (case aside first), or ""."""
+    names = list(names)
+    near = [n for n in names if n.lower() == word.lower()] or difflib.get_close_matches(
+        word, names, n=1, cutoff=0.5)
+    return " (did you mean '%s'?)" % near[0] if near else ""
+
+
+_NOT_ONE_OF = re.compile(r"'([^']*)' is not one of: (.*)$")
+
+
+def _suggesting(text: str) -> str:
+    """A message refusing a value that is not one of a key's choices, with the nearest choice."""
+    m = _NOT_ONE_OF.search(text)
+    return text + _did_you_mean(m.group(1), m.group(2).split(", ")) if m else text
 
 
 def _registry_errors(f: Callable[..., Any], *args: Any) -> Any:
     """Calls the module: an unknown scheme or signal that only the C++ side saw (from a config
-    file) is the KeyError every other route gives."""
+    file) is the KeyError every other route gives; a value that is not one of its key's choices
+    names the nearest."""
     try:
         return f(*args)
     except ConfigError as e:
         text = str(e)
         if "unknown scheme '" in text or "unknown training signal '" in text:
             raise KeyError(text) from None
+        if _suggesting(text) != text:
+            raise ConfigError(_suggesting(text)) from None
         raise
 
 
@@ -663,7 +685,8 @@ def tune(scheme: Optional[str] = None, signal: Optional[str] = None,
          attribute: Optional[str] = None, **keys) -> Tuned:
     """Tunes a learning gain by the harness's tuner (``rct tune``) between ``lo`` and ``hi``, given
     in the gain's own units (``lo=1e-5, hi=1e-2`` for eta): a global pass over the gain's
-    logarithm (candidates log-spaced, as a gain spanning decades needs), then a local polish.
+    logarithm (candidates log-spaced, as a gain spanning decades needs), then a local polish;
+    ``tuner={"scale": "linear"}`` spaces them on the gain itself (a gain known within a decade).
 
     Without ``compensator``: the scheme's own gain (eta for the network schemes; lo, hi default to
     the scheme's own search interval). With ``compensator`` (a class or factory giving a fresh

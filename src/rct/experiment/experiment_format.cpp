@@ -207,10 +207,10 @@ std::string write_base(const ExperimentFile& f) {
 std::string write_tuner(const ExperimentFile& f) {
   const TunerParams& t = f.plan.tuner;
   std::string s = "\n[tuner]\n";
-  // The guard's keys only where set: experiment files written before the guard stay as they were.
+  // The guard's keys only where set, the scale only when not log: experiment files written before
+  // them stay as they were.
   for (const TunerSetting& setting : tuner_settings())
-    if (setting.role != TunerSetting::Role::kGuard || t.guarded())
-      s += setting.row.key + " = " + toml_value(setting.row.get(t)) + "\n";
+    if (written(setting, t)) s += setting.row.key + " = " + toml_value(setting.row.get(t)) + "\n";
   if (!t.bounds.empty()) {
     s += "\n[tuner.bounds]\n";
     for (const auto& [key, b] : t.bounds)

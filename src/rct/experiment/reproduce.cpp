@@ -52,8 +52,7 @@ std::string run_json(const ExperimentPlan& plan, const std::vector<ConfigOutcome
   // The [tuner] table as the file spells it (tuner_settings.hpp), the guard's keys where set.
   j["tuner"] = nlohmann::ordered_json::object();
   for (const TunerSetting& s : tuner_settings())
-    if (s.role != TunerSetting::Role::kGuard || plan.tuner.guarded())
-      j["tuner"][s.row.key] = typed_value(s.row.get(plan.tuner));
+    if (written(s, plan.tuner)) j["tuner"][s.row.key] = typed_value(s.row.get(plan.tuner));
   for (const auto& [key, b] : plan.tuner.bounds) j["tuner"]["bounds"][key] = {b.first, b.second};
   nlohmann::ordered_json configs = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < plan.configs.size(); ++i) {

@@ -36,7 +36,7 @@ std::string run_id(const RunConfig& cfg, bool tuned, const TunerParams& tuner) {
   if (tuned) {
     const Log10Interval in = search_interval(tuner, *gain);
     // The tuned gain's own interval, then the search's settings in declared order; only a guarded
-    // search adds its guard, so that the ids of unguarded sweeps stay what they were.
+    // search adds its guard, and only a linear one its scale, so that other sweeps' ids stay.
     text += "tuned:" + format_double(in.lo) + "," + format_double(in.hi);
     std::string guard;
     for (const TunerSetting& s : tuner_settings()) {
@@ -46,6 +46,7 @@ std::string run_id(const RunConfig& cfg, bool tuned, const TunerParams& tuner) {
     }
     text += "\n";
     if (tuner.guarded()) text += "guard:" + guard + "\n";
+    if (tuner.scale != TunerParams{}.scale) text += "scale:" + tuner.scale + "\n";
   }
   return hex16(fnv1a64(text));
 }

@@ -65,6 +65,16 @@ std::vector<TunerSetting> declare() {
                             interval(0, false, Domain{}.hi, false,
                                      "expected a number >= 0 (0: no E_v bound)")),
               Kind::kNumber, Role::kGuard, "expected a number >= 0 (0: no E_v bound)"),
+      setting(name_row<P>("scale",
+                          "the axis candidates are spaced on: log (log10 of the gain) or linear "
+                          "(the gain itself, for one known within a decade)",
+                          RCT_FIELD(scale),
+                          [](const P& p) {
+                            return p.scale == "log" || p.scale == "linear"
+                                       ? ""
+                                       : "expected \"log\" or \"linear\"";
+                          }),
+              Kind::kName, Role::kScale, "expected \"log\" or \"linear\""),
   };
 }
 
@@ -73,6 +83,12 @@ std::vector<TunerSetting> declare() {
 const std::vector<TunerSetting>& tuner_settings() {
   static const std::vector<TunerSetting> settings = declare();
   return settings;
+}
+
+bool written(const TunerSetting& s, const TunerParams& p) {
+  if (s.role == Role::kGuard) return p.guarded();
+  if (s.role == Role::kScale) return p.scale != TunerParams{}.scale;
+  return true;
 }
 
 const TunerSetting* find_tuner_setting(const std::string& key) {

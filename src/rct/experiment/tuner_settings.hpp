@@ -18,9 +18,10 @@ struct TunerSetting {
   /// What a file's value must be: a number, a whole number, or a name (a string).
   enum class Kind { kNumber, kCount, kName };
   /// The search's interval of log10(eta) (a run id hashes the tuned gain's own interval instead),
-  /// a setting of the search, or one of the stability guard (hashed and written only when the
-  /// search is guarded, so that unguarded ids and files stay as they were).
-  enum class Role { kInterval, kSearch, kGuard };
+  /// a setting of the search, one of the stability guard (hashed and written only when the search
+  /// is guarded), or the search's axis (hashed and written only when not log): the ids and files
+  /// of searches without them stay as they were.
+  enum class Role { kInterval, kSearch, kGuard, kScale };
   ParameterRow<TunerParams> row;
   Kind kind;
   Role role;
@@ -29,6 +30,10 @@ struct TunerSetting {
 
 /// The settings in the order files, run.json and run ids write them.
 const std::vector<TunerSetting>& tuner_settings();
+
+/// Whether `s` is written to files and run.json and hashed into run ids for `p`: the guard's
+/// settings only when p is guarded, the scale only when not log, every other always.
+bool written(const TunerSetting& s, const TunerParams& p);
 
 /// The setting named `key`, or null.
 const TunerSetting* find_tuner_setting(const std::string& key);

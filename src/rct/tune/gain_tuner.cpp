@@ -11,21 +11,38 @@ namespace rct {
 
 namespace {
 
+// The search's axis: x = log10(value) on [in.lo, in.hi], or (linear) x = value on
+// [10^in.lo, 10^in.hi]. `unit` is the length on x of what the log axis calls a decade (the
+// interval's length over its length in decades; 1 on the log axis, whose arithmetic it leaves as
+// it was).
+struct Axis {
+  Axis(Log10Interval in, bool linear)
+      : linear(linear),
+        lo(linear ? std::pow(10.0, in.lo) : in.lo),
+        hi(linear ? std::pow(10.0, in.hi) : in.hi),
+        unit(linear ? (hi - lo) / (in.hi - in.lo) : 1.0) {}
+  double value(double x) const { return linear ? x : std::pow(10.0, x); }
+  double x(double value) const { return linear ? value : std::log10(value); }
+  bool linear;
+  double lo, hi, unit;
+};
+
 struct Search {
   const GainObjective& f;
   const GainGuard& guard;
   const TunerParams& p;
-  Log10Interval in;
+  Axis in;
   double run_length_s;
   std::map<double, TuneEvaluation> cache;  // DIRECT and BOBYQA revisit points
   TuneResult result;
 
   double score(double x) {
     if (const auto it = cache.find(x); it != cache.end()) return it->second.score;
-    TuneEvaluation e = f(std::pow(10.0, x));
+    TuneEvaluation e = f(in.value(x));
+    const double past_lo = (x - in.lo) / in.unit;
     if (e.diverged || !std::isfinite(e.objective) || e.objective <= 0.0) {
       const double depth = run_length_s > 0 ? 1.0 - e.diverged_at_s / run_length_s : 1.0;
-      e.score = 20.0 + 10.0 * std::clamp(depth, 0.0, 1.0) + (x - in.lo);
+      e.score = 20.0 + 10.0 * std::clamp(depth, 0.0, 1.0) + past_lo;
       e.diverged = e.diverged || !std::isfinite(e.objective);
     } else {
       e.score = std::log10(e.objective);
@@ -33,7 +50,7 @@ struct Search {
         guard(e);
         result.guard_simulations += e.guard_simulations;
         if (e.rejected()) {
-          e.score = 20.0 + (x - in.lo);
+          e.score = 20.0 + past_lo;
           ++result.rejected;
         }
       }
@@ -65,9 +82,9 @@ struct Search {
     }
   }
 
-  // The coarse pass that knows the divergence edge: `evals` points evenly spaced in log10 over the
-  // interval, from the smallest gain up; past a finite best, two diverging points in a row end it
-  // (a larger gain only diverges sooner). Returns the grid's spacing.
+  // The coarse pass that knows the divergence edge: `evals` points evenly spaced on the axis over
+  // the interval, from the smallest gain up; past a finite best, two diverging points in a row end
+  // it (a larger gain only diverges sooner). Returns the grid's spacing.
   double grid(int evals) {
     if (evals <= 0) return 0.0;
     const double spacing = evals > 1 ? (in.hi - in.lo) / (evals - 1) : in.hi - in.lo;
@@ -84,7 +101,7 @@ struct Search {
   // interval when the global pass found none), with `evals` evaluations inside the bracket.
   void golden(int evals, double spacing) {
     if (evals <= 0) return;
-    const double x0 = result.found ? std::log10(result.best.value) : 0.5 * (in.lo + in.hi);
+    const double x0 = result.found ? in.x(result.best.value) : 0.5 * (in.lo + in.hi);
     double a = result.found ? std::max(in.lo, x0 - spacing) : in.lo;
     double b = result.found ? std::min(in.hi, x0 + spacing) : in.hi;
     constexpr double kInvPhi = 0.6180339887498949;  // (sqrt(5) - 1) / 2
@@ -105,7 +122,7 @@ struct Search {
     }
   }
 
-  // initial_step > 0 (the local polish): the first move, in log10 gain; 0 leaves NLopt's.
+  // initial_step > 0 (the local polish): the first move, on the axis; 0 leaves NLopt's.
   void optimise(nlopt::algorithm alg, int evals, double start, double initial_step) {
     if (evals <= 0) return;
     nlopt::opt opt(alg, 1);
@@ -113,7 +130,7 @@ struct Search {
     opt.set_upper_bounds(in.hi);
     opt.set_min_objective(&Search::callback, this);
     opt.set_maxeval(evals);
-    opt.set_xtol_abs(1e-3);
+    opt.set_xtol_abs(1e-3 * in.unit);
     if (initial_step > 0) opt.set_initial_step(initial_step);
     std::vector<double> x{start};
     double fx = 0.0;
@@ -193,6 +210,8 @@ void validate(const TunerParams& p) {
     throw std::invalid_argument("tuner guard_ev_factor: expected a number >= 0 (0: no E_v bound)");
   if (p.objective != "Ep" && p.objective != "Ev" && p.objective != "Ec")
     throw std::invalid_argument("tuner objective '" + p.objective + "': expected Ep, Ev or Ec");
+  if (p.scale != "log" && p.scale != "linear")
+    throw std::invalid_argument("tuner scale '" + p.scale + "': expected log or linear");
   try {
     validate_tuner_search(p);
   } catch (const std::invalid_argument& e) {
@@ -206,20 +225,22 @@ TuneResult tune_gain(const GainObjective& f, const TunerParams& p, Log10Interval
   if (!(std::isfinite(in.lo) && std::isfinite(in.hi) && in.lo < in.hi))
     throw std::invalid_argument("tuner bounds: the lower log10 bound must be below the upper");
   nlopt::srand(1);  // NLopt's random state is per thread: stochastic algorithms stay repeatable
-  Search s{f, guard, p, in, run_length_s, {}, {}, {}};
+  const Axis axis(in, p.scale == "linear");
+  Search s{f, guard, p, axis, run_length_s, {}, {}, {}};
+  const double decade = axis.unit;
   // The grid's spacing sets golden section's bracket; after an NLopt pass it is a quarter decade.
-  double spacing = 0.25;
+  double spacing = 0.25 * decade;
   if (p.global_algorithm == kGrid)
     spacing = s.grid(p.global_evals);
   else
     s.optimise(algorithm_named(p.global_algorithm, "GN_", "global"), p.global_evals,
-               0.5 * (in.lo + in.hi), 0.0);
-  const double start = s.result.found ? std::log10(s.result.best.value) : 0.5 * (in.lo + in.hi);
+               0.5 * (axis.lo + axis.hi), 0.0);
+  const double start = s.result.found ? axis.x(s.result.best.value) : 0.5 * (axis.lo + axis.hi);
   if (p.local_algorithm == kGolden)
     s.golden(p.local_evals, spacing);
   else  // the local algorithm's first step (a quarter decade) and trust region inside the bounds
     s.optimise(algorithm_named(p.local_algorithm, "LN_", "local"), p.local_evals,
-               std::clamp(start, in.lo + 1e-6, in.hi - 1e-6), 0.25);
+               std::clamp(start, axis.lo + 1e-6 * decade, axis.hi - 1e-6 * decade), 0.25 * decade);
   TuneResult& r = s.result;
   if (r.found) {
     for (const TuneEvaluation& e : r.trace) {
@@ -231,8 +252,8 @@ TuneResult tune_gain(const GainObjective& f, const TunerParams& p, Log10Interval
       if (e.guard == "Ev" && e.value > r.best.value && !(e.value >= r.ev_limit_value))
         r.ev_limit_value = e.value;
     }
-    const double x = std::log10(r.best.value);
-    r.on_bound = x - in.lo < 0.01 || in.hi - x < 0.01;
+    const double x = axis.x(r.best.value);
+    r.on_bound = (x - axis.lo) / decade < 0.01 || (axis.hi - x) / decade < 0.01;
   }
   return r;
 }

@@ -11,12 +11,15 @@
 
 namespace rct {
 
-/// The search: log10(gain) in an interval, a global pass of global_evals evaluations, then a
-/// local polish of local_evals from the best point. Algorithms are NLopt names: a derivative-free
-/// global one (GN_*) and a derivative-free local one (LN_*); or the tuner's own GRID (global_evals
-/// points evenly spaced in log10, from the smallest gain up, ending after two diverging points past
-/// a finite best) and GOLDEN (golden section over one grid spacing, or a quarter decade after an
-/// NLopt pass, either side of the best; it needs a global pass). The defaults are deterministic
+/// The search: the gain in an interval (given as log10), a global pass of global_evals
+/// evaluations, then a local polish of local_evals from the best point, on log10(gain) or, with
+/// scale "linear", on the gain itself. Algorithms are NLopt names: a derivative-free global one
+/// (GN_*) and a derivative-free local one (LN_*); or the tuner's own GRID (global_evals points
+/// evenly spaced on the axis, from the smallest gain up, ending after two diverging points past a
+/// finite best) and GOLDEN (golden section over one grid spacing, or a quarter decade after an
+/// NLopt pass, either side of the best; it needs a global pass). On the linear axis every length
+/// the log axis counts in decades (the local pass's first step, its tolerance, golden section's
+/// bracket, the bound test) is the same fraction of the interval. The defaults are deterministic
 /// and were chosen by a measured comparison (docs/tuning.md).
 struct TunerParams {
   double log10_lo = -6.0;  ///< the interval of log10(eta), the network schemes' gain
@@ -29,6 +32,9 @@ struct TunerParams {
   std::string global_algorithm = "GN_DIRECT_L";
   std::string local_algorithm = "LN_BOBYQA";
   std::string objective = "Ep";  ///< Ep, Ev or Ec of the measured cycle
+  /// The axis candidates are spaced on: "log" (log10 of the gain, for a gain spanning decades) or
+  /// "linear" (the gain itself, for one known within a decade).
+  std::string scale = "log";
   /// The stability guard, the same for every scheme (all 0: off). A candidate that would become
   /// the search's best must also run guard_cycles cycles of the task without diverging, and so
   /// must the gain guard_margin decades above it (a gain margin: the tuned gain is not on a knife
@@ -78,8 +84,9 @@ struct TuneResult {
   /// the protocol, not of stability.
   double ev_limit_value = std::nan("");
   int guard_simulations = 0;  ///< simulations the guard ran, over the whole search
-  bool on_bound = false;      ///< the best lies within 0.01 decades of a bound of the search
-  int rejected = 0;           ///< candidates the guard rejected
+  bool on_bound =
+      false;         ///< the best lies within 0.01 decades (linear: the same fraction) of a bound
+  int rejected = 0;  ///< candidates the guard rejected
 };
 
 /// Evaluates the configuration at one gain value; returns the measure or diverged + time.
@@ -103,11 +110,13 @@ void validate(const TunerParams& p);
 void validate_search(const std::string& global_algorithm, const std::string& local_algorithm,
                      int global_evals, int local_evals);
 
-/// Runs the search over log10(value) in `in`. `run_length_s` scales the divergence penalty: NLopt
-/// never sees NaN or inf; a diverged run scores 20 + 10 (1 - t_div / run_length) + (x - lo),
-/// finite and growing into the diverging region, above any log10 measure of a finite run. A
-/// candidate the guard rejects scores 20 + (x - lo), as a run diverging at its very end. The guard
-/// is asked only of candidates better than the best so far (the only ones that could be chosen).
+/// Runs the search over value in `in` (an interval of log10(value)), on p.scale's axis.
+/// `run_length_s` scales the divergence penalty: NLopt never sees NaN or inf; a diverged run scores
+/// 20 + 10 (1 - t_div / run_length) + (x - lo), finite and growing into the diverging region, above
+/// any log10 measure of a finite run (x - lo counted in decades, or in the same fraction of a
+/// linear interval). A candidate the guard rejects scores 20 + (x - lo), as a run diverging at its
+/// very end. The guard is asked only of candidates better than the best so far (the only ones that
+/// could be chosen).
 TuneResult tune_gain(const GainObjective& f, const TunerParams& p, Log10Interval in,
                      double run_length_s, const GainGuard& guard = {});
 
