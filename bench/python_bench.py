@@ -9,8 +9,9 @@
    its files and all); the median wall time of each over the repeats, and their ratio. The
    target is run_many within 5% of the command's time.
 2. A Python compensator's cost per sample: a trivial one (learn and compensate return at once)
-   and the numpy integral action of examples/compare.py, against the C++ uncompensated loop and
-   the C++ pid scheme: the median wall time per sample over the repeats.
+   and the numpy integral action of examples/compare.py, each against the C++ run of the same
+   trajectory (the uncompensated loop, which the trivial one leaves as it is; the C++ pid scheme,
+   which the integral action re-implements): the least wall time per sample over 7 runs.
 """
 
 import argparse
@@ -78,11 +79,12 @@ class IntegralAction(rct.Compensator):
 
 
 def per_sample_us(make, repeats):
+    """The least wall time per sample over the repeats (the run's own figure, noise only adds)."""
     times = []
     for _ in range(repeats):
         r = make()
         times.append(1e6 * r.measures["wall_s"] / r.measures["samples"])
-    return statistics.median(times)
+    return min(times)
 
 
 def main():
@@ -112,7 +114,7 @@ def main():
         ("pid (C++)", lambda: rct.run(scheme="pid", gains="low", params={"pid.ki": 200.0})),
         ("pid (Python, numpy)", lambda: rct.run(compensator=IntegralAction, gains="low")),
     ]
-    cost = {name: per_sample_us(make, max(a.repeats, 5)) for name, make in rows}
+    cost = {name: per_sample_us(make, 7) for name, make in rows}
     for name, us in cost.items():
         print("%-22s %7.2f us per sample" % (name, us))
     print("a trivial Python compensator costs %.2f us per sample; the numpy integral action "

@@ -10,16 +10,23 @@
 #include "rct/config/assembly.hpp"
 #include "rct/io/number_text.hpp"
 #include "rct/robot/arm_description.hpp"
+#include "rct/sim/loop_stages.hpp"
 
 namespace py = pybind11;
 
 namespace rct::python {
 
 Sample PyCompensator::sample_of(const SampleView& s) const {
-  Sample out{s.k,     s.t_s,    s.T,       period_,    s.k % samples_per_cycle_,
-             s.ref.q, s.ref.qd, s.ref.qdd, s.q,        s.qd,
-             s.err.e, s.err.ed, s.err.edd, s.gains.kp, s.gains.kd,
-             {},      {},       {},        {}};
+  Sample out;
+  out.k = s.k;
+  out.t = s.t_s;
+  out.T = s.T;
+  out.period = period_;
+  out.k_cycle = s.k % timing_.samples_per_cycle;
+  out.q_des = s.ref.q, out.qdot_des = s.ref.qd, out.qddot_des = s.ref.qdd;
+  out.q = s.q, out.qdot = s.qd;
+  out.e = s.err.e, out.edot = s.err.ed, out.eddot = s.err.edd;
+  out.kp = s.gains.kp, out.kd = s.gains.kd;
   nominal_.mass_and_bias(s.q, s.qd, out.D_hat, out.h_hat);
   out.f_hat = nominal_.friction(s.qd);
   out.tau_applied = tau_applied_;
@@ -75,7 +82,9 @@ void PyCompensator::learn(const SampleView& s) {
 }
 
 void PyCompensator::compensate(const SampleView& s, Compensation& c) {
-  const py::object r = obj_.attr("compensate")(sample_of(s));
+  Sample sample = sample_of(s);
+  sample.reset = reset_due(timing_, s.k);  // learn saw this sample before the reset, as it was
+  const py::object r = obj_.attr("compensate")(std::move(sample));
   if (r.is_none()) {
     outputs_.setZero();
     return;
@@ -125,7 +134,7 @@ RunResult run_python(const RunConfig& cfg, const py::object& compensator,
                      SampleObserver* observer) {
   const auto start = std::chrono::steady_clock::now();
   const std::unique_ptr<AssembledRun> run = assemble_run(cfg);
-  auto owned = std::make_unique<PyCompensator>(compensator, cfg.task.period_s, cfg.sample_time_s,
+  auto owned = std::make_unique<PyCompensator>(compensator, cfg.task.period_s, run->loop.timing,
                                                run->loop.controller.dynamics());
   PyCompensator& python = *owned;
   run->loop.compensator = std::move(owned);

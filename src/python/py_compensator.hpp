@@ -5,8 +5,6 @@
 
 #include <pybind11/pybind11.h>
 
-#include <algorithm>
-#include <cmath>
 #include <string>
 #include <vector>
 
@@ -30,17 +28,20 @@ struct Sample {
   JointMat D_hat;
   JointVec h_hat, f_hat;
   JointVec tau_applied;  ///< the torque applied over the previous sample (zeros at k = 0)
+  bool reset = false;    ///< compensate's sample just after the arm was put back at its start
 };
 
 /// Wraps a Python object with learn(sample) and compensate(sample) -> Compensation (or None).
 class PyCompensator final : public Compensator {
  public:
-  /// `period_s`, `T`: the path's period and the sampling time, which each Sample carries;
-  /// `nominal`: the controller's model (it outlives the compensator), evaluated for each Sample.
-  PyCompensator(pybind11::object obj, double period_s, double T, const ArmDynamics& nominal)
+  /// `period_s`: the path's period, which each Sample carries; `timing` (the samples of a cycle,
+  /// the resets) and `nominal` (the controller's model) are the run's, which outlives the
+  /// compensator.
+  PyCompensator(pybind11::object obj, double period_s, const LoopTiming& timing,
+                const ArmDynamics& nominal)
       : obj_(std::move(obj)),
         period_(period_s),
-        samples_per_cycle_(std::max(1L, std::lround(period_s / T))),
+        timing_(timing),
         nominal_(nominal),
         tau_applied_(JointVec::Zero(nominal.joints())),
         outputs_(Eigen::VectorXd::Zero(4 * nominal.joints())) {}
@@ -61,7 +62,7 @@ class PyCompensator final : public Compensator {
   Sample sample_of(const SampleView& s) const;
   pybind11::object obj_;
   double period_;
-  long samples_per_cycle_;
+  const LoopTiming& timing_;
   const ArmDynamics& nominal_;
   JointVec tau_applied_;
   Eigen::VectorXd outputs_;

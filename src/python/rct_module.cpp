@@ -324,10 +324,11 @@ py::list trace_list(const TuneResult& t) {
   return out;
 }
 
-py::dict tune_summary(const TuneResult& t, const std::string& key) {
+py::dict tune_summary(const TuneResult& t, const std::string& key, const std::string& scale) {
   py::dict d;
   d["key"] = key;
   d["found"] = t.found;
+  d["scale"] = scale;
   d["value"] = t.found ? py::object(py::float_(t.best.value)) : py::object(py::none());
   d["objective"] = t.best.objective;
   d["evaluations"] = t.evaluations;
@@ -335,6 +336,19 @@ py::dict tune_summary(const TuneResult& t, const std::string& key) {
   d["on_bound"] = t.on_bound;
   d["trace"] = trace_list(t);
   return d;
+}
+
+// A linear axis over more than a decade and a half leaves the lowest decade almost no candidates
+// (a user's choice, but rarely the intended one): said once, as a Python warning.
+void warn_if_wide_linear(const TunerParams& p, const Log10Interval& in) {
+  if (p.scale == "linear" && in.hi - in.lo > 1.5 &&
+      PyErr_WarnEx(PyExc_UserWarning,
+                   ("tuner scale \"linear\" over " + format_double(in.hi - in.lo) +
+                    " decades: the lowest of them gets few candidates (the log axis spaces them "
+                    "evenly per decade)")
+                       .c_str(),
+                   1) != 0)
+    throw py::error_already_set();
 }
 
 // Tunes the scheme's own learning gain, as `rct tune`; lo/hi bound log10 of it.
@@ -353,13 +367,14 @@ py::dict tune(const Params& params, const std::optional<std::string>& config, co
   else
     p.bounds[gain->key] = {in.lo, in.hi};
   validate(p);
+  warn_if_wide_linear(p, in);
   const auto [t, best, r] = interruptible([&](const std::atomic<bool>&) {
     const TuneResult t = tune_config(cfg, p);
     RunConfig best = cfg;
     apply_tuned(best, t, p);
     return std::tuple{t, best, run_closed_loop(best)};
   });
-  py::dict out = tune_summary(t, gain->key);
+  py::dict out = tune_summary(t, gain->key, p.scale);
   out["result"] = result_dict(best, r, nullptr);
   return out;
 }
@@ -372,6 +387,7 @@ py::dict tune_python(const Params& params, const std::optional<std::string>& con
   TunerParams p = tuner_of(tuner);
   p.log10_lo = lo, p.log10_hi = hi;
   validate(p);
+  warn_if_wide_linear(p, {lo, hi});
   if (p.guarded())
     throw py::value_error(
         "tuner: the stability guard (guard_cycles, guard_margin, "
@@ -392,7 +408,7 @@ py::dict tune_python(const Params& params, const std::optional<std::string>& con
     return evaluation_of(value, cfg, r, p.objective);
   };
   const TuneResult t = tune_gain(f, p, {lo, hi}, cfg.task.period_s * cfg.cycles);
-  py::dict out = tune_summary(t, attribute);
+  py::dict out = tune_summary(t, attribute, p.scale);
   const double best = t.found ? t.best.value : std::pow(10.0, lo);
   const auto kept = runs.find(best);
   out["result"] = result_dict(
@@ -503,7 +519,13 @@ PYBIND11_MODULE(_rct, m) {
                     "f_hat + phi_tau")
       .def_readonly("tau_applied", &Sample::tau_applied,
                     "the torque applied over the previous sample, after the actuator's delay "
-                    "and saturation (zeros at k = 0) [N m]")
+                    "and saturation (zeros at k = 0) [N m]; at a reset, the motion's before it")
+      .def_readonly("reset", &Sample::reset,
+                    "True in compensate at a sample where the arm was just put back at its start "
+                    "state (sim.reset_each_cycle): q, qdot and e measure the start state, eddot is "
+                    "zero, tau_applied is the torque of the motion before the reset (learn saw "
+                    "the same sample before the reset, reset False, as the time series records "
+                    "it)")
       .def("__repr__",
            [](const Sample& s) { return "<rct.Sample k=" + std::to_string(s.k) + ">"; });
 

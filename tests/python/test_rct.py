@@ -145,8 +145,13 @@ def test_tuner_bounds_are_in_the_gains_own_units_and_refused_before_any_run(empt
                            tuner=dict(grid, scale=scale)),
                   rct.tune(scheme="pid", params=keys, lo=100, hi=400, tuner=dict(grid, scale=scale))):
             assert np.allclose([e["value"] for e in t.trace], want, rtol=1e-12), scale
+            assert t.scale == scale
+            if scale == "linear":  # the bounds are the gains given, to the last bit
+                assert [e["value"] for e in t.trace] == want
     with pytest.raises(ValueError, match=r"tuner.scale: 'cubic': expected \"log\" or \"linear\""):
         rct.tune(scheme="B", tuner={"scale": "cubic"})
+    with pytest.warns(UserWarning, match=r"tuner scale \"linear\" over 3 decades"):
+        rct.tune(scheme="pid", params=keys, lo=1, hi=1000, tuner=dict(grid, scale="linear"))
     for lo, hi, message in ((0, 1, r"lo = 0: expected a positive, finite gain"),
                             (-1e-3, 1e-2, r"lo = -0.001: expected a positive"),
                             (1e-5, math.inf, r"hi = inf: expected a positive, finite"),
@@ -313,6 +318,20 @@ def test_bad_input_is_the_right_exception_with_the_clis_message(empty_cwd):
         rct.run(integrator__method="rk45")
     with pytest.raises(rct.ConfigError, match=r"^run 0: .*'hgih' is not one of: high, low \(did "):
         rct.run_many([{"gains": "hgih"}])
+    with pytest.raises(ValueError, match=r"^tuner: unknown setting 'global_eval' \(global_evals, "
+                                         r".*\) \(did you mean 'global_evals'\?\)$"):
+        rct.tune(scheme="B", tuner={"global_eval": 3})
+    with pytest.raises(ValueError, match=r"tuner.objective: 'ep': expected \"Ep\", \"Ev\" or "
+                                         r"\"Ec\" \(did you mean 'Ep'\?\)$"):
+        rct.tune(scheme="B", tuner={"objective": "ep"})
+    # A wrong type is named with what is expected.
+    for call, message in ((lambda: rct.run(timeseries="no"), r"^timeseries: expected True or "
+                                                             r"False, not str$"),
+                          (lambda: rct.run_many([{"timeseries": 1}]), r"^run 0: timeseries: "),
+                          (lambda: rct.run(signal=3), r"^signal: expected a name \(str\), not int$"),
+                          (lambda: rct.run(scheme=None, gains=1.0), r"^gains: expected a name")):
+        with pytest.raises(TypeError, match=message):
+            call()
     with pytest.raises(KeyError, match="unknown training signal"):
         rct.run(scheme="A", signal="w")
     with pytest.raises(KeyError, match="unknown training signal 'w'; valid: v, vP, vPD"):

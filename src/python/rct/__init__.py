@@ -382,6 +382,9 @@ _ALL_KEYWORDS = {"lo": "tune's and sweep's", "hi": "tune's and sweep's", "tuner"
 def _pairs(scheme, signal, gains, eta, params_, keys, python: Optional[str] = None,
            keywords: Sequence[str] = _RUN_KEYWORDS) -> List[Tuple[str, str]]:
     pairs: List[Tuple[str, str]] = []
+    for name, v in (("scheme", scheme), ("signal", signal), ("gains", gains)):
+        if v is not None and not isinstance(v, str):
+            raise TypeError("%s: expected a name (str), not %s" % (name, type(v).__name__))
     for key, v in (("scheme", scheme), ("signal", signal), ("gains.set", gains),
                    ("learning.eta", eta)):
         if v is not None:
@@ -427,13 +430,23 @@ def _did_you_mean(word: str, names: Iterable[str]) -> str:
     return " (did you mean '%s'?)" % near[0] if near else ""
 
 
-_NOT_ONE_OF = re.compile(r"'([^']*)' is not one of: (.*)$")
+# The module's refusals of a name among listed ones: a key's choices, a tuner setting, a tuner
+# setting's words; each the refused word and the list.
+_REFUSED_NAME = (
+    (re.compile(r"'([^']*)' is not one of: (.*)$"), lambda names: names.split(", ")),
+    (re.compile(r"unknown setting '([^']*)' \((.*)\)$"), lambda names: names.split(", ")),
+    (re.compile(r"'([^']*)': expected (\"[^\"]*\"(?:, \"[^\"]*\")*(?: or \"[^\"]*\")?)$"),
+     lambda names: re.findall(r'"([^"]*)"', names)),
+)
 
 
 def _suggesting(text: str) -> str:
-    """A message refusing a value that is not one of a key's choices, with the nearest choice."""
-    m = _NOT_ONE_OF.search(text)
-    return text + _did_you_mean(m.group(1), m.group(2).split(", ")) if m else text
+    """A message refusing a name that is not one of those it lists, with the nearest of them."""
+    for pattern, names in _REFUSED_NAME:
+        m = pattern.search(text)
+        if m:
+            return text + _did_you_mean(m.group(1), names(m.group(2)))
+    return text
 
 
 def _registry_errors(f: Callable[..., Any], *args: Any) -> Any:
@@ -442,13 +455,19 @@ def _registry_errors(f: Callable[..., Any], *args: Any) -> Any:
     names the nearest."""
     try:
         return f(*args)
-    except ConfigError as e:
+    except ValueError as e:  # ConfigError too
         text = str(e)
         if "unknown scheme '" in text or "unknown training signal '" in text:
             raise KeyError(text) from None
         if _suggesting(text) != text:
-            raise ConfigError(_suggesting(text)) from None
+            raise type(e)(_suggesting(text)) from None
         raise
+
+
+def _flag(name: str, v: Any) -> bool:
+    if not isinstance(v, (bool, np.bool_)):
+        raise TypeError("%s: expected True or False, not %s" % (name, type(v).__name__))
+    return bool(v)
 
 
 def _config(config) -> Optional[str]:
@@ -551,7 +570,8 @@ def run(scheme: Optional[str] = None, signal: Optional[str] = None,
     instance = None if compensator is None else _for_run(compensator)
     name = None if compensator is None else _python_scheme(_compensator_name(compensator), pairs)
     try:
-        d = _registry_errors(_rct.run, pairs, _config(config), bool(timeseries), instance)
+        d = _registry_errors(_rct.run, pairs, _config(config), _flag("timeseries", timeseries),
+                             instance)
     except (ConfigError, KeyError):  # refused before the loop started: the instance did not run
         raise
     except BaseException:
@@ -610,7 +630,8 @@ def run_many(runs: Iterable[Mapping[str, Any]], jobs: int = 1, *, config=None) -
                                 % type(r).__name__)
             own, keys = _split_entry(r)
             pairs = _entry_pairs(own, dict(keys), own.get("eta"))
-            if own.get("compensator") is not None or own.get("timeseries"):
+            if own.get("compensator") is not None or _flag("timeseries",
+                                                          own.get("timeseries", False)):
                 # Run by run() below; its pairs were checked now, before the batch runs.
                 entries.append(([], dict(own, **keys)))
             else:
@@ -643,8 +664,9 @@ def run_many(runs: Iterable[Mapping[str, Any]], jobs: int = 1, *, config=None) -
 @dataclass
 class Tuned:
     """A tuned gain: its key (or attribute), its value (None when every value diverged), the
-    objective there (NaN when nothing was found), the run at it, and the tuner's trace (every
-    distinct evaluation, in order; ``diverged_at_s`` None for a run that did not diverge)."""
+    objective there (NaN when nothing was found), the run at it, the tuner's trace (every
+    distinct evaluation, in order; ``diverged_at_s`` None for a run that did not diverge) and the
+    axis searched on."""
 
     key: str
     value: Optional[float]
@@ -655,6 +677,7 @@ class Tuned:
     on_bound: bool
     result: Result
     trace: List[Dict[str, Any]] = field(default_factory=list)
+    scale: str = "log"  # the axis the candidates were spaced on: "log" or "linear"
 
 
 def _log10_bound(name: str, v: Any) -> float:
@@ -717,7 +740,7 @@ def tune(scheme: Optional[str] = None, signal: Optional[str] = None,
              for e in d["trace"]]
     objective = d["objective"] if d["found"] else math.nan
     return Tuned(d["key"], d["value"], d["found"], objective, d["evaluations"], d["edge"],
-                 d["on_bound"], _result(d["result"], name), trace)
+                 d["on_bound"], _result(d["result"], name), trace, d["scale"])
 
 
 def _row_joints(header: List[str], rows: List[List[str]]) -> List[Optional[int]]:

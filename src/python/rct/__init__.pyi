@@ -32,6 +32,7 @@ class Sample:
     h_hat: np.ndarray
     f_hat: np.ndarray
     tau_applied: np.ndarray
+    reset: bool
 
 @dataclass(frozen=True)
 class Parameter:
@@ -93,6 +94,7 @@ class Tuned:
     on_bound: bool
     result: Result
     trace: List[Dict[str, Any]] = ...
+    scale: str = ...
 
 __version__: str
 def version() -> str: ...

@@ -67,7 +67,7 @@ std::vector<TunerSetting> declare() {
               Kind::kNumber, Role::kGuard, "expected a number >= 0 (0: no E_v bound)"),
       setting(name_row<P>("scale",
                           "the axis candidates are spaced on: log (log10 of the gain) or linear "
-                          "(the gain itself, for one known within a decade)",
+                          "(the gain itself, for one known within a decade; the bounds stay log10)",
                           RCT_FIELD(scale),
                           [](const P& p) {
                             return p.scale == "log" || p.scale == "linear"

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <map>
 #include <nlopt.hpp>
@@ -18,9 +20,16 @@ namespace {
 struct Axis {
   Axis(Log10Interval in, bool linear)
       : linear(linear),
-        lo(linear ? std::pow(10.0, in.lo) : in.lo),
-        hi(linear ? std::pow(10.0, in.hi) : in.hi),
+        lo(linear ? gain_at(in.lo) : in.lo),
+        hi(linear ? gain_at(in.hi) : in.hi),
         unit(linear ? (hi - lo) / (in.hi - in.lo) : 1.0) {}
+  // 10^x to 15 significant digits: a bound given as a decimal gain (400, 2.5e-4) comes back as
+  // that gain, not 400.0000000000001 (pow's last bit), so the search never steps past it.
+  static double gain_at(double x) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.15g", std::pow(10.0, x));
+    return std::strtod(text, nullptr);
+  }
   double value(double x) const { return linear ? x : std::pow(10.0, x); }
   double x(double value) const { return linear ? value : std::log10(value); }
   bool linear;
