@@ -66,6 +66,15 @@ add_test(NAME studies_quick COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/studies_qui
                                     $<TARGET_FILE:rct_cli> ${CMAKE_SOURCE_DIR})
 set_tests_properties(studies_quick PROPERTIES LABELS studies)
 
+# Every writer against a full or failing disk (ENOSPC, EIO, short writes, fsync and rename
+# failing, a read-only file system), injected into the real binary by an LD_PRELOAD shim.
+add_library(rct_fault_inject MODULE fault/fault_inject.cpp)
+target_link_libraries(rct_fault_inject PRIVATE ${CMAKE_DL_LIBS})
+add_test(NAME fault_injection
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/fault/fault_test.py $<TARGET_FILE:rct_cli>
+                 $<TARGET_FILE:rct_fault_inject> ${CMAKE_CURRENT_BINARY_DIR}/fault_work)
+set_tests_properties(fault_injection PROPERTIES LABELS "cli;reliability" TIMEOUT 600)
+
 # The folders' layers (src/rct/README.md): no include climbs a layer; long files are named.
 add_test(NAME layering COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/layering_test.py
                                 ${CMAKE_SOURCE_DIR})

@@ -1,6 +1,7 @@
 // `rct run`: one closed-loop run; prints the measures, writes metrics.csv (and timeseries.csv).
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include "cli/commands.hpp"
 #include "cli/run_options.hpp"
@@ -36,17 +37,25 @@ void run(const RunCommand& o) {
   }
   if (o.timeseries && o.out_dir.empty())
     throw std::invalid_argument("--timeseries needs --out DIR");
-  std::unique_ptr<TimeseriesCsv> series;
-  if (o.timeseries)
-    series = std::make_unique<TimeseriesCsv>(cfg.joints(), timeseries_network_outputs(cfg));
-  const RunResult r = run_closed_loop(cfg, series.get());
+  // The time series goes to disk as the run goes (any length in bounded memory), into a
+  // temporary that becomes timeseries.csv only once the run is over and all of it written.
+  std::optional<AtomicFile> series_file;
+  std::optional<TimeseriesCsv> series;
+  if (o.timeseries) {
+    series_file.emplace(std::filesystem::path(o.out_dir) / "timeseries.csv");
+    series.emplace(cfg.joints(), timeseries_network_outputs(cfg), 1, &*series_file);
+  }
+  const RunResult r = run_closed_loop(cfg, series ? &*series : nullptr);
   std::cout << summary_line(cfg, r) << "\n";
   if (!r.warning.empty()) std::cerr << "rct run: warning: " << r.warning << "\n";
   if (!o.out_dir.empty()) {
     const std::filesystem::path dir(o.out_dir);
     // A diverged run's time series ends at the divergence (as rct reproduce writes it): the
     // samples that show how it came about.
-    if (series) write_file_atomically(dir / "timeseries.csv", series->text());
+    if (series) {
+      series->finish();
+      series_file->commit();
+    }
     write_file_atomically(dir / "metrics.csv", metrics_csv(cfg, r));
   }
 }

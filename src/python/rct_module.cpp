@@ -6,6 +6,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -88,7 +89,9 @@ py::object typed_parameter(const ParameterRow<RunConfig>& row, const RunConfig& 
 }
 
 // Collects every sample of a run in memory, in timeseries_columns' layout: the state's columns,
-// then a network's outputs (nn_1 ...) or a Python compensator's (phi_a_1 ... phi_tau_N).
+// then a network's outputs (nn_1 ...) or a Python compensator's (phi_a_1 ... phi_tau_N). Each
+// column is one vector, reserved for the whole run and handed to numpy as it is (no copy): a run
+// takes 8 bytes per value once.
 class SeriesCollector final : public SampleObserver {
  public:
   SeriesCollector(const RunConfig& cfg, bool python)
@@ -96,20 +99,24 @@ class SeriesCollector final : public SampleObserver {
         outputs_(python ? 4 * cfg.joints() : timeseries_network_outputs(cfg)) {
     if (python)
       for (std::string& c : compensation_columns(cfg.joints())) names_.push_back(std::move(c));
+    const long samples = std::lround(cfg.task.period_s / cfg.sample_time_s) * cfg.cycles + 1;
+    columns_.resize(names_.size());
+    for (std::vector<double>& c : columns_) c.reserve(std::size_t(std::max(samples, 1L)));
   }
   void on_sample(const SampleRecord& r) override {
-    append_timeseries_values(r, outputs_, values_);
-    ++rows_;
+    row_.clear();
+    append_timeseries_values(r, outputs_, row_);
+    for (std::size_t c = 0; c < columns_.size(); ++c) columns_[c].push_back(row_[c]);
   }
-  py::dict arrays() const {
-    const std::vector<std::string>& names = names_;
-    const std::size_t width = names.size();
+  /// The columns as numpy arrays that own the collected vectors (the collector is empty after).
+  py::dict take_arrays() {
     py::dict out;
-    for (std::size_t c = 0; c < width; ++c) {
-      py::array_t<double> a(static_cast<py::ssize_t>(rows_));
-      auto m = a.mutable_unchecked<1>();
-      for (long r = 0; r < rows_; ++r) m(r) = values_[std::size_t(r) * width + c];
-      out[py::str(names[c])] = a;
+    for (std::size_t c = 0; c < columns_.size(); ++c) {
+      auto* owned = new std::vector<double>(std::move(columns_[c]));
+      const py::capsule free_it(owned,
+                                [](void* v) { delete static_cast<std::vector<double>*>(v); });
+      out[py::str(names_[c])] =
+          py::array_t<double>(static_cast<py::ssize_t>(owned->size()), owned->data(), free_it);
     }
     return out;
   }
@@ -117,13 +124,13 @@ class SeriesCollector final : public SampleObserver {
  private:
   std::vector<std::string> names_;
   int outputs_;
-  long rows_ = 0;
-  std::vector<double> values_;
+  std::vector<double> row_;  // one sample's, reused
+  std::vector<std::vector<double>> columns_;
 };
 
 // What Python gets back from one run: the row `rct run --out` writes, split into measures and
 // typed parameters, the per-cycle measures, and the time series when collected.
-py::dict result_dict(const RunConfig& cfg, const RunResult& r, const SeriesCollector* series) {
+py::dict result_dict(const RunConfig& cfg, const RunResult& r, SeriesCollector* series) {
   const std::vector<std::string> columns = metrics_columns();
   const std::vector<std::string> values = metrics_values(cfg, r);
   py::dict measures, parameters;
@@ -149,7 +156,7 @@ py::dict result_dict(const RunConfig& cfg, const RunResult& r, const SeriesColle
   out["message"] = r.message;
   out["cycle_Ep"] = ep;
   out["cycle_Ev"] = ev;
-  out["timeseries"] = series ? py::object(series->arrays()) : py::object(py::none());
+  out["timeseries"] = series ? py::object(series->take_arrays()) : py::object(py::none());
   return out;
 }
 

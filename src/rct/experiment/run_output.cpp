@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "rct/config/parameters.hpp"
+#include "rct/io/atomic_file.hpp"
 #include "rct/io/csv_text.hpp"
 #include "rct/io/number_text.hpp"
 #include "rct/schemes/scheme.hpp"
@@ -105,8 +106,8 @@ std::string current_column_name(const std::string& name) {
   return name;
 }
 
-TimeseriesCsv::TimeseriesCsv(int joints, int network_outputs, int stride)
-    : outputs_(network_outputs), stride_(stride) {
+TimeseriesCsv::TimeseriesCsv(int joints, int network_outputs, int stride, AtomicFile* file)
+    : outputs_(network_outputs), stride_(stride), file_(file) {
   if (stride < 1) throw std::invalid_argument("time series stride must be at least 1");
   text_ = join(timeseries_columns(joints, outputs_)) + "\n";
 }
@@ -154,6 +155,13 @@ void TimeseriesCsv::on_sample(const SampleRecord& r) {
     row += format_double(values_[i]);
   }
   text_ += row + "\n";
+  if (file_ && text_.size() >= (std::size_t(1) << 20)) finish();
+}
+
+void TimeseriesCsv::finish() {
+  if (!file_) return;
+  file_->append(text_);
+  text_.clear();
 }
 
 }  // namespace rct

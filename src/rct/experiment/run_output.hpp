@@ -9,6 +9,8 @@
 
 namespace rct {
 
+class AtomicFile;  // rct/io/atomic_file.hpp
+
 /// Column names of metrics.csv: Ep,Ev,Ec (the selected reading), every variant, status,
 /// diverged_at_s, samples, rhs_evaluations, wall_s, then every parameter key.
 std::vector<std::string> metrics_columns();
@@ -36,17 +38,21 @@ int timeseries_network_outputs(const RunConfig& cfg);
 /// to `out`.
 void append_timeseries_values(const SampleRecord& r, int network_outputs, std::vector<double>& out);
 
-/// Collects the time series in memory (written whole after the run): every `stride`-th sample,
-/// starting with the first.
+/// The time series as CSV: every `stride`-th sample, starting with the first. Collected in memory
+/// (text()), or with `file` streamed into it as the run goes (memory bounded by the file's buffer,
+/// whatever the run's length); finish() then writes the rest, and the caller commits the file.
 class TimeseriesCsv : public SampleObserver {
  public:
-  TimeseriesCsv(int joints, int network_outputs, int stride = 1);
+  TimeseriesCsv(int joints, int network_outputs, int stride = 1, AtomicFile* file = nullptr);
   void on_sample(const SampleRecord& r) override;
+  /// The text collected (without `file`; with one, what is not yet passed on).
   const std::string& text() const { return text_; }
+  void finish();
 
  private:
   int outputs_;
   int stride_;
+  AtomicFile* file_;
   long seen_ = 0;
   std::vector<double> values_;  // one sample's, reused
   std::string text_;

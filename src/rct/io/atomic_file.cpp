@@ -1,8 +1,10 @@
 #include "rct/io/atomic_file.hpp"
 
+#include <fcntl.h>
 #include <unistd.h>
 
-#include <cstdio>
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -10,29 +12,76 @@
 
 namespace rct {
 
-void write_file_atomically(const std::filesystem::path& path, const std::string& content) {
-  namespace fs = std::filesystem;
+namespace {
+constexpr std::size_t kBuffer = std::size_t(1) << 20;
+}  // namespace
+
+AtomicFile::AtomicFile(std::filesystem::path path)
+    : path_(std::move(path)), tmp_(path_.string() + ".tmp." + std::to_string(::getpid())) {
   std::error_code ec;
-  if (path.has_parent_path()) fs::create_directories(path.parent_path(), ec);
+  if (path_.has_parent_path()) std::filesystem::create_directories(path_.parent_path(), ec);
   if (ec)
-    throw std::runtime_error("cannot create directory " + path.parent_path().string() + ": " +
+    throw std::runtime_error("cannot create directory " + path_.parent_path().string() + ": " +
                              ec.message());
-  const fs::path tmp = path.string() + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
-    out << content;
-    out.flush();
-    if (!out) {
-      fs::remove(tmp, ec);
-      throw std::runtime_error("cannot write " + tmp.string());
-    }
+  fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd_ < 0) fail("write", errno);
+}
+
+AtomicFile::~AtomicFile() {
+  if (fd_ >= 0) {
+    ::close(fd_);
+    ::unlink(tmp_.c_str());
   }
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw std::runtime_error("cannot rename into " + path.string());
+}
+
+void AtomicFile::fail(const std::string& what, int error) {
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+  ::unlink(tmp_.c_str());
+  throw std::runtime_error("cannot " + what + " " + path_.string() + ": " + std::strerror(error));
+}
+
+void AtomicFile::append(std::string_view text) {
+  if (fd_ < 0) throw std::logic_error("AtomicFile::append after commit or failure");
+  buffer_.append(text);
+  if (buffer_.size() >= kBuffer) flush();
+}
+
+void AtomicFile::flush() {
+  std::size_t done = 0;
+  while (done < buffer_.size()) {
+    const ssize_t n = ::write(fd_, buffer_.data() + done, buffer_.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    // A write of 0 bytes makes no progress: the device takes nothing more.
+    if (n <= 0) fail("write", n < 0 ? errno : ENOSPC);
+    done += std::size_t(n);
   }
+  buffer_.clear();
+}
+
+void AtomicFile::commit() {
+  if (fd_ < 0) throw std::logic_error("AtomicFile::commit twice or after failure");
+  flush();
+  // Synced before the rename: after a crash the path holds the old file or the whole new one.
+  if (::fsync(fd_) != 0) fail("write", errno);
+  const int fd = fd_;
+  fd_ = -1;
+  if (::close(fd) != 0) {
+    const int error = errno;
+    ::unlink(tmp_.c_str());
+    throw std::runtime_error("cannot write " + path_.string() + ": " + std::strerror(error));
+  }
+  if (::rename(tmp_.c_str(), path_.c_str()) != 0) {
+    const int error = errno;
+    ::unlink(tmp_.c_str());
+    throw std::runtime_error("cannot rename into " + path_.string() + ": " + std::strerror(error));
+  }
+}
+
+void write_file_atomically(const std::filesystem::path& path, const std::string& content) {
+  AtomicFile f(path);
+  f.append(content);
+  f.commit();
 }
 
 std::optional<std::string> read_text_file(const std::filesystem::path& path) {

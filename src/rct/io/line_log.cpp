@@ -14,7 +14,11 @@
 namespace rct {
 
 LineLog::LineLog(const std::filesystem::path& path, const std::string& header) : path_(path) {
-  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
+  std::error_code ec;
+  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
+  if (ec)
+    throw std::runtime_error("cannot create directory " + path.parent_path().string() + ": " +
+                             ec.message());
   fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd_ < 0)
     throw std::runtime_error("cannot open " + path.string() + ": " + std::strerror(errno));
@@ -52,6 +56,7 @@ void LineLog::open_locked(const std::string& header) {
   if (keep > 0) kept_ = text.substr(header.size(), keep - header.size());
   if (::ftruncate(fd_, off_t(keep)) != 0 || ::fcntl(fd_, F_SETFL, O_APPEND) != 0)
     throw std::runtime_error("cannot repair " + path.string() + ": " + std::strerror(errno));
+  size_ = keep;
   if (keep == 0) append(header);
 }
 
@@ -61,14 +66,21 @@ LineLog::~LineLog() {
 
 void LineLog::append(const std::string& line) {
   const std::lock_guard lock(mutex_);
+  if (!failed_.empty()) throw std::runtime_error(failed_);
   std::size_t done = 0;
   while (done < line.size()) {
     const ssize_t n = ::write(fd_, line.data() + done, line.size() - done);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0)
-      throw std::runtime_error("cannot write " + path_.string() + ": " + std::strerror(errno));
+    if (n <= 0) {
+      // A line cut off (the disk full mid-write) is taken back, so that no line follows it in
+      // this process; a later open drops it anyway. The log takes no more lines after.
+      failed_ = "cannot write " + path_.string() + ": " + std::strerror(n < 0 ? errno : ENOSPC);
+      if (done > 0) (void)!::ftruncate(fd_, off_t(size_));
+      throw std::runtime_error(failed_);
+    }
     done += std::size_t(n);
   }
+  size_ += line.size();
 }
 
 }  // namespace rct

@@ -28,7 +28,9 @@ class LineLog {
 
   /// The complete lines that were there when it was opened (header excluded).
   const std::string& kept() const { return kept_; }
-  /// Appends one complete line (with its newline); thread-safe.
+  /// Appends one complete line (with its newline); thread-safe. A write that fails (a full disk)
+  /// throws std::runtime_error naming the file and the cause, takes back what it wrote of the line,
+  /// and every later append throws the same.
   void append(const std::string& line);
 
  private:
@@ -37,6 +39,8 @@ class LineLog {
   std::filesystem::path path_;
   std::string kept_;
   int fd_ = -1;
+  std::size_t size_ = 0;  // bytes of complete lines (header included)
+  std::string failed_;    // the first failed write's message
   std::mutex mutex_;
 };
 
