@@ -11,7 +11,8 @@
 2. A Python compensator's cost per sample: a trivial one (learn and compensate return at once)
    and the numpy integral action of examples/compare.py, each against the C++ run of the same
    trajectory (the uncompensated loop, which the trivial one leaves as it is; the C++ pid scheme,
-   which the integral action re-implements): the least wall time per sample over 7 runs.
+   which the integral action re-implements): the median wall time per sample over 5 runs. Compare
+   within a pair: the uncompensated loop tracks worst, so its integrator takes the most steps.
 """
 
 import argparse
@@ -26,6 +27,9 @@ import time
 import numpy as np
 
 import rct
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "examples"))
+from compare import IntegralAction  # noqa: E402  (the integral action the docs quote)
 
 SCHEMES = ["A", "B", "C", "feedforward"]
 ETAS = [float(x) for x in np.logspace(-5, -3, 25)]
@@ -69,22 +73,13 @@ class Trivial(rct.Compensator):
         return None
 
 
-class IntegralAction(rct.Compensator):
-    def __init__(self, ki=200.0, limit=0.1):
-        self.ki, self.limit, self.z = ki, limit, np.zeros(3)
-
-    def compensate(self, s):
-        self.z = np.clip(self.z + s.T * s.e, -self.limit, self.limit)
-        return rct.Compensation(phi_a=self.ki * self.z)
-
-
 def per_sample_us(make, repeats):
-    """The least wall time per sample over the repeats (the run's own figure, noise only adds)."""
+    """The median wall time per sample over the repeats (the run's own figure)."""
     times = []
     for _ in range(repeats):
         r = make()
         times.append(1e6 * r.measures["wall_s"] / r.measures["samples"])
-    return min(times)
+    return statistics.median(times)
 
 
 def main():
@@ -114,7 +109,7 @@ def main():
         ("pid (C++)", lambda: rct.run(scheme="pid", gains="low", params={"pid.ki": 200.0})),
         ("pid (Python, numpy)", lambda: rct.run(compensator=IntegralAction, gains="low")),
     ]
-    cost = {name: per_sample_us(make, 7) for name, make in rows}
+    cost = {name: per_sample_us(make, 5) for name, make in rows}
     for name, us in cost.items():
         print("%-22s %7.2f us per sample" % (name, us))
     print("a trivial Python compensator costs %.2f us per sample; the numpy integral action "
