@@ -95,8 +95,8 @@ py::object typed_parameter(const ParameterRow<RunConfig>& row, const RunConfig& 
 class SeriesCollector final : public SampleObserver {
  public:
   SeriesCollector(const RunConfig& cfg, bool python)
-      : names_(timeseries_columns(cfg.joints(), python ? 0 : timeseries_network_outputs(cfg))),
-        outputs_(python ? 4 * cfg.joints() : timeseries_network_outputs(cfg)) {
+      : outputs_(python ? 4 * cfg.joints() : timeseries_network_outputs(cfg)),
+        names_(timeseries_columns(cfg.joints(), python ? 0 : outputs_)) {
     if (python)
       for (std::string& c : compensation_columns(cfg.joints())) names_.push_back(std::move(c));
     const long samples = std::lround(cfg.task.period_s / cfg.sample_time_s) * cfg.cycles + 1;
@@ -122,8 +122,8 @@ class SeriesCollector final : public SampleObserver {
   }
 
  private:
+  int outputs_;  // before names_, which is made from it
   std::vector<std::string> names_;
-  int outputs_;
   std::vector<double> row_;  // one sample's, reused
   std::vector<std::vector<double>> columns_;
 };

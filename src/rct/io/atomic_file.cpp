@@ -65,17 +65,9 @@ void AtomicFile::commit() {
   // Synced before the rename: after a crash the path holds the old file or the whole new one.
   if (::fsync(fd_) != 0) fail("write", errno);
   const int fd = fd_;
-  fd_ = -1;
-  if (::close(fd) != 0) {
-    const int error = errno;
-    ::unlink(tmp_.c_str());
-    throw std::runtime_error("cannot write " + path_.string() + ": " + std::strerror(error));
-  }
-  if (::rename(tmp_.c_str(), path_.c_str()) != 0) {
-    const int error = errno;
-    ::unlink(tmp_.c_str());
-    throw std::runtime_error("cannot rename into " + path_.string() + ": " + std::strerror(error));
-  }
+  fd_ = -1;  // closed below whatever close says; fail() then only removes the temporary
+  if (::close(fd) != 0) fail("write", errno);
+  if (::rename(tmp_.c_str(), path_.c_str()) != 0) fail("rename into", errno);
 }
 
 void write_file_atomically(const std::filesystem::path& path, const std::string& content) {
